@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(rotorgen VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROTOR_BUILD_GENERATOR "Build the GiNaC-based equation generator" ON)
+option(ROTOR_BUILD_TESTS "Build the test suite" ON)
+option(ROTOR_BUILD_BENCH "Build the benchmarks" OFF)
+
+set(ROTOR_WARNINGS -Wall -Wextra -Wpedantic)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+if(ROTOR_BUILD_GENERATOR)
+  pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln)
+  add_subdirectory(generator)
+endif()
+
+add_subdirectory(runtime)
+
+if(ROTOR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(ROTOR_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
