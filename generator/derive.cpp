@@ -1,0 +1,429 @@
+// Derivation of the ordered weak-form densities (docs/derivation.md).
+//
+//   frames      (D.1)  rotating frame E, precone frame e, deformed-section triad T = R_theta R_beta R_zeta
+//   kinematics  (D.2)  position and inertial velocity of the elastic axis, section angular velocity
+//   energy      (D.3)  kinetic energy density, strain energy density, tension terms
+//   airloads    (D.4)  quasi-steady strip theory from U_T, U_P, U_R at the 3/4-chord point
+//   weak form   (D.5)  Hamilton's principle: coefficients of delta a for every local argument a
+//   hub loads   (D.7)  root force and moment densities
+//   ordering    (D.6)  truncation and rules, term by term
+#include "derive.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include "series.hpp"
+#include "symbols.hpp"
+
+namespace rotorgen {
+
+using GiNaC::ex;
+using GiNaC::symbol;
+
+const std::vector<std::string>& residual_variation_args() {
+  static const std::vector<std::string> k{"v", "v_x", "v_xx", "w", "w_x", "w_xx", "phi", "phi_x"};
+  return k;
+}
+
+const std::vector<std::string>& tangent_group_names() {
+  static const std::vector<std::string> k{"mass", "damping", "stiffness", "nonlocal", "inputs"};
+  return k;
+}
+
+const std::vector<std::string>& tangent_group(const std::string& group) {
+  static const std::map<std::string, std::vector<std::string>> k{
+      {"mass", {"v_tt", "v_xtt", "w_tt", "w_xtt", "phi_tt"}},
+      {"damping", {"v_t", "v_xt", "w_t", "w_xt", "phi_t"}},
+      {"stiffness", {"v", "v_x", "v_xx", "w", "w_x", "w_xx", "phi", "phi_x"}},
+      {"nonlocal", {"u_F", "uF_t", "uF_tt", "N"}},
+      {"inputs", {"theta", "theta_t", "theta_tt", "lambda"}},
+  };
+  return k.at(group);
+}
+
+int field_degree(const ex& term) {
+  const Symbols& S = Symbols::get();
+  int d = 0;
+  for (const auto& s : S.all()) {
+    if (s.kind == SymbolKind::field || s.kind == SymbolKind::rate || s.kind == SymbolKind::accel) {
+      d += term.degree(s.sym);
+    } else if (s.name == "u_F" || s.name == "uF_t" || s.name == "uF_tt") {
+      d += 2 * term.degree(s.sym);
+    }
+  }
+  return d;
+}
+
+namespace {
+
+long lcm_long(long a, long b) { return a / std::gcd(a, b) * b; }
+
+int to_weight(const Order& o, int D) { return static_cast<int>(o.num * (D / o.den)); }
+
+// --- ordering context -------------------------------------------------------------------------------------
+class Builder {
+ public:
+  Builder(const Weights& w, int n) : S_(Symbols::get()), w_(w), n_(n) {}
+
+  int n() const { return n_; }
+  int weight(const std::string& name) const { return w_.of_symbol.at(name); }
+  Series sym(const std::string& name) const { return Series::term(S_(name), weight(name), n_); }
+  Series num(const ex& e) const { return Series::term(e, 0, n_); }
+
+  // Chain rule at coefficient level: d/d(chain) with the map a -> a' (docs/derivation.md §D.2).
+  Series chain(const Series& s, const std::vector<std::pair<std::string, std::string>>& map) const {
+    Series r(s.max_degree());
+    for (const auto& [from, to] : map) {
+      const int shift = weight(from) - weight(to);  // coefficient d of the result needs c_{d + shift}
+      const symbol& a = S_(from);
+      const symbol& b = S_(to);
+      if (shift > 0) {
+        for (int k = 0; k <= s.max_degree(); ++k)
+          if (s[k].has(a))
+            throw std::runtime_error("the order of '" + to + "' is lower than the order of '" + from +
+                                     "': its derivative cannot be truncated consistently (give '" + to +
+                                     "' an order >= that of '" + from + "')");
+      }
+      for (int d = 0; d <= r.max_degree(); ++d) {
+        const int k = d + shift;
+        if (k < 0 || k > s.max_degree() || !s[k].has(a)) continue;
+        r[d] += s[k].diff(a) * b;
+      }
+    }
+    for (int d = 0; d <= r.max_degree(); ++d) r[d] = trig_normal(r[d]);
+    return r;
+  }
+
+  Series dx(const Series& s) const {
+    static const std::vector<std::pair<std::string, std::string>> m{
+        {"v", "v_x"}, {"v_x", "v_xx"}, {"w", "w_x"}, {"w_x", "w_xx"}, {"phi", "phi_x"}, {"theta", "theta_x"}};
+    return chain(s, m);
+  }
+  Series dt(const Series& s) const {
+    static const std::vector<std::pair<std::string, std::string>> m{
+        {"v", "v_t"},       {"v_x", "v_xt"},     {"w", "w_t"},         {"w_x", "w_xt"},    {"phi", "phi_t"},
+        {"u_F", "uF_t"},    {"theta", "theta_t"}, {"v_t", "v_tt"},     {"v_xt", "v_xtt"},  {"w_t", "w_tt"},
+        {"w_xt", "w_xtt"},  {"phi_t", "phi_tt"}, {"uF_t", "uF_tt"},   {"theta_t", "theta_tt"}};
+    return chain(s, m);
+  }
+  Vec3 dt(const Vec3& v) const { return {dt(v[0]), dt(v[1]), dt(v[2])}; }
+  Mat3 dt(const Mat3& m) const { return {dt(m[0]), dt(m[1]), dt(m[2])}; }
+  Vec3 dx(const Vec3& v) const { return {dx(v[0]), dx(v[1]), dx(v[2])}; }
+  Mat3 dx(const Mat3& m) const { return {dx(m[0]), dx(m[1]), dx(m[2])}; }
+
+  // d/da of a series, a carrying its own weight: the result's degrees are orders relative to a.
+  Series d(const Series& s, const std::string& a) const { return s.diff(S_(a), weight(a)); }
+  Vec3 d(const Vec3& v, const std::string& a) const { return {d(v[0], a), d(v[1], a), d(v[2], a)}; }
+
+ private:
+  const Symbols& S_;
+  const Weights& w_;
+  int n_;
+};
+
+// --- the physics (docs/derivation.md) ---------------------------------------------------------------------
+struct Physics {
+  Series kinetic;      // T, kinetic energy density (D.3a)
+  Series elastic;      // U_e, strain energy density (D.3b)
+  Series tension;      // N (g + tension-torsion + tension-offset terms) (D.3c)
+  Vec3 force_e;        // aerodynamic force per length in precone-frame components (D.4)
+  Vec3 r_ac;           // position of the aerodynamic center (D.2)
+  Vec3 hub_force;      // blade load on the hub per length, rotating-frame components (D.7)
+  Vec3 hub_moment;
+};
+
+Physics build_physics(const Builder& B) {
+  const Symbols& S = Symbols::get();
+  const Series one = B.num(1);
+  const Series zero = B.num(0);
+
+  // (D.1) precone frame e: e1 = cos(bpc) E1 + sin(bpc) E3, e2 = E2, e3 = -sin(bpc) E1 + cos(bpc) E3.
+  const Series bpc = B.sym("precone");
+  const Series cb = cos(bpc), sb = sin(bpc);
+  const Vec3 Omega{sb, zero, cb};  // shaft angular velocity (Omega = 1) in e components
+
+  // Deformed-section triad: lag rotation zeta about e3, flap rotation beta about the new y axis, twist
+  // theta1 = theta + phi about the deformed axis; sin(beta) = w', cos(beta) sin(zeta) = v' (inextensional).
+  const Series vx = B.sym("v_x"), wx = B.sym("w_x");
+  const Series cbeta = sqrt_one_plus(-(wx * wx));
+  const Series sbeta = wx;
+  const Series inv_cbeta = inverse_one_plus(cbeta - one);
+  const Series szeta = vx * inv_cbeta;
+  const Series czeta = sqrt_one_plus(-(vx * vx) - wx * wx) * inv_cbeta;
+  const Mat3 Rz{Vec3{czeta, szeta, zero}, Vec3{-szeta, czeta, zero}, Vec3{zero, zero, one}};
+  const Mat3 Ry{Vec3{cbeta, zero, sbeta}, Vec3{zero, one, zero}, Vec3{-sbeta, zero, cbeta}};
+  const Mat3 T0 = mul(Ry, Rz);  // unpitched deformed frame (t1, t2^0, t3^0), rows in e components
+  const Series theta1 = B.sym("theta") + B.sym("phi");
+  const Series c1 = cos(theta1), s1 = sin(theta1);
+  const Mat3 Rt{Vec3{one, zero, zero}, Vec3{zero, c1, s1}, Vec3{zero, -s1, c1}};
+  const Mat3 T = mul(Rt, T0);  // section frame (t1 along the axis, t2 toward the leading edge, t3 normal)
+
+  // (D.2) elastic-axis position (axial displacement = -u_F) and inertial velocity, e components.
+  const Vec3 r{B.sym("x") - B.sym("u_F"), B.sym("v"), B.sym("w")};
+  const Vec3 V = B.dt(r) + cross(Omega, r);
+  // Section angular velocity in section components: relative part from dT/dt plus the shaft rotation.
+  const Mat3 Tt = B.dt(T);
+  const Vec3 omega = Vec3{dot(Tt[1], T[2]), dot(Tt[2], T[0]), dot(Tt[0], T[1])} + mul(T, Omega);
+  const Vec3 Vs = mul(T, V);  // elastic-axis velocity in section components
+
+  // (D.3a) kinetic energy density: (1/2) int rho |V + omega x s|^2 dA, s = eta t2 + zeta t3,
+  // int rho = m, int rho eta = m e_g, int rho zeta = 0, int rho eta^2 = m k_m2^2, int rho zeta^2 = m k_m1^2.
+  const Series m = B.sym("m"), eg = B.sym("e_g"), km1 = B.sym("k_m1"), km2 = B.sym("k_m2");
+  const Series km1sq = km1 * km1, km2sq = km2 * km2;
+  const Series half = B.num(GiNaC::numeric(1, 2));
+  Physics P;
+  P.kinetic = half * m * dot(Vs, Vs) + m * eg * (Vs[2] * omega[0] - Vs[0] * omega[2]) +
+              half * m *
+                  (omega[1] * omega[1] * km1sq + omega[2] * omega[2] * km2sq +
+                   omega[0] * omega[0] * (km1sq + km2sq));
+
+  // (D.3b) curvatures K_i from dT/dx; elastic torsion kappa1 - theta'; bending kappa2 (flap), kappa3 (lag).
+  const Mat3 Tx = B.dx(T);
+  const Series K1 = dot(Tx[1], T[2]), K2 = dot(Tx[2], T[0]), K3 = dot(Tx[0], T[1]);
+  const Series kap1 = K1 - B.sym("theta_x");
+  P.elastic = half * B.sym("EI_y") * K2 * K2 + half * B.sym("EI_z") * K3 * K3 + B.sym("EI_yz") * K2 * K3 +
+              half * B.sym("GJ") * kap1 * kap1;
+
+  // (D.3c) the axial force N: foreshortening g = (v'^2 + w'^2)/2, tension-torsion (fibre strain
+  // (eta^2 + zeta^2)(kappa1^2 - theta'^2)/2 weighted by the tension) and the tension-center offset.
+  const Series g = half * (vx * vx + wx * wx);
+  const Series kA = B.sym("k_A");
+  P.tension = B.sym("N") * (g + kA * kA * (B.sym("theta_x") * kap1 + half * kap1 * kap1) - B.sym("e_A") * K3);
+
+  // (D.4) airloads. Relative air velocity at the 3/4-chord point in the unpitched deformed frame.
+  const Series xA = B.sym("x_A");
+  const Series xC = xA - half * B.sym("chord");  // collocation point, half a chord behind the a.c.
+  const Vec3 Vc_s = Vs + Vec3{-(omega[2] * xC), zero, omega[0] * xC};
+  const Vec3 Vc_e = mul_t(T, Vc_s);
+  const Series mu = B.sym("mu"), lam = B.sym("lambda");
+  const Series cpsi = B.sym("cos_psi"), spsi = B.sym("sin_psi");
+  const Vec3 Vair_e{cb * mu * cpsi - sb * lam, -(mu * spsi), -(sb * mu * cpsi) - cb * lam};
+  const Vec3 Vrel0 = mul(T0, Vair_e - Vc_e);
+  const Series UR = Vrel0[0], UT = -Vrel0[1], UP = -Vrel0[2];
+  // Lift from the small angle of attack theta1 - U_P/U_T, drag along the relative wind, U ~ U_T;
+  // rev = sign(U_T) turns the same expressions into the reversed-flow model.
+  const Series kL = B.sym("rev") * B.sym("lock") * B.num(GiNaC::numeric(1, 6));
+  const Series kD = kL * B.sym("cd0") * B.num(1 / S("lift_slope"));
+  const Vec3 F0{kD * UT * UR, -(kL * (UT * UP * theta1 - UP * UP) + kD * UT * UT),
+                kL * (UT * UT * theta1 - UT * UP) - kD * UT * UP};
+  P.force_e = mul_t(T0, F0);
+  P.r_ac = r + scale(T[1], xA);
+
+  // (D.7) root loads: aerodynamic force minus the inertial force of the section (translation of the mass
+  // center), and their moments about the hub center; rotating-frame components.
+  const Vec3 r_cg = r + scale(T[1], eg);
+  const Vec3 V_cg = B.dt(r_cg) + cross(Omega, r_cg);
+  const Vec3 a_cg = B.dt(V_cg) + cross(Omega, V_cg);
+  const Vec3 f_e = P.force_e - scale(a_cg, m);
+  const Vec3 mom_e = cross(P.r_ac, P.force_e) - scale(cross(r_cg, a_cg), m);
+  auto to_E = [&](const Vec3& a) { return Vec3{a[0] * cb - a[2] * sb, a[1], a[0] * sb + a[2] * cb}; };
+  P.hub_force = to_E(f_e);
+  P.hub_moment = to_E(mom_e);
+  return P;
+}
+
+// --- ordering (docs/derivation.md §D.6, docs/ordering.md) --------------------------------------------------
+bool term_has(const ex& term, const std::string& name) {
+  const Symbols& S = Symbols::get();
+  if (S.has(name)) return term.has(S(name));
+  for (const auto& s : S.all())
+    if (s.order_of == name && term.has(s.sym)) return true;
+  return false;
+}
+
+bool rule_matches(const Rule& rule, Equation eq, Source src, const ex& term, const Order& order, int degree) {
+  if (!rule.equations.empty() && std::find(rule.equations.begin(), rule.equations.end(), eq) == rule.equations.end())
+    return false;
+  if (!rule.sources.empty() && std::find(rule.sources.begin(), rule.sources.end(), src) == rule.sources.end())
+    return false;
+  for (const auto& n : rule.has_all)
+    if (!term_has(term, n)) return false;
+  if (!rule.has_any.empty() &&
+      std::none_of(rule.has_any.begin(), rule.has_any.end(), [&](const std::string& n) { return term_has(term, n); }))
+    return false;
+  if (rule.min_degree && degree < *rule.min_degree) return false;
+  if (rule.max_degree && degree > *rule.max_degree) return false;
+  if (rule.from && order < *rule.from) return false;
+  if (rule.through && !(order <= *rule.through)) return false;
+  return true;
+}
+
+std::vector<ex> terms_of(const ex& e) {
+  std::vector<ex> out;
+  const ex x = trig_normal(e);
+  if (x.is_zero()) return out;
+  if (GiNaC::is_a<GiNaC::add>(x)) {
+    for (std::size_t i = 0; i < x.nops(); ++i) out.push_back(x.op(i));
+  } else {
+    out.push_back(x);
+  }
+  return out;
+}
+
+void order_density(Density& dens, const Scheme& scheme, int D, Source src, const Series& s) {
+  const Order trunc = scheme.truncation.at(dens.equation);
+  ex kept = 0;
+  for (int k = 0; k <= s.max_degree(); ++k) {
+    const Order order{static_cast<long>(k) / std::gcd(static_cast<long>(k), static_cast<long>(D)),
+                      static_cast<long>(D) / std::gcd(static_cast<long>(k), static_cast<long>(D))};
+    for (const ex& t : terms_of(s[k])) {
+      TermFate f{t, order, src, field_degree(t), order <= trunc, ""};
+      f.reason = f.kept ? "order " + to_string(order) + " <= truncation " + to_string(trunc)
+                        : "order " + to_string(order) + " > truncation " + to_string(trunc);
+      if (f.kept && scheme.max_field_degree && f.degree > *scheme.max_field_degree) {
+        f.kept = false;
+        f.reason = "field degree " + std::to_string(f.degree) + " > max_field_degree " +
+                   std::to_string(*scheme.max_field_degree);
+      }
+      for (const Rule& rule : scheme.rules) {
+        if (!rule_matches(rule, dens.equation, src, t, order, f.degree)) continue;
+        if (rule.action == Rule::Action::keep) {
+          f.kept = true;
+          f.reason = "kept by the rule at line " + std::to_string(rule.line);
+        } else {
+          f.kept = false;
+          f.reason = "dropped by the rule at line " + std::to_string(rule.line);
+        }
+        if (!rule.why.empty()) f.reason += " (" + rule.why + ")";
+      }
+      if (f.kept) kept += t;
+      dens.fates.push_back(std::move(f));
+    }
+  }
+  dens.by_source[src] = dens.by_source.count(src) ? dens.by_source[src] + kept : kept;
+  dens.value += kept;
+}
+
+Density make_density(const std::string& name, const std::string& latex, Equation eq) {
+  Density d;
+  d.name = name;
+  d.latex = latex;
+  d.equation = eq;
+  d.value = 0;
+  for (Source s : kAllSources) d.by_source[s] = 0;
+  return d;
+}
+
+Order limit_of(const Scheme& scheme, Equation eq) {
+  Order lim = scheme.truncation.at(eq);
+  for (const Rule& r : scheme.rules) {
+    if (r.action != Rule::Action::keep || !r.through) continue;
+    if (!r.equations.empty() && std::find(r.equations.begin(), r.equations.end(), eq) == r.equations.end()) continue;
+    if (lim < *r.through) lim = *r.through;
+  }
+  return lim;
+}
+
+Equation equation_of_arg(const std::string& a) {
+  if (a[0] == 'v') return Equation::lag;
+  if (a[0] == 'w') return Equation::flap;
+  return Equation::torsion;
+}
+
+std::string latex_of_arg(const std::string& a) { return Symbols::get().info(a).latex; }
+
+}  // namespace
+
+Weights weights_for(const Scheme& scheme) {
+  const Symbols& S = Symbols::get();
+  long D = 1;
+  for (const auto& [name, o] : scheme.orders) D = lcm_long(D, o.den);
+  for (const auto& [eq, o] : scheme.truncation) D = lcm_long(D, o.den);
+  for (const Rule& r : scheme.rules) {
+    if (r.through) D = lcm_long(D, r.through->den);
+    if (r.from) D = lcm_long(D, r.from->den);
+  }
+  Weights w;
+  w.denominator = static_cast<int>(D);
+  for (const auto& s : S.all()) {
+    int wt = 0;
+    if (!s.order_of.empty()) {
+      const auto it = scheme.orders.find(s.order_of);
+      if (it == scheme.orders.end())
+        throw SchemeError(scheme.path + ":0: key 'orders." + s.order_of + "': missing order");
+      if (it->second.num < 0)
+        throw SchemeError(scheme.path + ":0: key 'orders." + s.order_of +
+                          "': negative orders are not supported by the derivation (expected >= 0)");
+      wt = to_weight(it->second, w.denominator);
+    }
+    w.of_symbol[s.name] = wt;
+  }
+  return w;
+}
+
+Derivation derive(const Scheme& scheme) {
+  const Weights W = weights_for(scheme);
+  const int D = W.denominator;
+
+  // Highest delta power the energies must carry (D.6): every residual of field f needs degree
+  // limit(eq)*D + weight(f); the axial density limit(axial)*D + weight(u_F); hub loads limit(hub)*D.
+  int n = 0;
+  for (const auto& a : residual_variation_args()) {
+    const Order lim = limit_of(scheme, equation_of_arg(a));
+    n = std::max(n, to_weight(lim, D) + W.of_symbol.at(a));
+  }
+  n = std::max(n, to_weight(limit_of(scheme, Equation::axial), D) + W.of_symbol.at("u_F"));
+  n = std::max(n, to_weight(limit_of(scheme, Equation::hub), D));
+
+  const Builder B(W, n);
+  const Physics P = build_physics(B);
+
+  Derivation out;
+  out.scheme_name = scheme.name;
+  out.denominator = D;
+  out.lagrangian_degree = n;
+
+  // (D.5) R_a = d/dt(dT/d a_t) - dT/da + dU/da + N dg/da - Q_a, Q_a = F . d r_ac / da.
+  const std::map<std::string, std::string> rate_of{
+      {"v", "v_t"}, {"v_x", "v_xt"}, {"w", "w_t"}, {"w_x", "w_xt"}, {"phi", "phi_t"}};
+  for (const auto& a : residual_variation_args()) {
+    Density dens = make_density("R_" + a, "R_{" + latex_of_arg(a) + "}", equation_of_arg(a));
+    Series inertial = -B.d(P.kinetic, a);
+    if (rate_of.count(a)) inertial = inertial + B.dt(B.d(P.kinetic, rate_of.at(a)));
+    const Series elastic = B.d(P.elastic, a);
+    const Series tension = B.d(P.tension, a);
+    const Series aero = -dot(P.force_e, B.d(P.r_ac, a));
+    order_density(dens, scheme, D, Source::inertial, inertial);
+    order_density(dens, scheme, D, Source::elastic, elastic);
+    order_density(dens, scheme, D, Source::tension, tension);
+    order_density(dens, scheme, D, Source::aero, aero);
+    out.residual.push_back(std::move(dens));
+  }
+
+  // (D.5b) axial load density p_u = -dT/du_F + d/dt(dT/d uF_t) - F . d r_ac / d u_F (u = -u_F).
+  {
+    Density dens = make_density("p_u", "p_u", Equation::axial);
+    const Series inertial = -B.d(P.kinetic, "u_F") + B.dt(B.d(P.kinetic, "uF_t"));
+    const Series aero = -dot(P.force_e, B.d(P.r_ac, "u_F"));
+    order_density(dens, scheme, D, Source::inertial, inertial);
+    order_density(dens, scheme, D, Source::aero, aero);
+    out.axial = std::move(dens);
+  }
+
+  // (D.7) hub loads. Inertial and aerodynamic parts are ordered separately so that rules can tell them apart.
+  {
+    const char* names[6] = {"F_x", "F_y", "F_z", "M_x", "M_y", "M_z"};
+    const char* latex[6] = {"F_x", "F_y", "F_z", "M_x", "M_y", "M_z"};
+    // Recompute the two parts for ordering by source.
+    for (int i = 0; i < 6; ++i) {
+      Density dens = make_density(names[i], latex[i], Equation::hub);
+      const Series total = i < 3 ? P.hub_force[static_cast<std::size_t>(i)] : P.hub_moment[static_cast<std::size_t>(i - 3)];
+      // The aerodynamic part is the part proportional to the Lock number.
+      const Symbols& S = Symbols::get();
+      Series aero(total.max_degree()), inertial(total.max_degree());
+      for (int k = 0; k <= total.max_degree(); ++k) {
+        for (const ex& t : terms_of(total[k])) {
+          if (t.has(S("lock"))) aero[k] += t;
+          else inertial[k] += t;
+        }
+      }
+      order_density(dens, scheme, D, Source::inertial, inertial);
+      order_density(dens, scheme, D, Source::aero, aero);
+      out.hub.push_back(std::move(dens));
+    }
+  }
+  return out;
+}
+
+}  // namespace rotorgen
