@@ -1,0 +1,1 @@
+# Bad scheme: nothing but comments.
