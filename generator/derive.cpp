@@ -271,11 +271,6 @@ void order_density(Density& dens, const Scheme& scheme, int D, Source src, const
       TermFate f{t, order, src, field_degree(t), order <= trunc, ""};
       f.reason = f.kept ? "order " + to_string(order) + " <= truncation " + to_string(trunc)
                         : "order " + to_string(order) + " > truncation " + to_string(trunc);
-      if (f.kept && scheme.max_field_degree && f.degree > *scheme.max_field_degree) {
-        f.kept = false;
-        f.reason = "field degree " + std::to_string(f.degree) + " > max_field_degree " +
-                   std::to_string(*scheme.max_field_degree);
-      }
       for (const Rule& rule : scheme.rules) {
         if (!rule_matches(rule, dens.equation, src, t, order, f.degree)) continue;
         if (rule.action == Rule::Action::keep) {
@@ -286,6 +281,12 @@ void order_density(Density& dens, const Scheme& scheme, int D, Source src, const
           f.reason = "dropped by the rule at line " + std::to_string(rule.line);
         }
         if (!rule.why.empty()) f.reason += " (" + rule.why + ")";
+      }
+      // max_field_degree is absolute: applied after the rules, no rule re-admits a term above it.
+      if (f.kept && scheme.max_field_degree && f.degree > *scheme.max_field_degree) {
+        f.kept = false;
+        f.reason = "field degree " + std::to_string(f.degree) + " > max_field_degree " +
+                   std::to_string(*scheme.max_field_degree);
       }
       if (f.kept) kept += t;
       dens.fates.push_back(std::move(f));

@@ -1,0 +1,167 @@
+#include "consistency.hpp"
+
+#include <fmt/format.h>
+
+#include <map>
+
+#include "emit/cpp_emitter.hpp"
+#include "series.hpp"
+#include "symbols.hpp"
+
+namespace rotorgen {
+
+using GiNaC::ex;
+
+namespace {
+
+// Map each static argument to its rate and acceleration (the columns of G and M).
+const std::map<std::string, std::pair<std::string, std::string>>& time_partners() {
+  static const std::map<std::string, std::pair<std::string, std::string>> k{
+      {"v", {"v_t", "v_tt"}},       {"v_x", {"v_xt", "v_xtt"}}, {"w", {"w_t", "w_tt"}},
+      {"w_x", {"w_xt", "w_xtt"}},   {"phi", {"phi_t", "phi_tt"}}};
+  return k;
+}
+
+GiNaC::exmap static_state(bool linear) {
+  const Symbols& S = Symbols::get();
+  GiNaC::exmap m;
+  for (const auto& s : S.all()) {
+    if (s.kind == SymbolKind::rate || s.kind == SymbolKind::accel) m[s.sym] = 0;
+    if (linear && s.kind == SymbolKind::field) m[s.sym] = 0;
+  }
+  m[S("uF_t")] = 0;
+  m[S("uF_tt")] = 0;
+  m[S("theta_t")] = 0;
+  m[S("theta_tt")] = 0;
+  if (linear) m[S("u_F")] = 0;
+  return m;
+}
+
+ex conservative(const Density& d) {
+  return d.by_source.at(Source::inertial) + d.by_source.at(Source::elastic) + d.by_source.at(Source::tension);
+}
+
+// Entry (i, j): derivative of expression e with respect to column symbol, at the static state.
+ex entry(const ex& e, const GiNaC::symbol& col, const GiNaC::exmap& state) {
+  return trig_normal(e.diff(col).subs(state));
+}
+
+// monomial -> numeric coefficient of an expanded sum
+std::map<ex, GiNaC::numeric, GiNaC::ex_is_less> monomials(const ex& e) {
+  std::map<ex, GiNaC::numeric, GiNaC::ex_is_less> out;
+  const ex x = trig_normal(e);
+  auto add_term = [&](const ex& t) {
+    GiNaC::numeric c = 1;
+    ex mono = 1;
+    if (GiNaC::is_a<GiNaC::mul>(t)) {
+      for (std::size_t k = 0; k < t.nops(); ++k) {
+        if (GiNaC::is_a<GiNaC::numeric>(t.op(k))) c *= GiNaC::ex_to<GiNaC::numeric>(t.op(k));
+        else mono *= t.op(k);
+      }
+    } else if (GiNaC::is_a<GiNaC::numeric>(t)) {
+      c = GiNaC::ex_to<GiNaC::numeric>(t);
+    } else {
+      mono = t;
+    }
+    out[mono] += c;
+  };
+  if (x.is_zero()) return out;
+  if (GiNaC::is_a<GiNaC::add>(x)) {
+    for (std::size_t k = 0; k < x.nops(); ++k) add_term(x.op(k));
+  } else {
+    add_term(x);
+  }
+  return out;
+}
+
+std::string text(const ex& e) { return emit::cpp_expr(e); }
+
+// Which terms of density `d` produce `mono` in d(d)/d(col) at the state: kept ones and dropped ones.
+std::string attribute(const Density& d, const GiNaC::symbol& col, const GiNaC::exmap& state, const ex& mono,
+                      bool want_kept) {
+  std::string out;
+  for (const TermFate& f : d.fates) {
+    if (f.source == Source::aero || f.kept != want_kept) continue;
+    const auto m = monomials(entry(f.term, col, state));
+    if (!m.count(mono)) continue;
+    if (!out.empty()) out += "; ";
+    out += fmt::format("{} term `{}` of {} (order {}, {} source: {})", want_kept ? "kept" : "dropped", text(f.term),
+                       d.name, to_string(f.order), to_string(f.source), f.reason);
+  }
+  return out;
+}
+
+}  // namespace
+
+ConsistencyReport check_consistency(const Derivation& d) {
+  const Symbols& S = Symbols::get();
+  const auto& args = residual_variation_args();
+  const int n = static_cast<int>(args.size());
+  ConsistencyReport rep;
+
+  for (bool linear : {true, false}) {
+    const GiNaC::exmap state = static_state(linear);
+    const std::string state_name = linear ? "linear" : "nonlinear";
+    int broken[3] = {0, 0, 0};
+    const char* matrix_names[3] = {"mass", "gyroscopic", "stiffness"};
+    for (int mat = 0; mat < 3; ++mat) {
+      for (int i = 0; i < n; ++i) {
+        for (int j = i; j < n; ++j) {
+          // Columns: stiffness by the static arguments; mass and gyroscopic only where a rate exists.
+          const std::string &ai = args[static_cast<std::size_t>(i)], &aj = args[static_cast<std::size_t>(j)];
+          std::string ci = ai, cj = aj;
+          if (mat < 2) {
+            if (!time_partners().count(ai) || !time_partners().count(aj)) continue;
+            ci = mat == 0 ? time_partners().at(ai).second : time_partners().at(ai).first;
+            cj = mat == 0 ? time_partners().at(aj).second : time_partners().at(aj).first;
+          }
+          const Density& Ri = d.residual[static_cast<std::size_t>(i)];
+          const Density& Rj = d.residual[static_cast<std::size_t>(j)];
+          const ex Aij = entry(conservative(Ri), S(cj), state);
+          const ex Aji = entry(conservative(Rj), S(ci), state);
+          const ex diff = trig_normal(mat == 1 ? Aij + Aji : Aij - Aji);
+          if (diff.is_zero()) continue;
+          ++broken[mat];
+          Violation v;
+          v.matrix = matrix_names[mat];
+          v.state = state_name;
+          v.i = i;
+          v.j = j;
+          v.difference = diff;
+          const auto mij = monomials(Aij), mji = monomials(Aji), md = monomials(diff);
+          for (const auto& [mono, c] : md) {
+            Breaker b;
+            b.monomial = mono;
+            b.in_ij = mij.count(mono) ? ex(mij.at(mono)) : ex(0);
+            b.in_ji = mji.count(mono) ? ex(mji.at(mono)) : ex(0);
+            // The entry with the larger share keeps the term; look for the partner among the other's drops.
+            std::string expl;
+            const std::string kept_i = attribute(Ri, S(cj), state, mono, true);
+            const std::string kept_j = attribute(Rj, S(ci), state, mono, true);
+            const std::string drop_i = attribute(Ri, S(cj), state, mono, false);
+            const std::string drop_j = attribute(Rj, S(ci), state, mono, false);
+            for (const std::string* s : {&kept_i, &kept_j, &drop_i, &drop_j}) {
+              if (s->empty()) continue;
+              if (!expl.empty()) expl += "; ";
+              expl += *s;
+            }
+            if (expl.empty()) expl = "no single term of the scheme explains it (check the derivation)";
+            b.explanation = expl;
+            v.breakers.push_back(std::move(b));
+          }
+          rep.violations.push_back(std::move(v));
+        }
+      }
+    }
+    const bool ok = broken[0] + broken[1] + broken[2] == 0;
+    (linear ? rep.linear_consistent : rep.nonlinear_consistent) = ok;
+    rep.summary.push_back(fmt::format(
+        "{}: mass {}, gyroscopic {}, stiffness {}", state_name,
+        broken[0] ? fmt::format("NOT symmetric ({} pairs)", broken[0]) : std::string("symmetric"),
+        broken[1] ? fmt::format("NOT skew-symmetric ({} pairs)", broken[1]) : std::string("skew-symmetric"),
+        broken[2] ? fmt::format("NOT symmetric ({} pairs)", broken[2]) : std::string("symmetric")));
+  }
+  return rep;
+}
+
+}  // namespace rotorgen

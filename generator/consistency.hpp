@@ -1,0 +1,42 @@
+// Scheme-consistency report: does the conservative part of the ordered equations keep the structure of a
+// Lagrangian system (mass symmetric, gyroscopic skew-symmetric, stiffness symmetric)? docs/ordering.md §5.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <string>
+#include <vector>
+
+#include "derive.hpp"
+
+namespace rotorgen {
+
+/// One monomial that breaks a symmetry, with where it is and where its partner went.
+struct Breaker {
+  GiNaC::ex monomial;       // without numeric coefficient
+  GiNaC::ex in_ij, in_ji;   // coefficient of the monomial in entry (i,j) and (j,i)
+  std::string explanation;  // which rule of the scheme kept or dropped the terms involved
+};
+
+/// A violated pair (i, j) of one matrix.
+struct Violation {
+  std::string matrix;  // "mass", "gyroscopic", "stiffness"
+  std::string state;   // "linear" (about the undeformed blade) or "nonlinear" (about a static deformed state)
+  int i = 0, j = 0;    // indices into residual_variation_args()
+  GiNaC::ex difference;  // A_ij - A_ji (mass, stiffness) or G_ij + G_ji (gyroscopic)
+  std::vector<Breaker> breakers;
+};
+
+struct ConsistencyReport {
+  bool linear_consistent = true;
+  bool nonlinear_consistent = true;
+  std::vector<Violation> violations;
+  /// One-line summary per state, e.g. "linear: mass symmetric, gyroscopic skew-symmetric, stiffness symmetric".
+  std::vector<std::string> summary;
+};
+
+/// Check the conservative part (inertial, elastic, tension sources; aerodynamics excluded) of a derivation,
+/// pointwise in the station densities, with all rates and the pitch rate set to zero (hover, static state).
+ConsistencyReport check_consistency(const Derivation& d);
+
+}  // namespace rotorgen
