@@ -1,0 +1,730 @@
+// C++ emitter: canonical expression graph, common-subexpression planning and printing.
+// Rules and the canonical order are described in cpp_emitter.hpp.
+#include "emit/cpp_emitter.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace rotorgen::emit {
+
+namespace {
+
+using GiNaC::ex;
+using GiNaC::numeric;
+
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("rotorgen::emit: " + what); }
+
+std::string exact_text(const ex& e) {
+  std::ostringstream os;
+  os << e;
+  return os.str();
+}
+
+bool is_identifier(const std::string& s) {
+  if (s.empty()) return false;
+  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  if (!alpha(s[0])) return false;
+  return std::all_of(s.begin(), s.end(), [&](char c) { return alpha(c) || digit(c); });
+}
+
+bool is_temporary_name(const std::string& s) {
+  return s.size() >= 2 && s[0] == 't' &&
+         std::all_of(s.begin() + 1, s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// Identifiers occurring in a piece of C++ text (no attempt to skip string literals: none are expected).
+std::set<std::string> identifiers_in(const std::string& text) {
+  std::set<std::string> ids;
+  std::size_t i = 0;
+  auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+  auto alnum = [&](char c) { return alpha(c) || (c >= '0' && c <= '9'); };
+  while (i < text.size()) {
+    if (alpha(text[i])) {
+      std::size_t j = i;
+      while (j < text.size() && alnum(text[j])) ++j;
+      ids.insert(text.substr(i, j - i));
+      i = j;
+    } else if (text[i] >= '0' && text[i] <= '9') {
+      while (i < text.size() && alnum(text[i])) ++i;  // skip numeric literals such as 1e5
+    } else {
+      ++i;
+    }
+  }
+  return ids;
+}
+
+// Names of the parameters in a parameter-list text such as
+// "const Args& a, const std::array<double, 3>& q, double (&out)[4], int = 0".
+std::vector<std::string> parameter_names(const std::string& args) {
+  static const std::set<std::string> kNotNames = {
+      "const", "volatile", "double", "float", "int", "long", "short", "unsigned", "signed", "char",
+      "bool", "void", "auto", "std", "size_t", "restrict", "__restrict", "__restrict__"};
+  std::vector<std::string> params;
+  std::string cur;
+  int depth = 0;
+  for (char c : args) {
+    if (c == '<' || c == '(' || c == '[' || c == '{') ++depth;
+    if (c == '>' || c == ')' || c == ']' || c == '}') --depth;
+    if (c == ',' && depth == 0) {
+      params.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  params.push_back(cur);
+  std::vector<std::string> names;
+  for (std::string p : params) {
+    // Drop a default argument and any array bounds, then take the last identifier.
+    int d = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      char c = p[i];
+      if (c == '<' || c == '(' || c == '[' || c == '{') ++d;
+      if (c == '>' || c == ')' || c == ']' || c == '}') --d;
+      if (c == '=' && d == 0) {
+        p.resize(i);
+        break;
+      }
+    }
+    std::string last;
+    std::size_t i = 0;
+    int bracket = 0;
+    while (i < p.size()) {
+      char c = p[i];
+      if (c == '[') ++bracket;
+      if (c == ']') --bracket;
+      bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+      if (alpha) {
+        std::size_t j = i;
+        while (j < p.size() && ((p[j] >= 'a' && p[j] <= 'z') || (p[j] >= 'A' && p[j] <= 'Z') || p[j] == '_' ||
+                                (p[j] >= '0' && p[j] <= '9')))
+          ++j;
+        bool qualified = (i >= 2 && p[i - 1] == ':' && p[i - 2] == ':') ||
+                         (j + 1 < p.size() && p[j] == ':' && p[j + 1] == ':');
+        std::string id = p.substr(i, j - i);
+        if (bracket == 0 && !qualified && !kNotNames.count(id)) last = id;
+        i = j;
+      } else {
+        ++i;
+      }
+    }
+    if (!last.empty()) names.push_back(last);
+  }
+  return names;
+}
+
+// ---- exponents ------------------------------------------------------------------------------------------
+
+struct Exponent {
+  enum Kind { Int, Half, Rational, Float, Symbolic } kind = Symbolic;
+  long n = 0;  // Int: the exponent; Half: the (odd) numerator over 2
+  numeric value;
+};
+
+Exponent classify_exponent(const detail::Graph& g, int exp_id) {
+  Exponent x;
+  const detail::Node& e = g[exp_id];
+  if (e.tag != detail::Tag::Num) return x;
+  x.value = e.num;
+  if (!e.num.is_rational()) {
+    x.kind = e.num.is_real() ? Exponent::Float : Exponent::Symbolic;
+    return x;
+  }
+  if (e.num.is_integer()) {
+    if (!e.num.is_pos_integer() && !(-e.num).is_pos_integer()) {
+      x.kind = Exponent::Rational;  // 0: cannot occur after GiNaC evaluation
+      return x;
+    }
+    if (GiNaC::abs(e.num) > numeric(1000000)) fail("integer exponent " + exact_text(e.num) + " is too large");
+    x.kind = Exponent::Int;
+    x.n = e.num.to_long();
+    return x;
+  }
+  if (e.num.denom() == numeric(2)) {
+    if (GiNaC::abs(e.num.numer()) > numeric(1000000))
+      fail("exponent " + exact_text(e.num) + " is too large");
+    x.kind = Exponent::Half;
+    x.n = e.num.numer().to_long();
+    return x;
+  }
+  x.kind = Exponent::Rational;
+  return x;
+}
+
+bool atomic(const detail::Node& n) {
+  return n.tag == detail::Tag::Sym || n.tag == detail::Tag::Num || n.tag == detail::Tag::Const;
+}
+
+// Does printing this power write its base more than once (so a compound base needs a temporary)?
+bool repeats_base(const Exponent& x) {
+  if (x.kind == Exponent::Int) return std::labs(x.n) >= 2 && std::labs(x.n) <= 4;
+  if (x.kind == Exponent::Half) return std::labs(x.n) >= 3;
+  return false;
+}
+
+bool in_denominator(const Exponent& x) {
+  return (x.kind == Exponent::Int || x.kind == Exponent::Half) && x.n < 0;
+}
+
+std::string function_call_name(const std::string& name) {
+  static const std::set<std::string> kSupported = {"sin", "cos", "tan", "exp", "log", "sqrt", "abs"};
+  if (!kSupported.count(name))
+    fail("unsupported function '" + name + "' (supported: sin cos tan exp log sqrt abs)");
+  return "std::" + name;
+}
+
+// ---- the printer ----------------------------------------------------------------------------------------
+
+class CppPrinter {
+ public:
+  CppPrinter(const detail::Graph& g, bool cse, const std::map<std::string, std::string>* names)
+      : g_(g), cse_(cse), names_(names), count_(g.size(), 0), forced_(g.size(), false), tnum_(g.size(), -1) {}
+
+  void plan(int root) { visit(root); }
+
+  std::string expr(int n) { return is_temp(n) ? temp_name(n) : raw(n); }
+
+  std::vector<std::string> definitions;  // text after "const double tK = "
+  std::set<std::string> used_symbols;
+  std::size_t adds = 0, muls = 0, divs = 0, calls = 0;
+
+ private:
+  using Tag = detail::Tag;
+
+  static bool candidate(Tag t) { return t == Tag::Pow || t == Tag::Mul || t == Tag::Add || t == Tag::Func; }
+
+  void visit(int n) {
+    const detail::Node& x = g_[n];
+    if (candidate(x.tag) && ++count_[idx(n)] > 1) return;
+    if (x.tag == Tag::Func) forced_[idx(n)] = true;
+    if (x.tag == Tag::Pow) {
+      Exponent e = classify_exponent(g_, x.kids[1]);
+      if (repeats_base(e) && !atomic(g_[x.kids[0]])) forced_[idx(x.kids[0])] = true;
+    }
+    for (int k : x.kids) visit(k);
+  }
+
+  static std::size_t idx(int n) { return static_cast<std::size_t>(n); }
+
+  bool is_temp(int n) const { return cse_ && (count_[idx(n)] >= 2 || forced_[idx(n)]); }
+
+  std::string temp_name(int n) {
+    if (tnum_[idx(n)] < 0) {
+      std::string def = raw(n);
+      tnum_[idx(n)] = static_cast<int>(definitions.size());
+      definitions.push_back(std::move(def));
+    }
+    return fmt::format("t{}", tnum_[idx(n)]);
+  }
+
+  std::string symbol(const std::string& name) {
+    if (cse_) {
+      used_symbols.insert(name);
+      return name;
+    }
+    if (names_) {
+      auto it = names_->find(name);
+      if (it != names_->end()) return it->second;
+    }
+    return name;
+  }
+
+  // The node printed as a complete expression (ignoring whether it is itself a temporary).
+  std::string raw(int n) {
+    const detail::Node& x = g_[n];
+    switch (x.tag) {
+      case Tag::Num: return cpp_number(x.num);
+      case Tag::Const: return constant(x);
+      case Tag::Sym: return symbol(x.text);
+      case Tag::Other: fail("unsupported expression type '" + x.text + "'");
+      case Tag::Pow: return power(n);
+      case Tag::Mul: return product(numeric(1), x.kids);
+      case Tag::Scaled: return product_of(x.num, x.kids[0]);
+      case Tag::Add: return sum(x);
+      case Tag::Func: return call(x);
+    }
+    fail("internal error: unknown node");
+  }
+
+  static std::string constant(const detail::Node& x) {
+    ex v = x.obj.evalf();
+    if (!GiNaC::is_a<numeric>(v)) fail("constant '" + x.text + "' has no numeric value");
+    return cpp_number(GiNaC::ex_to<numeric>(v));
+  }
+
+  // The node as an operand of '*' or '/'.
+  std::string factor(int n) {
+    if (is_temp(n)) return temp_name(n);
+    const detail::Node& x = g_[n];
+    switch (x.tag) {
+      case Tag::Num:
+      case Tag::Const: {
+        std::string s = raw(n);
+        return s[0] == '-' ? "(" + s + ")" : s;
+      }
+      case Tag::Sym:
+      case Tag::Func: return raw(n);
+      case Tag::Pow: {
+        Exponent e = classify_exponent(g_, x.kids[1]);
+        if (in_denominator(e)) return "(" + power(n) + ")";
+        return power(n);
+      }
+      default: return "(" + raw(n) + ")";
+    }
+  }
+
+  struct Text {
+    std::string s;
+    bool compound = false;  // a product at top level: needs parentheses as a denominator
+  };
+
+  std::string int_power(int base, long m) {
+    if (m == 1) return factor(base);
+    if (m <= 4) {
+      std::string b = factor(base);
+      std::string s = b;
+      for (long i = 1; i < m; ++i) s += "*" + b;
+      muls += static_cast<std::size_t>(m - 1);
+      return s;
+    }
+    ++calls;
+    return fmt::format("std::pow({}, {})", expr(base), m);
+  }
+
+  // base^e for a positive exponent (Int or Half).
+  Text magnitude(int base, Exponent::Kind kind, long m) {
+    if (kind == Exponent::Int) return {int_power(base, m), m >= 2 && m <= 4};
+    long q = (m - 1) / 2;
+    if (q == 0) {
+      ++calls;
+      return {"std::sqrt(" + expr(base) + ")", false};
+    }
+    std::string ip = int_power(base, q);
+    ++calls;
+    ++muls;
+    return {ip + "*std::sqrt(" + expr(base) + ")", true};
+  }
+
+  std::string power(int n) {
+    const detail::Node& x = g_[n];
+    const int base = x.kids[0];
+    Exponent e = classify_exponent(g_, x.kids[1]);
+    switch (e.kind) {
+      case Exponent::Float:
+        fail("floating-point exponent " + exact_text(e.value) + " in " + exact_text(x.obj) +
+             " (use an exact rational)");
+      case Exponent::Symbolic:
+        fail("non-numeric exponent in " + exact_text(x.obj) + " (only rational exponents are supported)");
+      case Exponent::Rational: {
+        ++calls;
+        std::string b = expr(base);
+        return "std::pow(" + b + ", " + cpp_number(e.value) + ")";
+      }
+      case Exponent::Int:
+      case Exponent::Half: break;
+    }
+    if (e.n > 0) return magnitude(base, e.kind, e.n).s;
+    Text t = magnitude(base, e.kind, -e.n);
+    ++divs;
+    return "1.0/" + (t.compound ? "(" + t.s + ")" : t.s);
+  }
+
+  std::string product(const numeric& c, const std::vector<int>& factors) {
+    std::vector<std::string> num;
+    std::vector<Text> den;
+    for (int f : factors) {
+      const detail::Node& x = g_[f];
+      if (!is_temp(f) && x.tag == Tag::Pow) {
+        Exponent e = classify_exponent(g_, x.kids[1]);
+        if (in_denominator(e)) {
+          den.push_back(magnitude(x.kids[0], e.kind, -e.n));
+          continue;
+        }
+      }
+      num.push_back(factor(f));
+    }
+    std::string lhs;
+    for (std::size_t i = 0; i < num.size(); ++i) lhs += (i ? "*" : "") + num[i];
+    if (num.size() > 1) muls += num.size() - 1;
+    const bool one = c == numeric(1), minus_one = c == numeric(-1);
+    if (lhs.empty()) {
+      lhs = one ? "1.0" : minus_one ? "-1.0" : cpp_number(c);
+    } else if (minus_one) {
+      lhs = "-" + lhs;
+    } else if (!one) {
+      lhs = cpp_number(c) + "*" + lhs;
+      ++muls;
+    }
+    if (den.empty()) return lhs;
+    std::string d;
+    for (std::size_t i = 0; i < den.size(); ++i) d += (i ? "*" : "") + den[i].s;
+    muls += den.size() - 1;
+    ++divs;
+    if (den.size() > 1 || den[0].compound) d = "(" + d + ")";
+    return lhs + "/" + d;
+  }
+
+  std::string product_of(const numeric& c, int core) {
+    if (g_[core].tag == Tag::Mul && !is_temp(core)) return product(c, g_[core].kids);
+    return product(c, {core});
+  }
+
+  std::string sum(const detail::Node& x) {
+    std::string s;
+    bool first = true;
+    for (int t : x.kids) {
+      auto [c, core] = g_.split_coefficient(t);
+      if (first) {
+        s = product_of(c, core);
+        first = false;
+      } else if (c.is_real() && c.is_negative()) {
+        s += " - " + product_of(-c, core);
+        ++adds;
+      } else {
+        s += " + " + product_of(c, core);
+        ++adds;
+      }
+    }
+    if (!x.num.is_zero()) {
+      if (x.num.is_real() && x.num.is_negative())
+        s += " - " + cpp_number(-x.num);
+      else
+        s += " + " + cpp_number(x.num);
+      ++adds;
+    }
+    return s;
+  }
+
+  std::string call(const detail::Node& x) {
+    std::string f = function_call_name(x.text);
+    if (x.kids.size() != 1) fail(fmt::format("function '{}' with {} arguments", x.text, x.kids.size()));
+    ++calls;
+    return f + "(" + expr(x.kids[0]) + ")";
+  }
+
+  const detail::Graph& g_;
+  bool cse_;
+  const std::map<std::string, std::string>* names_;
+  std::vector<int> count_;
+  std::vector<bool> forced_;
+  std::vector<int> tnum_;
+};
+
+}  // namespace
+
+// ---- numbers --------------------------------------------------------------------------------------------
+
+std::string cpp_number(const GiNaC::numeric& x) {
+  if (!x.is_real()) fail("complex number " + exact_text(x) + " cannot be emitted as a double");
+  if (x.is_integer()) return exact_text(x) + ".0";
+  if (x.is_rational()) return "(" + exact_text(x.numer()) + ".0/" + exact_text(x.denom()) + ".0)";
+  const double d = x.to_double();
+  if (!std::isfinite(d)) fail("non-finite number " + exact_text(x));
+  std::string s = fmt::format("{:.17g}", d);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
+
+// ---- the canonical graph --------------------------------------------------------------------------------
+
+namespace detail {
+
+int Graph::add(const GiNaC::ex& e) {
+  if (finalized_) fail("internal error: Graph::add after finalize");
+  auto it = memo_.find(e);
+  if (it != memo_.end()) return it->second;
+  int id = build(e);
+  memo_.emplace(e, id);
+  return id;
+}
+
+int Graph::intern(Node n, const std::string& numtext) {
+  auto key = std::make_tuple(static_cast<int>(n.tag), n.text, numtext, n.kids);
+  auto it = interned_.find(key);
+  if (it != interned_.end()) return it->second;
+  int id = static_cast<int>(nodes_.size());
+  for (int k : n.kids) n.height = std::max(n.height, (*this)[k].height + 1);
+  nodes_.push_back(std::move(n));
+  interned_.emplace(std::move(key), id);
+  return id;
+}
+
+int Graph::build(const GiNaC::ex& e) {
+  using namespace GiNaC;
+  Node n;
+  if (is_a<numeric>(e)) {
+    n.tag = Tag::Num;
+    n.num = ex_to<numeric>(e);
+    n.obj = e;
+    return intern(std::move(n), exact_text(e));
+  }
+  if (is_a<symbol>(e)) {
+    const std::string name = ex_to<symbol>(e).get_name();
+    auto [it, inserted] = symbols_.emplace(name, e);
+    if (!inserted && !it->second.is_equal(e)) fail("two distinct symbols are both named '" + name + "'");
+    n.tag = Tag::Sym;
+    n.text = name;
+    n.obj = e;
+    return intern(std::move(n), "");
+  }
+  if (is_a<constant>(e)) {
+    n.tag = Tag::Const;
+    n.text = exact_text(e);
+    n.obj = e;
+    return intern(std::move(n), "");
+  }
+  if (is_a<GiNaC::add>(e)) {
+    numeric c(0);
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      if (is_a<numeric>(e.op(i)))
+        c += ex_to<numeric>(e.op(i));
+      else
+        n.kids.push_back(add(e.op(i)));
+    }
+    if (n.kids.empty()) return add(c);
+    if (n.kids.size() == 1 && c.is_zero()) return n.kids[0];
+    std::sort(n.kids.begin(), n.kids.end());
+    n.tag = Tag::Add;
+    n.num = c;
+    return intern(std::move(n), exact_text(c));
+  }
+  if (is_a<mul>(e)) {
+    numeric c(1);
+    std::vector<int> factors;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      if (is_a<numeric>(e.op(i)))
+        c *= ex_to<numeric>(e.op(i));
+      else
+        factors.push_back(add(e.op(i)));
+    }
+    if (factors.empty()) return add(c);
+    std::sort(factors.begin(), factors.end());
+    int core = factors[0];
+    if (factors.size() > 1) {
+      Node m;
+      m.tag = Tag::Mul;
+      m.kids = factors;
+      core = intern(std::move(m), "");
+    }
+    if (c == numeric(1)) return core;
+    n.tag = Tag::Scaled;
+    n.num = c;
+    n.kids = {core};
+    return intern(std::move(n), exact_text(c));
+  }
+  if (is_a<power>(e)) {
+    n.tag = Tag::Pow;
+    n.obj = e;
+    n.kids = {add(e.op(0)), add(e.op(1))};
+    return intern(std::move(n), "");
+  }
+  if (is_a<function>(e)) {
+    n.tag = Tag::Func;
+    n.text = ex_to<function>(e).get_name();
+    for (std::size_t i = 0; i < e.nops(); ++i) n.kids.push_back(add(e.op(i)));
+    return intern(std::move(n), "");
+  }
+  n.tag = Tag::Other;
+  n.text = ex_to<basic>(e).class_name();
+  n.obj = e;
+  return intern(std::move(n), exact_text(e));
+}
+
+std::pair<GiNaC::numeric, int> Graph::split_coefficient(int id) const {
+  const Node& n = (*this)[id];
+  if (n.tag == Tag::Scaled) return {n.num, n.kids[0]};
+  return {GiNaC::numeric(1), id};
+}
+
+// Canonical order of two nodes of equal height. Operands are of lower height, so their ranks are known.
+bool Graph::less(int a, int b) const {
+  const Node& x = (*this)[a];
+  const Node& y = (*this)[b];
+  if (x.tag != y.tag) return static_cast<int>(x.tag) < static_cast<int>(y.tag);
+  auto ranks = [this](const std::vector<int>& kids, bool sorted) {
+    std::vector<int> r;
+    for (int k : kids) r.push_back((*this)[k].rank);
+    if (sorted) std::sort(r.begin(), r.end());
+    return r;
+  };
+  auto cmp_num = [](const GiNaC::numeric& p, const GiNaC::numeric& q) { return p.compare(q); };
+  switch (x.tag) {
+    case Tag::Num: {
+      int c = cmp_num(x.num, y.num);
+      if (c != 0) return c < 0;
+      return exact_text(x.obj) < exact_text(y.obj);
+    }
+    case Tag::Const:
+    case Tag::Sym:
+    case Tag::Other: return x.text < y.text;
+    case Tag::Pow:
+    case Tag::Mul: {
+      auto rx = ranks(x.kids, x.tag == Tag::Mul), ry = ranks(y.kids, y.tag == Tag::Mul);
+      return rx < ry;
+    }
+    case Tag::Scaled:
+    case Tag::Add: {
+      auto rx = ranks(x.kids, true), ry = ranks(y.kids, true);
+      if (rx != ry) return rx < ry;
+      return cmp_num(x.num, y.num) < 0;
+    }
+    case Tag::Func: {
+      if (x.text != y.text) return x.text < y.text;
+      return ranks(x.kids, false) < ranks(y.kids, false);
+    }
+  }
+  return false;
+}
+
+void Graph::finalize() {
+  if (finalized_) return;
+  finalized_ = true;
+  std::map<int, std::vector<int>> by_height;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) by_height[nodes_[i].height].push_back(static_cast<int>(i));
+  int next = 0;
+  for (auto& [h, ids] : by_height) {
+    std::sort(ids.begin(), ids.end(), [this](int a, int b) { return less(a, b); });
+    for (int id : ids) nodes_[static_cast<std::size_t>(id)].rank = next++;
+  }
+  for (Node& n : nodes_) {
+    if (n.tag == Tag::Mul) {
+      // Factors by base first, so that x*x*y reads as it would be written by hand.
+      auto key = [this](int f) {
+        const Node& x = (*this)[f];
+        int base = x.tag == Tag::Pow ? (*this)[x.kids[0]].rank : x.rank;
+        return std::make_pair(base, x.rank);
+      };
+      std::sort(n.kids.begin(), n.kids.end(), [&key](int a, int b) { return key(a) < key(b); });
+    } else if (n.tag == Tag::Add) {
+      std::sort(n.kids.begin(), n.kids.end(), [this](int a, int b) {
+        auto [ca, ka] = split_coefficient(a);
+        auto [cb, kb] = split_coefficient(b);
+        if ((*this)[ka].rank != (*this)[kb].rank) return (*this)[ka].rank < (*this)[kb].rank;
+        return ca.compare(cb) < 0;
+      });
+    }
+  }
+}
+
+}  // namespace detail
+
+// ---- public API -----------------------------------------------------------------------------------------
+
+std::string cpp_expr(const GiNaC::ex& e, const std::map<std::string, std::string>& names) {
+  detail::Graph g;
+  int root = g.add(e);
+  g.finalize();
+  CppPrinter p(g, false, &names);
+  return p.expr(root);
+}
+
+namespace {
+
+std::string doc_lines(const std::string& doc) {
+  if (doc.empty()) return "";
+  std::string s;
+  std::istringstream is(doc);
+  for (std::string line; std::getline(is, line);) s += line.empty() ? "///\n" : "/// " + line + "\n";
+  return s;
+}
+
+}  // namespace
+
+std::string emit_declaration(const FunctionSpec& spec) {
+  return doc_lines(spec.doc) + "void " + spec.name + "(" + spec.signature_args + ") noexcept;";
+}
+
+std::string emit_function(const FunctionSpec& spec) { return emit_function(spec, nullptr); }
+
+std::string emit_function(const FunctionSpec& spec, EmitStats* stats) {
+  const std::string where = "function '" + spec.name + "'";
+  if (!is_identifier(spec.name)) fail(where + ": the name is not a C++ identifier");
+  if (!is_identifier(spec.out_name))
+    fail(where + ": output array name '" + spec.out_name + "' is not an identifier");
+  const std::vector<std::string> params = parameter_names(spec.signature_args);
+  const std::set<std::string> param_set(params.begin(), params.end());
+
+  // Inputs: names must be usable as local variables.
+  std::map<std::string, std::size_t> input_index;
+  for (std::size_t i = 0; i < spec.inputs.size(); ++i) {
+    const std::string name = spec.inputs[i].first.get_name();
+    if (!is_identifier(name)) fail(where + ": input symbol '" + name + "' is not a C++ identifier");
+    if (is_temporary_name(name))
+      fail(where + ": input symbol '" + name + "' clashes with the temporaries t<N>");
+    if (name == spec.out_name) fail(where + ": input symbol '" + name + "' clashes with the output array");
+    if (param_set.count(name)) fail(where + ": input symbol '" + name + "' clashes with a parameter");
+    if (!input_index.emplace(name, i).second) fail(where + ": two inputs named '" + name + "'");
+  }
+
+  detail::Graph g;
+  std::vector<int> roots;
+  for (const auto& [sym, text] : spec.inputs) g.add(sym);  // ties each input name to its symbol
+  for (const Output& o : spec.outputs) {
+    try {
+      roots.push_back(g.add(o.value));
+    } catch (const std::invalid_argument& err) {
+      fail(where + ", output '" + o.name + "': " + err.what());
+    }
+  }
+  g.finalize();
+
+  CppPrinter p(g, true, nullptr);
+  for (int r : roots) p.plan(r);
+  std::vector<std::string> rhs;
+  for (std::size_t i = 0; i < roots.size(); ++i) {
+    try {
+      rhs.push_back(p.expr(roots[i]));
+    } catch (const std::invalid_argument& err) {
+      fail(where + ", output '" + spec.outputs[i].name + "': " + err.what());
+    }
+  }
+  for (const std::string& s : p.used_symbols)
+    if (!input_index.count(s)) fail(where + ": symbol '" + s + "' is used but is not among the inputs");
+
+  // Which parameters does the body read?
+  std::string reads;
+  for (const auto& [sym, text] : spec.inputs)
+    if (p.used_symbols.count(sym.get_name())) reads += text + " ";
+  if (!spec.outputs.empty()) reads += spec.out_name;
+  const std::set<std::string> read_ids = identifiers_in(reads);
+
+  const std::size_t ops = p.adds + p.muls + p.divs + p.calls;
+  std::string s = doc_lines(spec.doc);
+  s += "void " + spec.name + "(" + spec.signature_args + ") noexcept {\n";
+  s += fmt::format("  // operations: {} (adds {}, muls {}, divs {}, calls {})\n", ops, p.adds, p.muls, p.divs,
+                   p.calls);
+  s += "  // inputs\n";
+  for (const std::string& prm : params)
+    if (!read_ids.count(prm)) s += "  static_cast<void>(" + prm + ");\n";
+  for (const auto& [sym, text] : spec.inputs)
+    if (p.used_symbols.count(sym.get_name())) s += "  const double " + sym.get_name() + " = " + text + ";\n";
+  s += "  // common subexpressions\n";
+  for (std::size_t i = 0; i < p.definitions.size(); ++i)
+    s += fmt::format("  const double t{} = {};\n", i, p.definitions[i]);
+  s += "  // outputs\n";
+  for (std::size_t i = 0; i < rhs.size(); ++i) {
+    s += fmt::format("  {}[{}] = {};", spec.out_name, i, rhs[i]);
+    if (!spec.outputs[i].name.empty()) s += "  // " + spec.outputs[i].name;
+    s += "\n";
+  }
+  s += "}\n";
+
+  if (stats) {
+    stats->temporaries = p.definitions.size();
+    stats->operations = ops;
+    stats->adds = p.adds;
+    stats->muls = p.muls;
+    stats->divs = p.divs;
+    stats->calls = p.calls;
+  }
+  return s;
+}
+
+}  // namespace rotorgen::emit

@@ -1,0 +1,156 @@
+// rotorgen: derive the ordered blade equations for one ordering scheme and write generated/<scheme>/.
+//   rotorgen --scheme models/orderings/NAME.yaml --out generated/NAME [--summary]
+//   rotorgen --check --scheme models/orderings/NAME.yaml --out generated/NAME
+// Exit codes: 0 ok, 1 generated files differ (--check), 2 usage, 3 scheme error, 4 I/O.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "consistency.hpp"
+#include "derive.hpp"
+#include "report.hpp"
+#include "scheme.hpp"
+#include "symbols.hpp"
+#include "writer.hpp"
+
+namespace fs = std::filesystem;
+using namespace rotorgen;
+
+namespace {
+
+std::string read_file(const fs::path& p, bool* ok) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) {
+    *ok = false;
+    return {};
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *ok = true;
+  return ss.str();
+}
+
+std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  std::string line;
+  while (std::getline(in, line)) out.push_back(line);
+  return out;
+}
+
+// A short diff: the first differing line with three lines of context on both sides.
+void print_difference(const std::string& name, const std::string& expected, const std::string& actual) {
+  const auto a = lines_of(actual), b = lines_of(expected);
+  std::size_t i = 0;
+  while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+  std::fprintf(stderr, "--- %s (committed)\n+++ %s (generator output)\n@@ line %zu @@\n", name.c_str(), name.c_str(),
+               i + 1);
+  const std::size_t lo = i >= 3 ? i - 3 : 0;
+  for (std::size_t k = lo; k < i; ++k) std::fprintf(stderr, " %s\n", a[k].c_str());
+  for (std::size_t k = i; k < std::min(a.size(), i + 4); ++k) std::fprintf(stderr, "-%s\n", a[k].c_str());
+  for (std::size_t k = i; k < std::min(b.size(), i + 4); ++k) std::fprintf(stderr, "+%s\n", b[k].c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rotorgen: derive the ordered nonlinear flap-lag-torsion equations of an elastic rotor blade"};
+  std::string scheme_path, out_dir;
+  bool check = false, summary = false, quiet = false;
+  app.add_option("--scheme", scheme_path, "ordering scheme file (models/orderings/NAME.yaml)")->required();
+  app.add_option("--out", out_dir, "output folder (generated/NAME)")->required();
+  app.add_flag("--check", check, "regenerate into memory and compare with --out; exit 1 on any difference");
+  app.add_flag("--summary", summary, "print the equation summary and the consistency report");
+  app.add_flag("--quiet", quiet, "print nothing but errors");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  Scheme scheme;
+  Derivation d;
+  ConsistencyReport report;
+  GeneratedFiles files;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const Symbols& S = Symbols::get();
+    scheme = load_scheme(scheme_path, S.orderable(), S.argument_names());
+    d = derive(scheme);
+    report = check_consistency(d);
+    files = generate_files(scheme, d, report);
+  } catch (const SchemeError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", scheme_path.c_str(), e.what());
+    return 3;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const fs::path out(out_dir);
+  if (check) {
+    int differ = 0;
+    for (const auto& [name, text] : files.files) {
+      bool ok = false;
+      const std::string committed = read_file(out / name, &ok);
+      if (!ok) {
+        std::fprintf(stderr, "%s: missing\n", (out / name).string().c_str());
+        ++differ;
+      } else if (committed != text) {
+        print_difference((out / name).string(), text, committed);
+        ++differ;
+      }
+    }
+    if (fs::exists(out)) {
+      for (const auto& entry : fs::directory_iterator(out)) {
+        if (!files.files.count(entry.path().filename().string())) {
+          std::fprintf(stderr, "%s: not produced by the generator (remove it)\n", entry.path().string().c_str());
+          ++differ;
+        }
+      }
+    }
+    if (differ) {
+      std::fprintf(stderr, "%d file(s) of %s differ from what rotorgen prints for %s.\nFix: rotorgen --scheme %s --out %s"
+                           "   (or: cmake --build build --target regenerate)\n",
+                   differ, out_dir.c_str(), scheme_path.c_str(), scheme_path.c_str(), out_dir.c_str());
+      return 1;
+    }
+    if (!quiet) std::printf("%s is up to date (%s)\n", out_dir.c_str(), scheme_path.c_str());
+    return 0;
+  }
+
+  // Write atomically: every file to a temporary name first, then rename, so a failure leaves the old folder.
+  try {
+    fs::create_directories(out);
+    for (const auto& [name, text] : files.files) {
+      const fs::path tmp = out / (name + ".tmp");
+      std::ofstream o(tmp, std::ios::binary);
+      o << text;
+      o.close();
+      if (!o) throw std::runtime_error("cannot write " + tmp.string());
+    }
+    for (const auto& [name, text] : files.files) fs::rename(out / (name + ".tmp"), out / name);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", out_dir.c_str(), e.what());
+    return 4;
+  }
+  if (summary) {
+    std::printf("%s", summary_text(scheme, d, report).c_str());
+    std::printf("  generated in %.3f s into %s\n", seconds, out_dir.c_str());
+  } else if (!quiet) {
+    std::printf("%s: %zu files written to %s in %.3f s; consistency: %s\n", scheme.name.c_str(), files.files.size(),
+                out_dir.c_str(), seconds,
+                report.linear_consistent && report.nonlinear_consistent ? "ok"
+                : report.linear_consistent                              ? "nonlinear terms asymmetric (see equations.md)"
+                                                                        : "LINEAR terms asymmetric (see equations.md)");
+  }
+  return 0;
+}
