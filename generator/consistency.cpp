@@ -18,7 +18,7 @@ namespace {
 const std::map<std::string, std::pair<std::string, std::string>>& time_partners() {
   static const std::map<std::string, std::pair<std::string, std::string>> k{
       {"v", {"v_t", "v_tt"}},       {"v_x", {"v_xt", "v_xtt"}}, {"w", {"w_t", "w_tt"}},
-      {"w_x", {"w_xt", "w_xtt"}},   {"phi", {"phi_t", "phi_tt"}}};
+      {"w_x", {"w_xt", "w_xtt"}},   {"phi", {"phi_t", "phi_tt"}},  {"u_F", {"uF_t", "uF_tt"}}};
   return k;
 }
 
@@ -95,7 +95,13 @@ std::string attribute(const Density& d, const GiNaC::symbol& col, const GiNaC::e
 
 ConsistencyReport check_consistency(const Derivation& d) {
   const Symbols& S = Symbols::get();
-  const auto& args = residual_variation_args();
+  // The axial foreshortening u_F is a coordinate too: p_u is its residual (D.5b), so the coupling of the
+  // local densities with u_F must mirror the dependence of p_u on the local arguments.
+  std::vector<std::string> args = residual_variation_args();
+  args.push_back("u_F");
+  std::vector<const Density*> dens;
+  for (const auto& r : d.residual) dens.push_back(&r);
+  dens.push_back(&d.axial);
   const int n = static_cast<int>(args.size());
   ConsistencyReport rep;
 
@@ -115,8 +121,8 @@ ConsistencyReport check_consistency(const Derivation& d) {
             ci = mat == 0 ? time_partners().at(ai).second : time_partners().at(ai).first;
             cj = mat == 0 ? time_partners().at(aj).second : time_partners().at(aj).first;
           }
-          const Density& Ri = d.residual[static_cast<std::size_t>(i)];
-          const Density& Rj = d.residual[static_cast<std::size_t>(j)];
+          const Density& Ri = *dens[static_cast<std::size_t>(i)];
+          const Density& Rj = *dens[static_cast<std::size_t>(j)];
           const ex Aij = entry(conservative(Ri), S(cj), state);
           const ex Aji = entry(conservative(Rj), S(ci), state);
           const ex diff = trig_normal(mat == 1 ? Aij + Aji : Aij - Aji);
@@ -127,6 +133,8 @@ ConsistencyReport check_consistency(const Derivation& d) {
           v.state = state_name;
           v.i = i;
           v.j = j;
+          v.arg_i = ai;
+          v.arg_j = aj;
           v.difference = diff;
           const auto mij = monomials(Aij), mji = monomials(Aji), md = monomials(diff);
           for (const auto& [mono, c] : md) {

@@ -22,9 +22,10 @@ struct Breaker {
 struct Violation {
   std::string matrix;  // "mass", "gyroscopic", "stiffness"
   std::string state;   // "linear" (about the undeformed blade) or "nonlinear" (about a static deformed state)
-  int i = 0, j = 0;    // indices into residual_variation_args()
+  int i = 0, j = 0;    // indices into residual_variation_args(), then 8 = u_F (residual p_u)
   GiNaC::ex difference;  // A_ij - A_ji (mass, stiffness) or G_ij + G_ji (gyroscopic)
   std::vector<Breaker> breakers;
+  std::string arg_i, arg_j;  // names of the two coordinates
 };
 
 struct ConsistencyReport {

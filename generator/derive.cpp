@@ -268,7 +268,9 @@ void order_density(Density& dens, const Scheme& scheme, int D, Source src, const
     const Order order{static_cast<long>(k) / std::gcd(static_cast<long>(k), static_cast<long>(D)),
                       static_cast<long>(D) / std::gcd(static_cast<long>(k), static_cast<long>(D))};
     for (const ex& t : terms_of(s[k])) {
-      TermFate f{t, order, src, field_degree(t), order <= trunc, ""};
+      // An axial-density term enters the residuals multiplied by a slope (N g'), so it counts one degree more.
+      const int degree = field_degree(t) + (dens.equation == Equation::axial ? 1 : 0);
+      TermFate f{t, order, src, degree, order <= trunc, ""};
       f.reason = f.kept ? "order " + to_string(order) + " <= truncation " + to_string(trunc)
                         : "order " + to_string(order) + " > truncation " + to_string(trunc);
       for (const Rule& rule : scheme.rules) {

@@ -80,11 +80,14 @@ int main(int argc, char** argv) {
   ConsistencyReport report;
   GeneratedFiles files;
   const auto t0 = std::chrono::steady_clock::now();
+  auto t_derive = t0, t_check = t0;
   try {
     const Symbols& S = Symbols::get();
     scheme = load_scheme(scheme_path, S.orderable(), S.argument_names());
     d = derive(scheme);
+    t_derive = std::chrono::steady_clock::now();
     report = check_consistency(d);
+    t_check = std::chrono::steady_clock::now();
     files = generate_files(scheme, d, report);
   } catch (const SchemeError& e) {
     std::fprintf(stderr, "%s\n", e.what());
@@ -144,7 +147,10 @@ int main(int argc, char** argv) {
   }
   if (summary) {
     std::printf("%s", summary_text(scheme, d, report).c_str());
-    std::printf("  generated in %.3f s into %s\n", seconds, out_dir.c_str());
+    std::printf("  generated in %.3f s (derivation %.3f s, consistency %.3f s, emission %.3f s) into %s\n", seconds,
+                std::chrono::duration<double>(t_derive - t0).count(),
+                std::chrono::duration<double>(t_check - t_derive).count(),
+                seconds - std::chrono::duration<double>(t_check - t0).count(), out_dir.c_str());
   } else if (!quiet) {
     std::printf("%s: %zu files written to %s in %.3f s; consistency: %s\n", scheme.name.c_str(), files.files.size(),
                 out_dir.c_str(), seconds,

@@ -104,10 +104,8 @@ std::string summary_text(const Scheme& scheme, const Derivation& d, const Consis
                    count_terms(d.axial.value), hub);
   for (const auto& line : report.summary) s += "  consistency " + line + "\n";
   for (const auto& v : report.violations) {
-    const auto& a = residual_variation_args();
-    s += fmt::format("  {} {}: entry (R_{}, {}) vs (R_{}, {}) differs by {}\n", v.state, v.matrix,
-                     a[static_cast<std::size_t>(v.i)], a[static_cast<std::size_t>(v.j)],
-                     a[static_cast<std::size_t>(v.j)], a[static_cast<std::size_t>(v.i)], emit::cpp_expr(v.difference));
+    s += fmt::format("  {} {}: entry ({}, {}) vs ({}, {}) differs by {}\n", v.state, v.matrix, v.arg_i, v.arg_j,
+                     v.arg_j, v.arg_i, emit::cpp_expr(v.difference));
     for (const auto& b : v.breakers) s += "    " + b.explanation + "\n";
   }
   return s;
@@ -153,9 +151,7 @@ std::string equations_markdown(const Scheme& scheme, const Derivation& d, const 
         "`nonlinear`: at an arbitrary static deformed state.\n\n";
   for (const auto& line : report.summary) md += "- " + line + "\n";
   for (const auto& v : report.violations) {
-    const auto& a = residual_variation_args();
-    md += fmt::format("\n### {} {}: ({}, {})\n\n", v.state, v.matrix, a[static_cast<std::size_t>(v.i)],
-                      a[static_cast<std::size_t>(v.j)]);
+    md += fmt::format("\n### {} {}: ({}, {})\n\n", v.state, v.matrix, v.arg_i, v.arg_j);
     md += fmt::format("Difference: $${}$$\n\n", emit::latex(v.difference, lx));
     for (const auto& b : v.breakers)
       md += fmt::format("- ${}$: {}\n", emit::latex(b.monomial, lx), b.explanation);

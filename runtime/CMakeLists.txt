@@ -2,10 +2,34 @@
 file(GLOB ROTOR_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB ROTOR_GENERATED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*/*.cpp)
 
+# The registry of compiled schemes: one entry per generated/<scheme>/ folder.
+file(GLOB ROTOR_SCHEME_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*)
+set(_reg_includes "")
+set(_reg_entries "")
+foreach(dir ${ROTOR_SCHEME_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/blade_equations.hpp)
+    get_filename_component(name ${dir} NAME)
+    string(APPEND _reg_includes "#include \"${name}/blade_equations.hpp\"\n")
+    string(APPEND _reg_entries "      &rotor::gen::${name}::equations(),\n")
+  endif()
+endforeach()
+set(ROTOR_REGISTRY_CPP ${CMAKE_CURRENT_BINARY_DIR}/scheme_registry.cpp)
+file(CONFIGURE OUTPUT ${ROTOR_REGISTRY_CPP} CONTENT "// Made by runtime/CMakeLists.txt from the generated/ folders.
+#include \"rotor/scheme_registry.hpp\"
+${_reg_includes}
+namespace rotor::gen {
+const std::vector<const SchemeEquations*>& all_schemes() {
+  static const std::vector<const SchemeEquations*> table{
+${_reg_entries}  };
+  return table;
+}
+}  // namespace rotor::gen
+")
+
 # The generated equations: warnings are errors, never -ffast-math (STYLE.md).
 add_library(rotor_generated INTERFACE)
 if(ROTOR_GENERATED_SOURCES)
-  add_library(rotor_generated_code STATIC ${ROTOR_GENERATED_SOURCES})
+  add_library(rotor_generated_code STATIC ${ROTOR_GENERATED_SOURCES} ${ROTOR_REGISTRY_CPP})
   target_include_directories(rotor_generated_code PUBLIC ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_options(rotor_generated_code PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(rotor_generated INTERFACE rotor_generated_code)

@@ -318,10 +318,9 @@ class CppPrinter {
     Exponent e = classify_exponent(g_, x.kids[1]);
     switch (e.kind) {
       case Exponent::Float:
-        fail("floating-point exponent " + exact_text(e.value) + " in " + exact_text(x.obj) +
-             " (use an exact rational)");
+        fail("floating-point exponent " + exact_text(e.value) + " (use an exact rational)");
       case Exponent::Symbolic:
-        fail("non-numeric exponent in " + exact_text(x.obj) + " (only rational exponents are supported)");
+        fail("non-numeric exponent (only rational exponents are supported)");
       case Exponent::Rational: {
         ++calls;
         std::string b = expr(base);
@@ -436,6 +435,13 @@ std::string cpp_number(const GiNaC::numeric& x) {
 
 namespace detail {
 
+namespace {
+
+const std::set<std::string> kOddFunctions = {"sin", "tan", "sinh", "tanh", "asin", "atan", "asinh", "atanh"};
+const std::set<std::string> kEvenFunctions = {"cos", "cosh", "abs"};
+
+}  // namespace
+
 int Graph::add(const GiNaC::ex& e) {
   if (finalized_) fail("internal error: Graph::add after finalize");
   auto it = memo_.find(e);
@@ -446,25 +452,195 @@ int Graph::add(const GiNaC::ex& e) {
 }
 
 int Graph::intern(Node n, const std::string& numtext) {
-  auto key = std::make_tuple(static_cast<int>(n.tag), n.text, numtext, n.kids);
+  std::vector<int> key_kids = n.kids;
+  if (n.tag == Tag::Mul || n.tag == Tag::Add) std::sort(key_kids.begin(), key_kids.end());
+  auto key = std::make_tuple(static_cast<int>(n.tag), n.text, numtext, std::move(key_kids));
   auto it = interned_.find(key);
   if (it != interned_.end()) return it->second;
-  int id = static_cast<int>(nodes_.size());
+  const int id = static_cast<int>(nodes_.size());
   for (int k : n.kids) n.height = std::max(n.height, (*this)[k].height + 1);
+  if (n.tag == Tag::Mul || n.tag == Tag::Add)
+    std::sort(n.kids.begin(), n.kids.end(), [this](int a, int b) { return compare(a, b) < 0; });
   nodes_.push_back(std::move(n));
   interned_.emplace(std::move(key), id);
   return id;
 }
 
+// ---- constructors that keep the graph canonical --------------------------------------------------------
+
+int Graph::make_num(const GiNaC::numeric& v) {
+  Node n;
+  n.tag = Tag::Num;
+  n.num = v;
+  n.text = exact_text(v);
+  const std::string t = n.text;
+  return intern(std::move(n), t);
+}
+
+int Graph::make_scaled(const GiNaC::numeric& c, int core) {
+  const Node& x = (*this)[core];
+  if (x.tag == Tag::Num) return make_num(c * x.num);
+  if (c.is_zero()) return make_num(c);
+  if (x.tag == Tag::Scaled) return make_scaled(c * x.num, x.kids[0]);
+  if (c == GiNaC::numeric(1)) return core;
+  Node n;
+  n.tag = Tag::Scaled;
+  n.num = c;
+  n.kids = {core};
+  return intern(std::move(n), exact_text(c));
+}
+
+int Graph::make_mul(GiNaC::numeric c, const std::vector<int>& in) {
+  // Flatten, pull numeric factors and signs into c, give sums their canonical sign, then combine powers of
+  // one base (x*x^2 -> x^3) so that the result does not depend on which signs GiNaC chose.
+  std::map<int, GiNaC::numeric> exponent;  // base -> rational exponent; keyed by id, the order is not used
+  std::vector<int> others;                 // powers with a float or symbolic exponent
+  std::vector<int> todo(in.rbegin(), in.rend());
+  while (!todo.empty()) {
+    int f = todo.back();
+    todo.pop_back();
+    const Node& x = (*this)[f];
+    if (x.tag == Tag::Num) {
+      c *= x.num;
+    } else if (x.tag == Tag::Scaled) {
+      c *= x.num;
+      todo.push_back(x.kids[0]);
+    } else if (x.tag == Tag::Mul) {
+      for (auto k = x.kids.rbegin(); k != x.kids.rend(); ++k) todo.push_back(*k);
+    } else if (x.tag == Tag::Add && negative_leading(f)) {
+      c = -c;
+      todo.push_back(negate(f));
+    } else if (x.tag == Tag::Pow) {
+      const Node& e = (*this)[x.kids[1]];
+      if (e.tag == Tag::Num && e.num.is_rational())
+        exponent[x.kids[0]] += e.num;
+      else
+        others.push_back(f);
+    } else {
+      exponent[f] += GiNaC::numeric(1);
+    }
+  }
+  std::vector<int> factors = others;
+  for (const auto& [base, e] : exponent) {
+    if (e.is_zero()) continue;
+    int p = e == GiNaC::numeric(1) ? base : make_pow(base, make_num(e));
+    auto [k, core] = split_coefficient(p);
+    c *= k;
+    if ((*this)[core].tag == Tag::Num)
+      c *= (*this)[core].num;
+    else
+      factors.push_back(core);
+  }
+  if (factors.empty() || c.is_zero()) return make_num(c);
+  int core = factors[0];
+  if (factors.size() > 1) {
+    Node m;
+    m.tag = Tag::Mul;
+    m.kids = std::move(factors);
+    core = intern(std::move(m), "");
+  }
+  return make_scaled(c, core);
+}
+
+int Graph::make_add(const std::vector<int>& terms, GiNaC::numeric constant) {
+  std::map<int, GiNaC::numeric> coeff;  // core -> coefficient; keyed by id, the order is not used
+  std::vector<std::pair<GiNaC::numeric, int>> todo;
+  for (int t : terms) todo.push_back(split_coefficient(t));
+  while (!todo.empty()) {
+    auto [k, core] = todo.back();
+    todo.pop_back();
+    const Node& x = (*this)[core];
+    if (x.tag == Tag::Num) {
+      constant += k * x.num;
+    } else if (x.tag == Tag::Add) {
+      constant += k * x.num;
+      for (int t : x.kids) {
+        auto [kk, cc] = split_coefficient(t);
+        todo.emplace_back(k * kk, cc);
+      }
+    } else {
+      coeff[core] += k;
+    }
+  }
+  std::vector<int> kids;
+  for (const auto& [core, k] : coeff)
+    if (!k.is_zero()) kids.push_back(make_scaled(k, core));
+  if (kids.empty()) return make_num(constant);
+  if (kids.size() == 1 && constant.is_zero()) return kids[0];
+  Node n;
+  n.tag = Tag::Add;
+  n.num = constant;
+  n.kids = std::move(kids);
+  return intern(std::move(n), exact_text(constant));
+}
+
+// Is the canonical sign of this node negative? For a sum: the coefficient of the term whose coefficient-free
+// part comes first in the canonical order. Independent of GiNaC's term order by construction.
+bool Graph::negative_leading(int id) const {
+  const Node& x = (*this)[id];
+  auto negative = [](const GiNaC::numeric& v) { return v.is_real() && v.is_negative(); };
+  if (x.tag == Tag::Num || x.tag == Tag::Scaled) return negative(x.num);
+  if (x.tag != Tag::Add) return false;
+  auto lead = split_coefficient(x.kids[0]);
+  for (int t : x.kids) {
+    auto s = split_coefficient(t);
+    if (compare(s.second, lead.second) < 0) lead = s;
+  }
+  return negative(lead.first);
+}
+
+int Graph::negate(int id) {
+  const Node& x = (*this)[id];
+  if (x.tag != Tag::Add) return make_scaled(GiNaC::numeric(-1), id);
+  std::vector<int> terms;
+  const std::vector<int> kids = x.kids;
+  const GiNaC::numeric constant = -x.num;
+  for (int t : kids) terms.push_back(make_scaled(GiNaC::numeric(-1), t));
+  return make_add(terms, constant);
+}
+
+// GiNaC chooses the sign of the base of (a - c)^2, and of function arguments, by its internal term order,
+// so `(a - c)^2` may be stored as `(c - a)^2` when symbols are created in another order. Normalise to the
+// canonical sign, pulling (-1)^n out.
+int Graph::make_pow(int base, int exponent) {
+  const Node& e = (*this)[exponent];
+  const Node& b = (*this)[base];
+  if (e.tag == Tag::Num && e.num.is_integer()) {
+    if (b.tag == Tag::Num) return make_num(b.num.power(e.num));
+    if (b.tag == Tag::Scaled && b.num.is_real()) {
+      const GiNaC::numeric k = b.num.power(e.num);
+      return make_scaled(k, make_pow(b.kids[0], exponent));
+    }
+    if (b.tag == Tag::Add && negative_leading(base)) {
+      const GiNaC::numeric sign = e.num.is_even() ? GiNaC::numeric(1) : GiNaC::numeric(-1);
+      return make_scaled(sign, make_pow(negate(base), exponent));
+    }
+  }
+  Node n;
+  n.tag = Tag::Pow;
+  n.kids = {base, exponent};
+  return intern(std::move(n), "");
+}
+
+int Graph::make_func(const std::string& name, std::vector<int> args) {
+  const bool odd = kOddFunctions.count(name) > 0, even = kEvenFunctions.count(name) > 0;
+  bool flip = false;
+  if ((odd || even) && args.size() == 1 && negative_leading(args[0])) {
+    args[0] = negate(args[0]);
+    flip = odd;
+  }
+  Node n;
+  n.tag = Tag::Func;
+  n.text = name;
+  n.kids = std::move(args);
+  const int f = intern(std::move(n), "");
+  return flip ? make_scaled(GiNaC::numeric(-1), f) : f;
+}
+
 int Graph::build(const GiNaC::ex& e) {
   using namespace GiNaC;
+  if (is_a<numeric>(e)) return make_num(ex_to<numeric>(e));
   Node n;
-  if (is_a<numeric>(e)) {
-    n.tag = Tag::Num;
-    n.num = ex_to<numeric>(e);
-    n.obj = e;
-    return intern(std::move(n), exact_text(e));
-  }
   if (is_a<symbol>(e)) {
     const std::string name = ex_to<symbol>(e).get_name();
     auto [it, inserted] = symbols_.emplace(name, e);
@@ -480,61 +656,16 @@ int Graph::build(const GiNaC::ex& e) {
     n.obj = e;
     return intern(std::move(n), "");
   }
-  if (is_a<GiNaC::add>(e)) {
-    numeric c(0);
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      if (is_a<numeric>(e.op(i)))
-        c += ex_to<numeric>(e.op(i));
-      else
-        n.kids.push_back(add(e.op(i)));
-    }
-    if (n.kids.empty()) return add(c);
-    if (n.kids.size() == 1 && c.is_zero()) return n.kids[0];
-    std::sort(n.kids.begin(), n.kids.end());
-    n.tag = Tag::Add;
-    n.num = c;
-    return intern(std::move(n), exact_text(c));
-  }
-  if (is_a<mul>(e)) {
-    numeric c(1);
-    std::vector<int> factors;
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      if (is_a<numeric>(e.op(i)))
-        c *= ex_to<numeric>(e.op(i));
-      else
-        factors.push_back(add(e.op(i)));
-    }
-    if (factors.empty()) return add(c);
-    std::sort(factors.begin(), factors.end());
-    int core = factors[0];
-    if (factors.size() > 1) {
-      Node m;
-      m.tag = Tag::Mul;
-      m.kids = factors;
-      core = intern(std::move(m), "");
-    }
-    if (c == numeric(1)) return core;
-    n.tag = Tag::Scaled;
-    n.num = c;
-    n.kids = {core};
-    return intern(std::move(n), exact_text(c));
-  }
-  if (is_a<power>(e)) {
-    n.tag = Tag::Pow;
-    n.obj = e;
-    n.kids = {add(e.op(0)), add(e.op(1))};
-    return intern(std::move(n), "");
-  }
-  if (is_a<function>(e)) {
-    n.tag = Tag::Func;
-    n.text = ex_to<function>(e).get_name();
-    for (std::size_t i = 0; i < e.nops(); ++i) n.kids.push_back(add(e.op(i)));
-    return intern(std::move(n), "");
-  }
+  std::vector<int> kids;
+  for (std::size_t i = 0; i < e.nops(); ++i) kids.push_back(add(e.op(i)));
+  if (is_a<GiNaC::add>(e)) return make_add(kids, numeric(0));
+  if (is_a<mul>(e)) return make_mul(numeric(1), kids);
+  if (is_a<power>(e)) return make_pow(kids[0], kids[1]);
+  if (is_a<function>(e)) return make_func(ex_to<function>(e).get_name(), std::move(kids));
   n.tag = Tag::Other;
-  n.text = ex_to<basic>(e).class_name();
+  n.text = std::string(ex_to<basic>(e).class_name()) + ": " + exact_text(e);
   n.obj = e;
-  return intern(std::move(n), exact_text(e));
+  return intern(std::move(n), "");
 }
 
 std::pair<GiNaC::numeric, int> Graph::split_coefficient(int id) const {
@@ -543,42 +674,81 @@ std::pair<GiNaC::numeric, int> Graph::split_coefficient(int id) const {
   return {GiNaC::numeric(1), id};
 }
 
-// Canonical order of two nodes of equal height. Operands are of lower height, so their ranks are known.
+// ---- the canonical order --------------------------------------------------------------------------------
+
+// Three-way canonical comparison: height, kind, then content (operands compared recursively; Mul and Add
+// operands are stored in canonical order by intern()). Distinct interned nodes never compare equal.
+int Graph::compare(int a, int b) const {
+  if (a == b) return 0;
+  auto memo = compare_memo_.find({a, b});
+  if (memo != compare_memo_.end()) return memo->second;
+  const Node& x = (*this)[a];
+  const Node& y = (*this)[b];
+  auto three = [](auto p, auto q) { return p < q ? -1 : q < p ? 1 : 0; };
+  auto lex = [this](const std::vector<int>& p, const std::vector<int>& q) {
+    for (std::size_t i = 0; i < p.size() && i < q.size(); ++i)
+      if (int c = compare(p[i], q[i])) return c;
+    return p.size() < q.size() ? -1 : p.size() > q.size() ? 1 : 0;
+  };
+  int c = three(x.height, y.height);
+  if (!c) c = three(static_cast<int>(x.tag), static_cast<int>(y.tag));
+  if (!c) {
+    switch (x.tag) {
+      case Tag::Num:
+        c = x.num.compare(y.num);
+        if (!c) c = three(x.text, y.text);
+        break;
+      case Tag::Const:
+      case Tag::Sym:
+      case Tag::Other: c = three(x.text, y.text); break;
+      case Tag::Pow:
+      case Tag::Mul: c = lex(x.kids, y.kids); break;
+      case Tag::Scaled:
+      case Tag::Add:
+        c = lex(x.kids, y.kids);
+        if (!c) c = x.num.compare(y.num);
+        break;
+      case Tag::Func:
+        c = three(x.text, y.text);
+        if (!c) c = lex(x.kids, y.kids);
+        break;
+    }
+  }
+  if (!c) c = three(a, b);  // unreachable for interned nodes
+  compare_memo_.emplace(std::make_pair(a, b), c);
+  return c;
+}
+
+// Ranks by sorting each height level; operands have lower heights, so comparing their ranks is the same as
+// compare() and much cheaper for large graphs.
 bool Graph::less(int a, int b) const {
   const Node& x = (*this)[a];
   const Node& y = (*this)[b];
   if (x.tag != y.tag) return static_cast<int>(x.tag) < static_cast<int>(y.tag);
-  auto ranks = [this](const std::vector<int>& kids, bool sorted) {
+  auto ranks = [this](const std::vector<int>& kids) {
     std::vector<int> r;
     for (int k : kids) r.push_back((*this)[k].rank);
-    if (sorted) std::sort(r.begin(), r.end());
     return r;
   };
-  auto cmp_num = [](const GiNaC::numeric& p, const GiNaC::numeric& q) { return p.compare(q); };
   switch (x.tag) {
     case Tag::Num: {
-      int c = cmp_num(x.num, y.num);
-      if (c != 0) return c < 0;
-      return exact_text(x.obj) < exact_text(y.obj);
+      int c = x.num.compare(y.num);
+      return c != 0 ? c < 0 : x.text < y.text;
     }
     case Tag::Const:
     case Tag::Sym:
     case Tag::Other: return x.text < y.text;
     case Tag::Pow:
-    case Tag::Mul: {
-      auto rx = ranks(x.kids, x.tag == Tag::Mul), ry = ranks(y.kids, y.tag == Tag::Mul);
-      return rx < ry;
-    }
+    case Tag::Mul: return ranks(x.kids) < ranks(y.kids);
     case Tag::Scaled:
     case Tag::Add: {
-      auto rx = ranks(x.kids, true), ry = ranks(y.kids, true);
+      auto rx = ranks(x.kids), ry = ranks(y.kids);
       if (rx != ry) return rx < ry;
-      return cmp_num(x.num, y.num) < 0;
+      return x.num.compare(y.num) < 0;
     }
-    case Tag::Func: {
+    case Tag::Func:
       if (x.text != y.text) return x.text < y.text;
-      return ranks(x.kids, false) < ranks(y.kids, false);
-    }
+      return ranks(x.kids) < ranks(y.kids);
   }
   return false;
 }
@@ -586,6 +756,7 @@ bool Graph::less(int a, int b) const {
 void Graph::finalize() {
   if (finalized_) return;
   finalized_ = true;
+  compare_memo_.clear();
   std::map<int, std::vector<int>> by_height;
   for (std::size_t i = 0; i < nodes_.size(); ++i) by_height[nodes_[i].height].push_back(static_cast<int>(i));
   int next = 0;
@@ -593,6 +764,7 @@ void Graph::finalize() {
     std::sort(ids.begin(), ids.end(), [this](int a, int b) { return less(a, b); });
     for (int id : ids) nodes_[static_cast<std::size_t>(id)].rank = next++;
   }
+  // Printing order.
   for (Node& n : nodes_) {
     if (n.tag == Tag::Mul) {
       // Factors by base first, so that x*x*y reads as it would be written by hand.

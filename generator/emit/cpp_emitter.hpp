@@ -98,9 +98,9 @@ enum class Tag : int { Num, Const, Sym, Other, Pow, Mul, Scaled, Add, Func };
 
 struct Node {
   Tag tag = Tag::Num;
-  std::string text;        // Sym: name; Func: function name; Const/Other: printed form
+  std::string text;        // Sym: name; Func: function name; Num/Const/Other: printed form
   GiNaC::numeric num;      // Num: value; Scaled: coefficient (!= 1); Add: numeric constant (may be 0)
-  GiNaC::ex obj;           // Const/Other: the original object
+  GiNaC::ex obj;           // Sym/Const/Other: the original object
   std::vector<int> kids;   // Pow: {base, exponent}; Mul: factors; Scaled: {core}; Add: terms; Func: args
   int height = 0;
   int rank = 0;            // canonical position, valid after Graph::finalize()
@@ -109,25 +109,38 @@ struct Node {
 /// Interned graph of expressions. add() every root, then finalize() once: that assigns canonical ranks
 /// and sorts the operands of Mul (by rank of the base, then rank) and Add (by rank of the term without
 /// coefficient, then coefficient). A product c*f1*f2 is a Scaled node {c} over the Mul node f1*f2, so it
-/// shares the coefficient-free product with other occurrences.
+/// shares the coefficient-free product with other occurrences. Signs that GiNaC picks by its internal
+/// order are normalised: an integer power of a sum, and the argument of an odd or even function, get the
+/// sign that makes the canonically first term positive ((c - a)^3 -> -(a - c)^3, cos(c - a) -> cos(a - c)).
 class Graph {
  public:
   int add(const GiNaC::ex& e);
   void finalize();
   const Node& operator[](int id) const { return nodes_[static_cast<std::size_t>(id)]; }
   std::size_t size() const { return nodes_.size(); }
-  /// For Add terms and Scaled nodes: (coefficient, core); for anything else (1, id).
+  /// For Scaled nodes: (coefficient, core); for anything else (1, id).
   std::pair<GiNaC::numeric, int> split_coefficient(int id) const;
+  /// Canonical three-way comparison (valid before finalize()).
+  int compare(int a, int b) const;
 
  private:
   int build(const GiNaC::ex& e);
   int intern(Node n, const std::string& numtext);
+  int make_num(const GiNaC::numeric& v);
+  int make_scaled(const GiNaC::numeric& c, int core);
+  int make_mul(GiNaC::numeric c, const std::vector<int>& factors);
+  int make_add(const std::vector<int>& terms, GiNaC::numeric constant);
+  int make_pow(int base, int exponent);
+  int make_func(const std::string& name, std::vector<int> args);
+  bool negative_leading(int id) const;
+  int negate(int id);
   bool less(int a, int b) const;
 
   std::vector<Node> nodes_;
   std::map<GiNaC::ex, int, GiNaC::ex_is_less> memo_;
   std::map<std::tuple<int, std::string, std::string, std::vector<int>>, int> interned_;
   std::map<std::string, GiNaC::ex> symbols_;  // name -> symbol, to reject distinct symbols of one name
+  mutable std::map<std::pair<int, int>, int> compare_memo_;
   bool finalized_ = false;
 };
 

@@ -44,4 +44,10 @@ rules:
     sources: [inertial, elastic, tension]
     has_any: [phi, phi_x, phi_t, phi_tt]
     through: 3
-    why: "variational partners of the torsion terms: the torsion equation is kept one order further (its leading order is eps^2), so the flap and lag terms that come from the same energy terms are kept too"
+    why: "flap/lag partners of the torsion terms (torsion is kept one order further)"
+  - action: keep
+    equations: [axial]
+    sources: [inertial]
+    has_any: [phi, phi_x, phi_t, phi_tt]
+    through: 2
+    why: "axial partners of the torsion terms that contain u_F"
