@@ -27,7 +27,7 @@ struct StationArgs {
 };
 
 /// Name -> member, in the generator's symbol-table order (tests check the two agree).
-inline constexpr std::array<std::pair<const char*, double StationArgs::*>, 49> kStationFields{{
+inline constexpr std::array<std::pair<const char*, double StationArgs::*>, 48> kStationFields{{
     {"x", &StationArgs::x},           {"v", &StationArgs::v},           {"v_x", &StationArgs::v_x},
     {"v_xx", &StationArgs::v_xx},     {"w", &StationArgs::w},           {"w_x", &StationArgs::w_x},
     {"w_xx", &StationArgs::w_xx},     {"phi", &StationArgs::phi},       {"phi_x", &StationArgs::phi_x},
