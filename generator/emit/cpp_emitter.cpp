@@ -138,10 +138,6 @@ Exponent classify_exponent(const detail::Graph& g, int exp_id) {
     return x;
   }
   if (e.num.is_integer()) {
-    if (!e.num.is_pos_integer() && !(-e.num).is_pos_integer()) {
-      x.kind = Exponent::Rational;  // 0: cannot occur after GiNaC evaluation
-      return x;
-    }
     if (GiNaC::abs(e.num) > numeric(1000000)) fail("integer exponent " + exact_text(e.num) + " is too large");
     x.kind = Exponent::Int;
     x.n = e.num.to_long();
@@ -329,6 +325,7 @@ class CppPrinter {
       case Exponent::Int:
       case Exponent::Half: break;
     }
+    if (e.n == 0) return "1.0";  // not produced by GiNaC's evaluation
     if (e.n > 0) return magnitude(base, e.kind, e.n).s;
     Text t = magnitude(base, e.kind, -e.n);
     ++divs;
@@ -486,8 +483,9 @@ int Graph::make_scaled(const GiNaC::numeric& c, int core) {
   Node n;
   n.tag = Tag::Scaled;
   n.num = c;
+  n.text = exact_text(c);
   n.kids = {core};
-  return intern(std::move(n), exact_text(c));
+  return intern(std::move(n), n.text);
 }
 
 int Graph::make_mul(GiNaC::numeric c, const std::vector<int>& in) {
@@ -570,8 +568,9 @@ int Graph::make_add(const std::vector<int>& terms, GiNaC::numeric constant) {
   Node n;
   n.tag = Tag::Add;
   n.num = constant;
+  n.text = exact_text(constant);
   n.kids = std::move(kids);
-  return intern(std::move(n), exact_text(constant));
+  return intern(std::move(n), n.text);
 }
 
 // Is the canonical sign of this node negative? For a sum: the coefficient of the term whose coefficient-free
@@ -707,6 +706,7 @@ int Graph::compare(int a, int b) const {
       case Tag::Add:
         c = lex(x.kids, y.kids);
         if (!c) c = x.num.compare(y.num);
+        if (!c) c = three(x.text, y.text);  // 2 and 2.0
         break;
       case Tag::Func:
         c = three(x.text, y.text);
@@ -744,7 +744,8 @@ bool Graph::less(int a, int b) const {
     case Tag::Add: {
       auto rx = ranks(x.kids), ry = ranks(y.kids);
       if (rx != ry) return rx < ry;
-      return x.num.compare(y.num) < 0;
+      int c = x.num.compare(y.num);
+      return c != 0 ? c < 0 : x.text < y.text;
     }
     case Tag::Func:
       if (x.text != y.text) return x.text < y.text;
@@ -779,7 +780,7 @@ void Graph::finalize() {
         auto [ca, ka] = split_coefficient(a);
         auto [cb, kb] = split_coefficient(b);
         if ((*this)[ka].rank != (*this)[kb].rank) return (*this)[ka].rank < (*this)[kb].rank;
-        return ca.compare(cb) < 0;
+        return (*this)[a].rank < (*this)[b].rank;
       });
     }
   }

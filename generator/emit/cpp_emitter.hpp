@@ -98,7 +98,7 @@ enum class Tag : int { Num, Const, Sym, Other, Pow, Mul, Scaled, Add, Func };
 
 struct Node {
   Tag tag = Tag::Num;
-  std::string text;        // Sym: name; Func: function name; Num/Const/Other: printed form
+  std::string text;        // Sym: name; Func: function name; Num/Const/Other: printed form; Scaled/Add: num
   GiNaC::numeric num;      // Num: value; Scaled: coefficient (!= 1); Add: numeric constant (may be 0)
   GiNaC::ex obj;           // Sym/Const/Other: the original object
   std::vector<int> kids;   // Pow: {base, exponent}; Mul: factors; Scaled: {core}; Add: terms; Func: args
