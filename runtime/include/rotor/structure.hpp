@@ -6,6 +6,7 @@
 // EI and GJ by m0*Omega^2*R^4, radii of gyration by R, root springs (moment per radian) by m0*Omega^2*R^3.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -94,7 +95,11 @@ enum class Field { lag, flap, torsion };
 
 /// One uncoupled rotating mode: eigenvalue and shape, evaluable anywhere on [e, 1] from the element
 /// interpolation (cubic Hermite for bending: C1, curvature piecewise linear; cubic Lagrange for torsion: C0,
-/// slope piecewise quadratic). Shapes are normalised to unit tip value (torsion: unit tip twist), positive tip.
+/// slope piecewise quadratic). This is the modal basis of the Galerkin assembly.
+/// Normalisation: unit tip value, f(1) = +1 (bending: tip displacement 1 R; torsion: tip twist 1 rad); a mode
+/// with a fixed tip (never for the free tip used here) would get unit largest nodal value instead. The
+/// generalised mass of that shape is in `generalized_mass`. Modes of one field are orthogonal in the mass
+/// (int m f_i f_j dx; torsion int m k_m^2 phi_i phi_j dx) and in the stiffness of docs/structure.md.
 struct ModeShape {
   /// Which field the mode belongs to.
   Field field = Field::flap;
@@ -116,14 +121,22 @@ struct ModeShape {
   ModeShape(Field field, int index, double omega_squared, std::vector<double> nodes,
             std::vector<double> coefficients);
 
-  /// Displacement (lag v, flap w; by R) or twist (torsion phi; rad) at station x in [e, 1].
+  /// Displacement (lag v, flap w; by R) or twist (torsion phi; rad) at station x in [e, 1]; throws
+  /// std::invalid_argument outside [e, 1] (slope and curvature likewise).
   double value(double x) const;
+  /// The derivative of order `derivative` (0 value, 1 slope, 2 curvature; units as value, slope, curvature)
+  /// at station x in [e, 1]. The Galerkin assembly needs 0..2 for bending and 0..1 for torsion; order 2 of a
+  /// torsion mode is the element-wise second derivative (phi is only C0). Throws std::invalid_argument for an
+  /// order outside 0..2 or x outside [e, 1] (NaN included).
+  double value(double x, int derivative) const;
+  /// Value, slope and curvature at x in one element lookup ({f, f', f''}; same rules as value(x, d)).
+  std::array<double, 3> derivatives(double x) const;
   /// First derivative d/dx at x (per R); at an element boundary the outboard element's value.
   double slope(double x) const;
   /// Second derivative d^2/dx^2 at x (per R^2); piecewise, outboard element's value at an element boundary.
   double curvature(double x) const;
   /// The element end stations, ascending, from e to 1 (rotor radii). All property breakpoints except those
-  /// closer than a fifth of the nominal element length to another node are among them; quadrature of
+  /// closer than a hundredth of the nominal element length to another node are among them; quadrature of
   /// products of shapes is exact per element between breakpoints.
   const std::vector<double>& mesh() const { return nodes_; }
   /// The nodal coefficients (layout as in the constructor).
@@ -149,11 +162,16 @@ struct ModeSet {
   std::vector<ModeShape> flap;
   /// Torsion modes; empty when k_m1 and k_m2 are both the default constant zero (no torsion data).
   std::vector<ModeShape> torsion;
+
+  /// The list of one field (lag, flap or torsion).
+  const std::vector<ModeShape>& of(Field f) const {
+    return f == Field::lag ? lag : f == Field::flap ? flap : torsion;
+  }
 };
 
 /// The lowest `modes_per_field` rotating (Omega = 1; nonrotating if cos_precone_sq = 0) uncoupled modes of
-/// each field, per rev, by finite elements: at least `elements` elements (one or more per property segment,
-/// uniform within a segment), consistent mass and tension (geometric) stiffness, 5-point Gauss quadrature
+/// each field, per rev, by finite elements: at least `elements` elements (1..2000; one or more per property
+/// segment, uniform within a segment), consistent mass and tension (geometric) stiffness, 5-point Gauss quadrature
 /// split at every property breakpoint. Throws std::invalid_argument on invalid input (message in one line).
 ModeSet rotating_modes(const BeamProperties& blade, const RootConditions& root, int modes_per_field,
                        int elements = 60);
