@@ -1,0 +1,241 @@
+// Blade, rotor and flight model files: loading, `--set` overrides and strict validation. The format, key by
+// key, with every unit, range and default: docs/model_format.md.
+//
+// Units throughout (nondimensional, the same as docs/model_format.md and rotor/structure.hpp): lengths by the
+// rotor radius R (span station x measured from the rotation axis), time by 1/Omega (frequencies per rev), mass
+// per length by m0 (the reference mass per length), bending and torsion stiffness by m0*Omega^2*R^4, root
+// springs by m0*Omega^2*R^3, angles in radians (the file may say "5 deg"; the struct always holds radians).
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rotor {
+
+/// Invalid model input. what() is exactly one line, "FILE:LINE: key 'dotted.key': MESSAGE", or, for a value
+/// that came from an override, "--set dotted.key=VALUE: key 'dotted.key': MESSAGE".
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Rotor-level quantities (`rotor.*`).
+struct Rotor {
+  /// Number of blades b (>= 1).
+  int blades = 0;
+  /// Lock number gamma = 3*rho*a*c*R/m0 (= rho*a*c*R^4/I_b with I_b = m0*R^3/3), dimensionless, > 0.
+  double lock_number = 0.0;
+  /// Solidity sigma = b*c/(pi*R) (dimensionless, 0 < sigma <= 1).
+  double solidity = 0.0;
+  /// Section lift-curve slope a, per radian (> 0).
+  double lift_slope = 0.0;
+  /// Profile drag coefficient Cd0 (>= 0).
+  double profile_drag = 0.0;
+  /// Precone beta_pc, rad (|beta_pc| < pi/2).
+  double precone = 0.0;
+  /// Blade root station e of an elastic blade, by R (0 <= e < 1); absent for a rigid blade, whose root is
+  /// Blade::hinge_offset.
+  std::optional<double> hub_radius;
+};
+
+/// Structural idealisation of the blade (`blade.structure`).
+enum class Structure {
+  elastic,  ///< flap, lag and torsion fields over [e, 1], Galerkin modes
+  rigid,    ///< rigid flap and lag rotations about hinges at blade.hinge_offset, with root springs
+};
+
+/// How the distributed stiffness of one elastic field was specified; the structure module calibrates a
+/// uniform stiffness from a frequency.
+enum class StiffnessSource {
+  none,                   ///< not given (allowed only when the field has 0 modes)
+  stiffness,              ///< uniform value, blade.<field>_stiffness
+  rotating_frequency,     ///< first rotating frequency at zero pitch, blade.<field>_frequency
+  nonrotating_frequency,  ///< first nonrotating frequency, blade.nonrotating_<field>_frequency
+  table,                  ///< spanwise table, blade.sections[].<field>_stiffness
+};
+
+/// One station of a spanwise property table (`blade.sections[i]`). Every column other than x is optional, but
+/// a column given at one station must be given at all of them. Linear between stations; two stations at the
+/// same x mark a jump (a segment boundary).
+struct Section {
+  /// Span station x, by R (the first station is the root e, the last is 1).
+  double x = 0.0;
+  /// Mass per length m(x), by m0 (> 0).
+  std::optional<double> mass;
+  /// Flapwise bending stiffness EI_y(x), by m0*Omega^2*R^4 (> 0).
+  std::optional<double> flap_stiffness;
+  /// Lagwise bending stiffness EI_z(x), by m0*Omega^2*R^4 (> 0).
+  std::optional<double> lag_stiffness;
+  /// Torsional stiffness GJ(x), by m0*Omega^2*R^4 (> 0).
+  std::optional<double> torsion_stiffness;
+  /// Mass radius of gyration k_m(x), by R (>= 0).
+  std::optional<double> mass_radius_of_gyration;
+};
+
+/// Number of Galerkin modes per field (`blade.modes.*`); 0 switches a field off. At least one is positive.
+/// Rigid blade: at most 1 each (the hinge rotations and the root-torsion rotation).
+struct Modes {
+  int flap = 0;
+  int lag = 0;
+  int torsion = 0;
+};
+
+/// Blade quantities (`blade.*`). Elastic-only and rigid-only members are empty/unset for the other kind.
+struct Blade {
+  /// Elastic or rigid.
+  Structure structure = Structure::elastic;
+
+  // -- Stiffness of an elastic blade: exactly one way per field, recorded in *_source. ---------------------
+  /// Uniform flapwise stiffness EI_y, by m0*Omega^2*R^4.
+  std::optional<double> flap_stiffness;
+  /// Uniform lagwise stiffness EI_z, by m0*Omega^2*R^4.
+  std::optional<double> lag_stiffness;
+  /// Uniform torsional stiffness GJ, by m0*Omega^2*R^4.
+  std::optional<double> torsion_stiffness;
+  /// First rotating flap frequency at zero pitch, per rev. Rigid blade: the flap frequency nu_beta produced
+  /// by the hinge offset and the root spring.
+  std::optional<double> flap_frequency;
+  /// First rotating lag frequency at zero pitch, per rev. Rigid blade: nu_zeta from hinge offset and spring.
+  std::optional<double> lag_frequency;
+  /// First rotating torsion frequency at zero pitch of the blade as mounted (root spring included), per rev.
+  std::optional<double> torsion_frequency;
+  /// First nonrotating flap frequency, per (nominal) rev.
+  std::optional<double> nonrotating_flap_frequency;
+  /// First nonrotating lag frequency, per (nominal) rev.
+  std::optional<double> nonrotating_lag_frequency;
+  /// First nonrotating torsion frequency of the built-in (clamped-root) blade, per (nominal) rev.
+  std::optional<double> nonrotating_torsion_frequency;
+  /// Which of the above defines EI_y.
+  StiffnessSource flap_source = StiffnessSource::none;
+  /// Which of the above defines EI_z.
+  StiffnessSource lag_source = StiffnessSource::none;
+  /// Which of the above defines GJ.
+  StiffnessSource torsion_source = StiffnessSource::none;
+  /// Spanwise property tables (empty: uniform blade with m = m0, i.e. mass 1).
+  std::vector<Section> sections;
+
+  /// Elastic coupling parameter R of Ormiston & Hodges, dimensionless, in [0, 1]: the fraction of the bending
+  /// flexibility outboard of the pitch bearing, which turns with the pitch (1 = completely coupled, as a
+  /// uniform cantilever; 0 = all flexibility inboard, uncoupled). Set when given; required when both flap and
+  /// lag are active (elastic or rigid).
+  std::optional<double> coupling;
+  /// Root torsion stiffness ratio f = K_phi*R/GJ (dimensionless, >= 0); absent means built-in (clamped).
+  /// Elastic blade only. (K_phi in m0*Omega^2*R^3 is f*GJ.)
+  std::optional<double> root_torsion_stiffness;
+
+  // -- Section geometry and inertia, both kinds. ------------------------------------------------------------
+  /// Chord c, by R (> 0).
+  double chord = 0.0;
+  /// Mass radius of gyration k_m, by R (>= 0; k_m^2 = k_m1^2 + k_m2^2); unset if given in blade.sections, or
+  /// for a rigid blade without torsion.
+  std::optional<double> mass_radius_of_gyration;
+  /// Inertia ratio k_m1/k_m2 (>= 0, dimensionless).
+  std::optional<double> inertia_ratio;
+  /// Tension-torsion parameter (k_A/k_m)^2 (>= 0, dimensionless).
+  std::optional<double> tension_torsion;
+  /// Linear pretwist theta_tw, rad (pitch varies as theta_tw*x).
+  double twist = 0.0;
+
+  // -- Rigid blade only. -----------------------------------------------------------------------------------
+  /// Hinge offset e, by R (0 <= e < 1): the root station of a rigid blade.
+  std::optional<double> hinge_offset;
+  /// Root-torsion (pitch) frequency of a rigid blade, per rev; absent: torsionally rigid (`blade.torsion:
+  /// rigid`).
+  std::optional<double> rigid_torsion_frequency;
+
+  /// Galerkin modes per field.
+  Modes modes;
+};
+
+/// Trim condition (`flight.trim`).
+enum class Trim {
+  none,         ///< fixed controls
+  propulsive,   ///< free flight: thrust = weight, propulsive force balances the drag of flat_plate_area
+  wind_tunnel,  ///< prescribed thrust, shaft angle given, zero 1/rev flapping
+};
+
+/// Operating condition (`flight.*`).
+struct Flight {
+  /// Collective pitch theta_0, rad: the pitch at x = 0, so the section pitch is theta_0 + theta_tw*x
+  /// (|theta_0| < pi/2).
+  std::optional<double> collective;
+  /// Thrust coefficient C_T = T/(rho*pi*R^2*(Omega*R)^2).
+  std::optional<double> thrust_coefficient;
+  /// Advance ratio mu = V*cos(alpha_s)/(Omega*R) (>= 0; 0 = hover).
+  double advance_ratio = 0.0;
+  /// Shaft angle alpha_s, rad, positive nose (shaft) forward tilt; unset if not given.
+  std::optional<double> shaft_angle;
+  /// Trim condition; default none (documented).
+  Trim trim = Trim::none;
+  /// Weight coefficient over solidity C_W/sigma, C_W = W/(rho*pi*R^2*(Omega*R)^2) (> 0).
+  std::optional<double> weight_coefficient;
+  /// Equivalent flat-plate drag area f/(pi*R^2) (>= 0).
+  std::optional<double> flat_plate_area;
+};
+
+/// Inflow model (`aero.inflow`).
+enum class Inflow {
+  uniform,  ///< momentum-theory uniform inflow
+  dynamic,  ///< Pitt-Peters dynamic inflow
+};
+
+/// Aerodynamic modelling choices (`aero.*`).
+struct Aero {
+  /// Include reversed flow; default false (documented).
+  bool reversed_flow = false;
+  /// Inflow model; default uniform (documented).
+  Inflow inflow = Inflow::uniform;
+};
+
+/// Analysis choices (`analysis.*`).
+struct Analysis {
+  /// Name of a compiled ordering scheme (models/orderings/NAME.yaml); default hodges_dowell (documented).
+  std::string scheme = "hodges_dowell";
+};
+
+/// A validated, nondimensional blade/rotor/flight description.
+struct Model {
+  /// The file it was read from (or the name given to parse_model).
+  std::string source;
+  /// Free text from the optional top-level `description` key.
+  std::string description;
+  Rotor rotor;
+  Blade blade;
+  Flight flight;
+  Aero aero;
+  Analysis analysis;
+};
+
+/// The blade root station e, by R: rotor.hub_radius (elastic) or blade.hinge_offset (rigid).
+double root_station(const Model& model);
+
+/// Reads and validates the model file at `path`, after applying `overrides` ("dotted.key=value", in order;
+/// the value is YAML, e.g. `flight.collective="5 deg"` or `blade.modes={flap: 2, lag: 1, torsion: 1}`).
+/// Throws ModelError (one line, file:line and key) on any invalid input; an unreadable file is line 0.
+Model load_model(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// As load_model, from YAML text; `name_for_errors` stands for FILE in messages and becomes Model::source.
+Model parse_model(const std::string& yaml_text, const std::string& name_for_errors,
+                  const std::vector<std::string>& overrides = {});
+
+/// One `--set` override, split: `text` as typed, `key` the dotted path (list items as `name[i]`), `value`
+/// the YAML text after the first '='.
+struct Override {
+  std::string text;
+  std::string key;
+  std::string value;
+};
+
+/// Splits and checks the syntax of one override "dotted.key=value" (no check that the key exists; that is
+/// done against the model). Throws ModelError "--set TEXT: key 'KEY': MESSAGE" if malformed.
+Override parse_override(const std::string& text);
+
+/// Name of an enumerator as written in model files ("elastic", "rotating_frequency", "wind_tunnel", ...).
+const char* to_string(Structure s);
+const char* to_string(StiffnessSource s);
+const char* to_string(Trim t);
+const char* to_string(Inflow i);
+
+}  // namespace rotor

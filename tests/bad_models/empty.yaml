@@ -1,0 +1,1 @@
+# Bad model: nothing but a comment.

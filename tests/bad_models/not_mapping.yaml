@@ -1,0 +1,3 @@
+# Bad model: the top level is a list.
+- rotor
+- blade
