@@ -6,6 +6,8 @@
 // conversion failure can name its line and key.
 #include "rotor/model.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -18,8 +20,6 @@
 #include <numeric>
 #include <string_view>
 #include <utility>
-
-#include <yaml-cpp/yaml.h>
 
 #include "rotor/scheme_registry.hpp"
 
@@ -113,19 +113,23 @@ const std::vector<std::string> kTopKeys = {"description", "rotor", "blade", "fli
 const std::vector<std::string> kRotorKeys = {"blades",       "lock_number", "solidity",  "lift_slope",
                                              "profile_drag", "precone",     "hub_radius"};
 const std::vector<std::string> kBladeCommonKeys = {
-    "structure", "chord",         "mass_radius_of_gyration", "inertia_ratio", "tension_torsion",
-    "twist",     "flap_frequency", "lag_frequency",          "modes",         "coupling"};
-const std::vector<std::string> kBladeElasticKeys = {
-    "flap_stiffness",   "lag_stiffness",          "torsion_stiffness",
-    "torsion_frequency", "nonrotating_flap_frequency", "nonrotating_lag_frequency",
-    "nonrotating_torsion_frequency", "sections", "root_torsion_stiffness"};
+    "structure", "chord",          "mass_radius_of_gyration", "inertia_ratio", "tension_torsion",
+    "twist",     "flap_frequency", "lag_frequency",           "modes",         "coupling"};
+const std::vector<std::string> kBladeElasticKeys = {"flap_stiffness",
+                                                    "lag_stiffness",
+                                                    "torsion_stiffness",
+                                                    "torsion_frequency",
+                                                    "nonrotating_flap_frequency",
+                                                    "nonrotating_lag_frequency",
+                                                    "nonrotating_torsion_frequency",
+                                                    "sections",
+                                                    "root_torsion_stiffness"};
 const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion"};
 const std::vector<std::string> kModesKeys = {"flap", "lag", "torsion"};
-const std::vector<std::string> kSectionKeys = {"x",           "mass", "flap_stiffness", "lag_stiffness",
-                                               "torsion_stiffness", "mass_radius_of_gyration"};
-const std::vector<std::string> kFlightKeys = {"collective",   "thrust_coefficient", "advance_ratio",
-                                              "shaft_angle",  "trim",               "weight_coefficient",
-                                              "flat_plate_area"};
+const std::vector<std::string> kSectionKeys = {
+    "x", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass_radius_of_gyration"};
+const std::vector<std::string> kFlightKeys = {"collective", "thrust_coefficient", "advance_ratio",  "shaft_angle",
+                                              "trim",       "weight_coefficient", "flat_plate_area"};
 const std::vector<std::string> kAeroKeys = {"reversed_flow", "inflow"};
 const std::vector<std::string> kAnalysisKeys = {"scheme"};
 
@@ -167,13 +171,17 @@ class Reader {
   void add_origin(Origin origin) { origins_.push_back(std::move(origin)); }
 
   [[noreturn]] void fail(int line, const std::string& key, const std::string& message) const {
+    // Blame the latest override that set this key or a mapping above it; failing that, one that set something
+    // inside it (e.g. blade.modes all zero after --set blade.modes.lag=0).
     std::string where = file_ + ":" + std::to_string(line);
-    for (auto it = origins_.rbegin(); it != origins_.rend(); ++it) {
-      if (!key.empty() && covers(it->path, key)) {
-        where = "--set " + it->text;
-        break;
-      }
+    const Origin* blamed = nullptr;
+    for (auto it = origins_.rbegin(); it != origins_.rend() && blamed == nullptr && !key.empty(); ++it) {
+      if (covers(it->path, key)) blamed = &*it;
     }
+    for (auto it = origins_.rbegin(); it != origins_.rend() && blamed == nullptr && !key.empty(); ++it) {
+      if (covers(key, it->path)) blamed = &*it;
+    }
+    if (blamed != nullptr) where = "--set " + blamed->text;
     std::string text = where + ": key '" + key + "': " + message;
     std::replace(text.begin(), text.end(), '\n', ' ');  // the contract is one line, whatever yaml-cpp says
     std::replace(text.begin(), text.end(), '\r', ' ');
@@ -271,8 +279,7 @@ class Mapping {
         // The right name under the wrong heading: suggest the section it belongs to.
         for (const std::string& k : all_dotted_keys()) {
           const auto dot = k.rfind('.');
-          if (dot != std::string::npos && k.compare(dot + 1, std::string::npos, e.name) == 0 &&
-              k != e.key) {
+          if (dot != std::string::npos && k.compare(dot + 1, std::string::npos, e.name) == 0 && k != e.key) {
             hint = " (did you mean '" + k + "'?)";
             break;
           }
@@ -324,9 +331,7 @@ struct Range {
   double hi = HUGE_VAL;
   bool hi_open = false;
   std::string text;
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
 };
 
 const Range kPositive{0.0, true, HUGE_VAL, false, "> 0"};
@@ -361,24 +366,21 @@ double angle(const Reader& in, const Entry& e, double max_abs) {
   }
   if (!ok) in.fail(e.line, e.key, "expected " + kExpected + ", got '" + text + "'");
   if (!(std::abs(v) < max_abs)) {
-    in.fail(e.line, e.key,
-            "expected an angle of magnitude < " + format_number(max_abs) + " rad, got '" + text + "'");
+    in.fail(e.line, e.key, "expected an angle of magnitude < " + format_number(max_abs) + " rad, got '" + text + "'");
   }
   return v;
 }
 
 int integer(const Reader& in, const Entry& e, int minimum, int maximum) {
-  const std::string expected = maximum == minimum + 1
-                                   ? std::to_string(minimum) + " or " + std::to_string(maximum)
-                                   : "an integer >= " + std::to_string(minimum);
+  const std::string expected = maximum == minimum + 1 ? std::to_string(minimum) + " or " + std::to_string(maximum)
+                                                      : "an integer >= " + std::to_string(minimum);
   const std::string text = scalar_text(in, e, expected);
   std::string_view digits(text);
   if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
   int out = 0;
   const char* end = digits.data() + digits.size();
   const auto [ptr, ec] = std::from_chars(digits.data(), end, out);
-  if (digits.empty() || digits.front() == '+' || ec != std::errc() || ptr != end || out < minimum ||
-      out > maximum) {
+  if (digits.empty() || digits.front() == '+' || ec != std::errc() || ptr != end || out < minimum || out > maximum) {
     in.fail(e.line, e.key, "expected " + expected + ", got '" + text + "'");
   }
   return out;
@@ -408,8 +410,7 @@ Mapping subsection(const Reader& in, const Entry& e, const std::string& what) {
   return Mapping(in, e.value, e.key, e.key_line);
 }
 
-std::optional<double> optional_number(const Reader& in, const Mapping& s, const std::string& name,
-                                      const Range& range) {
+std::optional<double> optional_number(const Reader& in, const Mapping& s, const std::string& name, const Range& range) {
   if (const Entry* e = s.find(name)) return number_in(in, *e, range);
   return std::nullopt;
 }
@@ -513,7 +514,10 @@ void apply_override(YAML::Node& root, const Override& o) {
       cur.reset(child);
     } else {
       if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
-      if (!cur.IsMap()) override_fail(o.text, o.key, "'" + here + "' is not a mapping");
+      if (!cur.IsMap()) {
+        override_fail(o.text, o.key,
+                      here.empty() ? "the top level is not a mapping" : "'" + here + "' is not a mapping");
+      }
       if (last) {
         cur[t.name] = value;
         return;
@@ -550,8 +554,8 @@ void read_rotor(const Reader& in, const Mapping& s, Structure structure, Rotor& 
 
 // The stiffness of one elastic field: exactly one of its four ways. `column` is true if blade.sections
 // carries the <field>_stiffness column.
-void read_stiffness(const Reader& in, const Mapping& s, const std::string& field, int modes,
-                    const Entry* column, std::optional<double>& stiffness, std::optional<double>& rotating,
+void read_stiffness(const Reader& in, const Mapping& s, const std::string& field, int modes, const Entry* column,
+                    std::optional<double>& stiffness, std::optional<double>& rotating,
                     std::optional<double>& nonrotating, StiffnessSource& source) {
   struct Way {
     std::string name;
@@ -577,9 +581,9 @@ void read_stiffness(const Reader& in, const Mapping& s, const std::string& field
   if (given.empty()) {
     if (modes > 0) {
       in.fail(s.line(), s.dotted(field + "_stiffness"),
-              "missing required key; expected one of " + s.dotted(ways[0].name) + ", " + s.dotted(ways[1].name) +
-                  ", " + s.dotted(ways[2].name) + " or " + s.dotted("sections[]." + field + "_stiffness") +
-                  " (blade.modes." + field + " is " + std::to_string(modes) + ")");
+              "missing required key; expected one of " + s.dotted(ways[0].name) + ", " + s.dotted(ways[1].name) + ", " +
+                  s.dotted(ways[2].name) + " or " + s.dotted("sections[]." + field + "_stiffness") + " (blade.modes." +
+                  field + " is " + std::to_string(modes) + ")");
     }
     source = StiffnessSource::none;
     return;
@@ -602,7 +606,8 @@ std::vector<Mapping> read_sections_list(const Reader& in, const Entry& e) {
   for (std::size_t i = 0; i < e.value.size(); ++i) {
     const YAML::Node item = e.value[i];
     const std::string key = e.key + "[" + std::to_string(i) + "]";
-    if (!item.IsMap()) in.fail(Reader::line_of(item), key, "expected a mapping {x: ..., ...}, got " + Reader::describe(item));
+    if (!item.IsMap())
+      in.fail(Reader::line_of(item), key, "expected a mapping {x: ..., ...}, got " + Reader::describe(item));
     out.emplace_back(in, item, key, Reader::line_of(item));
   }
   return out;
@@ -621,17 +626,19 @@ std::vector<rotor::Section> read_sections(const Reader& in, const Entry& e, doub
     const Entry& x = st.require("x", "the station x/R");
     sec.x = number_in(in, x, kClosedUnit);
     if (i == 0 && std::abs(sec.x - root) > kStationTolerance) {
-      in.fail(x.line, x.key, "expected the first station at the blade root x = " + format_number(root) +
-                                 ", got '" + trim(x.value.Scalar()) + "'");
+      in.fail(x.line, x.key,
+              "expected the first station at the blade root x = " + format_number(root) + ", got '" +
+                  trim(x.value.Scalar()) + "'");
     }
     if (i > 0) {
       const double prev = out.back().x;
       if (sec.x < prev) {
-        in.fail(x.line, x.key, "expected stations in increasing x, got '" + trim(x.value.Scalar()) +
-                                   "' after " + format_number(prev));
+        in.fail(x.line, x.key,
+                "expected stations in increasing x, got '" + trim(x.value.Scalar()) + "' after " + format_number(prev));
       }
       if (i > 1 && sec.x == prev && out[i - 2].x == prev) {
-        in.fail(x.line, x.key, "expected at most two stations at one x (a jump), got a third at " + format_number(prev));
+        in.fail(x.line, x.key,
+                "expected at most two stations at one x (a jump), got a third at " + format_number(prev));
       }
     }
     if (i + 1 == stations.size() && std::abs(sec.x - 1.0) > kStationTolerance) {
@@ -641,10 +648,12 @@ std::vector<rotor::Section> read_sections(const Reader& in, const Entry& e, doub
       const Entry* v = st.find(c);
       const bool in_first = stations[0].find(c) != nullptr;
       if (v == nullptr && in_first) {
-        in.fail(st.line(), st.dotted(c), "missing required key; expected a value at every station, since station 0 gives this column");
+        in.fail(st.line(), st.dotted(c),
+                "missing required key; expected a value at every station, since station 0 gives this column");
       }
       if (v != nullptr && !in_first) {
-        in.fail(v->key_line, v->key, "unexpected column; station 0 does not give it (a column is given at every station or at none)");
+        in.fail(v->key_line, v->key,
+                "unexpected column; station 0 does not give it (a column is given at every station or at none)");
       }
       if (v == nullptr) continue;
       const Range& range = c == "mass_radius_of_gyration" ? kNonNegative : kPositive;
@@ -681,10 +690,10 @@ void read_elastic_blade(const Reader& in, const Mapping& s, double root, Blade& 
   };
   read_stiffness(in, s, "flap", b.modes.flap, column(&rotor::Section::flap_stiffness), b.flap_stiffness,
                  b.flap_frequency, b.nonrotating_flap_frequency, b.flap_source);
-  read_stiffness(in, s, "lag", b.modes.lag, column(&rotor::Section::lag_stiffness), b.lag_stiffness,
-                 b.lag_frequency, b.nonrotating_lag_frequency, b.lag_source);
-  read_stiffness(in, s, "torsion", b.modes.torsion, column(&rotor::Section::torsion_stiffness),
-                 b.torsion_stiffness, b.torsion_frequency, b.nonrotating_torsion_frequency, b.torsion_source);
+  read_stiffness(in, s, "lag", b.modes.lag, column(&rotor::Section::lag_stiffness), b.lag_stiffness, b.lag_frequency,
+                 b.nonrotating_lag_frequency, b.lag_source);
+  read_stiffness(in, s, "torsion", b.modes.torsion, column(&rotor::Section::torsion_stiffness), b.torsion_stiffness,
+                 b.torsion_frequency, b.nonrotating_torsion_frequency, b.torsion_source);
 
   // Mass radius of gyration: uniform or a sections column, not both.
   const Entry* km = s.find("mass_radius_of_gyration");
@@ -727,8 +736,9 @@ void read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
     double v = 0.0;
     if (!parse_number(text, v) || !(v > 0.0)) {
       const std::string m = near_match(text, {"rigid"});
-      in.fail(torsion.line, torsion.key, "expected rigid or a root-torsion frequency > 0, got '" + text + "'" +
-                                             (m.empty() ? "" : " (did you mean 'rigid'?)"));
+      in.fail(torsion.line, torsion.key,
+              "expected rigid or a root-torsion frequency > 0, got '" + text + "'" +
+                  (m.empty() ? "" : " (did you mean 'rigid'?)"));
     }
     b.rigid_torsion_frequency = v;
   }
@@ -777,7 +787,9 @@ void read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
 
   if (b.rigid_torsion_frequency) {
     b.mass_radius_of_gyration =
-        number_in(in, s.require("mass_radius_of_gyration", "the mass radius of gyration k_m/R > 0, since blade.torsion is a frequency"),
+        number_in(in,
+                  s.require("mass_radius_of_gyration",
+                            "the mass radius of gyration k_m/R > 0, since blade.torsion is a frequency"),
                   kPositive);
     b.inertia_ratio = number_in(in, s.require("inertia_ratio", "the inertia ratio k_m1/k_m2 >= 0"), kNonNegative);
   } else {
@@ -789,17 +801,21 @@ void read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
 
 void read_blade(const Reader& in, const Mapping& s, std::optional<double> hub_radius, Blade& b) {
   if (b.structure == Structure::elastic) {
-    s.check_keys([] {
-      std::vector<std::string> k = kBladeCommonKeys;
-      k.insert(k.end(), kBladeElasticKeys.begin(), kBladeElasticKeys.end());
-      return k;
-    }(), kBladeRigidKeys, "only for a rigid blade (blade.structure is elastic)");
+    s.check_keys(
+        [] {
+          std::vector<std::string> k = kBladeCommonKeys;
+          k.insert(k.end(), kBladeElasticKeys.begin(), kBladeElasticKeys.end());
+          return k;
+        }(),
+        kBladeRigidKeys, "only for a rigid blade (blade.structure is elastic)");
   } else {
-    s.check_keys([] {
-      std::vector<std::string> k = kBladeCommonKeys;
-      k.insert(k.end(), kBladeRigidKeys.begin(), kBladeRigidKeys.end());
-      return k;
-    }(), kBladeElasticKeys, "only for an elastic blade (blade.structure is rigid)");
+    s.check_keys(
+        [] {
+          std::vector<std::string> k = kBladeCommonKeys;
+          k.insert(k.end(), kBladeRigidKeys.begin(), kBladeRigidKeys.end());
+          return k;
+        }(),
+        kBladeElasticKeys, "only for an elastic blade (blade.structure is rigid)");
   }
   b.chord = number_in(in, s.require("chord", "the chord c/R > 0"), kPositive);
   b.twist = angle(in, s.require("twist", "the linear pretwist theta_tw, rad (0 for an untwisted blade)"), kPi);
@@ -824,7 +840,8 @@ void read_flight(const Reader& in, const Mapping& s, Flight& f) {
     const bool c_first = collective->index < thrust->index;
     const Entry& second = c_first ? *thrust : *collective;
     const Entry& first = c_first ? *collective : *thrust;
-    in.fail(second.key_line, second.key, "conflicts with '" + first.key + "' (give the collective or the thrust, not both)");
+    in.fail(second.key_line, second.key,
+            "conflicts with '" + first.key + "' (give the collective or the thrust, not both)");
   }
   if (const Entry* t = s.find("trim")) {
     const std::string v = choice(in, *t, {"none", "propulsive", "wind_tunnel"});
@@ -878,16 +895,17 @@ void read_analysis(const Reader& in, const Mapping& s, Analysis& a) {
     for (const gen::SchemeEquations* scheme : gen::all_schemes()) known.emplace_back(scheme->name);
     if (std::find(known.begin(), known.end(), name) == known.end()) {
       const std::string m = near_match(name, known);
-      in.fail(e->line, e->key, "unknown ordering scheme '" + name + "'" +
-                                   (m.empty() ? " (compiled in: " + join(known, ", ") + ")"
-                                              : " (did you mean '" + m + "'?)"));
+      in.fail(e->line, e->key,
+              "unknown ordering scheme '" + name + "'" +
+                  (m.empty() ? " (compiled in: " + join(known, ", ") + ")" : " (did you mean '" + m + "'?)"));
     }
     a.scheme = name;
   }
 }
 
 Model validate(const Reader& in, const YAML::Node& root_node, const std::string& source) {
-  if (!root_node.IsMap()) in.fail(Reader::line_of(root_node), "", "top level must be a mapping, got " + Reader::describe(root_node));
+  if (!root_node.IsMap())
+    in.fail(Reader::line_of(root_node), "", "top level must be a mapping, got " + Reader::describe(root_node));
   const Mapping top(in, root_node, "", 1);
   top.check_keys(kTopKeys);
   Model m;

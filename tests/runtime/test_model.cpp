@@ -2,8 +2,6 @@
 // values of its source; every bad file in tests/bad_models/ gives exactly one line naming file:line and key
 // (pinned in full, because that line is the user interface of a typo); --set overrides apply and are
 // validated; every key round-trips into the struct.
-#include "rotor/model.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +10,8 @@
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include "rotor/model.hpp"
 
 namespace {
 
@@ -269,7 +269,8 @@ TEST(model, validation_messages) {
     std::string message;
   };
   const std::vector<Case> cases = {
-      {replaced(kBase, "blades: 4", "blades: 2.5"), "m.yaml:2: key 'rotor.blades': expected an integer >= 1, got '2.5'"},
+      {replaced(kBase, "blades: 4", "blades: 2.5"),
+       "m.yaml:2: key 'rotor.blades': expected an integer >= 1, got '2.5'"},
       {replaced(kBase, "blades: 4", "blades: 0"), "m.yaml:2: key 'rotor.blades': expected an integer >= 1, got '0'"},
       {replaced(kBase, "lock_number: 5.0", "lock_number: .inf"),
        "m.yaml:3: key 'rotor.lock_number': expected a number, got '.inf'"},
@@ -360,8 +361,8 @@ TEST(model, angles_accept_deg_and_rad_suffixes) {
   EXPECT_DOUBLE_EQ(
       *rotor::parse_model(replaced(kBase, "collective: 0.1", "collective: \"-2.5deg\""), "m").flight.collective,
       -2.5 * kPi / 180.0);
-  EXPECT_DOUBLE_EQ(*rotor::parse_model(replaced(kBase, "collective: 0.1", "collective: 0.2 rad"), "m").flight.collective,
-                   0.2);
+  EXPECT_DOUBLE_EQ(
+      *rotor::parse_model(replaced(kBase, "collective: 0.1", "collective: 0.2 rad"), "m").flight.collective, 0.2);
   EXPECT_DOUBLE_EQ(rotor::parse_model(replaced(kBase, "twist: 0.0", "twist: -8 DEG"), "m").blade.twist,
                    -8.0 * kPi / 180.0);
   EXPECT_EQ(parse_error(replaced(kBase, "collective: 0.1", "collective: 100 deg")),
@@ -469,9 +470,9 @@ TEST(model, switched_off_field_needs_no_stiffness) {
   EXPECT_EQ(m.blade.modes.torsion, 0);
   EXPECT_EQ(m.blade.torsion_source, StiffnessSource::none);
   // Flap alone: no coupling needed.
-  const Model flap = rotor::parse_model(
-      replaced(replaced(kBase, "  coupling: 1.0\n", ""), "{flap: 2, lag: 2, torsion: 1}", "{flap: 2, lag: 0, torsion: 1}"),
-      "m");
+  const Model flap = rotor::parse_model(replaced(replaced(kBase, "  coupling: 1.0\n", ""),
+                                                 "{flap: 2, lag: 2, torsion: 1}", "{flap: 2, lag: 0, torsion: 1}"),
+                                        "m");
   EXPECT_FALSE(flap.blade.coupling);
   EXPECT_EQ(flap.blade.lag_source, StiffnessSource::rotating_frequency);  // given, so recorded
 }
@@ -503,13 +504,15 @@ TEST(model, spanwise_sections) {
             "0.4");
   EXPECT_EQ(parse_error(replaced(text, "{x: 1.0, mass: 0.8,", "{x: 0.9, mass: 0.8,")),
             "m.yaml:16: key 'blade.sections[3].x': expected the last station at the tip x = 1, got '0.9'");
-  EXPECT_EQ(parse_error(replaced(text, "{x: 0.4, mass: 1.0, flap_stiffness: 0.010}", "{x: 0.5, mass: 1.0, flap_stiffness: 0.010}")),
+  EXPECT_EQ(parse_error(replaced(text, "{x: 0.4, mass: 1.0, flap_stiffness: 0.010}",
+                                 "{x: 0.5, mass: 1.0, flap_stiffness: 0.010}")),
             "m.yaml:15: key 'blade.sections[2].x': expected stations in increasing x, got '0.4' after 0.5");
   EXPECT_EQ(parse_error(replaced(text, "{x: 0.0, mass: 1.2,", "{x: 0.0, mass: -1.2,")),
             "m.yaml:13: key 'blade.sections[0].mass': expected a number > 0, got '-1.2'");
   EXPECT_EQ(parse_error(replaced(text, "{x: 0.0, mass: 1.2,", "{x: 0.0, mas: 1.2,")),
             "m.yaml:13: key 'blade.sections[0].mas': unknown key 'mas' (did you mean 'blade.sections[0].mass'?)");
-  EXPECT_EQ(parse_error(replaced(text, "{x: 0.4, mass: 1.0, flap_stiffness: 0.010}", "{x: 0.4, mass: 1.0, flap_stiffness: 0.010, lag_stiffness: 1}")),
+  EXPECT_EQ(parse_error(replaced(text, "{x: 0.4, mass: 1.0, flap_stiffness: 0.010}",
+                                 "{x: 0.4, mass: 1.0, flap_stiffness: 0.010, lag_stiffness: 1}")),
             "m.yaml:14: key 'blade.sections[1].lag_stiffness': unexpected column; station 0 does not give it (a "
             "column is given at every station or at none)");
   EXPECT_EQ(parse_error(replaced(kBase, "  flap_frequency: 1.15\n", "  sections: {x: 0}\n")),
@@ -566,10 +569,10 @@ flight:
   EXPECT_EQ(parse_error(replaced(rigid, "torsion: 3.0", "torsion: 3.0\n  modes: {lag: 2}")),
             "m.yaml:14: key 'blade.modes.lag': expected 0 or 1, got '2'");
   // Flap alone: no lag frequency and no coupling needed.
-  const Model flap = rotor::parse_model(
-      replaced(replaced(replaced(rigid, "  lag_frequency: 0.3\n", ""), "  coupling: 0.0\n", ""), "torsion: 3.0",
-               "torsion: rigid\n  modes: {lag: 0}"),
-      "r");
+  const Model flap =
+      rotor::parse_model(replaced(replaced(replaced(rigid, "  lag_frequency: 0.3\n", ""), "  coupling: 0.0\n", ""),
+                                  "torsion: 3.0", "torsion: rigid\n  modes: {lag: 0}"),
+                         "r");
   EXPECT_EQ(flap.blade.modes.lag, 0);
   EXPECT_FALSE(flap.blade.lag_frequency);
   EXPECT_FALSE(flap.blade.rigid_torsion_frequency);
@@ -580,9 +583,9 @@ flight:
 
 TEST(model, overrides_apply) {
   const std::string path = blade_file("hodges_ormiston_comparison");
-  const Model m = rotor::load_model(path, {"flight.collective=0.3", "blade.lag_frequency=0.7",
-                                           "blade.modes={flap: 1, lag: 1, torsion: 0}", "aero.reversed_flow=true",
-                                           "analysis.scheme=cubic", "flight.collective=\"10 deg\""});
+  const Model m = rotor::load_model(
+      path, {"flight.collective=0.3", "blade.lag_frequency=0.7", "blade.modes={flap: 1, lag: 1, torsion: 0}",
+             "aero.reversed_flow=true", "analysis.scheme=cubic", "flight.collective=\"10 deg\""});
   EXPECT_DOUBLE_EQ(*m.flight.collective, 10.0 * kPi / 180.0);  // the later override wins
   EXPECT_DOUBLE_EQ(*m.blade.lag_frequency, 0.7);
   EXPECT_EQ(m.blade.modes.flap, 1);
@@ -636,8 +639,18 @@ TEST(model, overrides_are_validated) {
   EXPECT_EQ(error({"flight.thrust_coefficient=0.005"}),
             "--set flight.thrust_coefficient=0.005: key 'flight.thrust_coefficient': conflicts with "
             "'flight.collective' (give the collective or the thrust, not both)");
+  // An override inside the offending mapping is blamed too.
+  EXPECT_EQ(error_of([&] {
+              rotor::load_model(path, {"blade.modes.flap=0", "blade.modes.lag=0", "blade.modes.torsion=0"});
+            }),
+            "--set blade.modes.torsion=0: key 'blade.modes': expected at least one field with modes > 0, got all "
+            "zero");
+  EXPECT_EQ(error_of([&] { rotor::parse_model("- 1\n", "m.yaml", {"blade.chord=1"}); }),
+            "--set blade.chord=1: key 'blade.chord': the top level is not a mapping");
   // Errors outside the overridden keys still name the file.
-  EXPECT_EQ(error_of([&] { rotor::parse_model(replaced(kBase, "chord: 0.0785", "chord: x"), "m.yaml", {"blade.twist=0.1"}); }),
+  EXPECT_EQ(error_of([&] {
+              rotor::parse_model(replaced(kBase, "chord: 0.0785", "chord: x"), "m.yaml", {"blade.twist=0.1"});
+            }),
             "m.yaml:15: key 'blade.chord': expected a number, got 'x'");
   // Malformed overrides.
   EXPECT_EQ(error({"blade.lag_frequency"}),
