@@ -601,7 +601,8 @@ double ModeShape::value(double x, int derivative) const {
 
 std::array<double, 3> ModeShape::derivatives(double x) const {
   const Local l = locate(x);
-  return {evaluate(field, coefficients_, l.element, l.s, l.h, 0), evaluate(field, coefficients_, l.element, l.s, l.h, 1),
+  return {evaluate(field, coefficients_, l.element, l.s, l.h, 0),
+          evaluate(field, coefficients_, l.element, l.s, l.h, 1),
           evaluate(field, coefficients_, l.element, l.s, l.h, 2)};
 }
 

@@ -54,7 +54,7 @@ BeamProperties uniform_cantilever(double lambda) {
 double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 // The measured number behind an assertion, for docs/structure.md (visible with ctest -V).
-void report(const char* what, double value) { std::printf("[ measured ] %s = %.3g\n", what, value); }
+void report(const char* what, double value) { std::printf("[ measured ] %s = %.5g\n", what, value); }
 
 // The root of f near `guess`: widen a bracket around it until f changes sign, then bisect in long double.
 // The guess (an FE eigenvalue) only selects which root; the root itself is f's.
@@ -126,8 +126,9 @@ struct UniformTorsion {
     std::array<long double, 2> c{spring ? 1.0L : 0.0L, spring ? *spring / (alpha * km2()) : 1.0L};
     long double slope = c[1];
     for (int k = 0; k < 2000; ++k) {
-      const long double next = (beta * k * (k + 1) - mu) * c[static_cast<std::size_t>(k % 2)] / (alpha * (k + 1) * (k + 2));
-      c[static_cast<std::size_t>(k % 2)] = next;
+      long double& ck = c[static_cast<std::size_t>(k % 2)];
+      const long double next = (beta * k * (k + 1) - mu) * ck / (alpha * (k + 1) * (k + 2));
+      ck = next;
       slope += (k + 2) * next;
     }
     return slope;
@@ -179,20 +180,24 @@ BeamProperties torsion_blade(double gj) {
 // Uniform rotating cantilever, cases.md section 3
 
 TEST(structure, uniform_flap_matches_published_table) {
+  double worst = 0.0;
   for (const auto& row : kCantileverTable) {
     const auto modes = rotor::field_modes(uniform_cantilever(row.lambda), {}, Field::flap, 3);
     for (int n = 0; n < 3; ++n) {
       const double scale = row.lambda > 0.0 ? row.lambda : 1.0;  // per rev * lambda = omega sqrt(mR^4/EI)
       const double value = modes[static_cast<std::size_t>(n)].frequency * scale;
+      worst = std::max(worst, relative(value, row.value[static_cast<std::size_t>(n)]));
       EXPECT_LT(relative(value, row.value[static_cast<std::size_t>(n)]), 1e-4)
           << "lambda " << row.lambda << " mode " << n + 1 << ": " << value;
       EXPECT_EQ(modes[static_cast<std::size_t>(n)].index, n + 1);
       EXPECT_EQ(modes[static_cast<std::size_t>(n)].field, Field::flap);
     }
   }
+  report("uniform cantilever flap vs published table (4-5 digits): max rel. error", worst);
 }
 
 TEST(structure, uniform_lag_is_flap_minus_one_per_rev_squared) {
+  double worst = 0.0;
   for (const auto& row : kCantileverTable) {
     const auto set = rotor::rotating_modes(uniform_cantilever(row.lambda), {}, 3);
     ASSERT_EQ(set.lag.size(), 3u);
@@ -202,12 +207,14 @@ TEST(structure, uniform_lag_is_flap_minus_one_per_rev_squared) {
       const double scale = row.lambda > 0.0 ? row.lambda : 1.0;
       const double flap_per_rev = row.value[n] / scale;
       const double expected = std::sqrt(flap_per_rev * flap_per_rev - centrifugal);
+      worst = std::max(worst, relative(set.lag[n].frequency, expected));
       EXPECT_LT(relative(set.lag[n].frequency, expected), 1e-4) << "lambda " << row.lambda << " mode " << n + 1;
       // Same discretisation, so the relation holds to rounding.
       EXPECT_NEAR(set.lag[n].omega_squared, set.flap[n].omega_squared - centrifugal,
                   1e-10 * set.flap[n].omega_squared);
     }
   }
+  report("uniform cantilever lag vs sqrt(table^2 - 1): max rel. error", worst);
 }
 
 TEST(structure, uniform_flap_and_lag_match_power_series_tightly) {
@@ -249,12 +256,17 @@ TEST(structure, nonrotating_cantilever_matches_exact_beta) {
 TEST(structure, flap_error_converges_at_fourth_order) {
   const double lambda = 8.0;
   const double a = 1.0 / (lambda * lambda);
-  const double exact = series_eigenvalue(a, rotor::field_modes(uniform_cantilever(lambda), {}, Field::flap, 3, 200)[2].omega_squared);
+  auto third_mode = [&](int elements) {
+    return rotor::field_modes(uniform_cantilever(lambda), {}, Field::flap, 3, elements)[2].omega_squared;
+  };
+  const double exact = series_eigenvalue(a, third_mode(200));
   double previous = 0.0;
   for (int elements : {5, 10, 20, 40}) {
-    const double error = relative(rotor::field_modes(uniform_cantilever(lambda), {}, Field::flap, 3, elements)[2].omega_squared, exact);
+    const double error = relative(third_mode(elements), exact);
     if (previous > 0.0) {
       const double rate = std::log2(previous / error);
+      std::printf("[ measured ] flap mode 3, lambda 8: convergence rate %d -> %d elements = %.3f\n", elements / 2,
+                  elements, rate);
       EXPECT_GT(rate, 3.7) << elements << " elements";  // Hermite cubic: omega^2 error O(h^4)
       EXPECT_LT(rate, 4.3) << elements << " elements";
     }
@@ -308,6 +320,7 @@ TEST(structure, southwell_coefficient_of_first_flap_mode) {
     }
   }
   EXPECT_NEAR(numerator / mode.generalized_mass, 1.1933, 5e-5);
+  report("Southwell coefficient of flap mode 1 (published 1.1933)", numerator / mode.generalized_mass);
   // The same number from the eigenvalues: cos_precone_sq scales every centrifugal term like Omega^2.
   BeamProperties slightly = uniform_cantilever(0.0);
   slightly.cos_precone_sq = 1e-6;
@@ -358,6 +371,7 @@ TEST(structure, torsion_with_root_spring_matches_transcendental_equation) {
   // one root beta_n in ((n-1) pi, (n-1) pi + pi/2); omega_n^2 = (GJ beta_n^2 + k2^2 - k1^2) / k_m^2 (m = 1).
   const double gj = 4e-3;
   const double k1 = 0.01, k2 = 0.024, km2 = k1 * k1 + k2 * k2;
+  double worst = 0.0;
   for (double f : {0.3, 2.0, 15.0}) {
     RootConditions root;
     root.torsion_spring = f * gj;
@@ -368,10 +382,12 @@ TEST(structure, torsion_with_root_spring_matches_transcendental_equation) {
       const double exact = (gj * beta * beta + k2 * k2 - k1 * k1) / km2;
       const ModeShape& mode = modes[static_cast<std::size_t>(n - 1)];
       EXPECT_LT(relative(mode.omega_squared, exact), 1e-6) << "f " << f << " mode " << n;
+      worst = std::max(worst, relative(mode.omega_squared, exact));
       // The root condition itself, from the interpolated shape.
       EXPECT_NEAR(gj * mode.slope(0.0), root.torsion_spring.value() * mode.value(0.0), 1e-4 * gj * beta);
     }
   }
+  report("torsion with root spring (no tension), modes 1-3: max rel. error of omega^2", worst);
 }
 
 TEST(structure, torsion_with_stiffness_jump_matches_two_segment_solution) {
@@ -391,12 +407,16 @@ TEST(structure, torsion_with_stiffness_jump_matches_two_segment_solution) {
   std::vector<double> roots;
   for (double q = 1e-7; roots.size() < 3; q += 1e-5)
     if ((det(q) < 0.0) != (det(q + 1e-5) < 0.0)) roots.push_back(bisect(det, q, q + 1e-5));
+  double worst = 0.0;
   for (std::size_t n = 0; n < 3; ++n) {
     const double exact = (roots[n] + k2 * k2 - k1 * k1) / km2;
     EXPECT_LT(relative(modes[n].omega_squared, exact), 1e-8) << "mode " << n + 1;
+    worst = std::max(worst, relative(modes[n].omega_squared, exact));
   }
   // GJ phi' is continuous across the jump although phi' is not.
-  EXPECT_NEAR(g1 * modes[0].slope(c - 1e-9), g2 * modes[0].slope(c + 1e-9), 1e-3 * g1 * std::abs(modes[0].slope(c - 1e-9)));
+  const double inboard = modes[0].slope(c - 1e-9), outboard = modes[0].slope(c + 1e-9);
+  EXPECT_NEAR(g1 * inboard, g2 * outboard, 1e-3 * g1 * std::abs(inboard));
+  report("torsion with GJ jump vs two-segment solution: max rel. error of omega^2", worst);
 }
 
 TEST(structure, negative_omega_squared_is_reported_not_nan) {
@@ -505,9 +525,11 @@ TEST(structure, segmented_blade_with_jumps_converges) {
   // an element from the mass jump at 0.45 and still becomes a node; one at 0.6 + 1e-5 (< h/100) does not.
   BeamProperties blade;
   blade.mass = SpanFunction::table({0.0, 0.3, 0.3, 0.45, 0.45, 1.0}, {1.0, 1.0, 1.6, 1.6, 1.0, 0.9});
-  blade.flap_stiffness = SpanFunction::table({0.0, 0.3, 0.3, 0.452, 0.452, 1.0}, {0.02, 0.02, 0.008, 0.008, 0.015, 0.01});
+  blade.flap_stiffness =
+      SpanFunction::table({0.0, 0.3, 0.3, 0.452, 0.452, 1.0}, {0.02, 0.02, 0.008, 0.008, 0.015, 0.01});
   blade.lag_stiffness = SpanFunction::table({0.0, 0.6, 0.60001, 1.0}, {0.2, 0.2, 0.19, 0.19});
-  blade.torsion_stiffness = SpanFunction::table({0.0, 0.3, 0.3, 0.45, 0.45, 1.0}, {0.005, 0.005, 0.001, 0.001, 0.004, 0.004});
+  blade.torsion_stiffness =
+      SpanFunction::table({0.0, 0.3, 0.3, 0.45, 0.45, 1.0}, {0.005, 0.005, 0.001, 0.001, 0.004, 0.004});
   blade.k_m2 = 0.025;
   const auto coarse = rotor::rotating_modes(blade, {}, 3, 60);
   const auto fine = rotor::rotating_modes(blade, {}, 3, 240);
@@ -611,7 +633,9 @@ TEST(structure, hodges_ormiston_torsion_with_and_without_root_spring) {
       }
       worst_stiffness = std::max(worst_stiffness, relative(gj, exact_gj));
       // Clamped: the rounded rotating values of the literature, 2.5 and 5.0 per rev (cases.md sections 1-2).
-      if (!spring) EXPECT_NEAR(modes[0].frequency, nonrotating < 3.0 ? 2.5 : 5.0, 0.005);
+      if (!spring) {
+        EXPECT_NEAR(modes[0].frequency, nonrotating < 3.0 ? 2.5 : 5.0, 0.005);
+      }
       std::printf("[ measured ] Hodges-Ormiston torsion %.3f%s: GJ = %.9g, rotating %.6f %.6f %.6f per rev\n",
                   nonrotating, spring ? " (f = 5)" : "", gj, modes[0].frequency, modes[1].frequency,
                   modes[2].frequency);
@@ -772,11 +796,17 @@ TEST(structure, shape_derivatives_agree_with_finite_differences) {
       for (std::size_t k = 1; k + 1 < mesh.size(); ++k) {
         const double left = std::nextafter(mesh[k], 0.0);
         EXPECT_NEAR(mode.value(left), mode.value(mesh[k]), 1e-12 * scale[0]);
-        if (field != Field::torsion) EXPECT_NEAR(mode.slope(left), mode.slope(mesh[k]), 1e-9 * scale[1]);
+        if (field != Field::torsion) {
+          EXPECT_NEAR(mode.slope(left), mode.slope(mesh[k]), 1e-9 * scale[1]);
+        }
       }
       // Root conditions: flap hinged (w(e) = 0), lag clamped (v = v' = 0), torsion spring (phi(e) free).
-      if (field != Field::torsion) EXPECT_NEAR(mode.value(TaperedBlade::e), 0.0, 1e-15);
-      if (field == Field::lag) EXPECT_NEAR(mode.slope(TaperedBlade::e), 0.0, 1e-15);
+      if (field != Field::torsion) {
+        EXPECT_NEAR(mode.value(TaperedBlade::e), 0.0, 1e-15);
+      }
+      if (field == Field::lag) {
+        EXPECT_NEAR(mode.slope(TaperedBlade::e), 0.0, 1e-15);
+      }
     }
   }
   report("mode shapes: max central-difference mismatch of derivatives (relative to the largest)", worst);
