@@ -18,7 +18,8 @@ namespace {
 const std::map<std::string, std::pair<std::string, std::string>>& time_partners() {
   static const std::map<std::string, std::pair<std::string, std::string>> k{
       {"v", {"v_t", "v_tt"}},       {"v_x", {"v_xt", "v_xtt"}}, {"w", {"w_t", "w_tt"}},
-      {"w_x", {"w_xt", "w_xtt"}},   {"phi", {"phi_t", "phi_tt"}},  {"u_F", {"uF_t", "uF_tt"}}};
+      {"w_x", {"w_xt", "w_xtt"}},   {"phi", {"phi_t", "phi_tt"}},  {"u_F", {"uF_t", "uF_tt"}},
+      {"v_xx", {"v_xxt", "v_xxtt"}}, {"w_xx", {"w_xxt", "w_xxtt"}}, {"phi_x", {"phi_xt", "phi_xtt"}}};
   return k;
 }
 
@@ -168,6 +169,16 @@ ConsistencyReport check_consistency(const Derivation& d) {
         broken[0] ? fmt::format("NOT symmetric ({} pairs)", broken[0]) : std::string("symmetric"),
         broken[1] ? fmt::format("NOT skew-symmetric ({} pairs)", broken[1]) : std::string("skew-symmetric"),
         broken[2] ? fmt::format("NOT symmetric ({} pairs)", broken[2]) : std::string("symmetric")));
+  }
+  // u_F = int u_F' must carry exactly the terms whose tension variations the residuals keep (D.5c).
+  if (d.foreshortening_mismatch.empty()) {
+    rep.summary.push_back("foreshortening: u_F' carries exactly the terms whose tension variations are kept");
+  } else {
+    rep.nonlinear_consistent = false;
+    std::string list;
+    for (const auto& m : d.foreshortening_mismatch) list += (list.empty() ? "" : "; ") + m;
+    rep.summary.push_back(fmt::format("foreshortening: NOT consistent ({} terms): {}",
+                                      d.foreshortening_mismatch.size(), list));
   }
   return rep;
 }

@@ -10,6 +10,7 @@
 #include "derive.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <numeric>
 #include <stdexcept>
 
@@ -33,8 +34,8 @@ const std::vector<std::string>& tangent_group_names() {
 
 const std::vector<std::string>& tangent_group(const std::string& group) {
   static const std::map<std::string, std::vector<std::string>> k{
-      {"mass", {"v_tt", "v_xtt", "w_tt", "w_xtt", "phi_tt"}},
-      {"damping", {"v_t", "v_xt", "w_t", "w_xt", "phi_t"}},
+      {"mass", {"v_tt", "v_xtt", "v_xxtt", "w_tt", "w_xtt", "w_xxtt", "phi_tt", "phi_xtt"}},
+      {"damping", {"v_t", "v_xt", "v_xxt", "w_t", "w_xt", "w_xxt", "phi_t", "phi_xt"}},
       {"stiffness", {"v", "v_x", "v_xx", "w", "w_x", "w_xx", "phi", "phi_x"}},
       {"nonlocal", {"u_F", "uF_t", "uF_tt", "N"}},
       {"inputs", {"theta", "theta_t", "theta_tt", "lambda"}},
@@ -104,7 +105,9 @@ class Builder {
     static const std::vector<std::pair<std::string, std::string>> m{
         {"v", "v_t"},       {"v_x", "v_xt"},     {"w", "w_t"},         {"w_x", "w_xt"},    {"phi", "phi_t"},
         {"u_F", "uF_t"},    {"theta", "theta_t"}, {"v_t", "v_tt"},     {"v_xt", "v_xtt"},  {"w_t", "w_tt"},
-        {"w_xt", "w_xtt"},  {"phi_t", "phi_tt"}, {"uF_t", "uF_tt"},   {"theta_t", "theta_tt"}};
+        {"w_xt", "w_xtt"},  {"phi_t", "phi_tt"}, {"uF_t", "uF_tt"},   {"theta_t", "theta_tt"},
+        {"v_xx", "v_xxt"},  {"v_xxt", "v_xxtt"}, {"w_xx", "w_xxt"},   {"w_xxt", "w_xxtt"}, {"phi_x", "phi_xt"},
+        {"phi_xt", "phi_xtt"}};
     return chain(s, m);
   }
   Vec3 dt(const Vec3& v) const { return {dt(v[0]), dt(v[1]), dt(v[2])}; }
@@ -126,7 +129,8 @@ class Builder {
 struct Physics {
   Series kinetic;      // T, kinetic energy density (D.3a)
   Series elastic;      // U_e, strain energy density (D.3b)
-  Series tension;      // N (g + tension-torsion + tension-offset terms) (D.3c)
+  Series tension;      // N G (D.3c)
+  Series foreshortening;  // G = g + tension-torsion + tension-offset terms: u_F' of the inextensional axis
   Vec3 force_e;        // aerodynamic force per length in precone-frame components (D.4)
   Vec3 r_ac;           // position of the aerodynamic center (D.2)
   Vec3 hub_force;      // blade load on the hub per length, rotating-frame components (D.7)
@@ -189,7 +193,8 @@ Physics build_physics(const Builder& B) {
   // (eta^2 + zeta^2)(kappa1^2 - theta'^2)/2 weighted by the tension) and the tension-center offset.
   const Series g = half * (vx * vx + wx * wx);
   const Series kA = B.sym("k_A");
-  P.tension = B.sym("N") * (g + kA * kA * (B.sym("theta_x") * kap1 + half * kap1 * kap1) - B.sym("e_A") * K3);
+  P.foreshortening = g + kA * kA * (B.sym("theta_x") * kap1 + half * kap1 * kap1) - B.sym("e_A") * K3;
+  P.tension = B.sym("N") * P.foreshortening;
 
   // (D.4) airloads. Relative air velocity at the 3/4-chord point in the unpitched deformed frame.
   const Series xA = B.sym("x_A");
@@ -402,6 +407,81 @@ Derivation derive(const Scheme& scheme) {
     order_density(dens, scheme, D, Source::inertial, inertial);
     order_density(dens, scheme, D, Source::aero, aero);
     out.axial = std::move(dens);
+  }
+
+  // (D.5c) foreshortening integrand G = u_F'. With u_F = int G in the kinetic energy, int p_u du_F = int N dG
+  // is exactly the tension term of the residuals, so the equations are Euler-Lagrange equations of one
+  // Lagrangian. A term t of G is kept iff every tension variation N dt/da (a a stiffness argument of t) is kept
+  // in R_a; mixed fates are reported. The rates are exact time derivatives of the kept G.
+  {
+    const Symbols& S = Symbols::get();
+    auto key_of = [](const ex& m) {  // the monomial without its numeric coefficient
+      if (!GiNaC::is_a<GiNaC::mul>(m)) return GiNaC::is_a<GiNaC::numeric>(m) ? ex(1) : m;
+      ex r = 1;
+      for (std::size_t i = 0; i < m.nops(); ++i)
+        if (!GiNaC::is_a<GiNaC::numeric>(m.op(i))) r *= m.op(i);
+      return r;
+    };
+    auto order_at = [&](int k) {
+      const long g = std::gcd(static_cast<long>(k), static_cast<long>(D));
+      return Order{k / g, D / g};
+    };
+    Density G = make_density("uF_x", "u_F'", Equation::axial);
+    Series kept_series(P.foreshortening.max_degree());
+    for (int k = 0; k <= P.foreshortening.max_degree(); ++k) {
+      for (const ex& t : terms_of(P.foreshortening[k])) {
+        std::vector<std::string> kept_in, dropped_in;
+        for (std::size_t r = 0; r < out.residual.size(); ++r) {
+          const std::string& a = residual_variation_args()[r];
+          if (!t.has(S(a))) continue;
+          bool all_kept = true;
+          for (const ex& piece : terms_of((S("N") * t.diff(S(a))).expand())) {
+            bool found = false;
+            for (const TermFate& f : out.residual[r].fates)
+              if (f.source == Source::tension && f.kept && key_of(f.term).is_equal(key_of(piece))) found = true;
+            all_kept &= found;
+          }
+          (all_kept ? kept_in : dropped_in).push_back(out.residual[r].latex);
+        }
+        auto join = [](const std::vector<std::string>& v) {
+          std::string j;
+          for (const auto& x : v) j += (j.empty() ? "" : ", ") + x;
+          return j;
+        };
+        TermFate f{t, order_at(k), Source::tension, field_degree(t), dropped_in.empty() && !kept_in.empty(), ""};
+        if (f.kept) {
+          f.reason = "its tension variations are kept in " + join(kept_in);
+          kept_series[k] += t;
+          G.value += t;
+        } else if (kept_in.empty()) {
+          f.reason = "its tension variations are dropped in " + join(dropped_in);
+        } else {
+          f.reason = "dropped: its tension variations are kept in " + join(kept_in) + " but dropped in " +
+                     join(dropped_in);
+          std::ostringstream msg;
+          msg << "u_F' term " << t << ": tension variation kept in " << join(kept_in) << ", dropped in "
+              << join(dropped_in);
+          out.foreshortening_mismatch.push_back(msg.str());
+        }
+        G.fates.push_back(std::move(f));
+      }
+    }
+    G.by_source[Source::tension] = G.value;
+    const Series Gt = B.dt(kept_series), Gtt = B.dt(Gt);
+    auto rate_density = [&](const std::string& name, const std::string& latex, const Series& s) {
+      Density d = make_density(name, latex, Equation::axial);
+      for (int k = 0; k <= s.max_degree(); ++k)
+        for (const ex& t : terms_of(s[k])) {
+          d.fates.push_back(TermFate{t, order_at(k), Source::tension, field_degree(t), true,
+                                     "time derivative of the kept u_F'"});
+          d.value += t;
+        }
+      d.by_source[Source::tension] = d.value;
+      return d;
+    };
+    out.foreshortening.push_back(std::move(G));
+    out.foreshortening.push_back(rate_density("uF_xt", "\\dot u_F'", Gt));
+    out.foreshortening.push_back(rate_density("uF_xtt", "\\ddot u_F'", Gtt));
   }
 
   // (D.7) hub loads. Inertial and aerodynamic parts are ordered separately so that rules can tell them apart.

@@ -40,6 +40,13 @@ struct Derivation {
   int lagrangian_degree = 0;          // highest delta power carried through the energies
   std::vector<Density> residual;      // coefficients of delta v, v', v'', w, w', w'', phi, phi'
   Density axial;                      // p_u: axial load density (N(x) = int_x^1 p_u)
+  /// The foreshortening integrand and its rates: uF_x = G (u_F(x) = int_e^x G), uF_xt, uF_xtt. G is the
+  /// axial shortening per length of the elastic axis that inextensibility implies (the factor of N in the
+  /// tension energy), kept term by term exactly where its tension variations N dG/da are kept (D.5c).
+  std::vector<Density> foreshortening;
+  /// Terms of G whose tension variations are kept in some residuals and dropped in others (the scheme makes
+  /// u_F inconsistent with the tension terms); empty for a consistent scheme.
+  std::vector<std::string> foreshortening_mismatch;
   std::vector<Density> hub;           // root loads on the hub, rotating frame: Fx, Fy, Fz, Mx, My, Mz
 };
 

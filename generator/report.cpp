@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <set>
 
 #include "emit/cpp_emitter.hpp"
@@ -57,6 +58,7 @@ std::string order_table(const Derivation& d) {
   std::vector<const Density*> all;
   for (const auto& r : d.residual) all.push_back(&r);
   all.push_back(&d.axial);
+  if (!d.foreshortening.empty()) all.push_back(&d.foreshortening.front());
   for (const auto& h : d.hub) all.push_back(&h);
   std::vector<Order> cols;
   for (const Density* den : all)
@@ -134,8 +136,12 @@ std::string equations_markdown(const Scheme& scheme, const Derivation& d, const 
       std::size_t hits = 0;
       const std::string tag = "rule at line " + std::to_string(r.line);
       auto scan = [&](const Density& den) {
-        for (const auto& f : den.fates)
-          if (f.reason.find(tag) != std::string::npos) ++hits;
+        for (const auto& f : den.fates) {
+          const std::size_t at = f.reason.find(tag);  // "line 4" must not count the hits of "line 42"
+          if (at == std::string::npos) continue;
+          const std::size_t end = at + tag.size();
+          if (end == f.reason.size() || !std::isdigit(static_cast<unsigned char>(f.reason[end]))) ++hits;
+        }
       };
       for (const auto& den : d.residual) scan(den);
       scan(d.axial);
@@ -174,8 +180,14 @@ std::string equations_markdown(const Scheme& scheme, const Derivation& d, const 
     }
   };
   for (const auto& den : d.residual) write_density(den);
-  md += "\n## 5. Axial load density\n";
+  md += "\n## 5. Axial load density and foreshortening\n";
   write_density(d.axial);
+  if (!d.foreshortening.empty()) {
+    md += "\nThe foreshortening $u_F(x) = \\int_e^x u_F'\\,d\\xi$ (and its rates, the exact time derivatives) "
+          "carries the terms of the tension factor whose variations the residuals keep:\n";
+    write_density(d.foreshortening.front());
+    for (const auto& m : d.foreshortening_mismatch) md += "\n- inconsistent: " + m + "\n";
+  }
   md += "\n## 6. Hub-load densities (blade on hub, rotating frame, about the hub center)\n";
   for (const auto& den : d.hub) write_density(den);
   return md;

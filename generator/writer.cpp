@@ -66,6 +66,12 @@ GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const C
     for (const auto& r : d.residual) b.rows.push_back(&r);
     blocks.push_back(b);
     blocks.push_back(Block{"axial", "axial load density p_u (the runtime integrates N(x) = int_x^1 p_u)", {&d.axial}});
+    Block f{"foreshortening",
+            "foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise "
+            "uF_t, uF_tt)",
+            {}};
+    for (const auto& r : d.foreshortening) f.rows.push_back(&r);
+    blocks.push_back(f);
     Block h{"hub", "root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz", {}};
     for (const auto& r : d.hub) h.rows.push_back(&r);
     blocks.push_back(h);
@@ -82,7 +88,7 @@ GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const C
                                        to_string(scheme.truncation.at(Equation::axial)),
                                        to_string(scheme.truncation.at(Equation::hub))));
   cpp += "#include \"" + scheme.name + "/blade_equations.hpp\"\n\n#include <cmath>\n\n";
-  cpp += "static_assert(rotor::gen::kInterfaceVersion == 1, \"generated code is stale: regenerate\");\n\n";
+  cpp += "static_assert(rotor::gen::kInterfaceVersion == 2, \"generated code is stale: regenerate\");\n\n";
   cpp += "namespace " + ns + " {\n\n";
 
   const std::vector<std::string> groups = tangent_group_names();
@@ -96,7 +102,8 @@ GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const C
     for (const Density* r : b.rows) value.outputs.push_back({r->name, r->value});
     hpp += fmt::format("inline constexpr std::size_t k{}Rows = {};\n", b.name == "residual" ? "Residual"
                                                                        : b.name == "axial"  ? "Axial"
-                                                                                            : "Hub",
+                                                                       : b.name == "hub"    ? "Hub"
+                                                                                            : "Foreshortening",
                        b.rows.size());
     hpp += emit::emit_declaration(value) + "\n";
     emit::EmitStats st;

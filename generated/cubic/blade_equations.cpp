@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-static_assert(rotor::gen::kInterfaceVersion == 1, "generated code is stale: regenerate");
+static_assert(rotor::gen::kInterfaceVersion == 2, "generated code is stale: regenerate");
 
 namespace rotor::gen::cubic {
 
@@ -102,7 +102,7 @@ void residual(const StationArgs& a, double* out) noexcept {
   out[7] = GJ*phi_x + GJ*v_xx*w_x + N*t25*phi_x + N*t25*theta_x + N*t25*v_xx*w_x;  // R_phi_x
 }
 
-/// d(residual)/d(mass): 8x5 row-major.
+/// d(residual)/d(mass): 8x8 row-major.
 void residual_mass(const StationArgs& a, double* out) noexcept {
   // operations: 126 (adds 27, muls 97, divs 0, calls 2)
   // inputs
@@ -139,47 +139,71 @@ void residual_mass(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = m;  // d R_v / d v_tt
   out[1] = t4;  // d R_v / d v_xtt
-  out[2] = 0.0;  // d R_v / d w_tt
-  out[3] = t5;  // d R_v / d w_xtt
-  out[4] = t7;  // d R_v / d phi_tt
-  out[5] = t4;  // d R_v_x / d v_tt
-  out[6] = 2.0*t9 - 2.0*t11 + t12 + t14 - t15;  // d R_v_x / d v_xtt
-  out[7] = 0.0;  // d R_v_x / d w_tt
-  out[8] = t16;  // d R_v_x / d w_xtt
-  out[9] = t17;  // d R_v_x / d phi_tt
-  out[10] = 0.0;  // d R_v_xx / d v_tt
-  out[11] = 0.0;  // d R_v_xx / d v_xtt
-  out[12] = 0.0;  // d R_v_xx / d w_tt
-  out[13] = 0.0;  // d R_v_xx / d w_xtt
-  out[14] = 0.0;  // d R_v_xx / d phi_tt
-  out[15] = 0.0;  // d R_w / d v_tt
-  out[16] = 0.0;  // d R_w / d v_xtt
-  out[17] = m;  // d R_w / d w_tt
-  out[18] = t18;  // d R_w / d w_xtt
-  out[19] = t19;  // d R_w / d phi_tt
-  out[20] = t5;  // d R_w_x / d v_tt
-  out[21] = t16;  // d R_w_x / d v_xtt
-  out[22] = t18;  // d R_w_x / d w_tt
-  out[23] = -2.0*t9 + 2.0*t11 + t20 - t14 + t15;  // d R_w_x / d w_xtt
-  out[24] = 0.0;  // d R_w_x / d phi_tt
-  out[25] = 0.0;  // d R_w_xx / d v_tt
-  out[26] = 0.0;  // d R_w_xx / d v_xtt
-  out[27] = 0.0;  // d R_w_xx / d w_tt
-  out[28] = 0.0;  // d R_w_xx / d w_xtt
-  out[29] = 0.0;  // d R_w_xx / d phi_tt
-  out[30] = t7;  // d R_phi / d v_tt
-  out[31] = t17;  // d R_phi / d v_xtt
-  out[32] = t19;  // d R_phi / d w_tt
-  out[33] = 0.0;  // d R_phi / d w_xtt
-  out[34] = t20 + t12;  // d R_phi / d phi_tt
-  out[35] = 0.0;  // d R_phi_x / d v_tt
-  out[36] = 0.0;  // d R_phi_x / d v_xtt
-  out[37] = 0.0;  // d R_phi_x / d w_tt
-  out[38] = 0.0;  // d R_phi_x / d w_xtt
-  out[39] = 0.0;  // d R_phi_x / d phi_tt
+  out[2] = 0.0;  // d R_v / d v_xxtt
+  out[3] = 0.0;  // d R_v / d w_tt
+  out[4] = t5;  // d R_v / d w_xtt
+  out[5] = 0.0;  // d R_v / d w_xxtt
+  out[6] = t7;  // d R_v / d phi_tt
+  out[7] = 0.0;  // d R_v / d phi_xtt
+  out[8] = t4;  // d R_v_x / d v_tt
+  out[9] = 2.0*t9 - 2.0*t11 + t12 + t14 - t15;  // d R_v_x / d v_xtt
+  out[10] = 0.0;  // d R_v_x / d v_xxtt
+  out[11] = 0.0;  // d R_v_x / d w_tt
+  out[12] = t16;  // d R_v_x / d w_xtt
+  out[13] = 0.0;  // d R_v_x / d w_xxtt
+  out[14] = t17;  // d R_v_x / d phi_tt
+  out[15] = 0.0;  // d R_v_x / d phi_xtt
+  out[16] = 0.0;  // d R_v_xx / d v_tt
+  out[17] = 0.0;  // d R_v_xx / d v_xtt
+  out[18] = 0.0;  // d R_v_xx / d v_xxtt
+  out[19] = 0.0;  // d R_v_xx / d w_tt
+  out[20] = 0.0;  // d R_v_xx / d w_xtt
+  out[21] = 0.0;  // d R_v_xx / d w_xxtt
+  out[22] = 0.0;  // d R_v_xx / d phi_tt
+  out[23] = 0.0;  // d R_v_xx / d phi_xtt
+  out[24] = 0.0;  // d R_w / d v_tt
+  out[25] = 0.0;  // d R_w / d v_xtt
+  out[26] = 0.0;  // d R_w / d v_xxtt
+  out[27] = m;  // d R_w / d w_tt
+  out[28] = t18;  // d R_w / d w_xtt
+  out[29] = 0.0;  // d R_w / d w_xxtt
+  out[30] = t19;  // d R_w / d phi_tt
+  out[31] = 0.0;  // d R_w / d phi_xtt
+  out[32] = t5;  // d R_w_x / d v_tt
+  out[33] = t16;  // d R_w_x / d v_xtt
+  out[34] = 0.0;  // d R_w_x / d v_xxtt
+  out[35] = t18;  // d R_w_x / d w_tt
+  out[36] = -2.0*t9 + 2.0*t11 + t20 - t14 + t15;  // d R_w_x / d w_xtt
+  out[37] = 0.0;  // d R_w_x / d w_xxtt
+  out[38] = 0.0;  // d R_w_x / d phi_tt
+  out[39] = 0.0;  // d R_w_x / d phi_xtt
+  out[40] = 0.0;  // d R_w_xx / d v_tt
+  out[41] = 0.0;  // d R_w_xx / d v_xtt
+  out[42] = 0.0;  // d R_w_xx / d v_xxtt
+  out[43] = 0.0;  // d R_w_xx / d w_tt
+  out[44] = 0.0;  // d R_w_xx / d w_xtt
+  out[45] = 0.0;  // d R_w_xx / d w_xxtt
+  out[46] = 0.0;  // d R_w_xx / d phi_tt
+  out[47] = 0.0;  // d R_w_xx / d phi_xtt
+  out[48] = t7;  // d R_phi / d v_tt
+  out[49] = t17;  // d R_phi / d v_xtt
+  out[50] = 0.0;  // d R_phi / d v_xxtt
+  out[51] = t19;  // d R_phi / d w_tt
+  out[52] = 0.0;  // d R_phi / d w_xtt
+  out[53] = 0.0;  // d R_phi / d w_xxtt
+  out[54] = t20 + t12;  // d R_phi / d phi_tt
+  out[55] = 0.0;  // d R_phi / d phi_xtt
+  out[56] = 0.0;  // d R_phi_x / d v_tt
+  out[57] = 0.0;  // d R_phi_x / d v_xtt
+  out[58] = 0.0;  // d R_phi_x / d v_xxtt
+  out[59] = 0.0;  // d R_phi_x / d w_tt
+  out[60] = 0.0;  // d R_phi_x / d w_xtt
+  out[61] = 0.0;  // d R_phi_x / d w_xxtt
+  out[62] = 0.0;  // d R_phi_x / d phi_tt
+  out[63] = 0.0;  // d R_phi_x / d phi_xtt
 }
 
-/// d(residual)/d(damping): 8x5 row-major.
+/// d(residual)/d(damping): 8x8 row-major.
 void residual_damping(const StationArgs& a, double* out) noexcept {
   // operations: 2851 (adds 499, muls 2349, divs 1, calls 2)
   // inputs
@@ -363,44 +387,68 @@ void residual_damping(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta + (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x + (1.0/6.0)*lambda*lock*phi*rev + (1.0/6.0)*lambda*lock*rev*theta + (1.0/6.0)*lock*phi*rev*w_t + (1.0/6.0)*lock*precone*rev*theta*v + (1.0/6.0)*lock*rev*theta*v*w_x + (1.0/6.0)*lock*rev*theta*w_t + (1.0/6.0)*t2 + (1.0/3.0)*t3 - (1.0/3.0)*t4 + (1.0/3.0)*t5 + (1.0/3.0)*t6 + (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t1 - (1.0/12.0)*t8 - (1.0/12.0)*chord*lock*phi_t*rev*theta*t7 - (1.0/12.0)*chord*lock*precone*rev*theta*t7 - (1.0/12.0)*chord*lock*rev*theta*theta_t*t7 - (1.0/12.0)*chord*lock*rev*theta*w_x*t7 - (1.0/6.0)*lock*phi*rev*theta*theta_t*x_A*t1 + (1.0/6.0)*t9 + (1.0/6.0)*lock*phi_t*rev*theta*x_A*t7 + (1.0/6.0)*lock*precone*rev*theta*x_A*t7 + (1.0/6.0)*lock*rev*theta*theta_t*x_A*t7 + (1.0/6.0)*lock*rev*theta*w_x*x_A*t7;  // d R_v / d v_t
   out[1] = (-1.0/12.0)*chord*lock*rev*theta*w_x*x*t7 + 2.0*e_g*m*phi*theta_t*v_x*t7 + 2.0*t10 + 2.0*e_g*m*phi*v_xt*t1 - 2.0*t11 + 2.0*t12 + 2.0*e_g*m*phi_t*v_x*t1 - 2.0*t13 + 2.0*e_g*m*theta_t*v_x*t1 - 2.0*t14 - 2.0*e_g*m*v_xt*t7 - 2.0*t15 + t17 - 2.0*t18 + (1.0/6.0)*t19;  // d R_v / d v_xt
-  out[2] = (-1.0/3.0)*t20 + (1.0/6.0)*t21 - (1.0/3.0)*t22 - (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/6.0)*t25 + (1.0/6.0)*t26 + (1.0/6.0)*t27 - (1.0/6.0)*t28 - (1.0/3.0)*t29 - (1.0/6.0)*t30 + (1.0/6.0)*t31 + (1.0/6.0)*t32 + (1.0/6.0)*t33 - (1.0/3.0)*t34 + (1.0/6.0)*t35 - (1.0/3.0)*t36 - 2.0*t37 + (1.0/12.0)*t38 - (1.0/12.0)*t39 + (1.0/12.0)*t40 + (1.0/6.0)*t41 + (1.0/12.0)*t42 + (1.0/6.0)*t43 + (1.0/12.0)*t44 + (1.0/12.0)*t45 + (1.0/6.0)*t46 + (1.0/6.0)*t47 - (1.0/6.0)*t48 + (1.0/6.0)*t49 - (1.0/6.0)*t50 - (1.0/3.0)*t51 - (1.0/6.0)*t52 - (1.0/3.0)*t53 - (1.0/6.0)*t54 - (1.0/6.0)*t55 - (1.0/12.0)*t57 - (1.0/6.0)*t59 - (1.0/12.0)*t61 - (1.0/3.0)*t62 - (1.0/3.0)*t63;  // d R_v / d w_t
-  out[3] = 2.0*e_g*m*phi*theta_t*v_x*t1 - 2.0*e_g*m*phi*v_xt*t7 - 2.0*t64 - 2.0*e_g*m*phi_t*v_x*t7 - 2.0*e_g*m*theta_t*v_x*t7 - 2.0*e_g*m*v_xt*t1 + t65 - 2.0*t66;  // d R_v / d w_xt
-  out[4] = (1.0/3.0)*t67 + (1.0/6.0)*cd0*chord*t0*lock*rev*x*t1 - (1.0/3.0)*t68 + (1.0/12.0)*chord*lambda*lock*rev*theta*t1 + (1.0/6.0)*chord*lambda*lock*rev*t7 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t7 + (1.0/12.0)*chord*lock*phi*rev*theta*x*t1 - (1.0/12.0)*chord*lock*phi*rev*x*t7 + (1.0/3.0)*t69 - (1.0/12.0)*chord*lock*rev*theta*v_t*t7 + (1.0/12.0)*chord*lock*rev*theta*w_t*t1 - (1.0/12.0)*chord*lock*rev*theta*x*t7 + (1.0/6.0)*chord*lock*rev*w_t*t7 + 2.0*e_g*m*phi*phi_t*t1 + 2.0*t70 + 2.0*e_g*m*phi*theta_t*t1 + 2.0*t71 + 2.0*t72 - 2.0*e_g*m*phi_t*t7 - 2.0*t73 + 2.0*e_g*m*theta_t*v_x*w_x*t1 + e_g*m*t16*theta_t*t7 + e_g*m*theta_t*t58*t7 - 2.0*e_g*m*theta_t*t7 + 2.0*e_g*m*v_x*v_xt*t1 - 2.0*e_g*m*v_x*w_xt*t7 + 2.0*t74 - 2.0*e_g*m*v_xt*w_x*t7 - 2.0*t75 - (1.0/6.0)*t76 - (1.0/3.0)*t77 + (1.0/6.0)*t78 - (1.0/6.0)*t79 + (1.0/6.0)*t80 - (1.0/12.0)*t81*lock*rev*theta*theta_t*t7*t1 - (1.0/3.0)*t83 + (1.0/6.0)*t84 - (1.0/6.0)*t85 + (1.0/6.0)*t86 - (1.0/12.0)*t81*lock*rev*theta_t - (1.0/3.0)*t87 - (1.0/3.0)*t88 - (1.0/3.0)*t90 + (1.0/12.0)*t81*lock*rev*theta_t*t89 + (1.0/3.0)*t91;  // d R_v / d phi_t
-  out[5] = -2.0*t12 - t17 + 2.0*t18 - (1.0/3.0)*t19;  // d R_v_x / d v_t
-  out[6] = 2.0*t93 - 2.0*t95 + 2.0*t96 - 2.0*t97 + 2.0*t98 - 2.0*t99 - 4.0*t100 + 4.0*t101;  // d R_v_x / d v_xt
-  out[7] = (-1.0/6.0)*t102 + (1.0/6.0)*t103;  // d R_v_x / d w_t
-  out[8] = 4.0*t104 - 4.0*t105 + 2.0*t94*m*phi_t + 2.0*t94*m*theta_t + 2.0*t106 - 2.0*t107 + 2.0*t108 - 2.0*t109;  // d R_v_x / d w_xt
-  out[9] = 2.0*t110 - 2.0*t111 + 2.0*t112 - 2.0*t113 + 2.0*t94*m*w_xt + 2.0*t114 - 2.0*t115 - 4.0*t116 + 4.0*t117 + 2.0*t118 - 2.0*t119;  // d R_v_x / d phi_t
-  out[10] = 0.0;  // d R_v_xx / d v_t
-  out[11] = 0.0;  // d R_v_xx / d v_xt
-  out[12] = 0.0;  // d R_v_xx / d w_t
-  out[13] = 0.0;  // d R_v_xx / d w_xt
-  out[14] = 0.0;  // d R_v_xx / d phi_t
-  out[15] = (1.0/6.0)*t20 - (1.0/3.0)*t21 + (1.0/6.0)*t22 + (1.0/6.0)*t23 - (1.0/3.0)*t24 - (1.0/3.0)*t25 - (1.0/3.0)*t26 - (1.0/3.0)*t27 + (1.0/3.0)*t28 + (1.0/6.0)*t29 + (1.0/3.0)*t30 - (1.0/3.0)*t31 - (1.0/3.0)*t32 - (1.0/3.0)*t33 + (1.0/6.0)*t34 - (1.0/3.0)*t35 + (1.0/6.0)*t36 + 2.0*t37 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*t7 + (1.0/6.0)*cd0*lambda*t0*lock*rev + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x_A*t7 + (1.0/6.0)*cd0*t0*lock*rev*w_t - (1.0/6.0)*t38 - (1.0/12.0)*t39 - (1.0/6.0)*t40 - (1.0/12.0)*t41 - (1.0/6.0)*t42 - (1.0/12.0)*t43 - (1.0/6.0)*t44 - (1.0/6.0)*t45 - (1.0/12.0)*t46 - (1.0/12.0)*t47 + (1.0/3.0)*t48 + (1.0/6.0)*t49 + (1.0/3.0)*t50 + (1.0/6.0)*t51 + (1.0/3.0)*t52 + (1.0/6.0)*t53 + (1.0/3.0)*t54 + (1.0/3.0)*t55 + (1.0/6.0)*t57 + (1.0/3.0)*t59 + (1.0/6.0)*t61 + (1.0/6.0)*t62 + (1.0/6.0)*t63;  // d R_w / d v_t
-  out[16] = (-1.0/6.0)*chord*lock*rev*theta*w_x*x*t1 - (1.0/12.0)*chord*lock*rev*w_x*x*t7 + (1.0/3.0)*t102 + (1.0/6.0)*t103;  // d R_w / d v_xt
-  out[17] = (1.0/6.0)*cos_psi*lock*mu*rev*v_x + (1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*precone*rev*w - (1.0/6.0)*lock*rev*u_F + (1.0/6.0)*lock*rev*v*v_x + (1.0/6.0)*lock*rev*v_t + (1.0/6.0)*lock*rev*x + (1.0/12.0)*t2 + (1.0/6.0)*t3 - (1.0/6.0)*t4 + (1.0/6.0)*t5 + (1.0/6.0)*t6 + (1.0/12.0)*t8 + (1.0/12.0)*chord*lock*phi_t*rev*t1 + (1.0/12.0)*chord*lock*precone*rev*t1 + (1.0/12.0)*chord*lock*rev*theta_t*t1 + (1.0/12.0)*chord*lock*rev*w_x*t1 - (1.0/6.0)*t9 - (1.0/6.0)*lock*phi_t*rev*x_A*t1 - (1.0/6.0)*lock*precone*rev*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*x_A*t1 - (1.0/6.0)*lock*rev*w_x*x_A*t1 - (1.0/12.0)*lock*t56*rev*x - (1.0/12.0)*lock*rev*t58*x - (1.0/6.0)*lock*rev*t60*x;  // d R_w / d w_t
-  out[18] = 2.0*t10 - 2.0*t11 - 2.0*t13 - 2.0*t14 - 2.0*t15;  // d R_w / d w_xt
-  out[19] = (-1.0/12.0)*cd0*chord*t0*lock*rev*x*t7 + (1.0/6.0)*t120 + (1.0/12.0)*chord*lambda*lock*rev*t1 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*t7 - (1.0/6.0)*chord*lock*phi*rev*theta*x*t7 - (1.0/12.0)*chord*lock*phi*rev*x*t1 - (1.0/6.0)*chord*lock*rev*theta*v_t*t1 - (1.0/6.0)*chord*lock*rev*theta*x*t1 + (1.0/3.0)*t121 - (1.0/12.0)*chord*lock*rev*v_t*t7 + (1.0/12.0)*chord*lock*rev*w_t*t1 - (1.0/12.0)*chord*lock*rev*x*t7 - 2.0*e_g*m*phi*phi_t*t7 - 2.0*t122 - 2.0*e_g*m*phi*theta_t*t7 - 2.0*e_g*m*phi_t*t1 - 2.0*t123 + e_g*m*t16*theta_t*t1 + e_g*m*theta_t*t60*t1 - 2.0*e_g*m*theta_t*t1 - 2.0*e_g*m*w_x*w_xt*t7 - (1.0/6.0)*t124 + (1.0/3.0)*t125 + (1.0/6.0)*t126 + (1.0/3.0)*t127 + (1.0/6.0)*t128 + (1.0/3.0)*t129 + (1.0/3.0)*t130 - (1.0/12.0)*t81*lock*rev*theta_t*t7*t1 - (1.0/3.0)*t131 + (1.0/6.0)*t132 - (1.0/6.0)*t133 + (1.0/6.0)*t134 + (1.0/3.0)*t135 - (1.0/12.0)*t81*lock*rev*theta*theta_t*t89 - (1.0/3.0)*t136;  // d R_w / d phi_t
-  out[20] = 2.0*t64 - t65 + 2.0*t66;  // d R_w_x / d v_t
-  out[21] = 4.0*t104 - 4.0*t105 - 2.0*t92*m*phi_t - 2.0*t92*m*theta_t + 2.0*t106 - 2.0*t107 + 2.0*t108 - 2.0*t109;  // d R_w_x / d v_xt
-  out[22] = 0.0;  // d R_w_x / d w_t
-  out[23] = -2.0*t93 + 2.0*t95 - 2.0*t96 + 2.0*t97 - 2.0*t98 + 2.0*t99 + 4.0*t100 - 4.0*t101;  // d R_w_x / d w_xt
-  out[24] = 4.0*t137 - 4.0*t138 - 2.0*t139 - 2.0*t140 + 2.0*t141 - 2.0*t142 + 2.0*t143 - 2.0*t144 + 2.0*t145 - 2.0*t146;  // d R_w_x / d phi_t
-  out[25] = 0.0;  // d R_w_xx / d v_t
-  out[26] = 0.0;  // d R_w_xx / d v_xt
-  out[27] = 0.0;  // d R_w_xx / d w_t
-  out[28] = 0.0;  // d R_w_xx / d w_xt
-  out[29] = 0.0;  // d R_w_xx / d phi_t
-  out[30] = (-1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x_A - (1.0/12.0)*chord*lock*phi_t*rev*x_A - (1.0/12.0)*chord*lock*precone*rev*x_A - (1.0/12.0)*t67 - (1.0/12.0)*chord*lock*rev*w_x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A + (1.0/6.0)*cd0*lambda*t0*lock*rev*x_A*t7 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t1 - (1.0/3.0)*cd0*t0*lock*phi*rev*x*x_A*t7 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t82 - (1.0/3.0)*cd0*t0*lock*rev*v_t*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x_A*t7 - (1.0/3.0)*t68 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t7*t1 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t7*t1 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t7*t1 - (1.0/12.0)*t69 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t7*t1 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*precone*rev*x_A*t7 - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t7 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x_A*t7 - 2.0*t70 - 2.0*t71 - 2.0*t72 + 2.0*t73 - 2.0*t74 + 2.0*t75 - (1.0/6.0)*lambda*lock*phi*rev*theta*x_A*t7 - (1.0/3.0)*lambda*lock*phi*rev*x_A*t1 - (1.0/6.0)*t76 + (1.0/6.0)*t77 + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t1 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t7 - (1.0/3.0)*t78 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t82 + (1.0/3.0)*lock*phi*rev*theta*v_t*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*w_t*x_A*t7 + (1.0/3.0)*t79 - (1.0/6.0)*lock*phi*rev*theta_t*t82*t7*t1 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t7 - (1.0/3.0)*lock*phi*rev*w_t*x_A*t1 - (1.0/3.0)*t80 + (1.0/6.0)*lock*phi_t*rev*theta*t82*t7*t1 + (1.0/6.0)*lock*phi_t*rev*t82 - (1.0/6.0)*lock*precone*rev*theta*v*x_A*t1 + (1.0/3.0)*lock*precone*rev*theta*w*x_A*t7 + (1.0/6.0)*lock*precone*rev*theta*t82*t7*t1 + (1.0/6.0)*lock*precone*rev*v*x_A*t7 + (1.0/6.0)*lock*precone*rev*t82 + (1.0/6.0)*t83 + (1.0/3.0)*lock*rev*theta*u_F*x_A*t7 - (1.0/3.0)*lock*rev*theta*v*v_x*x_A*t7 - (1.0/6.0)*lock*rev*theta*v*w_x*x_A*t1 - (1.0/3.0)*t84 + (1.0/3.0)*lock*rev*theta*v_x*w_x*x*x_A*t1 - (1.0/6.0)*t85 + (1.0/6.0)*lock*rev*theta*w_x*t82*t7*t1 + (1.0/6.0)*lock*t16*rev*theta*x*x_A*t7 + (1.0/6.0)*lock*t56*rev*theta*x*x_A*t7 + (1.0/3.0)*lock*rev*theta*t58*x*x_A*t7 - (1.0/3.0)*t86 + (1.0/6.0)*t87 + (1.0/6.0)*lock*rev*v*w_x*x_A*t7 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t7 + (1.0/6.0)*t88 + (1.0/6.0)*lock*rev*w_x*t82 + (1.0/3.0)*lock*t16*rev*x*x_A*t1 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t89 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t82*t89 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t89 + (1.0/12.0)*chord*lock*phi_t*rev*x_A*t89 + (1.0/12.0)*chord*lock*precone*rev*x_A*t89 + (1.0/12.0)*t90 + (1.0/12.0)*chord*lock*rev*w_x*x_A*t89 - (1.0/3.0)*lock*phi*rev*theta*theta_t*t82*t89 - (1.0/6.0)*lock*phi_t*rev*t82*t89 - (1.0/6.0)*lock*precone*rev*t82*t89 - (1.0/6.0)*t91 - (1.0/6.0)*lock*rev*w_x*t82*t89;  // d R_phi / d v_t
-  out[31] = (-1.0/12.0)*chord*lock*rev*w_x*x*x_A - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A*t7*t1 + (1.0/6.0)*lock*rev*theta*w_x*x*t82*t7*t1 + (1.0/6.0)*lock*rev*w_x*x*t82 - 2.0*t110 + 2.0*t111 - 2.0*t112 + 2.0*t113 + 2.0*t92*m*w_xt - 2.0*t114 + 2.0*t115 + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t89 - (1.0/6.0)*lock*rev*w_x*x*t82*t89 + 4.0*t116 - 4.0*t117 - 2.0*t118 + 2.0*t119;  // d R_phi / d v_xt
-  out[32] = (-1.0/12.0)*chord*lock*phi*rev*theta_t*x_A + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t7*t1 + (1.0/6.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t7 - (1.0/6.0)*cd0*t0*lock*phi*rev*x*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*theta_t*t82*t7*t1 + (1.0/6.0)*cd0*t0*lock*rev*v_t*x_A*t7 + (1.0/6.0)*t120 - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t7*t1 - (1.0/12.0)*chord*lock*phi_t*rev*x_A*t7*t1 - (1.0/12.0)*chord*lock*precone*rev*x_A*t7*t1 - (1.0/12.0)*t121 - (1.0/12.0)*chord*lock*rev*w_x*x_A*t7*t1 + (1.0/3.0)*cos_psi*lock*mu*precone*rev*x_A*t1 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*v_x*x_A*t7 + (1.0/3.0)*cos_psi*lock*mu*rev*w_x*x_A*t1 + 2.0*t122 + 2.0*t123 + (1.0/3.0)*lambda*lock*phi*rev*x_A*t7 + (1.0/3.0)*t124 - (1.0/6.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t7 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t1 - (1.0/6.0)*t125 + (1.0/6.0)*t126 + (1.0/3.0)*lock*phi*rev*theta*theta_t*t82*t7*t1 - (1.0/6.0)*lock*phi*rev*theta*v_t*x_A*t7 - (1.0/6.0)*t127 + (1.0/6.0)*lock*phi*rev*theta_t*t82 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t1 + (1.0/3.0)*lock*phi*rev*w_t*x_A*t7 - (1.0/3.0)*t128 + (1.0/6.0)*lock*phi_t*rev*t82*t7*t1 + (1.0/6.0)*lock*precone*rev*theta*w*x_A*t1 + (1.0/3.0)*lock*precone*rev*v*x_A*t1 - (1.0/6.0)*lock*precone*rev*w*x_A*t7 + (1.0/6.0)*lock*precone*rev*t82*t7*t1 + (1.0/6.0)*lock*rev*theta*u_F*x_A*t1 - (1.0/6.0)*lock*rev*theta*v*v_x*x_A*t1 - (1.0/6.0)*t129 + (1.0/12.0)*lock*t16*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*t56*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t58*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t60*x*x_A*t1 - (1.0/6.0)*t130 + (1.0/6.0)*t131 - (1.0/6.0)*lock*rev*u_F*x_A*t7 + (1.0/6.0)*lock*rev*v*v_x*x_A*t7 + (1.0/3.0)*lock*rev*v*w_x*x_A*t1 + (1.0/6.0)*t132 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t1 + (1.0/3.0)*t133 + (1.0/6.0)*lock*rev*w_x*t82*t7*t1 - (1.0/4.0)*lock*t16*rev*x*x_A*t7 - (1.0/12.0)*lock*t56*rev*x*x_A*t7 - (1.0/12.0)*lock*rev*t58*x*x_A*t7 - (1.0/12.0)*lock*rev*t60*x*x_A*t7 + (1.0/6.0)*t134 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t89 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t89 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t89 - (1.0/12.0)*t135 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t89 - (1.0/6.0)*lock*phi*rev*theta_t*t82*t89 + (1.0/6.0)*lock*phi_t*rev*theta*t82*t89 + (1.0/6.0)*lock*precone*rev*theta*t82*t89 + (1.0/6.0)*t136 + (1.0/6.0)*lock*rev*theta*w_x*t82*t89;  // d R_phi / d w_t
-  out[33] = -4.0*t137 + 4.0*t138 + 2.0*t139 + 2.0*t140 - 2.0*t141 + 2.0*t142 - 2.0*t143 + 2.0*t144 - 2.0*t145 + 2.0*t146;  // d R_phi / d w_xt
-  out[34] = (-1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A - (1.0/12.0)*chord*lock*phi*rev*theta*x*x_A - (1.0/12.0)*chord*lock*rev*v_t*x_A - (1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A + (1.0/6.0)*cd0*t0*lock*rev*x*t82 - (1.0/12.0)*chord*lambda*lock*rev*x_A*t7*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x_A*t7*t1 + (1.0/12.0)*chord*lock*phi*rev*x*x_A*t7*t1 - (1.0/12.0)*chord*lock*rev*theta*v_t*x_A*t7*t1 - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t7*t1 - (1.0/12.0)*chord*lock*rev*w_t*x_A*t7*t1 + (1.0/6.0)*lambda*lock*rev*t82*t7*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*t82*t7*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*t82 + (1.0/6.0)*lock*phi*rev*theta*x*t82 - (1.0/6.0)*lock*phi*rev*x*t82*t7*t1 + (1.0/6.0)*lock*rev*theta*v_t*t82*t7*t1 + (1.0/6.0)*lock*rev*theta*x*t82*t7*t1 + (1.0/6.0)*lock*rev*v_t*t82 + (1.0/6.0)*lock*rev*w_t*t82*t7*t1 + (1.0/6.0)*lock*rev*x*t82 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A*t89 + (1.0/6.0)*cd0*t0*lock*rev*x*t82*t89 - (1.0/12.0)*chord*lambda*lock*rev*theta*x_A*t89 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A*t89 + (1.0/6.0)*chord*lock*phi*rev*theta*x*x_A*t89 - (1.0/12.0)*chord*lock*rev*theta*w_t*x_A*t89 + (1.0/12.0)*chord*lock*rev*v_t*x_A*t89 + (1.0/12.0)*chord*lock*rev*x*x_A*t89 + (1.0/6.0)*lambda*lock*rev*theta*t82*t89 - (1.0/6.0)*lock*mu*rev*sin_psi*t82*t89 - (1.0/3.0)*lock*phi*rev*theta*x*t82*t89 + (1.0/6.0)*lock*rev*theta*w_t*t82*t89 - (1.0/6.0)*lock*rev*v_t*t82*t89 - (1.0/6.0)*lock*rev*x*t82*t89;  // d R_phi / d phi_t
-  out[35] = 0.0;  // d R_phi_x / d v_t
-  out[36] = 0.0;  // d R_phi_x / d v_xt
-  out[37] = 0.0;  // d R_phi_x / d w_t
-  out[38] = 0.0;  // d R_phi_x / d w_xt
-  out[39] = 0.0;  // d R_phi_x / d phi_t
+  out[2] = 0.0;  // d R_v / d v_xxt
+  out[3] = (-1.0/3.0)*t20 + (1.0/6.0)*t21 - (1.0/3.0)*t22 - (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/6.0)*t25 + (1.0/6.0)*t26 + (1.0/6.0)*t27 - (1.0/6.0)*t28 - (1.0/3.0)*t29 - (1.0/6.0)*t30 + (1.0/6.0)*t31 + (1.0/6.0)*t32 + (1.0/6.0)*t33 - (1.0/3.0)*t34 + (1.0/6.0)*t35 - (1.0/3.0)*t36 - 2.0*t37 + (1.0/12.0)*t38 - (1.0/12.0)*t39 + (1.0/12.0)*t40 + (1.0/6.0)*t41 + (1.0/12.0)*t42 + (1.0/6.0)*t43 + (1.0/12.0)*t44 + (1.0/12.0)*t45 + (1.0/6.0)*t46 + (1.0/6.0)*t47 - (1.0/6.0)*t48 + (1.0/6.0)*t49 - (1.0/6.0)*t50 - (1.0/3.0)*t51 - (1.0/6.0)*t52 - (1.0/3.0)*t53 - (1.0/6.0)*t54 - (1.0/6.0)*t55 - (1.0/12.0)*t57 - (1.0/6.0)*t59 - (1.0/12.0)*t61 - (1.0/3.0)*t62 - (1.0/3.0)*t63;  // d R_v / d w_t
+  out[4] = 2.0*e_g*m*phi*theta_t*v_x*t1 - 2.0*e_g*m*phi*v_xt*t7 - 2.0*t64 - 2.0*e_g*m*phi_t*v_x*t7 - 2.0*e_g*m*theta_t*v_x*t7 - 2.0*e_g*m*v_xt*t1 + t65 - 2.0*t66;  // d R_v / d w_xt
+  out[5] = 0.0;  // d R_v / d w_xxt
+  out[6] = (1.0/3.0)*t67 + (1.0/6.0)*cd0*chord*t0*lock*rev*x*t1 - (1.0/3.0)*t68 + (1.0/12.0)*chord*lambda*lock*rev*theta*t1 + (1.0/6.0)*chord*lambda*lock*rev*t7 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t7 + (1.0/12.0)*chord*lock*phi*rev*theta*x*t1 - (1.0/12.0)*chord*lock*phi*rev*x*t7 + (1.0/3.0)*t69 - (1.0/12.0)*chord*lock*rev*theta*v_t*t7 + (1.0/12.0)*chord*lock*rev*theta*w_t*t1 - (1.0/12.0)*chord*lock*rev*theta*x*t7 + (1.0/6.0)*chord*lock*rev*w_t*t7 + 2.0*e_g*m*phi*phi_t*t1 + 2.0*t70 + 2.0*e_g*m*phi*theta_t*t1 + 2.0*t71 + 2.0*t72 - 2.0*e_g*m*phi_t*t7 - 2.0*t73 + 2.0*e_g*m*theta_t*v_x*w_x*t1 + e_g*m*t16*theta_t*t7 + e_g*m*theta_t*t58*t7 - 2.0*e_g*m*theta_t*t7 + 2.0*e_g*m*v_x*v_xt*t1 - 2.0*e_g*m*v_x*w_xt*t7 + 2.0*t74 - 2.0*e_g*m*v_xt*w_x*t7 - 2.0*t75 - (1.0/6.0)*t76 - (1.0/3.0)*t77 + (1.0/6.0)*t78 - (1.0/6.0)*t79 + (1.0/6.0)*t80 - (1.0/12.0)*t81*lock*rev*theta*theta_t*t7*t1 - (1.0/3.0)*t83 + (1.0/6.0)*t84 - (1.0/6.0)*t85 + (1.0/6.0)*t86 - (1.0/12.0)*t81*lock*rev*theta_t - (1.0/3.0)*t87 - (1.0/3.0)*t88 - (1.0/3.0)*t90 + (1.0/12.0)*t81*lock*rev*theta_t*t89 + (1.0/3.0)*t91;  // d R_v / d phi_t
+  out[7] = 0.0;  // d R_v / d phi_xt
+  out[8] = -2.0*t12 - t17 + 2.0*t18 - (1.0/3.0)*t19;  // d R_v_x / d v_t
+  out[9] = 2.0*t93 - 2.0*t95 + 2.0*t96 - 2.0*t97 + 2.0*t98 - 2.0*t99 - 4.0*t100 + 4.0*t101;  // d R_v_x / d v_xt
+  out[10] = 0.0;  // d R_v_x / d v_xxt
+  out[11] = (-1.0/6.0)*t102 + (1.0/6.0)*t103;  // d R_v_x / d w_t
+  out[12] = 4.0*t104 - 4.0*t105 + 2.0*t94*m*phi_t + 2.0*t94*m*theta_t + 2.0*t106 - 2.0*t107 + 2.0*t108 - 2.0*t109;  // d R_v_x / d w_xt
+  out[13] = 0.0;  // d R_v_x / d w_xxt
+  out[14] = 2.0*t110 - 2.0*t111 + 2.0*t112 - 2.0*t113 + 2.0*t94*m*w_xt + 2.0*t114 - 2.0*t115 - 4.0*t116 + 4.0*t117 + 2.0*t118 - 2.0*t119;  // d R_v_x / d phi_t
+  out[15] = 0.0;  // d R_v_x / d phi_xt
+  out[16] = 0.0;  // d R_v_xx / d v_t
+  out[17] = 0.0;  // d R_v_xx / d v_xt
+  out[18] = 0.0;  // d R_v_xx / d v_xxt
+  out[19] = 0.0;  // d R_v_xx / d w_t
+  out[20] = 0.0;  // d R_v_xx / d w_xt
+  out[21] = 0.0;  // d R_v_xx / d w_xxt
+  out[22] = 0.0;  // d R_v_xx / d phi_t
+  out[23] = 0.0;  // d R_v_xx / d phi_xt
+  out[24] = (1.0/6.0)*t20 - (1.0/3.0)*t21 + (1.0/6.0)*t22 + (1.0/6.0)*t23 - (1.0/3.0)*t24 - (1.0/3.0)*t25 - (1.0/3.0)*t26 - (1.0/3.0)*t27 + (1.0/3.0)*t28 + (1.0/6.0)*t29 + (1.0/3.0)*t30 - (1.0/3.0)*t31 - (1.0/3.0)*t32 - (1.0/3.0)*t33 + (1.0/6.0)*t34 - (1.0/3.0)*t35 + (1.0/6.0)*t36 + 2.0*t37 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*t7 + (1.0/6.0)*cd0*lambda*t0*lock*rev + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x_A*t7 + (1.0/6.0)*cd0*t0*lock*rev*w_t - (1.0/6.0)*t38 - (1.0/12.0)*t39 - (1.0/6.0)*t40 - (1.0/12.0)*t41 - (1.0/6.0)*t42 - (1.0/12.0)*t43 - (1.0/6.0)*t44 - (1.0/6.0)*t45 - (1.0/12.0)*t46 - (1.0/12.0)*t47 + (1.0/3.0)*t48 + (1.0/6.0)*t49 + (1.0/3.0)*t50 + (1.0/6.0)*t51 + (1.0/3.0)*t52 + (1.0/6.0)*t53 + (1.0/3.0)*t54 + (1.0/3.0)*t55 + (1.0/6.0)*t57 + (1.0/3.0)*t59 + (1.0/6.0)*t61 + (1.0/6.0)*t62 + (1.0/6.0)*t63;  // d R_w / d v_t
+  out[25] = (-1.0/6.0)*chord*lock*rev*theta*w_x*x*t1 - (1.0/12.0)*chord*lock*rev*w_x*x*t7 + (1.0/3.0)*t102 + (1.0/6.0)*t103;  // d R_w / d v_xt
+  out[26] = 0.0;  // d R_w / d v_xxt
+  out[27] = (1.0/6.0)*cos_psi*lock*mu*rev*v_x + (1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*precone*rev*w - (1.0/6.0)*lock*rev*u_F + (1.0/6.0)*lock*rev*v*v_x + (1.0/6.0)*lock*rev*v_t + (1.0/6.0)*lock*rev*x + (1.0/12.0)*t2 + (1.0/6.0)*t3 - (1.0/6.0)*t4 + (1.0/6.0)*t5 + (1.0/6.0)*t6 + (1.0/12.0)*t8 + (1.0/12.0)*chord*lock*phi_t*rev*t1 + (1.0/12.0)*chord*lock*precone*rev*t1 + (1.0/12.0)*chord*lock*rev*theta_t*t1 + (1.0/12.0)*chord*lock*rev*w_x*t1 - (1.0/6.0)*t9 - (1.0/6.0)*lock*phi_t*rev*x_A*t1 - (1.0/6.0)*lock*precone*rev*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*x_A*t1 - (1.0/6.0)*lock*rev*w_x*x_A*t1 - (1.0/12.0)*lock*t56*rev*x - (1.0/12.0)*lock*rev*t58*x - (1.0/6.0)*lock*rev*t60*x;  // d R_w / d w_t
+  out[28] = 2.0*t10 - 2.0*t11 - 2.0*t13 - 2.0*t14 - 2.0*t15;  // d R_w / d w_xt
+  out[29] = 0.0;  // d R_w / d w_xxt
+  out[30] = (-1.0/12.0)*cd0*chord*t0*lock*rev*x*t7 + (1.0/6.0)*t120 + (1.0/12.0)*chord*lambda*lock*rev*t1 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*t7 - (1.0/6.0)*chord*lock*phi*rev*theta*x*t7 - (1.0/12.0)*chord*lock*phi*rev*x*t1 - (1.0/6.0)*chord*lock*rev*theta*v_t*t1 - (1.0/6.0)*chord*lock*rev*theta*x*t1 + (1.0/3.0)*t121 - (1.0/12.0)*chord*lock*rev*v_t*t7 + (1.0/12.0)*chord*lock*rev*w_t*t1 - (1.0/12.0)*chord*lock*rev*x*t7 - 2.0*e_g*m*phi*phi_t*t7 - 2.0*t122 - 2.0*e_g*m*phi*theta_t*t7 - 2.0*e_g*m*phi_t*t1 - 2.0*t123 + e_g*m*t16*theta_t*t1 + e_g*m*theta_t*t60*t1 - 2.0*e_g*m*theta_t*t1 - 2.0*e_g*m*w_x*w_xt*t7 - (1.0/6.0)*t124 + (1.0/3.0)*t125 + (1.0/6.0)*t126 + (1.0/3.0)*t127 + (1.0/6.0)*t128 + (1.0/3.0)*t129 + (1.0/3.0)*t130 - (1.0/12.0)*t81*lock*rev*theta_t*t7*t1 - (1.0/3.0)*t131 + (1.0/6.0)*t132 - (1.0/6.0)*t133 + (1.0/6.0)*t134 + (1.0/3.0)*t135 - (1.0/12.0)*t81*lock*rev*theta*theta_t*t89 - (1.0/3.0)*t136;  // d R_w / d phi_t
+  out[31] = 0.0;  // d R_w / d phi_xt
+  out[32] = 2.0*t64 - t65 + 2.0*t66;  // d R_w_x / d v_t
+  out[33] = 4.0*t104 - 4.0*t105 - 2.0*t92*m*phi_t - 2.0*t92*m*theta_t + 2.0*t106 - 2.0*t107 + 2.0*t108 - 2.0*t109;  // d R_w_x / d v_xt
+  out[34] = 0.0;  // d R_w_x / d v_xxt
+  out[35] = 0.0;  // d R_w_x / d w_t
+  out[36] = -2.0*t93 + 2.0*t95 - 2.0*t96 + 2.0*t97 - 2.0*t98 + 2.0*t99 + 4.0*t100 - 4.0*t101;  // d R_w_x / d w_xt
+  out[37] = 0.0;  // d R_w_x / d w_xxt
+  out[38] = 4.0*t137 - 4.0*t138 - 2.0*t139 - 2.0*t140 + 2.0*t141 - 2.0*t142 + 2.0*t143 - 2.0*t144 + 2.0*t145 - 2.0*t146;  // d R_w_x / d phi_t
+  out[39] = 0.0;  // d R_w_x / d phi_xt
+  out[40] = 0.0;  // d R_w_xx / d v_t
+  out[41] = 0.0;  // d R_w_xx / d v_xt
+  out[42] = 0.0;  // d R_w_xx / d v_xxt
+  out[43] = 0.0;  // d R_w_xx / d w_t
+  out[44] = 0.0;  // d R_w_xx / d w_xt
+  out[45] = 0.0;  // d R_w_xx / d w_xxt
+  out[46] = 0.0;  // d R_w_xx / d phi_t
+  out[47] = 0.0;  // d R_w_xx / d phi_xt
+  out[48] = (-1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x_A - (1.0/12.0)*chord*lock*phi_t*rev*x_A - (1.0/12.0)*chord*lock*precone*rev*x_A - (1.0/12.0)*t67 - (1.0/12.0)*chord*lock*rev*w_x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A + (1.0/6.0)*cd0*lambda*t0*lock*rev*x_A*t7 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t1 - (1.0/3.0)*cd0*t0*lock*phi*rev*x*x_A*t7 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t82 - (1.0/3.0)*cd0*t0*lock*rev*v_t*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x_A*t7 - (1.0/3.0)*t68 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t7*t1 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t7*t1 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t7*t1 - (1.0/12.0)*t69 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t7*t1 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*precone*rev*x_A*t7 - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t7 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x_A*t7 - 2.0*t70 - 2.0*t71 - 2.0*t72 + 2.0*t73 - 2.0*t74 + 2.0*t75 - (1.0/6.0)*lambda*lock*phi*rev*theta*x_A*t7 - (1.0/3.0)*lambda*lock*phi*rev*x_A*t1 - (1.0/6.0)*t76 + (1.0/6.0)*t77 + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t1 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t7 - (1.0/3.0)*t78 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t82 + (1.0/3.0)*lock*phi*rev*theta*v_t*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*w_t*x_A*t7 + (1.0/3.0)*t79 - (1.0/6.0)*lock*phi*rev*theta_t*t82*t7*t1 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t7 - (1.0/3.0)*lock*phi*rev*w_t*x_A*t1 - (1.0/3.0)*t80 + (1.0/6.0)*lock*phi_t*rev*theta*t82*t7*t1 + (1.0/6.0)*lock*phi_t*rev*t82 - (1.0/6.0)*lock*precone*rev*theta*v*x_A*t1 + (1.0/3.0)*lock*precone*rev*theta*w*x_A*t7 + (1.0/6.0)*lock*precone*rev*theta*t82*t7*t1 + (1.0/6.0)*lock*precone*rev*v*x_A*t7 + (1.0/6.0)*lock*precone*rev*t82 + (1.0/6.0)*t83 + (1.0/3.0)*lock*rev*theta*u_F*x_A*t7 - (1.0/3.0)*lock*rev*theta*v*v_x*x_A*t7 - (1.0/6.0)*lock*rev*theta*v*w_x*x_A*t1 - (1.0/3.0)*t84 + (1.0/3.0)*lock*rev*theta*v_x*w_x*x*x_A*t1 - (1.0/6.0)*t85 + (1.0/6.0)*lock*rev*theta*w_x*t82*t7*t1 + (1.0/6.0)*lock*t16*rev*theta*x*x_A*t7 + (1.0/6.0)*lock*t56*rev*theta*x*x_A*t7 + (1.0/3.0)*lock*rev*theta*t58*x*x_A*t7 - (1.0/3.0)*t86 + (1.0/6.0)*t87 + (1.0/6.0)*lock*rev*v*w_x*x_A*t7 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t7 + (1.0/6.0)*t88 + (1.0/6.0)*lock*rev*w_x*t82 + (1.0/3.0)*lock*t16*rev*x*x_A*t1 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t89 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t82*t89 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t89 + (1.0/12.0)*chord*lock*phi_t*rev*x_A*t89 + (1.0/12.0)*chord*lock*precone*rev*x_A*t89 + (1.0/12.0)*t90 + (1.0/12.0)*chord*lock*rev*w_x*x_A*t89 - (1.0/3.0)*lock*phi*rev*theta*theta_t*t82*t89 - (1.0/6.0)*lock*phi_t*rev*t82*t89 - (1.0/6.0)*lock*precone*rev*t82*t89 - (1.0/6.0)*t91 - (1.0/6.0)*lock*rev*w_x*t82*t89;  // d R_phi / d v_t
+  out[49] = (-1.0/12.0)*chord*lock*rev*w_x*x*x_A - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A*t7*t1 + (1.0/6.0)*lock*rev*theta*w_x*x*t82*t7*t1 + (1.0/6.0)*lock*rev*w_x*x*t82 - 2.0*t110 + 2.0*t111 - 2.0*t112 + 2.0*t113 + 2.0*t92*m*w_xt - 2.0*t114 + 2.0*t115 + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t89 - (1.0/6.0)*lock*rev*w_x*x*t82*t89 + 4.0*t116 - 4.0*t117 - 2.0*t118 + 2.0*t119;  // d R_phi / d v_xt
+  out[50] = 0.0;  // d R_phi / d v_xxt
+  out[51] = (-1.0/12.0)*chord*lock*phi*rev*theta_t*x_A + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t7*t1 + (1.0/6.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t7 - (1.0/6.0)*cd0*t0*lock*phi*rev*x*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*theta_t*t82*t7*t1 + (1.0/6.0)*cd0*t0*lock*rev*v_t*x_A*t7 + (1.0/6.0)*t120 - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t7*t1 - (1.0/12.0)*chord*lock*phi_t*rev*x_A*t7*t1 - (1.0/12.0)*chord*lock*precone*rev*x_A*t7*t1 - (1.0/12.0)*t121 - (1.0/12.0)*chord*lock*rev*w_x*x_A*t7*t1 + (1.0/3.0)*cos_psi*lock*mu*precone*rev*x_A*t1 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*v_x*x_A*t7 + (1.0/3.0)*cos_psi*lock*mu*rev*w_x*x_A*t1 + 2.0*t122 + 2.0*t123 + (1.0/3.0)*lambda*lock*phi*rev*x_A*t7 + (1.0/3.0)*t124 - (1.0/6.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t7 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t1 - (1.0/6.0)*t125 + (1.0/6.0)*t126 + (1.0/3.0)*lock*phi*rev*theta*theta_t*t82*t7*t1 - (1.0/6.0)*lock*phi*rev*theta*v_t*x_A*t7 - (1.0/6.0)*t127 + (1.0/6.0)*lock*phi*rev*theta_t*t82 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t1 + (1.0/3.0)*lock*phi*rev*w_t*x_A*t7 - (1.0/3.0)*t128 + (1.0/6.0)*lock*phi_t*rev*t82*t7*t1 + (1.0/6.0)*lock*precone*rev*theta*w*x_A*t1 + (1.0/3.0)*lock*precone*rev*v*x_A*t1 - (1.0/6.0)*lock*precone*rev*w*x_A*t7 + (1.0/6.0)*lock*precone*rev*t82*t7*t1 + (1.0/6.0)*lock*rev*theta*u_F*x_A*t1 - (1.0/6.0)*lock*rev*theta*v*v_x*x_A*t1 - (1.0/6.0)*t129 + (1.0/12.0)*lock*t16*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*t56*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t58*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t60*x*x_A*t1 - (1.0/6.0)*t130 + (1.0/6.0)*t131 - (1.0/6.0)*lock*rev*u_F*x_A*t7 + (1.0/6.0)*lock*rev*v*v_x*x_A*t7 + (1.0/3.0)*lock*rev*v*w_x*x_A*t1 + (1.0/6.0)*t132 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t1 + (1.0/3.0)*t133 + (1.0/6.0)*lock*rev*w_x*t82*t7*t1 - (1.0/4.0)*lock*t16*rev*x*x_A*t7 - (1.0/12.0)*lock*t56*rev*x*x_A*t7 - (1.0/12.0)*lock*rev*t58*x*x_A*t7 - (1.0/12.0)*lock*rev*t60*x*x_A*t7 + (1.0/6.0)*t134 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t89 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t89 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t89 - (1.0/12.0)*t135 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t89 - (1.0/6.0)*lock*phi*rev*theta_t*t82*t89 + (1.0/6.0)*lock*phi_t*rev*theta*t82*t89 + (1.0/6.0)*lock*precone*rev*theta*t82*t89 + (1.0/6.0)*t136 + (1.0/6.0)*lock*rev*theta*w_x*t82*t89;  // d R_phi / d w_t
+  out[52] = -4.0*t137 + 4.0*t138 + 2.0*t139 + 2.0*t140 - 2.0*t141 + 2.0*t142 - 2.0*t143 + 2.0*t144 - 2.0*t145 + 2.0*t146;  // d R_phi / d w_xt
+  out[53] = 0.0;  // d R_phi / d w_xxt
+  out[54] = (-1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A - (1.0/12.0)*chord*lock*phi*rev*theta*x*x_A - (1.0/12.0)*chord*lock*rev*v_t*x_A - (1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A + (1.0/6.0)*cd0*t0*lock*rev*x*t82 - (1.0/12.0)*chord*lambda*lock*rev*x_A*t7*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x_A*t7*t1 + (1.0/12.0)*chord*lock*phi*rev*x*x_A*t7*t1 - (1.0/12.0)*chord*lock*rev*theta*v_t*x_A*t7*t1 - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t7*t1 - (1.0/12.0)*chord*lock*rev*w_t*x_A*t7*t1 + (1.0/6.0)*lambda*lock*rev*t82*t7*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*t82*t7*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*t82 + (1.0/6.0)*lock*phi*rev*theta*x*t82 - (1.0/6.0)*lock*phi*rev*x*t82*t7*t1 + (1.0/6.0)*lock*rev*theta*v_t*t82*t7*t1 + (1.0/6.0)*lock*rev*theta*x*t82*t7*t1 + (1.0/6.0)*lock*rev*v_t*t82 + (1.0/6.0)*lock*rev*w_t*t82*t7*t1 + (1.0/6.0)*lock*rev*x*t82 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A*t89 + (1.0/6.0)*cd0*t0*lock*rev*x*t82*t89 - (1.0/12.0)*chord*lambda*lock*rev*theta*x_A*t89 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A*t89 + (1.0/6.0)*chord*lock*phi*rev*theta*x*x_A*t89 - (1.0/12.0)*chord*lock*rev*theta*w_t*x_A*t89 + (1.0/12.0)*chord*lock*rev*v_t*x_A*t89 + (1.0/12.0)*chord*lock*rev*x*x_A*t89 + (1.0/6.0)*lambda*lock*rev*theta*t82*t89 - (1.0/6.0)*lock*mu*rev*sin_psi*t82*t89 - (1.0/3.0)*lock*phi*rev*theta*x*t82*t89 + (1.0/6.0)*lock*rev*theta*w_t*t82*t89 - (1.0/6.0)*lock*rev*v_t*t82*t89 - (1.0/6.0)*lock*rev*x*t82*t89;  // d R_phi / d phi_t
+  out[55] = 0.0;  // d R_phi / d phi_xt
+  out[56] = 0.0;  // d R_phi_x / d v_t
+  out[57] = 0.0;  // d R_phi_x / d v_xt
+  out[58] = 0.0;  // d R_phi_x / d v_xxt
+  out[59] = 0.0;  // d R_phi_x / d w_t
+  out[60] = 0.0;  // d R_phi_x / d w_xt
+  out[61] = 0.0;  // d R_phi_x / d w_xxt
+  out[62] = 0.0;  // d R_phi_x / d phi_t
+  out[63] = 0.0;  // d R_phi_x / d phi_xt
 }
 
 /// d(residual)/d(stiffness): 8x8 row-major.
@@ -1188,7 +1236,7 @@ void axial(const StationArgs& a, double* out) noexcept {
   out[0] = (1.0/6.0)*lambda*lock*rev*theta*v_x*x + (1.0/6.0)*lambda*lock*rev*w_x*x - (1.0/3.0)*lock*mu*rev*sin_psi*theta*w_x*x - (1.0/3.0)*lock*rev*theta*v_t*w_x*x + (1.0/6.0)*lock*rev*theta*v_x*w_t*x + (1.0/6.0)*lock*rev*w_t*w_x*x - m*precone*w + m*uF_tt - m*u_F + 2.0*m*v_t + m*x - (1.0/12.0)*cd0*chord*t0*lock*rev*x*t1 + (1.0/6.0)*cd0*cos_psi*t0*lock*mu*rev*x + (1.0/6.0)*cd0*cos_psi*t0*lock*t2*rev*sin_psi + (1.0/6.0)*cd0*t0*lock*rev*v*x + (1.0/6.0)*cd0*t0*lock*rev*x*x_A*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*x*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_x*x*t3 - (1.0/12.0)*chord*lock*rev*theta_t*w_x*x*t1 - 2.0*e_g*m*phi*phi_t*t1 - e_g*m*phi*precone*t1 - 2.0*e_g*m*phi*theta_t*v_xt*t1 - 2.0*e_g*m*phi*theta_t*w_xt*t3 - 2.0*e_g*m*phi*theta_t*t1 - e_g*m*phi*theta_tt*v_x*t1 - e_g*m*phi*theta_tt*w_x*t3 + e_g*m*phi*t4*v_x*t3 + e_g*m*phi*v_x*t3 - e_g*m*phi*v_xtt*t3 - e_g*m*phi*t4*w_x*t1 - e_g*m*phi*w_x*t1 + e_g*m*phi*w_xtt*t1 - 2.0*e_g*m*phi_t*theta_t*v_x*t1 - 2.0*e_g*m*phi_t*theta_t*w_x*t3 - 2.0*e_g*m*phi_t*v_xt*t3 + 2.0*e_g*m*phi_t*w_xt*t1 - 2.0*e_g*m*phi_t*t3 - e_g*m*phi_tt*v_x*t3 + e_g*m*phi_tt*w_x*t1 - e_g*m*precone*t3 - 2.0*e_g*m*theta_t*v_xt*t3 + 2.0*e_g*m*theta_t*w_xt*t1 + e_g*m*phi*phi*theta_t*t3 - 2.0*e_g*m*theta_t*t3 - e_g*m*theta_tt*v_x*t3 + e_g*m*theta_tt*w_x*t1 - e_g*m*t4*v_x*t1 - e_g*m*v_x*t1 + e_g*m*v_xtt*t1 - e_g*m*t4*w_x*t3 - e_g*m*w_x*t3 + e_g*m*w_xtt*t3 - (1.0/6.0)*lock*phi*rev*w_x*t5 + (1.0/6.0)*lock*rev*theta*theta_t*v_x*x*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*w_x*x*x_A*t3 - (1.0/6.0)*lock*t2*rev*sin_psi*sin_psi*theta*w_x - (1.0/6.0)*lock*rev*theta*w_x*t5 + (1.0/6.0)*lock*rev*theta_t*w_x*x*x_A*t1 - m*precone*precone*x;  // p_u
 }
 
-/// d(axial)/d(mass): 1x5 row-major.
+/// d(axial)/d(mass): 1x8 row-major.
 void axial_mass(const StationArgs& a, double* out) noexcept {
   // operations: 21 (adds 3, muls 16, divs 0, calls 2)
   // inputs
@@ -1204,12 +1252,15 @@ void axial_mass(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 0.0;  // d p_u / d v_tt
   out[1] = -e_g*m*phi*t0 + e_g*m*t1;  // d p_u / d v_xtt
-  out[2] = 0.0;  // d p_u / d w_tt
-  out[3] = e_g*m*phi*t1 + e_g*m*t0;  // d p_u / d w_xtt
-  out[4] = -e_g*m*v_x*t0 + e_g*m*w_x*t1;  // d p_u / d phi_tt
+  out[2] = 0.0;  // d p_u / d v_xxtt
+  out[3] = 0.0;  // d p_u / d w_tt
+  out[4] = e_g*m*phi*t1 + e_g*m*t0;  // d p_u / d w_xtt
+  out[5] = 0.0;  // d p_u / d w_xxtt
+  out[6] = -e_g*m*v_x*t0 + e_g*m*w_x*t1;  // d p_u / d phi_tt
+  out[7] = 0.0;  // d p_u / d phi_xtt
 }
 
-/// d(axial)/d(damping): 1x5 row-major.
+/// d(axial)/d(damping): 1x8 row-major.
 void axial_damping(const StationArgs& a, double* out) noexcept {
   // operations: 79 (adds 11, muls 66, divs 0, calls 2)
   // inputs
@@ -1232,9 +1283,12 @@ void axial_damping(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 2.0*m - (1.0/3.0)*lock*rev*theta*w_x*x;  // d p_u / d v_t
   out[1] = -2.0*e_g*m*phi*theta_t*t0 - 2.0*e_g*m*phi_t*t1 - 2.0*e_g*m*theta_t*t1;  // d p_u / d v_xt
-  out[2] = (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d p_u / d w_t
-  out[3] = -2.0*e_g*m*phi*theta_t*t1 + 2.0*e_g*m*phi_t*t0 + 2.0*e_g*m*theta_t*t0;  // d p_u / d w_xt
-  out[4] = -2.0*e_g*m*phi*t0 - 2.0*e_g*m*theta_t*v_x*t0 - 2.0*e_g*m*theta_t*w_x*t1 - 2.0*e_g*m*v_xt*t1 + 2.0*e_g*m*w_xt*t0 - 2.0*e_g*m*t1;  // d p_u / d phi_t
+  out[2] = 0.0;  // d p_u / d v_xxt
+  out[3] = (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d p_u / d w_t
+  out[4] = -2.0*e_g*m*phi*theta_t*t1 + 2.0*e_g*m*phi_t*t0 + 2.0*e_g*m*theta_t*t0;  // d p_u / d w_xt
+  out[5] = 0.0;  // d p_u / d w_xxt
+  out[6] = -2.0*e_g*m*phi*t0 - 2.0*e_g*m*theta_t*v_x*t0 - 2.0*e_g*m*theta_t*w_x*t1 - 2.0*e_g*m*v_xt*t1 + 2.0*e_g*m*w_xt*t0 - 2.0*e_g*m*t1;  // d p_u / d phi_t
+  out[7] = 0.0;  // d p_u / d phi_xt
 }
 
 /// d(axial)/d(stiffness): 1x8 row-major.
@@ -1345,6 +1399,340 @@ void axial_inputs(const StationArgs& a, double* out) noexcept {
   out[3] = (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d p_u / d lambda
 }
 
+/// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values).
+void foreshortening(const StationArgs& a, double* out) noexcept {
+  // operations: 1118 (adds 208, muls 908, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double v_xt = a.v_xt;
+  const double v_xxt = a.v_xxt;
+  const double w_xt = a.w_xt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double phi_xt = a.phi_xt;
+  const double v_xtt = a.v_xtt;
+  const double v_xxtt = a.v_xxtt;
+  const double w_xtt = a.w_xtt;
+  const double w_xxtt = a.w_xxtt;
+  const double phi_tt = a.phi_tt;
+  const double phi_xtt = a.phi_xtt;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double theta_t = a.theta_t;
+  const double theta_tt = a.theta_tt;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = v_x*v_x;
+  const double t1 = w_x*w_x;
+  const double t2 = std::sin(theta);
+  const double t3 = std::cos(theta);
+  const double t4 = phi*phi;
+  const double t5 = phi*phi*phi;
+  const double t6 = k_A*k_A;
+  const double t7 = v_xt*v_xt;
+  const double t8 = w_xt*w_xt;
+  const double t9 = theta_t*theta_t;
+  const double t10 = phi_t*phi_t;
+  // outputs
+  out[0] = (1.0/2.0)*t0 + (1.0/2.0)*t1 + e_A*phi*v_x*w_x*w_xx*t2 + (1.0/2.0)*e_A*phi*t0*v_xx*t2 + e_A*phi*v_xx*t2 - (1.0/2.0)*e_A*phi*t1*w_xx*t3 - e_A*phi*w_xx*t3 - e_A*v_x*w_x*w_xx*t3 + (1.0/2.0)*e_A*t4*v_xx*t3 - (1.0/6.0)*e_A*t5*v_xx*t2 - (1.0/2.0)*e_A*t0*v_xx*t3 - e_A*v_xx*t3 + (1.0/2.0)*e_A*t4*w_xx*t2 + (1.0/6.0)*e_A*t5*w_xx*t3 - (1.0/2.0)*e_A*t1*w_xx*t2 - e_A*w_xx*t2 + t6*phi_x*theta_x + t6*phi_x*v_xx*w_x + t6*theta_x*v_xx*w_x + (1.0/2.0)*t6*phi_x*phi_x;  // uF_x
+  out[1] = v_x*v_xt + w_x*w_xt + e_A*phi*phi_t*v_xx*t3 + e_A*phi*phi_t*w_xx*t2 + e_A*phi*theta_t*v_x*w_x*w_xx*t3 + (1.0/2.0)*e_A*phi*theta_t*t0*v_xx*t3 + e_A*phi*theta_t*v_xx*t3 + (1.0/2.0)*e_A*phi*theta_t*t1*w_xx*t2 + e_A*phi*theta_t*w_xx*t2 + e_A*phi*v_x*v_xt*v_xx*t2 + e_A*phi*v_x*w_x*w_xxt*t2 + e_A*phi*v_x*w_xt*w_xx*t2 + e_A*phi*v_xt*w_x*w_xx*t2 + (1.0/2.0)*e_A*phi*t0*v_xxt*t2 + e_A*phi*v_xxt*t2 - e_A*phi*w_x*w_xt*w_xx*t3 - (1.0/2.0)*e_A*phi*t1*w_xxt*t3 - e_A*phi*w_xxt*t3 + e_A*phi_t*v_x*w_x*w_xx*t2 - (1.0/2.0)*e_A*t4*phi_t*v_xx*t2 + (1.0/2.0)*e_A*phi_t*t0*v_xx*t2 + e_A*phi_t*v_xx*t2 + (1.0/2.0)*e_A*t4*phi_t*w_xx*t3 - (1.0/2.0)*e_A*phi_t*t1*w_xx*t3 - e_A*phi_t*w_xx*t3 + e_A*theta_t*v_x*w_x*w_xx*t2 - (1.0/2.0)*e_A*t4*theta_t*v_xx*t2 - (1.0/6.0)*e_A*t5*theta_t*v_xx*t3 + (1.0/2.0)*e_A*theta_t*t0*v_xx*t2 + e_A*theta_t*v_xx*t2 + (1.0/2.0)*e_A*t4*theta_t*w_xx*t3 - (1.0/6.0)*e_A*t5*theta_t*w_xx*t2 - (1.0/2.0)*e_A*theta_t*t1*w_xx*t3 - e_A*theta_t*w_xx*t3 - e_A*v_x*v_xt*v_xx*t3 - e_A*v_x*w_x*w_xxt*t3 - e_A*v_x*w_xt*w_xx*t3 - e_A*v_xt*w_x*w_xx*t3 + (1.0/2.0)*e_A*t4*v_xxt*t3 - (1.0/6.0)*e_A*t5*v_xxt*t2 - (1.0/2.0)*e_A*t0*v_xxt*t3 - e_A*v_xxt*t3 - e_A*w_x*w_xt*w_xx*t2 + (1.0/2.0)*e_A*t4*w_xxt*t2 + (1.0/6.0)*e_A*t5*w_xxt*t3 - (1.0/2.0)*e_A*t1*w_xxt*t2 - e_A*w_xxt*t2 + t6*phi_x*phi_xt + t6*phi_x*v_xx*w_xt + t6*phi_x*v_xxt*w_x + t6*phi_xt*theta_x + t6*phi_xt*v_xx*w_x + t6*theta_x*v_xx*w_xt + t6*theta_x*v_xxt*w_x;  // uF_xt
+  out[2] = t7 + t8 + v_x*v_xtt + w_x*w_xtt - 2.0*e_A*phi*phi_t*theta_t*v_xx*t2 + 2.0*e_A*phi*phi_t*theta_t*w_xx*t3 + 2.0*e_A*phi*phi_t*v_xxt*t3 + 2.0*e_A*phi*phi_t*w_xxt*t2 + e_A*phi*phi_tt*v_xx*t3 + e_A*phi*phi_tt*w_xx*t2 + 2.0*e_A*phi*theta_t*v_x*v_xt*v_xx*t3 + 2.0*e_A*phi*theta_t*v_x*w_x*w_xxt*t3 + 2.0*e_A*phi*theta_t*v_x*w_xt*w_xx*t3 + 2.0*e_A*phi*theta_t*v_xt*w_x*w_xx*t3 + e_A*phi*theta_t*t0*v_xxt*t3 + 2.0*e_A*phi*theta_t*v_xxt*t3 + 2.0*e_A*phi*theta_t*w_x*w_xt*w_xx*t2 + e_A*phi*theta_t*t1*w_xxt*t2 + 2.0*e_A*phi*theta_t*w_xxt*t2 + e_A*phi*theta_tt*v_x*w_x*w_xx*t3 + (1.0/2.0)*e_A*phi*theta_tt*t0*v_xx*t3 + e_A*phi*theta_tt*v_xx*t3 + (1.0/2.0)*e_A*phi*theta_tt*t1*w_xx*t2 + e_A*phi*theta_tt*w_xx*t2 + 2.0*e_A*phi*v_x*v_xt*v_xxt*t2 + e_A*phi*v_x*v_xtt*v_xx*t2 - e_A*phi*t9*v_x*w_x*w_xx*t2 + e_A*phi*v_x*w_x*w_xxtt*t2 + 2.0*e_A*phi*v_x*w_xt*w_xxt*t2 + e_A*phi*v_x*w_xtt*w_xx*t2 + 2.0*e_A*phi*v_xt*w_x*w_xxt*t2 + 2.0*e_A*phi*v_xt*w_xt*w_xx*t2 + e_A*phi*v_xtt*w_x*w_xx*t2 - e_A*phi*t10*v_xx*t2 - (1.0/2.0)*e_A*phi*t9*t0*v_xx*t2 - e_A*phi*t9*v_xx*t2 + e_A*phi*t7*v_xx*t2 + (1.0/2.0)*e_A*phi*t0*v_xxtt*t2 + e_A*phi*v_xxtt*t2 - 2.0*e_A*phi*w_x*w_xt*w_xxt*t3 - e_A*phi*w_x*w_xtt*w_xx*t3 + e_A*phi*t10*w_xx*t3 + (1.0/2.0)*e_A*phi*t9*t1*w_xx*t3 + e_A*phi*t9*w_xx*t3 - e_A*phi*t8*w_xx*t3 - (1.0/2.0)*e_A*phi*t1*w_xxtt*t3 - e_A*phi*w_xxtt*t3 + 2.0*e_A*phi_t*theta_t*v_x*w_x*w_xx*t3 - e_A*t4*phi_t*theta_t*v_xx*t3 + e_A*phi_t*theta_t*t0*v_xx*t3 + 2.0*e_A*phi_t*theta_t*v_xx*t3 - e_A*t4*phi_t*theta_t*w_xx*t2 + e_A*phi_t*theta_t*t1*w_xx*t2 + 2.0*e_A*phi_t*theta_t*w_xx*t2 + 2.0*e_A*phi_t*v_x*v_xt*v_xx*t2 + 2.0*e_A*phi_t*v_x*w_x*w_xxt*t2 + 2.0*e_A*phi_t*v_x*w_xt*w_xx*t2 + 2.0*e_A*phi_t*v_xt*w_x*w_xx*t2 - e_A*t4*phi_t*v_xxt*t2 + e_A*phi_t*t0*v_xxt*t2 + 2.0*e_A*phi_t*v_xxt*t2 - 2.0*e_A*phi_t*w_x*w_xt*w_xx*t3 + e_A*t4*phi_t*w_xxt*t3 - e_A*phi_t*t1*w_xxt*t3 - 2.0*e_A*phi_t*w_xxt*t3 + e_A*phi_tt*v_x*w_x*w_xx*t2 - (1.0/2.0)*e_A*t4*phi_tt*v_xx*t2 + (1.0/2.0)*e_A*phi_tt*t0*v_xx*t2 + e_A*phi_tt*v_xx*t2 + (1.0/2.0)*e_A*t4*phi_tt*w_xx*t3 - (1.0/2.0)*e_A*phi_tt*t1*w_xx*t3 - e_A*phi_tt*w_xx*t3 + 2.0*e_A*theta_t*v_x*v_xt*v_xx*t2 + 2.0*e_A*theta_t*v_x*w_x*w_xxt*t2 + 2.0*e_A*theta_t*v_x*w_xt*w_xx*t2 + 2.0*e_A*theta_t*v_xt*w_x*w_xx*t2 - e_A*t4*theta_t*v_xxt*t2 - (1.0/3.0)*e_A*t5*theta_t*v_xxt*t3 + e_A*theta_t*t0*v_xxt*t2 + 2.0*e_A*theta_t*v_xxt*t2 - 2.0*e_A*theta_t*w_x*w_xt*w_xx*t3 + e_A*t4*theta_t*w_xxt*t3 - (1.0/3.0)*e_A*t5*theta_t*w_xxt*t2 - e_A*theta_t*t1*w_xxt*t3 - 2.0*e_A*theta_t*w_xxt*t3 + e_A*theta_tt*v_x*w_x*w_xx*t2 - (1.0/2.0)*e_A*t4*theta_tt*v_xx*t2 - (1.0/6.0)*e_A*t5*theta_tt*v_xx*t3 + (1.0/2.0)*e_A*theta_tt*t0*v_xx*t2 + e_A*theta_tt*v_xx*t2 + (1.0/2.0)*e_A*t4*theta_tt*w_xx*t3 - (1.0/6.0)*e_A*t5*theta_tt*w_xx*t2 - (1.0/2.0)*e_A*theta_tt*t1*w_xx*t3 - e_A*theta_tt*w_xx*t3 - 2.0*e_A*v_x*v_xt*v_xxt*t3 - e_A*v_x*v_xtt*v_xx*t3 + e_A*t9*v_x*w_x*w_xx*t3 - e_A*v_x*w_x*w_xxtt*t3 - 2.0*e_A*v_x*w_xt*w_xxt*t3 - e_A*v_x*w_xtt*w_xx*t3 - 2.0*e_A*v_xt*w_x*w_xxt*t3 - 2.0*e_A*v_xt*w_xt*w_xx*t3 - e_A*v_xtt*w_x*w_xx*t3 - (1.0/2.0)*e_A*t4*t9*v_xx*t3 + (1.0/6.0)*e_A*t5*t9*v_xx*t2 + e_A*t10*v_xx*t3 + (1.0/2.0)*e_A*t9*t0*v_xx*t3 + e_A*t9*v_xx*t3 - e_A*t7*v_xx*t3 + (1.0/2.0)*e_A*t4*v_xxtt*t3 - (1.0/6.0)*e_A*t5*v_xxtt*t2 - (1.0/2.0)*e_A*t0*v_xxtt*t3 - e_A*v_xxtt*t3 - 2.0*e_A*w_x*w_xt*w_xxt*t2 - e_A*w_x*w_xtt*w_xx*t2 - (1.0/2.0)*e_A*t4*t9*w_xx*t2 - (1.0/6.0)*e_A*t5*t9*w_xx*t3 + e_A*t10*w_xx*t2 + (1.0/2.0)*e_A*t9*t1*w_xx*t2 + e_A*t9*w_xx*t2 - e_A*t8*w_xx*t2 + (1.0/2.0)*e_A*t4*w_xxtt*t2 + (1.0/6.0)*e_A*t5*w_xxtt*t3 - (1.0/2.0)*e_A*t1*w_xxtt*t2 - e_A*w_xxtt*t2 + t6*phi_x*phi_xtt + t6*phi_x*v_xx*w_xtt + 2.0*t6*phi_x*v_xxt*w_xt + t6*phi_x*v_xxtt*w_x + 2.0*t6*phi_xt*v_xx*w_xt + 2.0*t6*phi_xt*v_xxt*w_x + t6*phi_xtt*theta_x + t6*phi_xtt*v_xx*w_x + t6*theta_x*v_xx*w_xtt + 2.0*t6*theta_x*v_xxt*w_xt + t6*theta_x*v_xxtt*w_x + t6*phi_xt*phi_xt;  // uF_xtt
+}
+
+/// d(foreshortening)/d(mass): 3x8 row-major.
+void foreshortening_mass(const StationArgs& a, double* out) noexcept {
+  // operations: 151 (adds 34, muls 115, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = std::sin(theta);
+  const double t1 = std::cos(theta);
+  const double t2 = v_x*v_x;
+  const double t3 = phi*phi;
+  const double t4 = phi*phi*phi;
+  const double t5 = k_A*k_A;
+  const double t6 = w_x*w_x;
+  // outputs
+  out[0] = 0.0;  // d uF_x / d v_tt
+  out[1] = 0.0;  // d uF_x / d v_xtt
+  out[2] = 0.0;  // d uF_x / d v_xxtt
+  out[3] = 0.0;  // d uF_x / d w_tt
+  out[4] = 0.0;  // d uF_x / d w_xtt
+  out[5] = 0.0;  // d uF_x / d w_xxtt
+  out[6] = 0.0;  // d uF_x / d phi_tt
+  out[7] = 0.0;  // d uF_x / d phi_xtt
+  out[8] = 0.0;  // d uF_xt / d v_tt
+  out[9] = 0.0;  // d uF_xt / d v_xtt
+  out[10] = 0.0;  // d uF_xt / d v_xxtt
+  out[11] = 0.0;  // d uF_xt / d w_tt
+  out[12] = 0.0;  // d uF_xt / d w_xtt
+  out[13] = 0.0;  // d uF_xt / d w_xxtt
+  out[14] = 0.0;  // d uF_xt / d phi_tt
+  out[15] = 0.0;  // d uF_xt / d phi_xtt
+  out[16] = 0.0;  // d uF_xtt / d v_tt
+  out[17] = v_x + e_A*phi*v_x*v_xx*t0 + e_A*phi*w_x*w_xx*t0 - e_A*v_x*v_xx*t1 - e_A*w_x*w_xx*t1;  // d uF_xtt / d v_xtt
+  out[18] = (1.0/2.0)*e_A*phi*t2*t0 + e_A*phi*t0 + (1.0/2.0)*e_A*t3*t1 - (1.0/6.0)*e_A*t4*t0 - (1.0/2.0)*e_A*t2*t1 - e_A*t1 + t5*phi_x*w_x + t5*theta_x*w_x;  // d uF_xtt / d v_xxtt
+  out[19] = 0.0;  // d uF_xtt / d w_tt
+  out[20] = w_x + e_A*phi*v_x*w_xx*t0 - e_A*phi*w_x*w_xx*t1 - e_A*v_x*w_xx*t1 - e_A*w_x*w_xx*t0 + t5*phi_x*v_xx + t5*theta_x*v_xx;  // d uF_xtt / d w_xtt
+  out[21] = e_A*phi*v_x*w_x*t0 - (1.0/2.0)*e_A*phi*t6*t1 - e_A*phi*t1 - e_A*v_x*w_x*t1 + (1.0/2.0)*e_A*t3*t0 + (1.0/6.0)*e_A*t4*t1 - (1.0/2.0)*e_A*t6*t0 - e_A*t0;  // d uF_xtt / d w_xxtt
+  out[22] = e_A*phi*v_xx*t1 + e_A*phi*w_xx*t0 + e_A*v_x*w_x*w_xx*t0 - (1.0/2.0)*e_A*t3*v_xx*t0 + (1.0/2.0)*e_A*t2*v_xx*t0 + e_A*v_xx*t0 + (1.0/2.0)*e_A*t3*w_xx*t1 - (1.0/2.0)*e_A*t6*w_xx*t1 - e_A*w_xx*t1;  // d uF_xtt / d phi_tt
+  out[23] = t5*phi_x + t5*theta_x + t5*v_xx*w_x;  // d uF_xtt / d phi_xtt
+}
+
+/// d(foreshortening)/d(damping): 3x8 row-major.
+void foreshortening_damping(const StationArgs& a, double* out) noexcept {
+  // operations: 634 (adds 124, muls 508, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double v_xt = a.v_xt;
+  const double v_xxt = a.v_xxt;
+  const double w_xt = a.w_xt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double phi_xt = a.phi_xt;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double theta_t = a.theta_t;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = std::sin(theta);
+  const double t1 = std::cos(theta);
+  const double t2 = v_x*v_x;
+  const double t3 = phi*phi;
+  const double t4 = phi*phi*phi;
+  const double t5 = k_A*k_A;
+  const double t6 = w_x*w_x;
+  // outputs
+  out[0] = 0.0;  // d uF_x / d v_t
+  out[1] = 0.0;  // d uF_x / d v_xt
+  out[2] = 0.0;  // d uF_x / d v_xxt
+  out[3] = 0.0;  // d uF_x / d w_t
+  out[4] = 0.0;  // d uF_x / d w_xt
+  out[5] = 0.0;  // d uF_x / d w_xxt
+  out[6] = 0.0;  // d uF_x / d phi_t
+  out[7] = 0.0;  // d uF_x / d phi_xt
+  out[8] = 0.0;  // d uF_xt / d v_t
+  out[9] = v_x + e_A*phi*v_x*v_xx*t0 + e_A*phi*w_x*w_xx*t0 - e_A*v_x*v_xx*t1 - e_A*w_x*w_xx*t1;  // d uF_xt / d v_xt
+  out[10] = (1.0/2.0)*e_A*phi*t2*t0 + e_A*phi*t0 + (1.0/2.0)*e_A*t3*t1 - (1.0/6.0)*e_A*t4*t0 - (1.0/2.0)*e_A*t2*t1 - e_A*t1 + t5*phi_x*w_x + t5*theta_x*w_x;  // d uF_xt / d v_xxt
+  out[11] = 0.0;  // d uF_xt / d w_t
+  out[12] = w_x + e_A*phi*v_x*w_xx*t0 - e_A*phi*w_x*w_xx*t1 - e_A*v_x*w_xx*t1 - e_A*w_x*w_xx*t0 + t5*phi_x*v_xx + t5*theta_x*v_xx;  // d uF_xt / d w_xt
+  out[13] = e_A*phi*v_x*w_x*t0 - (1.0/2.0)*e_A*phi*t6*t1 - e_A*phi*t1 - e_A*v_x*w_x*t1 + (1.0/2.0)*e_A*t3*t0 + (1.0/6.0)*e_A*t4*t1 - (1.0/2.0)*e_A*t6*t0 - e_A*t0;  // d uF_xt / d w_xxt
+  out[14] = e_A*phi*v_xx*t1 + e_A*phi*w_xx*t0 + e_A*v_x*w_x*w_xx*t0 - (1.0/2.0)*e_A*t3*v_xx*t0 + (1.0/2.0)*e_A*t2*v_xx*t0 + e_A*v_xx*t0 + (1.0/2.0)*e_A*t3*w_xx*t1 - (1.0/2.0)*e_A*t6*w_xx*t1 - e_A*w_xx*t1;  // d uF_xt / d phi_t
+  out[15] = t5*phi_x + t5*theta_x + t5*v_xx*w_x;  // d uF_xt / d phi_xt
+  out[16] = 0.0;  // d uF_xtt / d v_t
+  out[17] = 2.0*v_xt + 2.0*e_A*phi*theta_t*v_x*v_xx*t1 + 2.0*e_A*phi*theta_t*w_x*w_xx*t1 + 2.0*e_A*phi*v_x*v_xxt*t0 + 2.0*e_A*phi*v_xt*v_xx*t0 + 2.0*e_A*phi*w_x*w_xxt*t0 + 2.0*e_A*phi*w_xt*w_xx*t0 + 2.0*e_A*phi_t*v_x*v_xx*t0 + 2.0*e_A*phi_t*w_x*w_xx*t0 + 2.0*e_A*theta_t*v_x*v_xx*t0 + 2.0*e_A*theta_t*w_x*w_xx*t0 - 2.0*e_A*v_x*v_xxt*t1 - 2.0*e_A*v_xt*v_xx*t1 - 2.0*e_A*w_x*w_xxt*t1 - 2.0*e_A*w_xt*w_xx*t1;  // d uF_xtt / d v_xt
+  out[18] = 2.0*e_A*phi*phi_t*t1 + e_A*phi*theta_t*t2*t1 + 2.0*e_A*phi*theta_t*t1 + 2.0*e_A*phi*v_x*v_xt*t0 - e_A*t3*phi_t*t0 + e_A*phi_t*t2*t0 + 2.0*e_A*phi_t*t0 - e_A*t3*theta_t*t0 - (1.0/3.0)*e_A*t4*theta_t*t1 + e_A*theta_t*t2*t0 + 2.0*e_A*theta_t*t0 - 2.0*e_A*v_x*v_xt*t1 + 2.0*t5*phi_x*w_xt + 2.0*t5*phi_xt*w_x + 2.0*t5*theta_x*w_xt;  // d uF_xtt / d v_xxt
+  out[19] = 0.0;  // d uF_xtt / d w_t
+  out[20] = 2.0*w_xt + 2.0*e_A*phi*theta_t*v_x*w_xx*t1 + 2.0*e_A*phi*theta_t*w_x*w_xx*t0 + 2.0*e_A*phi*v_x*w_xxt*t0 + 2.0*e_A*phi*v_xt*w_xx*t0 - 2.0*e_A*phi*w_x*w_xxt*t1 - 2.0*e_A*phi*w_xt*w_xx*t1 + 2.0*e_A*phi_t*v_x*w_xx*t0 - 2.0*e_A*phi_t*w_x*w_xx*t1 + 2.0*e_A*theta_t*v_x*w_xx*t0 - 2.0*e_A*theta_t*w_x*w_xx*t1 - 2.0*e_A*v_x*w_xxt*t1 - 2.0*e_A*v_xt*w_xx*t1 - 2.0*e_A*w_x*w_xxt*t0 - 2.0*e_A*w_xt*w_xx*t0 + 2.0*t5*phi_x*v_xxt + 2.0*t5*phi_xt*v_xx + 2.0*t5*theta_x*v_xxt;  // d uF_xtt / d w_xt
+  out[21] = 2.0*e_A*phi*phi_t*t0 + 2.0*e_A*phi*theta_t*v_x*w_x*t1 + e_A*phi*theta_t*t6*t0 + 2.0*e_A*phi*theta_t*t0 + 2.0*e_A*phi*v_x*w_xt*t0 + 2.0*e_A*phi*v_xt*w_x*t0 - 2.0*e_A*phi*w_x*w_xt*t1 + 2.0*e_A*phi_t*v_x*w_x*t0 + e_A*t3*phi_t*t1 - e_A*phi_t*t6*t1 - 2.0*e_A*phi_t*t1 + 2.0*e_A*theta_t*v_x*w_x*t0 + e_A*t3*theta_t*t1 - (1.0/3.0)*e_A*t4*theta_t*t0 - e_A*theta_t*t6*t1 - 2.0*e_A*theta_t*t1 - 2.0*e_A*v_x*w_xt*t1 - 2.0*e_A*v_xt*w_x*t1 - 2.0*e_A*w_x*w_xt*t0;  // d uF_xtt / d w_xxt
+  out[22] = -2.0*e_A*phi*phi_t*v_xx*t0 + 2.0*e_A*phi*phi_t*w_xx*t1 - 2.0*e_A*phi*theta_t*v_xx*t0 + 2.0*e_A*phi*theta_t*w_xx*t1 + 2.0*e_A*phi*v_xxt*t1 + 2.0*e_A*phi*w_xxt*t0 + 2.0*e_A*phi_t*v_xx*t1 + 2.0*e_A*phi_t*w_xx*t0 + 2.0*e_A*theta_t*v_x*w_x*w_xx*t1 - e_A*t3*theta_t*v_xx*t1 + e_A*theta_t*t2*v_xx*t1 + 2.0*e_A*theta_t*v_xx*t1 - e_A*t3*theta_t*w_xx*t0 + e_A*theta_t*t6*w_xx*t0 + 2.0*e_A*theta_t*w_xx*t0 + 2.0*e_A*v_x*v_xt*v_xx*t0 + 2.0*e_A*v_x*w_x*w_xxt*t0 + 2.0*e_A*v_x*w_xt*w_xx*t0 + 2.0*e_A*v_xt*w_x*w_xx*t0 - e_A*t3*v_xxt*t0 + e_A*t2*v_xxt*t0 + 2.0*e_A*v_xxt*t0 - 2.0*e_A*w_x*w_xt*w_xx*t1 + e_A*t3*w_xxt*t1 - e_A*t6*w_xxt*t1 - 2.0*e_A*w_xxt*t1;  // d uF_xtt / d phi_t
+  out[23] = 2.0*t5*phi_xt + 2.0*t5*v_xx*w_xt + 2.0*t5*v_xxt*w_x;  // d uF_xtt / d phi_xt
+}
+
+/// d(foreshortening)/d(stiffness): 3x8 row-major.
+void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
+  // operations: 1735 (adds 345, muls 1388, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double v_xt = a.v_xt;
+  const double v_xxt = a.v_xxt;
+  const double w_xt = a.w_xt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double phi_xt = a.phi_xt;
+  const double v_xtt = a.v_xtt;
+  const double v_xxtt = a.v_xxtt;
+  const double w_xtt = a.w_xtt;
+  const double w_xxtt = a.w_xxtt;
+  const double phi_tt = a.phi_tt;
+  const double phi_xtt = a.phi_xtt;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double theta_t = a.theta_t;
+  const double theta_tt = a.theta_tt;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = std::sin(theta);
+  const double t1 = std::cos(theta);
+  const double t2 = v_x*v_x;
+  const double t3 = phi*phi;
+  const double t4 = phi*phi*phi;
+  const double t5 = k_A*k_A;
+  const double t6 = w_x*w_x;
+  const double t7 = theta_t*theta_t;
+  const double t8 = phi_t*phi_t;
+  const double t9 = v_xt*v_xt;
+  const double t10 = w_xt*w_xt;
+  // outputs
+  out[0] = 0.0;  // d uF_x / d v
+  out[1] = v_x + e_A*phi*v_x*v_xx*t0 + e_A*phi*w_x*w_xx*t0 - e_A*v_x*v_xx*t1 - e_A*w_x*w_xx*t1;  // d uF_x / d v_x
+  out[2] = (1.0/2.0)*e_A*phi*t2*t0 + e_A*phi*t0 + (1.0/2.0)*e_A*t3*t1 - (1.0/6.0)*e_A*t4*t0 - (1.0/2.0)*e_A*t2*t1 - e_A*t1 + t5*phi_x*w_x + t5*theta_x*w_x;  // d uF_x / d v_xx
+  out[3] = 0.0;  // d uF_x / d w
+  out[4] = w_x + e_A*phi*v_x*w_xx*t0 - e_A*phi*w_x*w_xx*t1 - e_A*v_x*w_xx*t1 - e_A*w_x*w_xx*t0 + t5*phi_x*v_xx + t5*theta_x*v_xx;  // d uF_x / d w_x
+  out[5] = e_A*phi*v_x*w_x*t0 - (1.0/2.0)*e_A*phi*t6*t1 - e_A*phi*t1 - e_A*v_x*w_x*t1 + (1.0/2.0)*e_A*t3*t0 + (1.0/6.0)*e_A*t4*t1 - (1.0/2.0)*e_A*t6*t0 - e_A*t0;  // d uF_x / d w_xx
+  out[6] = e_A*phi*v_xx*t1 + e_A*phi*w_xx*t0 + e_A*v_x*w_x*w_xx*t0 - (1.0/2.0)*e_A*t3*v_xx*t0 + (1.0/2.0)*e_A*t2*v_xx*t0 + e_A*v_xx*t0 + (1.0/2.0)*e_A*t3*w_xx*t1 - (1.0/2.0)*e_A*t6*w_xx*t1 - e_A*w_xx*t1;  // d uF_x / d phi
+  out[7] = t5*phi_x + t5*theta_x + t5*v_xx*w_x;  // d uF_x / d phi_x
+  out[8] = 0.0;  // d uF_xt / d v
+  out[9] = v_xt + e_A*phi*theta_t*v_x*v_xx*t1 + e_A*phi*theta_t*w_x*w_xx*t1 + e_A*phi*v_x*v_xxt*t0 + e_A*phi*v_xt*v_xx*t0 + e_A*phi*w_x*w_xxt*t0 + e_A*phi*w_xt*w_xx*t0 + e_A*phi_t*v_x*v_xx*t0 + e_A*phi_t*w_x*w_xx*t0 + e_A*theta_t*v_x*v_xx*t0 + e_A*theta_t*w_x*w_xx*t0 - e_A*v_x*v_xxt*t1 - e_A*v_xt*v_xx*t1 - e_A*w_x*w_xxt*t1 - e_A*w_xt*w_xx*t1;  // d uF_xt / d v_x
+  out[10] = e_A*phi*phi_t*t1 + (1.0/2.0)*e_A*phi*theta_t*t2*t1 + e_A*phi*theta_t*t1 + e_A*phi*v_x*v_xt*t0 - (1.0/2.0)*e_A*t3*phi_t*t0 + (1.0/2.0)*e_A*phi_t*t2*t0 + e_A*phi_t*t0 - (1.0/2.0)*e_A*t3*theta_t*t0 - (1.0/6.0)*e_A*t4*theta_t*t1 + (1.0/2.0)*e_A*theta_t*t2*t0 + e_A*theta_t*t0 - e_A*v_x*v_xt*t1 + t5*phi_x*w_xt + t5*phi_xt*w_x + t5*theta_x*w_xt;  // d uF_xt / d v_xx
+  out[11] = 0.0;  // d uF_xt / d w
+  out[12] = w_xt + e_A*phi*theta_t*v_x*w_xx*t1 + e_A*phi*theta_t*w_x*w_xx*t0 + e_A*phi*v_x*w_xxt*t0 + e_A*phi*v_xt*w_xx*t0 - e_A*phi*w_x*w_xxt*t1 - e_A*phi*w_xt*w_xx*t1 + e_A*phi_t*v_x*w_xx*t0 - e_A*phi_t*w_x*w_xx*t1 + e_A*theta_t*v_x*w_xx*t0 - e_A*theta_t*w_x*w_xx*t1 - e_A*v_x*w_xxt*t1 - e_A*v_xt*w_xx*t1 - e_A*w_x*w_xxt*t0 - e_A*w_xt*w_xx*t0 + t5*phi_x*v_xxt + t5*phi_xt*v_xx + t5*theta_x*v_xxt;  // d uF_xt / d w_x
+  out[13] = e_A*phi*phi_t*t0 + e_A*phi*theta_t*v_x*w_x*t1 + (1.0/2.0)*e_A*phi*theta_t*t6*t0 + e_A*phi*theta_t*t0 + e_A*phi*v_x*w_xt*t0 + e_A*phi*v_xt*w_x*t0 - e_A*phi*w_x*w_xt*t1 + e_A*phi_t*v_x*w_x*t0 + (1.0/2.0)*e_A*t3*phi_t*t1 - (1.0/2.0)*e_A*phi_t*t6*t1 - e_A*phi_t*t1 + e_A*theta_t*v_x*w_x*t0 + (1.0/2.0)*e_A*t3*theta_t*t1 - (1.0/6.0)*e_A*t4*theta_t*t0 - (1.0/2.0)*e_A*theta_t*t6*t1 - e_A*theta_t*t1 - e_A*v_x*w_xt*t1 - e_A*v_xt*w_x*t1 - e_A*w_x*w_xt*t0;  // d uF_xt / d w_xx
+  out[14] = -e_A*phi*phi_t*v_xx*t0 + e_A*phi*phi_t*w_xx*t1 - e_A*phi*theta_t*v_xx*t0 + e_A*phi*theta_t*w_xx*t1 + e_A*phi*v_xxt*t1 + e_A*phi*w_xxt*t0 + e_A*phi_t*v_xx*t1 + e_A*phi_t*w_xx*t0 + e_A*theta_t*v_x*w_x*w_xx*t1 - (1.0/2.0)*e_A*t3*theta_t*v_xx*t1 + (1.0/2.0)*e_A*theta_t*t2*v_xx*t1 + e_A*theta_t*v_xx*t1 - (1.0/2.0)*e_A*t3*theta_t*w_xx*t0 + (1.0/2.0)*e_A*theta_t*t6*w_xx*t0 + e_A*theta_t*w_xx*t0 + e_A*v_x*v_xt*v_xx*t0 + e_A*v_x*w_x*w_xxt*t0 + e_A*v_x*w_xt*w_xx*t0 + e_A*v_xt*w_x*w_xx*t0 - (1.0/2.0)*e_A*t3*v_xxt*t0 + (1.0/2.0)*e_A*t2*v_xxt*t0 + e_A*v_xxt*t0 - e_A*w_x*w_xt*w_xx*t1 + (1.0/2.0)*e_A*t3*w_xxt*t1 - (1.0/2.0)*e_A*t6*w_xxt*t1 - e_A*w_xxt*t1;  // d uF_xt / d phi
+  out[15] = t5*phi_xt + t5*v_xx*w_xt + t5*v_xxt*w_x;  // d uF_xt / d phi_x
+  out[16] = 0.0;  // d uF_xtt / d v
+  out[17] = v_xtt + 2.0*e_A*phi*theta_t*v_x*v_xxt*t1 + 2.0*e_A*phi*theta_t*v_xt*v_xx*t1 + 2.0*e_A*phi*theta_t*w_x*w_xxt*t1 + 2.0*e_A*phi*theta_t*w_xt*w_xx*t1 + e_A*phi*theta_tt*v_x*v_xx*t1 + e_A*phi*theta_tt*w_x*w_xx*t1 - e_A*phi*t7*v_x*v_xx*t0 + e_A*phi*v_x*v_xxtt*t0 + 2.0*e_A*phi*v_xt*v_xxt*t0 + e_A*phi*v_xtt*v_xx*t0 - e_A*phi*t7*w_x*w_xx*t0 + e_A*phi*w_x*w_xxtt*t0 + 2.0*e_A*phi*w_xt*w_xxt*t0 + e_A*phi*w_xtt*w_xx*t0 + 2.0*e_A*phi_t*theta_t*v_x*v_xx*t1 + 2.0*e_A*phi_t*theta_t*w_x*w_xx*t1 + 2.0*e_A*phi_t*v_x*v_xxt*t0 + 2.0*e_A*phi_t*v_xt*v_xx*t0 + 2.0*e_A*phi_t*w_x*w_xxt*t0 + 2.0*e_A*phi_t*w_xt*w_xx*t0 + e_A*phi_tt*v_x*v_xx*t0 + e_A*phi_tt*w_x*w_xx*t0 + 2.0*e_A*theta_t*v_x*v_xxt*t0 + 2.0*e_A*theta_t*v_xt*v_xx*t0 + 2.0*e_A*theta_t*w_x*w_xxt*t0 + 2.0*e_A*theta_t*w_xt*w_xx*t0 + e_A*theta_tt*v_x*v_xx*t0 + e_A*theta_tt*w_x*w_xx*t0 + e_A*t7*v_x*v_xx*t1 - e_A*v_x*v_xxtt*t1 - 2.0*e_A*v_xt*v_xxt*t1 - e_A*v_xtt*v_xx*t1 + e_A*t7*w_x*w_xx*t1 - e_A*w_x*w_xxtt*t1 - 2.0*e_A*w_xt*w_xxt*t1 - e_A*w_xtt*w_xx*t1;  // d uF_xtt / d v_x
+  out[18] = -2.0*e_A*phi*phi_t*theta_t*t0 + e_A*phi*phi_tt*t1 + 2.0*e_A*phi*theta_t*v_x*v_xt*t1 + (1.0/2.0)*e_A*phi*theta_tt*t2*t1 + e_A*phi*theta_tt*t1 + e_A*phi*v_x*v_xtt*t0 - e_A*phi*t8*t0 - (1.0/2.0)*e_A*phi*t7*t2*t0 - e_A*phi*t7*t0 + e_A*phi*t9*t0 - e_A*t3*phi_t*theta_t*t1 + e_A*phi_t*theta_t*t2*t1 + 2.0*e_A*phi_t*theta_t*t1 + 2.0*e_A*phi_t*v_x*v_xt*t0 - (1.0/2.0)*e_A*t3*phi_tt*t0 + (1.0/2.0)*e_A*phi_tt*t2*t0 + e_A*phi_tt*t0 + 2.0*e_A*theta_t*v_x*v_xt*t0 - (1.0/2.0)*e_A*t3*theta_tt*t0 - (1.0/6.0)*e_A*t4*theta_tt*t1 + (1.0/2.0)*e_A*theta_tt*t2*t0 + e_A*theta_tt*t0 - e_A*v_x*v_xtt*t1 - (1.0/2.0)*e_A*t3*t7*t1 + (1.0/6.0)*e_A*t4*t7*t0 + e_A*t8*t1 + (1.0/2.0)*e_A*t7*t2*t1 + e_A*t7*t1 - e_A*t9*t1 + t5*phi_x*w_xtt + 2.0*t5*phi_xt*w_xt + t5*phi_xtt*w_x + t5*theta_x*w_xtt;  // d uF_xtt / d v_xx
+  out[19] = 0.0;  // d uF_xtt / d w
+  out[20] = w_xtt + 2.0*e_A*phi*theta_t*v_x*w_xxt*t1 + 2.0*e_A*phi*theta_t*v_xt*w_xx*t1 + 2.0*e_A*phi*theta_t*w_x*w_xxt*t0 + 2.0*e_A*phi*theta_t*w_xt*w_xx*t0 + e_A*phi*theta_tt*v_x*w_xx*t1 + e_A*phi*theta_tt*w_x*w_xx*t0 - e_A*phi*t7*v_x*w_xx*t0 + e_A*phi*v_x*w_xxtt*t0 + 2.0*e_A*phi*v_xt*w_xxt*t0 + e_A*phi*v_xtt*w_xx*t0 + e_A*phi*t7*w_x*w_xx*t1 - e_A*phi*w_x*w_xxtt*t1 - 2.0*e_A*phi*w_xt*w_xxt*t1 - e_A*phi*w_xtt*w_xx*t1 + 2.0*e_A*phi_t*theta_t*v_x*w_xx*t1 + 2.0*e_A*phi_t*theta_t*w_x*w_xx*t0 + 2.0*e_A*phi_t*v_x*w_xxt*t0 + 2.0*e_A*phi_t*v_xt*w_xx*t0 - 2.0*e_A*phi_t*w_x*w_xxt*t1 - 2.0*e_A*phi_t*w_xt*w_xx*t1 + e_A*phi_tt*v_x*w_xx*t0 - e_A*phi_tt*w_x*w_xx*t1 + 2.0*e_A*theta_t*v_x*w_xxt*t0 + 2.0*e_A*theta_t*v_xt*w_xx*t0 - 2.0*e_A*theta_t*w_x*w_xxt*t1 - 2.0*e_A*theta_t*w_xt*w_xx*t1 + e_A*theta_tt*v_x*w_xx*t0 - e_A*theta_tt*w_x*w_xx*t1 + e_A*t7*v_x*w_xx*t1 - e_A*v_x*w_xxtt*t1 - 2.0*e_A*v_xt*w_xxt*t1 - e_A*v_xtt*w_xx*t1 + e_A*t7*w_x*w_xx*t0 - e_A*w_x*w_xxtt*t0 - 2.0*e_A*w_xt*w_xxt*t0 - e_A*w_xtt*w_xx*t0 + t5*phi_x*v_xxtt + 2.0*t5*phi_xt*v_xxt + t5*phi_xtt*v_xx + t5*theta_x*v_xxtt;  // d uF_xtt / d w_x
+  out[21] = 2.0*e_A*phi*phi_t*theta_t*t1 + e_A*phi*phi_tt*t0 + 2.0*e_A*phi*theta_t*v_x*w_xt*t1 + 2.0*e_A*phi*theta_t*v_xt*w_x*t1 + 2.0*e_A*phi*theta_t*w_x*w_xt*t0 + e_A*phi*theta_tt*v_x*w_x*t1 + (1.0/2.0)*e_A*phi*theta_tt*t6*t0 + e_A*phi*theta_tt*t0 - e_A*phi*t7*v_x*w_x*t0 + e_A*phi*v_x*w_xtt*t0 + 2.0*e_A*phi*v_xt*w_xt*t0 + e_A*phi*v_xtt*w_x*t0 - e_A*phi*w_x*w_xtt*t1 + e_A*phi*t8*t1 + (1.0/2.0)*e_A*phi*t7*t6*t1 + e_A*phi*t7*t1 - e_A*phi*t10*t1 + 2.0*e_A*phi_t*theta_t*v_x*w_x*t1 - e_A*t3*phi_t*theta_t*t0 + e_A*phi_t*theta_t*t6*t0 + 2.0*e_A*phi_t*theta_t*t0 + 2.0*e_A*phi_t*v_x*w_xt*t0 + 2.0*e_A*phi_t*v_xt*w_x*t0 - 2.0*e_A*phi_t*w_x*w_xt*t1 + e_A*phi_tt*v_x*w_x*t0 + (1.0/2.0)*e_A*t3*phi_tt*t1 - (1.0/2.0)*e_A*phi_tt*t6*t1 - e_A*phi_tt*t1 + 2.0*e_A*theta_t*v_x*w_xt*t0 + 2.0*e_A*theta_t*v_xt*w_x*t0 - 2.0*e_A*theta_t*w_x*w_xt*t1 + e_A*theta_tt*v_x*w_x*t0 + (1.0/2.0)*e_A*t3*theta_tt*t1 - (1.0/6.0)*e_A*t4*theta_tt*t0 - (1.0/2.0)*e_A*theta_tt*t6*t1 - e_A*theta_tt*t1 + e_A*t7*v_x*w_x*t1 - e_A*v_x*w_xtt*t1 - 2.0*e_A*v_xt*w_xt*t1 - e_A*v_xtt*w_x*t1 - e_A*w_x*w_xtt*t0 - (1.0/2.0)*e_A*t3*t7*t0 - (1.0/6.0)*e_A*t4*t7*t1 + e_A*t8*t0 + (1.0/2.0)*e_A*t7*t6*t0 + e_A*t7*t0 - e_A*t10*t0;  // d uF_xtt / d w_xx
+  out[22] = -2.0*e_A*phi*phi_t*theta_t*v_xx*t1 - 2.0*e_A*phi*phi_t*theta_t*w_xx*t0 - 2.0*e_A*phi*phi_t*v_xxt*t0 + 2.0*e_A*phi*phi_t*w_xxt*t1 - e_A*phi*phi_tt*v_xx*t0 + e_A*phi*phi_tt*w_xx*t1 - 2.0*e_A*phi*theta_t*v_xxt*t0 + 2.0*e_A*phi*theta_t*w_xxt*t1 - e_A*phi*theta_tt*v_xx*t0 + e_A*phi*theta_tt*w_xx*t1 - e_A*phi*t7*v_xx*t1 + e_A*phi*v_xxtt*t1 - e_A*phi*t7*w_xx*t0 + e_A*phi*w_xxtt*t0 - 2.0*e_A*phi_t*theta_t*v_xx*t0 + 2.0*e_A*phi_t*theta_t*w_xx*t1 + 2.0*e_A*phi_t*v_xxt*t1 + 2.0*e_A*phi_t*w_xxt*t0 + e_A*phi_tt*v_xx*t1 + e_A*phi_tt*w_xx*t0 + 2.0*e_A*theta_t*v_x*v_xt*v_xx*t1 + 2.0*e_A*theta_t*v_x*w_x*w_xxt*t1 + 2.0*e_A*theta_t*v_x*w_xt*w_xx*t1 + 2.0*e_A*theta_t*v_xt*w_x*w_xx*t1 - e_A*t3*theta_t*v_xxt*t1 + e_A*theta_t*t2*v_xxt*t1 + 2.0*e_A*theta_t*v_xxt*t1 + 2.0*e_A*theta_t*w_x*w_xt*w_xx*t0 - e_A*t3*theta_t*w_xxt*t0 + e_A*theta_t*t6*w_xxt*t0 + 2.0*e_A*theta_t*w_xxt*t0 + e_A*theta_tt*v_x*w_x*w_xx*t1 - (1.0/2.0)*e_A*t3*theta_tt*v_xx*t1 + (1.0/2.0)*e_A*theta_tt*t2*v_xx*t1 + e_A*theta_tt*v_xx*t1 - (1.0/2.0)*e_A*t3*theta_tt*w_xx*t0 + (1.0/2.0)*e_A*theta_tt*t6*w_xx*t0 + e_A*theta_tt*w_xx*t0 + 2.0*e_A*v_x*v_xt*v_xxt*t0 + e_A*v_x*v_xtt*v_xx*t0 - e_A*t7*v_x*w_x*w_xx*t0 + e_A*v_x*w_x*w_xxtt*t0 + 2.0*e_A*v_x*w_xt*w_xxt*t0 + e_A*v_x*w_xtt*w_xx*t0 + 2.0*e_A*v_xt*w_x*w_xxt*t0 + 2.0*e_A*v_xt*w_xt*w_xx*t0 + e_A*v_xtt*w_x*w_xx*t0 + (1.0/2.0)*e_A*t3*t7*v_xx*t0 - e_A*t8*v_xx*t0 - (1.0/2.0)*e_A*t7*t2*v_xx*t0 - e_A*t7*v_xx*t0 + e_A*t9*v_xx*t0 - (1.0/2.0)*e_A*t3*v_xxtt*t0 + (1.0/2.0)*e_A*t2*v_xxtt*t0 + e_A*v_xxtt*t0 - 2.0*e_A*w_x*w_xt*w_xxt*t1 - e_A*w_x*w_xtt*w_xx*t1 - (1.0/2.0)*e_A*t3*t7*w_xx*t1 + e_A*t8*w_xx*t1 + (1.0/2.0)*e_A*t7*t6*w_xx*t1 + e_A*t7*w_xx*t1 - e_A*t10*w_xx*t1 + (1.0/2.0)*e_A*t3*w_xxtt*t1 - (1.0/2.0)*e_A*t6*w_xxtt*t1 - e_A*w_xxtt*t1;  // d uF_xtt / d phi
+  out[23] = t5*phi_xtt + t5*v_xx*w_xtt + 2.0*t5*v_xxt*w_xt + t5*v_xxtt*w_x;  // d uF_xtt / d phi_x
+}
+
+/// d(foreshortening)/d(nonlocal): 3x4 row-major.
+void foreshortening_nonlocal(const StationArgs& a, double* out) noexcept {
+  // operations: 0 (adds 0, muls 0, divs 0, calls 0)
+  // inputs
+  static_cast<void>(a);
+  // common subexpressions
+  // outputs
+  out[0] = 0.0;  // d uF_x / d u_F
+  out[1] = 0.0;  // d uF_x / d uF_t
+  out[2] = 0.0;  // d uF_x / d uF_tt
+  out[3] = 0.0;  // d uF_x / d N
+  out[4] = 0.0;  // d uF_xt / d u_F
+  out[5] = 0.0;  // d uF_xt / d uF_t
+  out[6] = 0.0;  // d uF_xt / d uF_tt
+  out[7] = 0.0;  // d uF_xt / d N
+  out[8] = 0.0;  // d uF_xtt / d u_F
+  out[9] = 0.0;  // d uF_xtt / d uF_t
+  out[10] = 0.0;  // d uF_xtt / d uF_tt
+  out[11] = 0.0;  // d uF_xtt / d N
+}
+
+/// d(foreshortening)/d(inputs): 3x4 row-major.
+void foreshortening_inputs(const StationArgs& a, double* out) noexcept {
+  // operations: 1086 (adds 221, muls 863, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double v_xt = a.v_xt;
+  const double v_xxt = a.v_xxt;
+  const double w_xt = a.w_xt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double v_xtt = a.v_xtt;
+  const double v_xxtt = a.v_xxtt;
+  const double w_xtt = a.w_xtt;
+  const double w_xxtt = a.w_xxtt;
+  const double phi_tt = a.phi_tt;
+  const double theta = a.theta;
+  const double theta_t = a.theta_t;
+  const double theta_tt = a.theta_tt;
+  const double e_A = a.e_A;
+  // common subexpressions
+  const double t0 = std::cos(theta);
+  const double t1 = v_x*v_x;
+  const double t2 = w_x*w_x;
+  const double t3 = std::sin(theta);
+  const double t4 = phi*phi;
+  const double t5 = phi*phi*phi;
+  const double t6 = e_A*phi*v_x*w_x*w_xx*t0 + (1.0/2.0)*e_A*phi*t1*v_xx*t0 + e_A*phi*v_xx*t0 + (1.0/2.0)*e_A*phi*t2*w_xx*t3 + e_A*phi*w_xx*t3 + e_A*v_x*w_x*w_xx*t3 - (1.0/2.0)*e_A*t4*v_xx*t3 - (1.0/6.0)*e_A*t5*v_xx*t0 + (1.0/2.0)*e_A*t1*v_xx*t3 + e_A*v_xx*t3 + (1.0/2.0)*e_A*t4*w_xx*t0 - (1.0/6.0)*e_A*t5*w_xx*t3 - (1.0/2.0)*e_A*t2*w_xx*t0 - e_A*w_xx*t0;
+  const double t7 = e_A*phi*phi_t*v_xx*t3;
+  const double t8 = e_A*phi*phi_t*w_xx*t0;
+  const double t9 = e_A*phi*theta_t*v_x*w_x*w_xx*t3;
+  const double t10 = e_A*phi*theta_t*t1*v_xx*t3;
+  const double t11 = e_A*phi*theta_t*v_xx*t3;
+  const double t12 = e_A*phi*theta_t*t2*w_xx*t0;
+  const double t13 = e_A*phi*theta_t*w_xx*t0;
+  const double t14 = e_A*phi*v_x*v_xt*v_xx*t0;
+  const double t15 = e_A*phi*v_x*w_x*w_xxt*t0;
+  const double t16 = e_A*phi*v_x*w_xt*w_xx*t0;
+  const double t17 = e_A*phi*v_xt*w_x*w_xx*t0;
+  const double t18 = e_A*phi*t1*v_xxt*t0;
+  const double t19 = e_A*phi*v_xxt*t0;
+  const double t20 = e_A*phi*w_x*w_xt*w_xx*t3;
+  const double t21 = e_A*phi*t2*w_xxt*t3;
+  const double t22 = e_A*phi*w_xxt*t3;
+  const double t23 = e_A*phi_t*v_x*w_x*w_xx*t0;
+  const double t24 = e_A*t4*phi_t*v_xx*t0;
+  const double t25 = e_A*phi_t*t1*v_xx*t0;
+  const double t26 = e_A*phi_t*v_xx*t0;
+  const double t27 = e_A*t4*phi_t*w_xx*t3;
+  const double t28 = e_A*phi_t*t2*w_xx*t3;
+  const double t29 = e_A*phi_t*w_xx*t3;
+  const double t30 = e_A*theta_t*v_x*w_x*w_xx*t0;
+  const double t31 = e_A*t4*theta_t*v_xx*t0;
+  const double t32 = e_A*t5*theta_t*v_xx*t3;
+  const double t33 = e_A*theta_t*t1*v_xx*t0;
+  const double t34 = e_A*theta_t*v_xx*t0;
+  const double t35 = e_A*t4*theta_t*w_xx*t3;
+  const double t36 = e_A*t5*theta_t*w_xx*t0;
+  const double t37 = e_A*theta_t*t2*w_xx*t3;
+  const double t38 = e_A*theta_t*w_xx*t3;
+  const double t39 = e_A*v_x*v_xt*v_xx*t3;
+  const double t40 = e_A*v_x*w_x*w_xxt*t3;
+  const double t41 = e_A*v_x*w_xt*w_xx*t3;
+  const double t42 = e_A*v_xt*w_x*w_xx*t3;
+  const double t43 = e_A*t4*v_xxt*t3;
+  const double t44 = e_A*t5*v_xxt*t0;
+  const double t45 = e_A*t1*v_xxt*t3;
+  const double t46 = e_A*v_xxt*t3;
+  const double t47 = e_A*w_x*w_xt*w_xx*t0;
+  const double t48 = e_A*t4*w_xxt*t0;
+  const double t49 = e_A*t5*w_xxt*t3;
+  const double t50 = e_A*t2*w_xxt*t0;
+  const double t51 = e_A*w_xxt*t0;
+  const double t52 = theta_t*theta_t;
+  const double t53 = phi_t*phi_t;
+  const double t54 = v_xt*v_xt;
+  const double t55 = w_xt*w_xt;
+  // outputs
+  out[0] = t6;  // d uF_x / d theta
+  out[1] = 0.0;  // d uF_x / d theta_t
+  out[2] = 0.0;  // d uF_x / d theta_tt
+  out[3] = 0.0;  // d uF_x / d lambda
+  out[4] = -t7 + t8 - t9 - (1.0/2.0)*t10 - t11 + (1.0/2.0)*t12 + t13 + t14 + t15 + t16 + t17 + (1.0/2.0)*t18 + t19 + t20 + (1.0/2.0)*t21 + t22 + t23 - (1.0/2.0)*t24 + (1.0/2.0)*t25 + t26 - (1.0/2.0)*t27 + (1.0/2.0)*t28 + t29 + t30 - (1.0/2.0)*t31 + (1.0/6.0)*t32 + (1.0/2.0)*t33 + t34 - (1.0/2.0)*t35 - (1.0/6.0)*t36 + (1.0/2.0)*t37 + t38 + t39 + t40 + t41 + t42 - (1.0/2.0)*t43 - (1.0/6.0)*t44 + (1.0/2.0)*t45 + t46 - t47 + (1.0/2.0)*t48 - (1.0/6.0)*t49 - (1.0/2.0)*t50 - t51;  // d uF_xt / d theta
+  out[5] = t6;  // d uF_xt / d theta_t
+  out[6] = 0.0;  // d uF_xt / d theta_tt
+  out[7] = 0.0;  // d uF_xt / d lambda
+  out[8] = -2.0*e_A*phi*phi_t*theta_t*v_xx*t0 - 2.0*e_A*phi*phi_t*theta_t*w_xx*t3 - 2.0*e_A*phi*phi_t*v_xxt*t3 + 2.0*e_A*phi*phi_t*w_xxt*t0 - e_A*phi*phi_tt*v_xx*t3 + e_A*phi*phi_tt*w_xx*t0 - 2.0*e_A*phi*theta_t*v_x*v_xt*v_xx*t3 - 2.0*e_A*phi*theta_t*v_x*w_x*w_xxt*t3 - 2.0*e_A*phi*theta_t*v_x*w_xt*w_xx*t3 - 2.0*e_A*phi*theta_t*v_xt*w_x*w_xx*t3 - e_A*phi*theta_t*t1*v_xxt*t3 - 2.0*e_A*phi*theta_t*v_xxt*t3 + 2.0*e_A*phi*theta_t*w_x*w_xt*w_xx*t0 + e_A*phi*theta_t*t2*w_xxt*t0 + 2.0*e_A*phi*theta_t*w_xxt*t0 - e_A*phi*theta_tt*v_x*w_x*w_xx*t3 - (1.0/2.0)*e_A*phi*theta_tt*t1*v_xx*t3 - e_A*phi*theta_tt*v_xx*t3 + (1.0/2.0)*e_A*phi*theta_tt*t2*w_xx*t0 + e_A*phi*theta_tt*w_xx*t0 + 2.0*e_A*phi*v_x*v_xt*v_xxt*t0 + e_A*phi*v_x*v_xtt*v_xx*t0 - e_A*phi*t52*v_x*w_x*w_xx*t0 + e_A*phi*v_x*w_x*w_xxtt*t0 + 2.0*e_A*phi*v_x*w_xt*w_xxt*t0 + e_A*phi*v_x*w_xtt*w_xx*t0 + 2.0*e_A*phi*v_xt*w_x*w_xxt*t0 + 2.0*e_A*phi*v_xt*w_xt*w_xx*t0 + e_A*phi*v_xtt*w_x*w_xx*t0 - e_A*phi*t53*v_xx*t0 - (1.0/2.0)*e_A*phi*t52*t1*v_xx*t0 - e_A*phi*t52*v_xx*t0 + e_A*phi*t54*v_xx*t0 + (1.0/2.0)*e_A*phi*t1*v_xxtt*t0 + e_A*phi*v_xxtt*t0 + 2.0*e_A*phi*w_x*w_xt*w_xxt*t3 + e_A*phi*w_x*w_xtt*w_xx*t3 - e_A*phi*t53*w_xx*t3 - (1.0/2.0)*e_A*phi*t52*t2*w_xx*t3 - e_A*phi*t52*w_xx*t3 + e_A*phi*t55*w_xx*t3 + (1.0/2.0)*e_A*phi*t2*w_xxtt*t3 + e_A*phi*w_xxtt*t3 - 2.0*e_A*phi_t*theta_t*v_x*w_x*w_xx*t3 + e_A*t4*phi_t*theta_t*v_xx*t3 - e_A*phi_t*theta_t*t1*v_xx*t3 - 2.0*e_A*phi_t*theta_t*v_xx*t3 - e_A*t4*phi_t*theta_t*w_xx*t0 + e_A*phi_t*theta_t*t2*w_xx*t0 + 2.0*e_A*phi_t*theta_t*w_xx*t0 + 2.0*e_A*phi_t*v_x*v_xt*v_xx*t0 + 2.0*e_A*phi_t*v_x*w_x*w_xxt*t0 + 2.0*e_A*phi_t*v_x*w_xt*w_xx*t0 + 2.0*e_A*phi_t*v_xt*w_x*w_xx*t0 - e_A*t4*phi_t*v_xxt*t0 + e_A*phi_t*t1*v_xxt*t0 + 2.0*e_A*phi_t*v_xxt*t0 + 2.0*e_A*phi_t*w_x*w_xt*w_xx*t3 - e_A*t4*phi_t*w_xxt*t3 + e_A*phi_t*t2*w_xxt*t3 + 2.0*e_A*phi_t*w_xxt*t3 + e_A*phi_tt*v_x*w_x*w_xx*t0 - (1.0/2.0)*e_A*t4*phi_tt*v_xx*t0 + (1.0/2.0)*e_A*phi_tt*t1*v_xx*t0 + e_A*phi_tt*v_xx*t0 - (1.0/2.0)*e_A*t4*phi_tt*w_xx*t3 + (1.0/2.0)*e_A*phi_tt*t2*w_xx*t3 + e_A*phi_tt*w_xx*t3 + 2.0*e_A*theta_t*v_x*v_xt*v_xx*t0 + 2.0*e_A*theta_t*v_x*w_x*w_xxt*t0 + 2.0*e_A*theta_t*v_x*w_xt*w_xx*t0 + 2.0*e_A*theta_t*v_xt*w_x*w_xx*t0 - e_A*t4*theta_t*v_xxt*t0 + (1.0/3.0)*e_A*t5*theta_t*v_xxt*t3 + e_A*theta_t*t1*v_xxt*t0 + 2.0*e_A*theta_t*v_xxt*t0 + 2.0*e_A*theta_t*w_x*w_xt*w_xx*t3 - e_A*t4*theta_t*w_xxt*t3 - (1.0/3.0)*e_A*t5*theta_t*w_xxt*t0 + e_A*theta_t*t2*w_xxt*t3 + 2.0*e_A*theta_t*w_xxt*t3 + e_A*theta_tt*v_x*w_x*w_xx*t0 - (1.0/2.0)*e_A*t4*theta_tt*v_xx*t0 + (1.0/6.0)*e_A*t5*theta_tt*v_xx*t3 + (1.0/2.0)*e_A*theta_tt*t1*v_xx*t0 + e_A*theta_tt*v_xx*t0 - (1.0/2.0)*e_A*t4*theta_tt*w_xx*t3 - (1.0/6.0)*e_A*t5*theta_tt*w_xx*t0 + (1.0/2.0)*e_A*theta_tt*t2*w_xx*t3 + e_A*theta_tt*w_xx*t3 + 2.0*e_A*v_x*v_xt*v_xxt*t3 + e_A*v_x*v_xtt*v_xx*t3 - e_A*t52*v_x*w_x*w_xx*t3 + e_A*v_x*w_x*w_xxtt*t3 + 2.0*e_A*v_x*w_xt*w_xxt*t3 + e_A*v_x*w_xtt*w_xx*t3 + 2.0*e_A*v_xt*w_x*w_xxt*t3 + 2.0*e_A*v_xt*w_xt*w_xx*t3 + e_A*v_xtt*w_x*w_xx*t3 + (1.0/2.0)*e_A*t4*t52*v_xx*t3 + (1.0/6.0)*e_A*t5*t52*v_xx*t0 - e_A*t53*v_xx*t3 - (1.0/2.0)*e_A*t52*t1*v_xx*t3 - e_A*t52*v_xx*t3 + e_A*t54*v_xx*t3 - (1.0/2.0)*e_A*t4*v_xxtt*t3 - (1.0/6.0)*e_A*t5*v_xxtt*t0 + (1.0/2.0)*e_A*t1*v_xxtt*t3 + e_A*v_xxtt*t3 - 2.0*e_A*w_x*w_xt*w_xxt*t0 - e_A*w_x*w_xtt*w_xx*t0 - (1.0/2.0)*e_A*t4*t52*w_xx*t0 + (1.0/6.0)*e_A*t5*t52*w_xx*t3 + e_A*t53*w_xx*t0 + (1.0/2.0)*e_A*t52*t2*w_xx*t0 + e_A*t52*w_xx*t0 - e_A*t55*w_xx*t0 + (1.0/2.0)*e_A*t4*w_xxtt*t0 - (1.0/6.0)*e_A*t5*w_xxtt*t3 - (1.0/2.0)*e_A*t2*w_xxtt*t0 - e_A*w_xxtt*t0;  // d uF_xtt / d theta
+  out[9] = -2.0*t7 + 2.0*t8 - 2.0*t9 - t10 - 2.0*t11 + t12 + 2.0*t13 + 2.0*t14 + 2.0*t15 + 2.0*t16 + 2.0*t17 + t18 + 2.0*t19 + 2.0*t20 + t21 + 2.0*t22 + 2.0*t23 - t24 + t25 + 2.0*t26 - t27 + t28 + 2.0*t29 + 2.0*t30 - t31 + (1.0/3.0)*t32 + t33 + 2.0*t34 - t35 - (1.0/3.0)*t36 + t37 + 2.0*t38 + 2.0*t39 + 2.0*t40 + 2.0*t41 + 2.0*t42 - t43 - (1.0/3.0)*t44 + t45 + 2.0*t46 - 2.0*t47 + t48 - (1.0/3.0)*t49 - t50 - 2.0*t51;  // d uF_xtt / d theta_t
+  out[10] = t6;  // d uF_xtt / d theta_tt
+  out[11] = 0.0;  // d uF_xtt / d lambda
+}
+
 /// root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz (6 values).
 void hub(const StationArgs& a, double* out) noexcept {
   // operations: 15436 (adds 1993, muls 13440, divs 1, calls 2)
@@ -1419,7 +1807,7 @@ void hub(const StationArgs& a, double* out) noexcept {
   out[5] = (-1.0/3.0)*chord*lock*phi_t*rev*theta_t*x*x_A - (1.0/4.0)*chord*lock*precone*rev*theta_t*x*x_A - (1.0/4.0)*chord*lock*rev*theta_t*w_x*x*x_A + (1.0/3.0)*cos_psi*lambda*lock*mu*precone*rev*x - (1.0/6.0)*cos_psi*lambda*lock*mu*rev*theta*v_x*x + (1.0/3.0)*cos_psi*lambda*lock*mu*rev*w_x*x - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*v_t*x + (1.0/3.0)*cos_psi*lock*mu*precone*rev*w_t*x - (1.0/6.0)*cos_psi*lock*mu*rev*theta*v_t*w_x*x - (1.0/6.0)*cos_psi*lock*mu*rev*theta*v_x*w_t*x + (1.0/3.0)*cos_psi*lock*mu*rev*w_t*w_x*x - (1.0/6.0)*lambda*lock*mu*phi*rev*sin_psi*x - (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x - (1.0/6.0)*lambda*lock*phi*rev*v_t*x + (1.0/3.0)*lambda*lock*precone*rev*theta*w*x + (1.0/6.0)*lambda*lock*precone*rev*v*x + (1.0/3.0)*lambda*lock*rev*theta*u_F*x - (1.0/3.0)*lambda*lock*rev*theta*v*v_x*x - (1.0/6.0)*lambda*lock*rev*theta*v_t*x + (1.0/6.0)*lambda*lock*rev*v*w_x*x + (1.0/3.0)*lambda*lock*rev*w_t*x - (1.0/6.0)*lock*mu*phi*rev*sin_psi*w_t*x + (1.0/6.0)*lock*mu*precone*rev*sin_psi*theta*v*x + (1.0/6.0)*lock*mu*rev*sin_psi*theta*v*w_x*x - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x - (1.0/6.0)*lock*phi*rev*v_t*w_t*x + (1.0/6.0)*lock*precone*rev*theta*v*v_t*x + (1.0/3.0)*lock*precone*rev*theta*w*w_t*x + (1.0/6.0)*lock*precone*rev*v*w_t*x + (1.0/3.0)*lock*rev*theta*u_F*w_t*x + (1.0/6.0)*lock*rev*theta*v*v_t*w_x*x - (1.0/3.0)*lock*rev*theta*v*v_x*w_t*x - (1.0/6.0)*lock*rev*theta*v_t*w_t*x + (1.0/6.0)*lock*rev*v*w_t*w_x*x - m*precone*v*w_tt + m*precone*v_tt*w + 2.0*m*precone*w_t*x + 2.0*m*uF_t*x - m*uF_tt*v + m*u_F*v_tt - 2.0*m*v*v_t - m*v_tt*x - (1.0/6.0)*cd0*chord*t0*lock*mu*rev*sin_psi*theta_t*x*t1 - (1.0/6.0)*cd0*chord*t0*lock*phi*rev*theta_t*t13*t2 - (1.0/6.0)*cd0*chord*t0*lock*phi_t*rev*t13*t1 - (1.0/6.0)*cd0*chord*t0*lock*precone*rev*t13*t1 - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*v_t*x*t1 - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*t13*t1 + (1.0/12.0)*cd0*chord*t0*lock*rev*v*x*t2 - (1.0/12.0)*cd0*chord*t0*lock*rev*v_x*t13*t2 - (1.0/6.0)*cd0*chord*t0*lock*rev*w_x*t13*t1 + (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A - (1.0/6.0)*cd0*cos_psi*t0*lock*mu*rev*v*x - (1.0/6.0)*cd0*cos_psi*t0*lock*mu*rev*v_x*t13 - (1.0/6.0)*cd0*cos_psi*t0*lock*mu*rev*x*x_A*t2 - (1.0/6.0)*cd0*cos_psi*t0*lock*t3*rev*sin_psi*v - (1.0/6.0)*cd0*cos_psi*t0*lock*t3*rev*sin_psi*v_x*x - (1.0/6.0)*cd0*cos_psi*t0*lock*t3*rev*sin_psi*x_A*t2 + (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*theta_t*x*x_A*t1 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*v_t*x - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*t13 + (1.0/3.0)*cd0*t0*lock*phi*rev*theta_t*t13*x_A*t2 + (1.0/3.0)*cd0*t0*lock*phi_t*rev*t13*x_A*t1 + (1.0/2.0)*cd0*t0*lock*precone*rev*w*t13 + (1.0/2.0)*cd0*t0*lock*precone*rev*t13*x_A*t1 + (1.0/3.0)*cd0*t0*lock*rev*theta_t*v_t*x*x_A*t1 + (1.0/3.0)*cd0*t0*lock*rev*theta_t*t13*x_A*t1 + (1.0/2.0)*cd0*t0*lock*rev*u_F*t13 - (1.0/6.0)*cd0*t0*lock*rev*v*v_x*t13 - (1.0/3.0)*cd0*t0*lock*rev*v*x*x_A*t2 - (1.0/3.0)*cd0*t0*lock*rev*v_t*t13 + (1.0/3.0)*cd0*t0*lock*rev*v_x*t13*x_A*t2 + (1.0/2.0)*cd0*t0*lock*rev*w_x*t13*x_A*t1 - (1.0/6.0)*cd0*t0*lock*t3*rev*t12*x - (1.0/6.0)*cd0*t0*lock*rev*t23*x - (1.0/6.0)*cd0*t0*lock*rev*t14*x - (1.0/6.0)*cd0*t0*lock*rev*x*t5 + (1.0/4.0)*cd0*t0*lock*t8*rev*t22 + (1.0/12.0)*cd0*t0*lock*rev*t11*t22 - (1.0/6.0)*cd0*t0*lock*rev*t22 - (1.0/12.0)*chord*cos_psi*lock*mu*precone*rev*theta*theta_t*x*t1 - (1.0/6.0)*chord*cos_psi*lock*mu*precone*rev*theta_t*x*t2 + (1.0/12.0)*chord*cos_psi*lock*mu*rev*theta*theta_t*v_x*x*t2 - (1.0/12.0)*chord*cos_psi*lock*mu*rev*theta*theta_t*w_x*x*t1 - (1.0/6.0)*chord*cos_psi*lock*mu*rev*theta_t*w_x*x*t2 - (1.0/12.0)*chord*lambda*lock*phi*rev*theta*theta_t*x*t2 + (1.0/12.0)*chord*lambda*lock*phi*rev*theta_t*x*t1 - (1.0/12.0)*chord*lambda*lock*phi_t*rev*theta*x*t1 - (1.0/6.0)*chord*lambda*lock*phi_t*rev*x*t2 - (1.0/12.0)*chord*lambda*lock*precone*rev*theta*x*t1 - (1.0/6.0)*chord*lambda*lock*precone*rev*x*t2 - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x*t1 - (1.0/12.0)*chord*lambda*lock*rev*theta*w_x*x*t1 - (1.0/6.0)*chord*lambda*lock*rev*theta_t*x*t2 - (1.0/6.0)*chord*lambda*lock*rev*w_x*x*t2 - (1.0/12.0)*chord*lock*mu*phi*rev*sin_psi*theta*theta_t*x*t1 + (1.0/12.0)*chord*lock*mu*phi*rev*sin_psi*theta_t*x*t2 + (1.0/12.0)*chord*lock*mu*phi_t*rev*sin_psi*theta*x*t2 + (1.0/12.0)*chord*lock*mu*precone*rev*sin_psi*theta*x*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*w_x*x*t2 - (1.0/12.0)*chord*lock*phi*phi_t*rev*theta*t13*t1 + (1.0/12.0)*chord*lock*phi*phi_t*rev*t13*t2 - (1.0/12.0)*chord*lock*phi*precone*rev*theta*t13*t1 + (1.0/12.0)*chord*lock*phi*precone*rev*t13*t2 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*v_t*x*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*w_t*x*t2 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t13*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*w_x*t13*t1 - (1.0/6.0)*chord*lock*phi*rev*theta*t7*x*x_A + (1.0/12.0)*chord*lock*phi*rev*theta_t*v_t*x*t2 + (1.0/12.0)*chord*lock*phi*rev*theta_t*w_t*x*t1 + (1.0/12.0)*chord*lock*phi*rev*theta_t*t13*t2 + (1.0/12.0)*chord*lock*phi*rev*w_x*t13*t2 + (1.0/6.0)*chord*lock*phi*rev*t7*x*x_A*t2*t1 - (1.0/3.0)*chord*lock*phi_t*rev*theta*theta_t*x*x_A*t2*t1 + (1.0/12.0)*chord*lock*phi_t*rev*theta*v_t*x*t2 - (1.0/12.0)*chord*lock*phi_t*rev*theta*w_t*x*t1 + (1.0/12.0)*chord*lock*phi_t*rev*theta*t13*t2 - (1.0/6.0)*chord*lock*phi_t*rev*w_t*x*t2 + (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*v*x*t1 - (1.0/6.0)*chord*lock*precone*rev*theta*theta_t*w*x*t2 - (1.0/4.0)*chord*lock*precone*rev*theta*theta_t*x*x_A*t2*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*v_t*x*t2 - (1.0/12.0)*chord*lock*precone*rev*theta*w_t*x*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*t13*t2 - (1.0/12.0)*chord*lock*precone*rev*theta_t*v*x*t2 - (1.0/6.0)*chord*lock*precone*rev*w_t*x*t2 - (1.0/6.0)*chord*lock*rev*theta*theta_t*u_F*x*t2 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v*v_x*x*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v*w_x*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*w_x*t13*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x*t1 - (1.0/4.0)*chord*lock*rev*theta*theta_t*w_x*x*x_A*t2*t1 - (1.0/24.0)*chord*lock*t10*rev*theta*theta_t*t13*t2 - (1.0/12.0)*chord*lock*t8*rev*theta*theta_t*t13*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*t11*t13*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t13*t2 + (1.0/12.0)*chord*lock*rev*theta*v_t*w_x*x*t2 + (1.0/12.0)*chord*lock*rev*theta*v_xt*w_x*t13*t2 - (1.0/12.0)*chord*lock*rev*theta*w_t*w_x*x*t1 + (1.0/12.0)*chord*lock*rev*theta*w_x*t13*t2 - (1.0/6.0)*chord*lock*rev*theta*t7*x*x_A*t2*t1 - (1.0/12.0)*chord*lock*rev*theta_t*v*w_x*x*t2 + (1.0/12.0)*chord*lock*rev*theta_t*v_x*w_x*t13*t2 - (1.0/6.0)*chord*lock*rev*theta_t*w_t*x*t2 - (1.0/12.0)*chord*lock*t10*rev*theta_t*t13*t1 - (1.0/6.0)*chord*lock*rev*w_t*w_x*x*t2 - (1.0/6.0)*chord*lock*rev*t7*x*x_A - (1.0/6.0)*cos_psi*lock*mu*phi*precone*rev*t13 - (1.0/6.0)*cos_psi*lock*mu*phi*rev*w_x*t13 + (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*theta_t*x*x_A*t1 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*t13 + (1.0/3.0)*cos_psi*lock*mu*precone*rev*theta_t*x*x_A*t2 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*theta_t*v_x*x*x_A*t2 + (1.0/6.0)*cos_psi*lock*mu*rev*theta*theta_t*w_x*x*x_A*t1 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*t13 + (1.0/3.0)*cos_psi*lock*mu*rev*theta_t*w_x*x*x_A*t2 - (1.0/6.0)*cos_psi*lock*t3*phi*precone*rev*sin_psi*x - (1.0/6.0)*cos_psi*lock*t3*phi*rev*sin_psi*w_x*x - (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi*theta*x - (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*theta*w_x*x - 2.0*e_g*m*phi*phi_t*theta_t*x*t1 + e_g*m*phi*phi_tt*x*t2 - 2.0*e_g*m*phi*precone*theta_t*x*t1 + 2.0*e_g*m*phi*theta_t*v*t2 - 2.0*e_g*m*phi*theta_t*v_x*x*t2 - 2.0*e_g*m*phi*theta_t*w_x*x*t1 + e_g*m*phi*theta_tt*x*t2 + 2.0*e_g*m*phi*v_t*t1 - 2.0*e_g*m*phi*v_xt*x*t1 + 2.0*e_g*m*phi*w_xt*x*t2 - e_g*m*phi*t7*x*t1 + 2.0*e_g*m*phi_t*precone*x*t2 + 2.0*e_g*m*phi_t*theta_t*x*t2 + 2.0*e_g*m*phi_t*v*t1 - 2.0*e_g*m*phi_t*v_x*x*t1 + 2.0*e_g*m*phi_t*w_x*x*t2 + e_g*m*phi_tt*x*t1 + 2.0*e_g*m*precone*theta_t*x*t2 - e_g*m*precone*theta_tt*v*t2 - e_g*m*precone*theta_tt*w*t1 + e_g*m*precone*t7*v*t1 + e_g*m*precone*v_tt*t1 - e_g*m*precone*t7*w*t2 - e_g*m*precone*w_tt*t2 + 2.0*e_g*m*theta_t*v*v_xt*t1 - 2.0*e_g*m*theta_t*v*w_xt*t2 + 2.0*e_g*m*theta_t*v*t1 - 2.0*e_g*m*theta_t*v_x*v_xt*x*t1 + 2.0*e_g*m*theta_t*v_x*w_xt*x*t2 - 2.0*e_g*m*theta_t*v_x*x*t1 + 2.0*e_g*m*theta_t*v_xt*w_x*x*t2 + 2.0*e_g*m*theta_t*w_x*x*t2 - e_g*m*theta_tt*u_F*t1 + e_g*m*theta_tt*v*v_x*t1 - e_g*m*theta_tt*v*w_x*t2 + e_g*m*theta_tt*v_x*w_x*x*t2 - (1.0/2.0)*e_g*m*t10*theta_tt*x*t1 - (1.0/2.0)*e_g*m*t8*theta_tt*x*t1 - (1.0/2.0)*e_g*m*theta_tt*t11*x*t1 + e_g*m*theta_tt*x*t1 - e_g*m*uF_tt*t2 - e_g*m*t7*u_F*t2 + e_g*m*t7*v*v_x*t2 - e_g*m*v*v_xtt*t2 + e_g*m*t7*v*w_x*t1 - e_g*m*v*w_xtt*t1 - 2.0*e_g*m*v_t*t2 + e_g*m*v_tt*v_x*t2 + e_g*m*v_tt*w_x*t1 + e_g*m*v_x*v_xtt*x*t2 - e_g*m*t7*v_x*w_x*x*t1 + e_g*m*v_x*w_xtt*x*t1 + 2.0*e_g*m*v_xt*w_xt*x*t1 + 2.0*e_g*m*v_xt*x*t2 + e_g*m*v_xtt*w_x*x*t1 + 2.0*e_g*m*w_xt*x*t1 - (1.0/2.0)*e_g*m*t10*t7*x*t2 + e_g*m*t19*x*t2 - (1.0/2.0)*e_g*m*t8*t7*x*t2 - (1.0/2.0)*e_g*m*t7*t11*x*t2 + e_g*m*t7*x*t2 + e_g*m*t20*x*t2 + (1.0/6.0)*lambda*lock*phi*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*lambda*lock*phi*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lambda*lock*phi*rev*t13 + (1.0/6.0)*lambda*lock*phi_t*rev*theta*x*x_A*t1 + (1.0/3.0)*lambda*lock*phi_t*rev*x*x_A*t2 + (1.0/6.0)*lambda*lock*precone*rev*theta*w_x*t13 + (1.0/3.0)*lambda*lock*precone*rev*theta*x*x_A*t1 + (1.0/6.0)*lambda*lock*precone*rev*x*x_A*t2 + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x*x_A*t1 + (1.0/3.0)*lambda*lock*rev*theta*w_x*x*x_A*t1 + (1.0/4.0)*lambda*lock*t8*rev*theta*t13 + (1.0/6.0)*lambda*lock*rev*theta*t11*t13 + (1.0/12.0)*lambda*lock*rev*theta*t9*t13 - (1.0/6.0)*lambda*lock*rev*theta*t13 + (1.0/3.0)*lambda*lock*rev*theta_t*x*x_A*t2 - (1.0/6.0)*lambda*lock*rev*v_x*w_x*t13 + (1.0/6.0)*lambda*lock*rev*w_x*x*x_A*t2 + (1.0/6.0)*lock*mu*phi*rev*sin_psi*theta*theta_t*x*x_A*t1 - (1.0/6.0)*lock*mu*phi*rev*sin_psi*theta_t*x*x_A*t2 - (1.0/6.0)*lock*mu*phi_t*rev*sin_psi*theta*x*x_A*t2 + (1.0/6.0)*lock*mu*precone*rev*sin_psi*theta*x*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_x*x*x_A*t2 + (1.0/6.0)*lock*phi*phi_t*rev*theta*t13*x_A*t1 - (1.0/6.0)*lock*phi*phi_t*rev*t13*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta*theta_t*v_t*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*theta_t*w_t*x*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t13*x_A*t1 + (1.0/24.0)*t4*lock*phi*rev*theta*t7*x + (1.0/6.0)*lock*phi*rev*theta*t7*x*t5 - (1.0/6.0)*lock*phi*rev*theta_t*v_t*x*x_A*t2 - (1.0/6.0)*lock*phi*rev*theta_t*w_t*x*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta_t*t13*x_A*t2 - (1.0/6.0)*lock*phi*rev*w_t*t13 - (1.0/24.0)*t4*lock*phi*rev*t7*x*t2*t1 - (1.0/6.0)*lock*phi*rev*t7*x*t5*t2*t1 + (1.0/12.0)*t4*lock*phi_t*rev*theta*theta_t*x*t2*t1 + (1.0/3.0)*lock*phi_t*rev*theta*theta_t*x*t5*t2*t1 - (1.0/6.0)*lock*phi_t*rev*theta*v_t*x*x_A*t2 + (1.0/6.0)*lock*phi_t*rev*theta*w_t*x*x_A*t1 - (1.0/6.0)*lock*phi_t*rev*theta*t13*x_A*t2 + (1.0/12.0)*t4*lock*phi_t*rev*theta_t*x + (1.0/3.0)*lock*phi_t*rev*theta_t*x*t5 + (1.0/3.0)*lock*phi_t*rev*w_t*x*x_A*t2 - (1.0/6.0)*lock*precone*rev*theta*theta_t*v*x*x_A*t1 + (1.0/3.0)*lock*precone*rev*theta*theta_t*w*x*x_A*t2 + (1.0/12.0)*t4*lock*precone*rev*theta*theta_t*x*t2*t1 + (1.0/6.0)*lock*precone*rev*theta*theta_t*x*t5*t2*t1 + (1.0/6.0)*lock*t3*precone*rev*t12*theta*v + (1.0/6.0)*lock*precone*rev*theta*v_t*x*x_A*t2 - (1.0/6.0)*t6*lock*t3*precone*rev*theta*v_x*x + (1.0/3.0)*lock*precone*rev*theta*w_t*x*x_A*t1 + (1.0/6.0)*lock*t3*precone*rev*t12*theta*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta_t*v*x*x_A*t2 + (1.0/12.0)*t4*lock*precone*rev*theta_t*x + (1.0/6.0)*lock*precone*rev*theta_t*x*t5 + (1.0/6.0)*lock*precone*rev*w_t*x*x_A*t2 + (1.0/3.0)*t6*lock*t3*precone*rev*w_x*x + (1.0/3.0)*lock*rev*theta*theta_t*u_F*x*x_A*t2 - (1.0/3.0)*lock*rev*theta*theta_t*v*v_x*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*v*w_x*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*v_x*w_x*t13*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x*x_A*t1 + (1.0/12.0)*t4*lock*rev*theta*theta_t*w_x*x*t2*t1 + (1.0/6.0)*lock*rev*theta*theta_t*w_x*x*t5*t2*t1 + (1.0/12.0)*lock*t10*rev*theta*theta_t*t13*x_A*t2 + (1.0/6.0)*lock*t8*rev*theta*theta_t*t13*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*t11*t13*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*t13*x_A*t2 - (1.0/6.0)*lock*rev*theta*uF_t*w_x*t13 + (1.0/6.0)*lock*t3*rev*t12*theta*v*w_x + (1.0/6.0)*lock*rev*theta*v_t*w_x*x*x_A*t2 - (1.0/6.0)*t6*lock*t3*rev*theta*v_x*w_x*x - (1.0/6.0)*lock*rev*theta*v_xt*w_x*t13*x_A*t2 + (1.0/3.0)*lock*rev*theta*w_t*w_x*x*x_A*t1 + (1.0/6.0)*lock*t8*rev*theta*w_t*t13 + (1.0/6.0)*lock*rev*theta*t11*w_t*t13 + (1.0/12.0)*lock*rev*theta*w_t*t9*t13 - (1.0/6.0)*lock*rev*theta*w_t*t13 + (1.0/6.0)*lock*t3*rev*t12*theta*w_x*x_A*t2 + (1.0/24.0)*t4*lock*rev*theta*t7*x*t2*t1 + (1.0/6.0)*lock*rev*theta*t7*x*t5*t2*t1 + (1.0/6.0)*lock*rev*theta_t*v*w_x*x*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*v_x*w_x*t13*x_A*t2 + (1.0/3.0)*lock*rev*theta_t*w_t*x*x_A*t2 + (1.0/12.0)*t4*lock*rev*theta_t*w_x*x + (1.0/6.0)*lock*rev*theta_t*w_x*x*t5 + (1.0/6.0)*lock*t10*rev*theta_t*t13*x_A*t1 - (1.0/6.0)*lock*rev*v_x*w_t*w_x*t13 + (1.0/6.0)*lock*rev*w_t*w_x*x*x_A*t2 + (1.0/24.0)*t4*lock*rev*t7*x + (1.0/6.0)*t6*lock*t3*t8*rev*x + (1.0/6.0)*t6*lock*t3*rev*t9*x + (1.0/6.0)*t16*lock*rev*x + (1.0/6.0)*lock*rev*t7*x*t5 + (1.0/6.0)*lock*rev*t17*x + 2.0*t24*m*phi*theta_t + 2.0*t24*m*phi_t*t2*t1 - t24*m*precone*theta_tt + 2.0*t24*m*theta_t*v_xt*t2*t1 - 2.0*t24*m*theta_t*w_xt + 2.0*t24*m*theta_t*t2*t1 - t24*m*theta_tt*w_x + (1.0/2.0)*m*t8*v_tt*x - t24*m*v_xtt - t24*m*w_xtt*t2*t1 + (1.0/6.0)*cd0*chord*t0*lock*rev*t7*x*x_A*t18 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A*t18 - (1.0/24.0)*cd0*t4*t0*lock*rev*t7*x*t18 - (1.0/6.0)*cd0*t0*lock*rev*t7*x*t5*t18 + (1.0/6.0)*cd0*t0*lock*rev*x*t5*t18 + (1.0/3.0)*chord*lock*phi*rev*theta*t7*x*x_A*t18 + (1.0/3.0)*chord*lock*phi_t*rev*theta_t*x*x_A*t18 + (1.0/4.0)*chord*lock*precone*rev*theta_t*x*x_A*t18 + (1.0/4.0)*chord*lock*rev*theta_t*w_x*x*x_A*t18 + (1.0/6.0)*chord*lock*rev*t7*x*x_A*t18 - (1.0/12.0)*t4*lock*phi*rev*theta*t7*x*t18 - (1.0/3.0)*lock*phi*rev*theta*t7*x*t5*t18 - (1.0/12.0)*t4*lock*phi_t*rev*theta_t*x*t18 - (1.0/3.0)*lock*phi_t*rev*theta_t*x*t5*t18 - (1.0/12.0)*t4*lock*precone*rev*theta_t*x*t18 - (1.0/6.0)*lock*precone*rev*theta_t*x*t5*t18 - (1.0/12.0)*t4*lock*rev*theta_t*w_x*x*t18 - (1.0/6.0)*lock*rev*theta_t*w_x*x*t5*t18 - (1.0/24.0)*t4*lock*rev*t7*x*t18 - (1.0/6.0)*lock*rev*t7*x*t5*t18 - 4.0*t24*m*phi*theta_t*t18 + 2.0*t24*m*theta_t*w_xt*t18 + t24*m*v_xtt*t18;  // M_z
 }
 
-/// d(hub)/d(mass): 6x5 row-major.
+/// d(hub)/d(mass): 6x8 row-major.
 void hub_mass(const StationArgs& a, double* out) noexcept {
   // operations: 134 (adds 37, muls 95, divs 0, calls 2)
   // inputs
@@ -1460,37 +1848,55 @@ void hub_mass(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 0.0;  // d F_x / d v_tt
   out[1] = -t1 + t3;  // d F_x / d v_xtt
-  out[2] = m*precone;  // d F_x / d w_tt
-  out[3] = t6;  // d F_x / d w_xtt
-  out[4] = t7 - t8 + e_g*m*w_x*t2;  // d F_x / d phi_tt
-  out[5] = -m;  // d F_y / d v_tt
-  out[6] = t9 + t10;  // d F_y / d v_xtt
-  out[7] = 0.0;  // d F_y / d w_tt
-  out[8] = t8;  // d F_y / d w_xtt
-  out[9] = t6;  // d F_y / d phi_tt
-  out[10] = 0.0;  // d F_z / d v_tt
-  out[11] = t7;  // d F_z / d v_xtt
-  out[12] = -m + (1.0/2.0)*m*t11;  // d F_z / d w_tt
-  out[13] = t12 + t10;  // d F_z / d w_xtt
-  out[14] = t1 - t3;  // d F_z / d phi_tt
-  out[15] = m*precone*x + m*w + t4 + t5;  // d M_x / d v_tt
-  out[16] = 0.0;  // d M_x / d v_xtt
-  out[17] = -m*v + t1 - t3;  // d M_x / d w_tt
-  out[18] = 0.0;  // d M_x / d w_xtt
-  out[19] = -e_g*m*precone*x*t0 - t13 - t14 - t16;  // d M_x / d phi_tt
-  out[20] = 0.0;  // d M_y / d v_tt
-  out[21] = e_g*m*w*t2 + t17;  // d M_y / d v_xtt
-  out[22] = -t18 + t19 - t9 - t10;  // d M_y / d w_tt
-  out[23] = t14 - t20 + t21;  // d M_y / d w_xtt
-  out[24] = -e_g*m*phi*x*t0 + e_g*m*x*t2;  // d M_y / d phi_tt
-  out[25] = m*precone*w + t18 - t19 + t12 + t9 + t10 + (1.0/2.0)*m*t11*x;  // d M_z / d v_tt
-  out[26] = -t13 + e_g*m*v_x*x*t2 + t20 - t16 + t21;  // d M_z / d v_xtt
-  out[27] = -m*precone*v - t7;  // d M_z / d w_tt
-  out[28] = -e_g*m*v*t0 + e_g*m*v_x*x*t0 - t17;  // d M_z / d w_xtt
-  out[29] = e_g*m*phi*x*t2 + e_g*m*x*t0;  // d M_z / d phi_tt
+  out[2] = 0.0;  // d F_x / d v_xxtt
+  out[3] = m*precone;  // d F_x / d w_tt
+  out[4] = t6;  // d F_x / d w_xtt
+  out[5] = 0.0;  // d F_x / d w_xxtt
+  out[6] = t7 - t8 + e_g*m*w_x*t2;  // d F_x / d phi_tt
+  out[7] = 0.0;  // d F_x / d phi_xtt
+  out[8] = -m;  // d F_y / d v_tt
+  out[9] = t9 + t10;  // d F_y / d v_xtt
+  out[10] = 0.0;  // d F_y / d v_xxtt
+  out[11] = 0.0;  // d F_y / d w_tt
+  out[12] = t8;  // d F_y / d w_xtt
+  out[13] = 0.0;  // d F_y / d w_xxtt
+  out[14] = t6;  // d F_y / d phi_tt
+  out[15] = 0.0;  // d F_y / d phi_xtt
+  out[16] = 0.0;  // d F_z / d v_tt
+  out[17] = t7;  // d F_z / d v_xtt
+  out[18] = 0.0;  // d F_z / d v_xxtt
+  out[19] = -m + (1.0/2.0)*m*t11;  // d F_z / d w_tt
+  out[20] = t12 + t10;  // d F_z / d w_xtt
+  out[21] = 0.0;  // d F_z / d w_xxtt
+  out[22] = t1 - t3;  // d F_z / d phi_tt
+  out[23] = 0.0;  // d F_z / d phi_xtt
+  out[24] = m*precone*x + m*w + t4 + t5;  // d M_x / d v_tt
+  out[25] = 0.0;  // d M_x / d v_xtt
+  out[26] = 0.0;  // d M_x / d v_xxtt
+  out[27] = -m*v + t1 - t3;  // d M_x / d w_tt
+  out[28] = 0.0;  // d M_x / d w_xtt
+  out[29] = 0.0;  // d M_x / d w_xxtt
+  out[30] = -e_g*m*precone*x*t0 - t13 - t14 - t16;  // d M_x / d phi_tt
+  out[31] = 0.0;  // d M_x / d phi_xtt
+  out[32] = 0.0;  // d M_y / d v_tt
+  out[33] = e_g*m*w*t2 + t17;  // d M_y / d v_xtt
+  out[34] = 0.0;  // d M_y / d v_xxtt
+  out[35] = -t18 + t19 - t9 - t10;  // d M_y / d w_tt
+  out[36] = t14 - t20 + t21;  // d M_y / d w_xtt
+  out[37] = 0.0;  // d M_y / d w_xxtt
+  out[38] = -e_g*m*phi*x*t0 + e_g*m*x*t2;  // d M_y / d phi_tt
+  out[39] = 0.0;  // d M_y / d phi_xtt
+  out[40] = m*precone*w + t18 - t19 + t12 + t9 + t10 + (1.0/2.0)*m*t11*x;  // d M_z / d v_tt
+  out[41] = -t13 + e_g*m*v_x*x*t2 + t20 - t16 + t21;  // d M_z / d v_xtt
+  out[42] = 0.0;  // d M_z / d v_xxtt
+  out[43] = -m*precone*v - t7;  // d M_z / d w_tt
+  out[44] = -e_g*m*v*t0 + e_g*m*v_x*x*t0 - t17;  // d M_z / d w_xtt
+  out[45] = 0.0;  // d M_z / d w_xxtt
+  out[46] = e_g*m*phi*x*t2 + e_g*m*x*t0;  // d M_z / d phi_tt
+  out[47] = 0.0;  // d M_z / d phi_xtt
 }
 
-/// d(hub)/d(damping): 6x5 row-major.
+/// d(hub)/d(damping): 6x8 row-major.
 void hub_damping(const StationArgs& a, double* out) noexcept {
   // operations: 3513 (adds 623, muls 2887, divs 1, calls 2)
   // inputs
@@ -1694,34 +2100,52 @@ void hub_damping(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 2.0*m + (1.0/6.0)*lambda*lock*precone*rev + (1.0/6.0)*lambda*lock*rev*theta*v_x + (1.0/6.0)*lambda*lock*rev*w_x - (1.0/3.0)*lock*mu*precone*rev*sin_psi*theta - (1.0/3.0)*lock*mu*rev*sin_psi*theta*w_x - (1.0/3.0)*lock*phi*precone*rev*x - (1.0/3.0)*lock*phi*rev*w_x*x - (1.0/3.0)*lock*precone*rev*theta*v_t - (1.0/3.0)*lock*precone*rev*theta*x + (1.0/6.0)*lock*precone*rev*w_t - (1.0/3.0)*lock*rev*theta*v_t*w_x + (1.0/6.0)*lock*rev*theta*v_x*w_t - (1.0/3.0)*lock*rev*theta*w_x*x + (1.0/6.0)*lock*rev*w_t*w_x - (1.0/12.0)*cd0*chord*t0*lock*rev*t1 + (1.0/6.0)*cd0*cos_psi*t0*lock*mu*rev + (1.0/6.0)*cd0*t0*lock*rev*v + (1.0/6.0)*cd0*t0*lock*rev*x_A*t1 - (1.0/6.0)*chord*lock*precone*rev*theta*theta_t*t2 - (1.0/12.0)*chord*lock*precone*rev*theta_t*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_x*t2 - (1.0/12.0)*chord*lock*rev*theta_t*w_x*t1 + (1.0/3.0)*lock*precone*rev*theta*theta_t*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta_t*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*v_x*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*w_x*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*w_x*x_A*t1;  // d F_x / d v_t
   out[1] = (-1.0/12.0)*t3 + (1.0/6.0)*t4 - 2.0*t5 - 2.0*t6 - 2.0*t7 - 2.0*e_g*m*v_x*t1 - 2.0*e_g*m*w_x*t2;  // d F_x / d v_xt
-  out[2] = (-1.0/3.0)*lambda*lock*rev*v_x + (1.0/6.0)*lock*mu*precone*rev*sin_psi + (1.0/6.0)*lock*mu*rev*sin_psi*theta*v_x + (1.0/6.0)*lock*mu*rev*sin_psi*w_x + (1.0/6.0)*lock*phi*rev*v_x*x + (1.0/6.0)*lock*precone*rev*v_t + (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_t*v_x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*v_t*w_x - (1.0/3.0)*lock*rev*v_x*w_t + (1.0/6.0)*lock*rev*w_x*x + (1.0/6.0)*cd0*t0*lock*precone*rev*x + (1.0/12.0)*chord*lock*precone*rev*theta_t*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*t2 + (1.0/6.0)*chord*lock*rev*theta_t*v_x*t1 + (1.0/12.0)*chord*lock*rev*theta_t*w_x*t2 - (1.0/6.0)*lock*precone*rev*theta_t*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*v_x*x_A*t2 - (1.0/3.0)*lock*rev*theta_t*v_x*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*w_x*x_A*t2;  // d F_x / d w_t
-  out[3] = (-1.0/12.0)*t8 + (1.0/6.0)*t9 - 2.0*t10 + 2.0*t11 + 2.0*t12 - 2.0*t13;  // d F_x / d w_xt
-  out[4] = (-1.0/6.0)*t14 - (1.0/12.0)*t15 - (1.0/12.0)*chord*lock*rev*theta*v_x*x*t1 - (1.0/6.0)*t16 - (1.0/12.0)*t17 - 2.0*t18 - 2.0*t19 - 2.0*t20 - 2.0*e_g*m*theta_t*w_x*t2 - 2.0*t21 + 2.0*e_g*m*w_xt*t1 - 2.0*t22 + (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/6.0)*t25 + (1.0/3.0)*t26 + (1.0/6.0)*t27;  // d F_x / d phi_t
-  out[5] = (-1.0/6.0)*cos_psi*lock*mu*precone*rev*theta - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x - (1.0/6.0)*lambda*lock*phi*rev - (1.0/6.0)*lambda*lock*rev*theta - (1.0/6.0)*lock*phi*rev*w_t - (1.0/6.0)*lock*precone*rev*theta*v - (1.0/6.0)*lock*rev*theta*v*w_x - (1.0/6.0)*lock*rev*theta*w_t - (1.0/6.0)*t28 - (1.0/3.0)*t29 + (1.0/3.0)*t30 - (1.0/3.0)*t31 - (1.0/3.0)*t32 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t2 + (1.0/12.0)*t33 + (1.0/12.0)*chord*lock*phi_t*rev*theta*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t1 + (1.0/12.0)*chord*lock*rev*theta*w_x*t1 + (1.0/6.0)*lock*phi*rev*theta*theta_t*x_A*t2 - (1.0/6.0)*t34 - (1.0/6.0)*lock*phi_t*rev*theta*x_A*t1 - (1.0/6.0)*lock*precone*rev*theta*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_x*x_A*t1;  // d F_y / d v_t
-  out[6] = (1.0/12.0)*t35 - 2.0*t36 - 2.0*e_g*m*theta_t*v_x*t2 + 2.0*t37 + 2.0*e_g*m*v_xt*t1 + 2.0*t38 + 2.0*t39 - (1.0/6.0)*t40;  // d F_y / d v_xt
-  out[7] = (1.0/3.0)*t41 - (1.0/6.0)*t42 + (1.0/3.0)*t43 + (1.0/3.0)*t44 - (1.0/6.0)*t45 - (1.0/6.0)*t46 - (1.0/6.0)*t47 - (1.0/6.0)*t48 + (1.0/6.0)*t49 + (1.0/3.0)*t50 + (1.0/6.0)*t51 - (1.0/6.0)*t52 - (1.0/6.0)*t53 - (1.0/6.0)*t54 + (1.0/3.0)*t55 - (1.0/6.0)*t56 + (1.0/3.0)*t57 + 2.0*m*precone - (1.0/12.0)*t58 + (1.0/12.0)*t59 - (1.0/12.0)*t60 - (1.0/6.0)*t61 - (1.0/12.0)*t62 - (1.0/6.0)*t63 - (1.0/12.0)*t64 - (1.0/12.0)*t65 - (1.0/6.0)*t66 - (1.0/6.0)*t67 + (1.0/6.0)*t68 - (1.0/6.0)*t69 + (1.0/6.0)*t70 + (1.0/3.0)*t71 + (1.0/6.0)*t72 + (1.0/3.0)*t73 + (1.0/6.0)*t74 + (1.0/6.0)*t75 + (1.0/12.0)*t77 + (1.0/6.0)*t79 + (1.0/12.0)*t81 + (1.0/3.0)*t82 + (1.0/3.0)*t83;  // d F_y / d w_t
-  out[8] = 2.0*t18 + 2.0*t20 + 2.0*t21 + 2.0*t22;  // d F_y / d w_xt
-  out[9] = (-1.0/3.0)*t84 - (1.0/6.0)*t8 + (1.0/3.0)*t9 - (1.0/12.0)*chord*lambda*lock*rev*theta*t2 - (1.0/6.0)*chord*lambda*lock*rev*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*x*t2 + (1.0/12.0)*chord*lock*phi*rev*x*t1 - (1.0/3.0)*t85 + (1.0/12.0)*chord*lock*rev*theta*v_t*t1 - (1.0/12.0)*chord*lock*rev*theta*w_t*t2 + (1.0/12.0)*chord*lock*rev*theta*x*t1 - (1.0/6.0)*chord*lock*rev*w_t*t1 - 2.0*t10 + 2.0*t11 + 2.0*e_g*m*precone*t1 + 2.0*t12 - 2.0*t13 + 2.0*e_g*m*w_x*t1 + (1.0/6.0)*t86 + (1.0/3.0)*t87 - (1.0/6.0)*t88 + (1.0/6.0)*t89 - (1.0/6.0)*t90 + (1.0/12.0)*t91*lock*rev*theta*theta_t*t1*t2 + (1.0/3.0)*t93 - (1.0/6.0)*t94 + (1.0/6.0)*t95 - (1.0/6.0)*t96 + (1.0/12.0)*t91*lock*rev*theta_t + (1.0/3.0)*t97 + (1.0/3.0)*t98 + (1.0/3.0)*t100 - (1.0/12.0)*t91*lock*rev*theta_t*t99 - (1.0/3.0)*t101;  // d F_y / d phi_t
-  out[10] = (-1.0/6.0)*t41 + (1.0/3.0)*t42 - (1.0/6.0)*t43 - (1.0/6.0)*t44 + (1.0/3.0)*t45 + (1.0/3.0)*t46 + (1.0/3.0)*t47 + (1.0/3.0)*t48 - (1.0/3.0)*t49 - (1.0/3.0)*lock*precone*rev*theta*w_x*x - (1.0/6.0)*t50 - (1.0/3.0)*t51 + (1.0/3.0)*t52 + (1.0/3.0)*t53 + (1.0/3.0)*t54 - (1.0/6.0)*t55 + (1.0/3.0)*t56 - (1.0/6.0)*t57 + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*t1 - (1.0/6.0)*cd0*lambda*t0*lock*rev - (1.0/6.0)*cd0*t0*lock*rev*theta_t*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*w_t + (1.0/6.0)*t58 + (1.0/12.0)*t59 + (1.0/6.0)*t60 + (1.0/12.0)*t61 + (1.0/6.0)*t62 + (1.0/12.0)*t63 + (1.0/6.0)*t64 + (1.0/6.0)*t65 + (1.0/12.0)*t66 + (1.0/12.0)*t67 - (1.0/3.0)*t68 - (1.0/6.0)*t69 - (1.0/3.0)*t70 - (1.0/6.0)*t71 - (1.0/3.0)*t72 - (1.0/6.0)*t73 - (1.0/3.0)*t74 - (1.0/3.0)*t75 - (1.0/3.0)*t77 - (1.0/3.0)*t79 - (1.0/6.0)*t81 - (1.0/6.0)*t82 - (1.0/6.0)*t83;  // d F_z / d v_t
-  out[11] = (1.0/6.0)*t16 + (1.0/12.0)*t17 - 2.0*t19 - (1.0/3.0)*t26 - (1.0/6.0)*t27;  // d F_z / d v_xt
-  out[12] = (-1.0/6.0)*cos_psi*lock*mu*rev*v_x - (1.0/6.0)*lock*mu*rev*sin_psi + (1.0/6.0)*lock*precone*rev*theta*v_x*x + (1.0/6.0)*lock*precone*rev*w + (1.0/6.0)*lock*precone*rev*w_x*x + (1.0/6.0)*lock*rev*u_F - (1.0/6.0)*lock*rev*v*v_x - (1.0/6.0)*lock*rev*v_t - (1.0/6.0)*lock*rev*x - (1.0/12.0)*t28 - (1.0/6.0)*t29 + (1.0/6.0)*t30 - (1.0/6.0)*t31 - (1.0/6.0)*t32 - (1.0/12.0)*t33 - (1.0/12.0)*chord*lock*phi_t*rev*t2 - (1.0/12.0)*chord*lock*precone*rev*t2 - (1.0/12.0)*chord*lock*rev*theta_t*t2 - (1.0/12.0)*chord*lock*rev*w_x*t2 + (1.0/6.0)*t34 + (1.0/6.0)*lock*phi_t*rev*x_A*t2 + (1.0/6.0)*lock*precone*rev*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*x_A*t2 + (1.0/6.0)*lock*rev*w_x*x_A*t2 + (1.0/6.0)*lock*t76*rev*x + (1.0/12.0)*lock*rev*t78*x + (1.0/6.0)*lock*rev*t80*x;  // d F_z / d w_t
-  out[13] = 2.0*e_g*m*precone*theta_t*t1 + 2.0*t37 + 2.0*t38;  // d F_z / d w_xt
-  out[14] = (1.0/12.0)*t3 - (1.0/6.0)*t4 - (1.0/12.0)*chord*lambda*lock*rev*t2 + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*t1 + (1.0/6.0)*chord*lock*phi*rev*theta*x*t1 + (1.0/12.0)*chord*lock*phi*rev*x*t2 + (1.0/6.0)*chord*lock*rev*theta*v_t*t2 + (1.0/6.0)*chord*lock*rev*theta*x*t2 - (1.0/3.0)*t102 + (1.0/12.0)*chord*lock*rev*v_t*t1 - (1.0/12.0)*chord*lock*rev*w_t*t2 + (1.0/12.0)*chord*lock*rev*x*t1 + 2.0*t5 + 2.0*t6 + 2.0*t7 + (1.0/6.0)*t103 - (1.0/3.0)*t104 - (1.0/6.0)*t105 - (1.0/3.0)*t106 - (1.0/6.0)*t107 - (1.0/3.0)*t108 - (1.0/3.0)*t109 + (1.0/12.0)*t91*lock*rev*theta_t*t1*t2 + (1.0/3.0)*t110 - (1.0/6.0)*t111 + (1.0/6.0)*t112 - (1.0/6.0)*t113 - (1.0/3.0)*t114 + (1.0/12.0)*t91*lock*rev*theta*theta_t*t99 + (1.0/3.0)*t115;  // d F_z / d phi_t
-  out[15] = (1.0/12.0)*t84 + (1.0/6.0)*lambda*lock*precone*rev*theta*x + (1.0/6.0)*lambda*lock*rev*theta*w - (1.0/6.0)*lambda*lock*rev*v + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v + (1.0/3.0)*lock*phi*rev*v*x + (1.0/6.0)*lock*precone*rev*theta*w_t*x + (1.0/3.0)*lock*rev*theta*v*v_t + (1.0/3.0)*lock*rev*theta*v*x + (1.0/6.0)*lock*rev*theta*w*w_t - (1.0/6.0)*lock*rev*v*w_t + (1.0/3.0)*cd0*t0*lock*precone*rev*t116 + (1.0/3.0)*cd0*t0*lock*rev*w*x + (1.0/3.0)*t9 - (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*x*t1 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w*t1 + (1.0/12.0)*t85 + (1.0/12.0)*chord*lock*rev*theta_t*v*t1 + (1.0/6.0)*t86 - (1.0/6.0)*t87 + (1.0/3.0)*t88 - (1.0/3.0)*t89 + (1.0/3.0)*t90 + (1.0/6.0)*lock*precone*rev*theta*theta_t*x*x_A*t1 - (1.0/3.0)*lock*rev*theta*theta_t*v*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*w*x_A*t1 - (1.0/6.0)*t93 + (1.0/3.0)*t94 + (1.0/6.0)*t95 + (1.0/3.0)*t96 - (1.0/6.0)*lock*rev*theta_t*v*x_A*t1 - (1.0/6.0)*t97 - (1.0/6.0)*t98 - (1.0/12.0)*t100 + (1.0/6.0)*t101;  // d M_x / d v_t
-  out[16] = -2.0*t117 - 2.0*e_g*m*w*t1 - 2.0*t119;  // d M_x / d v_xt
-  out[17] = (-1.0/3.0)*lambda*lock*precone*rev*x - (1.0/3.0)*lambda*lock*rev*w + (1.0/6.0)*lock*mu*precone*rev*sin_psi*theta*x + (1.0/6.0)*lock*mu*rev*sin_psi*theta*w - (1.0/6.0)*lock*mu*rev*sin_psi*v + (1.0/6.0)*lock*phi*rev*w*x + (1.0/6.0)*lock*precone*rev*theta*v_t*x - (1.0/3.0)*lock*precone*rev*w_t*x + (1.0/6.0)*lock*rev*theta*v_t*w + (1.0/6.0)*lock*rev*theta*w*x - (1.0/6.0)*lock*rev*v*v_t - (1.0/6.0)*lock*rev*v*x - (1.0/3.0)*lock*rev*w*w_t - 2.0*m*precone*w - (1.0/6.0)*cd0*t0*lock*rev*v*x - (1.0/6.0)*t4 + (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*x*t2 + (1.0/6.0)*chord*lock*precone*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*w*t2 - (1.0/12.0)*chord*lock*rev*theta_t*v*t2 + (1.0/6.0)*chord*lock*rev*theta_t*w*t1 + (1.0/12.0)*t102 - 2.0*e_g*m*precone*t2 - (1.0/3.0)*t103 + (1.0/6.0)*t104 - (1.0/6.0)*t105 + (1.0/6.0)*lock*phi*precone*rev*t116 + (1.0/6.0)*t106 + (1.0/3.0)*t107 - (1.0/6.0)*lock*precone*rev*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta*t116 - (1.0/3.0)*lock*precone*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*w*x_A*t2 + (1.0/6.0)*t108 + (1.0/6.0)*t109 + (1.0/6.0)*lock*rev*theta_t*v*x_A*t2 - (1.0/3.0)*lock*rev*theta_t*w*x_A*t1 - (1.0/6.0)*t110 - (1.0/6.0)*t111 - (1.0/3.0)*t112 - (1.0/6.0)*t113 - 2.0*m*t76*x + (1.0/12.0)*t114 - (1.0/6.0)*t115;  // d M_x / d w_t
-  out[18] = -2.0*t120 - 2.0*t121 - 2.0*t122;  // d M_x / d w_xt
-  out[19] = (1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*chord*lock*precone*rev*theta*t116*t1 + (1.0/6.0)*chord*lock*rev*theta*v*x*t2 - (1.0/12.0)*chord*lock*rev*theta*w*x*t1 + (1.0/12.0)*chord*lock*rev*theta*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*v*x*t1 - 2.0*e_g*m*precone*theta_t*x*t1 + 2.0*t123 - 2.0*t124 + (1.0/6.0)*lock*precone*rev*theta*t116*x_A*t1 - (1.0/3.0)*lock*rev*theta*v*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*w*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*x*t92*t1*t2 - (1.0/6.0)*lock*rev*v*x*x_A*t1 - (1.0/6.0)*lock*rev*x*t92 - (1.0/12.0)*chord*lock*rev*x*x_A*t99 + (1.0/6.0)*lock*rev*x*t92*t99;  // d M_x / d phi_t
-  out[20] = (1.0/6.0)*t125 - (1.0/3.0)*t126 + (1.0/6.0)*t127 + (1.0/6.0)*t128 - (1.0/3.0)*t129 - (1.0/3.0)*t130 - (1.0/3.0)*t131 + (1.0/3.0)*t132 + (1.0/6.0)*t133 + (2.0/3.0)*t134 - (1.0/3.0)*t135 - (1.0/3.0)*t136 - (1.0/3.0)*lock*rev*theta*w*w_x*x + (1.0/6.0)*t137 + (1.0/6.0)*t138 + 2.0*t139 + 2.0*m*w - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*t1 + (1.0/6.0)*cd0*lambda*t0*lock*rev*x + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x - (1.0/6.0)*t140 - (1.0/12.0)*t141 - (1.0/6.0)*t142 - (1.0/12.0)*t143 - (1.0/6.0)*t14 - (1.0/12.0)*t15 - (1.0/6.0)*t144 - (1.0/6.0)*t16 - (1.0/12.0)*t145 - (1.0/12.0)*t17 + 2.0*t18 + 2.0*t22 + (1.0/3.0)*t146 + (1.0/6.0)*t147 - (1.0/3.0)*t148 + (1.0/3.0)*t149 + (1.0/6.0)*t150 + (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/3.0)*t151 + (1.0/3.0)*t25 + (1.0/3.0)*t26 + (1.0/6.0)*t152 + (1.0/3.0)*t153 + (1.0/6.0)*t154 - (1.0/3.0)*t155 + (1.0/6.0)*t156 - (1.0/3.0)*t157 + (1.0/6.0)*t27;  // d M_y / d v_t
-  out[21] = (-1.0/6.0)*chord*lock*rev*theta*w_x*t116*t2 - (1.0/12.0)*chord*lock*rev*w_x*t116*t1 - 2.0*e_g*m*theta_t*w*t2 + (1.0/3.0)*lock*rev*theta*w_x*t116*x_A*t2 + (1.0/6.0)*lock*rev*w_x*t116*x_A*t1 - 2.0*t158;  // d M_y / d v_xt
-  out[22] = (1.0/6.0)*cos_psi*lock*mu*rev*v_x*x + (1.0/6.0)*lock*mu*rev*sin_psi*x - (1.0/6.0)*lock*precone*rev*w*x + (1.0/6.0)*lock*rev*theta*v_x*w*x - (1.0/3.0)*lock*rev*u_F*x + (1.0/6.0)*lock*rev*v*v_x*x + (1.0/6.0)*lock*rev*v_t*x + (1.0/6.0)*lock*rev*w*w_x*x + (1.0/12.0)*t159 + (1.0/6.0)*t160 - (1.0/6.0)*t161 + (1.0/6.0)*t162 + (1.0/6.0)*t163 + (1.0/12.0)*t164 + (1.0/12.0)*chord*lock*phi_t*rev*x*t2 + (1.0/12.0)*chord*lock*precone*rev*x*t2 + (1.0/12.0)*chord*lock*rev*theta_t*x*t2 + (1.0/12.0)*chord*lock*rev*w_x*x*t2 - (1.0/6.0)*t165 - (1.0/6.0)*lock*phi_t*rev*x*x_A*t2 - (1.0/6.0)*lock*precone*rev*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*v_x*x*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*x*x_A*t2 - (1.0/6.0)*lock*rev*v_x*x*x_A*t1 - (1.0/6.0)*lock*rev*w_x*x*x_A*t2 - (1.0/12.0)*lock*t76*rev*t116 - (1.0/12.0)*lock*rev*t78*t116 - (1.0/6.0)*lock*rev*t80*t116 + (1.0/6.0)*lock*rev*t116;  // d M_y / d w_t
-  out[23] = 2.0*t124 - 2.0*t166 - 2.0*t167 + 2.0*t168;  // d M_y / d w_xt
-  out[24] = (-1.0/12.0)*cd0*chord*t0*lock*rev*t116*t1 + (1.0/6.0)*cd0*t0*lock*rev*t116*x_A*t1 + (1.0/12.0)*chord*lambda*lock*rev*x*t2 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*x*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*x*t1 - (1.0/6.0)*chord*lock*phi*rev*theta*t116*t1 - (1.0/12.0)*chord*lock*phi*rev*t116*t2 - (1.0/6.0)*chord*lock*rev*theta*v_t*x*t2 - (1.0/6.0)*chord*lock*rev*theta*t116*t2 + (1.0/3.0)*chord*lock*rev*theta_t*x*x_A*t1*t2 - (1.0/12.0)*chord*lock*rev*v_t*x*t1 + (1.0/12.0)*chord*lock*rev*w_t*x*t2 - (1.0/12.0)*chord*lock*rev*t116*t1 - 2.0*e_g*m*phi*theta_t*x*t1 - 2.0*e_g*m*phi_t*x*t2 - 2.0*t120 - 2.0*e_g*m*theta_t*x*t2 - 2.0*t121 - (1.0/6.0)*lambda*lock*rev*x*x_A*t2 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*x*x_A*t1 + (1.0/3.0)*lock*phi*rev*theta*t116*x_A*t1 + (1.0/6.0)*lock*phi*rev*t116*x_A*t2 + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t2 + (1.0/3.0)*lock*rev*theta*t116*x_A*t2 - (1.0/12.0)*t91*lock*rev*theta_t*x*t1*t2 - (1.0/3.0)*lock*rev*theta_t*x*t92*t1*t2 + (1.0/6.0)*lock*rev*v_t*x*x_A*t1 - (1.0/6.0)*lock*rev*w_t*x*x_A*t2 + (1.0/6.0)*lock*rev*t116*x_A*t1 + (1.0/3.0)*chord*lock*rev*theta*theta_t*x*x_A*t99 - (1.0/12.0)*t91*lock*rev*theta*theta_t*x*t99 - (1.0/3.0)*lock*rev*theta*theta_t*x*t92*t99 - 2.0*t122;  // d M_y / d phi_t
-  out[25] = (-1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x - (1.0/6.0)*lambda*lock*phi*rev*x - (1.0/6.0)*lambda*lock*rev*theta*x - (1.0/6.0)*lock*phi*rev*w_t*x + (1.0/6.0)*lock*precone*rev*theta*v*x + (1.0/6.0)*lock*rev*theta*v*w_x*x - (1.0/6.0)*lock*rev*theta*w_t*x - 2.0*m*v - (1.0/6.0)*t159 - (1.0/3.0)*t160 + (1.0/3.0)*t161 - (1.0/3.0)*t162 - (1.0/3.0)*t163 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t2 + (1.0/12.0)*t164 + (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t1 + (1.0/12.0)*t35 + 2.0*t36 - 2.0*t39 + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*t165 - (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t1 + (1.0/6.0)*lock*precone*rev*theta*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t1 + (1.0/6.0)*t40;  // d M_z / d v_t
-  out[26] = (1.0/12.0)*chord*lock*rev*theta*w_x*t116*t1 - 2.0*e_g*m*phi*x*t2 + 2.0*t123 - 2.0*e_g*m*theta_t*v_x*x*t2 + 2.0*t166 + 2.0*e_g*m*v_xt*x*t1 + 2.0*t167 + 2.0*e_g*m*x*t1 - (1.0/6.0)*lock*rev*theta*w_x*t116*x_A*t1 + 2.0*t168;  // d M_z / d v_xt
-  out[27] = (1.0/3.0)*t125 - (1.0/6.0)*t126 + (1.0/3.0)*t127 + (1.0/3.0)*t128 - (1.0/6.0)*t129 - (1.0/6.0)*t130 - (1.0/6.0)*t131 + (1.0/3.0)*t132 + (1.0/6.0)*t133 + (1.0/3.0)*t134 - (1.0/3.0)*t135 - (1.0/6.0)*t136 + (1.0/6.0)*t137 + (1.0/3.0)*t138 + 2.0*t139 - (1.0/12.0)*t140 + (1.0/12.0)*t141 - (1.0/12.0)*t142 - (1.0/6.0)*t143 - (1.0/12.0)*t14 - (1.0/6.0)*t15 - (1.0/12.0)*t144 - (1.0/12.0)*t16 - (1.0/6.0)*t145 - (1.0/6.0)*t17 + (1.0/6.0)*t146 - (1.0/6.0)*t147 - (1.0/6.0)*t148 + (1.0/6.0)*t149 + (1.0/3.0)*t150 + (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/6.0)*t151 + (1.0/3.0)*t26 + (1.0/6.0)*t152 + (1.0/6.0)*t153 + (1.0/12.0)*t154 - (1.0/6.0)*t155 + (1.0/3.0)*t156 - (1.0/6.0)*t157 + (1.0/6.0)*t27;  // d M_z / d w_t
-  out[28] = 2.0*e_g*m*phi*x*t1 - 2.0*e_g*m*theta_t*v*t1 + 2.0*e_g*m*theta_t*v_x*x*t1 + 2.0*e_g*m*v_xt*x*t2 + 2.0*e_g*m*x*t2 - 2.0*t118*m*theta_t + 2.0*t158;  // d M_z / d w_xt
-  out[29] = (-1.0/3.0)*chord*lock*rev*theta_t*x*x_A - (1.0/6.0)*cd0*chord*t0*lock*rev*t116*t2 + (1.0/3.0)*cd0*t0*lock*rev*t116*x_A*t2 - (1.0/12.0)*chord*lambda*lock*rev*theta*x*t2 - (1.0/6.0)*chord*lambda*lock*rev*x*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*t116*t2 + (1.0/12.0)*chord*lock*phi*rev*t116*t1 - (1.0/3.0)*chord*lock*rev*theta*theta_t*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*theta*v_t*x*t1 - (1.0/12.0)*chord*lock*rev*theta*w_t*x*t2 + (1.0/12.0)*chord*lock*rev*theta*t116*t1 - (1.0/6.0)*chord*lock*rev*w_t*x*t1 - 2.0*e_g*m*phi*theta_t*x*t2 + 2.0*e_g*m*phi_t*x*t1 + 2.0*t117 + 2.0*e_g*m*theta_t*x*t1 + 2.0*e_g*m*v*t2 - 2.0*e_g*m*v_x*x*t2 + 2.0*e_g*m*w_x*x*t1 + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t2 + (1.0/3.0)*lambda*lock*rev*x*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*t116*x_A*t2 - (1.0/6.0)*lock*phi*rev*t116*x_A*t1 + (1.0/12.0)*t91*lock*rev*theta*theta_t*x*t1*t2 + (1.0/3.0)*lock*rev*theta*theta_t*x*t92*t1*t2 - (1.0/6.0)*lock*rev*theta*v_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*t116*x_A*t1 + (1.0/12.0)*t91*lock*rev*theta_t*x + (1.0/3.0)*lock*rev*theta_t*x*t92 + (1.0/3.0)*lock*rev*w_t*x*x_A*t1 + 2.0*t119 + (1.0/3.0)*chord*lock*rev*theta_t*x*x_A*t99 - (1.0/12.0)*t91*lock*rev*theta_t*x*t99 - (1.0/3.0)*lock*rev*theta_t*x*t92*t99;  // d M_z / d phi_t
+  out[2] = 0.0;  // d F_x / d v_xxt
+  out[3] = (-1.0/3.0)*lambda*lock*rev*v_x + (1.0/6.0)*lock*mu*precone*rev*sin_psi + (1.0/6.0)*lock*mu*rev*sin_psi*theta*v_x + (1.0/6.0)*lock*mu*rev*sin_psi*w_x + (1.0/6.0)*lock*phi*rev*v_x*x + (1.0/6.0)*lock*precone*rev*v_t + (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_t*v_x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*v_t*w_x - (1.0/3.0)*lock*rev*v_x*w_t + (1.0/6.0)*lock*rev*w_x*x + (1.0/6.0)*cd0*t0*lock*precone*rev*x + (1.0/12.0)*chord*lock*precone*rev*theta_t*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*t2 + (1.0/6.0)*chord*lock*rev*theta_t*v_x*t1 + (1.0/12.0)*chord*lock*rev*theta_t*w_x*t2 - (1.0/6.0)*lock*precone*rev*theta_t*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*v_x*x_A*t2 - (1.0/3.0)*lock*rev*theta_t*v_x*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*w_x*x_A*t2;  // d F_x / d w_t
+  out[4] = (-1.0/12.0)*t8 + (1.0/6.0)*t9 - 2.0*t10 + 2.0*t11 + 2.0*t12 - 2.0*t13;  // d F_x / d w_xt
+  out[5] = 0.0;  // d F_x / d w_xxt
+  out[6] = (-1.0/6.0)*t14 - (1.0/12.0)*t15 - (1.0/12.0)*chord*lock*rev*theta*v_x*x*t1 - (1.0/6.0)*t16 - (1.0/12.0)*t17 - 2.0*t18 - 2.0*t19 - 2.0*t20 - 2.0*e_g*m*theta_t*w_x*t2 - 2.0*t21 + 2.0*e_g*m*w_xt*t1 - 2.0*t22 + (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/6.0)*t25 + (1.0/3.0)*t26 + (1.0/6.0)*t27;  // d F_x / d phi_t
+  out[7] = 0.0;  // d F_x / d phi_xt
+  out[8] = (-1.0/6.0)*cos_psi*lock*mu*precone*rev*theta - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x - (1.0/6.0)*lambda*lock*phi*rev - (1.0/6.0)*lambda*lock*rev*theta - (1.0/6.0)*lock*phi*rev*w_t - (1.0/6.0)*lock*precone*rev*theta*v - (1.0/6.0)*lock*rev*theta*v*w_x - (1.0/6.0)*lock*rev*theta*w_t - (1.0/6.0)*t28 - (1.0/3.0)*t29 + (1.0/3.0)*t30 - (1.0/3.0)*t31 - (1.0/3.0)*t32 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t2 + (1.0/12.0)*t33 + (1.0/12.0)*chord*lock*phi_t*rev*theta*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t1 + (1.0/12.0)*chord*lock*rev*theta*w_x*t1 + (1.0/6.0)*lock*phi*rev*theta*theta_t*x_A*t2 - (1.0/6.0)*t34 - (1.0/6.0)*lock*phi_t*rev*theta*x_A*t1 - (1.0/6.0)*lock*precone*rev*theta*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_x*x_A*t1;  // d F_y / d v_t
+  out[9] = (1.0/12.0)*t35 - 2.0*t36 - 2.0*e_g*m*theta_t*v_x*t2 + 2.0*t37 + 2.0*e_g*m*v_xt*t1 + 2.0*t38 + 2.0*t39 - (1.0/6.0)*t40;  // d F_y / d v_xt
+  out[10] = 0.0;  // d F_y / d v_xxt
+  out[11] = (1.0/3.0)*t41 - (1.0/6.0)*t42 + (1.0/3.0)*t43 + (1.0/3.0)*t44 - (1.0/6.0)*t45 - (1.0/6.0)*t46 - (1.0/6.0)*t47 - (1.0/6.0)*t48 + (1.0/6.0)*t49 + (1.0/3.0)*t50 + (1.0/6.0)*t51 - (1.0/6.0)*t52 - (1.0/6.0)*t53 - (1.0/6.0)*t54 + (1.0/3.0)*t55 - (1.0/6.0)*t56 + (1.0/3.0)*t57 + 2.0*m*precone - (1.0/12.0)*t58 + (1.0/12.0)*t59 - (1.0/12.0)*t60 - (1.0/6.0)*t61 - (1.0/12.0)*t62 - (1.0/6.0)*t63 - (1.0/12.0)*t64 - (1.0/12.0)*t65 - (1.0/6.0)*t66 - (1.0/6.0)*t67 + (1.0/6.0)*t68 - (1.0/6.0)*t69 + (1.0/6.0)*t70 + (1.0/3.0)*t71 + (1.0/6.0)*t72 + (1.0/3.0)*t73 + (1.0/6.0)*t74 + (1.0/6.0)*t75 + (1.0/12.0)*t77 + (1.0/6.0)*t79 + (1.0/12.0)*t81 + (1.0/3.0)*t82 + (1.0/3.0)*t83;  // d F_y / d w_t
+  out[12] = 2.0*t18 + 2.0*t20 + 2.0*t21 + 2.0*t22;  // d F_y / d w_xt
+  out[13] = 0.0;  // d F_y / d w_xxt
+  out[14] = (-1.0/3.0)*t84 - (1.0/6.0)*t8 + (1.0/3.0)*t9 - (1.0/12.0)*chord*lambda*lock*rev*theta*t2 - (1.0/6.0)*chord*lambda*lock*rev*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*x*t2 + (1.0/12.0)*chord*lock*phi*rev*x*t1 - (1.0/3.0)*t85 + (1.0/12.0)*chord*lock*rev*theta*v_t*t1 - (1.0/12.0)*chord*lock*rev*theta*w_t*t2 + (1.0/12.0)*chord*lock*rev*theta*x*t1 - (1.0/6.0)*chord*lock*rev*w_t*t1 - 2.0*t10 + 2.0*t11 + 2.0*e_g*m*precone*t1 + 2.0*t12 - 2.0*t13 + 2.0*e_g*m*w_x*t1 + (1.0/6.0)*t86 + (1.0/3.0)*t87 - (1.0/6.0)*t88 + (1.0/6.0)*t89 - (1.0/6.0)*t90 + (1.0/12.0)*t91*lock*rev*theta*theta_t*t1*t2 + (1.0/3.0)*t93 - (1.0/6.0)*t94 + (1.0/6.0)*t95 - (1.0/6.0)*t96 + (1.0/12.0)*t91*lock*rev*theta_t + (1.0/3.0)*t97 + (1.0/3.0)*t98 + (1.0/3.0)*t100 - (1.0/12.0)*t91*lock*rev*theta_t*t99 - (1.0/3.0)*t101;  // d F_y / d phi_t
+  out[15] = 0.0;  // d F_y / d phi_xt
+  out[16] = (-1.0/6.0)*t41 + (1.0/3.0)*t42 - (1.0/6.0)*t43 - (1.0/6.0)*t44 + (1.0/3.0)*t45 + (1.0/3.0)*t46 + (1.0/3.0)*t47 + (1.0/3.0)*t48 - (1.0/3.0)*t49 - (1.0/3.0)*lock*precone*rev*theta*w_x*x - (1.0/6.0)*t50 - (1.0/3.0)*t51 + (1.0/3.0)*t52 + (1.0/3.0)*t53 + (1.0/3.0)*t54 - (1.0/6.0)*t55 + (1.0/3.0)*t56 - (1.0/6.0)*t57 + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*t1 - (1.0/6.0)*cd0*lambda*t0*lock*rev - (1.0/6.0)*cd0*t0*lock*rev*theta_t*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*w_t + (1.0/6.0)*t58 + (1.0/12.0)*t59 + (1.0/6.0)*t60 + (1.0/12.0)*t61 + (1.0/6.0)*t62 + (1.0/12.0)*t63 + (1.0/6.0)*t64 + (1.0/6.0)*t65 + (1.0/12.0)*t66 + (1.0/12.0)*t67 - (1.0/3.0)*t68 - (1.0/6.0)*t69 - (1.0/3.0)*t70 - (1.0/6.0)*t71 - (1.0/3.0)*t72 - (1.0/6.0)*t73 - (1.0/3.0)*t74 - (1.0/3.0)*t75 - (1.0/3.0)*t77 - (1.0/3.0)*t79 - (1.0/6.0)*t81 - (1.0/6.0)*t82 - (1.0/6.0)*t83;  // d F_z / d v_t
+  out[17] = (1.0/6.0)*t16 + (1.0/12.0)*t17 - 2.0*t19 - (1.0/3.0)*t26 - (1.0/6.0)*t27;  // d F_z / d v_xt
+  out[18] = 0.0;  // d F_z / d v_xxt
+  out[19] = (-1.0/6.0)*cos_psi*lock*mu*rev*v_x - (1.0/6.0)*lock*mu*rev*sin_psi + (1.0/6.0)*lock*precone*rev*theta*v_x*x + (1.0/6.0)*lock*precone*rev*w + (1.0/6.0)*lock*precone*rev*w_x*x + (1.0/6.0)*lock*rev*u_F - (1.0/6.0)*lock*rev*v*v_x - (1.0/6.0)*lock*rev*v_t - (1.0/6.0)*lock*rev*x - (1.0/12.0)*t28 - (1.0/6.0)*t29 + (1.0/6.0)*t30 - (1.0/6.0)*t31 - (1.0/6.0)*t32 - (1.0/12.0)*t33 - (1.0/12.0)*chord*lock*phi_t*rev*t2 - (1.0/12.0)*chord*lock*precone*rev*t2 - (1.0/12.0)*chord*lock*rev*theta_t*t2 - (1.0/12.0)*chord*lock*rev*w_x*t2 + (1.0/6.0)*t34 + (1.0/6.0)*lock*phi_t*rev*x_A*t2 + (1.0/6.0)*lock*precone*rev*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*x_A*t2 + (1.0/6.0)*lock*rev*w_x*x_A*t2 + (1.0/6.0)*lock*t76*rev*x + (1.0/12.0)*lock*rev*t78*x + (1.0/6.0)*lock*rev*t80*x;  // d F_z / d w_t
+  out[20] = 2.0*e_g*m*precone*theta_t*t1 + 2.0*t37 + 2.0*t38;  // d F_z / d w_xt
+  out[21] = 0.0;  // d F_z / d w_xxt
+  out[22] = (1.0/12.0)*t3 - (1.0/6.0)*t4 - (1.0/12.0)*chord*lambda*lock*rev*t2 + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*t1 + (1.0/6.0)*chord*lock*phi*rev*theta*x*t1 + (1.0/12.0)*chord*lock*phi*rev*x*t2 + (1.0/6.0)*chord*lock*rev*theta*v_t*t2 + (1.0/6.0)*chord*lock*rev*theta*x*t2 - (1.0/3.0)*t102 + (1.0/12.0)*chord*lock*rev*v_t*t1 - (1.0/12.0)*chord*lock*rev*w_t*t2 + (1.0/12.0)*chord*lock*rev*x*t1 + 2.0*t5 + 2.0*t6 + 2.0*t7 + (1.0/6.0)*t103 - (1.0/3.0)*t104 - (1.0/6.0)*t105 - (1.0/3.0)*t106 - (1.0/6.0)*t107 - (1.0/3.0)*t108 - (1.0/3.0)*t109 + (1.0/12.0)*t91*lock*rev*theta_t*t1*t2 + (1.0/3.0)*t110 - (1.0/6.0)*t111 + (1.0/6.0)*t112 - (1.0/6.0)*t113 - (1.0/3.0)*t114 + (1.0/12.0)*t91*lock*rev*theta*theta_t*t99 + (1.0/3.0)*t115;  // d F_z / d phi_t
+  out[23] = 0.0;  // d F_z / d phi_xt
+  out[24] = (1.0/12.0)*t84 + (1.0/6.0)*lambda*lock*precone*rev*theta*x + (1.0/6.0)*lambda*lock*rev*theta*w - (1.0/6.0)*lambda*lock*rev*v + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v + (1.0/3.0)*lock*phi*rev*v*x + (1.0/6.0)*lock*precone*rev*theta*w_t*x + (1.0/3.0)*lock*rev*theta*v*v_t + (1.0/3.0)*lock*rev*theta*v*x + (1.0/6.0)*lock*rev*theta*w*w_t - (1.0/6.0)*lock*rev*v*w_t + (1.0/3.0)*cd0*t0*lock*precone*rev*t116 + (1.0/3.0)*cd0*t0*lock*rev*w*x + (1.0/3.0)*t9 - (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*x*t1 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w*t1 + (1.0/12.0)*t85 + (1.0/12.0)*chord*lock*rev*theta_t*v*t1 + (1.0/6.0)*t86 - (1.0/6.0)*t87 + (1.0/3.0)*t88 - (1.0/3.0)*t89 + (1.0/3.0)*t90 + (1.0/6.0)*lock*precone*rev*theta*theta_t*x*x_A*t1 - (1.0/3.0)*lock*rev*theta*theta_t*v*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*w*x_A*t1 - (1.0/6.0)*t93 + (1.0/3.0)*t94 + (1.0/6.0)*t95 + (1.0/3.0)*t96 - (1.0/6.0)*lock*rev*theta_t*v*x_A*t1 - (1.0/6.0)*t97 - (1.0/6.0)*t98 - (1.0/12.0)*t100 + (1.0/6.0)*t101;  // d M_x / d v_t
+  out[25] = -2.0*t117 - 2.0*e_g*m*w*t1 - 2.0*t119;  // d M_x / d v_xt
+  out[26] = 0.0;  // d M_x / d v_xxt
+  out[27] = (-1.0/3.0)*lambda*lock*precone*rev*x - (1.0/3.0)*lambda*lock*rev*w + (1.0/6.0)*lock*mu*precone*rev*sin_psi*theta*x + (1.0/6.0)*lock*mu*rev*sin_psi*theta*w - (1.0/6.0)*lock*mu*rev*sin_psi*v + (1.0/6.0)*lock*phi*rev*w*x + (1.0/6.0)*lock*precone*rev*theta*v_t*x - (1.0/3.0)*lock*precone*rev*w_t*x + (1.0/6.0)*lock*rev*theta*v_t*w + (1.0/6.0)*lock*rev*theta*w*x - (1.0/6.0)*lock*rev*v*v_t - (1.0/6.0)*lock*rev*v*x - (1.0/3.0)*lock*rev*w*w_t - 2.0*m*precone*w - (1.0/6.0)*cd0*t0*lock*rev*v*x - (1.0/6.0)*t4 + (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*x*t2 + (1.0/6.0)*chord*lock*precone*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*w*t2 - (1.0/12.0)*chord*lock*rev*theta_t*v*t2 + (1.0/6.0)*chord*lock*rev*theta_t*w*t1 + (1.0/12.0)*t102 - 2.0*e_g*m*precone*t2 - (1.0/3.0)*t103 + (1.0/6.0)*t104 - (1.0/6.0)*t105 + (1.0/6.0)*lock*phi*precone*rev*t116 + (1.0/6.0)*t106 + (1.0/3.0)*t107 - (1.0/6.0)*lock*precone*rev*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta*t116 - (1.0/3.0)*lock*precone*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*w*x_A*t2 + (1.0/6.0)*t108 + (1.0/6.0)*t109 + (1.0/6.0)*lock*rev*theta_t*v*x_A*t2 - (1.0/3.0)*lock*rev*theta_t*w*x_A*t1 - (1.0/6.0)*t110 - (1.0/6.0)*t111 - (1.0/3.0)*t112 - (1.0/6.0)*t113 - 2.0*m*t76*x + (1.0/12.0)*t114 - (1.0/6.0)*t115;  // d M_x / d w_t
+  out[28] = -2.0*t120 - 2.0*t121 - 2.0*t122;  // d M_x / d w_xt
+  out[29] = 0.0;  // d M_x / d w_xxt
+  out[30] = (1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*chord*lock*precone*rev*theta*t116*t1 + (1.0/6.0)*chord*lock*rev*theta*v*x*t2 - (1.0/12.0)*chord*lock*rev*theta*w*x*t1 + (1.0/12.0)*chord*lock*rev*theta*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*v*x*t1 - 2.0*e_g*m*precone*theta_t*x*t1 + 2.0*t123 - 2.0*t124 + (1.0/6.0)*lock*precone*rev*theta*t116*x_A*t1 - (1.0/3.0)*lock*rev*theta*v*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*w*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*x*t92*t1*t2 - (1.0/6.0)*lock*rev*v*x*x_A*t1 - (1.0/6.0)*lock*rev*x*t92 - (1.0/12.0)*chord*lock*rev*x*x_A*t99 + (1.0/6.0)*lock*rev*x*t92*t99;  // d M_x / d phi_t
+  out[31] = 0.0;  // d M_x / d phi_xt
+  out[32] = (1.0/6.0)*t125 - (1.0/3.0)*t126 + (1.0/6.0)*t127 + (1.0/6.0)*t128 - (1.0/3.0)*t129 - (1.0/3.0)*t130 - (1.0/3.0)*t131 + (1.0/3.0)*t132 + (1.0/6.0)*t133 + (2.0/3.0)*t134 - (1.0/3.0)*t135 - (1.0/3.0)*t136 - (1.0/3.0)*lock*rev*theta*w*w_x*x + (1.0/6.0)*t137 + (1.0/6.0)*t138 + 2.0*t139 + 2.0*m*w - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*t1 + (1.0/6.0)*cd0*lambda*t0*lock*rev*x + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x - (1.0/6.0)*t140 - (1.0/12.0)*t141 - (1.0/6.0)*t142 - (1.0/12.0)*t143 - (1.0/6.0)*t14 - (1.0/12.0)*t15 - (1.0/6.0)*t144 - (1.0/6.0)*t16 - (1.0/12.0)*t145 - (1.0/12.0)*t17 + 2.0*t18 + 2.0*t22 + (1.0/3.0)*t146 + (1.0/6.0)*t147 - (1.0/3.0)*t148 + (1.0/3.0)*t149 + (1.0/6.0)*t150 + (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/3.0)*t151 + (1.0/3.0)*t25 + (1.0/3.0)*t26 + (1.0/6.0)*t152 + (1.0/3.0)*t153 + (1.0/6.0)*t154 - (1.0/3.0)*t155 + (1.0/6.0)*t156 - (1.0/3.0)*t157 + (1.0/6.0)*t27;  // d M_y / d v_t
+  out[33] = (-1.0/6.0)*chord*lock*rev*theta*w_x*t116*t2 - (1.0/12.0)*chord*lock*rev*w_x*t116*t1 - 2.0*e_g*m*theta_t*w*t2 + (1.0/3.0)*lock*rev*theta*w_x*t116*x_A*t2 + (1.0/6.0)*lock*rev*w_x*t116*x_A*t1 - 2.0*t158;  // d M_y / d v_xt
+  out[34] = 0.0;  // d M_y / d v_xxt
+  out[35] = (1.0/6.0)*cos_psi*lock*mu*rev*v_x*x + (1.0/6.0)*lock*mu*rev*sin_psi*x - (1.0/6.0)*lock*precone*rev*w*x + (1.0/6.0)*lock*rev*theta*v_x*w*x - (1.0/3.0)*lock*rev*u_F*x + (1.0/6.0)*lock*rev*v*v_x*x + (1.0/6.0)*lock*rev*v_t*x + (1.0/6.0)*lock*rev*w*w_x*x + (1.0/12.0)*t159 + (1.0/6.0)*t160 - (1.0/6.0)*t161 + (1.0/6.0)*t162 + (1.0/6.0)*t163 + (1.0/12.0)*t164 + (1.0/12.0)*chord*lock*phi_t*rev*x*t2 + (1.0/12.0)*chord*lock*precone*rev*x*t2 + (1.0/12.0)*chord*lock*rev*theta_t*x*t2 + (1.0/12.0)*chord*lock*rev*w_x*x*t2 - (1.0/6.0)*t165 - (1.0/6.0)*lock*phi_t*rev*x*x_A*t2 - (1.0/6.0)*lock*precone*rev*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*v_x*x*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*x*x_A*t2 - (1.0/6.0)*lock*rev*v_x*x*x_A*t1 - (1.0/6.0)*lock*rev*w_x*x*x_A*t2 - (1.0/12.0)*lock*t76*rev*t116 - (1.0/12.0)*lock*rev*t78*t116 - (1.0/6.0)*lock*rev*t80*t116 + (1.0/6.0)*lock*rev*t116;  // d M_y / d w_t
+  out[36] = 2.0*t124 - 2.0*t166 - 2.0*t167 + 2.0*t168;  // d M_y / d w_xt
+  out[37] = 0.0;  // d M_y / d w_xxt
+  out[38] = (-1.0/12.0)*cd0*chord*t0*lock*rev*t116*t1 + (1.0/6.0)*cd0*t0*lock*rev*t116*x_A*t1 + (1.0/12.0)*chord*lambda*lock*rev*x*t2 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*x*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*x*t1 - (1.0/6.0)*chord*lock*phi*rev*theta*t116*t1 - (1.0/12.0)*chord*lock*phi*rev*t116*t2 - (1.0/6.0)*chord*lock*rev*theta*v_t*x*t2 - (1.0/6.0)*chord*lock*rev*theta*t116*t2 + (1.0/3.0)*chord*lock*rev*theta_t*x*x_A*t1*t2 - (1.0/12.0)*chord*lock*rev*v_t*x*t1 + (1.0/12.0)*chord*lock*rev*w_t*x*t2 - (1.0/12.0)*chord*lock*rev*t116*t1 - 2.0*e_g*m*phi*theta_t*x*t1 - 2.0*e_g*m*phi_t*x*t2 - 2.0*t120 - 2.0*e_g*m*theta_t*x*t2 - 2.0*t121 - (1.0/6.0)*lambda*lock*rev*x*x_A*t2 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*x*x_A*t1 + (1.0/3.0)*lock*phi*rev*theta*t116*x_A*t1 + (1.0/6.0)*lock*phi*rev*t116*x_A*t2 + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t2 + (1.0/3.0)*lock*rev*theta*t116*x_A*t2 - (1.0/12.0)*t91*lock*rev*theta_t*x*t1*t2 - (1.0/3.0)*lock*rev*theta_t*x*t92*t1*t2 + (1.0/6.0)*lock*rev*v_t*x*x_A*t1 - (1.0/6.0)*lock*rev*w_t*x*x_A*t2 + (1.0/6.0)*lock*rev*t116*x_A*t1 + (1.0/3.0)*chord*lock*rev*theta*theta_t*x*x_A*t99 - (1.0/12.0)*t91*lock*rev*theta*theta_t*x*t99 - (1.0/3.0)*lock*rev*theta*theta_t*x*t92*t99 - 2.0*t122;  // d M_y / d phi_t
+  out[39] = 0.0;  // d M_y / d phi_xt
+  out[40] = (-1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x - (1.0/6.0)*lambda*lock*phi*rev*x - (1.0/6.0)*lambda*lock*rev*theta*x - (1.0/6.0)*lock*phi*rev*w_t*x + (1.0/6.0)*lock*precone*rev*theta*v*x + (1.0/6.0)*lock*rev*theta*v*w_x*x - (1.0/6.0)*lock*rev*theta*w_t*x - 2.0*m*v - (1.0/6.0)*t159 - (1.0/3.0)*t160 + (1.0/3.0)*t161 - (1.0/3.0)*t162 - (1.0/3.0)*t163 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t2 + (1.0/12.0)*t164 + (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t1 + (1.0/12.0)*t35 + 2.0*t36 - 2.0*t39 + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*t165 - (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t1 + (1.0/6.0)*lock*precone*rev*theta*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t1 + (1.0/6.0)*t40;  // d M_z / d v_t
+  out[41] = (1.0/12.0)*chord*lock*rev*theta*w_x*t116*t1 - 2.0*e_g*m*phi*x*t2 + 2.0*t123 - 2.0*e_g*m*theta_t*v_x*x*t2 + 2.0*t166 + 2.0*e_g*m*v_xt*x*t1 + 2.0*t167 + 2.0*e_g*m*x*t1 - (1.0/6.0)*lock*rev*theta*w_x*t116*x_A*t1 + 2.0*t168;  // d M_z / d v_xt
+  out[42] = 0.0;  // d M_z / d v_xxt
+  out[43] = (1.0/3.0)*t125 - (1.0/6.0)*t126 + (1.0/3.0)*t127 + (1.0/3.0)*t128 - (1.0/6.0)*t129 - (1.0/6.0)*t130 - (1.0/6.0)*t131 + (1.0/3.0)*t132 + (1.0/6.0)*t133 + (1.0/3.0)*t134 - (1.0/3.0)*t135 - (1.0/6.0)*t136 + (1.0/6.0)*t137 + (1.0/3.0)*t138 + 2.0*t139 - (1.0/12.0)*t140 + (1.0/12.0)*t141 - (1.0/12.0)*t142 - (1.0/6.0)*t143 - (1.0/12.0)*t14 - (1.0/6.0)*t15 - (1.0/12.0)*t144 - (1.0/12.0)*t16 - (1.0/6.0)*t145 - (1.0/6.0)*t17 + (1.0/6.0)*t146 - (1.0/6.0)*t147 - (1.0/6.0)*t148 + (1.0/6.0)*t149 + (1.0/3.0)*t150 + (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/6.0)*t151 + (1.0/3.0)*t26 + (1.0/6.0)*t152 + (1.0/6.0)*t153 + (1.0/12.0)*t154 - (1.0/6.0)*t155 + (1.0/3.0)*t156 - (1.0/6.0)*t157 + (1.0/6.0)*t27;  // d M_z / d w_t
+  out[44] = 2.0*e_g*m*phi*x*t1 - 2.0*e_g*m*theta_t*v*t1 + 2.0*e_g*m*theta_t*v_x*x*t1 + 2.0*e_g*m*v_xt*x*t2 + 2.0*e_g*m*x*t2 - 2.0*t118*m*theta_t + 2.0*t158;  // d M_z / d w_xt
+  out[45] = 0.0;  // d M_z / d w_xxt
+  out[46] = (-1.0/3.0)*chord*lock*rev*theta_t*x*x_A - (1.0/6.0)*cd0*chord*t0*lock*rev*t116*t2 + (1.0/3.0)*cd0*t0*lock*rev*t116*x_A*t2 - (1.0/12.0)*chord*lambda*lock*rev*theta*x*t2 - (1.0/6.0)*chord*lambda*lock*rev*x*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*t116*t2 + (1.0/12.0)*chord*lock*phi*rev*t116*t1 - (1.0/3.0)*chord*lock*rev*theta*theta_t*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*theta*v_t*x*t1 - (1.0/12.0)*chord*lock*rev*theta*w_t*x*t2 + (1.0/12.0)*chord*lock*rev*theta*t116*t1 - (1.0/6.0)*chord*lock*rev*w_t*x*t1 - 2.0*e_g*m*phi*theta_t*x*t2 + 2.0*e_g*m*phi_t*x*t1 + 2.0*t117 + 2.0*e_g*m*theta_t*x*t1 + 2.0*e_g*m*v*t2 - 2.0*e_g*m*v_x*x*t2 + 2.0*e_g*m*w_x*x*t1 + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t2 + (1.0/3.0)*lambda*lock*rev*x*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*t116*x_A*t2 - (1.0/6.0)*lock*phi*rev*t116*x_A*t1 + (1.0/12.0)*t91*lock*rev*theta*theta_t*x*t1*t2 + (1.0/3.0)*lock*rev*theta*theta_t*x*t92*t1*t2 - (1.0/6.0)*lock*rev*theta*v_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*t116*x_A*t1 + (1.0/12.0)*t91*lock*rev*theta_t*x + (1.0/3.0)*lock*rev*theta_t*x*t92 + (1.0/3.0)*lock*rev*w_t*x*x_A*t1 + 2.0*t119 + (1.0/3.0)*chord*lock*rev*theta_t*x*x_A*t99 - (1.0/12.0)*t91*lock*rev*theta_t*x*t99 - (1.0/3.0)*lock*rev*theta_t*x*t92*t99;  // d M_z / d phi_t
+  out[47] = 0.0;  // d M_z / d phi_xt
 }
 
 /// d(hub)/d(stiffness): 6x8 row-major.
@@ -2670,6 +3094,7 @@ const SchemeEquations& equations() noexcept {
       "cubic",
       DensityBlock{residual, residual_mass, residual_damping, residual_stiffness, residual_nonlocal, residual_inputs, 8},
       DensityBlock{axial, axial_mass, axial_damping, axial_stiffness, axial_nonlocal, axial_inputs, 1},
+      DensityBlock{foreshortening, foreshortening_mass, foreshortening_damping, foreshortening_stiffness, foreshortening_nonlocal, foreshortening_inputs, 3},
       DensityBlock{hub, hub_mass, hub_damping, hub_stiffness, hub_nonlocal, hub_inputs, 6},
   };
   return table;

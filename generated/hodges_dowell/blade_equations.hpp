@@ -11,9 +11,9 @@ namespace rotor::gen::hodges_dowell {
 inline constexpr std::size_t kResidualRows = 8;
 /// weak-form residual densities: coefficients of dv, dv', dv'', dw, dw', dw'', dphi, dphi' (8 values).
 void residual(const StationArgs& a, double* out) noexcept;
-/// d(residual)/d(mass): 8x5 row-major.
+/// d(residual)/d(mass): 8x8 row-major.
 void residual_mass(const StationArgs& a, double* out) noexcept;
-/// d(residual)/d(damping): 8x5 row-major.
+/// d(residual)/d(damping): 8x8 row-major.
 void residual_damping(const StationArgs& a, double* out) noexcept;
 /// d(residual)/d(stiffness): 8x8 row-major.
 void residual_stiffness(const StationArgs& a, double* out) noexcept;
@@ -24,9 +24,9 @@ void residual_inputs(const StationArgs& a, double* out) noexcept;
 inline constexpr std::size_t kAxialRows = 1;
 /// axial load density p_u (the runtime integrates N(x) = int_x^1 p_u) (1 values).
 void axial(const StationArgs& a, double* out) noexcept;
-/// d(axial)/d(mass): 1x5 row-major.
+/// d(axial)/d(mass): 1x8 row-major.
 void axial_mass(const StationArgs& a, double* out) noexcept;
-/// d(axial)/d(damping): 1x5 row-major.
+/// d(axial)/d(damping): 1x8 row-major.
 void axial_damping(const StationArgs& a, double* out) noexcept;
 /// d(axial)/d(stiffness): 1x8 row-major.
 void axial_stiffness(const StationArgs& a, double* out) noexcept;
@@ -34,12 +34,25 @@ void axial_stiffness(const StationArgs& a, double* out) noexcept;
 void axial_nonlocal(const StationArgs& a, double* out) noexcept;
 /// d(axial)/d(inputs): 1x4 row-major.
 void axial_inputs(const StationArgs& a, double* out) noexcept;
+inline constexpr std::size_t kForeshorteningRows = 3;
+/// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values).
+void foreshortening(const StationArgs& a, double* out) noexcept;
+/// d(foreshortening)/d(mass): 3x8 row-major.
+void foreshortening_mass(const StationArgs& a, double* out) noexcept;
+/// d(foreshortening)/d(damping): 3x8 row-major.
+void foreshortening_damping(const StationArgs& a, double* out) noexcept;
+/// d(foreshortening)/d(stiffness): 3x8 row-major.
+void foreshortening_stiffness(const StationArgs& a, double* out) noexcept;
+/// d(foreshortening)/d(nonlocal): 3x4 row-major.
+void foreshortening_nonlocal(const StationArgs& a, double* out) noexcept;
+/// d(foreshortening)/d(inputs): 3x4 row-major.
+void foreshortening_inputs(const StationArgs& a, double* out) noexcept;
 inline constexpr std::size_t kHubRows = 6;
 /// root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz (6 values).
 void hub(const StationArgs& a, double* out) noexcept;
-/// d(hub)/d(mass): 6x5 row-major.
+/// d(hub)/d(mass): 6x8 row-major.
 void hub_mass(const StationArgs& a, double* out) noexcept;
-/// d(hub)/d(damping): 6x5 row-major.
+/// d(hub)/d(damping): 6x8 row-major.
 void hub_damping(const StationArgs& a, double* out) noexcept;
 /// d(hub)/d(stiffness): 6x8 row-major.
 void hub_stiffness(const StationArgs& a, double* out) noexcept;

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-static_assert(rotor::gen::kInterfaceVersion == 1, "generated code is stale: regenerate");
+static_assert(rotor::gen::kInterfaceVersion == 2, "generated code is stale: regenerate");
 
 namespace rotor::gen::reddy_warmbrodt {
 
@@ -94,7 +94,7 @@ void residual(const StationArgs& a, double* out) noexcept {
   out[7] = GJ*phi_x + N*t22*phi_x + N*t22*theta_x;  // R_phi_x
 }
 
-/// d(residual)/d(mass): 8x5 row-major.
+/// d(residual)/d(mass): 8x8 row-major.
 void residual_mass(const StationArgs& a, double* out) noexcept {
   // operations: 19 (adds 3, muls 14, divs 0, calls 2)
   // inputs
@@ -112,47 +112,71 @@ void residual_mass(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = m;  // d R_v / d v_tt
   out[1] = 0.0;  // d R_v / d v_xtt
-  out[2] = 0.0;  // d R_v / d w_tt
-  out[3] = 0.0;  // d R_v / d w_xtt
-  out[4] = t2;  // d R_v / d phi_tt
-  out[5] = 0.0;  // d R_v_x / d v_tt
-  out[6] = 0.0;  // d R_v_x / d v_xtt
-  out[7] = 0.0;  // d R_v_x / d w_tt
-  out[8] = 0.0;  // d R_v_x / d w_xtt
-  out[9] = 0.0;  // d R_v_x / d phi_tt
-  out[10] = 0.0;  // d R_v_xx / d v_tt
-  out[11] = 0.0;  // d R_v_xx / d v_xtt
-  out[12] = 0.0;  // d R_v_xx / d w_tt
-  out[13] = 0.0;  // d R_v_xx / d w_xtt
-  out[14] = 0.0;  // d R_v_xx / d phi_tt
-  out[15] = 0.0;  // d R_w / d v_tt
-  out[16] = 0.0;  // d R_w / d v_xtt
-  out[17] = m;  // d R_w / d w_tt
-  out[18] = 0.0;  // d R_w / d w_xtt
-  out[19] = t3;  // d R_w / d phi_tt
-  out[20] = 0.0;  // d R_w_x / d v_tt
-  out[21] = 0.0;  // d R_w_x / d v_xtt
-  out[22] = 0.0;  // d R_w_x / d w_tt
-  out[23] = 0.0;  // d R_w_x / d w_xtt
-  out[24] = 0.0;  // d R_w_x / d phi_tt
-  out[25] = 0.0;  // d R_w_xx / d v_tt
-  out[26] = 0.0;  // d R_w_xx / d v_xtt
-  out[27] = 0.0;  // d R_w_xx / d w_tt
-  out[28] = 0.0;  // d R_w_xx / d w_xtt
-  out[29] = 0.0;  // d R_w_xx / d phi_tt
-  out[30] = t2;  // d R_phi / d v_tt
-  out[31] = 0.0;  // d R_phi / d v_xtt
-  out[32] = t3;  // d R_phi / d w_tt
-  out[33] = 0.0;  // d R_phi / d w_xtt
-  out[34] = k_m1*k_m1*m + k_m2*k_m2*m;  // d R_phi / d phi_tt
-  out[35] = 0.0;  // d R_phi_x / d v_tt
-  out[36] = 0.0;  // d R_phi_x / d v_xtt
-  out[37] = 0.0;  // d R_phi_x / d w_tt
-  out[38] = 0.0;  // d R_phi_x / d w_xtt
-  out[39] = 0.0;  // d R_phi_x / d phi_tt
+  out[2] = 0.0;  // d R_v / d v_xxtt
+  out[3] = 0.0;  // d R_v / d w_tt
+  out[4] = 0.0;  // d R_v / d w_xtt
+  out[5] = 0.0;  // d R_v / d w_xxtt
+  out[6] = t2;  // d R_v / d phi_tt
+  out[7] = 0.0;  // d R_v / d phi_xtt
+  out[8] = 0.0;  // d R_v_x / d v_tt
+  out[9] = 0.0;  // d R_v_x / d v_xtt
+  out[10] = 0.0;  // d R_v_x / d v_xxtt
+  out[11] = 0.0;  // d R_v_x / d w_tt
+  out[12] = 0.0;  // d R_v_x / d w_xtt
+  out[13] = 0.0;  // d R_v_x / d w_xxtt
+  out[14] = 0.0;  // d R_v_x / d phi_tt
+  out[15] = 0.0;  // d R_v_x / d phi_xtt
+  out[16] = 0.0;  // d R_v_xx / d v_tt
+  out[17] = 0.0;  // d R_v_xx / d v_xtt
+  out[18] = 0.0;  // d R_v_xx / d v_xxtt
+  out[19] = 0.0;  // d R_v_xx / d w_tt
+  out[20] = 0.0;  // d R_v_xx / d w_xtt
+  out[21] = 0.0;  // d R_v_xx / d w_xxtt
+  out[22] = 0.0;  // d R_v_xx / d phi_tt
+  out[23] = 0.0;  // d R_v_xx / d phi_xtt
+  out[24] = 0.0;  // d R_w / d v_tt
+  out[25] = 0.0;  // d R_w / d v_xtt
+  out[26] = 0.0;  // d R_w / d v_xxtt
+  out[27] = m;  // d R_w / d w_tt
+  out[28] = 0.0;  // d R_w / d w_xtt
+  out[29] = 0.0;  // d R_w / d w_xxtt
+  out[30] = t3;  // d R_w / d phi_tt
+  out[31] = 0.0;  // d R_w / d phi_xtt
+  out[32] = 0.0;  // d R_w_x / d v_tt
+  out[33] = 0.0;  // d R_w_x / d v_xtt
+  out[34] = 0.0;  // d R_w_x / d v_xxtt
+  out[35] = 0.0;  // d R_w_x / d w_tt
+  out[36] = 0.0;  // d R_w_x / d w_xtt
+  out[37] = 0.0;  // d R_w_x / d w_xxtt
+  out[38] = 0.0;  // d R_w_x / d phi_tt
+  out[39] = 0.0;  // d R_w_x / d phi_xtt
+  out[40] = 0.0;  // d R_w_xx / d v_tt
+  out[41] = 0.0;  // d R_w_xx / d v_xtt
+  out[42] = 0.0;  // d R_w_xx / d v_xxtt
+  out[43] = 0.0;  // d R_w_xx / d w_tt
+  out[44] = 0.0;  // d R_w_xx / d w_xtt
+  out[45] = 0.0;  // d R_w_xx / d w_xxtt
+  out[46] = 0.0;  // d R_w_xx / d phi_tt
+  out[47] = 0.0;  // d R_w_xx / d phi_xtt
+  out[48] = t2;  // d R_phi / d v_tt
+  out[49] = 0.0;  // d R_phi / d v_xtt
+  out[50] = 0.0;  // d R_phi / d v_xxtt
+  out[51] = t3;  // d R_phi / d w_tt
+  out[52] = 0.0;  // d R_phi / d w_xtt
+  out[53] = 0.0;  // d R_phi / d w_xxtt
+  out[54] = k_m1*k_m1*m + k_m2*k_m2*m;  // d R_phi / d phi_tt
+  out[55] = 0.0;  // d R_phi / d phi_xtt
+  out[56] = 0.0;  // d R_phi_x / d v_tt
+  out[57] = 0.0;  // d R_phi_x / d v_xtt
+  out[58] = 0.0;  // d R_phi_x / d v_xxtt
+  out[59] = 0.0;  // d R_phi_x / d w_tt
+  out[60] = 0.0;  // d R_phi_x / d w_xtt
+  out[61] = 0.0;  // d R_phi_x / d w_xxtt
+  out[62] = 0.0;  // d R_phi_x / d phi_tt
+  out[63] = 0.0;  // d R_phi_x / d phi_xtt
 }
 
-/// d(residual)/d(damping): 8x5 row-major.
+/// d(residual)/d(damping): 8x8 row-major.
 void residual_damping(const StationArgs& a, double* out) noexcept {
   // operations: 2295 (adds 368, muls 1924, divs 1, calls 2)
   // inputs
@@ -277,44 +301,68 @@ void residual_damping(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta + (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x + (1.0/6.0)*lambda*lock*phi*rev + (1.0/6.0)*lambda*lock*rev*theta + (1.0/6.0)*lock*phi*rev*w_t + (1.0/6.0)*lock*precone*rev*theta*v + (1.0/6.0)*lock*rev*theta*v*w_x + (1.0/6.0)*lock*rev*theta*w_t + (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*t1 + (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi - (1.0/3.0)*cd0*t0*lock*rev*theta_t*x_A*t1 + (1.0/3.0)*t2 + (1.0/3.0)*t3 + (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t1 - (1.0/12.0)*t5 - (1.0/12.0)*chord*lock*phi_t*rev*theta*t4 - (1.0/12.0)*chord*lock*precone*rev*theta*t4 - (1.0/12.0)*chord*lock*rev*theta*theta_t*t4 - (1.0/12.0)*chord*lock*rev*theta*w_x*t4 - (1.0/6.0)*lock*phi*rev*theta*theta_t*x_A*t1 + (1.0/6.0)*t6 + (1.0/6.0)*lock*phi_t*rev*theta*x_A*t4 + (1.0/6.0)*lock*precone*rev*theta*x_A*t4 + (1.0/6.0)*lock*rev*theta*theta_t*x_A*t4 + (1.0/6.0)*lock*rev*theta*w_x*x_A*t4;  // d R_v / d v_t
   out[1] = (-1.0/12.0)*chord*lock*rev*theta*w_x*x*t4 + 2.0*t7 - 2.0*t8 + (1.0/6.0)*t9;  // d R_v / d v_xt
-  out[2] = (-1.0/3.0)*cos_psi*lock*mu*precone*rev + (1.0/6.0)*t10 - (1.0/3.0)*t11 - (1.0/3.0)*t12 + (1.0/6.0)*t13 + (1.0/6.0)*t14 + (1.0/6.0)*t15 + (1.0/6.0)*t16 - (1.0/6.0)*t17 - (1.0/3.0)*t18 - (1.0/6.0)*t19 + (1.0/6.0)*t20 + (1.0/6.0)*t21 + (1.0/6.0)*t22 - (1.0/3.0)*t23 + (1.0/6.0)*t24 - (1.0/3.0)*t25 - 2.0*t26 + (1.0/12.0)*t27 - (1.0/12.0)*t28 + (1.0/12.0)*t29 + (1.0/6.0)*t30 + (1.0/12.0)*chord*lock*precone*rev*theta*t1 + (1.0/6.0)*chord*lock*precone*rev*t4 + (1.0/12.0)*t31 + (1.0/12.0)*t32 + (1.0/6.0)*t33 + (1.0/6.0)*t34 - (1.0/6.0)*t35 + (1.0/6.0)*t36 - (1.0/6.0)*t37 - (1.0/3.0)*t38 - (1.0/6.0)*lock*precone*rev*theta*x_A*t1 - (1.0/3.0)*lock*precone*rev*x_A*t4 - (1.0/6.0)*t39 - (1.0/6.0)*t40 - (1.0/12.0)*lock*t41*rev*theta*x - (1.0/6.0)*t43 - (1.0/12.0)*t45 - (1.0/3.0)*t46 - (1.0/3.0)*t47;  // d R_v / d w_t
-  out[3] = -2.0*t48 - 2.0*t49;  // d R_v / d w_xt
-  out[4] = (1.0/3.0)*t50 + (1.0/6.0)*cd0*chord*t0*lock*rev*x*t1 - (1.0/3.0)*t51 + (1.0/12.0)*chord*lambda*lock*rev*theta*t1 + (1.0/6.0)*chord*lambda*lock*rev*t4 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t4 + (1.0/12.0)*chord*lock*phi*rev*theta*x*t1 - (1.0/12.0)*chord*lock*phi*rev*x*t4 + (1.0/3.0)*t52 - (1.0/12.0)*chord*lock*rev*theta*v_t*t4 + (1.0/12.0)*chord*lock*rev*theta*w_t*t1 - (1.0/12.0)*chord*lock*rev*theta*x*t4 + (1.0/6.0)*chord*lock*rev*w_t*t4 + 2.0*e_g*m*phi*theta_t*t1 - 2.0*e_g*m*phi_t*t4 - 2.0*t53 - 2.0*e_g*m*theta_t*t4 + 2.0*t54 - 2.0*t55 - (1.0/6.0)*t56 - (1.0/3.0)*t57 + (1.0/6.0)*t58 - (1.0/6.0)*t59 + (1.0/6.0)*t60 - (1.0/12.0)*t61*lock*rev*theta*theta_t*t4*t1 - (1.0/3.0)*t63 + (1.0/6.0)*t64 - (1.0/6.0)*t65 + (1.0/6.0)*t66 - (1.0/12.0)*t61*lock*rev*theta_t - (1.0/3.0)*t67 - (1.0/3.0)*t68 - (1.0/3.0)*t70 + (1.0/12.0)*t61*lock*rev*theta_t*t69 + (1.0/3.0)*t71;  // d R_v / d phi_t
-  out[5] = -2.0*t7 + 2.0*t8 - (1.0/3.0)*t9;  // d R_v_x / d v_t
-  out[6] = 0.0;  // d R_v_x / d v_xt
-  out[7] = (-1.0/6.0)*t72 + (1.0/6.0)*t73;  // d R_v_x / d w_t
-  out[8] = 0.0;  // d R_v_x / d w_xt
-  out[9] = 2.0*t75 - 2.0*t77;  // d R_v_x / d phi_t
-  out[10] = 0.0;  // d R_v_xx / d v_t
-  out[11] = 0.0;  // d R_v_xx / d v_xt
-  out[12] = 0.0;  // d R_v_xx / d w_t
-  out[13] = 0.0;  // d R_v_xx / d w_xt
-  out[14] = 0.0;  // d R_v_xx / d phi_t
-  out[15] = (-1.0/3.0)*t10 + (1.0/6.0)*t11 + (1.0/6.0)*t12 - (1.0/3.0)*t13 - (1.0/3.0)*t14 - (1.0/3.0)*t15 - (1.0/3.0)*t16 + (1.0/3.0)*t17 + (1.0/6.0)*t18 + (1.0/3.0)*t19 - (1.0/3.0)*t20 - (1.0/3.0)*t21 - (1.0/3.0)*t22 + (1.0/6.0)*t23 - (1.0/3.0)*t24 + (1.0/6.0)*t25 + 2.0*t26 + (1.0/6.0)*cd0*t0*lock*rev*w_t - (1.0/6.0)*t27 - (1.0/12.0)*t28 - (1.0/6.0)*t29 - (1.0/12.0)*t30 - (1.0/6.0)*t31 - (1.0/6.0)*t32 - (1.0/12.0)*t33 - (1.0/12.0)*t34 + (1.0/3.0)*t35 + (1.0/6.0)*t36 + (1.0/3.0)*t37 + (1.0/6.0)*t38 + (1.0/3.0)*t39 + (1.0/3.0)*t40 + (1.0/3.0)*t43 + (1.0/6.0)*t45 + (1.0/6.0)*t46 + (1.0/6.0)*t47;  // d R_w / d v_t
-  out[16] = (-1.0/6.0)*chord*lock*rev*theta*w_x*x*t1 - (1.0/12.0)*chord*lock*rev*w_x*x*t4 + (1.0/3.0)*t72 + (1.0/6.0)*t73;  // d R_w / d v_xt
-  out[17] = (1.0/6.0)*cos_psi*lock*mu*rev*v_x + (1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*precone*rev*w - (1.0/6.0)*lock*rev*u_F + (1.0/6.0)*lock*rev*v*v_x + (1.0/6.0)*lock*rev*v_t + (1.0/6.0)*lock*rev*x + (1.0/6.0)*t2 + (1.0/6.0)*t3 + (1.0/12.0)*t5 + (1.0/12.0)*chord*lock*phi_t*rev*t1 + (1.0/12.0)*chord*lock*rev*theta_t*t1 + (1.0/12.0)*chord*lock*rev*w_x*t1 - (1.0/6.0)*t6 - (1.0/6.0)*lock*phi_t*rev*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*x_A*t1 - (1.0/6.0)*lock*rev*w_x*x_A*t1 - (1.0/12.0)*lock*rev*t42*x - (1.0/6.0)*lock*rev*t44*x;  // d R_w / d w_t
-  out[18] = 0.0;  // d R_w / d w_xt
-  out[19] = (-1.0/6.0)*chord*lock*phi*rev*theta*x*t4 - (1.0/12.0)*chord*lock*phi*rev*x*t1 - (1.0/6.0)*chord*lock*rev*theta*v_t*t1 - (1.0/6.0)*chord*lock*rev*theta*x*t1 - (1.0/12.0)*chord*lock*rev*v_t*t4 + (1.0/12.0)*chord*lock*rev*w_t*t1 - (1.0/12.0)*chord*lock*rev*x*t4 - 2.0*e_g*m*phi*theta_t*t4 - 2.0*e_g*m*phi_t*t1 - 2.0*t78 - 2.0*e_g*m*theta_t*t1 + (1.0/3.0)*t79 + (1.0/6.0)*t80 + (1.0/3.0)*t81 + (1.0/3.0)*t82 + (1.0/6.0)*t83 - (1.0/6.0)*t84 + (1.0/6.0)*t85;  // d R_w / d phi_t
-  out[20] = 2.0*t48 + 2.0*t49;  // d R_w_x / d v_t
-  out[21] = 0.0;  // d R_w_x / d v_xt
-  out[22] = 0.0;  // d R_w_x / d w_t
-  out[23] = 0.0;  // d R_w_x / d w_xt
-  out[24] = -2.0*t86 + 2.0*t87 - 2.0*t88;  // d R_w_x / d phi_t
-  out[25] = 0.0;  // d R_w_xx / d v_t
-  out[26] = 0.0;  // d R_w_xx / d v_xt
-  out[27] = 0.0;  // d R_w_xx / d w_t
-  out[28] = 0.0;  // d R_w_xx / d w_xt
-  out[29] = 0.0;  // d R_w_xx / d phi_t
-  out[30] = (-1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x_A - (1.0/12.0)*chord*lock*phi_t*rev*x_A - (1.0/12.0)*chord*lock*precone*rev*x_A - (1.0/12.0)*t50 - (1.0/12.0)*chord*lock*rev*w_x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A + (1.0/6.0)*cd0*lambda*t0*lock*rev*x_A*t4 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t1 - (1.0/3.0)*cd0*t0*lock*phi*rev*x*x_A*t4 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t62 - (1.0/3.0)*cd0*t0*lock*rev*v_t*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x_A*t4 - (1.0/3.0)*t51 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t4*t1 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t4*t1 - (1.0/12.0)*t52 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t4*t1 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*precone*rev*x_A*t4 - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t4 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x_A*t4 + 2.0*t53 - 2.0*t54 + 2.0*t55 - (1.0/6.0)*lambda*lock*phi*rev*theta*x_A*t4 - (1.0/3.0)*lambda*lock*phi*rev*x_A*t1 - (1.0/6.0)*t56 + (1.0/6.0)*t57 + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t1 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t4 - (1.0/3.0)*t58 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t62 + (1.0/3.0)*lock*phi*rev*theta*v_t*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*w_t*x_A*t4 + (1.0/3.0)*t59 - (1.0/6.0)*lock*phi*rev*theta_t*t62*t4*t1 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t4 - (1.0/3.0)*lock*phi*rev*w_t*x_A*t1 - (1.0/3.0)*t60 + (1.0/6.0)*lock*phi_t*rev*theta*t62*t4*t1 + (1.0/6.0)*lock*phi_t*rev*t62 - (1.0/6.0)*lock*precone*rev*theta*v*x_A*t1 + (1.0/3.0)*lock*precone*rev*theta*w*x_A*t4 + (1.0/6.0)*lock*precone*rev*theta*t62*t4*t1 + (1.0/6.0)*lock*precone*rev*v*x_A*t4 + (1.0/6.0)*lock*precone*rev*t62 + (1.0/6.0)*t63 + (1.0/3.0)*lock*rev*theta*u_F*x_A*t4 - (1.0/3.0)*lock*rev*theta*v*v_x*x_A*t4 - (1.0/6.0)*lock*rev*theta*v*w_x*x_A*t1 - (1.0/3.0)*t64 + (1.0/3.0)*lock*rev*theta*v_x*w_x*x*x_A*t1 - (1.0/6.0)*t65 + (1.0/6.0)*lock*rev*theta*w_x*t62*t4*t1 + (1.0/6.0)*lock*t89*rev*theta*x*x_A*t4 + (1.0/6.0)*lock*t41*rev*theta*x*x_A*t4 + (1.0/3.0)*lock*rev*theta*t42*x*x_A*t4 - (1.0/3.0)*t66 + (1.0/6.0)*t67 + (1.0/6.0)*lock*rev*v*w_x*x_A*t4 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t4 + (1.0/6.0)*t68 + (1.0/6.0)*lock*rev*w_x*t62 + (1.0/3.0)*lock*t89*rev*x*x_A*t1 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t69 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t62*t69 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t69 + (1.0/12.0)*chord*lock*phi_t*rev*x_A*t69 + (1.0/12.0)*chord*lock*precone*rev*x_A*t69 + (1.0/12.0)*t70 + (1.0/12.0)*chord*lock*rev*w_x*x_A*t69 - (1.0/3.0)*lock*phi*rev*theta*theta_t*t62*t69 - (1.0/6.0)*lock*phi_t*rev*t62*t69 - (1.0/6.0)*lock*precone*rev*t62*t69 - (1.0/6.0)*t71 - (1.0/6.0)*lock*rev*w_x*t62*t69;  // d R_phi / d v_t
-  out[31] = (-1.0/12.0)*chord*lock*rev*w_x*x*x_A - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A*t4*t1 + (1.0/6.0)*lock*rev*theta*w_x*x*t62*t4*t1 + (1.0/6.0)*lock*rev*w_x*x*t62 - 2.0*t75 + 2.0*t77 + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t69 - (1.0/6.0)*lock*rev*w_x*x*t62*t69;  // d R_phi / d v_xt
-  out[32] = (-1.0/12.0)*chord*lock*phi*rev*theta_t*x_A + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t4*t1 + (1.0/6.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t4 - (1.0/6.0)*cd0*t0*lock*phi*rev*x*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*theta_t*t62*t4*t1 + (1.0/6.0)*cd0*t0*lock*rev*v_t*x_A*t4 + (1.0/6.0)*cd0*t0*lock*rev*x*x_A*t4 - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*phi_t*rev*x_A*t4*t1 - (1.0/12.0)*chord*lock*precone*rev*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*theta_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*w_x*x_A*t4*t1 + (1.0/3.0)*cos_psi*lock*mu*precone*rev*x_A*t1 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*v_x*x_A*t4 + (1.0/3.0)*cos_psi*lock*mu*rev*w_x*x_A*t1 + 2.0*t78 + (1.0/3.0)*lambda*lock*phi*rev*x_A*t4 + (1.0/3.0)*lambda*lock*rev*x_A*t1 - (1.0/6.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t4 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*x_A*t4 + (1.0/3.0)*lock*phi*rev*theta*theta_t*t62*t4*t1 - (1.0/6.0)*lock*phi*rev*theta*v_t*x_A*t4 - (1.0/6.0)*t79 + (1.0/6.0)*lock*phi*rev*theta_t*t62 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t1 + (1.0/3.0)*lock*phi*rev*w_t*x_A*t4 - (1.0/3.0)*t80 + (1.0/6.0)*lock*phi_t*rev*t62*t4*t1 + (1.0/6.0)*lock*precone*rev*theta*w*x_A*t1 + (1.0/3.0)*lock*precone*rev*v*x_A*t1 - (1.0/6.0)*lock*precone*rev*w*x_A*t4 + (1.0/6.0)*lock*precone*rev*t62*t4*t1 + (1.0/6.0)*lock*rev*theta*u_F*x_A*t1 - (1.0/6.0)*lock*rev*theta*v*v_x*x_A*t1 - (1.0/6.0)*t81 + (1.0/12.0)*lock*t89*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*t41*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t42*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t44*x*x_A*t1 - (1.0/6.0)*t82 + (1.0/6.0)*lock*rev*theta_t*t62*t4*t1 - (1.0/6.0)*lock*rev*u_F*x_A*t4 + (1.0/6.0)*lock*rev*v*v_x*x_A*t4 + (1.0/3.0)*lock*rev*v*w_x*x_A*t1 + (1.0/6.0)*t83 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t1 + (1.0/3.0)*t84 + (1.0/6.0)*lock*rev*w_x*t62*t4*t1 - (1.0/4.0)*lock*t89*rev*x*x_A*t4 - (1.0/12.0)*lock*t41*rev*x*x_A*t4 - (1.0/12.0)*lock*rev*t42*x*x_A*t4 - (1.0/12.0)*lock*rev*t44*x*x_A*t4 + (1.0/6.0)*t85 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t69 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t69 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t69 - (1.0/12.0)*chord*lock*rev*theta*theta_t*x_A*t69 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t69 - (1.0/6.0)*lock*phi*rev*theta_t*t62*t69 + (1.0/6.0)*lock*phi_t*rev*theta*t62*t69 + (1.0/6.0)*lock*precone*rev*theta*t62*t69 + (1.0/6.0)*lock*rev*theta*theta_t*t62*t69 + (1.0/6.0)*lock*rev*theta*w_x*t62*t69;  // d R_phi / d w_t
-  out[33] = 2.0*t86 - 2.0*t87 + 2.0*t88;  // d R_phi / d w_xt
-  out[34] = (-1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A - (1.0/12.0)*chord*lock*phi*rev*theta*x*x_A - (1.0/12.0)*chord*lock*rev*v_t*x_A - (1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A + (1.0/6.0)*cd0*t0*lock*rev*x*t62 - (1.0/12.0)*chord*lambda*lock*rev*x_A*t4*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x_A*t4*t1 + (1.0/12.0)*chord*lock*phi*rev*x*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*theta*v_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*w_t*x_A*t4*t1 + (1.0/6.0)*lambda*lock*rev*t62*t4*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*t62*t4*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*t62 + (1.0/6.0)*lock*phi*rev*theta*x*t62 - (1.0/6.0)*lock*phi*rev*x*t62*t4*t1 + (1.0/6.0)*lock*rev*theta*v_t*t62*t4*t1 + (1.0/6.0)*lock*rev*theta*x*t62*t4*t1 + (1.0/6.0)*lock*rev*v_t*t62 + (1.0/6.0)*lock*rev*w_t*t62*t4*t1 + (1.0/6.0)*lock*rev*x*t62 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A*t69 + (1.0/6.0)*cd0*t0*lock*rev*x*t62*t69 - (1.0/12.0)*chord*lambda*lock*rev*theta*x_A*t69 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A*t69 + (1.0/6.0)*chord*lock*phi*rev*theta*x*x_A*t69 - (1.0/12.0)*chord*lock*rev*theta*w_t*x_A*t69 + (1.0/12.0)*chord*lock*rev*v_t*x_A*t69 + (1.0/12.0)*chord*lock*rev*x*x_A*t69 + (1.0/6.0)*lambda*lock*rev*theta*t62*t69 - (1.0/6.0)*lock*mu*rev*sin_psi*t62*t69 - (1.0/3.0)*lock*phi*rev*theta*x*t62*t69 + (1.0/6.0)*lock*rev*theta*w_t*t62*t69 - (1.0/6.0)*lock*rev*v_t*t62*t69 - (1.0/6.0)*lock*rev*x*t62*t69;  // d R_phi / d phi_t
-  out[35] = 0.0;  // d R_phi_x / d v_t
-  out[36] = 0.0;  // d R_phi_x / d v_xt
-  out[37] = 0.0;  // d R_phi_x / d w_t
-  out[38] = 0.0;  // d R_phi_x / d w_xt
-  out[39] = 0.0;  // d R_phi_x / d phi_t
+  out[2] = 0.0;  // d R_v / d v_xxt
+  out[3] = (-1.0/3.0)*cos_psi*lock*mu*precone*rev + (1.0/6.0)*t10 - (1.0/3.0)*t11 - (1.0/3.0)*t12 + (1.0/6.0)*t13 + (1.0/6.0)*t14 + (1.0/6.0)*t15 + (1.0/6.0)*t16 - (1.0/6.0)*t17 - (1.0/3.0)*t18 - (1.0/6.0)*t19 + (1.0/6.0)*t20 + (1.0/6.0)*t21 + (1.0/6.0)*t22 - (1.0/3.0)*t23 + (1.0/6.0)*t24 - (1.0/3.0)*t25 - 2.0*t26 + (1.0/12.0)*t27 - (1.0/12.0)*t28 + (1.0/12.0)*t29 + (1.0/6.0)*t30 + (1.0/12.0)*chord*lock*precone*rev*theta*t1 + (1.0/6.0)*chord*lock*precone*rev*t4 + (1.0/12.0)*t31 + (1.0/12.0)*t32 + (1.0/6.0)*t33 + (1.0/6.0)*t34 - (1.0/6.0)*t35 + (1.0/6.0)*t36 - (1.0/6.0)*t37 - (1.0/3.0)*t38 - (1.0/6.0)*lock*precone*rev*theta*x_A*t1 - (1.0/3.0)*lock*precone*rev*x_A*t4 - (1.0/6.0)*t39 - (1.0/6.0)*t40 - (1.0/12.0)*lock*t41*rev*theta*x - (1.0/6.0)*t43 - (1.0/12.0)*t45 - (1.0/3.0)*t46 - (1.0/3.0)*t47;  // d R_v / d w_t
+  out[4] = -2.0*t48 - 2.0*t49;  // d R_v / d w_xt
+  out[5] = 0.0;  // d R_v / d w_xxt
+  out[6] = (1.0/3.0)*t50 + (1.0/6.0)*cd0*chord*t0*lock*rev*x*t1 - (1.0/3.0)*t51 + (1.0/12.0)*chord*lambda*lock*rev*theta*t1 + (1.0/6.0)*chord*lambda*lock*rev*t4 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t4 + (1.0/12.0)*chord*lock*phi*rev*theta*x*t1 - (1.0/12.0)*chord*lock*phi*rev*x*t4 + (1.0/3.0)*t52 - (1.0/12.0)*chord*lock*rev*theta*v_t*t4 + (1.0/12.0)*chord*lock*rev*theta*w_t*t1 - (1.0/12.0)*chord*lock*rev*theta*x*t4 + (1.0/6.0)*chord*lock*rev*w_t*t4 + 2.0*e_g*m*phi*theta_t*t1 - 2.0*e_g*m*phi_t*t4 - 2.0*t53 - 2.0*e_g*m*theta_t*t4 + 2.0*t54 - 2.0*t55 - (1.0/6.0)*t56 - (1.0/3.0)*t57 + (1.0/6.0)*t58 - (1.0/6.0)*t59 + (1.0/6.0)*t60 - (1.0/12.0)*t61*lock*rev*theta*theta_t*t4*t1 - (1.0/3.0)*t63 + (1.0/6.0)*t64 - (1.0/6.0)*t65 + (1.0/6.0)*t66 - (1.0/12.0)*t61*lock*rev*theta_t - (1.0/3.0)*t67 - (1.0/3.0)*t68 - (1.0/3.0)*t70 + (1.0/12.0)*t61*lock*rev*theta_t*t69 + (1.0/3.0)*t71;  // d R_v / d phi_t
+  out[7] = 0.0;  // d R_v / d phi_xt
+  out[8] = -2.0*t7 + 2.0*t8 - (1.0/3.0)*t9;  // d R_v_x / d v_t
+  out[9] = 0.0;  // d R_v_x / d v_xt
+  out[10] = 0.0;  // d R_v_x / d v_xxt
+  out[11] = (-1.0/6.0)*t72 + (1.0/6.0)*t73;  // d R_v_x / d w_t
+  out[12] = 0.0;  // d R_v_x / d w_xt
+  out[13] = 0.0;  // d R_v_x / d w_xxt
+  out[14] = 2.0*t75 - 2.0*t77;  // d R_v_x / d phi_t
+  out[15] = 0.0;  // d R_v_x / d phi_xt
+  out[16] = 0.0;  // d R_v_xx / d v_t
+  out[17] = 0.0;  // d R_v_xx / d v_xt
+  out[18] = 0.0;  // d R_v_xx / d v_xxt
+  out[19] = 0.0;  // d R_v_xx / d w_t
+  out[20] = 0.0;  // d R_v_xx / d w_xt
+  out[21] = 0.0;  // d R_v_xx / d w_xxt
+  out[22] = 0.0;  // d R_v_xx / d phi_t
+  out[23] = 0.0;  // d R_v_xx / d phi_xt
+  out[24] = (-1.0/3.0)*t10 + (1.0/6.0)*t11 + (1.0/6.0)*t12 - (1.0/3.0)*t13 - (1.0/3.0)*t14 - (1.0/3.0)*t15 - (1.0/3.0)*t16 + (1.0/3.0)*t17 + (1.0/6.0)*t18 + (1.0/3.0)*t19 - (1.0/3.0)*t20 - (1.0/3.0)*t21 - (1.0/3.0)*t22 + (1.0/6.0)*t23 - (1.0/3.0)*t24 + (1.0/6.0)*t25 + 2.0*t26 + (1.0/6.0)*cd0*t0*lock*rev*w_t - (1.0/6.0)*t27 - (1.0/12.0)*t28 - (1.0/6.0)*t29 - (1.0/12.0)*t30 - (1.0/6.0)*t31 - (1.0/6.0)*t32 - (1.0/12.0)*t33 - (1.0/12.0)*t34 + (1.0/3.0)*t35 + (1.0/6.0)*t36 + (1.0/3.0)*t37 + (1.0/6.0)*t38 + (1.0/3.0)*t39 + (1.0/3.0)*t40 + (1.0/3.0)*t43 + (1.0/6.0)*t45 + (1.0/6.0)*t46 + (1.0/6.0)*t47;  // d R_w / d v_t
+  out[25] = (-1.0/6.0)*chord*lock*rev*theta*w_x*x*t1 - (1.0/12.0)*chord*lock*rev*w_x*x*t4 + (1.0/3.0)*t72 + (1.0/6.0)*t73;  // d R_w / d v_xt
+  out[26] = 0.0;  // d R_w / d v_xxt
+  out[27] = (1.0/6.0)*cos_psi*lock*mu*rev*v_x + (1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*precone*rev*w - (1.0/6.0)*lock*rev*u_F + (1.0/6.0)*lock*rev*v*v_x + (1.0/6.0)*lock*rev*v_t + (1.0/6.0)*lock*rev*x + (1.0/6.0)*t2 + (1.0/6.0)*t3 + (1.0/12.0)*t5 + (1.0/12.0)*chord*lock*phi_t*rev*t1 + (1.0/12.0)*chord*lock*rev*theta_t*t1 + (1.0/12.0)*chord*lock*rev*w_x*t1 - (1.0/6.0)*t6 - (1.0/6.0)*lock*phi_t*rev*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*x_A*t1 - (1.0/6.0)*lock*rev*w_x*x_A*t1 - (1.0/12.0)*lock*rev*t42*x - (1.0/6.0)*lock*rev*t44*x;  // d R_w / d w_t
+  out[28] = 0.0;  // d R_w / d w_xt
+  out[29] = 0.0;  // d R_w / d w_xxt
+  out[30] = (-1.0/6.0)*chord*lock*phi*rev*theta*x*t4 - (1.0/12.0)*chord*lock*phi*rev*x*t1 - (1.0/6.0)*chord*lock*rev*theta*v_t*t1 - (1.0/6.0)*chord*lock*rev*theta*x*t1 - (1.0/12.0)*chord*lock*rev*v_t*t4 + (1.0/12.0)*chord*lock*rev*w_t*t1 - (1.0/12.0)*chord*lock*rev*x*t4 - 2.0*e_g*m*phi*theta_t*t4 - 2.0*e_g*m*phi_t*t1 - 2.0*t78 - 2.0*e_g*m*theta_t*t1 + (1.0/3.0)*t79 + (1.0/6.0)*t80 + (1.0/3.0)*t81 + (1.0/3.0)*t82 + (1.0/6.0)*t83 - (1.0/6.0)*t84 + (1.0/6.0)*t85;  // d R_w / d phi_t
+  out[31] = 0.0;  // d R_w / d phi_xt
+  out[32] = 2.0*t48 + 2.0*t49;  // d R_w_x / d v_t
+  out[33] = 0.0;  // d R_w_x / d v_xt
+  out[34] = 0.0;  // d R_w_x / d v_xxt
+  out[35] = 0.0;  // d R_w_x / d w_t
+  out[36] = 0.0;  // d R_w_x / d w_xt
+  out[37] = 0.0;  // d R_w_x / d w_xxt
+  out[38] = -2.0*t86 + 2.0*t87 - 2.0*t88;  // d R_w_x / d phi_t
+  out[39] = 0.0;  // d R_w_x / d phi_xt
+  out[40] = 0.0;  // d R_w_xx / d v_t
+  out[41] = 0.0;  // d R_w_xx / d v_xt
+  out[42] = 0.0;  // d R_w_xx / d v_xxt
+  out[43] = 0.0;  // d R_w_xx / d w_t
+  out[44] = 0.0;  // d R_w_xx / d w_xt
+  out[45] = 0.0;  // d R_w_xx / d w_xxt
+  out[46] = 0.0;  // d R_w_xx / d phi_t
+  out[47] = 0.0;  // d R_w_xx / d phi_xt
+  out[48] = (-1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x_A - (1.0/12.0)*chord*lock*phi_t*rev*x_A - (1.0/12.0)*chord*lock*precone*rev*x_A - (1.0/12.0)*t50 - (1.0/12.0)*chord*lock*rev*w_x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A + (1.0/6.0)*cd0*lambda*t0*lock*rev*x_A*t4 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t1 - (1.0/3.0)*cd0*t0*lock*phi*rev*x*x_A*t4 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t62 - (1.0/3.0)*cd0*t0*lock*rev*v_t*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x_A*t4 - (1.0/3.0)*t51 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t4*t1 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t4*t1 - (1.0/12.0)*t52 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t4*t1 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*precone*rev*x_A*t4 - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t4 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x_A*t4 + 2.0*t53 - 2.0*t54 + 2.0*t55 - (1.0/6.0)*lambda*lock*phi*rev*theta*x_A*t4 - (1.0/3.0)*lambda*lock*phi*rev*x_A*t1 - (1.0/6.0)*t56 + (1.0/6.0)*t57 + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t1 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t4 - (1.0/3.0)*t58 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t62 + (1.0/3.0)*lock*phi*rev*theta*v_t*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*w_t*x_A*t4 + (1.0/3.0)*t59 - (1.0/6.0)*lock*phi*rev*theta_t*t62*t4*t1 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t4 - (1.0/3.0)*lock*phi*rev*w_t*x_A*t1 - (1.0/3.0)*t60 + (1.0/6.0)*lock*phi_t*rev*theta*t62*t4*t1 + (1.0/6.0)*lock*phi_t*rev*t62 - (1.0/6.0)*lock*precone*rev*theta*v*x_A*t1 + (1.0/3.0)*lock*precone*rev*theta*w*x_A*t4 + (1.0/6.0)*lock*precone*rev*theta*t62*t4*t1 + (1.0/6.0)*lock*precone*rev*v*x_A*t4 + (1.0/6.0)*lock*precone*rev*t62 + (1.0/6.0)*t63 + (1.0/3.0)*lock*rev*theta*u_F*x_A*t4 - (1.0/3.0)*lock*rev*theta*v*v_x*x_A*t4 - (1.0/6.0)*lock*rev*theta*v*w_x*x_A*t1 - (1.0/3.0)*t64 + (1.0/3.0)*lock*rev*theta*v_x*w_x*x*x_A*t1 - (1.0/6.0)*t65 + (1.0/6.0)*lock*rev*theta*w_x*t62*t4*t1 + (1.0/6.0)*lock*t89*rev*theta*x*x_A*t4 + (1.0/6.0)*lock*t41*rev*theta*x*x_A*t4 + (1.0/3.0)*lock*rev*theta*t42*x*x_A*t4 - (1.0/3.0)*t66 + (1.0/6.0)*t67 + (1.0/6.0)*lock*rev*v*w_x*x_A*t4 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t4 + (1.0/6.0)*t68 + (1.0/6.0)*lock*rev*w_x*t62 + (1.0/3.0)*lock*t89*rev*x*x_A*t1 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t69 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t62*t69 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t69 + (1.0/12.0)*chord*lock*phi_t*rev*x_A*t69 + (1.0/12.0)*chord*lock*precone*rev*x_A*t69 + (1.0/12.0)*t70 + (1.0/12.0)*chord*lock*rev*w_x*x_A*t69 - (1.0/3.0)*lock*phi*rev*theta*theta_t*t62*t69 - (1.0/6.0)*lock*phi_t*rev*t62*t69 - (1.0/6.0)*lock*precone*rev*t62*t69 - (1.0/6.0)*t71 - (1.0/6.0)*lock*rev*w_x*t62*t69;  // d R_phi / d v_t
+  out[49] = (-1.0/12.0)*chord*lock*rev*w_x*x*x_A - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A*t4*t1 + (1.0/6.0)*lock*rev*theta*w_x*x*t62*t4*t1 + (1.0/6.0)*lock*rev*w_x*x*t62 - 2.0*t75 + 2.0*t77 + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t69 - (1.0/6.0)*lock*rev*w_x*x*t62*t69;  // d R_phi / d v_xt
+  out[50] = 0.0;  // d R_phi / d v_xxt
+  out[51] = (-1.0/12.0)*chord*lock*phi*rev*theta_t*x_A + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x_A*t4*t1 + (1.0/6.0)*cd0*t0*lock*mu*rev*sin_psi*x_A*t4 - (1.0/6.0)*cd0*t0*lock*phi*rev*x*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*theta_t*t62*t4*t1 + (1.0/6.0)*cd0*t0*lock*rev*v_t*x_A*t4 + (1.0/6.0)*cd0*t0*lock*rev*x*x_A*t4 - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*phi_t*rev*x_A*t4*t1 - (1.0/12.0)*chord*lock*precone*rev*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*theta_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*w_x*x_A*t4*t1 + (1.0/3.0)*cos_psi*lock*mu*precone*rev*x_A*t1 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*v_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*v_x*x_A*t4 + (1.0/3.0)*cos_psi*lock*mu*rev*w_x*x_A*t1 + 2.0*t78 + (1.0/3.0)*lambda*lock*phi*rev*x_A*t4 + (1.0/3.0)*lambda*lock*rev*x_A*t1 - (1.0/6.0)*lock*mu*phi*rev*sin_psi*theta*x_A*t4 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*x_A*t4 + (1.0/3.0)*lock*phi*rev*theta*theta_t*t62*t4*t1 - (1.0/6.0)*lock*phi*rev*theta*v_t*x_A*t4 - (1.0/6.0)*t79 + (1.0/6.0)*lock*phi*rev*theta_t*t62 - (1.0/3.0)*lock*phi*rev*v_t*x_A*t1 + (1.0/3.0)*lock*phi*rev*w_t*x_A*t4 - (1.0/3.0)*t80 + (1.0/6.0)*lock*phi_t*rev*t62*t4*t1 + (1.0/6.0)*lock*precone*rev*theta*w*x_A*t1 + (1.0/3.0)*lock*precone*rev*v*x_A*t1 - (1.0/6.0)*lock*precone*rev*w*x_A*t4 + (1.0/6.0)*lock*precone*rev*t62*t4*t1 + (1.0/6.0)*lock*rev*theta*u_F*x_A*t1 - (1.0/6.0)*lock*rev*theta*v*v_x*x_A*t1 - (1.0/6.0)*t81 + (1.0/12.0)*lock*t89*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*t41*rev*theta*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t42*x*x_A*t1 + (1.0/12.0)*lock*rev*theta*t44*x*x_A*t1 - (1.0/6.0)*t82 + (1.0/6.0)*lock*rev*theta_t*t62*t4*t1 - (1.0/6.0)*lock*rev*u_F*x_A*t4 + (1.0/6.0)*lock*rev*v*v_x*x_A*t4 + (1.0/3.0)*lock*rev*v*w_x*x_A*t1 + (1.0/6.0)*t83 - (1.0/3.0)*lock*rev*v_x*w_x*x*x_A*t1 + (1.0/3.0)*t84 + (1.0/6.0)*lock*rev*w_x*t62*t4*t1 - (1.0/4.0)*lock*t89*rev*x*x_A*t4 - (1.0/12.0)*lock*t41*rev*x*x_A*t4 - (1.0/12.0)*lock*rev*t42*x*x_A*t4 - (1.0/12.0)*lock*rev*t44*x*x_A*t4 + (1.0/6.0)*t85 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x_A*t69 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x_A*t69 - (1.0/12.0)*chord*lock*precone*rev*theta*x_A*t69 - (1.0/12.0)*chord*lock*rev*theta*theta_t*x_A*t69 - (1.0/12.0)*chord*lock*rev*theta*w_x*x_A*t69 - (1.0/6.0)*lock*phi*rev*theta_t*t62*t69 + (1.0/6.0)*lock*phi_t*rev*theta*t62*t69 + (1.0/6.0)*lock*precone*rev*theta*t62*t69 + (1.0/6.0)*lock*rev*theta*theta_t*t62*t69 + (1.0/6.0)*lock*rev*theta*w_x*t62*t69;  // d R_phi / d w_t
+  out[52] = 2.0*t86 - 2.0*t87 + 2.0*t88;  // d R_phi / d w_xt
+  out[53] = 0.0;  // d R_phi / d w_xxt
+  out[54] = (-1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A - (1.0/12.0)*chord*lock*phi*rev*theta*x*x_A - (1.0/12.0)*chord*lock*rev*v_t*x_A - (1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A + (1.0/6.0)*cd0*t0*lock*rev*x*t62 - (1.0/12.0)*chord*lambda*lock*rev*x_A*t4*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x_A*t4*t1 + (1.0/12.0)*chord*lock*phi*rev*x*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*theta*v_t*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t4*t1 - (1.0/12.0)*chord*lock*rev*w_t*x_A*t4*t1 + (1.0/6.0)*lambda*lock*rev*t62*t4*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*t62*t4*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*t62 + (1.0/6.0)*lock*phi*rev*theta*x*t62 - (1.0/6.0)*lock*phi*rev*x*t62*t4*t1 + (1.0/6.0)*lock*rev*theta*v_t*t62*t4*t1 + (1.0/6.0)*lock*rev*theta*x*t62*t4*t1 + (1.0/6.0)*lock*rev*v_t*t62 + (1.0/6.0)*lock*rev*w_t*t62*t4*t1 + (1.0/6.0)*lock*rev*x*t62 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A*t69 + (1.0/6.0)*cd0*t0*lock*rev*x*t62*t69 - (1.0/12.0)*chord*lambda*lock*rev*theta*x_A*t69 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A*t69 + (1.0/6.0)*chord*lock*phi*rev*theta*x*x_A*t69 - (1.0/12.0)*chord*lock*rev*theta*w_t*x_A*t69 + (1.0/12.0)*chord*lock*rev*v_t*x_A*t69 + (1.0/12.0)*chord*lock*rev*x*x_A*t69 + (1.0/6.0)*lambda*lock*rev*theta*t62*t69 - (1.0/6.0)*lock*mu*rev*sin_psi*t62*t69 - (1.0/3.0)*lock*phi*rev*theta*x*t62*t69 + (1.0/6.0)*lock*rev*theta*w_t*t62*t69 - (1.0/6.0)*lock*rev*v_t*t62*t69 - (1.0/6.0)*lock*rev*x*t62*t69;  // d R_phi / d phi_t
+  out[55] = 0.0;  // d R_phi / d phi_xt
+  out[56] = 0.0;  // d R_phi_x / d v_t
+  out[57] = 0.0;  // d R_phi_x / d v_xt
+  out[58] = 0.0;  // d R_phi_x / d v_xxt
+  out[59] = 0.0;  // d R_phi_x / d w_t
+  out[60] = 0.0;  // d R_phi_x / d w_xt
+  out[61] = 0.0;  // d R_phi_x / d w_xxt
+  out[62] = 0.0;  // d R_phi_x / d phi_t
+  out[63] = 0.0;  // d R_phi_x / d phi_xt
 }
 
 /// d(residual)/d(stiffness): 8x8 row-major.
@@ -692,7 +740,7 @@ void axial(const StationArgs& a, double* out) noexcept {
   out[0] = 2.0*m*v_t + m*x - 2.0*e_g*m*phi*theta_t*t0 - 2.0*e_g*m*phi_t*t1 - 2.0*e_g*m*theta_t*t1 - (1.0/6.0)*lock*rev*theta*w_x*x*x;  // p_u
 }
 
-/// d(axial)/d(mass): 1x5 row-major.
+/// d(axial)/d(mass): 1x8 row-major.
 void axial_mass(const StationArgs& a, double* out) noexcept {
   // operations: 0 (adds 0, muls 0, divs 0, calls 0)
   // inputs
@@ -701,12 +749,15 @@ void axial_mass(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 0.0;  // d p_u / d v_tt
   out[1] = 0.0;  // d p_u / d v_xtt
-  out[2] = 0.0;  // d p_u / d w_tt
-  out[3] = 0.0;  // d p_u / d w_xtt
-  out[4] = 0.0;  // d p_u / d phi_tt
+  out[2] = 0.0;  // d p_u / d v_xxtt
+  out[3] = 0.0;  // d p_u / d w_tt
+  out[4] = 0.0;  // d p_u / d w_xtt
+  out[5] = 0.0;  // d p_u / d w_xxtt
+  out[6] = 0.0;  // d p_u / d phi_tt
+  out[7] = 0.0;  // d p_u / d phi_xtt
 }
 
-/// d(axial)/d(damping): 1x5 row-major.
+/// d(axial)/d(damping): 1x8 row-major.
 void axial_damping(const StationArgs& a, double* out) noexcept {
   // operations: 5 (adds 0, muls 4, divs 0, calls 1)
   // inputs
@@ -718,9 +769,12 @@ void axial_damping(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 2.0*m;  // d p_u / d v_t
   out[1] = 0.0;  // d p_u / d v_xt
-  out[2] = 0.0;  // d p_u / d w_t
-  out[3] = 0.0;  // d p_u / d w_xt
-  out[4] = -2.0*e_g*m*t0;  // d p_u / d phi_t
+  out[2] = 0.0;  // d p_u / d v_xxt
+  out[3] = 0.0;  // d p_u / d w_t
+  out[4] = 0.0;  // d p_u / d w_xt
+  out[5] = 0.0;  // d p_u / d w_xxt
+  out[6] = -2.0*e_g*m*t0;  // d p_u / d phi_t
+  out[7] = 0.0;  // d p_u / d phi_xt
 }
 
 /// d(axial)/d(stiffness): 1x8 row-major.
@@ -782,6 +836,284 @@ void axial_inputs(const StationArgs& a, double* out) noexcept {
   out[1] = -2.0*e_g*m*phi*t1 - 2.0*e_g*m*t0;  // d p_u / d theta_t
   out[2] = 0.0;  // d p_u / d theta_tt
   out[3] = 0.0;  // d p_u / d lambda
+}
+
+/// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values).
+void foreshortening(const StationArgs& a, double* out) noexcept {
+  // operations: 329 (adds 72, muls 255, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double v_xt = a.v_xt;
+  const double v_xxt = a.v_xxt;
+  const double w_xt = a.w_xt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double phi_xt = a.phi_xt;
+  const double v_xtt = a.v_xtt;
+  const double v_xxtt = a.v_xxtt;
+  const double w_xtt = a.w_xtt;
+  const double w_xxtt = a.w_xxtt;
+  const double phi_tt = a.phi_tt;
+  const double phi_xtt = a.phi_xtt;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double theta_t = a.theta_t;
+  const double theta_tt = a.theta_tt;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = std::sin(theta);
+  const double t1 = std::cos(theta);
+  const double t2 = phi*phi;
+  const double t3 = k_A*k_A;
+  const double t4 = theta_t*theta_t;
+  const double t5 = phi_t*phi_t;
+  // outputs
+  out[0] = (1.0/2.0)*v_x*v_x + (1.0/2.0)*w_x*w_x + e_A*phi*v_xx*t0 - e_A*phi*w_xx*t1 + (1.0/2.0)*e_A*t2*v_xx*t1 - e_A*v_xx*t1 + (1.0/2.0)*e_A*t2*w_xx*t0 - e_A*w_xx*t0 + t3*phi_x*theta_x + (1.0/2.0)*t3*phi_x*phi_x;  // uF_x
+  out[1] = v_x*v_xt + w_x*w_xt + e_A*phi*phi_t*v_xx*t1 + e_A*phi*phi_t*w_xx*t0 + e_A*phi*theta_t*v_xx*t1 + e_A*phi*theta_t*w_xx*t0 + e_A*phi*v_xxt*t0 - e_A*phi*w_xxt*t1 + e_A*phi_t*v_xx*t0 - e_A*phi_t*w_xx*t1 - (1.0/2.0)*e_A*t2*theta_t*v_xx*t0 + e_A*theta_t*v_xx*t0 + (1.0/2.0)*e_A*t2*theta_t*w_xx*t1 - e_A*theta_t*w_xx*t1 + (1.0/2.0)*e_A*t2*v_xxt*t1 - e_A*v_xxt*t1 + (1.0/2.0)*e_A*t2*w_xxt*t0 - e_A*w_xxt*t0 + t3*phi_x*phi_xt + t3*phi_xt*theta_x;  // uF_xt
+  out[2] = v_xt*v_xt + w_xt*w_xt + v_x*v_xtt + w_x*w_xtt - 2.0*e_A*phi*phi_t*theta_t*v_xx*t0 + 2.0*e_A*phi*phi_t*theta_t*w_xx*t1 + 2.0*e_A*phi*phi_t*v_xxt*t1 + 2.0*e_A*phi*phi_t*w_xxt*t0 + e_A*phi*phi_tt*v_xx*t1 + e_A*phi*phi_tt*w_xx*t0 + 2.0*e_A*phi*theta_t*v_xxt*t1 + 2.0*e_A*phi*theta_t*w_xxt*t0 + e_A*phi*theta_tt*v_xx*t1 + e_A*phi*theta_tt*w_xx*t0 - e_A*phi*t4*v_xx*t0 + e_A*phi*v_xxtt*t0 + e_A*phi*t4*w_xx*t1 - e_A*phi*w_xxtt*t1 + 2.0*e_A*phi_t*theta_t*v_xx*t1 + 2.0*e_A*phi_t*theta_t*w_xx*t0 + 2.0*e_A*phi_t*v_xxt*t0 - 2.0*e_A*phi_t*w_xxt*t1 + e_A*phi_tt*v_xx*t0 - e_A*phi_tt*w_xx*t1 - e_A*t2*theta_t*v_xxt*t0 + 2.0*e_A*theta_t*v_xxt*t0 + e_A*t2*theta_t*w_xxt*t1 - 2.0*e_A*theta_t*w_xxt*t1 - (1.0/2.0)*e_A*t2*theta_tt*v_xx*t0 + e_A*theta_tt*v_xx*t0 + (1.0/2.0)*e_A*t2*theta_tt*w_xx*t1 - e_A*theta_tt*w_xx*t1 - (1.0/2.0)*e_A*t2*t4*v_xx*t1 + e_A*t5*v_xx*t1 + e_A*t4*v_xx*t1 + (1.0/2.0)*e_A*t2*v_xxtt*t1 - e_A*v_xxtt*t1 - (1.0/2.0)*e_A*t2*t4*w_xx*t0 + e_A*t5*w_xx*t0 + e_A*t4*w_xx*t0 + (1.0/2.0)*e_A*t2*w_xxtt*t0 - e_A*w_xxtt*t0 + t3*phi_x*phi_xtt + t3*phi_xtt*theta_x + t3*phi_xt*phi_xt;  // uF_xtt
+}
+
+/// d(foreshortening)/d(mass): 3x8 row-major.
+void foreshortening_mass(const StationArgs& a, double* out) noexcept {
+  // operations: 36 (adds 8, muls 26, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = std::sin(theta);
+  const double t1 = phi*phi;
+  const double t2 = std::cos(theta);
+  const double t3 = k_A*k_A;
+  // outputs
+  out[0] = 0.0;  // d uF_x / d v_tt
+  out[1] = 0.0;  // d uF_x / d v_xtt
+  out[2] = 0.0;  // d uF_x / d v_xxtt
+  out[3] = 0.0;  // d uF_x / d w_tt
+  out[4] = 0.0;  // d uF_x / d w_xtt
+  out[5] = 0.0;  // d uF_x / d w_xxtt
+  out[6] = 0.0;  // d uF_x / d phi_tt
+  out[7] = 0.0;  // d uF_x / d phi_xtt
+  out[8] = 0.0;  // d uF_xt / d v_tt
+  out[9] = 0.0;  // d uF_xt / d v_xtt
+  out[10] = 0.0;  // d uF_xt / d v_xxtt
+  out[11] = 0.0;  // d uF_xt / d w_tt
+  out[12] = 0.0;  // d uF_xt / d w_xtt
+  out[13] = 0.0;  // d uF_xt / d w_xxtt
+  out[14] = 0.0;  // d uF_xt / d phi_tt
+  out[15] = 0.0;  // d uF_xt / d phi_xtt
+  out[16] = 0.0;  // d uF_xtt / d v_tt
+  out[17] = v_x;  // d uF_xtt / d v_xtt
+  out[18] = e_A*phi*t0 + (1.0/2.0)*e_A*t1*t2 - e_A*t2;  // d uF_xtt / d v_xxtt
+  out[19] = 0.0;  // d uF_xtt / d w_tt
+  out[20] = w_x;  // d uF_xtt / d w_xtt
+  out[21] = -e_A*phi*t2 + (1.0/2.0)*e_A*t1*t0 - e_A*t0;  // d uF_xtt / d w_xxtt
+  out[22] = e_A*phi*v_xx*t2 + e_A*phi*w_xx*t0 + e_A*v_xx*t0 - e_A*w_xx*t2;  // d uF_xtt / d phi_tt
+  out[23] = t3*phi_x + t3*theta_x;  // d uF_xtt / d phi_xtt
+}
+
+/// d(foreshortening)/d(damping): 3x8 row-major.
+void foreshortening_damping(const StationArgs& a, double* out) noexcept {
+  // operations: 131 (adds 25, muls 104, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double v_xt = a.v_xt;
+  const double v_xxt = a.v_xxt;
+  const double w_xt = a.w_xt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double phi_xt = a.phi_xt;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double theta_t = a.theta_t;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = std::sin(theta);
+  const double t1 = phi*phi;
+  const double t2 = std::cos(theta);
+  const double t3 = k_A*k_A;
+  // outputs
+  out[0] = 0.0;  // d uF_x / d v_t
+  out[1] = 0.0;  // d uF_x / d v_xt
+  out[2] = 0.0;  // d uF_x / d v_xxt
+  out[3] = 0.0;  // d uF_x / d w_t
+  out[4] = 0.0;  // d uF_x / d w_xt
+  out[5] = 0.0;  // d uF_x / d w_xxt
+  out[6] = 0.0;  // d uF_x / d phi_t
+  out[7] = 0.0;  // d uF_x / d phi_xt
+  out[8] = 0.0;  // d uF_xt / d v_t
+  out[9] = v_x;  // d uF_xt / d v_xt
+  out[10] = e_A*phi*t0 + (1.0/2.0)*e_A*t1*t2 - e_A*t2;  // d uF_xt / d v_xxt
+  out[11] = 0.0;  // d uF_xt / d w_t
+  out[12] = w_x;  // d uF_xt / d w_xt
+  out[13] = -e_A*phi*t2 + (1.0/2.0)*e_A*t1*t0 - e_A*t0;  // d uF_xt / d w_xxt
+  out[14] = e_A*phi*v_xx*t2 + e_A*phi*w_xx*t0 + e_A*v_xx*t0 - e_A*w_xx*t2;  // d uF_xt / d phi_t
+  out[15] = t3*phi_x + t3*theta_x;  // d uF_xt / d phi_xt
+  out[16] = 0.0;  // d uF_xtt / d v_t
+  out[17] = 2.0*v_xt;  // d uF_xtt / d v_xt
+  out[18] = 2.0*e_A*phi*phi_t*t2 + 2.0*e_A*phi*theta_t*t2 + 2.0*e_A*phi_t*t0 - e_A*t1*theta_t*t0 + 2.0*e_A*theta_t*t0;  // d uF_xtt / d v_xxt
+  out[19] = 0.0;  // d uF_xtt / d w_t
+  out[20] = 2.0*w_xt;  // d uF_xtt / d w_xt
+  out[21] = 2.0*e_A*phi*phi_t*t0 + 2.0*e_A*phi*theta_t*t0 - 2.0*e_A*phi_t*t2 + e_A*t1*theta_t*t2 - 2.0*e_A*theta_t*t2;  // d uF_xtt / d w_xxt
+  out[22] = -2.0*e_A*phi*theta_t*v_xx*t0 + 2.0*e_A*phi*theta_t*w_xx*t2 + 2.0*e_A*phi*v_xxt*t2 + 2.0*e_A*phi*w_xxt*t0 + 2.0*e_A*phi_t*v_xx*t2 + 2.0*e_A*phi_t*w_xx*t0 + 2.0*e_A*theta_t*v_xx*t2 + 2.0*e_A*theta_t*w_xx*t0 + 2.0*e_A*v_xxt*t0 - 2.0*e_A*w_xxt*t2;  // d uF_xtt / d phi_t
+  out[23] = 2.0*t3*phi_xt;  // d uF_xtt / d phi_xt
+}
+
+/// d(foreshortening)/d(stiffness): 3x8 row-major.
+void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
+  // operations: 304 (adds 66, muls 236, divs 0, calls 2)
+  // inputs
+  const double v_x = a.v_x;
+  const double v_xx = a.v_xx;
+  const double w_x = a.w_x;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double phi_x = a.phi_x;
+  const double v_xt = a.v_xt;
+  const double v_xxt = a.v_xxt;
+  const double w_xt = a.w_xt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double phi_xt = a.phi_xt;
+  const double v_xtt = a.v_xtt;
+  const double v_xxtt = a.v_xxtt;
+  const double w_xtt = a.w_xtt;
+  const double w_xxtt = a.w_xxtt;
+  const double phi_tt = a.phi_tt;
+  const double phi_xtt = a.phi_xtt;
+  const double theta = a.theta;
+  const double theta_x = a.theta_x;
+  const double theta_t = a.theta_t;
+  const double theta_tt = a.theta_tt;
+  const double e_A = a.e_A;
+  const double k_A = a.k_A;
+  // common subexpressions
+  const double t0 = std::sin(theta);
+  const double t1 = phi*phi;
+  const double t2 = std::cos(theta);
+  const double t3 = k_A*k_A;
+  const double t4 = theta_t*theta_t;
+  const double t5 = phi_t*phi_t;
+  // outputs
+  out[0] = 0.0;  // d uF_x / d v
+  out[1] = v_x;  // d uF_x / d v_x
+  out[2] = e_A*phi*t0 + (1.0/2.0)*e_A*t1*t2 - e_A*t2;  // d uF_x / d v_xx
+  out[3] = 0.0;  // d uF_x / d w
+  out[4] = w_x;  // d uF_x / d w_x
+  out[5] = -e_A*phi*t2 + (1.0/2.0)*e_A*t1*t0 - e_A*t0;  // d uF_x / d w_xx
+  out[6] = e_A*phi*v_xx*t2 + e_A*phi*w_xx*t0 + e_A*v_xx*t0 - e_A*w_xx*t2;  // d uF_x / d phi
+  out[7] = t3*phi_x + t3*theta_x;  // d uF_x / d phi_x
+  out[8] = 0.0;  // d uF_xt / d v
+  out[9] = v_xt;  // d uF_xt / d v_x
+  out[10] = e_A*phi*phi_t*t2 + e_A*phi*theta_t*t2 + e_A*phi_t*t0 - (1.0/2.0)*e_A*t1*theta_t*t0 + e_A*theta_t*t0;  // d uF_xt / d v_xx
+  out[11] = 0.0;  // d uF_xt / d w
+  out[12] = w_xt;  // d uF_xt / d w_x
+  out[13] = e_A*phi*phi_t*t0 + e_A*phi*theta_t*t0 - e_A*phi_t*t2 + (1.0/2.0)*e_A*t1*theta_t*t2 - e_A*theta_t*t2;  // d uF_xt / d w_xx
+  out[14] = -e_A*phi*theta_t*v_xx*t0 + e_A*phi*theta_t*w_xx*t2 + e_A*phi*v_xxt*t2 + e_A*phi*w_xxt*t0 + e_A*phi_t*v_xx*t2 + e_A*phi_t*w_xx*t0 + e_A*theta_t*v_xx*t2 + e_A*theta_t*w_xx*t0 + e_A*v_xxt*t0 - e_A*w_xxt*t2;  // d uF_xt / d phi
+  out[15] = t3*phi_xt;  // d uF_xt / d phi_x
+  out[16] = 0.0;  // d uF_xtt / d v
+  out[17] = v_xtt;  // d uF_xtt / d v_x
+  out[18] = -2.0*e_A*phi*phi_t*theta_t*t0 + e_A*phi*phi_tt*t2 + e_A*phi*theta_tt*t2 - e_A*phi*t4*t0 + 2.0*e_A*phi_t*theta_t*t2 + e_A*phi_tt*t0 - (1.0/2.0)*e_A*t1*theta_tt*t0 + e_A*theta_tt*t0 - (1.0/2.0)*e_A*t1*t4*t2 + e_A*t5*t2 + e_A*t4*t2;  // d uF_xtt / d v_xx
+  out[19] = 0.0;  // d uF_xtt / d w
+  out[20] = w_xtt;  // d uF_xtt / d w_x
+  out[21] = 2.0*e_A*phi*phi_t*theta_t*t2 + e_A*phi*phi_tt*t0 + e_A*phi*theta_tt*t0 + e_A*phi*t4*t2 + 2.0*e_A*phi_t*theta_t*t0 - e_A*phi_tt*t2 + (1.0/2.0)*e_A*t1*theta_tt*t2 - e_A*theta_tt*t2 - (1.0/2.0)*e_A*t1*t4*t0 + e_A*t5*t0 + e_A*t4*t0;  // d uF_xtt / d w_xx
+  out[22] = -2.0*e_A*phi*theta_t*v_xxt*t0 + 2.0*e_A*phi*theta_t*w_xxt*t2 - e_A*phi*theta_tt*v_xx*t0 + e_A*phi*theta_tt*w_xx*t2 - e_A*phi*t4*v_xx*t2 + e_A*phi*v_xxtt*t2 - e_A*phi*t4*w_xx*t0 + e_A*phi*w_xxtt*t0 - 2.0*e_A*phi_t*theta_t*v_xx*t0 + 2.0*e_A*phi_t*theta_t*w_xx*t2 + 2.0*e_A*phi_t*v_xxt*t2 + 2.0*e_A*phi_t*w_xxt*t0 + e_A*phi_tt*v_xx*t2 + e_A*phi_tt*w_xx*t0 + 2.0*e_A*theta_t*v_xxt*t2 + 2.0*e_A*theta_t*w_xxt*t0 + e_A*theta_tt*v_xx*t2 + e_A*theta_tt*w_xx*t0 - e_A*t4*v_xx*t0 + e_A*v_xxtt*t0 + e_A*t4*w_xx*t2 - e_A*w_xxtt*t2;  // d uF_xtt / d phi
+  out[23] = t3*phi_xtt;  // d uF_xtt / d phi_x
+}
+
+/// d(foreshortening)/d(nonlocal): 3x4 row-major.
+void foreshortening_nonlocal(const StationArgs& a, double* out) noexcept {
+  // operations: 0 (adds 0, muls 0, divs 0, calls 0)
+  // inputs
+  static_cast<void>(a);
+  // common subexpressions
+  // outputs
+  out[0] = 0.0;  // d uF_x / d u_F
+  out[1] = 0.0;  // d uF_x / d uF_t
+  out[2] = 0.0;  // d uF_x / d uF_tt
+  out[3] = 0.0;  // d uF_x / d N
+  out[4] = 0.0;  // d uF_xt / d u_F
+  out[5] = 0.0;  // d uF_xt / d uF_t
+  out[6] = 0.0;  // d uF_xt / d uF_tt
+  out[7] = 0.0;  // d uF_xt / d N
+  out[8] = 0.0;  // d uF_xtt / d u_F
+  out[9] = 0.0;  // d uF_xtt / d uF_t
+  out[10] = 0.0;  // d uF_xtt / d uF_tt
+  out[11] = 0.0;  // d uF_xtt / d N
+}
+
+/// d(foreshortening)/d(inputs): 3x4 row-major.
+void foreshortening_inputs(const StationArgs& a, double* out) noexcept {
+  // operations: 315 (adds 72, muls 241, divs 0, calls 2)
+  // inputs
+  const double v_xx = a.v_xx;
+  const double w_xx = a.w_xx;
+  const double phi = a.phi;
+  const double v_xxt = a.v_xxt;
+  const double w_xxt = a.w_xxt;
+  const double phi_t = a.phi_t;
+  const double v_xxtt = a.v_xxtt;
+  const double w_xxtt = a.w_xxtt;
+  const double phi_tt = a.phi_tt;
+  const double theta = a.theta;
+  const double theta_t = a.theta_t;
+  const double theta_tt = a.theta_tt;
+  const double e_A = a.e_A;
+  // common subexpressions
+  const double t0 = std::cos(theta);
+  const double t1 = std::sin(theta);
+  const double t2 = phi*phi;
+  const double t3 = e_A*phi*v_xx*t0 + e_A*phi*w_xx*t1 - (1.0/2.0)*e_A*t2*v_xx*t1 + e_A*v_xx*t1 + (1.0/2.0)*e_A*t2*w_xx*t0 - e_A*w_xx*t0;
+  const double t4 = e_A*phi*phi_t*v_xx*t1;
+  const double t5 = e_A*phi*phi_t*w_xx*t0;
+  const double t6 = e_A*phi*theta_t*v_xx*t1;
+  const double t7 = e_A*phi*theta_t*w_xx*t0;
+  const double t8 = e_A*phi*v_xxt*t0;
+  const double t9 = e_A*phi*w_xxt*t1;
+  const double t10 = e_A*phi_t*v_xx*t0;
+  const double t11 = e_A*phi_t*w_xx*t1;
+  const double t12 = e_A*t2*theta_t*v_xx*t0;
+  const double t13 = e_A*theta_t*v_xx*t0;
+  const double t14 = e_A*t2*theta_t*w_xx*t1;
+  const double t15 = e_A*theta_t*w_xx*t1;
+  const double t16 = e_A*t2*v_xxt*t1;
+  const double t17 = e_A*v_xxt*t1;
+  const double t18 = e_A*t2*w_xxt*t0;
+  const double t19 = e_A*w_xxt*t0;
+  const double t20 = theta_t*theta_t;
+  const double t21 = phi_t*phi_t;
+  // outputs
+  out[0] = t3;  // d uF_x / d theta
+  out[1] = 0.0;  // d uF_x / d theta_t
+  out[2] = 0.0;  // d uF_x / d theta_tt
+  out[3] = 0.0;  // d uF_x / d lambda
+  out[4] = -t4 + t5 - t6 + t7 + t8 + t9 + t10 + t11 - (1.0/2.0)*t12 + t13 - (1.0/2.0)*t14 + t15 - (1.0/2.0)*t16 + t17 + (1.0/2.0)*t18 - t19;  // d uF_xt / d theta
+  out[5] = t3;  // d uF_xt / d theta_t
+  out[6] = 0.0;  // d uF_xt / d theta_tt
+  out[7] = 0.0;  // d uF_xt / d lambda
+  out[8] = -2.0*e_A*phi*phi_t*theta_t*v_xx*t0 - 2.0*e_A*phi*phi_t*theta_t*w_xx*t1 - 2.0*e_A*phi*phi_t*v_xxt*t1 + 2.0*e_A*phi*phi_t*w_xxt*t0 - e_A*phi*phi_tt*v_xx*t1 + e_A*phi*phi_tt*w_xx*t0 - 2.0*e_A*phi*theta_t*v_xxt*t1 + 2.0*e_A*phi*theta_t*w_xxt*t0 - e_A*phi*theta_tt*v_xx*t1 + e_A*phi*theta_tt*w_xx*t0 - e_A*phi*t20*v_xx*t0 + e_A*phi*v_xxtt*t0 - e_A*phi*t20*w_xx*t1 + e_A*phi*w_xxtt*t1 - 2.0*e_A*phi_t*theta_t*v_xx*t1 + 2.0*e_A*phi_t*theta_t*w_xx*t0 + 2.0*e_A*phi_t*v_xxt*t0 + 2.0*e_A*phi_t*w_xxt*t1 + e_A*phi_tt*v_xx*t0 + e_A*phi_tt*w_xx*t1 - e_A*t2*theta_t*v_xxt*t0 + 2.0*e_A*theta_t*v_xxt*t0 - e_A*t2*theta_t*w_xxt*t1 + 2.0*e_A*theta_t*w_xxt*t1 - (1.0/2.0)*e_A*t2*theta_tt*v_xx*t0 + e_A*theta_tt*v_xx*t0 - (1.0/2.0)*e_A*t2*theta_tt*w_xx*t1 + e_A*theta_tt*w_xx*t1 + (1.0/2.0)*e_A*t2*t20*v_xx*t1 - e_A*t21*v_xx*t1 - e_A*t20*v_xx*t1 - (1.0/2.0)*e_A*t2*v_xxtt*t1 + e_A*v_xxtt*t1 - (1.0/2.0)*e_A*t2*t20*w_xx*t0 + e_A*t21*w_xx*t0 + e_A*t20*w_xx*t0 + (1.0/2.0)*e_A*t2*w_xxtt*t0 - e_A*w_xxtt*t0;  // d uF_xtt / d theta
+  out[9] = -2.0*t4 + 2.0*t5 - 2.0*t6 + 2.0*t7 + 2.0*t8 + 2.0*t9 + 2.0*t10 + 2.0*t11 - t12 + 2.0*t13 - t14 + 2.0*t15 - t16 + 2.0*t17 + t18 - 2.0*t19;  // d uF_xtt / d theta_t
+  out[10] = t3;  // d uF_xtt / d theta_tt
+  out[11] = 0.0;  // d uF_xtt / d lambda
 }
 
 /// root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz (6 values).
@@ -851,7 +1183,7 @@ void hub(const StationArgs& a, double* out) noexcept {
   out[5] = (-1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x - (1.0/6.0)*lambda*lock*rev*theta*v_t*x + (1.0/3.0)*lambda*lock*rev*w_t*x - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x - (1.0/6.0)*lock*rev*theta*v_t*w_t*x + 2.0*m*precone*w_t*x + 2.0*m*uF_t*x - 2.0*m*v*v_t - m*v_tt*x - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*t5*t3 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*t5 + (1.0/3.0)*cd0*t0*lock*rev*theta_t*t5*x_A*t3 - (1.0/3.0)*cd0*t0*lock*rev*v_t*t5 - (1.0/6.0)*cd0*t0*lock*t2*rev*t6*x - (1.0/6.0)*cd0*t0*lock*rev*t16 - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x*t3 - (1.0/6.0)*chord*lambda*lock*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t5*t3 + (1.0/12.0)*chord*lock*phi*rev*theta_t*t5*t1 + (1.0/12.0)*chord*lock*phi_t*rev*theta*t5*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*t5*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x*t3 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t5*t1 + (1.0/12.0)*chord*lock*rev*theta*w_x*t5*t1 - (1.0/6.0)*chord*lock*rev*theta*t4*x*x_A*t1*t3 - (1.0/6.0)*chord*lock*rev*theta_t*w_t*x*t1 - (1.0/6.0)*chord*lock*rev*t4*x*x_A - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*t5 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*t5 - (1.0/6.0)*cos_psi*lock*t2*precone*rev*sin_psi*theta*x - (1.0/6.0)*cos_psi*lock*t2*rev*sin_psi*theta*w_x*x + e_g*m*phi*theta_tt*x*t1 - e_g*m*phi*t4*x*t3 + 2.0*e_g*m*phi_t*theta_t*x*t1 + e_g*m*phi_tt*x*t3 + 2.0*e_g*m*precone*theta_t*x*t1 + 2.0*e_g*m*theta_t*v*t3 - 2.0*e_g*m*theta_t*v_x*x*t3 + 2.0*e_g*m*theta_t*w_x*x*t1 + e_g*m*theta_tt*x*t3 - 2.0*e_g*m*v_t*t1 + 2.0*e_g*m*v_xt*x*t1 + 2.0*e_g*m*w_xt*x*t3 + e_g*m*t4*x*t1 - (1.0/6.0)*lambda*lock*phi*rev*t5 + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x*x_A*t3 - (1.0/6.0)*lambda*lock*rev*theta*t5 + (1.0/3.0)*lambda*lock*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t5*x_A*t3 - (1.0/6.0)*lock*phi*rev*theta_t*t5*x_A*t1 - (1.0/6.0)*lock*phi*rev*w_t*t5 - (1.0/6.0)*lock*phi_t*rev*theta*t5*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x*x_A*t3 - (1.0/6.0)*lock*rev*theta*theta_t*t5*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_t*t5 + (1.0/24.0)*t8*lock*rev*theta*t4*x*t1*t3 + (1.0/6.0)*lock*rev*theta*t4*x*t9*t1*t3 + (1.0/3.0)*lock*rev*theta_t*w_t*x*x_A*t1 + (1.0/24.0)*t8*lock*rev*t4*x + (1.0/6.0)*t10*lock*rev*x + (1.0/6.0)*lock*rev*t4*x*t9 + (1.0/6.0)*lock*rev*t11*x + 2.0*t17*m*theta_t*t1*t3 + (1.0/6.0)*chord*lock*rev*t4*x*x_A*t12 - (1.0/24.0)*t8*lock*rev*t4*x*t12 - (1.0/6.0)*lock*rev*t4*x*t9*t12;  // M_z
 }
 
-/// d(hub)/d(mass): 6x5 row-major.
+/// d(hub)/d(mass): 6x8 row-major.
 void hub_mass(const StationArgs& a, double* out) noexcept {
   // operations: 21 (adds 3, muls 16, divs 0, calls 2)
   // inputs
@@ -871,37 +1203,55 @@ void hub_mass(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 0.0;  // d F_x / d v_tt
   out[1] = t1;  // d F_x / d v_xtt
-  out[2] = m*precone;  // d F_x / d w_tt
-  out[3] = t3;  // d F_x / d w_xtt
-  out[4] = 0.0;  // d F_x / d phi_tt
-  out[5] = -m;  // d F_y / d v_tt
-  out[6] = 0.0;  // d F_y / d v_xtt
-  out[7] = 0.0;  // d F_y / d w_tt
-  out[8] = 0.0;  // d F_y / d w_xtt
-  out[9] = t3;  // d F_y / d phi_tt
-  out[10] = 0.0;  // d F_z / d v_tt
-  out[11] = 0.0;  // d F_z / d v_xtt
-  out[12] = -m;  // d F_z / d w_tt
-  out[13] = 0.0;  // d F_z / d w_xtt
-  out[14] = -t1;  // d F_z / d phi_tt
-  out[15] = m*precone*x + m*w + t3;  // d M_x / d v_tt
-  out[16] = 0.0;  // d M_x / d v_xtt
-  out[17] = -m*v - t1;  // d M_x / d w_tt
-  out[18] = 0.0;  // d M_x / d w_xtt
-  out[19] = 0.0;  // d M_x / d phi_tt
-  out[20] = 0.0;  // d M_y / d v_tt
-  out[21] = 0.0;  // d M_y / d v_xtt
-  out[22] = t4;  // d M_y / d w_tt
-  out[23] = 0.0;  // d M_y / d w_xtt
-  out[24] = e_g*m*x*t0;  // d M_y / d phi_tt
-  out[25] = -t4;  // d M_z / d v_tt
-  out[26] = 0.0;  // d M_z / d v_xtt
-  out[27] = 0.0;  // d M_z / d w_tt
-  out[28] = 0.0;  // d M_z / d w_xtt
-  out[29] = e_g*m*x*t2;  // d M_z / d phi_tt
+  out[2] = 0.0;  // d F_x / d v_xxtt
+  out[3] = m*precone;  // d F_x / d w_tt
+  out[4] = t3;  // d F_x / d w_xtt
+  out[5] = 0.0;  // d F_x / d w_xxtt
+  out[6] = 0.0;  // d F_x / d phi_tt
+  out[7] = 0.0;  // d F_x / d phi_xtt
+  out[8] = -m;  // d F_y / d v_tt
+  out[9] = 0.0;  // d F_y / d v_xtt
+  out[10] = 0.0;  // d F_y / d v_xxtt
+  out[11] = 0.0;  // d F_y / d w_tt
+  out[12] = 0.0;  // d F_y / d w_xtt
+  out[13] = 0.0;  // d F_y / d w_xxtt
+  out[14] = t3;  // d F_y / d phi_tt
+  out[15] = 0.0;  // d F_y / d phi_xtt
+  out[16] = 0.0;  // d F_z / d v_tt
+  out[17] = 0.0;  // d F_z / d v_xtt
+  out[18] = 0.0;  // d F_z / d v_xxtt
+  out[19] = -m;  // d F_z / d w_tt
+  out[20] = 0.0;  // d F_z / d w_xtt
+  out[21] = 0.0;  // d F_z / d w_xxtt
+  out[22] = -t1;  // d F_z / d phi_tt
+  out[23] = 0.0;  // d F_z / d phi_xtt
+  out[24] = m*precone*x + m*w + t3;  // d M_x / d v_tt
+  out[25] = 0.0;  // d M_x / d v_xtt
+  out[26] = 0.0;  // d M_x / d v_xxtt
+  out[27] = -m*v - t1;  // d M_x / d w_tt
+  out[28] = 0.0;  // d M_x / d w_xtt
+  out[29] = 0.0;  // d M_x / d w_xxtt
+  out[30] = 0.0;  // d M_x / d phi_tt
+  out[31] = 0.0;  // d M_x / d phi_xtt
+  out[32] = 0.0;  // d M_y / d v_tt
+  out[33] = 0.0;  // d M_y / d v_xtt
+  out[34] = 0.0;  // d M_y / d v_xxtt
+  out[35] = t4;  // d M_y / d w_tt
+  out[36] = 0.0;  // d M_y / d w_xtt
+  out[37] = 0.0;  // d M_y / d w_xxtt
+  out[38] = e_g*m*x*t0;  // d M_y / d phi_tt
+  out[39] = 0.0;  // d M_y / d phi_xtt
+  out[40] = -t4;  // d M_z / d v_tt
+  out[41] = 0.0;  // d M_z / d v_xtt
+  out[42] = 0.0;  // d M_z / d v_xxtt
+  out[43] = 0.0;  // d M_z / d w_tt
+  out[44] = 0.0;  // d M_z / d w_xtt
+  out[45] = 0.0;  // d M_z / d w_xxtt
+  out[46] = e_g*m*x*t2;  // d M_z / d phi_tt
+  out[47] = 0.0;  // d M_z / d phi_xtt
 }
 
-/// d(hub)/d(damping): 6x5 row-major.
+/// d(hub)/d(damping): 6x8 row-major.
 void hub_damping(const StationArgs& a, double* out) noexcept {
   // operations: 465 (adds 82, muls 380, divs 1, calls 2)
   // inputs
@@ -965,34 +1315,52 @@ void hub_damping(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] = 2.0*m - (1.0/3.0)*lock*precone*rev*theta*x - (1.0/3.0)*lock*rev*theta*w_x*x;  // d F_x / d v_t
   out[1] = -2.0*t1;  // d F_x / d v_xt
-  out[2] = (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d F_x / d w_t
-  out[3] = 2.0*t3;  // d F_x / d w_xt
-  out[4] = -2.0*t4;  // d F_x / d phi_t
-  out[5] = (-1.0/6.0)*lambda*lock*rev*theta - (1.0/6.0)*lock*rev*theta*w_t - (1.0/3.0)*t6 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t2 - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t2;  // d F_y / d v_t
-  out[6] = 2.0*t7;  // d F_y / d v_xt
-  out[7] = (1.0/3.0)*t8 - (1.0/6.0)*t9 - (1.0/6.0)*t10 - (1.0/6.0)*t11 - (1.0/6.0)*t12 + (1.0/3.0)*t13 + 2.0*m*precone - (1.0/12.0)*t14 - (1.0/6.0)*t15 + (1.0/6.0)*t16 + (1.0/3.0)*t17;  // d F_y / d w_t
-  out[8] = 2.0*t4;  // d F_y / d w_xt
-  out[9] = (1.0/12.0)*chord*lock*rev*theta*x*t2 + 2.0*t3 - (1.0/6.0)*t18;  // d F_y / d phi_t
-  out[10] = (-1.0/6.0)*t8 + (1.0/3.0)*t9 + (1.0/3.0)*t10 + (1.0/3.0)*t11 + (1.0/3.0)*t12 - (1.0/6.0)*t13 + (1.0/6.0)*t14 + (1.0/12.0)*t15 - (1.0/3.0)*t16 - (1.0/6.0)*t17;  // d F_z / d v_t
-  out[11] = 0.0;  // d F_z / d v_xt
-  out[12] = (-1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*rev*v_t - (1.0/6.0)*lock*rev*x - (1.0/6.0)*t6 - (1.0/12.0)*chord*lock*rev*theta_t*t0 + (1.0/6.0)*lock*rev*theta_t*x_A*t0;  // d F_z / d w_t
-  out[13] = 0.0;  // d F_z / d w_xt
-  out[14] = (1.0/6.0)*chord*lock*rev*theta*x*t0 + (1.0/12.0)*chord*lock*rev*x*t2 + 2.0*t1 - (1.0/3.0)*t19 - (1.0/6.0)*t20;  // d F_z / d phi_t
-  out[15] = (1.0/3.0)*lock*rev*theta*v*x + (1.0/3.0)*t18;  // d M_x / d v_t
-  out[16] = 0.0;  // d M_x / d v_xt
-  out[17] = (1.0/6.0)*lock*rev*theta*w*x - (1.0/6.0)*lock*rev*v*x + (1.0/6.0)*lock*precone*rev*theta*t21 + (1.0/6.0)*t19 - (1.0/6.0)*t20;  // d M_x / d w_t
-  out[18] = 0.0;  // d M_x / d w_xt
-  out[19] = 0.0;  // d M_x / d phi_t
-  out[20] = (1.0/6.0)*t22 - (1.0/3.0)*t23 - (1.0/3.0)*t24 + (1.0/6.0)*t25 + 2.0*t26 + 2.0*m*w - (1.0/6.0)*t27 - (1.0/12.0)*t28 + 2.0*t4 - (1.0/3.0)*t29 + (1.0/3.0)*t30 - (1.0/3.0)*t31 + (1.0/6.0)*t32;  // d M_y / d v_t
-  out[21] = 0.0;  // d M_y / d v_xt
-  out[22] = (1.0/6.0)*lock*mu*rev*sin_psi*x + (1.0/6.0)*lock*rev*v_t*x + (1.0/6.0)*t33 + (1.0/12.0)*chord*lock*rev*theta_t*x*t0 - (1.0/6.0)*lock*rev*theta_t*x*x_A*t0 + (1.0/6.0)*lock*rev*t21;  // d M_y / d w_t
-  out[23] = 0.0;  // d M_y / d w_xt
-  out[24] = (-1.0/6.0)*chord*lock*rev*theta*t21*t0 - (1.0/12.0)*chord*lock*rev*t21*t2 - 2.0*e_g*m*theta_t*x*t0 + (1.0/3.0)*lock*rev*theta*t21*x_A*t0 + (1.0/6.0)*lock*rev*t21*x_A*t2;  // d M_y / d phi_t
-  out[25] = (-1.0/6.0)*lambda*lock*rev*theta*x - (1.0/6.0)*lock*rev*theta*w_t*x - 2.0*m*v - (1.0/3.0)*t33 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t2 - 2.0*t7 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t2;  // d M_z / d v_t
-  out[26] = 2.0*e_g*m*x*t2;  // d M_z / d v_xt
-  out[27] = (1.0/3.0)*t22 - (1.0/6.0)*t23 - (1.0/6.0)*t24 + (1.0/3.0)*t25 + 2.0*t26 - (1.0/12.0)*t27 - (1.0/6.0)*t28 - (1.0/6.0)*t29 + (1.0/6.0)*t30 - (1.0/6.0)*t31 + (1.0/3.0)*t32;  // d M_z / d w_t
-  out[28] = 2.0*e_g*m*x*t0;  // d M_z / d w_xt
-  out[29] = (1.0/12.0)*chord*lock*rev*theta*t21*t2 + 2.0*e_g*m*theta_t*x*t2 - (1.0/6.0)*lock*rev*theta*t21*x_A*t2;  // d M_z / d phi_t
+  out[2] = 0.0;  // d F_x / d v_xxt
+  out[3] = (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d F_x / d w_t
+  out[4] = 2.0*t3;  // d F_x / d w_xt
+  out[5] = 0.0;  // d F_x / d w_xxt
+  out[6] = -2.0*t4;  // d F_x / d phi_t
+  out[7] = 0.0;  // d F_x / d phi_xt
+  out[8] = (-1.0/6.0)*lambda*lock*rev*theta - (1.0/6.0)*lock*rev*theta*w_t - (1.0/3.0)*t6 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t2 - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t2;  // d F_y / d v_t
+  out[9] = 2.0*t7;  // d F_y / d v_xt
+  out[10] = 0.0;  // d F_y / d v_xxt
+  out[11] = (1.0/3.0)*t8 - (1.0/6.0)*t9 - (1.0/6.0)*t10 - (1.0/6.0)*t11 - (1.0/6.0)*t12 + (1.0/3.0)*t13 + 2.0*m*precone - (1.0/12.0)*t14 - (1.0/6.0)*t15 + (1.0/6.0)*t16 + (1.0/3.0)*t17;  // d F_y / d w_t
+  out[12] = 2.0*t4;  // d F_y / d w_xt
+  out[13] = 0.0;  // d F_y / d w_xxt
+  out[14] = (1.0/12.0)*chord*lock*rev*theta*x*t2 + 2.0*t3 - (1.0/6.0)*t18;  // d F_y / d phi_t
+  out[15] = 0.0;  // d F_y / d phi_xt
+  out[16] = (-1.0/6.0)*t8 + (1.0/3.0)*t9 + (1.0/3.0)*t10 + (1.0/3.0)*t11 + (1.0/3.0)*t12 - (1.0/6.0)*t13 + (1.0/6.0)*t14 + (1.0/12.0)*t15 - (1.0/3.0)*t16 - (1.0/6.0)*t17;  // d F_z / d v_t
+  out[17] = 0.0;  // d F_z / d v_xt
+  out[18] = 0.0;  // d F_z / d v_xxt
+  out[19] = (-1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*rev*v_t - (1.0/6.0)*lock*rev*x - (1.0/6.0)*t6 - (1.0/12.0)*chord*lock*rev*theta_t*t0 + (1.0/6.0)*lock*rev*theta_t*x_A*t0;  // d F_z / d w_t
+  out[20] = 0.0;  // d F_z / d w_xt
+  out[21] = 0.0;  // d F_z / d w_xxt
+  out[22] = (1.0/6.0)*chord*lock*rev*theta*x*t0 + (1.0/12.0)*chord*lock*rev*x*t2 + 2.0*t1 - (1.0/3.0)*t19 - (1.0/6.0)*t20;  // d F_z / d phi_t
+  out[23] = 0.0;  // d F_z / d phi_xt
+  out[24] = (1.0/3.0)*lock*rev*theta*v*x + (1.0/3.0)*t18;  // d M_x / d v_t
+  out[25] = 0.0;  // d M_x / d v_xt
+  out[26] = 0.0;  // d M_x / d v_xxt
+  out[27] = (1.0/6.0)*lock*rev*theta*w*x - (1.0/6.0)*lock*rev*v*x + (1.0/6.0)*lock*precone*rev*theta*t21 + (1.0/6.0)*t19 - (1.0/6.0)*t20;  // d M_x / d w_t
+  out[28] = 0.0;  // d M_x / d w_xt
+  out[29] = 0.0;  // d M_x / d w_xxt
+  out[30] = 0.0;  // d M_x / d phi_t
+  out[31] = 0.0;  // d M_x / d phi_xt
+  out[32] = (1.0/6.0)*t22 - (1.0/3.0)*t23 - (1.0/3.0)*t24 + (1.0/6.0)*t25 + 2.0*t26 + 2.0*m*w - (1.0/6.0)*t27 - (1.0/12.0)*t28 + 2.0*t4 - (1.0/3.0)*t29 + (1.0/3.0)*t30 - (1.0/3.0)*t31 + (1.0/6.0)*t32;  // d M_y / d v_t
+  out[33] = 0.0;  // d M_y / d v_xt
+  out[34] = 0.0;  // d M_y / d v_xxt
+  out[35] = (1.0/6.0)*lock*mu*rev*sin_psi*x + (1.0/6.0)*lock*rev*v_t*x + (1.0/6.0)*t33 + (1.0/12.0)*chord*lock*rev*theta_t*x*t0 - (1.0/6.0)*lock*rev*theta_t*x*x_A*t0 + (1.0/6.0)*lock*rev*t21;  // d M_y / d w_t
+  out[36] = 0.0;  // d M_y / d w_xt
+  out[37] = 0.0;  // d M_y / d w_xxt
+  out[38] = (-1.0/6.0)*chord*lock*rev*theta*t21*t0 - (1.0/12.0)*chord*lock*rev*t21*t2 - 2.0*e_g*m*theta_t*x*t0 + (1.0/3.0)*lock*rev*theta*t21*x_A*t0 + (1.0/6.0)*lock*rev*t21*x_A*t2;  // d M_y / d phi_t
+  out[39] = 0.0;  // d M_y / d phi_xt
+  out[40] = (-1.0/6.0)*lambda*lock*rev*theta*x - (1.0/6.0)*lock*rev*theta*w_t*x - 2.0*m*v - (1.0/3.0)*t33 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t2 - 2.0*t7 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t2;  // d M_z / d v_t
+  out[41] = 2.0*e_g*m*x*t2;  // d M_z / d v_xt
+  out[42] = 0.0;  // d M_z / d v_xxt
+  out[43] = (1.0/3.0)*t22 - (1.0/6.0)*t23 - (1.0/6.0)*t24 + (1.0/3.0)*t25 + 2.0*t26 - (1.0/12.0)*t27 - (1.0/6.0)*t28 - (1.0/6.0)*t29 + (1.0/6.0)*t30 - (1.0/6.0)*t31 + (1.0/3.0)*t32;  // d M_z / d w_t
+  out[44] = 2.0*e_g*m*x*t0;  // d M_z / d w_xt
+  out[45] = 0.0;  // d M_z / d w_xxt
+  out[46] = (1.0/12.0)*chord*lock*rev*theta*t21*t2 + 2.0*e_g*m*theta_t*x*t2 - (1.0/6.0)*lock*rev*theta*t21*x_A*t2;  // d M_z / d phi_t
+  out[47] = 0.0;  // d M_z / d phi_xt
 }
 
 /// d(hub)/d(stiffness): 6x8 row-major.
@@ -1308,6 +1676,7 @@ const SchemeEquations& equations() noexcept {
       "reddy_warmbrodt",
       DensityBlock{residual, residual_mass, residual_damping, residual_stiffness, residual_nonlocal, residual_inputs, 8},
       DensityBlock{axial, axial_mass, axial_damping, axial_stiffness, axial_nonlocal, axial_inputs, 1},
+      DensityBlock{foreshortening, foreshortening_mass, foreshortening_damping, foreshortening_stiffness, foreshortening_nonlocal, foreshortening_inputs, 3},
       DensityBlock{hub, hub_mass, hub_damping, hub_stiffness, hub_nonlocal, hub_inputs, 6},
   };
   return table;

@@ -49,9 +49,10 @@ rotor::gen::StationArgs random_station(std::mt19937_64& rng) {
   a.v = 0.1 * u(rng); a.v_x = 0.1 * u(rng); a.v_xx = 0.3 * u(rng);
   a.w = 0.1 * u(rng); a.w_x = 0.1 * u(rng); a.w_xx = 0.3 * u(rng);
   a.phi = 0.1 * u(rng); a.phi_x = 0.2 * u(rng);
-  a.v_t = 0.1 * u(rng); a.v_xt = 0.1 * u(rng); a.w_t = 0.1 * u(rng); a.w_xt = 0.1 * u(rng); a.phi_t = 0.1 * u(rng);
-  a.v_tt = 0.1 * u(rng); a.v_xtt = 0.1 * u(rng); a.w_tt = 0.1 * u(rng); a.w_xtt = 0.1 * u(rng);
-  a.phi_tt = 0.1 * u(rng);
+  a.v_t = 0.1 * u(rng); a.v_xt = 0.1 * u(rng); a.v_xxt = 0.3 * u(rng); a.w_t = 0.1 * u(rng);
+  a.w_xt = 0.1 * u(rng); a.w_xxt = 0.3 * u(rng); a.phi_t = 0.1 * u(rng); a.phi_xt = 0.2 * u(rng);
+  a.v_tt = 0.1 * u(rng); a.v_xtt = 0.1 * u(rng); a.v_xxtt = 0.3 * u(rng); a.w_tt = 0.1 * u(rng);
+  a.w_xtt = 0.1 * u(rng); a.w_xxtt = 0.3 * u(rng); a.phi_tt = 0.1 * u(rng); a.phi_xtt = 0.2 * u(rng);
   a.u_F = 0.01 * u(rng); a.uF_t = 0.01 * u(rng); a.uF_tt = 0.01 * u(rng); a.N = 0.5 * p(rng);
   a.theta = 0.5 * u(rng); a.theta_x = 0.2 * u(rng); a.theta_t = 0.1 * u(rng); a.theta_tt = 0.1 * u(rng);
   a.lambda = 0.05 * p(rng);
@@ -138,7 +139,8 @@ TEST(codegen, numeric) {
     const Scheme s = load_named(name);
     const Derivation d = derive(s);
     const std::vector<Density> axial{d.axial};
-    const BlockRef blocks[3] = {{&eq->residual, &d.residual}, {&eq->axial, &axial}, {&eq->hub, &d.hub}};
+    const BlockRef blocks[4] = {
+        {&eq->residual, &d.residual}, {&eq->axial, &axial}, {&eq->foreshortening, &d.foreshortening}, {&eq->hub, &d.hub}};
     for (int point = 0; point < 3; ++point) {
       const rotor::gen::StationArgs a = random_station(rng);
       const GiNaC::exmap m = subs_map(a);

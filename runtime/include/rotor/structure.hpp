@@ -11,6 +11,8 @@
 #include <optional>
 #include <vector>
 
+#include "rotor/field.hpp"
+
 namespace rotor {
 
 /// A spanwise property as a function of x (rotor radii): a constant or a piecewise-linear table (x, value).
@@ -90,10 +92,6 @@ struct RootConditions {
   std::optional<double> torsion_spring;
 };
 
-/// The three uncoupled fields: lag v (in-plane), flap w (out-of-plane), torsion phi (elastic twist).
-// rotor/assembly.hpp declares the same enum: keep the two token-identical (one definition across translation
-// units) until it moves to a shared header; until then one translation unit cannot include both headers.
-enum class Field : int { lag = 0, flap = 1, torsion = 2 };
 
 /// One uncoupled rotating mode: eigenvalue and shape, evaluable anywhere on [e, 1] from the element
 /// interpolation (cubic Hermite for bending: C1, curvature piecewise linear; cubic Lagrange for torsion: C0,

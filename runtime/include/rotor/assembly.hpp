@@ -1,0 +1,110 @@
+// Galerkin assembly of the generated weak-form densities (generated/<scheme>/blade_equations.hpp) over a
+// modal basis, with the nonlocal foreshortening u_F(x) = int_e^x u_F' (u_F' from the scheme's foreshortening
+// block: (v'^2 + w'^2)/2 plus the tension-torsion and tension-offset terms) and the axial force
+// N(x) = int_x^1 p_u, and the exact Jacobians of the assembled residual (docs/assembly.md).
+//
+// Units: docs/model_format.md (lengths by R, time by 1/Omega so that psi is the time, mass per length by m0).
+// The generalised coordinates are ordered lag modes, flap modes, torsion modes.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <functional>
+#include <vector>
+
+#include "rotor/field.hpp"
+
+#include "rotor/generated_interface.hpp"
+
+namespace rotor {
+
+
+/// Spanwise shape functions of the Galerkin basis.
+class Basis {
+ public:
+  virtual ~Basis() = default;
+  /// Number of shape functions of the field (0 switches the field off).
+  virtual int count(Field f) const = 0;
+  /// The d-th x-derivative (d = 0, 1, 2) of shape function i of field f at station x (rotor radii).
+  virtual double shape(Field f, int i, double x, int d) const = 0;
+};
+
+/// Power series clamped at the root x = e: bending (x - e)^(i+2), torsion (x - e)^(i+1), i = 0 .. n-1.
+/// Complete and cheap; used where an exact polynomial space is wanted (tests, convergence references).
+class PowerBasis final : public Basis {
+ public:
+  PowerBasis(int lag, int flap, int torsion, double root = 0.0);
+  int count(Field f) const override;
+  double shape(Field f, int i, double x, int d) const override;
+
+ private:
+  int n_[3];
+  double root_;
+};
+
+/// Fills everything of StationArgs that is not a field or nonlocal quantity (x, pitch and inflow inputs, the
+/// azimuth cos/sin and rev flag, the section properties) for station x at azimuth psi.
+using StationSetup = std::function<void(double x, double psi, gen::StationArgs& a)>;
+
+/// Gauss-Legendre rule with n points on [a, b].
+struct QuadratureRule {
+  std::vector<double> x, w;
+};
+QuadratureRule gauss_legendre(int n, double a, double b);
+
+/// Exact tangents of the assembled residual Q(q, q', q''): mass dQ/dq'', damping dQ/dq', stiffness dQ/dq.
+struct Tangents {
+  Eigen::MatrixXd mass, damping, stiffness;
+};
+
+/// Spanwise distributions at the quadrature nodes (for output and diagnostics).
+struct SpanState {
+  std::vector<double> x, u_F, N;
+};
+
+/// Assembles Q_i = int_e^1 sum_a R_a(x) dPhi_a,i(x) dx with Gauss-Legendre quadrature on [e, 1]; u_F and N are
+/// integrated with the quadrature's own integration matrix (exact for polynomial integrands of degree below
+/// the node count).
+class Assembler {
+ public:
+  /// Throws std::invalid_argument if root is outside [0, 1), nodes < 2, the basis is empty, or the scheme's
+  /// axial density depends on N (the tension would be implicit).
+  Assembler(const gen::SchemeEquations& equations, const Basis& basis, double root, StationSetup setup,
+            int nodes = 24);
+
+  /// Number of generalised coordinates.
+  int size() const { return n_; }
+  /// First coordinate of a field and the field's count.
+  int offset(Field f) const { return offset_[static_cast<int>(f)]; }
+  int count(Field f) const { return count_[static_cast<int>(f)]; }
+
+  /// The generalised residual Q(q, q', q'') at azimuth psi (derivatives with respect to psi).
+  Eigen::VectorXd residual(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                           const Eigen::VectorXd& qdd) const;
+  /// Exact tangents at (psi, q, q', q'').
+  Tangents tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                    const Eigen::VectorXd& qdd) const;
+  /// u_F and N at the quadrature nodes.
+  SpanState span_state(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       const Eigen::VectorXd& qdd) const;
+
+ private:
+  struct Node {
+    double x = 0, w = 0;
+    Eigen::Matrix<double, 8, Eigen::Dynamic> B;  // rows: v, v', v'', w, w', w'', phi, phi' per coordinate
+  };
+  struct Evaluation;  // per-node station arguments and densities
+  void evaluate(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                Evaluation& out, bool with_tangents) const;
+
+  const gen::SchemeEquations& eq_;
+  StationSetup setup_;
+  double root_;
+  int n_ = 0;
+  int offset_[3] = {0, 0, 0}, count_[3] = {0, 0, 0};
+  std::vector<Node> nodes_;
+  Eigen::MatrixXd S_;  // S(k, j) = int_e^{x_k} l_j: u_F(x_k) = sum_j S(k, j) g(x_j)
+  Eigen::MatrixXd T_;  // T(k, j) = int_{x_k}^1 l_j: N(x_k) = sum_j T(k, j) p_u(x_j)
+};
+
+}  // namespace rotor
