@@ -1,0 +1,86 @@
+// Hover: the nonlinear static equilibrium of the blade with momentum inflow (and, if asked, the collective for
+// a given thrust), and the eigenanalysis of the equations linearised about it (docs/analysis.md §2-4).
+//
+// Units: angles in rad, inflow by Omega*R, C_T = T/(rho*pi*R^2*(Omega*R)^2), tip deflections by R, twist in
+// rad, eigenvalues (characteristic exponents) per rev, time psi = Omega*t.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <array>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "rotor/blade.hpp"
+
+namespace rotor {
+
+/// Outcome of an iterative solve (STYLE.md: numerical failure is a status, not an exception).
+enum class SolveStatus { converged, max_iterations, singular_jacobian, non_finite };
+const char* to_string(SolveStatus s);
+
+/// Iteration controls of the hover equilibrium.
+struct HoverOptions {
+  /// Newton convergence: ||Q||_2 <= tolerance (generalised forces, m0*Omega^2*R^2 per unit tip deflection).
+  double tolerance = 1e-10;
+  /// Newton iterations per continuation step and inflow update.
+  int max_newton = 30;
+  /// Secant iterations on the inflow (and on the collective for a given thrust).
+  int max_outer = 40;
+  /// Largest collective step of the continuation from 0, rad.
+  double max_collective_step = 0.05;
+};
+
+/// The hover equilibrium: q' = q'' = 0, Q(q) = 0, lambda = sign(C_T) sqrt(|C_T|/2).
+struct HoverEquilibrium {
+  SolveStatus status = SolveStatus::max_iterations;
+  /// Collective theta_0, rad (given, or found for flight.thrust_coefficient).
+  double collective = 0;
+  /// Uniform inflow lambda, by Omega*R.
+  double inflow = 0;
+  /// Thrust coefficient C_T from the generated hub force.
+  double thrust_coefficient = 0;
+  /// Generalised coordinates (lag, flap, torsion).
+  Eigen::VectorXd q;
+  /// Tip lag, flap (by R) and elastic twist (rad).
+  std::array<double, 3> tip{0, 0, 0};
+  /// Newton iterations in total (all continuation steps and outer updates).
+  int iterations = 0;
+  /// Final ||Q||_2 of the equilibrium equations.
+  double residual = 0;
+  /// ||Q||_2 after each Newton iteration, in order.
+  std::vector<double> history;
+  /// One line saying what failed (empty when converged).
+  std::string message;
+};
+
+/// Solves the hover equilibrium of `blade` at the model's flight.collective or flight.thrust_coefficient by
+/// Newton with the exact stiffness tangent, continuation in collective from 0, and a secant iteration that
+/// makes the inflow the momentum value. Leaves the blade's operating inputs at the solution.
+HoverEquilibrium solve_hover(BladeSystem& blade, const HoverOptions& options = {});
+
+/// One eigenvalue s of M q'' + C q' + K q = 0 (per rev), with Im s >= 0 (the conjugate is implied).
+struct HoverMode {
+  /// "lag 1", "flap 2", "torsion 1": dominant field and its rank by frequency within that field.
+  std::string label;
+  Field field = Field::flap;
+  int index = 0;
+  /// The characteristic exponent s = real + i imag, per rev.
+  std::complex<double> exponent;
+  /// Damping ratio -Re(s)/|s|.
+  double damping_ratio = 0;
+  /// Modal energy share of each field (lag, flap, torsion), summing to 1.
+  std::array<double, 3> energy_share{0, 0, 0};
+  /// The eigenvector in the generalised coordinates (largest entry 1).
+  Eigen::VectorXcd shape;
+};
+
+/// Tangents M, C, K at the equilibrium and their eigenvalues, ascending in Im s (real roots by |s|); the
+/// blade's operating inputs must be those of `eq` (solve_hover leaves them so).
+std::vector<HoverMode> hover_modes(const BladeSystem& blade, const HoverEquilibrium& eq);
+
+/// The eigenvalues of M q'' + C q' + K q = 0 labelled as in hover_modes (M must be invertible).
+std::vector<HoverMode> linear_modes(const BladeSystem& blade, const Tangents& t);
+
+}  // namespace rotor

@@ -1,0 +1,357 @@
+// BladeSystem: model -> calibrated properties, modal (or rigid) basis, station setup, assembly. See
+// rotor/blade.hpp and docs/analysis.md §1.
+#include "rotor/blade.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "rotor/scheme_registry.hpp"
+
+namespace rotor {
+
+namespace {
+
+[[noreturn]] void model_error(const Model& m, const std::string& key, const std::string& message) {
+  throw ModelError(m.source + ": key '" + key + "': " + message);
+}
+
+std::string key_of(Field f, StiffnessSource s) {
+  const std::string name = to_string(f);
+  switch (s) {
+    case StiffnessSource::stiffness: return "blade." + name + "_stiffness";
+    case StiffnessSource::rotating_frequency: return "blade." + name + "_frequency";
+    case StiffnessSource::nonrotating_frequency: return "blade.nonrotating_" + name + "_frequency";
+    case StiffnessSource::table: return "blade.sections";
+    case StiffnessSource::none: break;
+  }
+  return "blade.modes." + name;
+}
+
+SpanFunction& stiffness_member(BeamProperties& b, Field f) {
+  return f == Field::lag ? b.lag_stiffness : f == Field::flap ? b.flap_stiffness : b.torsion_stiffness;
+}
+
+// A table column of blade.sections (the column exists at every station or at none).
+SpanFunction column(const std::vector<Section>& sections, std::optional<double> Section::*member, double scale) {
+  std::vector<double> x, v;
+  for (const Section& s : sections) {
+    x.push_back(s.x);
+    v.push_back(scale * (s.*member).value());
+  }
+  return SpanFunction::table(std::move(x), std::move(v));
+}
+
+bool has_column(const std::vector<Section>& sections, std::optional<double> Section::*member) {
+  return !sections.empty() && (sections.front().*member).has_value();
+}
+
+// GJ of a blade whose root spring is K_phi = f*GJ and whose first rotating torsion mode is at `target` per rev:
+// omega^2 grows monotonically with GJ (both the field and the spring stiffen), so bracket and bisect/secant.
+double torsion_stiffness_with_spring(BeamProperties blade, RootConditions root, double f, double target,
+                                     int elements) {
+  const double goal = target * std::abs(target);
+  auto g = [&](double gj) {
+    blade.torsion_stiffness = SpanFunction::constant(gj);
+    root.torsion_spring = f * gj;
+    return field_modes(blade, root, Field::torsion, 1, elements).front().omega_squared - goal;
+  };
+  double lo = 0, g_lo = g(0.0);
+  if (g_lo > 0) throw std::invalid_argument("torsion target " + std::to_string(target) +
+                                            " per rev is below the zero-stiffness value");
+  double hi = 1e-3, g_hi = g(hi);
+  while (g_hi < 0) {
+    lo = hi, g_lo = g_hi;
+    hi *= 8;
+    if (hi > 1e12) throw std::invalid_argument("torsion target unreachable");
+    g_hi = g(hi);
+  }
+  // Illinois regula falsi: superlinear and always bracketed.
+  int side = 0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+    const double gm = g(mid);
+    if (std::abs(gm) <= 1e-14 * std::max(1.0, std::abs(goal)) || (hi - lo) < 1e-15 * hi) return mid;
+    if ((gm < 0) == (g_lo < 0)) {
+      lo = mid, g_lo = gm;
+      if (side == -1) g_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = mid, g_hi = gm;
+      if (side == 1) g_lo *= 0.5;
+      side = 1;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+const char* to_string(Field f) { return f == Field::lag ? "lag" : f == Field::flap ? "flap" : "torsion"; }
+
+// ---------------------------------------------------------------------------------------------------------------
+ModeBasis::ModeBasis(ModeSet set, std::array<int, 3> counts) : set_(std::move(set)), n_(counts) {
+  for (int f = 0; f < 3; ++f)
+    n_[f] = std::min<int>(n_[f], static_cast<int>(set_.of(static_cast<Field>(f)).size()));
+}
+int ModeBasis::count(Field f) const { return n_[static_cast<int>(f)]; }
+double ModeBasis::shape(Field f, int i, double x, int d) const {
+  // The quadrature nodes lie inside [e, 1]; guard against rounding at the ends.
+  const auto& mode = set_.of(f)[i];
+  const double lo = mode.mesh().front(), hi = mode.mesh().back();
+  return mode.value(std::min(std::max(x, lo), hi), d);
+}
+
+RigidBasis::RigidBasis(std::array<int, 3> counts, double root) : n_(counts), root_(root) {}
+int RigidBasis::count(Field f) const { return n_[static_cast<int>(f)]; }
+double RigidBasis::shape(Field f, int /*i*/, double x, int d) const {
+  if (f == Field::torsion) return d == 0 ? 1.0 : 0.0;
+  return d == 0 ? x - root_ : d == 1 ? 1.0 : 0.0;
+}
+
+SectionStiffness coupled_stiffness(double EI_y, double EI_z, double coupling, double theta) {
+  const double delta = (1.0 - coupling) * theta;
+  const double c = std::cos(delta), s = std::sin(delta);
+  return {EI_y * c * c + EI_z * s * s, EI_y * s * s + EI_z * c * c, (EI_z - EI_y) * s * c};
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(model), options_(options) {
+  const Blade& b = model_.blade;
+  eq_ = gen::find_scheme(model_.analysis.scheme.c_str());
+  if (!eq_) model_error(model_, "analysis.scheme", "scheme '" + model_.analysis.scheme + "' is not compiled in");
+  if (model_.flight.advance_ratio != 0.0)
+    model_error(model_, "flight.advance_ratio", "the hover analyses need advance_ratio 0, got " +
+                                                    std::to_string(model_.flight.advance_ratio));
+
+  const double ratio = b.inertia_ratio.value_or(0.0);
+  k_m2_ratio_ = 1.0 / std::sqrt(1.0 + ratio * ratio);
+  k_m1_ratio_ = ratio * k_m2_ratio_;
+  const double kA_ratio = std::sqrt(b.tension_torsion.value_or(0.0));
+
+  beam_.root = root_station(model_);
+  beam_.cos_precone_sq = std::cos(model_.rotor.precone) * std::cos(model_.rotor.precone);
+  beam_.mass = has_column(b.sections, &Section::mass) ? column(b.sections, &Section::mass, 1.0) : SpanFunction(1.0);
+  if (has_column(b.sections, &Section::mass_radius_of_gyration)) {
+    beam_.k_m1 = column(b.sections, &Section::mass_radius_of_gyration, k_m1_ratio_);
+    beam_.k_m2 = column(b.sections, &Section::mass_radius_of_gyration, k_m2_ratio_);
+    beam_.k_A = column(b.sections, &Section::mass_radius_of_gyration, kA_ratio);
+  } else {
+    const double km = b.mass_radius_of_gyration.value_or(0.0);
+    beam_.k_m1 = k_m1_ratio_ * km;
+    beam_.k_m2 = k_m2_ratio_ * km;
+    beam_.k_A = kA_ratio * km;
+  }
+
+  const std::array<int, 3> counts{b.modes.lag, b.modes.flap, b.modes.torsion};
+  const int nodes = options_.nodes;
+  auto station = [this](double x, double psi, gen::StationArgs& a) { setup(x, psi, a, false); };
+  auto at_rest = [this](double x, double psi, gen::StationArgs& a) { setup(x, psi, a, true); };
+
+  if (!rigid()) {
+    roots_.flap = roots_.lag = BendingRoot::clamped;
+    const std::optional<double> f_spring = b.root_torsion_stiffness;
+    for (Field f : {Field::lag, Field::flap, Field::torsion}) {
+      const StiffnessSource src = f == Field::lag ? b.lag_source : f == Field::flap ? b.flap_source : b.torsion_source;
+      const std::string key = key_of(f, src);
+      try {
+        switch (src) {
+          case StiffnessSource::none: break;
+          case StiffnessSource::stiffness:
+            stiffness_member(beam_, f) = f == Field::lag    ? *b.lag_stiffness
+                                         : f == Field::flap ? *b.flap_stiffness
+                                                            : *b.torsion_stiffness;
+            break;
+          case StiffnessSource::table:
+            stiffness_member(beam_, f) = column(b.sections,
+                                                f == Field::lag    ? &Section::lag_stiffness
+                                                : f == Field::flap ? &Section::flap_stiffness
+                                                                   : &Section::torsion_stiffness,
+                                                1.0);
+            break;
+          case StiffnessSource::rotating_frequency: {
+            const double target = f == Field::lag    ? *b.lag_frequency
+                                  : f == Field::flap ? *b.flap_frequency
+                                                     : *b.torsion_frequency;
+            if (f == Field::torsion && f_spring)
+              beam_.torsion_stiffness =
+                  torsion_stiffness_with_spring(beam_, roots_, *f_spring, target, options_.elements);
+            else
+              stiffness_member(beam_, f) = stiffness_for_frequency(beam_, roots_, f, target, true, options_.elements);
+            break;
+          }
+          case StiffnessSource::nonrotating_frequency: {
+            // Torsion: of the built-in blade (docs/model_format.md); the spring is added afterwards.
+            const double target = f == Field::lag    ? *b.nonrotating_lag_frequency
+                                  : f == Field::flap ? *b.nonrotating_flap_frequency
+                                                     : *b.nonrotating_torsion_frequency;
+            stiffness_member(beam_, f) = stiffness_for_frequency(beam_, roots_, f, target, false, options_.elements);
+            break;
+          }
+        }
+      } catch (const std::invalid_argument& e) {
+        model_error(model_, key, e.what());
+      }
+    }
+    if (f_spring) roots_.torsion_spring = *f_spring * beam_.torsion_stiffness(beam_.root);
+
+    for (Field f : {Field::lag, Field::flap, Field::torsion}) {
+      const int n = counts[static_cast<int>(f)];
+      if (n == 0) continue;
+      try {
+        std::vector<ModeShape> list = field_modes(beam_, roots_, f, n, options_.elements);
+        (f == Field::lag ? modes_.lag : f == Field::flap ? modes_.flap : modes_.torsion) = std::move(list);
+      } catch (const std::invalid_argument& e) {
+        model_error(model_, "blade.modes." + std::string(to_string(f)), e.what());
+      }
+    }
+    basis_ = std::make_unique<ModeBasis>(modes_, counts);
+    assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes);
+    conservative_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, at_rest, nodes);
+    springs_ = Eigen::MatrixXd::Zero(size(), size());
+    return;
+  }
+
+  // Rigid blade: hinge rotations with root springs from the given rotating frequencies (cases.md §4).
+  const double e = beam_.root;
+  basis_ = std::make_unique<RigidBasis>(counts, e);
+  assembler_ = std::make_unique<Assembler>(*eq_, *basis_, e, station, nodes);
+  conservative_ = std::make_unique<Assembler>(*eq_, *basis_, e, at_rest, nodes);
+  springs_ = Eigen::MatrixXd::Zero(size(), size());
+  const QuadratureRule rule = gauss_legendre(nodes, e, 1.0);
+  double I_hinge = 0;  // int m (x - e)^2 dx, by m0*R^3
+  for (std::size_t k = 0; k < rule.x.size(); ++k) I_hinge += rule.w[k] * beam_.mass(rule.x[k]) * std::pow(rule.x[k] - e, 2);
+  const double offset_term = 1.5 * e / (1.0 - e);
+  if (count(Field::flap) > 0) {
+    const double nu = b.flap_frequency.value();
+    springs_(offset(Field::flap), offset(Field::flap)) = (nu * nu - 1.0 - offset_term) * I_hinge;
+  }
+  if (count(Field::lag) > 0) {
+    const double nu = b.lag_frequency.value();
+    springs_(offset(Field::lag), offset(Field::lag)) = (nu * nu - offset_term) * I_hinge;
+  }
+  if (count(Field::torsion) > 0) {
+    // K_phi = nu_phi^2 I_phi - (propeller and tension stiffness) of the assembled conservative system at zero pitch.
+    const double nu = b.rigid_torsion_frequency.value();
+    const Tangents t = conservative_tangents();  // springs still zero here
+    const int i = offset(Field::torsion);
+    springs_(i, i) = nu * nu * t.mass(i, i) - t.stiffness(i, i);
+  }
+}
+
+Tangents BladeSystem::conservative_tangents() const {
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
+  Tangents t = conservative_->tangents(0.0, z, z, z);
+  t.stiffness += springs_;
+  return t;
+}
+
+void BladeSystem::setup(double x, double psi, gen::StationArgs& a, bool conservative) const {
+  const Blade& b = model_.blade;
+  a = gen::StationArgs{};
+  a.x = x;
+  const double theta = conservative ? 0.0 : collective_ + b.twist * x;
+  a.theta = theta;
+  a.theta_x = conservative ? 0.0 : b.twist;
+  a.theta_t = a.theta_tt = 0;
+  a.lambda = conservative ? 0.0 : inflow_;
+  a.cos_psi = std::cos(psi);
+  a.sin_psi = std::sin(psi);
+  a.rev = 1;
+  a.m = beam_.mass(x);
+  a.e_g = 0;
+  a.k_m1 = beam_.k_m1(x);
+  a.k_m2 = beam_.k_m2(x);
+  // Stiffness axes turn with the pitch applied at the bearing (collective) times R; the built-in pretwist is
+  // part of the structure and always turns them.
+  const SectionStiffness s = coupled_stiffness(beam_.flap_stiffness(x), beam_.lag_stiffness(x),
+                                               b.coupling.value_or(1.0), theta - a.theta_x * x);
+  a.EI_y = s.EI_y;
+  a.EI_z = s.EI_z;
+  a.EI_yz = s.EI_yz;
+  a.GJ = beam_.torsion_stiffness(x);
+  a.e_A = 0;
+  a.k_A = beam_.k_A(x);
+  a.precone = model_.rotor.precone;
+  a.lock = conservative ? 0.0 : model_.rotor.lock_number;
+  a.lift_slope = model_.rotor.lift_slope;
+  a.cd0 = model_.rotor.profile_drag;
+  a.chord = b.chord;
+  a.x_A = 0;
+  a.mu = model_.flight.advance_ratio;
+}
+
+Eigen::VectorXd BladeSystem::residual(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                      const Eigen::VectorXd& qdd) const {
+  Eigen::VectorXd r = assembler_->residual(psi, q, qd, qdd);
+  r.noalias() += springs_ * q;
+  return r;
+}
+
+Tangents BladeSystem::tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               const Eigen::VectorXd& qdd) const {
+  Tangents t = assembler_->tangents(psi, q, qd, qdd);
+  t.stiffness += springs_;
+  return t;
+}
+
+double BladeSystem::thrust(const Eigen::VectorXd& q) const {
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
+  const SpanState span = assembler_->span_state(0.0, q, z, z);
+  const QuadratureRule rule = gauss_legendre(options_.nodes, beam_.root, 1.0);
+  double T = 0;
+  for (std::size_t k = 0; k < rule.x.size(); ++k) {
+    gen::StationArgs a;
+    setup(rule.x[k], 0.0, a);
+    double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (Field f : {Field::lag, Field::flap, Field::torsion}) {
+      const int base = f == Field::lag ? 0 : f == Field::flap ? 3 : 6;
+      const int nd = f == Field::torsion ? 2 : 3;
+      for (int i = 0; i < count(f); ++i)
+        for (int d = 0; d < nd; ++d) s[base + d] += basis_->shape(f, i, rule.x[k], d) * q[offset(f) + i];
+    }
+    a.v = s[0], a.v_x = s[1], a.v_xx = s[2], a.w = s[3], a.w_x = s[4], a.w_xx = s[5], a.phi = s[6], a.phi_x = s[7];
+    a.u_F = span.u_F[k];
+    a.N = span.N[k];
+    double hub[gen::kHubCount];
+    eq_->hub.value(a, hub);
+    T += rule.w[k] * hub[2];
+  }
+  return T;
+}
+
+double BladeSystem::thrust_coefficient(const Eigen::VectorXd& q) const {
+  const Rotor& r = model_.rotor;
+  if (r.lock_number == 0.0) return 0.0;  // no air (only set programmatically; the model file needs gamma > 0)
+  return 3.0 * r.solidity * r.lift_slope / r.lock_number * thrust(q);
+}
+
+std::array<double, 3> BladeSystem::tip(const Eigen::VectorXd& q) const {
+  std::array<double, 3> t{0, 0, 0};
+  for (Field f : {Field::lag, Field::flap, Field::torsion})
+    for (int i = 0; i < count(f); ++i) t[static_cast<int>(f)] += basis_->shape(f, i, 1.0, 0) * q[offset(f) + i];
+  return t;
+}
+
+std::vector<UncoupledMode> uncoupled_modes(const BladeSystem& blade) {
+  std::vector<UncoupledMode> out;
+  if (!blade.rigid()) {
+    for (Field f : {Field::lag, Field::flap, Field::torsion})
+      for (int i = 0; i < blade.count(f); ++i) {
+        const ModeShape& m = blade.modes().of(f)[i];
+        out.push_back({f, m.index, m.frequency, m.generalized_mass});
+      }
+    return out;
+  }
+  // Rigid: the hinge frequencies of the assembled conservative system at zero pitch (airloads off).
+  const Tangents t = blade.conservative_tangents();
+  for (Field f : {Field::lag, Field::flap, Field::torsion})
+    for (int i = 0; i < blade.count(f); ++i) {
+      const int j = blade.offset(f) + i;
+      const double w2 = t.stiffness(j, j) / t.mass(j, j);
+      out.push_back({f, i + 1, std::copysign(std::sqrt(std::abs(w2)), w2), t.mass(j, j)});
+    }
+  return out;
+}
+
+}  // namespace rotor

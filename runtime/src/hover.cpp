@@ -1,0 +1,287 @@
+// Hover equilibrium (Newton + continuation + momentum inflow) and eigenanalysis; see rotor/hover.hpp and
+// docs/analysis.md.
+#include "rotor/hover.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace rotor {
+
+namespace {
+
+bool finite(const Eigen::VectorXd& v) { return v.allFinite(); }
+
+// Newton on Q(q) = 0 at the blade's current inputs, from q (updated in place). Backtracking halves the step
+// while ||Q|| does not decrease (at most 10 times; then the shortest step is taken).
+SolveStatus newton(const BladeSystem& blade, Eigen::VectorXd& q, const HoverOptions& opt, HoverEquilibrium& out) {
+  const int n = blade.size();
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd r = blade.residual(0.0, q, z, z);
+  double norm = r.norm();
+  if (!std::isfinite(norm)) return SolveStatus::non_finite;
+  for (int it = 0; it < opt.max_newton; ++it) {
+    if (norm <= opt.tolerance) {
+      out.residual = norm;
+      return SolveStatus::converged;
+    }
+    const Eigen::MatrixXd K = blade.tangents(0.0, q, z, z).stiffness;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+    if (!lu.isInvertible()) {
+      out.residual = norm;
+      return SolveStatus::singular_jacobian;
+    }
+    const Eigen::VectorXd dq = -lu.solve(r);
+    if (!finite(dq)) return SolveStatus::non_finite;
+    double alpha = 1.0;
+    Eigen::VectorXd qn, rn;
+    double nn = 0;
+    for (int ls = 0; ls <= 10; ++ls, alpha *= 0.5) {
+      qn = q + alpha * dq;
+      rn = blade.residual(0.0, qn, z, z);
+      nn = rn.norm();
+      if (std::isfinite(nn) && nn < norm) break;
+    }
+    if (!std::isfinite(nn)) return SolveStatus::non_finite;
+    q = qn, r = rn, norm = nn;
+    ++out.iterations;
+    out.history.push_back(norm);
+  }
+  out.residual = norm;
+  return norm <= opt.tolerance ? SolveStatus::converged : SolveStatus::max_iterations;
+}
+
+// Momentum inflow of the uniform-pitch rigid blade, C_T = sigma a/2 (theta/3 - lambda/2), lambda^2 = C_T/2:
+// the starting value of the inflow iteration.
+double inflow_estimate(double sigma_a, double theta) {
+  const double t = std::abs(theta);
+  return std::copysign(sigma_a / 16.0 * (std::sqrt(1.0 + 64.0 * t / (3.0 * sigma_a)) - 1.0), theta);
+}
+
+struct Solver {
+  BladeSystem& blade;
+  const HoverOptions& opt;
+  HoverEquilibrium& out;
+  double sigma_a;
+
+  // At the blade's collective: lambda with 2 lambda |lambda| = C_T(q(lambda)), q in place. Secant on
+  // h(lambda) = 2 lambda |lambda| - C_T, which is smooth through lambda = 0 (unlike lambda - sqrt(C_T/2)).
+  SolveStatus inflow(Eigen::VectorXd& q, double& lambda, double& ct) {
+    auto h = [&](double l, SolveStatus& s) {
+      blade.set_inflow(l);
+      s = newton(blade, q, opt, out);
+      ct = blade.thrust_coefficient(q);
+      return 2.0 * l * std::abs(l) - ct;
+    };
+    SolveStatus s;
+    if (blade.model().rotor.lock_number == 0.0) {  // no air, no thrust: lambda = 0 exactly
+      lambda = 0;
+      h(0.0, s);
+      return s;
+    }
+    double l0 = lambda, h0 = h(l0, s);
+    if (s != SolveStatus::converged) return s;
+    // First step with the rigid-blade slope dh/dlambda = 4|lambda| + sigma a/4.
+    double l1 = l0 - h0 / (4.0 * std::abs(l0) + sigma_a / 4.0);
+    for (int it = 0; it < opt.max_outer; ++it) {
+      if (std::abs(h0) <= 1e-14 || l1 == l0) {
+        lambda = l0;
+        blade.set_inflow(l0);
+        s = newton(blade, q, opt, out);  // q at exactly this lambda
+        ct = blade.thrust_coefficient(q);
+        return s;
+      }
+      const double h1 = h(l1, s);
+      if (s != SolveStatus::converged) return s;
+      const double l2 = h1 == h0 ? l1 : l1 - h1 * (l1 - l0) / (h1 - h0);
+      l0 = l1, h0 = h1, l1 = l2;
+      if (std::abs(l1 - l0) <= 1e-15 * std::max(1.0, std::abs(l0)) && std::abs(h0) <= 1e-12) {
+        lambda = l0;
+        return SolveStatus::converged;
+      }
+    }
+    out.message = "inflow iteration did not converge";
+    return SolveStatus::max_iterations;
+  }
+
+  // Continuation in collective from `from` (state q, inflow lambda) to `to`, halving a failed step.
+  SolveStatus continuation(double from, double to, Eigen::VectorXd& q, double& lambda, double& ct) {
+    double at = from;
+    double step = opt.max_collective_step;
+    while (at != to) {
+      const double next = std::abs(to - at) <= step ? to : at + std::copysign(step, to - at);
+      Eigen::VectorXd q_try = q;
+      double l_try = (lambda == 0.0 && next != 0.0) ? inflow_estimate(sigma_a, next) : lambda;
+      blade.set_collective(next);
+      const SolveStatus s = inflow(q_try, l_try, ct);
+      if (s == SolveStatus::converged) {
+        q = q_try, lambda = l_try, at = next;
+        step = std::min(opt.max_collective_step, 2 * step);
+      } else {
+        step *= 0.5;
+        if (step < 1e-4) {
+          blade.set_collective(next);
+          return s;
+        }
+      }
+    }
+    return SolveStatus::converged;
+  }
+};
+
+}  // namespace
+
+const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::converged: return "converged";
+    case SolveStatus::max_iterations: return "max_iterations";
+    case SolveStatus::singular_jacobian: return "singular_jacobian";
+    case SolveStatus::non_finite: return "non_finite";
+  }
+  return "unknown";
+}
+
+HoverEquilibrium solve_hover(BladeSystem& blade, const HoverOptions& options) {
+  HoverEquilibrium out;
+  const Model& m = blade.model();
+  const double sigma_a = m.rotor.solidity * m.rotor.lift_slope;
+  Solver solver{blade, options, out, sigma_a};
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(blade.size());
+  double lambda = 0, ct = 0;
+  blade.set_collective(0.0);
+  blade.set_inflow(0.0);
+  SolveStatus s = solver.inflow(q, lambda, ct);  // theta_0 = 0 (C_T from the twist alone)
+
+  if (s == SolveStatus::converged && !m.flight.thrust_coefficient) {
+    s = solver.continuation(0.0, m.flight.collective.value_or(0.0), q, lambda, ct);
+  } else if (s == SolveStatus::converged) {
+    // Given thrust: continuation to the rigid-blade estimate theta_.75 = 6 C_T/(sigma a) + 3/2 lambda, then a
+    // secant iteration on the collective.
+    const double target = *m.flight.thrust_coefficient;
+    const double lt = std::copysign(std::sqrt(std::abs(target) / 2.0), target);
+    double th0 = 6.0 * target / sigma_a + 1.5 * lt - 0.75 * m.blade.twist;
+    th0 = std::clamp(th0, -1.2, 1.2);
+    s = solver.continuation(0.0, th0, q, lambda, ct);
+    double f0 = ct - target;
+    double th1 = th0 - f0 * (1.0 + sigma_a / (16.0 * std::max(std::abs(lambda), 1e-3))) / (sigma_a / 6.0);
+    int it = 0;
+    for (; s == SolveStatus::converged && it < options.max_outer; ++it) {
+      if (std::abs(f0) <= 1e-14 * std::max(1e-3, std::abs(target))) break;
+      s = solver.continuation(th0, th1, q, lambda, ct);
+      if (s != SolveStatus::converged) break;
+      const double f1 = ct - target;
+      const double th2 = f1 == f0 ? th1 : th1 - f1 * (th1 - th0) / (f1 - f0);
+      th0 = th1, f0 = f1, th1 = th2;
+      if (std::abs(th1 - th0) <= 1e-15) {
+        break;
+      }
+    }
+    if (s == SolveStatus::converged && it == options.max_outer) {
+      s = SolveStatus::max_iterations;
+      out.message = "collective iteration for the thrust did not converge";
+    }
+    if (s == SolveStatus::converged) {
+      // make sure q, lambda belong to exactly the reported collective
+      s = solver.continuation(blade.collective(), th0, q, lambda, ct);
+    }
+  }
+
+  out.status = s;
+  out.collective = blade.collective();
+  out.inflow = lambda;
+  out.thrust_coefficient = ct;
+  out.q = q;
+  out.tip = blade.tip(q);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(blade.size());
+  blade.set_inflow(lambda);
+  out.residual = blade.residual(0.0, q, z, z).norm();
+  if (s == SolveStatus::converged && !(out.residual <= options.tolerance)) out.status = SolveStatus::max_iterations;
+  if (out.status != SolveStatus::converged && out.message.empty())
+    out.message = std::string("hover equilibrium: ") + to_string(out.status);
+  return out;
+}
+
+std::vector<HoverMode> linear_modes(const BladeSystem& blade, const Tangents& t) {
+  const int n = blade.size();
+  const Eigen::MatrixXd Minv = t.mass.inverse();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  A.topRightCorner(n, n).setIdentity();
+  A.bottomLeftCorner(n, n) = -Minv * t.stiffness;
+  A.bottomRightCorner(n, n) = -Minv * t.damping;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  const Eigen::VectorXcd s = es.eigenvalues();
+  const Eigen::MatrixXcd V = es.eigenvectors();
+  const double scale = std::max(1.0, s.cwiseAbs().maxCoeff());
+
+  const Eigen::MatrixXd Ks = 0.5 * (t.stiffness + t.stiffness.transpose());
+  const Eigen::MatrixXd Ms = 0.5 * (t.mass + t.mass.transpose());
+  std::vector<HoverMode> modes;
+  std::vector<Eigen::VectorXd> share;  // energy share of each coordinate, per mode
+  for (int k = 0; k < 2 * n; ++k) {
+    if (s[k].imag() < -1e-10 * scale) continue;
+    HoverMode mode;
+    mode.exponent = s[k].imag() <= 1e-10 * scale ? std::complex<double>(s[k].real(), 0.0) : s[k];
+    Eigen::VectorXcd x = V.col(k).head(n);
+    Eigen::Index imax = 0;
+    x.cwiseAbs().maxCoeff(&imax);
+    x /= x[imax];
+    mode.shape = x;
+    // Energy of coordinate i in the mode: its row of the potential x^H K x and kinetic |s|^2 x^H M x forms
+    // (symmetric parts; cross terms split between the two coordinates they join).
+    const double s2 = std::norm(s[k]);
+    const Eigen::VectorXcd Kx = Ks * x, Mx = Ms * x;
+    Eigen::VectorXd e(n);
+    for (int i = 0; i < n; ++i) e[i] = std::abs(std::conj(x[i]) * Kx[i]) + s2 * std::abs(std::conj(x[i]) * Mx[i]);
+    const double total = e.sum();
+    if (total > 0) e /= total;
+    for (Field f : {Field::lag, Field::flap, Field::torsion})
+      mode.energy_share[static_cast<int>(f)] = e.segment(blade.offset(f), blade.count(f)).sum();
+    const double a = std::abs(mode.exponent);
+    mode.damping_ratio = a > 0 ? -mode.exponent.real() / a : 0.0;
+    modes.push_back(std::move(mode));
+    share.push_back(e);
+  }
+  // Labels: each mode takes the uncoupled basis mode (coordinate) with which it shares the most energy, each
+  // coordinate used once, largest shares first; "flap 2" is the mode that grows out of uncoupled flap mode 2.
+  const int nm = static_cast<int>(modes.size());
+  std::vector<bool> mode_done(nm, false), coord_used(n, false);
+  for (int round = 0; round < std::min(nm, n); ++round) {
+    int bm = -1, bc = -1;
+    double best = -1;
+    for (int k = 0; k < nm; ++k)
+      for (int i = 0; i < n; ++i)
+        if (!mode_done[k] && !coord_used[i] && share[k][i] > best) best = share[k][i], bm = k, bc = i;
+    if (bm < 0) break;
+    mode_done[bm] = true, coord_used[bc] = true;
+    for (Field f : {Field::lag, Field::flap, Field::torsion})
+      if (bc >= blade.offset(f) && bc < blade.offset(f) + blade.count(f)) {
+        modes[bm].field = f;
+        modes[bm].index = bc - blade.offset(f) + 1;
+      }
+  }
+  int extra[3] = {0, 0, 0};  // more modes than coordinates (overdamped pairs): dominant field, numbered on
+  for (int k = 0; k < nm; ++k) {
+    if (mode_done[k]) continue;
+    int best = 0;
+    for (int f = 1; f < 3; ++f)
+      if (modes[k].energy_share[f] > modes[k].energy_share[best]) best = f;
+    modes[k].field = static_cast<Field>(best);
+    modes[k].index = blade.count(modes[k].field) + ++extra[best];
+  }
+  for (HoverMode& m : modes) m.label = std::string(to_string(m.field)) + " " + std::to_string(m.index);
+  auto order = [](const HoverMode& a, const HoverMode& b) {
+    if (a.exponent.imag() != b.exponent.imag()) return a.exponent.imag() < b.exponent.imag();
+    return std::abs(a.exponent) < std::abs(b.exponent);
+  };
+  std::sort(modes.begin(), modes.end(), order);
+  return modes;
+}
+
+std::vector<HoverMode> hover_modes(const BladeSystem& blade, const HoverEquilibrium& eq) {
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(blade.size());
+  return linear_modes(blade, blade.tangents(0.0, eq.q, z, z));
+}
+
+}  // namespace rotor

@@ -1,0 +1,197 @@
+// blade.*: BladeSystem built from model files (rotor/blade.hpp): calibration, elastic coupling, rigid blades.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "rotor/blade.hpp"
+#include "rotor/hover.hpp"
+
+using namespace rotor;
+
+namespace {
+
+const std::string kDir = std::string(ROTOR_SOURCE_DIR) + "/models/blades/";
+
+// A uniform cantilever given by stiffnesses (cases.md §3 with lambda = 4: EI = 1/16), torsion without
+// tension-torsion.
+const char* kCantilever = R"(
+rotor: {blades: 4, lock_number: 5.0, solidity: 0.1, lift_slope: 6.283185307179586, profile_drag: 0.01,
+        precone: 0.0, hub_radius: 0.0}
+blade:
+  structure: elastic
+  flap_stiffness: 0.0625
+  lag_stiffness: 0.0625
+  torsion_stiffness: 0.001
+  coupling: 1.0
+  chord: 0.07853981633974483
+  mass_radius_of_gyration: 0.025
+  inertia_ratio: 0.5
+  tension_torsion: 0.0
+  twist: 0.0
+  modes: {flap: 3, lag: 3, torsion: 2}
+flight: {collective: 0.0, advance_ratio: 0.0}
+)";
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+double frequency(const std::vector<UncoupledMode>& modes, Field f, int index) {
+  for (const UncoupledMode& m : modes)
+    if (m.field == f && m.index == index) return m.frequency;
+  ADD_FAILURE() << "no " << to_string(f) << " mode " << index;
+  return 0;
+}
+
+}  // namespace
+
+// Uniform rotating cantilever, lambda = 4 (cases.md §3): flap 5.5850, 24.2733, 63.9668 over lambda; lag
+// sqrt(flap^2 - lambda^2)/lambda; torsion ((2n-1) pi/2)^2 GJ/k_m^2 + (k_m2^2 - k_m1^2)/k_m^2. Table rounding: 2e-5.
+TEST(blade, uniform_cantilever_modes) {
+  const BladeSystem b(parse_model(kCantilever, "cantilever.yaml"));
+  const auto modes = uncoupled_modes(b);
+  ASSERT_EQ(modes.size(), 8u);
+  const double flap[] = {5.5850, 24.2733, 63.9668};
+  for (int n = 1; n <= 3; ++n) {
+    EXPECT_NEAR(frequency(modes, Field::flap, n), flap[n - 1] / 4, 2e-5 * flap[n - 1]) << n;
+    EXPECT_NEAR(frequency(modes, Field::lag, n), std::sqrt(flap[n - 1] * flap[n - 1] - 16) / 4, 3e-5 * flap[n - 1]);
+  }
+  const double km = 0.025, r = 0.5, km2 = km / std::sqrt(1 + r * r), km1 = r * km2;
+  for (int n = 1; n <= 2; ++n) {
+    const double beta = (2 * n - 1) * std::numbers::pi / 2;
+    const double w2 = beta * beta * 0.001 / (km * km) + (km2 * km2 - km1 * km1) / (km * km);
+    EXPECT_NEAR(frequency(modes, Field::torsion, n), std::sqrt(w2), 1e-6 * std::sqrt(w2)) << n;
+  }
+}
+
+// The shipped Hodges-Ormiston blade (nonrotating 0.576, 0.425, 1.908) reproduces the rotating frequencies of
+// docs/structure.md §6 (lag 0.7017, flap 1.1508, torsion 2.4959) through the model path.
+TEST(blade, hodges_ormiston_calibration) {
+  const BladeSystem b(load_model(kDir + "hodges_ormiston_hover.yaml"));
+  const auto modes = uncoupled_modes(b);
+  EXPECT_NEAR(frequency(modes, Field::lag, 1), 0.7017, 1e-4);
+  EXPECT_NEAR(frequency(modes, Field::flap, 1), 1.1508, 1e-4);
+  EXPECT_NEAR(frequency(modes, Field::torsion, 1), 2.4959, 1e-4);
+  EXPECT_NEAR(b.beam().flap_stiffness(0.5), 0.0146108794, 1e-8);
+}
+
+// A rotating torsion frequency with a root spring K_phi = f GJ: the mounted blade's first torsion mode is at
+// the target (the spring scales with the calibrated GJ).
+TEST(blade, rotating_torsion_frequency_with_root_spring) {
+  const BladeSystem b(load_model(kDir + "hodges_ormiston_comparison.yaml", {"blade.root_torsion_stiffness=5"}));
+  EXPECT_NEAR(frequency(uncoupled_modes(b), Field::torsion, 1), 2.5, 1e-9);
+  ASSERT_TRUE(b.root_conditions().torsion_spring.has_value());
+  EXPECT_NEAR(*b.root_conditions().torsion_spring, 5 * b.beam().torsion_stiffness(0.0), 1e-15);
+}
+
+// Elastic coupling: the Hessian of the generated strain energy in the hub-frame curvatures (v'', w''), read from
+// the generated stiffness tangent at BladeSystem's stations, is diag(EI_z, EI_y) at every pitch for R = 0 (so the
+// nonrotating flap and lag frequencies cannot change with pitch) and the stiffness turned by theta for R = 1.
+TEST(blade, elastic_coupling_sign) {
+  for (double R : {0.0, 1.0, 0.4}) {
+    BladeSystem b(load_model(kDir + "hodges_ormiston_hover.yaml", {"blade.coupling=" + std::to_string(R)}));
+    const double EIy = b.beam().flap_stiffness(0.5), EIz = b.beam().lag_stiffness(0.5);
+    for (double theta : {0.0, 0.2, 0.5, -0.3}) {
+      b.set_collective(theta);
+      gen::StationArgs a;
+      b.setup(0.5, 0.0, a);
+      double k[64];
+      b.equations().residual.stiffness(a, k);
+      // rows R_v_xx (2), R_w_xx (5); columns v_xx (2), w_xx (5)
+      const double kvv = k[2 * 8 + 2], kvw = k[2 * 8 + 5], kwv = k[5 * 8 + 2], kww = k[5 * 8 + 5];
+      const double t = R * theta, c = std::cos(t), s = std::sin(t);  // stiffness axes at R*theta in the hub frame
+      EXPECT_NEAR(kvv, EIz * c * c + EIy * s * s, 1e-14) << R << " " << theta;
+      EXPECT_NEAR(kww, EIy * c * c + EIz * s * s, 1e-14) << R << " " << theta;
+      EXPECT_NEAR(kvw, (EIz - EIy) * s * c, 1e-14) << R << " " << theta;
+      EXPECT_NEAR(kwv, kvw, 1e-15);
+    }
+  }
+}
+
+// Nonrotating bending frequencies from the assembled elastic stiffness (generated tangent, Galerkin on the
+// modes, centrifugal terms removed by differencing EI on/off) do not move with pitch at R = 0 and do at R = 1.
+TEST(blade, nonrotating_frequencies_and_pitch) {
+  auto frequencies = [](double R, double theta) {
+    Model m = load_model(kDir + "hodges_ormiston_hover.yaml",
+                         {"blade.coupling=" + std::to_string(R), "blade.modes={flap: 5, lag: 5, torsion: 0}"});
+    m.rotor.precone = 0;
+    BladeSystem b(m);
+    b.set_collective(theta);
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(b.size());
+    // Elastic part of the stiffness: the Galerkin integral of the station Hessian in (v'', w'').
+    const QuadratureRule rule = gauss_legendre(32, 0.0, 1.0);
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(b.size(), b.size());
+    for (std::size_t q = 0; q < rule.x.size(); ++q) {
+      gen::StationArgs a;
+      b.setup(rule.x[q], 0.0, a);
+      double k[64];
+      b.equations().residual.stiffness(a, k);
+      Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2, b.size());
+      for (int i = 0; i < b.count(Field::lag); ++i) B(0, b.offset(Field::lag) + i) = b.basis().shape(Field::lag, i, rule.x[q], 2);
+      for (int i = 0; i < b.count(Field::flap); ++i) B(1, b.offset(Field::flap) + i) = b.basis().shape(Field::flap, i, rule.x[q], 2);
+      Eigen::Matrix2d H;
+      H << k[2 * 8 + 2], k[2 * 8 + 5], k[5 * 8 + 2], k[5 * 8 + 5];
+      K += rule.w[q] * B.transpose() * H * B;
+    }
+    const Eigen::MatrixXd M = b.tangents(0.0, z, z, z).mass;
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
+    const double coupling = K.block(b.offset(Field::lag), b.offset(Field::flap), 5, 5).norm() / K.norm();
+    return std::make_pair(Eigen::VectorXd(es.eigenvalues().cwiseSqrt()), coupling);
+  };
+  const auto [r0, c0] = frequencies(0.0, 0.0);
+  const auto [r0p, c0p] = frequencies(0.0, 0.4);
+  EXPECT_LT((r0 - r0p).cwiseAbs().maxCoeff(), 1e-12 * r0.maxCoeff());
+  EXPECT_LT(c0p, 1e-15);
+  // the lowest two are the nonrotating flap and lag frequencies of the calibration (0.425 flap, 0.576 lag), up to
+  // the Galerkin error of a basis of rotating mode shapes (0.4% with 3 modes per field)
+  std::printf("[ measured ] nonrotating flap %.6f lag %.6f (calibrated 0.425, 0.576)\n", r0[0], r0[1]);
+  EXPECT_NEAR(r0[0], 0.425, 2e-3 * 0.425);
+  EXPECT_NEAR(r0[1], 0.576, 2e-3 * 0.576);
+  // R = 1: the stiffness turns with the pitch, so the hub-frame lag-flap block is (EI_z - EI_y) sin cos.
+  const auto [r1, c1] = frequencies(1.0, 0.4);
+  EXPECT_GT(c1, 0.05);
+  EXPECT_NEAR(r1[0], r0[0], 2e-3 * r0[0]);  // a uniform beam with turned principal axes keeps its principal frequencies
+}
+
+// Rigid blade with hinge offset: the assembled conservative system (generated inertia and centrifugal terms,
+// root springs from cases.md §4) has nu_beta^2 = 1 + (3/2) e/(1 - e) + K_beta/I_beta and
+// nu_zeta^2 = (3/2) e/(1 - e) + K_zeta/I_zeta; with zero springs the frequencies are the bare offset formulas.
+TEST(blade, rigid_hinge_offset_frequencies) {
+  for (double e : {0.0, 0.05, 0.15}) {
+    const double flap0 = std::sqrt(1 + 1.5 * e / (1 - e)), lag0 = std::sqrt(1.5 * e / (1 - e));
+    for (const auto& [nf, nl] : std::vector<std::pair<double, double>>{{1.15, 0.7}, {flap0, lag0}}) {
+      const Model m = load_model(kDir + "rigid_flap_lag.yaml",
+                                 {"blade.hinge_offset=" + num(e), "blade.flap_frequency=" + num(nf),
+                                  "blade.lag_frequency=" + num(nl)});
+      const BladeSystem b(m);
+      const double e_used = b.root(), fl = *m.blade.flap_frequency, lg = *m.blade.lag_frequency;
+      const double Kb = b.spring_stiffness()(b.offset(Field::flap), b.offset(Field::flap));
+      const double I = std::pow(1 - e_used, 3) / 3;
+      EXPECT_NEAR(Kb, (fl * fl - 1 - 1.5 * e_used / (1 - e_used)) * I, 1e-12);
+      const auto modes = linear_modes(b, b.conservative_tangents());
+      ASSERT_EQ(modes.size(), 2u);
+      for (const HoverMode& md : modes) {
+        const double nu = md.field == Field::flap ? fl : lg;
+        EXPECT_NEAR(std::norm(md.exponent), nu * nu, 1e-12) << md.label << " e=" << e;
+        EXPECT_NEAR(md.exponent.real(), 0.0, 1e-12);
+      }
+    }
+  }
+}
+
+// A rigid root-torsion frequency is the frequency of the pitch rotation of the assembled blade.
+TEST(blade, rigid_torsion_frequency) {
+  const Model m = load_model(kDir + "rigid_flap_lag.yaml", {"blade.torsion=3.0", "blade.mass_radius_of_gyration=0.025",
+                                                            "blade.inertia_ratio=0.0"});
+  const BladeSystem b(m);
+  ASSERT_EQ(b.count(Field::torsion), 1);
+  EXPECT_NEAR(frequency(uncoupled_modes(b), Field::torsion, 1), 3.0, 1e-12);
+}

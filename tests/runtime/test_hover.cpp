@@ -1,0 +1,145 @@
+// hover.*: hover equilibrium and eigenanalysis (rotor/hover.hpp) against the closed forms of
+// reference/cases.md §4 and structural checks of the linearisation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "rotor/hover.hpp"
+
+using namespace rotor;
+
+namespace {
+
+const std::string kDir = std::string(ROTOR_SOURCE_DIR) + "/models/blades/";
+
+const HoverMode& find(const std::vector<HoverMode>& modes, const std::string& label) {
+  for (const HoverMode& m : modes)
+    if (m.label == label) return m;
+  throw std::runtime_error("no mode " + label);
+}
+
+}  // namespace
+
+// Rigid, centrally hinged flap alone, no profile drag, zero collective (no thrust, beta_0 = 0): exponents
+// -gamma/16 +- i sqrt(nu^2 - (gamma/16)^2) (cases.md §4). Exact up to rounding once the chord is negligible: with
+// the collocation point c/2 behind the elastic axis, the shaft rotation seen by a flapped section (omega_1 = w')
+// adds the aerodynamic flap stiffness gamma c/12 per I_beta (0.033 for c = pi/40), absent from the closed form.
+TEST(hover, rigid_flap_exponents) {
+  for (double nu : {1.0, 1.15}) {
+    BladeSystem b(load_model(kDir + "rigid_flap_lag.yaml", {"blade.modes={flap: 1, lag: 0, torsion: 0}",
+                                                            "rotor.profile_drag=0", "blade.chord=1e-12",
+                                                            "blade.flap_frequency=" + std::to_string(nu)}));
+    const HoverEquilibrium eq = solve_hover(b);
+    ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+    const auto modes = hover_modes(b, eq);
+    ASSERT_EQ(modes.size(), 1u);
+    const double g = 5.0 / 16;
+    EXPECT_NEAR(modes[0].exponent.real(), -g, 1e-12);
+    EXPECT_NEAR(modes[0].exponent.imag(), std::sqrt(nu * nu - g * g), 1e-12);
+    EXPECT_EQ(modes[0].label, "flap 1");
+  }
+}
+
+// Rigid lag alone, e = 0: c_zeta = (gamma/8)[2 Cd0/a + (4/3) theta lambda], exponents -c/2 +- i sqrt(nu^2 - c^2/4)
+// with the equilibrium's momentum inflow, which itself must be the rigid-blade value: blade-element thrust with
+// the drag component along the shaft, C_T = (sigma a/2)[theta/3 - (lambda/2)(1 + Cd0/a)], and lambda^2 = C_T/2.
+// The equilibrium lag angle (~1e-3) adds terms of its square: tolerance 1e-5 on the exponent.
+TEST(hover, rigid_lag_damping) {
+  for (double theta : {0.0, 0.1, 0.25}) {
+    BladeSystem b(load_model(kDir + "rigid_flap_lag.yaml", {"blade.modes={flap: 0, lag: 1, torsion: 0}",
+                                                            "flight.collective=" + std::to_string(theta)}));
+    const HoverEquilibrium eq = solve_hover(b);
+    ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+    const double sa = 0.1 * 2 * M_PI, d = 0.01 / (2 * M_PI), p = sa / 8 * (1 + d);
+    const double lam = 0.5 * (-p + std::sqrt(p * p + sa * theta / 3));
+    EXPECT_NEAR(eq.inflow, lam, 1e-6 * std::max(lam, 1e-3)) << theta;
+    EXPECT_NEAR(eq.thrust_coefficient, 2 * lam * lam, 1e-6 * std::max(lam, 1e-3)) << theta;
+    const auto modes = hover_modes(b, eq);
+    ASSERT_EQ(modes.size(), 1u);
+    const double c = 5.0 / 8 * (2 * 0.01 / (2 * M_PI) + 4.0 / 3 * theta * eq.inflow), nu = 1.5;
+    std::printf("[ measured ] theta %.2f: lag exponent %.9f %+.9fi, closed form %.9f %+.9fi\n", theta,
+                modes[0].exponent.real(), modes[0].exponent.imag(), -c / 2, std::sqrt(nu * nu - c * c / 4));
+    EXPECT_NEAR(modes[0].exponent.real(), -c / 2, 1e-5) << theta;
+    EXPECT_NEAR(modes[0].exponent.imag(), std::sqrt(nu * nu - c * c / 4), 1e-5) << theta;
+  }
+}
+
+// Without airloads the linearisation about the (deformed: propeller moment, precone) equilibrium is
+// conservative: M and K symmetric, C skew (gyroscopic), through the BladeSystem path. The model validation
+// requires gamma > 0, so lock 0 is set on the validated Model.
+TEST(hover, conservative_linearisation) {
+  Model m = load_model(kDir + "hodges_ormiston_hover.yaml", {"flight.collective=0.3", "rotor.precone=0.05",
+                                                             "blade.inertia_ratio=0.3", "blade.coupling=0.5"});
+  m.rotor.lock_number = 0;
+  BladeSystem b(m);
+  const HoverEquilibrium eq = solve_hover(b);
+  ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+  EXPECT_GT(eq.q.norm(), 1e-4);  // deformed
+  EXPECT_EQ(eq.inflow, 0.0);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(b.size());
+  const Tangents t = b.tangents(0.0, eq.q, z, z);
+  EXPECT_LT((t.mass - t.mass.transpose()).norm() / t.mass.norm(), 1e-12);
+  EXPECT_LT((t.stiffness - t.stiffness.transpose()).norm() / t.stiffness.norm(), 1e-12);
+  EXPECT_GT(t.damping.norm(), 1e-3);
+  EXPECT_LT((t.damping + t.damping.transpose()).norm() / t.damping.norm(), 1e-12);
+  for (const HoverMode& md : hover_modes(b, eq)) EXPECT_NEAR(md.exponent.real(), 0.0, 1e-9) << md.label;
+}
+
+// Hodges-Ormiston hypothetical blade at collective 0.3: the first lag damping changes by < 1% from 4 to 6 modes
+// per field (measured: 0.03%).
+TEST(hover, lag_damping_converges_with_modes) {
+  double sigma[2];
+  int k = 0;
+  for (int n : {4, 6}) {
+    BladeSystem b(load_model(kDir + "hodges_ormiston_hover.yaml",
+                             {"flight.collective=0.3", "blade.modes={flap: " + std::to_string(n) + ", lag: " +
+                                                           std::to_string(n) + ", torsion: " + std::to_string(n) + "}"}));
+    const HoverEquilibrium eq = solve_hover(b);
+    ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+    sigma[k++] = find(hover_modes(b, eq), "lag 1").exponent.real();
+  }
+  std::printf("[ measured ] lag 1 real part: 4 modes %.8f, 6 modes %.8f (%.2e relative)\n", sigma[0], sigma[1],
+              std::abs(sigma[1] / sigma[0] - 1));
+  EXPECT_LT(std::abs(sigma[1] / sigma[0] - 1), 0.01);
+}
+
+// A given thrust coefficient gives back the collective that produced it.
+TEST(hover, thrust_coefficient_target) {
+  Model m = load_model(kDir + "hodges_ormiston_hover.yaml", {"flight.collective=0.2"});
+  BladeSystem b(m);
+  const HoverEquilibrium ref = solve_hover(b);
+  ASSERT_EQ(ref.status, SolveStatus::converged);
+  m.flight.collective.reset();
+  m.flight.thrust_coefficient = ref.thrust_coefficient;
+  BladeSystem bt(m);
+  const HoverEquilibrium eq = solve_hover(bt);
+  ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+  EXPECT_NEAR(eq.collective, 0.2, 1e-9);
+  EXPECT_NEAR(eq.inflow, ref.inflow, 1e-10);
+  EXPECT_NEAR(eq.thrust_coefficient, ref.thrust_coefficient, 1e-13);
+}
+
+// The momentum relation holds at the solution, and the reported residual is that of the equations.
+TEST(hover, equilibrium_is_consistent) {
+  BladeSystem b(load_model(kDir + "hodges_ormiston_hover.yaml", {"flight.collective=0.25", "blade.twist=-0.1"}));
+  const HoverEquilibrium eq = solve_hover(b);
+  ASSERT_EQ(eq.status, SolveStatus::converged);
+  EXPECT_NEAR(2 * eq.inflow * eq.inflow, eq.thrust_coefficient, 1e-12);
+  EXPECT_LE(eq.residual, 1e-10);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(b.size());
+  EXPECT_NEAR(b.residual(0.0, eq.q, z, z).norm(), eq.residual, 1e-15);
+  EXPECT_GT(eq.tip[1], 0.0);  // thrust bends the blade up
+}
+
+// A starved Newton reports a failure status and a message, never a converged result.
+TEST(hover, non_convergence_is_a_status) {
+  BladeSystem b(load_model(kDir + "hodges_ormiston_hover.yaml", {"flight.collective=0.3"}));
+  HoverOptions opt;
+  opt.max_newton = 1;
+  const HoverEquilibrium eq = solve_hover(b, opt);
+  EXPECT_NE(eq.status, SolveStatus::converged);
+  EXPECT_FALSE(eq.message.empty());
+  EXPECT_GT(eq.residual, opt.tolerance);
+}
