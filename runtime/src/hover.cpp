@@ -123,6 +123,9 @@ struct Solver {
         step *= 0.5;
         if (step < 1e-4) {
           blade.set_collective(next);
+          if (out.message.empty())
+            out.message = "no equilibrium at collective " + std::to_string(next) + " rad (continuation step " +
+                          "halved below 1e-4 rad from " + std::to_string(at) + ")";
           return s;
         }
       }

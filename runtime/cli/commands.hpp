@@ -1,0 +1,42 @@
+// The `rotor` subcommands: one table entry each {name, summary, options, run}; main.cpp dispatches on it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rotor::cli {
+
+/// Exit codes (STYLE.md).
+inline constexpr int kOk = 0, kNoConvergence = 1, kUsage = 2, kModelError = 3, kIoError = 4;
+
+/// Everything any subcommand may read from its command line.
+struct Options {
+  std::string model;
+  std::vector<std::string> overrides;
+  bool json = false;
+  // hover / sweep
+  int max_newton = 30;
+  double tolerance = 1e-10;
+  // sweep
+  std::string key;
+  double from = 0, to = 0;
+  int steps = 0;
+  std::string out = "rotor-sweep";
+  bool no_plot = false;
+};
+
+/// One subcommand: `options` registers its flags on the CLI11 subcommand, `run` returns the exit code.
+struct Command {
+  const char* name;
+  const char* summary;
+  std::function<void(CLI::App&, Options&)> options;
+  std::function<int(const Options&)> run;
+};
+
+/// The table of subcommands (modes, hover, sweep, info).
+const std::vector<Command>& commands();
+
+}  // namespace rotor::cli
