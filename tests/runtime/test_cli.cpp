@@ -1,0 +1,194 @@
+// cli.*: the `rotor` executable (runtime/cli/): exit codes, JSON shapes, one-line model errors, the sweep
+// files, and the uniform cantilever through `rotor modes`. The executable is found next to this test's build
+// folder (BUILD/runtime/rotor) or through the environment variable ROTOR_EXE.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kSrc = ROTOR_SOURCE_DIR;
+
+std::string rotor_exe() {
+  if (const char* e = std::getenv("ROTOR_EXE")) return e;
+  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "runtime" / "rotor").string();
+}
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs `rotor ARGS` from the source folder; stdout and stderr captured through temporary files.
+RunResult rotor(const std::string& args) {
+  const fs::path dir = fs::path(testing::TempDir()) / "rotor_cli";
+  fs::create_directories(dir);
+  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
+  const std::string cmd = "cd '" + kSrc + "' && '" + rotor_exe() + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST(cli, executable_exists) { ASSERT_TRUE(fs::exists(rotor_exe())) << rotor_exe(); }
+
+TEST(cli, usage_errors_exit_2) {
+  EXPECT_EQ(rotor("").code, 2);
+  EXPECT_EQ(rotor("hover").code, 2);
+  EXPECT_EQ(rotor("hover models/blades/rigid_flap_lag.yaml --no-such-flag").code, 2);
+  EXPECT_EQ(rotor("frobnicate").code, 2);
+  const RunResult help = rotor("hover --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--set"), std::string::npos);
+}
+
+// A bad model file: exit 3 and exactly ModelError's one line on stderr, nothing on stdout.
+TEST(cli, bad_model_exits_3_with_one_line) {
+  for (const char* file : {"tests/bad_models/unknown_key.yaml", "tests/bad_models/malformed.yaml",
+                           "tests/bad_models/no_such_file.yaml"}) {
+    const RunResult r = rotor(std::string("hover ") + file);
+    EXPECT_EQ(r.code, 3) << file;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind(file, 0), 0u) << r.err;  // starts with FILE:
+    EXPECT_TRUE(r.out.empty());
+  }
+  const RunResult r = rotor("modes models/blades/rigid_flap_lag.yaml --set blade.lag_frequency=abc");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "--set blade.lag_frequency=abc: key 'blade.lag_frequency': expected a number, got 'abc'\n");
+}
+
+// Uniform rotating cantilever, lambda = 4 (cases.md §3; EI = 1/16): flap per rev 5.5850/4, 24.2733/4, 63.9668/4;
+// lag sqrt(flap^2 - 16)/4; ascending within a field. Table rounding: 2e-5 relative.
+TEST(cli, modes_json_uniform_cantilever) {
+  const fs::path model = fs::path(testing::TempDir()) / "cantilever.yaml";
+  {
+    std::ofstream f(model);
+    f << "rotor: {blades: 4, lock_number: 5.0, solidity: 0.1, lift_slope: 6.283185307179586, profile_drag: 0.01,\n"
+         "        precone: 0.0, hub_radius: 0.0}\n"
+         "blade: {structure: elastic, flap_stiffness: 0.0625, lag_stiffness: 0.0625, torsion_stiffness: 0.001,\n"
+         "        coupling: 1.0, chord: 0.0785, mass_radius_of_gyration: 0.025, inertia_ratio: 0.0,\n"
+         "        tension_torsion: 0.0, twist: 0.0, modes: {flap: 3, lag: 3, torsion: 1}}\n"
+         "flight: {collective: 0.0, advance_ratio: 0.0}\n";
+  }
+  const RunResult r = rotor("modes '" + model.string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_TRUE(j.contains("modes"));
+  const double flap[] = {5.5850, 24.2733, 63.9668};
+  int nflap = 0, nlag = 0;
+  double last[3] = {-1, -1, -1};
+  for (const json& m : j["modes"]) {
+    const std::string field = m["field"];
+    const int i = m["index"];
+    const double f = m["frequency"];
+    ASSERT_TRUE(m.contains("generalized_mass"));
+    const int k = field == "lag" ? 0 : field == "flap" ? 1 : 2;
+    EXPECT_GT(f, last[k]) << field << " not ascending";
+    last[k] = f;
+    if (field == "flap") {
+      ++nflap;
+      EXPECT_NEAR(f, flap[i - 1] / 4, 2e-5 * flap[i - 1]) << i;
+    } else if (field == "lag") {
+      ++nlag;
+      EXPECT_NEAR(f, std::sqrt(flap[i - 1] * flap[i - 1] - 16) / 4, 3e-5 * flap[i - 1]) << i;
+    } else {
+      EXPECT_NEAR(f, std::sqrt(M_PI * M_PI / 4 * 0.001 / (0.025 * 0.025) + 1), 1e-6);
+    }
+  }
+  EXPECT_EQ(nflap, 3);
+  EXPECT_EQ(nlag, 3);
+}
+
+TEST(cli, hover_json_shape) {
+  const RunResult r = rotor("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=0.2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  const json& e = j.at("equilibrium");
+  for (const char* k : {"inflow", "thrust_coefficient", "collective", "iterations", "residual"})
+    EXPECT_TRUE(e.contains(k)) << k;
+  for (const char* k : {"flap", "lag", "torsion"}) EXPECT_TRUE(e.at("tip").contains(k)) << k;
+  EXPECT_DOUBLE_EQ(e["collective"].get<double>(), 0.2);
+  EXPECT_NEAR(2 * std::pow(e["inflow"].get<double>(), 2), e["thrust_coefficient"].get<double>(), 1e-12);
+  ASSERT_EQ(j.at("modes").size(), 6u);
+  std::set<std::string> labels;
+  for (const json& m : j["modes"]) {
+    for (const char* k : {"label", "real", "imag", "damping_ratio"}) EXPECT_TRUE(m.contains(k)) << k;
+    labels.insert(m["label"].get<std::string>());
+  }
+  EXPECT_EQ(labels, (std::set<std::string>{"lag 1", "lag 2", "flap 1", "flap 2", "torsion 1", "torsion 2"}));
+}
+
+// No convergence: exit 1, the residual norm on stderr, and no numbers on stdout.
+TEST(cli, hover_no_convergence_exits_1) {
+  const RunResult r = rotor("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=0.3 --max-newton 1 --json");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_NE(r.err.find("residual"), std::string::npos) << r.err;
+}
+
+TEST(cli, sweep_writes_results_and_io_error_exits_4) {
+  const fs::path dir = fs::path(testing::TempDir()) / "rotor_sweep";
+  fs::remove_all(dir);
+  const RunResult r = rotor("sweep models/blades/rigid_flap_lag.yaml --key flight.collective --from 0 --to 0.2 --steps 3 "
+                      "--out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("sweep 3/3"), std::string::npos);  // progress on stderr
+  EXPECT_TRUE(fs::exists(dir / "sweep.csv"));
+  const json j = json::parse(std::ifstream(dir / "sweep.json"));
+  ASSERT_EQ(j.at("points").size(), 3u);
+  EXPECT_DOUBLE_EQ(j["points"][2]["equilibrium"]["collective"].get<double>(), 0.2);
+  EXPECT_EQ(j["points"][1]["status"], "converged");
+  std::ifstream csv(dir / "sweep.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("flight.collective,status,", 0), 0u);
+  // plots when gnuplot is on the PATH (otherwise a warning)
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    for (const char* png : {"damping.png", "frequency.png", "root_locus.png"})
+      EXPECT_GT(fs::file_size(dir / png), 1000u) << png;
+  }
+  const RunResult bad = rotor("sweep models/blades/rigid_flap_lag.yaml --key flight.collective --from 0 --to 0.1 --steps 2 "
+                        "--no-plot --out /proc/rotor_cannot_write_here");
+  EXPECT_EQ(bad.code, 4) << bad.err;
+}
+
+TEST(cli, info_lists_schemes_and_model) {
+  const RunResult r = rotor("info models/blades/hodges_ormiston_hover.yaml --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  bool found = false;
+  for (const json& s : j.at("schemes")) found |= s == "hodges_dowell";
+  EXPECT_TRUE(found);
+  EXPECT_EQ(j.at("model").at("scheme"), "hodges_dowell");
+  EXPECT_NEAR(j["model"]["blade"]["stiffness"]["flap"]["root_value"].get<double>(), 0.0146108794, 1e-9);
+  EXPECT_EQ(rotor("info").code, 0);
+}
