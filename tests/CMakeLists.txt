@@ -4,7 +4,7 @@ include(GoogleTest)
 file(GLOB ROTOR_GEN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/generator/*.cpp)
 if(ROTOR_BUILD_GENERATOR AND ROTOR_GEN_TESTS)
   add_executable(test_generator ${ROTOR_GEN_TESTS})
-  target_link_libraries(test_generator PRIVATE rotorgen_core rotor_generated Eigen3::Eigen GTest::gtest_main)
+  target_link_libraries(test_generator PRIVATE rotorgen_core rotor_runtime rotor_generated Eigen3::Eigen GTest::gtest_main)
   target_compile_definitions(test_generator PRIVATE
     ROTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROTORGEN_EXE="$<TARGET_FILE:rotorgen>")
