@@ -86,11 +86,9 @@ std::pair<ex, ex> split(const ex& t, const GiNaC::exset& spatial) {
   return {sp, out};
 }
 
-std::string key_text(const ex& e) {
-  std::ostringstream s;
-  s << e;
-  return s.str();
-}
+// A canonical text of an expression: the LaTeX printer's term order depends on symbol names only, never on
+// GiNaC's internal (creation-order) hashing, so names and orders derived from it are the same in every process.
+std::string key_text(const ex& e) { return emit::latex(e); }
 
 // Registry of named integrals of one kind: distinct integrands get names in the order of their printed form.
 class IntegralTable {
