@@ -499,13 +499,24 @@ Scheme load_scheme(const std::string& path, const std::vector<std::string>& orde
     } else if (key == "orders") {
       if (!value.IsMap())
         in.fail(line, key, "expected a mapping symbol: order, got " + Reader::describe(value));
+      std::map<std::string, int> order_line;
       for (const Reader::Entry& item : in.entries(value, key)) {
         const std::string k = key + "." + item.name;
         if (std::find(orderable.begin(), orderable.end(), item.name) == orderable.end()) {
           in.fail(item.key, k, "unknown symbol '" + item.name + "'" + did_you_mean(item.name, orderable));
         }
-        scheme.orders[item.name] = in.order(item.value, item.line, k);
+        const Order o = in.order(item.value, item.line, k);
+        if (o.num < 0) in.fail(item.line, k, "negative orders are not supported (expected an order >= 0)");
+        scheme.orders[item.name] = o;
+        order_line[item.name] = item.line;
       }
+      // theta' = d(theta)/dx carries the order of `twist`: it cannot be smaller than the order of theta, or the
+      // x-derivative of a kept term could not be truncated consistently.
+      if (scheme.orders.count("twist") && scheme.orders.count("theta") &&
+          scheme.orders.at("twist") < scheme.orders.at("theta"))
+        in.fail(order_line.at("twist"), key + ".twist",
+                "the order of twist (theta') must be >= the order of theta (" + to_string(scheme.orders.at("theta")) +
+                    ")");
       for (const std::string& symbol : orderable) {
         if (!scheme.orders.count(symbol))
           in.fail(entry.key, key, "missing order for symbol '" + symbol + "'");

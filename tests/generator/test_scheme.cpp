@@ -70,12 +70,12 @@ const char* const kValid = R"(# A complete scheme using every key.
 name: full
 description: >
   Test scheme: every key, rationals,
-  negative and zero orders.
+  signed and zero orders.
 orders:
   v: 1
   w: 1
   phi: 1/2
-  mu: -1/2
+  mu: +3/2
 truncation:
   flap: 2
   lag: 5/2
@@ -149,12 +149,12 @@ TEST(scheme, loads_valid) {
   const Scheme s = rotorgen::load_scheme(file.path(), kOrderable, kArguments);
   EXPECT_EQ(s.path, file.path());
   EXPECT_EQ(s.name, "full");
-  EXPECT_EQ(s.description, "Test scheme: every key, rationals, negative and zero orders.");
+  EXPECT_EQ(s.description, "Test scheme: every key, rationals, signed and zero orders.");
   EXPECT_EQ(s.bytes, kValid);
   EXPECT_EQ(s.orders.size(), 4u);
   EXPECT_EQ(s.orders.at("v"), (Order{1, 1}));
   EXPECT_EQ(s.orders.at("phi"), (Order{1, 2}));
-  EXPECT_EQ(s.orders.at("mu"), (Order{-1, 2}));
+  EXPECT_EQ(s.orders.at("mu"), (Order{3, 2}));
   EXPECT_EQ(s.truncation.size(), 5u);
   EXPECT_EQ(s.truncation.at(Equation::flap), (Order{2, 1}));
   EXPECT_EQ(s.truncation.at(Equation::lag), (Order{5, 2}));
