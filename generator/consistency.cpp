@@ -44,7 +44,7 @@ ex conservative(const Density& d) {
 
 // Entry (i, j): derivative of expression e with respect to column symbol, at the static state.
 ex entry(const ex& e, const GiNaC::symbol& col, const GiNaC::exmap& state) {
-  return trig_normal(e.diff(col).subs(state));
+  return trig_normal(diff_terms(e, col).subs(state));
 }
 
 // monomial -> numeric coefficient of an expanded sum
@@ -104,6 +104,8 @@ ConsistencyReport check_consistency(const Derivation& d) {
   for (const auto& r : d.residual) dens.push_back(&r);
   dens.push_back(&d.axial);
   const int n = static_cast<int>(args.size());
+  std::vector<ex> cons;  // the conservative part of each density, expanded once
+  for (const Density* x : dens) cons.push_back(GiNaC::expand(conservative(*x)));
   ConsistencyReport rep;
 
   for (bool linear : {true, false}) {
@@ -124,8 +126,8 @@ ConsistencyReport check_consistency(const Derivation& d) {
           }
           const Density& Ri = *dens[static_cast<std::size_t>(i)];
           const Density& Rj = *dens[static_cast<std::size_t>(j)];
-          const ex Aij = entry(conservative(Ri), S(cj), state);
-          const ex Aji = entry(conservative(Rj), S(ci), state);
+          const ex Aij = entry(cons[static_cast<std::size_t>(i)], S(cj), state);
+          const ex Aji = entry(cons[static_cast<std::size_t>(j)], S(ci), state);
           const ex diff = trig_normal(mat == 1 ? Aij + Aji : Aij - Aji);
           if (diff.is_zero()) continue;
           ++broken[mat];

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <sstream>
 #include <numeric>
+#include <set>
 #include <stdexcept>
 
 #include "series.hpp"
@@ -43,7 +44,29 @@ const std::vector<std::string>& tangent_group(const std::string& group) {
   return k.at(group);
 }
 
-int field_degree(const ex& term) {
+namespace {
+
+// Weight of each symbol in the field degree (fields, rates, accelerations 1; u_F and its rates 2; others 0),
+// and its index in the symbol table, looked up by GiNaC's canonical order (deterministic, no addresses).
+struct SymbolIndex {
+  std::map<ex, std::pair<int, int>, GiNaC::ex_is_less> of;  // symbol -> (table index, field-degree weight)
+  SymbolIndex() {
+    const Symbols& S = Symbols::get();
+    int i = 0;
+    for (const auto& s : S.all()) {
+      int w = 0;
+      if (s.kind == SymbolKind::field || s.kind == SymbolKind::rate || s.kind == SymbolKind::accel) w = 1;
+      else if (s.name == "u_F" || s.name == "uF_t" || s.name == "uF_tt") w = 2;
+      of.emplace(s.sym, std::make_pair(i++, w));
+    }
+  }
+  static const SymbolIndex& get() {
+    static const SymbolIndex k;
+    return k;
+  }
+};
+
+int field_degree_slow(const ex& term) {
   const Symbols& S = Symbols::get();
   int d = 0;
   for (const auto& s : S.all()) {
@@ -53,6 +76,42 @@ int field_degree(const ex& term) {
       d += 2 * term.degree(s.sym);
     }
   }
+  return d;
+}
+
+// Field degree of one factor of a monomial; false if the factor is not of a monomial's simple shapes.
+bool factor_degree(const ex& f, int* d) {
+  if (GiNaC::is_a<GiNaC::numeric>(f)) return true;
+  if (GiNaC::is_a<GiNaC::symbol>(f)) {
+    const auto& idx = SymbolIndex::get().of;
+    const auto it = idx.find(f);
+    if (it == idx.end()) return false;
+    *d += it->second.second;
+    return true;
+  }
+  if (GiNaC::is_a<GiNaC::power>(f)) {
+    const ex& e = f.op(1);
+    if (!GiNaC::is_a<GiNaC::numeric>(e) || !GiNaC::ex_to<GiNaC::numeric>(e).is_integer()) return false;
+    int b = 0;
+    if (GiNaC::is_a<GiNaC::function>(f.op(0))) return true;  // sin(theta)^2: degree 0
+    if (!GiNaC::is_a<GiNaC::symbol>(f.op(0)) || !factor_degree(f.op(0), &b)) return false;
+    *d += b * GiNaC::ex_to<GiNaC::numeric>(e).to_int();
+    return true;
+  }
+  if (GiNaC::is_a<GiNaC::function>(f)) return true;  // degree() of a function is 0 in every symbol
+  return false;
+}
+
+}  // namespace
+
+int field_degree(const ex& term) {
+  int d = 0;
+  if (GiNaC::is_a<GiNaC::mul>(term)) {
+    for (std::size_t i = 0; i < term.nops(); ++i)
+      if (!factor_degree(term.op(i), &d)) return field_degree_slow(term);
+    return d;
+  }
+  if (!factor_degree(term, &d)) return field_degree_slow(term);
   return d;
 }
 
@@ -74,26 +133,20 @@ class Builder {
 
   // Chain rule at coefficient level: d/d(chain) with the map a -> a' (docs/derivation.md §D.2).
   Series chain(const Series& s, const std::vector<std::pair<std::string, std::string>>& map) const {
-    Series r(s.max_degree());
+    std::vector<std::tuple<symbol, symbol, int>> rule;
     for (const auto& [from, to] : map) {
       const int shift = weight(from) - weight(to);  // coefficient d of the result needs c_{d + shift}
       const symbol& a = S_(from);
-      const symbol& b = S_(to);
       if (shift > 0) {
         for (int k = 0; k <= s.max_degree(); ++k)
-          if (s[k].has(a))
+          if (s.has(k, a))
             throw std::runtime_error("the order of '" + to + "' is lower than the order of '" + from +
                                      "': its derivative cannot be truncated consistently (give '" + to +
                                      "' an order >= that of '" + from + "')");
       }
-      for (int d = 0; d <= r.max_degree(); ++d) {
-        const int k = d + shift;
-        if (k < 0 || k > s.max_degree() || !s[k].has(a)) continue;
-        r[d] += s[k].diff(a) * b;
-      }
+      rule.emplace_back(a, S_(to), shift);
     }
-    for (int d = 0; d <= r.max_degree(); ++d) r[d] = trig_normal(r[d]);
-    return r;
+    return s.chain(rule);
   }
 
   Series dx(const Series& s) const {
@@ -229,23 +282,53 @@ Physics build_physics(const Builder& B) {
 }
 
 // --- ordering (docs/derivation.md §D.6, docs/ordering.md) --------------------------------------------------
-bool term_has(const ex& term, const std::string& name) {
-  const Symbols& S = Symbols::get();
-  if (S.has(name)) return term.has(S(name));
-  for (const auto& s : S.all())
-    if (s.order_of == name && term.has(s.sym)) return true;
-  return false;
-}
+// The symbols of the table that occur in a term, found in one walk (rules ask about many names per term).
+class TermSymbols {
+ public:
+  explicit TermSymbols(const ex& term) : present_(Symbols::get().all().size(), false) {
+    const auto& idx = SymbolIndex::get().of;
+    for (auto it = term.preorder_begin(); it != term.preorder_end(); ++it) {
+      if (!GiNaC::is_a<GiNaC::symbol>(*it)) continue;
+      const auto f = idx.find(*it);
+      if (f != idx.end()) present_[static_cast<std::size_t>(f->second.first)] = true;
+    }
+  }
+  // A symbol of the table by name, or any symbol that carries the order of an orderable name.
+  bool has(const std::string& name) const {
+    for (int i : indices_of(name))
+      if (present_[static_cast<std::size_t>(i)]) return true;
+    return false;
+  }
 
-bool rule_matches(const Rule& rule, Equation eq, Source src, const ex& term, const Order& order, int degree) {
+ private:
+  static const std::vector<int>& indices_of(const std::string& name) {
+    static std::map<std::string, std::vector<int>> cache;
+    auto it = cache.find(name);
+    if (it != cache.end()) return it->second;
+    const Symbols& S = Symbols::get();
+    std::vector<int> v;
+    const auto& all = S.all();
+    if (S.has(name)) {
+      for (std::size_t i = 0; i < all.size(); ++i)
+        if (all[i].name == name) v.push_back(static_cast<int>(i));
+    } else {
+      for (std::size_t i = 0; i < all.size(); ++i)
+        if (all[i].order_of == name) v.push_back(static_cast<int>(i));
+    }
+    return cache.emplace(name, std::move(v)).first->second;
+  }
+  std::vector<bool> present_;
+};
+
+bool rule_matches(const Rule& rule, Equation eq, Source src, const TermSymbols& term, const Order& order, int degree) {
   if (!rule.equations.empty() && std::find(rule.equations.begin(), rule.equations.end(), eq) == rule.equations.end())
     return false;
   if (!rule.sources.empty() && std::find(rule.sources.begin(), rule.sources.end(), src) == rule.sources.end())
     return false;
   for (const auto& n : rule.has_all)
-    if (!term_has(term, n)) return false;
+    if (!term.has(n)) return false;
   if (!rule.has_any.empty() &&
-      std::none_of(rule.has_any.begin(), rule.has_any.end(), [&](const std::string& n) { return term_has(term, n); }))
+      std::none_of(rule.has_any.begin(), rule.has_any.end(), [&](const std::string& n) { return term.has(n); }))
     return false;
   if (rule.min_degree && degree < *rule.min_degree) return false;
   if (rule.max_degree && degree > *rule.max_degree) return false;
@@ -268,18 +351,19 @@ std::vector<ex> terms_of(const ex& e) {
 
 void order_density(Density& dens, const Scheme& scheme, int D, Source src, const Series& s) {
   const Order trunc = scheme.truncation.at(dens.equation);
-  ex kept = 0;
+  GiNaC::exvector kept_terms;  // summed once at the end: `kept += t` would rebuild the sum for every term
   for (int k = 0; k <= s.max_degree(); ++k) {
     const Order order{static_cast<long>(k) / std::gcd(static_cast<long>(k), static_cast<long>(D)),
                       static_cast<long>(D) / std::gcd(static_cast<long>(k), static_cast<long>(D))};
-    for (const ex& t : terms_of(s[k])) {
+    for (const ex& t : s.terms(k)) {
       // An axial-density term enters the residuals multiplied by a slope (N g'), so it counts one degree more.
       const int degree = field_degree(t) + (dens.equation == Equation::axial ? 1 : 0);
       TermFate f{t, order, src, degree, order <= trunc, ""};
       f.reason = f.kept ? "order " + to_string(order) + " <= truncation " + to_string(trunc)
                         : "order " + to_string(order) + " > truncation " + to_string(trunc);
+      const TermSymbols present(scheme.rules.empty() ? ex(0) : t);
       for (const Rule& rule : scheme.rules) {
-        if (!rule_matches(rule, dens.equation, src, t, order, f.degree)) continue;
+        if (!rule_matches(rule, dens.equation, src, present, order, f.degree)) continue;
         if (rule.action == Rule::Action::keep) {
           f.kept = true;
           f.reason = "kept by the rule at line " + std::to_string(rule.line);
@@ -295,10 +379,11 @@ void order_density(Density& dens, const Scheme& scheme, int D, Source src, const
         f.reason = "field degree " + std::to_string(f.degree) + " > max_field_degree " +
                    std::to_string(*scheme.max_field_degree);
       }
-      if (f.kept) kept += t;
+      if (f.kept) kept_terms.push_back(t);
       dens.fates.push_back(std::move(f));
     }
   }
+  const ex kept = GiNaC::add(kept_terms);
   dens.by_source[src] = dens.by_source.count(src) ? dens.by_source[src] + kept : kept;
   dens.value += kept;
 }
@@ -426,21 +511,24 @@ Derivation derive(const Scheme& scheme) {
       const long g = std::gcd(static_cast<long>(k), static_cast<long>(D));
       return Order{k / g, D / g};
     };
+    // Keys of the kept tension terms of each residual, for the partner look-up below.
+    std::vector<std::set<ex, GiNaC::ex_is_less>> kept_tension(out.residual.size());
+    for (std::size_t r = 0; r < out.residual.size(); ++r)
+      for (const TermFate& f : out.residual[r].fates)
+        if (f.source == Source::tension && f.kept) kept_tension[r].insert(key_of(f.term));
     Density G = make_density("uF_x", "u_F'", Equation::axial);
     Series kept_series(P.foreshortening.max_degree());
+    std::vector<GiNaC::exvector> kept_at(static_cast<std::size_t>(P.foreshortening.max_degree()) + 1);
+    GiNaC::exvector G_terms;
     for (int k = 0; k <= P.foreshortening.max_degree(); ++k) {
-      for (const ex& t : terms_of(P.foreshortening[k])) {
+      for (const ex& t : P.foreshortening.terms(k)) {
         std::vector<std::string> kept_in, dropped_in;
         for (std::size_t r = 0; r < out.residual.size(); ++r) {
           const std::string& a = residual_variation_args()[r];
           if (!t.has(S(a))) continue;
           bool all_kept = true;
-          for (const ex& piece : terms_of((S("N") * t.diff(S(a))).expand())) {
-            bool found = false;
-            for (const TermFate& f : out.residual[r].fates)
-              if (f.source == Source::tension && f.kept && key_of(f.term).is_equal(key_of(piece))) found = true;
-            all_kept &= found;
-          }
+          for (const ex& piece : terms_of((S("N") * t.diff(S(a))).expand()))
+            all_kept &= kept_tension[r].count(key_of(piece)) > 0;
           (all_kept ? kept_in : dropped_in).push_back(out.residual[r].latex);
         }
         auto join = [](const std::vector<std::string>& v) {
@@ -451,8 +539,8 @@ Derivation derive(const Scheme& scheme) {
         TermFate f{t, order_at(k), Source::tension, field_degree(t), dropped_in.empty() && !kept_in.empty(), ""};
         if (f.kept) {
           f.reason = "its tension variations are kept in " + join(kept_in);
-          kept_series[k] += t;
-          G.value += t;
+          kept_at[static_cast<std::size_t>(k)].push_back(t);
+          G_terms.push_back(t);
         } else if (kept_in.empty()) {
           f.reason = "its tension variations are dropped in " + join(dropped_in);
         } else {
@@ -466,16 +554,21 @@ Derivation derive(const Scheme& scheme) {
         G.fates.push_back(std::move(f));
       }
     }
+    for (int k = 0; k <= P.foreshortening.max_degree(); ++k)
+      if (!kept_at[static_cast<std::size_t>(k)].empty()) kept_series[k] = GiNaC::add(kept_at[static_cast<std::size_t>(k)]);
+    G.value = GiNaC::add(G_terms);
     G.by_source[Source::tension] = G.value;
     const Series Gt = B.dt(kept_series), Gtt = B.dt(Gt);
     auto rate_density = [&](const std::string& name, const std::string& latex, const Series& s) {
       Density d = make_density(name, latex, Equation::axial);
+      GiNaC::exvector all;
       for (int k = 0; k <= s.max_degree(); ++k)
-        for (const ex& t : terms_of(s[k])) {
+        for (const ex& t : s.terms(k)) {
           d.fates.push_back(TermFate{t, order_at(k), Source::tension, field_degree(t), true,
                                      "time derivative of the kept u_F'"});
-          d.value += t;
+          all.push_back(t);
         }
+      d.value = GiNaC::add(all);
       d.by_source[Source::tension] = d.value;
       return d;
     };
@@ -496,10 +589,10 @@ Derivation derive(const Scheme& scheme) {
       const Symbols& S = Symbols::get();
       Series aero(total.max_degree()), inertial(total.max_degree());
       for (int k = 0; k <= total.max_degree(); ++k) {
-        for (const ex& t : terms_of(total[k])) {
-          if (t.has(S("lock"))) aero[k] += t;
-          else inertial[k] += t;
-        }
+        GiNaC::exvector a, i;
+        for (const ex& t : total.terms(k)) (t.has(S("lock")) ? a : i).push_back(t);
+        if (!a.empty()) aero[k] = GiNaC::add(a);
+        if (!i.empty()) inertial[k] = GiNaC::add(i);
       }
       order_density(dens, scheme, D, Source::inertial, inertial);
       order_density(dens, scheme, D, Source::aero, aero);

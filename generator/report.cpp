@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <set>
 
 #include "emit/cpp_emitter.hpp"
@@ -21,17 +22,40 @@ using GiNaC::ex;
 
 namespace {
 
-bool has_kind(const ex& t, SymbolKind k) {
-  for (const auto& s : Symbols::get().all())
-    if (s.kind == k && t.has(s.sym)) return true;
-  return false;
+// What a term contains, found in one walk: accelerations (including uF_tt, theta_tt) and rates (including
+// uF_t, theta_t). Symbols are looked up in GiNaC's canonical order (deterministic).
+struct TermKinds {
+  bool accel = false, rate = false;
+};
+
+TermKinds kinds_of(const ex& t) {
+  static const std::map<ex, int, GiNaC::ex_is_less> kind = [] {
+    const Symbols& S = Symbols::get();
+    std::map<ex, int, GiNaC::ex_is_less> k;
+    for (const auto& s : S.all()) {
+      if (s.kind == SymbolKind::accel) k[s.sym] = 2;
+      if (s.kind == SymbolKind::rate) k[s.sym] = 1;
+    }
+    k[S("uF_tt")] = 2;
+    k[S("theta_tt")] = 2;
+    k[S("uF_t")] = 1;
+    k[S("theta_t")] = 1;
+    return k;
+  }();
+  TermKinds r;
+  for (auto it = t.preorder_begin(); it != t.preorder_end(); ++it) {
+    if (!GiNaC::is_a<GiNaC::symbol>(*it)) continue;
+    const auto f = kind.find(*it);
+    if (f == kind.end()) continue;
+    (f->second == 2 ? r.accel : r.rate) = true;
+  }
+  return r;
 }
 
 // Physical grouping of the kept terms of one source: inertia (accelerations), damping and gyroscopic
 // (rates), stiffness and forcing (the rest).
 std::vector<std::pair<std::string, ex>> groups_of(const ex& e) {
-  const Symbols& S = Symbols::get();
-  ex acc = 0, rate = 0, rest = 0;
+  GiNaC::exvector acc, rate, rest;
   const ex x = trig_normal(e);
   std::vector<ex> terms;
   if (GiNaC::is_a<GiNaC::add>(x)) {
@@ -40,11 +64,14 @@ std::vector<std::pair<std::string, ex>> groups_of(const ex& e) {
     terms.push_back(x);
   }
   for (const ex& t : terms) {
-    if (has_kind(t, SymbolKind::accel) || t.has(S("uF_tt")) || t.has(S("theta_tt"))) acc += t;
-    else if (has_kind(t, SymbolKind::rate) || t.has(S("uF_t")) || t.has(S("theta_t"))) rate += t;
-    else rest += t;
+    const TermKinds k = kinds_of(t);
+    if (k.accel) acc.push_back(t);
+    else if (k.rate) rate.push_back(t);
+    else rest.push_back(t);
   }
-  return {{"accelerations", acc}, {"rates (damping, Coriolis, gyroscopic)", rate}, {"displacements and forcing", rest}};
+  return {{"accelerations", GiNaC::add(acc)},
+          {"rates (damping, Coriolis, gyroscopic)", GiNaC::add(rate)},
+          {"displacements and forcing", GiNaC::add(rest)}};
 }
 
 std::size_t count_terms(const ex& e) {

@@ -26,6 +26,16 @@ std::string exact_text(const ex& e) {
   return os.str();
 }
 
+// GiNaC's printed form of a number, without going through an ostream for the common small rationals
+// (the graph labels every number node with it).
+std::string exact_text(const numeric& x) {
+  static const numeric kLimit(1000000000);
+  if (x.is_integer() && GiNaC::abs(x) < kLimit) return std::to_string(x.to_long());
+  if (x.is_rational() && GiNaC::abs(x.numer()) < kLimit && x.denom() < kLimit)
+    return std::to_string(x.numer().to_long()) + "/" + std::to_string(x.denom().to_long());
+  return exact_text(ex(x));
+}
+
 bool is_identifier(const std::string& s) {
   if (s.empty()) return false;
   auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
@@ -439,6 +449,15 @@ const std::set<std::string> kEvenFunctions = {"cos", "cosh", "abs"};
 
 }  // namespace
 
+std::size_t Graph::KeyHash::operator()(const std::tuple<int, std::string, std::string, std::vector<int>>& k) const {
+  std::size_t h = std::hash<int>()(std::get<0>(k));
+  auto mix = [&h](std::size_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
+  mix(std::hash<std::string>()(std::get<1>(k)));
+  mix(std::hash<std::string>()(std::get<2>(k)));
+  for (int id : std::get<3>(k)) mix(std::hash<int>()(id));
+  return h;
+}
+
 int Graph::add(const GiNaC::ex& e) {
   if (finalized_) fail("internal error: Graph::add after finalize");
   auto it = memo_.find(e);
@@ -725,11 +744,17 @@ bool Graph::less(int a, int b) const {
   const Node& x = (*this)[a];
   const Node& y = (*this)[b];
   if (x.tag != y.tag) return static_cast<int>(x.tag) < static_cast<int>(y.tag);
-  auto ranks = [this](const std::vector<int>& kids) {
-    std::vector<int> r;
-    for (int k : kids) r.push_back((*this)[k].rank);
-    return r;
+  // Lexicographic comparison of the operands' ranks, without building the rank vectors.
+  struct Ranks {
+    const Graph* g;
+    const std::vector<int>* kids;
+    bool operator<(const Ranks& o) const {
+      return std::lexicographical_compare(kids->begin(), kids->end(), o.kids->begin(), o.kids->end(),
+                                          [this](int p, int q) { return (*g)[p].rank < (*g)[q].rank; });
+    }
+    bool operator!=(const Ranks& o) const { return *this < o || o < *this; }
   };
+  auto ranks = [this](const std::vector<int>& kids) { return Ranks{this, &kids}; };
   switch (x.tag) {
     case Tag::Num: {
       int c = x.num.compare(y.num);

@@ -24,6 +24,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -136,11 +137,21 @@ class Graph {
   int negate(int id);
   bool less(int a, int b) const;
 
+  // Look-up tables only: node ids are assigned in insertion order and nothing is ever printed in the
+  // iteration order of these hash maps, so the output stays deterministic.
+  struct KeyHash {
+    std::size_t operator()(const std::tuple<int, std::string, std::string, std::vector<int>>& k) const;
+  };
+  struct PairHash {
+    std::size_t operator()(const std::pair<int, int>& p) const {
+      return std::hash<long long>()((static_cast<long long>(p.first) << 32) ^ static_cast<unsigned>(p.second));
+    }
+  };
   std::vector<Node> nodes_;
-  std::map<GiNaC::ex, int, GiNaC::ex_is_less> memo_;
-  std::map<std::tuple<int, std::string, std::string, std::vector<int>>, int> interned_;
+  std::unordered_map<GiNaC::ex, int, std::hash<GiNaC::ex>, GiNaC::ex_is_equal> memo_;
+  std::unordered_map<std::tuple<int, std::string, std::string, std::vector<int>>, int, KeyHash> interned_;
   std::map<std::string, GiNaC::ex> symbols_;  // name -> symbol, to reject distinct symbols of one name
-  mutable std::map<std::pair<int, int>, int> compare_memo_;
+  mutable std::unordered_map<std::pair<int, int>, int, PairHash> compare_memo_;
   bool finalized_ = false;
 };
 

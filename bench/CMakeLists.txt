@@ -1,0 +1,10 @@
+# Benchmarks (not tests): -DROTOR_BUILD_BENCH=ON. docs/performance.md says how to run them and what they measure.
+if(TARGET rotorgen_core)
+  add_executable(bench_generator bench_generator.cpp)
+  target_link_libraries(bench_generator PRIVATE rotorgen_core benchmark::benchmark)
+  target_compile_options(bench_generator PRIVATE ${ROTOR_WARNINGS})
+  target_compile_definitions(bench_generator PRIVATE ROTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+add_executable(bench_forward bench_forward.cpp)
+target_link_libraries(bench_forward PRIVATE rotor_runtime benchmark::benchmark)
+target_compile_definitions(bench_forward PRIVATE ROTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
