@@ -120,9 +120,7 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   const Blade& b = model_.blade;
   eq_ = gen::find_scheme(model_.analysis.scheme.c_str());
   if (!eq_) model_error(model_, "analysis.scheme", "scheme '" + model_.analysis.scheme + "' is not compiled in");
-  if (model_.flight.advance_ratio != 0.0)
-    model_error(model_, "flight.advance_ratio", "the hover analyses need advance_ratio 0, got " +
-                                                    std::to_string(model_.flight.advance_ratio));
+  mu_ = model_.flight.advance_ratio;
 
   const double ratio = b.inertia_ratio.value_or(0.0);
   k_m2_ratio_ = 1.0 / std::sqrt(1.0 + ratio * ratio);
@@ -209,6 +207,15 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes);
     conservative_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, at_rest, nodes);
     springs_ = Eigen::MatrixXd::Zero(size(), size());
+    // Root torsion spring K_phi = f*GJ: the modes are computed with it, but the generated densities have no root
+    // terms, so its energy K_phi*phi(e)^2/2 is added here on the torsion coordinates.
+    if (roots_.torsion_spring)
+      for (int i = 0; i < count(Field::torsion); ++i)
+        for (int j = 0; j < count(Field::torsion); ++j)
+          springs_(offset(Field::torsion) + i, offset(Field::torsion) + j) =
+              *roots_.torsion_spring * basis_->shape(Field::torsion, i, beam_.root, 0) *
+              basis_->shape(Field::torsion, j, beam_.root, 0);
+    init_hub_quadrature();
     return;
   }
 
@@ -218,6 +225,7 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   assembler_ = std::make_unique<Assembler>(*eq_, *basis_, e, station, nodes);
   conservative_ = std::make_unique<Assembler>(*eq_, *basis_, e, at_rest, nodes);
   springs_ = Eigen::MatrixXd::Zero(size(), size());
+  init_hub_quadrature();
   const QuadratureRule rule = gauss_legendre(nodes, e, 1.0);
   double I_hinge = 0;  // int m (x - e)^2 dx, by m0*R^3
   for (std::size_t k = 0; k < rule.x.size(); ++k) I_hinge += rule.w[k] * beam_.mass(rule.x[k]) * std::pow(rule.x[k] - e, 2);
@@ -250,13 +258,15 @@ void BladeSystem::setup(double x, double psi, gen::StationArgs& a, bool conserva
   const Blade& b = model_.blade;
   a = gen::StationArgs{};
   a.x = x;
-  const double theta = conservative ? 0.0 : collective_ + b.twist * x;
+  const double c = std::cos(psi), s_psi = std::sin(psi);
+  const double theta = conservative ? 0.0 : collective_ + b.twist * x + theta_1c_ * c + theta_1s_ * s_psi;
   a.theta = theta;
   a.theta_x = conservative ? 0.0 : b.twist;
-  a.theta_t = a.theta_tt = 0;
-  a.lambda = conservative ? 0.0 : inflow_;
-  a.cos_psi = std::cos(psi);
-  a.sin_psi = std::sin(psi);
+  a.theta_t = conservative ? 0.0 : -theta_1c_ * s_psi + theta_1s_ * c;
+  a.theta_tt = conservative ? 0.0 : -theta_1c_ * c - theta_1s_ * s_psi;
+  a.lambda = conservative ? 0.0 : inflow_ + x * (lambda_c_ * c + lambda_s_ * s_psi);
+  a.cos_psi = c;
+  a.sin_psi = s_psi;
   a.rev = 1;
   a.m = beam_.mass(x);
   a.e_g = 0;
@@ -278,7 +288,7 @@ void BladeSystem::setup(double x, double psi, gen::StationArgs& a, bool conserva
   a.cd0 = model_.rotor.profile_drag;
   a.chord = b.chord;
   a.x_A = 0;
-  a.mu = model_.flight.advance_ratio;
+  a.mu = conservative ? 0.0 : mu_;
 }
 
 Eigen::VectorXd BladeSystem::residual(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -331,6 +341,112 @@ std::array<double, 3> BladeSystem::tip(const Eigen::VectorXd& q) const {
   for (Field f : {Field::lag, Field::flap, Field::torsion})
     for (int i = 0; i < count(f); ++i) t[static_cast<int>(f)] += basis_->shape(f, i, 1.0, 0) * q[offset(f) + i];
   return t;
+}
+
+void BladeSystem::init_hub_quadrature() {
+  const int K = options_.nodes, n = size();
+  const QuadratureRule rule = gauss_legendre(K, beam_.root, 1.0);
+  hub_x_ = rule.x;
+  hub_w_ = rule.w;
+  hub_B_.assign(K, Eigen::MatrixXd::Zero(8, n));
+  for (int k = 0; k < K; ++k)
+    for (Field f : {Field::lag, Field::flap, Field::torsion}) {
+      const int base = f == Field::lag ? 0 : f == Field::flap ? 3 : 6;
+      const int nd = f == Field::torsion ? 2 : 3;
+      for (int i = 0; i < count(f); ++i)
+        for (int d = 0; d < nd; ++d) hub_B_[k](base + d, offset(f) + i) = basis_->shape(f, i, rule.x[k], d);
+    }
+  // S(k, j) = int_e^{x_k} l_j, T = w_j - S (the assembler's matrices, docs/assembly.md).
+  hub_S_.resize(K, K);
+  hub_T_.resize(K, K);
+  auto lagrange = [&](int j, double x) {
+    double v = 1;
+    for (int m = 0; m < K; ++m)
+      if (m != j) v *= (x - rule.x[m]) / (rule.x[j] - rule.x[m]);
+    return v;
+  };
+  for (int k = 0; k < K; ++k) {
+    const QuadratureRule sub = gauss_legendre(K, beam_.root, rule.x[k]);
+    for (int j = 0; j < K; ++j) {
+      double s = 0;
+      for (int m = 0; m < K; ++m) s += sub.w[m] * lagrange(j, sub.x[m]);
+      hub_S_(k, j) = s;
+      hub_T_(k, j) = rule.w[j] - s;
+    }
+  }
+}
+
+BladeSystem::HubLoads BladeSystem::hub_loads(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                             const Eigen::VectorXd& qdd, bool with_tangents) const {
+  const int K = static_cast<int>(hub_x_.size()), n = size();
+  std::vector<gen::StationArgs> args(K);
+  Eigen::Matrix3Xd g(3, K);
+  for (int k = 0; k < K; ++k) {
+    gen::StationArgs& a = args[k];
+    setup(hub_x_[k], psi, a);
+    const Eigen::Matrix<double, 8, 1> s = hub_B_[k] * q, sd = hub_B_[k] * qd, sdd = hub_B_[k] * qdd;
+    a.v = s[0], a.v_x = s[1], a.v_xx = s[2], a.w = s[3], a.w_x = s[4], a.w_xx = s[5], a.phi = s[6], a.phi_x = s[7];
+    a.v_t = sd[0], a.v_xt = sd[1], a.v_xxt = sd[2], a.w_t = sd[3], a.w_xt = sd[4], a.w_xxt = sd[5],
+    a.phi_t = sd[6], a.phi_xt = sd[7];
+    a.v_tt = sdd[0], a.v_xtt = sdd[1], a.v_xxtt = sdd[2], a.w_tt = sdd[3], a.w_xtt = sdd[4], a.w_xxtt = sdd[5],
+    a.phi_tt = sdd[6], a.phi_xtt = sdd[7];
+    double f[gen::kForeshorteningCount];
+    eq_->foreshortening.value(a, f);
+    g.col(k) << f[0], f[1], f[2];
+  }
+  const Eigen::Matrix3Xd uf = g * hub_S_.transpose();
+  Eigen::VectorXd p_u(K);
+  for (int k = 0; k < K; ++k) {
+    args[k].u_F = uf(0, k), args[k].uF_t = uf(1, k), args[k].uF_tt = uf(2, k), args[k].N = 0;
+    eq_->axial.value(args[k], &p_u[k]);
+  }
+  const Eigen::VectorXd N = hub_T_ * p_u;
+  HubLoads out;
+  out.value.setZero();
+  for (int k = 0; k < K; ++k) {
+    args[k].N = N[k];
+    double h[gen::kHubCount];
+    eq_->hub.value(args[k], h);
+    out.value += hub_w_[k] * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(h);
+  }
+  if (!with_tangents) return out;
+  // Exact tangents: local columns through the basis rows, u_F and its rates through S, N through T (the chain
+  // of Assembler::tangents, applied to the hub block).
+  double buf[64];
+  for (int which = 0; which < 3; ++which) {
+    auto block_of = [&](const gen::DensityBlock& b) {
+      return which == 0 ? b.mass : which == 1 ? b.damping : b.stiffness;
+    };
+    std::vector<Eigen::MatrixXd> dg(K);
+    for (int k = 0; k < K; ++k) {
+      block_of(eq_->foreshortening)(args[k], buf);
+      dg[k] = Eigen::Map<const Eigen::Matrix<double, 3, 8, Eigen::RowMajor>>(buf) * hub_B_[k];
+    }
+    std::vector<Eigen::MatrixXd> duf(K, Eigen::MatrixXd::Zero(3, n));
+    for (int k = 0; k < K; ++k)
+      for (int j = 0; j < K; ++j) duf[k] += hub_S_(k, j) * dg[j];
+    Eigen::MatrixXd dpu(K, n);
+    for (int k = 0; k < K; ++k) {
+      block_of(eq_->axial)(args[k], buf);
+      Eigen::RowVectorXd row = Eigen::Map<const Eigen::Matrix<double, 1, 8>>(buf) * hub_B_[k];
+      eq_->axial.nonlocal(args[k], buf);
+      row += Eigen::Map<const Eigen::Matrix<double, 1, 4>>(buf).head<3>() * duf[k];
+      dpu.row(k) = row;
+    }
+    const Eigen::MatrixXd dN = hub_T_ * dpu;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, n);
+    for (int k = 0; k < K; ++k) {
+      block_of(eq_->hub)(args[k], buf);
+      Eigen::MatrixXd dh = Eigen::Map<const Eigen::Matrix<double, 6, 8, Eigen::RowMajor>>(buf) * hub_B_[k];
+      eq_->hub.nonlocal(args[k], buf);
+      const Eigen::Matrix<double, 6, 4, Eigen::RowMajor> hn = Eigen::Map<const Eigen::Matrix<double, 6, 4, Eigen::RowMajor>>(buf);
+      dh += hn.leftCols<3>() * duf[k];
+      dh += hn.col(3) * dN.row(k);
+      J += hub_w_[k] * dh;
+    }
+    (which == 0 ? out.mass : which == 1 ? out.damping : out.stiffness) = std::move(J);
+  }
+  return out;
 }
 
 std::vector<UncoupledMode> uncoupled_modes(const BladeSystem& blade) {

@@ -100,6 +100,17 @@ class BladeSystem {
   void set_inflow(double lambda) { inflow_ = lambda; }
   double collective() const { return collective_; }
   double inflow() const { return inflow_; }
+  /// Cyclic pitch, rad: theta = theta_0 + theta_tw x + theta_1c cos psi + theta_1s sin psi (with the matching
+  /// theta_t, theta_tt in the station setup). Default 0.
+  void set_cyclic(double theta_1c, double theta_1s) { theta_1c_ = theta_1c, theta_1s_ = theta_1s; }
+  double theta_1c() const { return theta_1c_; }
+  double theta_1s() const { return theta_1s_; }
+  /// Advance ratio mu (by Omega*R); initially flight.advance_ratio of the model.
+  void set_advance_ratio(double mu) { mu_ = mu; }
+  double advance_ratio() const { return mu_; }
+  /// Linear inflow lambda(x, psi) = lambda_0 + x (lambda_c cos psi + lambda_s sin psi), lambda_0 = inflow().
+  /// Default 0.
+  void set_inflow_gradient(double lambda_c, double lambda_s) { lambda_c_ = lambda_c, lambda_s_ = lambda_s; }
 
   /// Everything of StationArgs except fields and nonlocal quantities at station x, azimuth psi.
   void setup(double x, double psi, gen::StationArgs& a) const { setup(x, psi, a, false); }
@@ -128,8 +139,19 @@ class BladeSystem {
   /// Tip lag v(1), flap w(1) (by R) and elastic twist phi(1) (rad) of the state q.
   std::array<double, 3> tip(const Eigen::VectorXd& q) const;
 
+  /// Root loads of one blade on the hub, rotating frame (docs/derivation.md D.7), integrated over the span at
+  /// (psi, q, q', q''): forces Fx (radial), Fy (direction of rotation), Fz (along the shaft) by m0*Omega^2*R^2,
+  /// moments Mx, My, Mz about the hub centre by m0*Omega^2*R^3; with their exact tangents (6 x n) when asked.
+  struct HubLoads {
+    Eigen::Matrix<double, 6, 1> value;
+    Eigen::MatrixXd mass, damping, stiffness;  // d/dq'', d/dq', d/dq
+  };
+  HubLoads hub_loads(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                     bool with_tangents) const;
+
  private:
   void setup(double x, double psi, gen::StationArgs& a, bool conservative) const;
+  void init_hub_quadrature();
 
   Model model_;
   const gen::SchemeEquations* eq_ = nullptr;
@@ -142,6 +164,12 @@ class BladeSystem {
   std::unique_ptr<Assembler> conservative_;  // the same basis with setup(..., conservative = true)
   Eigen::MatrixXd springs_;
   double collective_ = 0, inflow_ = 0;
+  double theta_1c_ = 0, theta_1s_ = 0, mu_ = 0, lambda_c_ = 0, lambda_s_ = 0;
+  // Quadrature of the hub loads: nodes, their basis rows (v, v', v'', w, w', w'', phi, phi'), and the
+  // cumulative integration matrices S (root to x_k) and T (x_k to tip) of the Lagrange interpolant.
+  std::vector<double> hub_x_, hub_w_;
+  std::vector<Eigen::MatrixXd> hub_B_;
+  Eigen::MatrixXd hub_S_, hub_T_;
   double k_m1_ratio_ = 0, k_m2_ratio_ = 0;  // k_m1/k_m, k_m2/k_m
 };
 
