@@ -128,10 +128,12 @@ const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion"};
 const std::vector<std::string> kModesKeys = {"flap", "lag", "torsion"};
 const std::vector<std::string> kSectionKeys = {
     "x", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass_radius_of_gyration"};
-const std::vector<std::string> kFlightKeys = {"collective", "thrust_coefficient", "advance_ratio",  "shaft_angle",
-                                              "trim",       "weight_coefficient", "flat_plate_area"};
-const std::vector<std::string> kAeroKeys = {"reversed_flow", "inflow"};
-const std::vector<std::string> kAnalysisKeys = {"scheme"};
+const std::vector<std::string> kFlightKeys = {"collective",      "thrust_coefficient", "advance_ratio",
+                                              "shaft_angle",     "trim",               "weight_coefficient",
+                                              "flat_plate_area", "theta_1c",           "theta_1s",
+                                              "moment_target"};
+const std::vector<std::string> kAeroKeys = {"reversed_flow", "inflow", "inflow_ratio"};
+const std::vector<std::string> kAnalysisKeys = {"scheme", "harmonics"};
 
 std::vector<std::string> prefixed(const std::string& parent, const std::vector<std::string>& names) {
   std::vector<std::string> out;
@@ -844,8 +846,15 @@ void read_flight(const Reader& in, const Mapping& s, Flight& f) {
             "conflicts with '" + first.key + "' (give the collective or the thrust, not both)");
   }
   if (const Entry* t = s.find("trim")) {
-    const std::string v = choice(in, *t, {"none", "propulsive", "wind_tunnel"});
+    const std::string v = choice(in, *t, {"none", "fixed", "propulsive", "wind_tunnel"});
     f.trim = v == "propulsive" ? Trim::propulsive : (v == "wind_tunnel" ? Trim::wind_tunnel : Trim::none);
+  }
+  if (const Entry* a = s.find("theta_1c")) f.theta_1c = angle(in, *a, kHalfPi);
+  if (const Entry* a = s.find("theta_1s")) f.theta_1s = angle(in, *a, kHalfPi);
+  if (const Entry* t = s.find("moment_target")) {
+    f.moment_target = choice(in, *t, {"zero_hub_moments", "zero_flapping"}) == "zero_flapping"
+                          ? MomentTarget::zero_flapping
+                          : MomentTarget::zero_hub_moments;
   }
   if (collective) f.collective = angle(in, *collective, kHalfPi);
   if (thrust) f.thrust_coefficient = number_in(in, *thrust, kAnyNumber);
@@ -883,7 +892,16 @@ void read_aero(const Reader& in, const Mapping& s, Aero& a) {
   s.check_keys(kAeroKeys);
   if (const Entry* e = s.find("reversed_flow")) a.reversed_flow = boolean(in, *e);
   if (const Entry* e = s.find("inflow")) {
-    a.inflow = choice(in, *e, {"uniform", "dynamic"}) == "dynamic" ? Inflow::dynamic : Inflow::uniform;
+    const std::string v = choice(in, *e, {"uniform", "dynamic", "prescribed"});
+    a.inflow = v == "dynamic" ? Inflow::dynamic : v == "prescribed" ? Inflow::prescribed : Inflow::uniform;
+  }
+  const Entry* ratio = s.find("inflow_ratio");
+  if (a.inflow == Inflow::prescribed) {
+    a.inflow_ratio = number_in(in, s.require("inflow_ratio", "the inflow ratio lambda, since aero.inflow is prescribed"),
+                               kAnyNumber);
+  } else if (ratio != nullptr) {
+    in.fail(ratio->key_line, ratio->key,
+            std::string("only with aero.inflow: prescribed (aero.inflow is ") + to_string(a.inflow) + ")");
   }
 }
 
@@ -901,6 +919,7 @@ void read_analysis(const Reader& in, const Mapping& s, Analysis& a) {
     }
     a.scheme = name;
   }
+  if (const Entry* e = s.find("harmonics")) a.harmonics = integer(in, *e, 0, 64);
 }
 
 Model validate(const Reader& in, const YAML::Node& root_node, const std::string& source) {
@@ -1025,6 +1044,15 @@ const char* to_string(Inflow i) {
   switch (i) {
     case Inflow::uniform: return "uniform";
     case Inflow::dynamic: return "dynamic";
+    case Inflow::prescribed: return "prescribed";
+  }
+  return "?";
+}
+
+const char* to_string(MomentTarget t) {
+  switch (t) {
+    case MomentTarget::zero_hub_moments: return "zero_hub_moments";
+    case MomentTarget::zero_flapping: return "zero_flapping";
   }
   return "?";
 }

@@ -326,13 +326,13 @@ TEST(model, validation_messages) {
        "m.yaml:21: key 'flight.collective': missing required key; expected flight.collective or "
        "flight.thrust_coefficient"},
       {replaced(kBase, "  collective: 0.1\n", "  trim: windtunnel\n"),
-       "m.yaml:22: key 'flight.trim': expected one of none, propulsive, wind_tunnel, got 'windtunnel' (did you mean "
+       "m.yaml:22: key 'flight.trim': expected one of none, fixed, propulsive, wind_tunnel, got 'windtunnel' (did you mean "
        "'wind_tunnel'?)"},
       {replaced(kBase, "  collective: 0.1\n", "  trim: wind_tunnel\n  thrust_coefficient: 0.005\n"),
        "m.yaml:21: key 'flight.shaft_angle': missing required key; expected the shaft angle, rad, since "
        "flight.trim is wind_tunnel"},
       {kBase + "aero:\n  inflow: pitt_peters\n",
-       "m.yaml:25: key 'aero.inflow': expected uniform or dynamic, got 'pitt_peters'"},
+       "m.yaml:25: key 'aero.inflow': expected one of uniform, dynamic, prescribed, got 'pitt_peters'"},
       {kBase + "analysis:\n  scheme: quartic\n",
        "m.yaml:25: key 'analysis.scheme': unknown ordering scheme 'quartic' (compiled in: cubic, hodges_dowell, "
        "linear, reddy_warmbrodt)"},

@@ -36,7 +36,7 @@ using PeriodicCoefficients =
 /// Integration controls.
 struct FloquetOptions {
   /// Gauss-Legendre steps per rev of the reported monodromy (the refinement check also runs steps/2).
-  int steps = 128;
+  int steps = 256;
   /// Run the half-step-count integration and report the change of the exponents (refinement_change).
   bool check_refinement = true;
 };

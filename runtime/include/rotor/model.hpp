@@ -151,9 +151,15 @@ struct Blade {
 
 /// Trim condition (`flight.trim`).
 enum class Trim {
-  none,         ///< fixed controls
+  none,         ///< fixed controls (`none` or `fixed` in the file)
   propulsive,   ///< free flight: thrust = weight, propulsive force balances the drag of flat_plate_area
-  wind_tunnel,  ///< prescribed thrust, shaft angle given, zero 1/rev flapping
+  wind_tunnel,  ///< prescribed thrust and shaft angle, cyclic for the moment target
+};
+
+/// What the cyclic pitch is trimmed to (`flight.moment_target`).
+enum class MomentTarget {
+  zero_hub_moments,  ///< zero steady hub pitch and roll moments
+  zero_flapping,     ///< zero 1/rev tip flap deflection (tip-path plane = hub plane)
 };
 
 /// Operating condition (`flight.*`).
@@ -173,12 +179,18 @@ struct Flight {
   std::optional<double> weight_coefficient;
   /// Equivalent flat-plate drag area f/(pi*R^2) (>= 0).
   std::optional<double> flat_plate_area;
+  /// Lateral and longitudinal cyclic pitch theta_1c, theta_1s, rad: the section pitch is theta_0 + theta_tw x +
+  /// theta_1c cos psi + theta_1s sin psi. Absent: 0 (fixed controls) or the starting value of the trim.
+  std::optional<double> theta_1c, theta_1s;
+  /// Target of the cyclic trim; default zero_hub_moments (documented).
+  MomentTarget moment_target = MomentTarget::zero_hub_moments;
 };
 
 /// Inflow model (`aero.inflow`).
 enum class Inflow {
-  uniform,  ///< momentum-theory uniform inflow
-  dynamic,  ///< Pitt-Peters dynamic inflow
+  uniform,     ///< momentum-theory uniform inflow
+  dynamic,     ///< Pitt-Peters dynamic inflow
+  prescribed,  ///< uniform inflow ratio held at aero.inflow_ratio
 };
 
 /// Aerodynamic modelling choices (`aero.*`).
@@ -187,12 +199,16 @@ struct Aero {
   bool reversed_flow = false;
   /// Inflow model; default uniform (documented).
   Inflow inflow = Inflow::uniform;
+  /// Uniform inflow ratio lambda (by Omega*R, positive down through the disk), for inflow: prescribed only.
+  std::optional<double> inflow_ratio;
 };
 
 /// Analysis choices (`analysis.*`).
 struct Analysis {
   /// Name of a compiled ordering scheme (models/orderings/NAME.yaml); default hodges_dowell (documented).
   std::string scheme = "hodges_dowell";
+  /// Harmonics H of the periodic response (harmonic balance, forward flight); default 4 (documented).
+  int harmonics = 4;
 };
 
 /// A validated, nondimensional blade/rotor/flight description.
@@ -237,5 +253,6 @@ const char* to_string(Structure s);
 const char* to_string(StiffnessSource s);
 const char* to_string(Trim t);
 const char* to_string(Inflow i);
+const char* to_string(MomentTarget t);
 
 }  // namespace rotor

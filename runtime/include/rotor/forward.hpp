@@ -1,0 +1,75 @@
+// Forward flight: the periodic response by harmonic balance, solved in one Newton system with the trim (controls,
+// shaft angle, uniform momentum inflow), and the Floquet analysis of the equations linearised about it
+// (docs/forward_flight.md).
+//
+// Units: angles in rad, inflow and advance ratio by Omega*R, force coefficients C = F/(rho*pi*R^2*(Omega*R)^2)
+// (all blades), moment coefficients by rho*pi*R^3*(Omega*R)^2, time psi = Omega*t, exponents per rev.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <string>
+#include <vector>
+
+#include "rotor/blade.hpp"
+#include "rotor/floquet.hpp"
+#include "rotor/hover.hpp"
+
+namespace rotor {
+
+/// Controls and inflow of a forward-flight state.
+struct TrimState {
+  /// Collective, lateral and longitudinal cyclic pitch, rad.
+  double theta_0 = 0, theta_1c = 0, theta_1s = 0;
+  /// Shaft angle alpha_s, rad, positive for a forward tilt.
+  double shaft_angle = 0;
+  /// Uniform inflow lambda, by Omega*R, positive down through the disk.
+  double inflow = 0;
+};
+
+/// Iteration and discretisation controls of the forward-flight solution.
+struct ForwardOptions {
+  /// Newton convergence: ||F||_2 <= tolerance over the harmonic residuals (generalised forces) and the trim
+  /// equations (per-blade force and moment means, inflow).
+  double tolerance = 1e-10;
+  int max_newton = 40;
+  /// Time samples per rev of the alternating frequency-time evaluation; 0 = 4H + 6.
+  int samples = 0;
+  /// Relative step of the central differences of the control and inflow columns.
+  double control_step = 1e-6;
+  /// Floquet integration (steps per rev) and the number of samples of M, C, K about the orbit (trigonometric
+  /// interpolation between them).
+  FloquetOptions floquet;
+  int floquet_samples = 64;
+};
+
+/// The periodic response with its trim.
+struct ForwardSolution {
+  SolveStatus status = SolveStatus::max_iterations;
+  std::string message;
+  /// Harmonics H; coefficients n x (2H + 1): columns constant, cos psi, sin psi, cos 2psi, sin 2psi, ...
+  int harmonics = 0;
+  Eigen::MatrixXd coefficients;
+  TrimState trim;
+  /// Steady rotor loads: thrust C_T (along the shaft), H-force C_H (aft, in the hub plane), side force C_Y,
+  /// hub roll and pitch moments C_Mx, C_My (hub frame, about the hub centre).
+  double thrust_coefficient = 0, h_force = 0, side_force = 0, roll_moment = 0, pitch_moment = 0;
+  /// Newton iterations, final ||F||_2 and its history.
+  int iterations = 0;
+  double residual = 0;
+  std::vector<double> history;
+
+  /// q, q', q'' of the truncated Fourier series at psi.
+  Eigen::VectorXd q(double psi, int derivative = 0) const;
+};
+
+/// Solves the periodic response and the trim of the model's flight.trim (propulsive, wind_tunnel or fixed
+/// controls) with aero.inflow uniform (momentum) or prescribed. Leaves the blade's inputs at the solution.
+ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options = {});
+
+/// Floquet analysis of the blade equations linearised about the periodic solution (the blade's inputs must be
+/// those of `solution`, as solve_forward leaves them; inflow held fixed).
+FloquetResult forward_floquet(const BladeSystem& blade, const ForwardSolution& solution,
+                              const ForwardOptions& options = {});
+
+}  // namespace rotor

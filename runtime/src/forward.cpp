@@ -1,0 +1,399 @@
+// Harmonic balance + trim in one Newton system, and Floquet about the periodic orbit. See rotor/forward.hpp and
+// docs/forward_flight.md.
+#include "rotor/forward.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace rotor {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Trim variables, in this order, in the Newton unknowns (those that are free) and in Controls::v.
+enum Var { kTheta0 = 0, kTheta1c, kTheta1s, kAlpha, kLambda, kVars };
+
+struct Controls {
+  double v[kVars] = {0, 0, 0, 0, 0};
+};
+
+void apply(BladeSystem& blade, const Controls& c) {
+  blade.set_collective(c.v[kTheta0]);
+  blade.set_cyclic(c.v[kTheta1c], c.v[kTheta1s]);
+  blade.set_inflow(c.v[kLambda]);
+}
+
+// Fourier basis phi_c(psi) and its psi-derivatives: c = 0 constant, 2h-1 cos h psi, 2h sin h psi.
+void basis(int H, double psi, Eigen::VectorXd& f, Eigen::VectorXd& fd, Eigen::VectorXd& fdd) {
+  const int nb = 2 * H + 1;
+  f.resize(nb), fd.resize(nb), fdd.resize(nb);
+  f[0] = 1, fd[0] = 0, fdd[0] = 0;
+  for (int h = 1; h <= H; ++h) {
+    const double c = std::cos(h * psi), s = std::sin(h * psi);
+    f[2 * h - 1] = c, fd[2 * h - 1] = -h * s, fdd[2 * h - 1] = -h * h * c;
+    f[2 * h] = s, fd[2 * h] = h * c, fdd[2 * h] = -h * h * s;
+  }
+}
+
+// Everything the Newton system needs at one iterate.
+struct Problem {
+  BladeSystem& blade;
+  const ForwardOptions& opt;
+  int n, H, nb, Ns, Na;
+  std::vector<double> psi;
+  std::vector<Eigen::VectorXd> f, fd, fdd;
+  std::vector<int> free;  // trim variables among the unknowns
+  // trim equations: which ones
+  bool propulsive = false, wind = false, thrust_eq = false, moments = false, flapping = false, inflow_eq = false;
+  double ct_target = 0, cw = 0, drag_area = 0, mu = 0, kappa = 1;
+  Eigen::RowVectorXd tip_flap;  // tip flap deflection per coordinate
+
+  Problem(BladeSystem& b, const ForwardOptions& o) : blade(b), opt(o) {}
+
+  // Per-sample state from the coefficient matrix A (n x nb).
+  void state(const Eigen::MatrixXd& A, int k, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const {
+    q = A * f[k], qd = A * fd[k], qdd = A * fdd[k];
+  }
+
+  // Projected residual (Fourier coefficients of Q, n*nb) and the steady hub loads (hub frame, per blade:
+  // F_X aft, F_Y, F_Z, M_X, M_Y, M_Z) at controls c; with the exact Jacobians in the coefficients when asked.
+  void evaluate(const Eigen::MatrixXd& A, const Controls& c, Eigen::VectorXd& R, Eigen::Matrix<double, 6, 1>& hub,
+                Eigen::MatrixXd* J, Eigen::MatrixXd* Jhub) {
+    apply(blade, c);
+    R.setZero(Na);
+    hub.setZero();
+    if (J) J->setZero(Na, Na);
+    if (Jhub) Jhub->setZero(6, Na);
+    Eigen::VectorXd q, qd, qdd;
+    for (int k = 0; k < Ns; ++k) {
+      state(A, k, q, qd, qdd);
+      const Eigen::VectorXd Q = blade.residual(psi[k], q, qd, qdd);
+      const BladeSystem::HubLoads h = blade.hub_loads(psi[k], q, qd, qdd, Jhub != nullptr);
+      const double cp = std::cos(psi[k]), sp = std::sin(psi[k]);
+      // rotating (E1 radial, E2 direction of rotation) -> hub frame (X aft at psi = 0), per Ns samples
+      Eigen::Matrix<double, 6, 6> Rot = Eigen::Matrix<double, 6, 6>::Zero();
+      Rot(0, 0) = cp, Rot(0, 1) = -sp, Rot(1, 0) = sp, Rot(1, 1) = cp, Rot(2, 2) = 1;
+      Rot(3, 3) = cp, Rot(3, 4) = -sp, Rot(4, 3) = sp, Rot(4, 4) = cp, Rot(5, 5) = 1;
+      hub += Rot * h.value / Ns;
+      for (int cidx = 0; cidx < nb; ++cidx) R.segment(cidx * n, n) += (cidx == 0 ? 1.0 : 2.0) / Ns * f[k][cidx] * Q;
+      if (J) {
+        const Tangents t = blade.tangents(psi[k], q, qd, qdd);
+        for (int cc = 0; cc < nb; ++cc) {
+          const Eigen::MatrixXd D = t.stiffness * f[k][cc] + t.damping * fd[k][cc] + t.mass * fdd[k][cc];
+          for (int r = 0; r < nb; ++r)
+            J->block(r * n, cc * n, n, n) += ((r == 0 ? 1.0 : 2.0) / Ns * f[k][r]) * D;
+        }
+      }
+      if (Jhub) {
+        const Eigen::Matrix<double, 6, 6> RN = Rot / Ns;
+        for (int cc = 0; cc < nb; ++cc)
+          Jhub->middleCols(cc * n, n) += RN * (h.stiffness * f[k][cc] + h.damping * fd[k][cc] + h.mass * fdd[k][cc]);
+      }
+    }
+  }
+
+  // Trim equations from the steady hub loads and the controls; `dE_dhub` (m x 6) and `dE_dc` (m x kVars) are
+  // their explicit partial derivatives.
+  Eigen::VectorXd trim_equations(const Eigen::MatrixXd& A, const Eigen::Matrix<double, 6, 1>& hub, const Controls& c,
+                                 Eigen::MatrixXd& dE_dhub, Eigen::MatrixXd& dE_dc, Eigen::MatrixXd& dE_dA) const {
+    const int m = static_cast<int>(free.size());
+    Eigen::VectorXd E = Eigen::VectorXd::Zero(m);
+    dE_dhub.setZero(m, 6);
+    dE_dc.setZero(m, kVars);
+    dE_dA.setZero(m, Na);
+    const double al = c.v[kAlpha], lam = c.v[kLambda];
+    const double T = hub[2], Hf = hub[0];  // per-blade means; coefficient = kappa * mean
+    int r = 0;
+    if (propulsive) {
+      // vertical: C_T cos a + C_H sin a = C_W; horizontal: C_T sin a - C_H cos a = C_D, C_D = (1/2)(mu/cos a)^2 f.
+      const double ca = std::cos(al), sa = std::sin(al);
+      E[r] = T * ca + Hf * sa - cw / kappa;
+      dE_dhub(r, 2) = ca, dE_dhub(r, 0) = sa, dE_dc(r, kAlpha) = -T * sa + Hf * ca;
+      ++r;
+      const double cd = 0.5 * mu * mu / (ca * ca) * drag_area;
+      E[r] = T * sa - Hf * ca - cd / kappa;
+      dE_dhub(r, 2) = sa, dE_dhub(r, 0) = -ca;
+      dE_dc(r, kAlpha) = T * ca + Hf * sa - (mu * mu * drag_area * sa / (ca * ca * ca)) / kappa;
+      ++r;
+    }
+    if (thrust_eq) {
+      E[r] = T - ct_target / kappa;
+      dE_dhub(r, 2) = 1;
+      ++r;
+    }
+    if (moments) {
+      E[r] = hub[3], dE_dhub(r, 3) = 1, ++r;
+      E[r] = hub[4], dE_dhub(r, 4) = 1, ++r;
+    }
+    if (flapping) {
+      // 1/rev tip flap: cos and sin coefficients
+      E[r] = tip_flap.dot(A.col(1));
+      dE_dA.block(r, 1 * n, 1, n) = tip_flap;
+      ++r;
+      E[r] = tip_flap.dot(A.col(2));
+      dE_dA.block(r, 2 * n, 1, n) = tip_flap;
+      ++r;
+    }
+    if (inflow_eq) {
+      // lambda = mu tan a + C_T / (2 sqrt(mu^2 + lambda^2))
+      const double V = std::sqrt(mu * mu + lam * lam);
+      const double ct = kappa * T;
+      E[r] = lam - mu * std::tan(al) - ct / (2 * V);
+      dE_dhub(r, 2) = -kappa / (2 * V);
+      dE_dc(r, kLambda) = 1 + ct * lam / (2 * V * V * V);
+      dE_dc(r, kAlpha) = -mu / (std::cos(al) * std::cos(al));
+      ++r;
+    }
+    return E;
+  }
+};
+
+Controls initial_controls(const Model& m, double sigma_a, double ct) {
+  Controls c;
+  const Flight& fl = m.flight;
+  const double mu = fl.advance_ratio, tw = m.blade.twist, gamma = m.rotor.lock_number;
+  const double nu = m.blade.flap_frequency.value_or(1.0);
+  double alpha = fl.shaft_angle.value_or(0.0);
+  if (fl.trim == Trim::propulsive && !fl.shaft_angle) {
+    const double cd = 0.5 * mu * mu * fl.flat_plate_area.value_or(0.0);
+    alpha = std::atan2(cd, std::max(ct, 1e-6));
+  }
+  double lam = m.aero.inflow == Inflow::prescribed ? m.aero.inflow_ratio.value_or(0.0) : std::sqrt(std::abs(ct) / 2);
+  if (m.aero.inflow != Inflow::prescribed)
+    for (int it = 0; it < 50; ++it) lam = mu * std::tan(alpha) + ct / (2 * std::sqrt(mu * mu + lam * lam + 1e-12));
+  // cases.md §6 with zero flapping: C_T/(sigma a) = (1/2)[th0 (1/3 + mu^2/2) + tw (1 + mu^2)/4 + mu th1s/2 - lam/2],
+  // th1s = -[(8/3) mu th0 + 2 mu tw - 2 mu lam]/(1 + 3 mu^2/2).
+  const double d = 1 + 1.5 * mu * mu;
+  const double a0 = (1.0 / 3 + mu * mu / 2) - mu / 2 * (8.0 / 3 * mu) / d;
+  const double rest = tw * (1 + mu * mu) / 4 - lam / 2 - mu / 2 * (2 * mu * tw - 2 * mu * lam) / d;
+  double th0 = (2 * ct / sigma_a - rest) / a0;
+  double th1s = -(8.0 / 3 * mu * th0 + 2 * mu * tw - 2 * mu * lam) / d;
+  const double beta0 = gamma / (8 * nu * nu) * (th0 * (1 + mu * mu) + tw * (0.8 + 2 * mu * mu / 3) + 4.0 / 3 * mu * th1s -
+                                                4.0 / 3 * lam);
+  double th1c = 4.0 / 3 * mu * beta0 / (1 + mu * mu / 2);
+  if (fl.trim == Trim::none) {
+    if (fl.collective) th0 = *fl.collective;
+    th1c = fl.theta_1c.value_or(0.0);
+    th1s = fl.theta_1s.value_or(0.0);
+  } else {
+    if (fl.collective) th0 = *fl.collective;
+    if (fl.theta_1c) th1c = *fl.theta_1c;
+    if (fl.theta_1s) th1s = *fl.theta_1s;
+  }
+  c.v[kTheta0] = std::clamp(th0, -1.0, 1.0);
+  c.v[kTheta1c] = std::clamp(th1c, -0.5, 0.5);
+  c.v[kTheta1s] = std::clamp(th1s, -0.5, 0.5);
+  c.v[kAlpha] = alpha;
+  c.v[kLambda] = lam;
+  return c;
+}
+
+}  // namespace
+
+Eigen::VectorXd ForwardSolution::q(double psi, int derivative) const {
+  Eigen::VectorXd f, fd, fdd;
+  basis(harmonics, psi, f, fd, fdd);
+  return coefficients * (derivative == 0 ? f : derivative == 1 ? fd : fdd);
+}
+
+ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options) {
+  const Model& m = blade.model();
+  const Flight& fl = m.flight;
+  ForwardSolution out;
+  Problem P(blade, options);
+  P.n = blade.size();
+  P.H = m.analysis.harmonics;
+  P.nb = 2 * P.H + 1;
+  P.Ns = options.samples > 0 ? std::max(options.samples, P.nb) : 4 * P.H + 6;
+  P.Na = P.n * P.nb;
+  P.mu = fl.advance_ratio;
+  blade.set_advance_ratio(P.mu);
+  const double sigma_a = m.rotor.solidity * m.rotor.lift_slope;
+  P.kappa = m.rotor.lock_number > 0 ? 3.0 * sigma_a / m.rotor.lock_number : 1.0;
+  for (int k = 0; k < P.Ns; ++k) {
+    P.psi.push_back(kTwoPi * k / P.Ns);
+    Eigen::VectorXd f, fd, fdd;
+    basis(P.H, P.psi.back(), f, fd, fdd);
+    P.f.push_back(f), P.fd.push_back(fd), P.fdd.push_back(fdd);
+  }
+  P.tip_flap = Eigen::RowVectorXd::Zero(P.n);
+  for (int j = 0; j < P.n; ++j) P.tip_flap[j] = blade.tip(Eigen::VectorXd::Unit(P.n, j))[1];
+
+  const bool uniform = m.aero.inflow != Inflow::prescribed;
+  if (m.aero.inflow == Inflow::dynamic) {
+    out.status = SolveStatus::max_iterations;
+    out.message = "aero.inflow: dynamic is not implemented in the forward-flight solver";
+    return out;
+  }
+  double ct_estimate = 0;
+  switch (fl.trim) {
+    case Trim::propulsive:
+      P.propulsive = true;
+      P.cw = fl.weight_coefficient.value_or(0.0) * m.rotor.solidity;
+      P.drag_area = fl.flat_plate_area.value_or(0.0);
+      P.free = {kTheta0, kTheta1c, kTheta1s, kAlpha};
+      ct_estimate = P.cw;
+      break;
+    case Trim::wind_tunnel:
+      P.thrust_eq = true;
+      P.ct_target = fl.thrust_coefficient.value_or(0.0);
+      P.free = {kTheta0, kTheta1c, kTheta1s};
+      ct_estimate = P.ct_target;
+      break;
+    case Trim::none:
+      if (fl.thrust_coefficient) {
+        P.thrust_eq = true;
+        P.ct_target = *fl.thrust_coefficient;
+        P.free = {kTheta0};
+        ct_estimate = P.ct_target;
+      } else {
+        ct_estimate = 0;
+      }
+      break;
+  }
+  if (fl.trim != Trim::none) {
+    (fl.moment_target == MomentTarget::zero_flapping ? P.flapping : P.moments) = true;
+  }
+  if (uniform) {
+    P.inflow_eq = true;
+    P.free.push_back(kLambda);
+  }
+  Controls c = initial_controls(m, sigma_a, ct_estimate);
+  if (fl.trim == Trim::none && !fl.thrust_coefficient && uniform) {
+    // fixed controls: inflow estimate from the blade-element thrust at these controls
+    const double th = c.v[kTheta0], mu = P.mu;
+    double lam = 0.05;
+    for (int it = 0; it < 100; ++it) {
+      const double ct = sigma_a / 2 * (th * (1.0 / 3 + mu * mu / 2) + m.blade.twist * (1 + mu * mu) / 4 +
+                                       mu * c.v[kTheta1s] / 2 - lam / 2);
+      lam = 0.5 * lam + 0.5 * (mu * std::tan(c.v[kAlpha]) + ct / (2 * std::sqrt(mu * mu + lam * lam + 1e-12)));
+    }
+    c.v[kLambda] = lam;
+  }
+  const int nt = static_cast<int>(P.free.size());
+  const int N = P.Na + nt;
+
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(P.n, P.nb);
+  auto unpack = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& Am, Controls& cm) {
+    for (int cc = 0; cc < P.nb; ++cc) Am.col(cc) = z.segment(cc * P.n, P.n);
+    for (int i = 0; i < nt; ++i) cm.v[P.free[i]] = z[P.Na + i];
+  };
+  auto pack = [&](const Eigen::MatrixXd& Am, const Controls& cm) {
+    Eigen::VectorXd z(N);
+    for (int cc = 0; cc < P.nb; ++cc) z.segment(cc * P.n, P.n) = Am.col(cc);
+    for (int i = 0; i < nt; ++i) z[P.Na + i] = cm.v[P.free[i]];
+    return z;
+  };
+  // F(z), and optionally its Jacobian.
+  auto system = [&](const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* Jac) {
+    Eigen::MatrixXd Am(P.n, P.nb);
+    Controls cm = c;
+    unpack(z, Am, cm);
+    Eigen::VectorXd R;
+    Eigen::Matrix<double, 6, 1> hub;
+    Eigen::MatrixXd J, Jh;
+    P.evaluate(Am, cm, R, hub, Jac ? &J : nullptr, Jac ? &Jh : nullptr);
+    Eigen::MatrixXd dEh, dEc, dEA;
+    const Eigen::VectorXd E = P.trim_equations(Am, hub, cm, dEh, dEc, dEA);
+    F.resize(N);
+    F << R, E;
+    if (!Jac) return;
+    Jac->setZero(N, N);
+    Jac->topLeftCorner(P.Na, P.Na) = J;
+    Jac->bottomLeftCorner(nt, P.Na) = dEh * Jh + dEA;
+    // Control and inflow columns: central differences of (R, hub) in the blade inputs (theta_0, theta_1c,
+    // theta_1s, lambda enter the station setup); the shaft angle enters the trim equations only.
+    for (int i = 0; i < nt; ++i) {
+      const int var = P.free[i];
+      Eigen::VectorXd dR = Eigen::VectorXd::Zero(P.Na);
+      Eigen::Matrix<double, 6, 1> dhub = Eigen::Matrix<double, 6, 1>::Zero();
+      if (var != kAlpha) {
+        const double h = options.control_step * std::max(1.0, std::abs(cm.v[var])) ;
+        Controls cp = cm, cn = cm;
+        cp.v[var] += h, cn.v[var] -= h;
+        Eigen::VectorXd Rp, Rn;
+        Eigen::Matrix<double, 6, 1> hp, hn;
+        P.evaluate(Am, cp, Rp, hp, nullptr, nullptr);
+        P.evaluate(Am, cn, Rn, hn, nullptr, nullptr);
+        dR = (Rp - Rn) / (2 * h);
+        dhub = (hp - hn) / (2 * h);
+      }
+      Jac->block(0, P.Na + i, P.Na, 1) = dR;
+      Jac->block(P.Na, P.Na + i, nt, 1) = dEh * dhub + dEc.col(var);
+    }
+    apply(blade, cm);
+  };
+
+  Eigen::VectorXd z = pack(A, c), F;
+  system(z, F, nullptr);
+  double norm = F.norm();
+  SolveStatus status = std::isfinite(norm) ? SolveStatus::max_iterations : SolveStatus::non_finite;
+  for (int it = 0; it < options.max_newton && status != SolveStatus::non_finite; ++it) {
+    if (norm <= options.tolerance) {
+      status = SolveStatus::converged;
+      break;
+    }
+    Eigen::MatrixXd Jac;
+    system(z, F, &Jac);
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jac);
+    const Eigen::VectorXd dz = -lu.solve(F);
+    if (!dz.allFinite()) {
+      status = std::abs(lu.determinant()) == 0.0 ? SolveStatus::singular_jacobian : SolveStatus::non_finite;
+      break;
+    }
+    double step = 1.0, nn = 0;
+    Eigen::VectorXd zn, Fn;
+    for (int ls = 0; ls <= 12; ++ls, step *= 0.5) {
+      zn = z + step * dz;
+      system(zn, Fn, nullptr);
+      nn = Fn.norm();
+      if (std::isfinite(nn) && nn < norm) break;
+    }
+    if (!std::isfinite(nn)) {
+      status = SolveStatus::non_finite;
+      break;
+    }
+    z = zn, F = Fn, norm = nn;
+    ++out.iterations;
+    out.history.push_back(norm);
+  }
+  if (status == SolveStatus::max_iterations && norm <= options.tolerance) status = SolveStatus::converged;
+
+  unpack(z, A, c);
+  Eigen::VectorXd R;
+  Eigen::Matrix<double, 6, 1> hub;
+  P.evaluate(A, c, R, hub, nullptr, nullptr);
+  out.status = status;
+  out.harmonics = P.H;
+  out.coefficients = A;
+  out.trim = {c.v[kTheta0], c.v[kTheta1c], c.v[kTheta1s], c.v[kAlpha], c.v[kLambda]};
+  out.thrust_coefficient = P.kappa * hub[2];
+  out.h_force = P.kappa * hub[0];
+  out.side_force = P.kappa * hub[1];
+  out.roll_moment = P.kappa * hub[3];
+  out.pitch_moment = P.kappa * hub[4];
+  out.residual = norm;
+  if (status != SolveStatus::converged)
+    out.message = std::string("harmonic balance and trim: ") + to_string(status) + " after " +
+                  std::to_string(out.iterations) + " Newton iterations";
+  return out;
+}
+
+FloquetResult forward_floquet(const BladeSystem& blade, const ForwardSolution& sol, const ForwardOptions& options) {
+  const int P = std::max(options.floquet_samples, 4 * sol.harmonics + 6);
+  std::vector<Eigen::MatrixXd> Ms, Cs, Ks;
+  for (int j = 0; j < P; ++j) {
+    const double psi = kTwoPi * j / P;
+    const Tangents t = blade.tangents(psi, sol.q(psi, 0), sol.q(psi, 1), sol.q(psi, 2));
+    Ms.push_back(t.mass), Cs.push_back(t.damping), Ks.push_back(t.stiffness);
+  }
+  const PeriodicMatrix Mi(Ms), Ci(Cs), Ki(Ks);
+  const PeriodicCoefficients sys = [&](double psi, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K) {
+    M = Mi(psi), C = Ci(psi), K = Ki(psi);
+  };
+  return floquet(sys, layout_of(blade), options.floquet);
+}
+
+}  // namespace rotor

@@ -1,0 +1,217 @@
+// Forward flight (rotor/forward.hpp, docs/forward_flight.md): harmonic balance + trim against the closed-form
+// uniform-inflow trim of reference/cases.md §6, the periodic-orbit property by time integration, a trim that
+// cannot converge, Floquet about the trimmed orbit, and the forward-flight model keys.
+#include <gtest/gtest.h>
+
+#include <boost/numeric/odeint.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "rotor/blade.hpp"
+#include "rotor/forward.hpp"
+#include "rotor/model.hpp"
+
+namespace {
+
+using rotor::BladeSystem;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+std::string source_path(const std::string& rel) { return std::string(ROTOR_SOURCE_DIR) + "/" + rel; }
+
+// Rigid centrally hinged flap-only blade, no drag, chord -> 0: the blade of cases.md §5-6.
+std::string rigid_flap(double gamma, double mu, const std::string& flight, const std::string& scheme,
+                       int harmonics) {
+  return "rotor: {blades: 3, lock_number: " + std::to_string(gamma) +
+         ", solidity: 0.1, lift_slope: 5.7, profile_drag: 0.0, precone: 0.0}\n"
+         "blade: {structure: rigid, hinge_offset: 0.0, flap_frequency: 1.0, torsion: rigid, chord: 1.0e-9, "
+         "twist: -0.14, modes: {flap: 1, lag: 0}}\n"
+         "flight: {advance_ratio: " +
+         std::to_string(mu) + ", " + flight +
+         "}\n"
+         "aero: {inflow: prescribed, inflow_ratio: 0.04}\n"
+         "analysis: {scheme: " +
+         scheme + ", harmonics: " + std::to_string(harmonics) + "}\n";
+}
+
+// The closed form balances the constant and 1/rev terms of beta = beta0 + beta1c cos + beta1s sin: harmonic
+// balance with H = 1 is the same truncation (H = 4 adds the O(mu^4) feedback of the higher harmonics).
+TEST(forward, rigid_flap_trim_matches_closed_form) {
+  for (const auto& [scheme, H] : {std::pair<std::string, int>{"linear", 1}, {"hodges_dowell", 1}, {"linear", 4}}) {
+    for (double mu : {0.1, 0.25, 0.4}) {
+      SCOPED_TRACE(scheme + " H " + std::to_string(H) + " mu " + std::to_string(mu));
+      const double gamma = 8, ct = 0.006, sigma_a = 0.1 * 5.7, tw = -0.14, lam = 0.04;
+      BladeSystem blade(rotor::parse_model(
+          rigid_flap(gamma, mu,
+                     "trim: wind_tunnel, thrust_coefficient: " + std::to_string(ct) +
+                         ", shaft_angle: 0.0, moment_target: zero_flapping",
+                     scheme, H),
+          "flap.yaml"));
+      const rotor::ForwardSolution s = rotor::solve_forward(blade);
+      ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message << " residual " << s.residual;
+      EXPECT_LT(s.residual, 1e-10);
+      const double th0 = s.trim.theta_0, th1s = s.trim.theta_1s, th1c = s.trim.theta_1c;
+      // cases.md §6 at the solved collective and cyclic
+      const double ct_ref =
+          sigma_a / 2 * (th0 * (1.0 / 3 + mu * mu / 2) + tw * (1 + mu * mu) / 4 + mu * th1s / 2 - lam / 2);
+      const double beta0_ref = gamma / 8 * (th0 * (1 + mu * mu) + tw * (0.8 + 2 * mu * mu / 3) + 4.0 / 3 * mu * th1s -
+                                            4.0 / 3 * lam);
+      const double th1s_ref = -(8.0 / 3 * mu * th0 + 2 * mu * tw - 2 * mu * lam) / (1 + 1.5 * mu * mu);
+      const double beta0 = s.coefficients(0, 0);
+      const double th1c_ref = 4.0 / 3 * mu * beta0 / (1 + mu * mu / 2);
+      std::printf("%s H %d mu %.2f: th0 %.6f th1s %.6f (ref %.6f) th1c %.6f (ref %.6f) beta0 %.6f (ref %.6f) CT %.6e (ref %.6e)\n",
+                  scheme.c_str(), H, mu, th0, th1s, th1s_ref, th1c, th1c_ref, beta0, beta0_ref, s.thrust_coefficient,
+                  ct_ref);
+      EXPECT_NEAR(s.thrust_coefficient, ct, 1e-12);
+      const double tol = H > 1 ? 0.08 : scheme == "linear" ? 1e-8 : 2e-2;
+      EXPECT_NEAR(s.thrust_coefficient, ct_ref, tol * ct);
+      EXPECT_NEAR(beta0, beta0_ref, tol * std::abs(beta0_ref) + 1e-9);
+      EXPECT_NEAR(th1s, th1s_ref, tol * std::abs(th1s_ref) + 1e-12);
+      EXPECT_NEAR(th1c, th1c_ref, tol * std::abs(th1c_ref) + 1e-12);
+      // zero 1/rev flapping
+      EXPECT_NEAR(s.coefficients(0, 1), 0.0, 1e-12);
+      EXPECT_NEAR(s.coefficients(0, 2), 0.0, 1e-12);
+    }
+  }
+}
+
+// Integrates the nonlinear blade equations (q'' from Q(psi, q, q', q'') = 0 by Newton on q'') for one rev.
+std::vector<double> integrate_rev(const BladeSystem& blade, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::vector<double>;
+  const int n = blade.size();
+  State y(2 * n);
+  for (int i = 0; i < n; ++i) y[i] = q0[i], y[n + i] = qd0[i];
+  auto rhs = [&](const State& x, State& dx, double psi) {
+    Eigen::VectorXd q(n), qd(n), qdd = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) q[i] = x[i], qd[i] = x[n + i];
+    for (int it = 0; it < 3; ++it) {
+      const Eigen::VectorXd r = blade.residual(psi, q, qd, qdd);
+      qdd -= blade.tangents(psi, q, qd, qdd).mass.lu().solve(r);
+    }
+    for (int i = 0; i < n; ++i) dx[i] = qd[i], dx[n + i] = qdd[i];
+  };
+  odeint::integrate_adaptive(odeint::make_controlled(1e-12, 1e-12, odeint::runge_kutta_dopri5<State>()), rhs, y,
+                             0.0, kTwoPi, 1e-2);
+  return y;
+}
+
+TEST(forward, harmonic_balance_is_a_periodic_orbit) {
+  double previous = HUGE_VAL;
+  for (int H : {1, 2, 4, 6}) {
+    const rotor::Model m = rotor::load_model(
+        source_path("models/blades/rigid_flap_lag.yaml"),
+        {"flight.advance_ratio=0.35", "flight.collective=0.15", "flight.theta_1s=-0.06", "flight.theta_1c=0.02",
+         "flight.shaft_angle=0.0", "aero.inflow=prescribed", "aero.inflow_ratio=0.03",
+         "analysis.harmonics=" + std::to_string(H)});
+    BladeSystem blade(m);
+    const rotor::ForwardSolution s = rotor::solve_forward(blade);
+    ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+    const Eigen::VectorXd q0 = s.q(0.0, 0), qd0 = s.q(0.0, 1);
+    const std::vector<double> y = integrate_rev(blade, q0, qd0);
+    double err = 0, scale = 0;
+    for (int i = 0; i < blade.size(); ++i) {
+      err = std::max({err, std::abs(y[i] - q0[i]), std::abs(y[blade.size() + i] - qd0[i])});
+      scale = std::max({scale, std::abs(q0[i]), std::abs(qd0[i])});
+    }
+    std::printf("H = %d: return error %.3e (state scale %.3e), %d Newton iterations\n", H, err, scale, s.iterations);
+    EXPECT_LT(err, previous);
+    previous = err;
+    if (H == 6) EXPECT_LT(err, 1e-5 * scale);
+  }
+}
+
+TEST(forward, propulsive_trim_balances_forces_and_inflow) {
+  const rotor::Model m = rotor::load_model(source_path("models/blades/rigid_flap_lag.yaml"),
+                                           {"flight={advance_ratio: 0.3, trim: propulsive, weight_coefficient: 0.07, "
+                                            "flat_plate_area: 0.01}",
+                                            "blade.flap_frequency=1.1"});
+  BladeSystem blade(m);
+  const rotor::ForwardSolution s = rotor::solve_forward(blade);
+  ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+  const double a = s.trim.shaft_angle, mu = 0.3;
+  EXPECT_NEAR(s.thrust_coefficient * std::cos(a) + s.h_force * std::sin(a), 0.007, 1e-10);
+  EXPECT_NEAR(s.thrust_coefficient * std::sin(a) - s.h_force * std::cos(a),
+              0.5 * mu * mu / (std::cos(a) * std::cos(a)) * 0.01, 1e-10);
+  EXPECT_NEAR(s.trim.inflow,
+              mu * std::tan(a) + s.thrust_coefficient / (2 * std::hypot(mu, s.trim.inflow)), 1e-10);
+  EXPECT_NEAR(s.roll_moment, 0.0, 1e-10);
+  EXPECT_NEAR(s.pitch_moment, 0.0, 1e-10);
+  EXPECT_GT(a, 0.0);  // the shaft tilts forward to propel
+}
+
+// C_W/sigma = 0.3 at mu = 0.5 trims with linear lift (no stall in the model: theta_0 about 0.5 rad); the
+// failure path is exercised with too few Newton iterations.
+TEST(forward, unconverged_trim_reports_status_and_residual) {
+  const rotor::Model m = rotor::load_model(source_path("models/blades/seed001_soft_inplane.yaml"),
+                                           {"flight.weight_coefficient=0.3", "flight.advance_ratio=0.5"});
+  BladeSystem blade(m);
+  const rotor::ForwardSolution full = rotor::solve_forward(blade);
+  std::printf("C_W/sigma 0.3, mu 0.5: %s, residual %.3e, %d iterations, theta_0 %.4f\n",
+              rotor::to_string(full.status), full.residual, full.iterations, full.trim.theta_0);
+  rotor::ForwardOptions opt;
+  opt.max_newton = 1;
+  const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+  EXPECT_EQ(s.status, rotor::SolveStatus::max_iterations);
+  EXPECT_GT(s.residual, 1e-10);
+  EXPECT_FALSE(s.message.empty());
+}
+
+TEST(forward, floquet_about_the_trimmed_orbit) {
+  const rotor::Model m = rotor::load_model(source_path("models/blades/seed001_soft_inplane.yaml"));
+  BladeSystem blade(m);
+  const rotor::ForwardSolution s = rotor::solve_forward(blade);
+  ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+  const rotor::FloquetResult f = rotor::forward_floquet(blade, s);
+  ASSERT_TRUE(f.ok) << f.message;
+  EXPECT_LT(f.refinement_change, 1e-4);
+  std::printf("seed001 soft inplane mu 0.3: theta0 %.5f th1c %.5f th1s %.5f alpha %.5f lambda %.5f\n", s.trim.theta_0,
+              s.trim.theta_1c, s.trim.theta_1s, s.trim.shaft_angle, s.trim.inflow);
+  bool lag = false;
+  for (const auto& md : f.modes) {
+    std::printf("  %-10s %+.6f %+.6f i\n", md.label.c_str(), md.exponent.real(), md.exponent.imag());
+    if (md.label == "lag 1") {
+      lag = true;
+      EXPECT_NEAR(md.exponent.imag(), 0.7, 0.15);  // near the rotating lag frequency
+    }
+  }
+  EXPECT_TRUE(lag);
+}
+
+TEST(forward, model_keys) {
+  const std::string base = source_path("models/blades/rigid_flap_lag.yaml");
+  const rotor::Model m =
+      rotor::load_model(base, {"flight.trim=fixed", "flight.theta_1c=1 deg", "flight.theta_1s=-0.05",
+                               "flight.moment_target=zero_flapping", "aero.inflow=prescribed",
+                               "aero.inflow_ratio=0.02", "analysis.harmonics=6"});
+  EXPECT_EQ(m.flight.trim, rotor::Trim::none);
+  EXPECT_NEAR(*m.flight.theta_1c, std::numbers::pi / 180, 1e-15);
+  EXPECT_EQ(*m.flight.theta_1s, -0.05);
+  EXPECT_EQ(m.flight.moment_target, rotor::MomentTarget::zero_flapping);
+  EXPECT_EQ(m.aero.inflow, rotor::Inflow::prescribed);
+  EXPECT_EQ(*m.aero.inflow_ratio, 0.02);
+  EXPECT_EQ(m.analysis.harmonics, 6);
+  auto error = [&](const std::vector<std::string>& o) {
+    try {
+      rotor::load_model(base, o);
+    } catch (const rotor::ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error({"aero.inflow_ratio=0.02"}),
+            "--set aero.inflow_ratio=0.02: key 'aero.inflow_ratio': only with aero.inflow: prescribed (aero.inflow is "
+            "uniform)");
+  EXPECT_EQ(error({"aero.inflow=prescribed"}),
+            base + ":28: key 'aero.inflow_ratio': missing required key; expected the inflow ratio lambda, since "
+                   "aero.inflow is prescribed");
+  EXPECT_EQ(error({"flight.moment_target=zero_flap"}),
+            "--set flight.moment_target=zero_flap: key 'flight.moment_target': expected zero_hub_moments or "
+            "zero_flapping, got 'zero_flap' (did you mean 'zero_flapping'?)");
+  EXPECT_EQ(error({"analysis.harmonics=-1"}),
+            "--set analysis.harmonics=-1: key 'analysis.harmonics': expected an integer >= 0, got '-1'");
+}
+
+}  // namespace
