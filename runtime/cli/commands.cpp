@@ -1,4 +1,4 @@
-// The subcommands of `rotor`: modes, hover, sweep, info. Each only wires runtime calls (DESIGN.md §3).
+// The subcommands of `rotor`: modes, hover, trim, floquet, sweep, info. Each only wires runtime calls (DESIGN.md §3).
 #include "commands.hpp"
 
 #include <fmt/core.h>
@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "rotor/blade.hpp"
+#include "rotor/forward.hpp"
 #include "rotor/hover.hpp"
 #include "rotor/model.hpp"
 #include "rotor/scheme_registry.hpp"
@@ -96,6 +97,83 @@ std::string failure_line(const HoverEquilibrium& eq) {
                      eq.residual, eq.iterations, eq.message);
 }
 
+// The hover analyses need mu = 0: a forward-flight model there is a model error (exit 3).
+bool hover_flight(const Model& m, int& code) {
+  if (m.flight.advance_ratio == 0.0) return true;
+  std::fprintf(stderr, "%s: key 'flight.advance_ratio': the hover analyses need advance_ratio 0, got %s (use rotor trim "
+               "or rotor floquet)\n", m.source.c_str(), num(m.flight.advance_ratio).c_str());
+  code = kModelError;
+  return false;
+}
+
+ForwardOptions forward_options(const Options& o) {
+  ForwardOptions f;
+  f.max_newton = o.max_newton;
+  f.tolerance = o.tolerance;
+  return f;
+}
+
+std::string failure_line(const ForwardSolution& s) {
+  return fmt::format("no convergence ({}): residual {:.3e} after {} Newton iterations; {}", to_string(s.status),
+                     s.residual, s.iterations, s.message);
+}
+
+json trim_json(const ForwardSolution& s) {
+  return {{"theta_0", s.trim.theta_0},
+          {"theta_1c", s.trim.theta_1c},
+          {"theta_1s", s.trim.theta_1s},
+          {"shaft_angle", s.trim.shaft_angle},
+          {"inflow", s.trim.inflow},
+          {"thrust_coefficient", s.thrust_coefficient},
+          {"h_force_coefficient", s.h_force},
+          {"roll_moment_coefficient", s.roll_moment},
+          {"pitch_moment_coefficient", s.pitch_moment},
+          {"converged", s.status == SolveStatus::converged},
+          {"iterations", s.iterations},
+          {"residual", s.residual}};
+}
+
+// Harmonics of every generalised coordinate and of the tip deflections: constant, cos k psi, sin k psi (k = 1..H).
+json response_json(const BladeSystem& blade, const ForwardSolution& s) {
+  auto series = [&](const Eigen::RowVectorXd& row) {
+    json cos = json::array(), sin = json::array();
+    for (int h = 1; h <= s.harmonics; ++h) {
+      cos.push_back(row[2 * h - 1]);
+      sin.push_back(row[2 * h]);
+    }
+    return json{{"constant", row[0]}, {"cos", cos}, {"sin", sin}};
+  };
+  json coords = json::array();
+  for (Field f : {Field::lag, Field::flap, Field::torsion})
+    for (int i = 0; i < blade.count(f); ++i) {
+      json c = series(s.coefficients.row(blade.offset(f) + i));
+      c["field"] = to_string(f);
+      c["index"] = i + 1;
+      coords.push_back(c);
+    }
+  json tip = json::object();
+  const int n = blade.size();
+  for (Field f : {Field::lag, Field::flap, Field::torsion}) {
+    if (blade.count(f) == 0) continue;
+    Eigen::RowVectorXd t(n);
+    for (int j = 0; j < n; ++j) t[j] = blade.tip(Eigen::VectorXd::Unit(n, j))[static_cast<int>(f)];
+    tip[to_string(f)] = series(t * s.coefficients);
+  }
+  return {{"harmonics", s.harmonics}, {"coordinates", coords}, {"tip", tip}};
+}
+
+json exponents_json(const FloquetResult& f) {
+  json a = json::array();
+  for (const FloquetMode& m : f.modes)
+    a.push_back({{"label", m.label},
+                 {"real", m.exponent.real()},
+                 {"imag", m.exponent.imag()},
+                 {"damping_ratio", m.damping_ratio},
+                 {"real_multiplier", m.real_multiplier},
+                 {"energy", {{"lag", m.energy_share[0]}, {"flap", m.energy_share[1]}, {"torsion", m.energy_share[2]}}}});
+  return a;
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 int run_modes(const Options& o) {
   int code = kOk;
@@ -126,6 +204,7 @@ int run_hover(const Options& o) {
   int code = kOk;
   const auto model = load(o.model, o.overrides, code);
   if (!model) return code;
+  if (!hover_flight(*model, code)) return code;
   const auto blade = build(*model, code);
   if (!blade) return code;
   const HoverEquilibrium eq = solve_hover(*blade, hover_options(o));
@@ -155,6 +234,59 @@ int run_hover(const Options& o) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
+int run_forward(const Options& o, bool with_floquet) {
+  const char* name = with_floquet ? "rotor floquet" : "rotor trim";
+  int code = kOk;
+  const auto model = load(o.model, o.overrides, code);
+  if (!model) return code;
+  if (model->aero.inflow == Inflow::dynamic) {
+    std::fprintf(stderr, "%s: key 'aero.inflow': dynamic inflow is not implemented in forward flight (use uniform or "
+                 "prescribed)\n", model->source.c_str());
+    return kModelError;
+  }
+  const auto blade = build(*model, code);
+  if (!blade) return code;
+  const ForwardOptions fo = forward_options(o);
+  const ForwardSolution s = solve_forward(*blade, fo);
+  if (s.status != SolveStatus::converged) {
+    std::fprintf(stderr, "%s: %s\n", name, failure_line(s).c_str());
+    return kNoConvergence;
+  }
+  json out = {{"trim", trim_json(s)}, {"response", response_json(*blade, s)}};
+  FloquetResult f;
+  if (with_floquet) {
+    f = forward_floquet(*blade, s, fo);
+    if (!f.ok) {
+      std::fprintf(stderr, "%s: Floquet analysis failed: %s\n", name, f.message.c_str());
+      return kNoConvergence;
+    }
+    out["exponents"] = exponents_json(f);
+    out["floquet"] = {{"steps", f.steps}, {"refinement_change", f.refinement_change}};
+  }
+  if (o.json) {
+    fmt::print("{}\n", out.dump(2));
+    return kOk;
+  }
+  fmt::print("# forward flight, {} (mu = {}, trim {})\n", model->source, num(model->flight.advance_ratio),
+             to_string(model->flight.trim));
+  for (const char* k : {"theta_0", "theta_1c", "theta_1s", "shaft_angle", "inflow", "thrust_coefficient"})
+    fmt::print("{:<20}{}\n", k, num(out["trim"][k].get<double>()));
+  fmt::print("{:<20}{}\nresidual            {:.3e}\n", "iterations", s.iterations, s.residual);
+  if (with_floquet) {
+    fmt::print("\n# Floquet exponents per rev (s = real +- i imag), {} steps, refinement change {:.2e}\n", f.steps,
+               f.refinement_change);
+    fmt::print("{:<10} {:>24} {:>24} {:>24}\n", "mode", "real", "imag", "damping_ratio");
+    for (const FloquetMode& m : f.modes)
+      fmt::print("{:<10} {:>24} {:>24} {:>24}\n", m.label, num(m.exponent.real()), num(m.exponent.imag()),
+                 num(m.damping_ratio));
+  }
+  return kOk;
+}
+
+int run_trim(const Options& o) { return run_forward(o, false); }
+int run_floquet(const Options& o) { return run_forward(o, true); }
+
+// ---------------------------------------------------------------------------------------------------------------
 std::optional<std::string> find_in_path(const std::string& exe) {
   const char* path = std::getenv("PATH");
   if (!path) return std::nullopt;
@@ -172,6 +304,10 @@ struct SweepPoint {
   double value = 0;
   HoverEquilibrium eq;
   std::vector<HoverMode> modes;
+  // forward-flight points (trim + Floquet): fs and the exponents as modes (label, exponent, damping ratio)
+  bool forward = false;
+  ForwardSolution fs;
+  bool converged() const { return forward ? fs.status == SolveStatus::converged : eq.status == SolveStatus::converged; }
 };
 
 std::string gnuplot_quote(const std::string& s) {
@@ -254,6 +390,14 @@ int run_sweep(const Options& o) {
   }
   std::vector<SweepPoint> points;
   bool all_converged = true;
+  // Forward flight (trim + Floquet at every point) when the advance ratio is swept or the model flies forward.
+  bool forward = o.key == "flight.advance_ratio";
+  if (!forward) {
+    int code = kOk;
+    const auto model = load(o.model, o.overrides, code);
+    if (!model) return code;
+    forward = model->flight.advance_ratio > 0.0;
+  }
   for (int i = 0; i < o.steps; ++i) {
     SweepPoint p;
     p.value = i == o.steps - 1 ? o.to : o.from + (o.to - o.from) * i / (o.steps - 1);
@@ -264,6 +408,35 @@ int run_sweep(const Options& o) {
     if (!model) return code;
     const auto blade = build(*model, code);
     if (!blade) return code;
+    if (forward) {
+      p.forward = true;
+      p.fs = solve_forward(*blade, forward_options(o));
+      FloquetResult f;
+      if (p.fs.status == SolveStatus::converged) {
+        f = forward_floquet(*blade, p.fs, forward_options(o));
+        if (!f.ok) {
+          p.fs.status = SolveStatus::non_finite;
+          p.fs.message = "Floquet analysis failed: " + f.message;
+        }
+      }
+      if (p.converged()) {
+        for (const FloquetMode& fm : f.modes) {
+          HoverMode hm;
+          hm.label = fm.label, hm.field = fm.field, hm.index = fm.index, hm.exponent = fm.exponent;
+          hm.damping_ratio = fm.damping_ratio, hm.energy_share = fm.energy_share;
+          p.modes.push_back(hm);
+        }
+        std::fprintf(stderr, "sweep %d/%d %s=%s: trimmed (%d iterations)\n", i + 1, o.steps, o.key.c_str(),
+                     num(p.value).c_str(), p.fs.iterations);
+      } else {
+        all_converged = false;
+        std::fprintf(stderr, "sweep %d/%d %s=%s: %s\n", i + 1, o.steps, o.key.c_str(), num(p.value).c_str(),
+                     failure_line(p.fs).c_str());
+      }
+      points.push_back(std::move(p));
+      continue;
+    }
+    if (!hover_flight(*model, code)) return code;
     p.eq = solve_hover(*blade, hover_options(o));
     if (p.eq.status == SolveStatus::converged) {
       p.modes = hover_modes(*blade, p.eq);
@@ -285,9 +458,28 @@ int run_sweep(const Options& o) {
     // CSV, one row per (point, mode); an unconverged point is one row with its status and no numbers.
     {
       std::ofstream csv(dir / "sweep.csv");
-      csv << o.key
-          << ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,damping_ratio\n";
+      if (forward) {
+        csv << o.key << ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
+            << "damping_ratio\n";
+      } else {
+        csv << o.key
+            << ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,damping_ratio\n";
+      }
       for (const SweepPoint& p : points) {
+        if (p.forward) {
+          if (!p.converged()) {
+            csv << num(p.value) << ',' << to_string(p.fs.status) << ",,,,,,,,,,\n";
+            continue;
+          }
+          const std::string tr = fmt::format("{},{},{},{},{},{},{}", to_string(p.fs.status), num(p.fs.trim.theta_0),
+                                             num(p.fs.trim.theta_1c), num(p.fs.trim.theta_1s),
+                                             num(p.fs.trim.shaft_angle), num(p.fs.trim.inflow),
+                                             num(p.fs.thrust_coefficient));
+          for (const HoverMode& m : p.modes)
+            csv << num(p.value) << ',' << tr << ',' << m.label << ',' << num(m.exponent.real()) << ','
+                << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << '\n';
+          continue;
+        }
         if (p.eq.status != SolveStatus::converged) {
           csv << num(p.value) << ',' << to_string(p.eq.status) << ",,,,,,,,,,\n";
           continue;
@@ -304,6 +496,17 @@ int run_sweep(const Options& o) {
     {
       json jp = json::array();
       for (const SweepPoint& p : points) {
+        if (p.forward) {
+          json e = {{"value", p.value}, {"status", to_string(p.fs.status)}};
+          if (p.converged()) {
+            e["trim"] = trim_json(p.fs);
+            e["exponents"] = modes_json(p.modes);
+          } else {
+            e["message"] = failure_line(p.fs);
+          }
+          jp.push_back(e);
+          continue;
+        }
         json e = {{"value", p.value}, {"status", to_string(p.eq.status)}};
         if (p.eq.status == SolveStatus::converged) {
           e["equilibrium"] = equilibrium_json(p.eq);
@@ -420,7 +623,22 @@ const std::vector<Command>& commands() {
          solver_options(app, o);
        },
        run_hover},
-      {"sweep", "hover analysis over a range of one model key; CSV, JSON and gnuplot plots in --out",
+      {"trim", "forward-flight trim and periodic response by harmonic balance (one Newton system)",
+       [](CLI::App& app, Options& o) {
+         model_options(app, o);
+         app.add_flag("--json", o.json, "print JSON");
+         solver_options(app, o);
+       },
+       run_trim},
+      {"floquet", "forward-flight trim, then Floquet exponents of the blade linearised about the periodic orbit",
+       [](CLI::App& app, Options& o) {
+         model_options(app, o);
+         app.add_flag("--json", o.json, "print JSON");
+         solver_options(app, o);
+       },
+       run_floquet},
+      {"sweep", "hover analysis (or, in forward flight or over flight.advance_ratio, trim + Floquet) over a range of "
+                "one model key; CSV, JSON and gnuplot plots in --out",
        [](CLI::App& app, Options& o) {
          model_options(app, o);
          app.add_option("--key", o.key, "the swept model key, e.g. flight.collective")->required();

@@ -36,7 +36,7 @@ struct Command {
   std::function<int(const Options&)> run;
 };
 
-/// The table of subcommands (modes, hover, sweep, info).
+/// The table of subcommands (modes, hover, trim, floquet, sweep, info).
 const std::vector<Command>& commands();
 
 }  // namespace rotor::cli

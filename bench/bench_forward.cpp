@@ -1,0 +1,36 @@
+// Forward-flight benchmark (docs/forward_flight.md §6): one trim + Floquet point and a 10-point advance-ratio sweep
+// of the seed-001 soft-inplane blade (2 modes per field, propulsive trim, uniform momentum inflow). Targets on
+// the 2-core machine: a point under 50 ms, the sweep under 1 s.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "rotor/blade.hpp"
+#include "rotor/forward.hpp"
+#include "rotor/model.hpp"
+
+namespace {
+
+const std::string kModel = std::string(ROTOR_SOURCE_DIR) + "/models/blades/seed001_soft_inplane.yaml";
+
+double point(double mu) {
+  rotor::BladeSystem blade(rotor::load_model(kModel, {"flight.advance_ratio=" + std::to_string(mu)}));
+  const rotor::ForwardSolution s = rotor::solve_forward(blade);
+  if (s.status != rotor::SolveStatus::converged) return 0;
+  return rotor::forward_floquet(blade, s).modes.front().exponent.real();
+}
+
+void BM_trim_floquet_point(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(point(0.3));
+}
+BENCHMARK(BM_trim_floquet_point)->Unit(benchmark::kMillisecond);
+
+void BM_advance_ratio_sweep_10(benchmark::State& state) {
+  for (auto _ : state)
+    for (int i = 0; i < 10; ++i) benchmark::DoNotOptimize(point(0.05 + 0.04 * i));
+}
+BENCHMARK(BM_advance_ratio_sweep_10)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
