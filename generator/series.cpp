@@ -1,6 +1,8 @@
 #include "series.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <set>
 
 namespace rotorgen {
 
@@ -114,11 +116,57 @@ GiNaC::ex trig_normal(const GiNaC::ex& e) {
   return changed ? GiNaC::expand(r) : x;
 }
 
+namespace {
+
+// The terms of a sum and, for every symbol, the terms that contain it. Tangents differentiate the same
+// density by one column after another, so the index of the last few sums is kept (a cache only: which
+// entry is found never changes a result).
+struct TermIndex {
+  ex sum;  // held, so that the identity test below cannot be fooled by a reused address
+  GiNaC::exvector terms;
+  std::map<ex, std::vector<std::size_t>, GiNaC::ex_is_less> containing;
+
+  explicit TermIndex(const ex& e) : sum(e) {
+    terms.reserve(e.nops());
+    for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(e.op(i));
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      std::set<ex, GiNaC::ex_is_less> seen;
+      for (auto it = terms[i].preorder_begin(); it != terms[i].preorder_end(); ++it)
+        if (GiNaC::is_a<GiNaC::symbol>(*it) && seen.insert(*it).second) containing[*it].push_back(i);
+    }
+  }
+};
+
+const TermIndex& term_index(const ex& e) {
+  thread_local std::vector<std::unique_ptr<TermIndex>> recent;  // most recent first
+  for (std::size_t i = 0; i < recent.size(); ++i) {
+    if (GiNaC::are_ex_trivially_equal(recent[i]->sum, e)) {
+      if (i) std::rotate(recent.begin(), recent.begin() + static_cast<std::ptrdiff_t>(i),
+                         recent.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      return *recent.front();
+    }
+  }
+  if (recent.size() == 8) recent.pop_back();
+  recent.insert(recent.begin(), std::make_unique<TermIndex>(e));
+  return *recent.front();
+}
+
+}  // namespace
+
 GiNaC::ex diff_terms(const GiNaC::ex& e, const GiNaC::symbol& s) {
   if (!GiNaC::is_a<GiNaC::add>(e)) return e.has(s) ? e.diff(s) : ex(0);
+  if (e.nops() < 16) {
+    GiNaC::exvector d;
+    for (std::size_t i = 0; i < e.nops(); ++i)
+      if (e.op(i).has(s)) d.push_back(e.op(i).diff(s));
+    return GiNaC::add(d);
+  }
+  const TermIndex& idx = term_index(e);
+  const auto it = idx.containing.find(s);
+  if (it == idx.containing.end()) return 0;
   GiNaC::exvector d;
-  for (std::size_t i = 0; i < e.nops(); ++i)
-    if (e.op(i).has(s)) d.push_back(e.op(i).diff(s));
+  d.reserve(it->second.size());
+  for (std::size_t i : it->second) d.push_back(idx.terms[i].diff(s));
   return GiNaC::add(d);
 }
 
