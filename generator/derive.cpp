@@ -591,8 +591,8 @@ Derivation derive(const Scheme& scheme) {
       for (int k = 0; k <= total.max_degree(); ++k) {
         GiNaC::exvector a, i;
         for (const ex& t : total.terms(k)) (t.has(S("lock")) ? a : i).push_back(t);
-        if (!a.empty()) aero[k] = GiNaC::add(a);
-        if (!i.empty()) inertial[k] = GiNaC::add(i);
+        if (!a.empty()) aero.assign_terms(k, a);
+        if (!i.empty()) inertial.assign_terms(k, i);
       }
       order_density(dens, scheme, D, Source::inertial, inertial);
       order_density(dens, scheme, D, Source::aero, aero);

@@ -386,6 +386,7 @@ const detail::Poly& Series::poly(int k) const {
   if (c.written) {
     c.p = from_ex(c.e);
     c.written = false;
+    c.normal = false;
     c.e_valid = false;  // the written form may not be canonical
   }
   return c.p;
@@ -395,6 +396,7 @@ void Series::set(int k, detail::Poly p) {
   Coef& c = c_[static_cast<std::size_t>(k)];
   c.p = std::move(p);
   c.written = false;
+  c.normal = false;
   c.e_valid = false;
 }
 
@@ -411,6 +413,7 @@ ex& Series::operator[](int k) {
   Coef& c = c_[static_cast<std::size_t>(k)];
   if (!c.e_valid && !c.written) c.e = to_ex(c.p);
   c.written = true;
+  c.normal = false;
   c.e_valid = false;
   return c.e;
 }
@@ -509,10 +512,18 @@ Series Series::chain(const std::vector<std::tuple<GiNaC::symbol, GiNaC::symbol, 
 
 bool Series::has(int k, const GiNaC::symbol& sym) const { return poly_has(poly(k), sym); }
 
+void Series::assign_terms(int k, const GiNaC::exvector& monomials) {
+  Coef& c = c_[static_cast<std::size_t>(k)];
+  c.e = GiNaC::add(monomials);
+  c.e_valid = false;
+  c.written = true;
+  c.normal = true;
+}
+
 std::vector<ex> Series::terms(int k) const {
   // A coefficient made by the arithmetic is canonical already; one written from outside is normalised.
   const Coef& c = c_[static_cast<std::size_t>(k)];
-  const ex x = c.written ? trig_normal(c.e) : (*this)[k];
+  const ex x = c.written && !c.normal ? trig_normal(c.e) : (*this)[k];
   std::vector<ex> out;
   if (x.is_zero()) return out;
   if (GiNaC::is_a<GiNaC::add>(x)) {

@@ -62,6 +62,9 @@ class Series {
   Series chain(const std::vector<std::tuple<GiNaC::symbol, GiNaC::symbol, int>>& map) const;
   /// The monomials of coefficient k in canonical form, in the order of GiNaC's sum (as trig_normal(c_k).op(i)).
   std::vector<GiNaC::ex> terms(int k) const;
+  /// Set coefficient k to the sum of monomials that are already in canonical form and distinct (a subset
+  /// of some terms() list), so that terms(k) need not normalise them again.
+  void assign_terms(int k, const GiNaC::exvector& monomials);
   /// Does coefficient k contain sym?
   bool has(int k, const GiNaC::symbol& sym) const;
   /// The same series truncated at a lower degree.
@@ -76,6 +79,7 @@ class Series {
     mutable GiNaC::ex e;         // GiNaC form, valid if `e_valid`
     mutable bool e_valid = false;
     bool written = false;        // e was assigned through the non-const operator[]; p must be rebuilt
+    bool normal = false;         // a written e that is in canonical form already (assign_terms)
   };
   const detail::Poly& poly(int k) const;
   void set(int k, detail::Poly p);
