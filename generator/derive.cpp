@@ -185,6 +185,10 @@ struct Physics {
   Series tension;      // N G (D.3c)
   Series foreshortening;  // G = g + tension-torsion + tension-offset terms: u_F' of the inextensional axis
   Vec3 force_e;        // aerodynamic force per length in precone-frame components (D.4)
+  Series moment_ac;    // noncirculatory pitch-rate couple per length about the section axis t1 (D.4)
+  Vec3 force_nc;       // noncirculatory pitch-rate lift per length (e components), acting at r_mid (D.4)
+  Vec3 r_mid;          // mid-chord point of the section
+  Vec3 axis, t2, normal;  // section rows t1, t2, t3 (e components): the moment axis and the virtual rotation about t1
   Vec3 r_ac;           // position of the aerodynamic center (D.2)
   Vec3 hub_force;      // blade load on the hub per length, rotating-frame components (D.7)
   Vec3 hub_moment;
@@ -267,14 +271,29 @@ Physics build_physics(const Builder& B) {
                 kL * (UT * UT * theta1 - UT * UP) - kD * UT * UP};
   P.force_e = mul_t(T0, F0);
   P.r_ac = r + scale(T[1], xA);
+  // Noncirculatory pitch-rate terms of Theodorsen's quasi-steady theory (apparent-mass terms omitted): the lift
+  // pi rho b^2 U alpha' at mid-chord and the couple -(pi/2) rho b^3 U alpha' (b = c/2); with the circulatory lift
+  // at the a.c. and the 3/4-chord collocation they give Theodorsen's pitch-rate moment about the elastic axis,
+  // -pi rho b^2 U (c/2 - x_A) alpha'. By m0 Omega^2 R^2 with gamma = 3 rho a c R^4 / (m0 R^3): lift
+  // (pi gamma c / (12 a)) s_r U_T omega_1 along the section normal t3, couple -(pi gamma c^2 / (48 a)) s_r U_T
+  // omega_1 about t1; omega_1 is the section's angular velocity about its axis. Virtual work: D.5.
+  const Series kNC = B.sym("rev") * B.sym("lock") * B.sym("chord") * B.num(GiNaC::Pi / (12 * S("lift_slope"))) * UT *
+                     omega[0];
+  P.force_nc = scale(T[2], kNC);
+  P.r_mid = r + scale(T[1], xA - B.num(GiNaC::numeric(1, 4)) * B.sym("chord"));
+  P.moment_ac = -(kNC * B.sym("chord") * B.num(GiNaC::numeric(1, 4)));
+  P.axis = T[0];
+  P.t2 = T[1];
+  P.normal = T[2];
 
   // (D.7) root loads: aerodynamic force minus the inertial force of the section (translation of the mass
   // center), and their moments about the hub center; rotating-frame components.
   const Vec3 r_cg = r + scale(T[1], eg);
   const Vec3 V_cg = B.dt(r_cg) + cross(Omega, r_cg);
   const Vec3 a_cg = B.dt(V_cg) + cross(Omega, V_cg);
-  const Vec3 f_e = P.force_e - scale(a_cg, m);
-  const Vec3 mom_e = cross(P.r_ac, P.force_e) - scale(cross(r_cg, a_cg), m);
+  const Vec3 f_e = P.force_e + P.force_nc - scale(a_cg, m);
+  const Vec3 mom_e = cross(P.r_ac, P.force_e) + cross(P.r_mid, P.force_nc) + scale(P.axis, P.moment_ac) -
+                     scale(cross(r_cg, a_cg), m);
   auto to_E = [&](const Vec3& a) { return Vec3{a[0] * cb - a[2] * sb, a[1], a[0] * sb + a[2] * cb}; };
   P.hub_force = to_E(f_e);
   P.hub_moment = to_E(mom_e);
@@ -476,7 +495,9 @@ Derivation derive(const Scheme& scheme) {
     if (rate_of.count(a)) inertial = inertial + B.dt(B.d(P.kinetic, rate_of.at(a)));
     const Series elastic = B.d(P.elastic, a);
     const Series tension = B.d(P.tension, a);
-    const Series aero = -dot(P.force_e, B.d(P.r_ac, a));
+    // virtual rotation about t1: dTheta_1/da = (dt2/da) . t3, as omega_1 = (dt2/dt) . t3 (D.2)
+    const Series aero = -dot(P.force_e, B.d(P.r_ac, a)) - dot(P.force_nc, B.d(P.r_mid, a)) -
+                        P.moment_ac * dot(B.d(P.t2, a), P.normal);
     order_density(dens, scheme, D, Source::inertial, inertial);
     order_density(dens, scheme, D, Source::elastic, elastic);
     order_density(dens, scheme, D, Source::tension, tension);
@@ -488,7 +509,7 @@ Derivation derive(const Scheme& scheme) {
   {
     Density dens = make_density("p_u", "p_u", Equation::axial);
     const Series inertial = -B.d(P.kinetic, "u_F") + B.dt(B.d(P.kinetic, "uF_t"));
-    const Series aero = -dot(P.force_e, B.d(P.r_ac, "u_F"));
+    const Series aero = -dot(P.force_e, B.d(P.r_ac, "u_F")) - dot(P.force_nc, B.d(P.r_mid, "u_F"));
     order_density(dens, scheme, D, Source::inertial, inertial);
     order_density(dens, scheme, D, Source::aero, aero);
     out.axial = std::move(dens);

@@ -3,6 +3,8 @@
 // folder (BUILD/runtime/rotor) or through the environment variable ROTOR_EXE.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -35,7 +37,10 @@ struct RunResult {
 
 // Runs `rotor ARGS` from the source folder; stdout and stderr captured through temporary files.
 RunResult rotor(const std::string& args) {
-  const fs::path dir = fs::path(testing::TempDir()) / "rotor_cli";
+  // one folder per test process and call: ctest runs the tests of this file in parallel processes
+  static int calls = 0;
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("rotor_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
   fs::create_directories(dir);
   const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
   const std::string cmd = "cd '" + kSrc + "' && '" + rotor_exe() + "' " + args + " >'" + out + "' 2>'" + err + "'";
@@ -156,7 +161,7 @@ TEST(cli, hover_no_convergence_exits_1) {
 }
 
 TEST(cli, sweep_writes_results_and_io_error_exits_4) {
-  const fs::path dir = fs::path(testing::TempDir()) / "rotor_sweep";
+  const fs::path dir = fs::path(testing::TempDir()) / ("rotor_sweep_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const RunResult r = rotor("sweep models/blades/rigid_flap_lag.yaml --key flight.collective --from 0 --to 0.2 --steps 3 "
                       "--out '" + dir.string() + "'");
