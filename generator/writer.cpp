@@ -119,7 +119,7 @@ GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const C
       t.signature_args = "const StationArgs& a, double* out";
       t.inputs = station_inputs();
       for (const Density* r : b.rows)
-        for (const auto& c : cols) t.outputs.push_back({"d " + r->name + " / d " + c, trig_normal(r->value.diff(S(c)))});
+        for (const auto& c : cols) t.outputs.push_back({"d " + r->name + " / d " + c, trig_normal(diff_terms(r->value, S(c)))});
       hpp += emit::emit_declaration(t) + "\n";
       cpp += emit::emit_function(t, &st) + "\n";
       out.operations[t.name] = st.operations;
