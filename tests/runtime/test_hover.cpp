@@ -143,3 +143,22 @@ TEST(hover, non_convergence_is_a_status) {
   EXPECT_FALSE(eq.message.empty());
   EXPECT_GT(eq.residual, opt.tolerance);
 }
+
+// Regression for the noncirculatory pitch-rate lift and couple (docs/derivation.md D.4; docs/validation.md, "The
+// torsion instability (resolved)"): without them torsion 1 of the Hodges-Ormiston blades had no aerodynamic damping
+// and was unstable (comparison blade, theta 0.3: +0.145 per rev before b32b584, -0.348 after). Seed 000
+// (/work/shared/seeds/000_a3dfaa7b4bf0e7f6.txt, §6.6.3 "Influence of Precone", first sentence) says of the unpreconed
+// configurations of Figs. 6.2-6.3 (pitch swept 0 ... 0.5 rad, §4.4): "The configurations studied so far were all
+// stable." So at theta = 0.3 every mode must be damped, torsion 1 by about the Theodorsen pitch damping
+// (gamma/6)(c^2/8) int x Phi^2 / (2 m k_m^2 int Phi^2) ~ 0.36 per rev.
+TEST(hover, torsion_is_aerodynamically_damped) {
+  BladeSystem b(load_model(kDir + "hodges_ormiston_comparison.yaml", {"flight.collective=0.3"}));
+  const HoverEquilibrium eq = solve_hover(b);
+  ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+  const std::vector<HoverMode> modes = hover_modes(b, eq);
+  ASSERT_FALSE(modes.empty());
+  for (const HoverMode& m : modes) EXPECT_LT(m.exponent.real(), 0.0) << m.label;
+  const double sigma = find(modes, "torsion 1").exponent.real();
+  std::printf("[ measured ] torsion 1 real part at theta 0.3: %.6f per rev\n", sigma);
+  EXPECT_LT(sigma, -0.2);
+}

@@ -63,21 +63,27 @@ int main(int argc, char** argv) {
   Tangents s = structural.tangents(0.0, eq.q, z, z);
   s.stiffness += blade.spring_stiffness();
   Tangents a{t.mass - s.mass, t.damping - s.damping, t.stiffness - s.stiffness};
-  // Optional (env NONCIRC=1 damping only, =2 damping + apparent mass): the noncirculatory (Theodorsen/Greenberg)
-  // airloads that the generated quasi-steady model omits, elastic axis at the aerodynamic centre (x_A = 0, quarter
-  // chord). With pi rho b^2 = pi*gamma*c/(12 a) (nondimensional, per m0), b = c/2, U_T = x:
-  //   pitching moment  M = -pi rho b^2 [U_T b phi_dot + (3/8) b^2 phi_ddot + (b/2) w_ddot]   (nose up)
-  //   lift             L = -pi rho b^2 [w_ddot - U_T phi_dot - (b/2) phi_ddot]                 (up)
-  // R_phi = ... - M, R_w = ... - L.
-  const char* nc = std::getenv("NONCIRC");
-  if (nc && std::atoi(nc) > 0) {
-    const int level = std::atoi(nc);
+  // The noncirculatory pitch-rate lift and couple (Theodorsen's pitch damping) are in the generated airloads since
+  // b32b584 (docs/derivation.md D.4), so they are part of "C aero" below. The former switch NONCIRC=1 (which added
+  // them here by hand) is gone; NONCIRC=2 is now APPARENT_MASS=1.
+  if (std::getenv("NONCIRC"))
+    std::fprintf(stderr, "hover_matrices: NONCIRC is obsolete (the pitch-rate terms are generated); "
+                         "APPARENT_MASS=1 adds the apparent mass\n");
+  // Optional (env APPARENT_MASS=1): the noncirculatory apparent-mass terms that the generator still omits, elastic
+  // axis at the aerodynamic centre (x_A = 0, quarter chord; t_2 toward the leading edge, so the mid-chord point
+  // moves with w - (b/2) phi). With pi rho b^2 = pi*gamma*c/(12 a) (nondimensional, per m0), b = c/2:
+  //   lift   L_am = pi rho b^2 [-w_ddot + (b/2) phi_ddot]                        (up, at mid-chord)
+  //   moment M_am = pi rho b^2 [(b/2) w_ddot - (3/8) b^2 phi_ddot]               (nose up, about x_A)
+  // R_w = ... - L, R_phi = ... - M: the symmetric mass pi rho b^2 [[1, -b/2], [-b/2, 3 b^2/8]] per unit length
+  // (a point mass at mid-chord plus b^2/8 of rotary inertia). (Until this change the diagnostic had +b/2.)
+  const char* am = std::getenv("APPARENT_MASS");
+  if (am && std::atoi(am) > 0) {
     const Model& md = blade.model();
     const double c = md.blade.chord, b = c / 2;
     const double prb2 = M_PI * md.rotor.lock_number * c / (12.0 * md.rotor.lift_slope);
     const QuadratureRule rule = gauss_legendre(32, blade.root(), 1.0);
     const Basis& B = blade.basis();
-    Tangents extra{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)};
+    Eigen::MatrixXd extra = Eigen::MatrixXd::Zero(n, n);
     for (std::size_t k = 0; k < rule.x.size(); ++k) {
       const double x = rule.x[k], wq = rule.w[k];
       for (int i = 0; i < blade.count(Field::torsion); ++i) {
@@ -85,37 +91,27 @@ int main(int argc, char** argv) {
         const double Pi = B.shape(Field::torsion, i, x, 0);
         for (int j = 0; j < blade.count(Field::torsion); ++j) {
           const int J = blade.offset(Field::torsion) + j;
-          const double Pj = B.shape(Field::torsion, j, x, 0);
-          extra.damping(I, J) += wq * prb2 * x * b * Pi * Pj;
-          if (level > 1) extra.mass(I, J) += wq * prb2 * 0.375 * b * b * Pi * Pj;
+          extra(I, J) += wq * prb2 * 0.375 * b * b * Pi * B.shape(Field::torsion, j, x, 0);
         }
-        if (level > 1)
-          for (int j = 0; j < blade.count(Field::flap); ++j) {
-            const int J = blade.offset(Field::flap) + j;
-            const double Wj = B.shape(Field::flap, j, x, 0);
-            extra.mass(I, J) += wq * prb2 * 0.5 * b * Pi * Wj;  // R_phi: -M, M has -(b/2) w_ddot
-            extra.mass(J, I) += wq * prb2 * 0.5 * b * Pi * Wj;  // R_w: -L, L has +(b/2) phi_ddot
-          }
+        for (int j = 0; j < blade.count(Field::flap); ++j) {
+          const int J = blade.offset(Field::flap) + j;
+          const double Wj = B.shape(Field::flap, j, x, 0);
+          extra(I, J) -= wq * prb2 * 0.5 * b * Pi * Wj;  // R_phi = -M_am, M_am has +(b/2) w_ddot
+          extra(J, I) -= wq * prb2 * 0.5 * b * Pi * Wj;  // R_w = -L_am, L_am has +(b/2) phi_ddot
+        }
       }
       for (int i = 0; i < blade.count(Field::flap); ++i) {
         const int I = blade.offset(Field::flap) + i;
         const double Wi = B.shape(Field::flap, i, x, 0);
-        for (int j = 0; j < blade.count(Field::torsion); ++j) {
-          const int J = blade.offset(Field::torsion) + j;
-          extra.damping(I, J) -= wq * prb2 * x * Wi * B.shape(Field::torsion, j, x, 0);  // L: +U_T phi_dot
+        for (int j = 0; j < blade.count(Field::flap); ++j) {
+          const int J = blade.offset(Field::flap) + j;
+          extra(I, J) += wq * prb2 * Wi * B.shape(Field::flap, j, x, 0);
         }
-        if (level > 1)
-          for (int j = 0; j < blade.count(Field::flap); ++j) {
-            const int J = blade.offset(Field::flap) + j;
-            extra.mass(I, J) += wq * prb2 * Wi * B.shape(Field::flap, j, x, 0);
-          }
       }
     }
-    a.mass += extra.mass;
-    a.damping += extra.damping;
-    t.mass += extra.mass;
-    t.damping += extra.damping;
-    std::printf("added noncirculatory airloads (level %d), pi rho b^2 = %.6e\n", level, prb2);
+    a.mass += extra;
+    t.mass += extra;
+    std::printf("added the noncirculatory apparent mass, pi rho b^2 = %.6e\n", prb2);
   }
   print("M", t.mass);
   print("C structural", s.damping);

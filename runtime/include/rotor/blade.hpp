@@ -119,8 +119,11 @@ class BladeSystem {
   /// (lock 0), root springs included. Its stiffness over mass gives the uncoupled frequencies at zero pitch.
   Tangents conservative_tangents() const;
 
-  /// Root springs of a rigid blade (K_zeta, K_beta, K_phi by m0*Omega^2*R^3 on the hinge rotations), as a
-  /// diagonal stiffness on the coordinates; zero for an elastic blade.
+  /// Root springs, as a stiffness on the coordinates (by m0*Omega^2*R^3), added to the assembled residual and
+  /// tangents. Rigid blade: K_zeta, K_beta, K_phi on the hinge rotations (diagonal). Elastic blade: zero, except
+  /// with a root torsion spring K_phi = f*GJ(e) (blade.root_torsion_stiffness), which gives
+  /// K_phi * Phi_i(e) * Phi_j(e) on the torsion coordinates i, j (Phi the torsion modes, e the root); the
+  /// bending coordinates get none (clamped).
   const Eigen::MatrixXd& spring_stiffness() const { return springs_; }
 
   /// Generalised residual at azimuth psi, root springs included.
