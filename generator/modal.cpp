@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "emit/latex.hpp"
 #include "writer.hpp"
@@ -48,8 +49,18 @@ std::map<std::string, std::string> ModalSymbols::latex_names() const {
 
 namespace {
 
+// Substitution maps here have symbols as keys only: look them up, never try pattern matching on every entry.
+constexpr unsigned kNoPattern = GiNaC::subs_options::no_pattern;
+
 const char* const kSectionProperties[] = {"m",  "e_g", "k_m1", "k_m2", "EI_y", "EI_z", "EI_yz",
                                           "GJ", "e_A", "k_A",  "chord", "x_A"};
+
+struct ExHash {
+  std::size_t operator()(const ex& e) const { return e.gethash(); }
+};
+struct ExEqual {
+  bool operator()(const ex& a, const ex& b) const { return a.is_equal(b); }
+};
 
 std::vector<ex> terms(const ex& e) {
   std::vector<ex> out;
@@ -111,7 +122,7 @@ class IntegralTable {
   GiNaC::exmap finalize(const GiNaC::exmap& earlier, std::vector<NamedIntegral>& out) {
     std::vector<std::pair<std::string, std::size_t>> order;
     for (std::size_t i = 0; i < entries_.size(); ++i)
-      order.emplace_back(key_text(entries_[i].integrand.subs(earlier)), i);
+      order.emplace_back(key_text(entries_[i].integrand.subs(earlier, kNoPattern)), i);
     std::sort(order.begin(), order.end());
     GiNaC::exmap rename;
     int n = 0;
@@ -119,7 +130,7 @@ class IntegralTable {
       NamedIntegral ni = entries_[i];
       ni.name = prefix_ + "_" + std::to_string(++n);
       ni.sym = GiNaC::symbol(ni.name);
-      ni.integrand = ni.integrand.subs(earlier);
+      ni.integrand = ni.integrand.subs(earlier, kNoPattern);
       rename[entries_[i].sym] = ni.sym;
       out.push_back(ni);
     }
@@ -163,7 +174,9 @@ Projection project(const Derivation& d, const GiNaC::exmap& fields, const ex sha
   // monomial linear in one nonlocal quantity is distributed over that quantity's integrals without expanding
   // the outer sums (the products are expanded once per key at the end).
   auto collect = [&](const std::vector<std::pair<const ex*, ex>>& parts, IntegralTable& table) {
-    std::map<ex, std::pair<GiNaC::symbol, GiNaC::exvector>, GiNaC::ex_is_less> by_key;
+    // hashed: the key order never reaches the output (names are fixed by canonical text in finalize, sums are
+    // GiNaC adds)
+    std::unordered_map<ex, std::pair<GiNaC::symbol, GiNaC::exvector>, ExHash, ExEqual> by_key;
     auto add = [&](const ex& sp, const ex& out) {
       auto it = by_key.find(sp);
       if (it == by_key.end()) it = by_key.emplace(sp, std::make_pair(table.placeholder(sp), GiNaC::exvector{})).first;
@@ -178,7 +191,7 @@ Projection project(const Derivation& d, const GiNaC::exmap& fields, const ex sha
     for (const auto& [density, shape] : parts) {
       if (shape.is_zero()) continue;
       for (const ex& t : terms(*density)) {
-        for (const ex& piece : terms(t.subs(common) * shape)) {
+        for (const ex& piece : terms(t.subs(common, kNoPattern) * shape)) {
           const ex* which = nullptr;
           int count = 0;
           for (const auto& [sym, val] : nonlocal)
@@ -190,7 +203,7 @@ Projection project(const Derivation& d, const GiNaC::exmap& fields, const ex sha
             auto [sp, out] = split(piece, spatial_all);
             add(sp, out);
           } else {
-            for (const ex& q : terms(piece.subs(full))) {
+            for (const ex& q : terms(piece.subs(full, kNoPattern))) {
               auto [sp, out] = split(q, spatial_all);
               add(sp, out);
             }
@@ -240,8 +253,8 @@ Projection project(const Derivation& d, const GiNaC::exmap& fields, const ex sha
   ren.insert(ren_n.begin(), ren_n.end());
   GiNaC::exmap ren_i = I.finalize(ren, p.integrals);
   ren.insert(ren_i.begin(), ren_i.end());
-  for (ex& q : p.residual) q = q.subs(ren);
-  for (auto& [sym, sum] : p.nonlocal) sum = sum.subs(ren);
+  for (ex& q : p.residual) q = q.subs(ren, kNoPattern);
+  for (auto& [sym, sum] : p.nonlocal) sum = sum.subs(ren, kNoPattern);
   return p;
 }
 
@@ -269,10 +282,10 @@ GiNaC::exmap resolve(const std::vector<NamedIntegral>& integrals, const std::vec
   for (const NamedIntegral& n : integrals) {
     if (n.kind == NamedIntegral::Kind::span && !nonlocal_done) {
       // the U's and N's are known: the nonlocal quantities as polynomials in x
-      for (const auto& [sym, sum] : nonlocal) done[sym] = sum.subs(done).expand();
+      for (const auto& [sym, sum] : nonlocal) done[sym] = sum.subs(done, kNoPattern).expand();
       nonlocal_done = true;
     }
-    const ex f = n.integrand.subs(spatial).subs(done);
+    const ex f = n.integrand.subs(spatial, kNoPattern).subs(done, kNoPattern);
     switch (n.kind) {
       case NamedIntegral::Kind::from_root:
         done[n.sym] = integrate_poly(f.subs(x == xi), xi, root, x);
@@ -353,12 +366,12 @@ ModalModel rigid_blade(const Derivation& d) {
   m.qdd = {M.zeta_tt, M.beta_tt, M.phi0_tt};
   m.equation = {"lag", "flap", "torsion"};
   const ex springs[3] = {M.K_zeta * M.zeta, M.K_beta * M.beta, M.K_phi * M.phi0};
-  for (int f = 0; f < 3; ++f) m.residual.push_back(trig_normal((p.residual[static_cast<std::size_t>(f)].subs(done) + springs[f]).expand()));
+  for (int f = 0; f < 3; ++f) m.residual.push_back(trig_normal((p.residual[static_cast<std::size_t>(f)].subs(done, kNoPattern) + springs[f]).expand()));
   return m;
 }
 
 ex resolve_integrals(const ModalModel& m, const ex& e, const GiNaC::exmap& spatial, const ex& root) {
-  return e.subs(resolve(m.integrals, m.nonlocal, spatial, root)).subs(spatial);
+  return e.subs(resolve(m.integrals, m.nonlocal, spatial, root), kNoPattern).subs(spatial, kNoPattern);
 }
 
 namespace {
