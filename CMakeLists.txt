@@ -14,6 +14,18 @@ option(ROTOR_BUILD_BENCH "Build the benchmarks" OFF)
 
 set(ROTOR_WARNINGS -Wall -Wextra -Wpedantic)
 
+# Sanitizers for every target (tests included): -DROTOR_SANITIZE=address,undefined (a comma list for -fsanitize=).
+set(ROTOR_SANITIZE "" CACHE STRING "Comma list of sanitizers for -fsanitize= (e.g. address,undefined); empty: none")
+if(ROTOR_SANITIZE)
+  set(_rotor_san_flags -fsanitize=${ROTOR_SANITIZE} -fno-omit-frame-pointer)
+  if(ROTOR_SANITIZE MATCHES "undefined")
+    list(APPEND _rotor_san_flags -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(${_rotor_san_flags})
+  add_link_options(${_rotor_san_flags})
+  message(STATUS "rotorgen: sanitizers ${ROTOR_SANITIZE}")
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
