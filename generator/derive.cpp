@@ -117,8 +117,6 @@ int field_degree(const ex& term) {
 
 namespace {
 
-long lcm_long(long a, long b) { return a / std::gcd(a, b) * b; }
-
 int to_weight(const Order& o, int D) { return static_cast<int>(o.num * (D / o.den)); }
 
 // --- ordering context -------------------------------------------------------------------------------------
@@ -440,12 +438,32 @@ std::string latex_of_arg(const std::string& a) { return Symbols::get().info(a).l
 Weights weights_for(const Scheme& scheme) {
   const Symbols& S = Symbols::get();
   long D = 1;
-  for (const auto& [name, o] : scheme.orders) D = lcm_long(D, o.den);
-  for (const auto& [eq, o] : scheme.truncation) D = lcm_long(D, o.den);
-  for (const Rule& r : scheme.rules) {
-    if (r.through) D = lcm_long(D, r.through->den);
-    if (r.from) D = lcm_long(D, r.from->den);
+  // Weights are ints and the expansion runs to degree ~ truncation * D: refuse orders that overflow or that no
+  // derivation could finish (was a signed overflow in lcm_long/to_weight and a crash).
+  constexpr long kMaxWeight = 10000;
+  const auto too_large = [&](const std::string& key, const Order& o) {
+    throw SchemeError(scheme.path + ":0: key '" + key + "': order " + to_string(o) +
+                      " is out of range (an order times the common denominator of all orders must be <= " +
+                      std::to_string(kMaxWeight) + ")");
+  };
+  const auto check = [&](const std::string& key, const Order& o) {
+    const long g = std::gcd(D, o.den);
+    if (o.den / g > kMaxWeight / D) too_large(key, o);
+    D = D / g * o.den;
+    if (o.num > kMaxWeight * o.den || o.num < -kMaxWeight * o.den) too_large(key, o);
+  };
+  for (const auto& [name, o] : scheme.orders) check("orders." + name, o);
+  for (const auto& [eq, o] : scheme.truncation) check(std::string("truncation.") + to_string(eq), o);
+  for (std::size_t i = 0; i < scheme.rules.size(); ++i) {
+    if (scheme.rules[i].through) check("rules[" + std::to_string(i) + "].through", *scheme.rules[i].through);
+    if (scheme.rules[i].from) check("rules[" + std::to_string(i) + "].from", *scheme.rules[i].from);
   }
+  const auto scaled_check = [&](const std::string& key, const Order& o) {
+    const long scaled = o.num * (D / o.den);  // |num| <= kMaxWeight * den and D <= kMaxWeight: no overflow
+    if (scaled > kMaxWeight || scaled < -kMaxWeight) too_large(key, o);
+  };
+  for (const auto& [name, o] : scheme.orders) scaled_check("orders." + name, o);
+  for (const auto& [eq, o] : scheme.truncation) scaled_check(std::string("truncation.") + to_string(eq), o);
   Weights w;
   w.denominator = static_cast<int>(D);
   for (const auto& s : S.all()) {

@@ -1,0 +1,1 @@
+# Bad model, a file with only a comment: no document.

@@ -1,0 +1,6 @@
+# Bad scheme, max_field_degree beyond int.
+name: huge_max_degree
+description: bad input
+orders: {v: 1, w: 1, phi: 1, u_F: 2, N: 0, theta: 0, twist: 0, lambda: 1, mass: 0, e_g: 1, k_m1: 1, k_m2: 1, EI_y: 0, EI_z: 0, EI_yz: 0, GJ: 2, e_A: 1, k_A: 1, precone: 1, lock: 0, cd0: 1, chord: 1, x_A: 1, mu: 1/2}
+truncation: {flap: 2, lag: 2, torsion: 3, axial: 1, hub: 2}
+max_field_degree: 99999999999

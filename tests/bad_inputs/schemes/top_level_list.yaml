@@ -1,0 +1,3 @@
+# Bad scheme, a list instead of a mapping.
+- name
+- orders
