@@ -2,6 +2,7 @@
 // reference/cases.md §4 and structural checks of the linearisation.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -103,6 +104,29 @@ TEST(hover, lag_damping_converges_with_modes) {
   std::printf("[ measured ] lag 1 real part: 4 modes %.8f, 6 modes %.8f (%.2e relative)\n", sigma[0], sigma[1],
               std::abs(sigma[1] / sigma[0] - 1));
   EXPECT_LT(std::abs(sigma[1] / sigma[0] - 1), 0.01);
+}
+
+// The nonlinear equilibrium converges in the basis size (seed 000 reports low-order modal equilibria off by 10-16 %
+// in curvature and a factor 2 in tip torsion): Hodges-Ormiston blade at theta = 0.3, tip deflections and twist
+// with 4 and 6 rotating modes per field agree to 1e-3 relative (measured: flap 7e-5, lag 9e-5, torsion 4e-4;
+// with 1 mode per field the tip flap is 3 % low).
+TEST(hover, equilibrium_converges_with_modes) {
+  std::array<double, 3> tip[2];
+  int k = 0;
+  for (int n : {4, 6}) {
+    const std::string s = std::to_string(n);
+    BladeSystem b(load_model(kDir + "hodges_ormiston_hover.yaml",
+                             {"flight.collective=0.3", "blade.modes={flap: " + s + ", lag: " + s + ", torsion: " + s + "}"}));
+    const HoverEquilibrium eq = solve_hover(b);
+    ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+    tip[k++] = eq.tip;
+  }
+  const char* names[3] = {"lag", "flap", "torsion"};
+  for (int i = 0; i < 3; ++i) {
+    const double rel = std::abs(tip[1][i] / tip[0][i] - 1);
+    std::printf("[ measured ] tip %s: 4 modes %.8f, 6 modes %.8f (%.1e relative)\n", names[i], tip[0][i], tip[1][i], rel);
+    EXPECT_LT(rel, 1e-3) << names[i];
+  }
 }
 
 // A given thrust coefficient gives back the collective that produced it.
