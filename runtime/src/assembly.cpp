@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rotor {
 
@@ -34,6 +35,21 @@ double PowerBasis::shape(Field f, int i, double x, int d) const {
   return power_shape(p, x - root_, d);
 }
 
+namespace {
+
+// P_n(z) and P_{n-1}(z) by the three-term recurrence.
+std::pair<double, double> legendre(int n, double z) {
+  double p0 = 1, p1 = z;
+  for (int k = 2; k <= n; ++k) {
+    const double p2 = ((2.0 * k - 1) * z * p1 - (k - 1.0) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  return {p1, p0};
+}
+
+}  // namespace
+
 QuadratureRule gauss_legendre(int n, double a, double b) {
   if (n < 1) throw std::invalid_argument("gauss_legendre: need at least one point");
   QuadratureRule r;
@@ -42,28 +58,14 @@ QuadratureRule gauss_legendre(int n, double a, double b) {
   for (int i = 0; i < n; ++i) {
     // Newton on P_n from the Chebyshev-like initial guess (Abramowitz & Stegun 25.4.29 form)
     double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-    double dp = 0;
     for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      const double dz = p1 / dp;
+      const auto [pn, pn1] = legendre(n, z);
+      const double dz = pn / (n * (z * pn - pn1) / (z * z - 1));
       z -= dz;
       if (std::abs(dz) < 1e-16) break;
     }
-    {
-      double p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-    }
+    const auto [pn, pn1] = legendre(n, z);
+    const double dp = n * (z * pn - pn1) / (z * z - 1);
     // ascending order
     r.x[n - 1 - i] = 0.5 * (a + b) + 0.5 * (b - a) * z;
     r.w[n - 1 - i] = (b - a) / ((1 - z * z) * dp * dp);
