@@ -301,11 +301,19 @@ class Reader {
                         : parse(all.substr(0, slash), num) && parse(all.substr(slash + 1), den);
     if (!ok) fail(line, key, "expected " + kExpected + ", got '" + text + "'");
     if (den == 0) fail(line, key, "zero denominator in '" + text + "'");
+    Order o;
     try {
-      return make_order(num, den);
+      o = make_order(num, den);
     } catch (const std::overflow_error&) {
       fail(line, key, "number out of range in '" + text + "'");
     }
+    // Orders are powers of a small parameter; the derivation works in units of 1/(common denominator) and
+    // could not finish for huge values (it also bounds the combination, see weights_for in derive.cpp).
+    constexpr long kMax = 1000;
+    if (o.num > kMax || o.num < -kMax || o.den > kMax)
+      fail(line, key, "order '" + text + "' is out of range (numerator and denominator at most " +
+                          std::to_string(kMax) + ")");
+    return o;
   }
 
   int integer(const YAML::Node& value, int line, const std::string& key, int minimum,
