@@ -354,17 +354,7 @@ bool rule_matches(const Rule& rule, Equation eq, Source src, const TermSymbols& 
   return true;
 }
 
-std::vector<ex> terms_of(const ex& e) {
-  std::vector<ex> out;
-  const ex x = trig_normal(e);
-  if (x.is_zero()) return out;
-  if (GiNaC::is_a<GiNaC::add>(x)) {
-    for (std::size_t i = 0; i < x.nops(); ++i) out.push_back(x.op(i));
-  } else {
-    out.push_back(x);
-  }
-  return out;
-}
+std::vector<ex> terms_of(const ex& e) { return summands(trig_normal(e)); }
 
 void order_density(Density& dens, const Scheme& scheme, int D, Source src, const Series& s) {
   const Order trunc = scheme.truncation.at(dens.equation);

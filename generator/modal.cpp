@@ -62,17 +62,7 @@ struct ExEqual {
   bool operator()(const ex& a, const ex& b) const { return a.is_equal(b); }
 };
 
-std::vector<ex> terms(const ex& e) {
-  std::vector<ex> out;
-  const ex x = e.expand();
-  if (x.is_zero()) return out;
-  if (GiNaC::is_a<GiNaC::add>(x)) {
-    for (std::size_t i = 0; i < x.nops(); ++i) out.push_back(x.op(i));
-  } else {
-    out.push_back(x);
-  }
-  return out;
-}
+std::vector<ex> terms(const ex& e) { return summands(e.expand()); }
 
 // Is every symbol of f in the spatial set (and f not a pure number)?
 bool all_spatial(const ex& f, const GiNaC::exset& spatial) {

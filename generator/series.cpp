@@ -645,4 +645,16 @@ Mat3 mul(const Mat3& a, const Mat3& b) {
   return r;
 }
 
+std::vector<GiNaC::ex> summands(const GiNaC::ex& e) {
+  std::vector<GiNaC::ex> out;
+  if (e.is_zero()) return out;
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    out.reserve(e.nops());
+    for (std::size_t i = 0; i < e.nops(); ++i) out.push_back(e.op(i));
+  } else {
+    out.push_back(e);
+  }
+  return out;
+}
+
 }  // namespace rotorgen

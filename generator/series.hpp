@@ -104,6 +104,10 @@ GiNaC::ex trig_normal(const GiNaC::ex& e);
 /// of the time of a tangent.
 GiNaC::ex diff_terms(const GiNaC::ex& e, const GiNaC::symbol& s);
 
+/// The summands of e as it stands (no expansion or normalisation): the operands of a sum, e itself for any
+/// other nonzero expression, nothing for zero.
+std::vector<GiNaC::ex> summands(const GiNaC::ex& e);
+
 using Vec3 = std::array<Series, 3>;
 using Mat3 = std::array<Vec3, 3>;  // rows
 

@@ -48,6 +48,14 @@ std::pair<double, double> legendre(int n, double z) {
   return {p1, p0};
 }
 
+// One generated tangent block (row-major) into a fixed-size Eigen matrix (column-major).
+template <int R, int C>
+void read(gen::DensityFn fn, const gen::StationArgs& a, Eigen::Matrix<double, R, C>& out) {
+  double buf[R * C];
+  fn(a, buf);
+  out = Eigen::Map<const Eigen::Matrix<double, R, C, C == 1 ? Eigen::ColMajor : Eigen::RowMajor>>(buf);
+}
+
 }  // namespace
 
 QuadratureRule gauss_legendre(int n, double a, double b) {
@@ -196,32 +204,19 @@ void Assembler::evaluate(double psi, const Eigen::VectorXd& q, const Eigen::Vect
   e.Rm.resize(K), e.Rd.resize(K), e.Rs.resize(K), e.Rn.resize(K);
   e.Am.resize(K), e.Ad.resize(K), e.As.resize(K), e.An.resize(K);
   e.Fm.resize(K), e.Fd.resize(K), e.Fs.resize(K);
-  // generated tangents are row-major; Eigen's fixed matrices here are column-major: fill through maps
   for (int k = 0; k < K; ++k) {
     const gen::StationArgs& a = e.args[k];
-    double buf[8 * 8];
-    eq_.residual.mass(a, buf);
-    e.Rm[k] = Eigen::Map<const Eigen::Matrix<double, 8, 8, Eigen::RowMajor>>(buf);
-    eq_.residual.damping(a, buf);
-    e.Rd[k] = Eigen::Map<const Eigen::Matrix<double, 8, 8, Eigen::RowMajor>>(buf);
-    eq_.residual.stiffness(a, buf);
-    e.Rs[k] = Eigen::Map<const Eigen::Matrix<double, 8, 8, Eigen::RowMajor>>(buf);
-    eq_.residual.nonlocal(a, buf);
-    e.Rn[k] = Eigen::Map<const Eigen::Matrix<double, 8, 4, Eigen::RowMajor>>(buf);
-    eq_.axial.mass(a, buf);
-    e.Am[k] = Eigen::Map<const Eigen::Matrix<double, 1, 8>>(buf);
-    eq_.axial.damping(a, buf);
-    e.Ad[k] = Eigen::Map<const Eigen::Matrix<double, 1, 8>>(buf);
-    eq_.axial.stiffness(a, buf);
-    e.As[k] = Eigen::Map<const Eigen::Matrix<double, 1, 8>>(buf);
-    eq_.axial.nonlocal(a, buf);
-    e.An[k] = Eigen::Map<const Eigen::Matrix<double, 1, 4>>(buf);
-    eq_.foreshortening.mass(a, buf);
-    e.Fm[k] = Eigen::Map<const Eigen::Matrix<double, 3, 8, Eigen::RowMajor>>(buf);
-    eq_.foreshortening.damping(a, buf);
-    e.Fd[k] = Eigen::Map<const Eigen::Matrix<double, 3, 8, Eigen::RowMajor>>(buf);
-    eq_.foreshortening.stiffness(a, buf);
-    e.Fs[k] = Eigen::Map<const Eigen::Matrix<double, 3, 8, Eigen::RowMajor>>(buf);
+    read(eq_.residual.mass, a, e.Rm[k]);
+    read(eq_.residual.damping, a, e.Rd[k]);
+    read(eq_.residual.stiffness, a, e.Rs[k]);
+    read(eq_.residual.nonlocal, a, e.Rn[k]);
+    read(eq_.axial.mass, a, e.Am[k]);
+    read(eq_.axial.damping, a, e.Ad[k]);
+    read(eq_.axial.stiffness, a, e.As[k]);
+    read(eq_.axial.nonlocal, a, e.An[k]);
+    read(eq_.foreshortening.mass, a, e.Fm[k]);
+    read(eq_.foreshortening.damping, a, e.Fd[k]);
+    read(eq_.foreshortening.stiffness, a, e.Fs[k]);
   }
 }
 
