@@ -86,20 +86,34 @@ struct Assembler::Evaluation {
   std::vector<double> g, gt, gtt;          // foreshortening integrand u_F' and its rates at the nodes
   Eigen::VectorXd p_u;                     // axial density at the nodes
   std::vector<Eigen::Matrix<double, 8, 1>> R;
-  // tangents (when requested)
-  std::vector<Eigen::Matrix<double, 8, 8>> Rm, Rd;
-  std::vector<Eigen::Matrix<double, 8, 8>> Rs;
-  std::vector<Eigen::Matrix<double, 8, 4>> Rn;
-  std::vector<Eigen::Matrix<double, 1, 8>> Am, Ad;
-  std::vector<Eigen::Matrix<double, 1, 8>> As;
-  std::vector<Eigen::Matrix<double, 1, 4>> An;
-  std::vector<Eigen::Matrix<double, 3, 8>> Fm, Fd;
-  std::vector<Eigen::Matrix<double, 3, 8>> Fs;
+  std::vector<Eigen::Matrix<double, 6, 1>> H;  // hub density (when requested)
+  // tangent groups per node (when requested): index 0 mass (d/d rates'' ), 1 damping, 2 stiffness
+  std::vector<Eigen::Matrix<double, 8, 8>> Rx[3];
+  std::vector<Eigen::Matrix<double, 1, 8>> Ax[3];
+  std::vector<Eigen::Matrix<double, 3, 8>> Fx[3];
+  std::vector<Eigen::Matrix<double, 6, 8>> Hx[3];
+  // nonlocal columns (u_F, uF_t, uF_tt, N) and input columns (theta, theta_t, theta_tt, lambda)
+  std::vector<Eigen::Matrix<double, 8, 4>> Rn, Ri;
+  std::vector<Eigen::Matrix<double, 1, 4>> An, Ai;
+  std::vector<Eigen::Matrix<double, 3, 4>> Fi;
+  std::vector<Eigen::Matrix<double, 6, 4>> Hn, Hi;
+  bool hub = false, tangents = false, inputs = false;
+};
+
+struct Assembler::Local {
+  std::vector<Eigen::MatrixXd> g, R, h;  // per node: 3 x c, 8 x c, 6 x c
+  Eigen::MatrixXd pu;                    // K x c
 };
 
 Assembler::Assembler(const gen::SchemeEquations& equations, const Basis& basis, double root, StationSetup setup,
                      int nodes)
-    : eq_(equations), setup_(std::move(setup)), root_(root) {
+    : Assembler(equations, basis, root, std::move(setup), nodes, 0, nullptr) {}
+
+Assembler::Assembler(const gen::SchemeEquations& equations, const Basis& basis, double root, StationSetup setup,
+                     int nodes, int inputs, InputSetup input_setup)
+    : eq_(equations), setup_(std::move(setup)), inputs_(inputs), input_setup_(std::move(input_setup)), root_(root) {
+  if (inputs < 0 || (inputs > 0 && !input_setup_))
+    throw std::invalid_argument("Assembler: input parameters need an input setup");
   if (!(root >= 0 && root < 1)) throw std::invalid_argument("Assembler: root station must be in [0, 1)");
   if (nodes < 2) throw std::invalid_argument("Assembler: need at least 2 quadrature nodes");
   if (!setup_) throw std::invalid_argument("Assembler: no station setup");
@@ -196,27 +210,74 @@ void Assembler::evaluate(double psi, const Eigen::VectorXd& q, const Eigen::Vect
   for (int k = 0; k < K; ++k) eq_.axial.value(e.args[k], &e.p_u[k]);
   const Eigen::VectorXd N = T_ * e.p_u;
   e.R.resize(K);
+  if (e.hub) e.H.resize(K);
   for (int k = 0; k < K; ++k) {
     e.args[k].N = N[k];
     eq_.residual.value(e.args[k], e.R[k].data());
+    if (e.hub) eq_.hub.value(e.args[k], e.H[k].data());
   }
-  if (!with_tangents) return;
-  e.Rm.resize(K), e.Rd.resize(K), e.Rs.resize(K), e.Rn.resize(K);
-  e.Am.resize(K), e.Ad.resize(K), e.As.resize(K), e.An.resize(K);
-  e.Fm.resize(K), e.Fd.resize(K), e.Fs.resize(K);
+  e.tangents = with_tangents;
+  const bool nonlocal = with_tangents || e.inputs;
+  if (nonlocal) {
+    e.Rn.resize(K), e.An.resize(K);
+    if (e.hub) e.Hn.resize(K);
+    for (int k = 0; k < K; ++k) {
+      read(eq_.residual.nonlocal, e.args[k], e.Rn[k]);
+      read(eq_.axial.nonlocal, e.args[k], e.An[k]);
+      if (e.hub) read(eq_.hub.nonlocal, e.args[k], e.Hn[k]);
+    }
+  }
+  if (with_tangents) {
+    const gen::DensityFn Rf[3] = {eq_.residual.mass, eq_.residual.damping, eq_.residual.stiffness};
+    const gen::DensityFn Af[3] = {eq_.axial.mass, eq_.axial.damping, eq_.axial.stiffness};
+    const gen::DensityFn Ff[3] = {eq_.foreshortening.mass, eq_.foreshortening.damping, eq_.foreshortening.stiffness};
+    const gen::DensityFn Hf[3] = {eq_.hub.mass, eq_.hub.damping, eq_.hub.stiffness};
+    for (int which = 0; which < 3; ++which) {
+      e.Rx[which].resize(K), e.Ax[which].resize(K), e.Fx[which].resize(K);
+      if (e.hub) e.Hx[which].resize(K);
+      for (int k = 0; k < K; ++k) {
+        read(Rf[which], e.args[k], e.Rx[which][k]);
+        read(Af[which], e.args[k], e.Ax[which][k]);
+        read(Ff[which], e.args[k], e.Fx[which][k]);
+        if (e.hub) read(Hf[which], e.args[k], e.Hx[which][k]);
+      }
+    }
+  }
+  if (e.inputs) {
+    e.Ri.resize(K), e.Ai.resize(K), e.Fi.resize(K);
+    if (e.hub) e.Hi.resize(K);
+    for (int k = 0; k < K; ++k) {
+      read(eq_.residual.inputs, e.args[k], e.Ri[k]);
+      read(eq_.axial.inputs, e.args[k], e.Ai[k]);
+      read(eq_.foreshortening.inputs, e.args[k], e.Fi[k]);
+      if (e.hub) read(eq_.hub.inputs, e.args[k], e.Hi[k]);
+    }
+  }
+}
+
+void Assembler::chain(const Evaluation& e, const Local& L, Eigen::MatrixXd& dQ, Eigen::MatrixXd* dH) const {
+  const int K = static_cast<int>(nodes_.size());
+  const Eigen::Index c = L.pu.cols();
+  // u_F and its rates at the nodes, then p_u and N
+  std::vector<Eigen::MatrixXd> duf(K, Eigen::MatrixXd::Zero(3, c));
+  for (int k = 0; k < K; ++k)
+    for (int j = 0; j < K; ++j) duf[k].noalias() += S_(k, j) * L.g[j];
+  Eigen::MatrixXd dpu = L.pu;
+  for (int k = 0; k < K; ++k) dpu.row(k).noalias() += e.An[k].head<3>() * duf[k];
+  const Eigen::MatrixXd dN = T_ * dpu;
+  dQ.setZero(n_, c);
+  if (dH) dH->setZero(6, c);
   for (int k = 0; k < K; ++k) {
-    const gen::StationArgs& a = e.args[k];
-    read(eq_.residual.mass, a, e.Rm[k]);
-    read(eq_.residual.damping, a, e.Rd[k]);
-    read(eq_.residual.stiffness, a, e.Rs[k]);
-    read(eq_.residual.nonlocal, a, e.Rn[k]);
-    read(eq_.axial.mass, a, e.Am[k]);
-    read(eq_.axial.damping, a, e.Ad[k]);
-    read(eq_.axial.stiffness, a, e.As[k]);
-    read(eq_.axial.nonlocal, a, e.An[k]);
-    read(eq_.foreshortening.mass, a, e.Fm[k]);
-    read(eq_.foreshortening.damping, a, e.Fd[k]);
-    read(eq_.foreshortening.stiffness, a, e.Fs[k]);
+    Eigen::MatrixXd dR = L.R[k];
+    dR.noalias() += e.Rn[k].leftCols<3>() * duf[k];
+    dR.noalias() += e.Rn[k].col(3) * dN.row(k);
+    dQ.noalias() += nodes_[k].w * (nodes_[k].B.transpose() * dR);
+    if (dH) {
+      Eigen::MatrixXd dh = L.h[k];
+      dh.noalias() += e.Hn[k].leftCols<3>() * duf[k];
+      dh.noalias() += e.Hn[k].col(3) * dN.row(k);
+      dH->noalias() += nodes_[k].w * dh;
+    }
   }
 }
 
@@ -244,40 +305,78 @@ SpanState Assembler::span_state(double psi, const Eigen::VectorXd& q, const Eige
 
 Tangents Assembler::tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                              const Eigen::VectorXd& qdd) const {
+  return linearize(psi, q, qd, qdd, {.tangents = true, .hub = false, .hub_tangents = false, .inputs = false}).tangents;
+}
+
+Linearization Assembler::linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                   const Eigen::VectorXd& qdd, const LinearizeRequest& request) const {
   Evaluation e;
-  evaluate(psi, q, qd, qdd, e, true);
+  e.hub = request.hub || request.hub_tangents;
+  e.inputs = request.inputs && inputs_ > 0;
+  evaluate(psi, q, qd, qdd, e, request.tangents || request.hub_tangents);
   const int K = static_cast<int>(nodes_.size());
-  Tangents t;
-  // which = 0: d/dq'' (mass), 1: d/dq' (damping), 2: d/dq (stiffness)
-  for (int which = 0; which < 3; ++which) {
-    // per node: derivatives of the foreshortening integrands (rows g, g_t, g_tt) with respect to the coordinates
-    std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> dg(K);
-    for (int k = 0; k < K; ++k) dg[k] = (which == 2 ? e.Fs[k] : which == 1 ? e.Fd[k] : e.Fm[k]) * nodes_[k].B;
-    // derivatives of (u_F, uF_t, uF_tt) at the nodes, then of p_u and N
-    std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> duf(K);
-    for (int k = 0; k < K; ++k) {
-      duf[k] = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n_);
-      for (int j = 0; j < K; ++j) duf[k] += S_(k, j) * dg[j];
-    }
-    Eigen::MatrixXd dpu(K, n_);
-    for (int k = 0; k < K; ++k) {
-      const Eigen::Matrix<double, 1, 8>& coef = which == 2 ? e.As[k] : which == 1 ? e.Ad[k] : e.Am[k];
-      Eigen::RowVectorXd row = coef * nodes_[k].B;
-      row += e.An[k].head<3>() * duf[k];
-      dpu.row(k) = row;
-    }
-    const Eigen::MatrixXd dN = T_ * dpu;
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n_, n_);
-    for (int k = 0; k < K; ++k) {
-      const Eigen::Matrix<double, 8, 8>& coef = which == 2 ? e.Rs[k] : which == 1 ? e.Rd[k] : e.Rm[k];
-      Eigen::MatrixXd dR = coef * nodes_[k].B;
-      dR += e.Rn[k].leftCols<3>() * duf[k];
-      dR += e.Rn[k].col(3) * dN.row(k);
-      J.noalias() += nodes_[k].w * (nodes_[k].B.transpose() * dR);
-    }
-    (which == 0 ? t.mass : which == 1 ? t.damping : t.stiffness) = std::move(J);
+  Linearization out;
+  out.residual = Eigen::VectorXd::Zero(n_);
+  for (int k = 0; k < K; ++k) {
+    out.residual.noalias() += nodes_[k].w * (nodes_[k].B.transpose() * e.R[k]);
+    if (e.hub) out.hub += nodes_[k].w * e.H[k];
   }
-  return t;
+  Local L;
+  L.g.resize(K), L.R.resize(K);
+  if (e.hub) L.h.resize(K);
+  if (e.tangents) {
+    for (int which = 0; which < 3; ++which) {
+      L.pu.resize(K, n_);
+      for (int k = 0; k < K; ++k) {
+        const Eigen::MatrixXd& B = nodes_[k].B;
+        L.g[k] = e.Fx[which][k] * B;
+        L.pu.row(k) = e.Ax[which][k] * B;
+        L.R[k] = e.Rx[which][k] * B;
+        if (e.hub) L.h[k] = e.Hx[which][k] * B;
+      }
+      Eigen::MatrixXd dQ, dH;
+      chain(e, L, dQ, e.hub ? &dH : nullptr);
+      (which == 0 ? out.tangents.mass : which == 1 ? out.tangents.damping : out.tangents.stiffness) = std::move(dQ);
+      if (e.hub)
+        (which == 0 ? out.hub_tangents.mass : which == 1 ? out.hub_tangents.damping : out.hub_tangents.stiffness) =
+            std::move(dH);
+    }
+  }
+  if (e.inputs) {
+    const int m = inputs_;
+    std::vector<InputDirection> dir(m);
+    L.pu.setZero(K, m);
+    for (int k = 0; k < K; ++k) {
+      input_setup_(nodes_[k].x, psi, dir.data());
+      Eigen::Matrix<double, 4, Eigen::Dynamic> D(4, m);
+      for (int j = 0; j < m; ++j) D.col(j) << dir[j].theta, dir[j].theta_t, dir[j].theta_tt, dir[j].lambda;
+      L.g[k] = e.Fi[k] * D;
+      L.pu.row(k) = e.Ai[k] * D;
+      L.R[k] = e.Ri[k] * D;
+      if (e.hub) L.h[k] = e.Hi[k] * D;
+      // Section stiffnesses enter every density linearly: the derivative along d(EI) is the density at EI = d(EI)
+      // minus the density at EI = 0, all else fixed.
+      for (int j = 0; j < m; ++j) {
+        if (dir[j].EI_y == 0 && dir[j].EI_z == 0 && dir[j].EI_yz == 0) continue;
+        gen::StationArgs a1 = e.args[k], a0 = e.args[k];
+        a1.EI_y = dir[j].EI_y, a1.EI_z = dir[j].EI_z, a1.EI_yz = dir[j].EI_yz;
+        a0.EI_y = a0.EI_z = a0.EI_yz = 0;
+        double v1[gen::kResidualCount], v0[gen::kResidualCount];
+        eq_.foreshortening.value(a1, v1), eq_.foreshortening.value(a0, v0);
+        for (int r = 0; r < 3; ++r) L.g[k](r, j) += v1[r] - v0[r];
+        eq_.axial.value(a1, v1), eq_.axial.value(a0, v0);
+        L.pu(k, j) += v1[0] - v0[0];
+        eq_.residual.value(a1, v1), eq_.residual.value(a0, v0);
+        for (int r = 0; r < 8; ++r) L.R[k](r, j) += v1[r] - v0[r];
+        if (e.hub) {
+          eq_.hub.value(a1, v1), eq_.hub.value(a0, v0);
+          for (int r = 0; r < 6; ++r) L.h[k](r, j) += v1[r] - v0[r];
+        }
+      }
+    }
+    chain(e, L, out.residual_inputs, e.hub ? &out.hub_inputs : nullptr);
+  }
+  return out;
 }
 
 }  // namespace rotor

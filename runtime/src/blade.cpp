@@ -145,6 +145,7 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   const int nodes = options_.nodes;
   auto station = [this](double x, double psi, gen::StationArgs& a) { setup(x, psi, a, false); };
   auto at_rest = [this](double x, double psi, gen::StationArgs& a) { setup(x, psi, a, true); };
+  auto inputs = [this](double x, double psi, InputDirection* d) { input_directions(x, psi, d); };
 
   if (!rigid()) {
     roots_.flap = roots_.lag = BendingRoot::clamped;
@@ -204,7 +205,7 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
       }
     }
     basis_ = std::make_unique<ModeBasis>(modes_, counts);
-    assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes);
+    assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes, kInputCount, inputs);
     conservative_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, at_rest, nodes);
     springs_ = Eigen::MatrixXd::Zero(size(), size());
     // Root torsion spring K_phi = f*GJ: the modes are computed with it, but the generated densities have no root
@@ -215,17 +216,15 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
           springs_(offset(Field::torsion) + i, offset(Field::torsion) + j) =
               *roots_.torsion_spring * basis_->shape(Field::torsion, i, beam_.root, 0) *
               basis_->shape(Field::torsion, j, beam_.root, 0);
-    init_hub_quadrature();
     return;
   }
 
   // Rigid blade: hinge rotations with root springs from the given rotating frequencies (cases.md §4).
   const double e = beam_.root;
   basis_ = std::make_unique<RigidBasis>(counts, e);
-  assembler_ = std::make_unique<Assembler>(*eq_, *basis_, e, station, nodes);
+  assembler_ = std::make_unique<Assembler>(*eq_, *basis_, e, station, nodes, kInputCount, inputs);
   conservative_ = std::make_unique<Assembler>(*eq_, *basis_, e, at_rest, nodes);
   springs_ = Eigen::MatrixXd::Zero(size(), size());
-  init_hub_quadrature();
   const QuadratureRule rule = gauss_legendre(nodes, e, 1.0);
   double I_hinge = 0;  // int m (x - e)^2 dx, by m0*R^3
   for (std::size_t k = 0; k < rule.x.size(); ++k) I_hinge += rule.w[k] * beam_.mass(rule.x[k]) * std::pow(rule.x[k] - e, 2);
@@ -307,27 +306,8 @@ Tangents BladeSystem::tangents(double psi, const Eigen::VectorXd& q, const Eigen
 
 double BladeSystem::thrust(const Eigen::VectorXd& q) const {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
-  const SpanState span = assembler_->span_state(0.0, q, z, z);
-  const QuadratureRule rule = gauss_legendre(options_.nodes, beam_.root, 1.0);
-  double T = 0;
-  for (std::size_t k = 0; k < rule.x.size(); ++k) {
-    gen::StationArgs a;
-    setup(rule.x[k], 0.0, a);
-    double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    for (Field f : {Field::lag, Field::flap, Field::torsion}) {
-      const int base = f == Field::lag ? 0 : f == Field::flap ? 3 : 6;
-      const int nd = f == Field::torsion ? 2 : 3;
-      for (int i = 0; i < count(f); ++i)
-        for (int d = 0; d < nd; ++d) s[base + d] += basis_->shape(f, i, rule.x[k], d) * q[offset(f) + i];
-    }
-    a.v = s[0], a.v_x = s[1], a.v_xx = s[2], a.w = s[3], a.w_x = s[4], a.w_xx = s[5], a.phi = s[6], a.phi_x = s[7];
-    a.u_F = span.u_F[k];
-    a.N = span.N[k];
-    double hub[gen::kHubCount];
-    eq_->hub.value(a, hub);
-    T += rule.w[k] * hub[2];
-  }
-  return T;
+  return assembler_->linearize(0.0, q, z, z, {.tangents = false, .hub = true, .hub_tangents = false, .inputs = false})
+      .hub[2];
 }
 
 double BladeSystem::thrust_coefficient(const Eigen::VectorXd& q) const {
@@ -343,110 +323,48 @@ std::array<double, 3> BladeSystem::tip(const Eigen::VectorXd& q) const {
   return t;
 }
 
-void BladeSystem::init_hub_quadrature() {
-  const int K = options_.nodes, n = size();
-  const QuadratureRule rule = gauss_legendre(K, beam_.root, 1.0);
-  hub_x_ = rule.x;
-  hub_w_ = rule.w;
-  hub_B_.assign(K, Eigen::MatrixXd::Zero(8, n));
-  for (int k = 0; k < K; ++k)
-    for (Field f : {Field::lag, Field::flap, Field::torsion}) {
-      const int base = f == Field::lag ? 0 : f == Field::flap ? 3 : 6;
-      const int nd = f == Field::torsion ? 2 : 3;
-      for (int i = 0; i < count(f); ++i)
-        for (int d = 0; d < nd; ++d) hub_B_[k](base + d, offset(f) + i) = basis_->shape(f, i, rule.x[k], d);
-    }
-  // S(k, j) = int_e^{x_k} l_j, T = w_j - S (the assembler's matrices, docs/assembly.md).
-  hub_S_.resize(K, K);
-  hub_T_.resize(K, K);
-  auto lagrange = [&](int j, double x) {
-    double v = 1;
-    for (int m = 0; m < K; ++m)
-      if (m != j) v *= (x - rule.x[m]) / (rule.x[j] - rule.x[m]);
-    return v;
-  };
-  for (int k = 0; k < K; ++k) {
-    const QuadratureRule sub = gauss_legendre(K, beam_.root, rule.x[k]);
-    for (int j = 0; j < K; ++j) {
-      double s = 0;
-      for (int m = 0; m < K; ++m) s += sub.w[m] * lagrange(j, sub.x[m]);
-      hub_S_(k, j) = s;
-      hub_T_(k, j) = rule.w[j] - s;
-    }
-  }
-}
-
 BladeSystem::HubLoads BladeSystem::hub_loads(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                              const Eigen::VectorXd& qdd, bool with_tangents) const {
-  const int K = static_cast<int>(hub_x_.size()), n = size();
-  std::vector<gen::StationArgs> args(K);
-  Eigen::Matrix3Xd g(3, K);
-  for (int k = 0; k < K; ++k) {
-    gen::StationArgs& a = args[k];
-    setup(hub_x_[k], psi, a);
-    const Eigen::Matrix<double, 8, 1> s = hub_B_[k] * q, sd = hub_B_[k] * qd, sdd = hub_B_[k] * qdd;
-    a.v = s[0], a.v_x = s[1], a.v_xx = s[2], a.w = s[3], a.w_x = s[4], a.w_xx = s[5], a.phi = s[6], a.phi_x = s[7];
-    a.v_t = sd[0], a.v_xt = sd[1], a.v_xxt = sd[2], a.w_t = sd[3], a.w_xt = sd[4], a.w_xxt = sd[5],
-    a.phi_t = sd[6], a.phi_xt = sd[7];
-    a.v_tt = sdd[0], a.v_xtt = sdd[1], a.v_xxtt = sdd[2], a.w_tt = sdd[3], a.w_xtt = sdd[4], a.w_xxtt = sdd[5],
-    a.phi_tt = sdd[6], a.phi_xtt = sdd[7];
-    double f[gen::kForeshorteningCount];
-    eq_->foreshortening.value(a, f);
-    g.col(k) << f[0], f[1], f[2];
-  }
-  const Eigen::Matrix3Xd uf = g * hub_S_.transpose();
-  Eigen::VectorXd p_u(K);
-  for (int k = 0; k < K; ++k) {
-    args[k].u_F = uf(0, k), args[k].uF_t = uf(1, k), args[k].uF_tt = uf(2, k), args[k].N = 0;
-    eq_->axial.value(args[k], &p_u[k]);
-  }
-  const Eigen::VectorXd N = hub_T_ * p_u;
+  Linearization l = assembler_->linearize(
+      psi, q, qd, qdd, {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false});
   HubLoads out;
-  out.value.setZero();
-  for (int k = 0; k < K; ++k) {
-    args[k].N = N[k];
-    double h[gen::kHubCount];
-    eq_->hub.value(args[k], h);
-    out.value += hub_w_[k] * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(h);
-  }
-  if (!with_tangents) return out;
-  // Exact tangents: local columns through the basis rows, u_F and its rates through S, N through T (the chain
-  // of Assembler::tangents, applied to the hub block).
-  double buf[64];
-  for (int which = 0; which < 3; ++which) {
-    auto block_of = [&](const gen::DensityBlock& b) {
-      return which == 0 ? b.mass : which == 1 ? b.damping : b.stiffness;
-    };
-    std::vector<Eigen::MatrixXd> dg(K);
-    for (int k = 0; k < K; ++k) {
-      block_of(eq_->foreshortening)(args[k], buf);
-      dg[k] = Eigen::Map<const Eigen::Matrix<double, 3, 8, Eigen::RowMajor>>(buf) * hub_B_[k];
-    }
-    std::vector<Eigen::MatrixXd> duf(K, Eigen::MatrixXd::Zero(3, n));
-    for (int k = 0; k < K; ++k)
-      for (int j = 0; j < K; ++j) duf[k] += hub_S_(k, j) * dg[j];
-    Eigen::MatrixXd dpu(K, n);
-    for (int k = 0; k < K; ++k) {
-      block_of(eq_->axial)(args[k], buf);
-      Eigen::RowVectorXd row = Eigen::Map<const Eigen::Matrix<double, 1, 8>>(buf) * hub_B_[k];
-      eq_->axial.nonlocal(args[k], buf);
-      row += Eigen::Map<const Eigen::Matrix<double, 1, 4>>(buf).head<3>() * duf[k];
-      dpu.row(k) = row;
-    }
-    const Eigen::MatrixXd dN = hub_T_ * dpu;
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, n);
-    for (int k = 0; k < K; ++k) {
-      block_of(eq_->hub)(args[k], buf);
-      Eigen::MatrixXd dh = Eigen::Map<const Eigen::Matrix<double, 6, 8, Eigen::RowMajor>>(buf) * hub_B_[k];
-      eq_->hub.nonlocal(args[k], buf);
-      const Eigen::Matrix<double, 6, 4, Eigen::RowMajor> hn = Eigen::Map<const Eigen::Matrix<double, 6, 4, Eigen::RowMajor>>(buf);
-      dh += hn.leftCols<3>() * duf[k];
-      dh += hn.col(3) * dN.row(k);
-      J += hub_w_[k] * dh;
-    }
-    (which == 0 ? out.mass : which == 1 ? out.damping : out.stiffness) = std::move(J);
+  out.value = l.hub;
+  if (with_tangents) {
+    out.mass = std::move(l.hub_tangents.mass);
+    out.damping = std::move(l.hub_tangents.damping);
+    out.stiffness = std::move(l.hub_tangents.stiffness);
   }
   return out;
+}
+
+Linearization BladeSystem::linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                     const Eigen::VectorXd& qdd, const LinearizeRequest& request) const {
+  Linearization l = assembler_->linearize(psi, q, qd, qdd, request);
+  l.residual.noalias() += springs_ * q;
+  if (request.tangents) l.tangents.stiffness += springs_;
+  return l;
+}
+
+void BladeSystem::input_directions(double x, double psi, InputDirection* d) const {
+  const double c = std::cos(psi), s = std::sin(psi);
+  for (int j = 0; j < kInputCount; ++j) d[j] = InputDirection{};
+  d[kInputTheta0].theta = 1;
+  d[kInputTheta1c].theta = c, d[kInputTheta1c].theta_t = -s, d[kInputTheta1c].theta_tt = -c;
+  d[kInputTheta1s].theta = s, d[kInputTheta1s].theta_t = c, d[kInputTheta1s].theta_tt = -s;
+  d[kInputLambda0].lambda = 1;
+  d[kInputLambdaC].lambda = x * c;
+  d[kInputLambdaS].lambda = x * s;
+  // Stiffness axes turning with the applied pitch (coupled_stiffness): d/d delta, delta = (1 - R) theta_p.
+  const double R = model_.blade.coupling.value_or(1.0);
+  if (R == 1.0 || rigid()) return;
+  const double EIy = beam_.flap_stiffness(x), EIz = beam_.lag_stiffness(x);
+  const double delta = (1.0 - R) * (collective_ + theta_1c_ * c + theta_1s_ * s);
+  const double dy = (EIz - EIy) * std::sin(2 * delta), dyz = (EIz - EIy) * std::cos(2 * delta);
+  const double weight[3] = {1.0, c, s};
+  for (int j = 0; j < 3; ++j) {
+    const double f = (1.0 - R) * weight[j];
+    d[j].EI_y = f * dy, d[j].EI_z = -f * dy, d[j].EI_yz = f * dyz;
+  }
 }
 
 std::vector<UncoupledMode> uncoupled_modes(const BladeSystem& blade) {

@@ -58,28 +58,40 @@ struct Problem {
   }
 
   // Projected residual (Fourier coefficients of Q, n*nb) and the steady hub loads (hub frame, per blade:
-  // F_X aft, F_Y, F_Z, M_X, M_Y, M_Z) at controls c; with the exact Jacobians in the coefficients when asked.
+  // F_X aft, F_Y, F_Z, M_X, M_Y, M_Z) at controls c; with the exact Jacobians in the coefficients (J, Jhub) and
+  // in the blade inputs theta_0, theta_1c, theta_1s, lambda (Jc: Na x 4, Jhubc: 6 x 4) when asked.
   void evaluate(const Eigen::MatrixXd& A, const Controls& c, Eigen::VectorXd& R, Eigen::Matrix<double, 6, 1>& hub,
-                Eigen::MatrixXd* J, Eigen::MatrixXd* Jhub) {
+                Eigen::MatrixXd* J, Eigen::MatrixXd* Jhub, Eigen::MatrixXd* Jc = nullptr,
+                Eigen::MatrixXd* Jhubc = nullptr) {
     apply(blade, c);
     R.setZero(Na);
     hub.setZero();
     if (J) J->setZero(Na, Na);
     if (Jhub) Jhub->setZero(6, Na);
+    if (Jc) Jc->setZero(Na, 4);
+    if (Jhubc) Jhubc->setZero(6, 4);
+    const LinearizeRequest request{.tangents = J != nullptr,
+                                   .hub = true,
+                                   .hub_tangents = Jhub != nullptr,
+                                   .inputs = Jc != nullptr || Jhubc != nullptr};
+    // blade inputs of the trim variables theta_0, theta_1c, theta_1s, lambda
+    constexpr int kIn[4] = {BladeSystem::kInputTheta0, BladeSystem::kInputTheta1c, BladeSystem::kInputTheta1s,
+                            BladeSystem::kInputLambda0};
     Eigen::VectorXd q, qd, qdd;
     for (int k = 0; k < Ns; ++k) {
       state(A, k, q, qd, qdd);
-      const Eigen::VectorXd Q = blade.residual(psi[k], q, qd, qdd);
-      const BladeSystem::HubLoads h = blade.hub_loads(psi[k], q, qd, qdd, Jhub != nullptr);
+      const Linearization l = blade.linearize(psi[k], q, qd, qdd, request);
       const double cp = std::cos(psi[k]), sp = std::sin(psi[k]);
       // rotating (E1 radial, E2 direction of rotation) -> hub frame (X aft at psi = 0), per Ns samples
       Eigen::Matrix<double, 6, 6> Rot = Eigen::Matrix<double, 6, 6>::Zero();
       Rot(0, 0) = cp, Rot(0, 1) = -sp, Rot(1, 0) = sp, Rot(1, 1) = cp, Rot(2, 2) = 1;
       Rot(3, 3) = cp, Rot(3, 4) = -sp, Rot(4, 3) = sp, Rot(4, 4) = cp, Rot(5, 5) = 1;
-      hub += Rot * h.value / Ns;
-      for (int cidx = 0; cidx < nb; ++cidx) R.segment(cidx * n, n) += (cidx == 0 ? 1.0 : 2.0) / Ns * f[k][cidx] * Q;
+      const Eigen::Matrix<double, 6, 6> RN = Rot / Ns;
+      hub += RN * l.hub;
+      for (int cidx = 0; cidx < nb; ++cidx)
+        R.segment(cidx * n, n) += (cidx == 0 ? 1.0 : 2.0) / Ns * f[k][cidx] * l.residual;
       if (J) {
-        const Tangents t = blade.tangents(psi[k], q, qd, qdd);
+        const Tangents& t = l.tangents;
         for (int cc = 0; cc < nb; ++cc) {
           const Eigen::MatrixXd D = t.stiffness * f[k][cc] + t.damping * fd[k][cc] + t.mass * fdd[k][cc];
           for (int r = 0; r < nb; ++r)
@@ -87,9 +99,15 @@ struct Problem {
         }
       }
       if (Jhub) {
-        const Eigen::Matrix<double, 6, 6> RN = Rot / Ns;
+        const Tangents& t = l.hub_tangents;
         for (int cc = 0; cc < nb; ++cc)
-          Jhub->middleCols(cc * n, n) += RN * (h.stiffness * f[k][cc] + h.damping * fd[k][cc] + h.mass * fdd[k][cc]);
+          Jhub->middleCols(cc * n, n) += RN * (t.stiffness * f[k][cc] + t.damping * fd[k][cc] + t.mass * fdd[k][cc]);
+      }
+      for (int i = 0; i < 4; ++i) {
+        if (Jc)
+          for (int r = 0; r < nb; ++r)
+            Jc->block(r * n, i, n, 1) += ((r == 0 ? 1.0 : 2.0) / Ns * f[k][r]) * l.residual_inputs.col(kIn[i]);
+        if (Jhubc) Jhubc->col(i) += RN * l.hub_inputs.col(kIn[i]);
       }
     }
   }
@@ -293,8 +311,8 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
     unpack(z, Am, cm);
     Eigen::VectorXd R;
     Eigen::Matrix<double, 6, 1> hub;
-    Eigen::MatrixXd J, Jh;
-    P.evaluate(Am, cm, R, hub, Jac ? &J : nullptr, Jac ? &Jh : nullptr);
+    Eigen::MatrixXd J, Jh, Jc, Jhc;
+    P.evaluate(Am, cm, R, hub, Jac ? &J : nullptr, Jac ? &Jh : nullptr, Jac ? &Jc : nullptr, Jac ? &Jhc : nullptr);
     Eigen::MatrixXd dEh, dEc, dEA;
     const Eigen::VectorXd E = P.trim_equations(Am, hub, cm, dEh, dEc, dEA);
     F.resize(N);
@@ -303,22 +321,16 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
     Jac->setZero(N, N);
     Jac->topLeftCorner(P.Na, P.Na) = J;
     Jac->bottomLeftCorner(nt, P.Na) = dEh * Jh + dEA;
-    // Control and inflow columns: central differences of (R, hub) in the blade inputs (theta_0, theta_1c,
-    // theta_1s, lambda enter the station setup); the shaft angle enters the trim equations only.
+    // Control and inflow columns: exact derivatives of (R, hub) in the blade inputs (theta_0, theta_1c, theta_1s
+    // and lambda enter the station setup); the shaft angle enters the trim equations only.
     for (int i = 0; i < nt; ++i) {
       const int var = P.free[i];
       Eigen::VectorXd dR = Eigen::VectorXd::Zero(P.Na);
       Eigen::Matrix<double, 6, 1> dhub = Eigen::Matrix<double, 6, 1>::Zero();
       if (var != kAlpha) {
-        const double h = options.control_step * std::max(1.0, std::abs(cm.v[var])) ;
-        Controls cp = cm, cn = cm;
-        cp.v[var] += h, cn.v[var] -= h;
-        Eigen::VectorXd Rp, Rn;
-        Eigen::Matrix<double, 6, 1> hp, hn;
-        P.evaluate(Am, cp, Rp, hp, nullptr, nullptr);
-        P.evaluate(Am, cn, Rn, hn, nullptr, nullptr);
-        dR = (Rp - Rn) / (2 * h);
-        dhub = (hp - hn) / (2 * h);
+        const int col = var == kLambda ? 3 : var;  // kTheta0, kTheta1c, kTheta1s are 0, 1, 2
+        dR = Jc.col(col);
+        dhub = Jhc.col(col);
       }
       Jac->block(0, P.Na + i, P.Na, 1) = dR;
       Jac->block(P.Na, P.Na + i, nt, 1) = dEh * dhub + dEc.col(var);

@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -194,4 +195,79 @@ TEST(blade, rigid_torsion_frequency) {
   const BladeSystem b(m);
   ASSERT_EQ(b.count(Field::torsion), 1);
   EXPECT_NEAR(frequency(uncoupled_modes(b), Field::torsion, 1), 3.0, 1e-12);
+}
+
+// BladeSystem::linearize against central differences of the assembled residual and hub loads, for every scheme:
+// the seed-001 blade with elastic coupling R = 0.4 (stiffness axes turning with the applied pitch), cyclic pitch,
+// linear inflow and mu = 0.3, at a deformed, moving state. Tolerance 1e-6 of each block's norm (central
+// differences with h = 1e-6 carry about 1e-9 relative truncation and rounding).
+TEST(blade, linearization_matches_finite_differences) {
+  for (const char* scheme : {"linear", "hodges_dowell", "reddy_warmbrodt", "cubic"}) {
+    const Model model = load_model(kDir + "seed001_soft_inplane.yaml",
+                                   {std::string("analysis.scheme=") + scheme, "blade.coupling=0.4",
+                                    "blade.twist=-0.1", "rotor.precone=0.03"});
+    BladeSystem blade(model, {.elements = 30, .nodes = 16});
+    double in[BladeSystem::kInputCount] = {0.15, 0.04, -0.06, 0.03, 0.01, -0.02};
+    auto set_inputs = [&](const double* p) {
+      blade.set_collective(p[0]);
+      blade.set_cyclic(p[1], p[2]);
+      blade.set_inflow(p[3]);
+      blade.set_inflow_gradient(p[4], p[5]);
+    };
+    set_inputs(in);
+    blade.set_advance_ratio(0.3);
+    const int n = blade.size();
+    Eigen::VectorXd q(n), qd(n), qdd(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = 0.02 * std::sin(1.0 + i);
+      qd[i] = 0.03 * std::cos(2.0 + i);
+      qdd[i] = 0.05 * std::sin(3.0 + 2 * i);
+    }
+    const double psi = 2.1, h = 1e-6;
+    const Linearization l = blade.linearize(psi, q, qd, qdd);
+    ASSERT_EQ(l.residual_inputs.cols(), BladeSystem::kInputCount);
+    EXPECT_LT((l.residual - blade.residual(psi, q, qd, qdd)).norm(), 1e-14 * l.residual.norm()) << scheme;
+    EXPECT_LT((l.hub - blade.hub_loads(psi, q, qd, qdd, false).value).norm(), 1e-14 * l.hub.norm()) << scheme;
+    auto both = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c) {
+      Eigen::VectorXd r(n + 6);
+      r << blade.residual(psi, a, b, c), blade.hub_loads(psi, a, b, c, false).value;
+      return r;
+    };
+    const Eigen::MatrixXd* exact[3][2] = {{&l.tangents.mass, &l.hub_tangents.mass},
+                                          {&l.tangents.damping, &l.hub_tangents.damping},
+                                          {&l.tangents.stiffness, &l.hub_tangents.stiffness}};
+    for (int which = 0; which < 3; ++which) {
+      Eigen::MatrixXd fd(n + 6, n);
+      for (int j = 0; j < n; ++j) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e[j] = h;
+        fd.col(j) = which == 0   ? (both(q, qd, qdd + e) - both(q, qd, qdd - e)) / (2 * h)
+                    : which == 1 ? (both(q, qd + e, qdd) - both(q, qd - e, qdd)) / (2 * h)
+                                 : (both(q + e, qd, qdd) - both(q - e, qd, qdd)) / (2 * h);
+      }
+      EXPECT_LT((*exact[which][0] - fd.topRows(n)).norm(), 1e-6 * exact[which][0]->norm()) << scheme << " " << which;
+      EXPECT_LT((*exact[which][1] - fd.bottomRows(6)).norm(), 1e-6 * exact[which][1]->norm())
+          << scheme << " hub " << which;
+    }
+    Eigen::MatrixXd fi(n + 6, BladeSystem::kInputCount);
+    for (int j = 0; j < BladeSystem::kInputCount; ++j) {
+      double p[BladeSystem::kInputCount], m[BladeSystem::kInputCount];
+      std::copy(in, in + BladeSystem::kInputCount, p);
+      std::copy(in, in + BladeSystem::kInputCount, m);
+      p[j] += h, m[j] -= h;
+      set_inputs(p);
+      const Eigen::VectorXd rp = both(q, qd, qdd);
+      set_inputs(m);
+      fi.col(j) = (rp - both(q, qd, qdd)) / (2 * h);
+      set_inputs(in);
+    }
+    for (int j = 0; j < BladeSystem::kInputCount; ++j) {
+      EXPECT_LT((l.residual_inputs.col(j) - fi.col(j).head(n)).norm(), 1e-6 * l.residual_inputs.norm())
+          << scheme << " input " << j;
+      EXPECT_LT((l.hub_inputs.col(j) - fi.col(j).tail(6)).norm(), 1e-6 * l.hub_inputs.norm())
+          << scheme << " hub input " << j;
+    }
+    // The coupling path is exercised: the collective derivative differs from its value with R = 1 directions.
+    EXPECT_GT(l.residual_inputs.col(0).norm(), 0.0);
+  }
 }

@@ -57,6 +57,33 @@ struct Tangents {
   Eigen::MatrixXd mass, damping, stiffness;
 };
 
+/// How one scalar input parameter p (a control, an inflow component) moves the station inputs at (x, psi):
+/// d(theta, theta_t, theta_tt, lambda)/dp and, for stiffness axes that turn with the pitch, d(EI_y, EI_z,
+/// EI_yz)/dp.
+struct InputDirection {
+  double theta = 0, theta_t = 0, theta_tt = 0, lambda = 0;
+  double EI_y = 0, EI_z = 0, EI_yz = 0;
+};
+/// Fills the directions of the `count` input parameters at station x, azimuth psi (out has `count` entries).
+using InputSetup = std::function<void(double x, double psi, InputDirection* out)>;
+
+/// Everything the forward-flight and stability analyses need at one (psi, q, q', q''), from one evaluation of
+/// the densities: the residual Q, its tangents, the hub loads (generated hub block integrated over the span,
+/// rotating frame: Fx, Fy, Fz, Mx, My, Mz) with their tangents, and the derivatives of Q and of the hub loads
+/// with respect to the input parameters (n x m and 6 x m). Tangents and input derivatives include the nonlocal
+/// u_F and N paths.
+struct Linearization {
+  Eigen::VectorXd residual;
+  Tangents tangents;
+  Eigen::Matrix<double, 6, 1> hub = Eigen::Matrix<double, 6, 1>::Zero();
+  Tangents hub_tangents;
+  Eigen::MatrixXd residual_inputs, hub_inputs;
+};
+/// What Assembler::linearize computes besides the residual.
+struct LinearizeRequest {
+  bool tangents = true, hub = true, hub_tangents = true, inputs = true;
+};
+
 /// Spanwise distributions at the quadrature nodes (for output and diagnostics).
 struct SpanState {
   std::vector<double> x, u_F, N;
@@ -71,6 +98,10 @@ class Assembler {
   /// axial density depends on N (the tension would be implicit).
   Assembler(const gen::SchemeEquations& equations, const Basis& basis, double root, StationSetup setup,
             int nodes = 24);
+  /// The same, with `inputs` input parameters whose directions `input_setup` gives (for
+  /// Linearization::residual_inputs and hub_inputs).
+  Assembler(const gen::SchemeEquations& equations, const Basis& basis, double root, StationSetup setup,
+            int nodes, int inputs, InputSetup input_setup);
 
   /// Number of generalised coordinates.
   int size() const { return n_; }
@@ -84,6 +115,11 @@ class Assembler {
   /// Exact tangents at (psi, q, q', q'').
   Tangents tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                     const Eigen::VectorXd& qdd) const;
+  /// Residual, hub loads, tangents and input derivatives in one pass (what `request` asks for; the rest empty).
+  Linearization linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                          const Eigen::VectorXd& qdd, const LinearizeRequest& request = {}) const;
+  /// Number of input parameters.
+  int inputs() const { return inputs_; }
   /// u_F and N at the quadrature nodes.
   SpanState span_state(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        const Eigen::VectorXd& qdd) const;
@@ -96,9 +132,15 @@ class Assembler {
   struct Evaluation;  // per-node station arguments and densities
   void evaluate(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                 Evaluation& out, bool with_tangents) const;
+  // Local derivatives along c directions at every node -> derivatives of Q (n x c) and of the hub loads (6 x c)
+  // through the u_F and N chain.
+  struct Local;
+  void chain(const Evaluation& e, const Local& local, Eigen::MatrixXd& dQ, Eigen::MatrixXd* dH) const;
 
   const gen::SchemeEquations& eq_;
   StationSetup setup_;
+  int inputs_ = 0;
+  InputSetup input_setup_;
   double root_;
   int n_ = 0;
   int offset_[3] = {0, 0, 0}, count_[3] = {0, 0, 0};

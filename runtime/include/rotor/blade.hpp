@@ -152,9 +152,20 @@ class BladeSystem {
   HubLoads hub_loads(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                      bool with_tangents) const;
 
+  /// The input parameters of Linearization::residual_inputs / hub_inputs, in this column order: collective
+  /// theta_0, cyclic theta_1c, theta_1s (rad), inflow lambda_0, lambda_c, lambda_s (by Omega*R; the linear inflow
+  /// of set_inflow_gradient). The derivatives are exact (generated input tangents, the nonlocal chain, and the
+  /// turning stiffness axes for R < 1).
+  enum Input { kInputTheta0 = 0, kInputTheta1c, kInputTheta1s, kInputLambda0, kInputLambdaC, kInputLambdaS };
+  static constexpr int kInputCount = 6;
+  /// Residual (root springs included), tangents, hub loads and their tangents, and the input derivatives at
+  /// (psi, q, q', q'') in one evaluation of the densities.
+  Linearization linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                          const LinearizeRequest& request = {}) const;
+
  private:
   void setup(double x, double psi, gen::StationArgs& a, bool conservative) const;
-  void init_hub_quadrature();
+  void input_directions(double x, double psi, InputDirection* d) const;
 
   Model model_;
   const gen::SchemeEquations* eq_ = nullptr;
@@ -168,11 +179,6 @@ class BladeSystem {
   Eigen::MatrixXd springs_;
   double collective_ = 0, inflow_ = 0;
   double theta_1c_ = 0, theta_1s_ = 0, mu_ = 0, lambda_c_ = 0, lambda_s_ = 0;
-  // Quadrature of the hub loads: nodes, their basis rows (v, v', v'', w, w', w'', phi, phi'), and the
-  // cumulative integration matrices S (root to x_k) and T (x_k to tip) of the Lagrange interpolant.
-  std::vector<double> hub_x_, hub_w_;
-  std::vector<Eigen::MatrixXd> hub_B_;
-  Eigen::MatrixXd hub_S_, hub_T_;
   double k_m1_ratio_ = 0, k_m2_ratio_ = 0;  // k_m1/k_m, k_m2/k_m
 };
 

@@ -35,8 +35,6 @@ struct ForwardOptions {
   int max_newton = 40;
   /// Time samples per rev of the alternating frequency-time evaluation; 0 = 4H + 6.
   int samples = 0;
-  /// Relative step of the central differences of the control and inflow columns.
-  double control_step = 1e-6;
   /// Floquet integration (steps per rev) and the number of samples of M, C, K about the orbit (trigonometric
   /// interpolation between them).
   FloquetOptions floquet;
