@@ -25,6 +25,29 @@ void BM_trim_floquet_point(benchmark::State& state) {
 }
 BENCHMARK(BM_trim_floquet_point)->Unit(benchmark::kMillisecond);
 
+// The phases of a point: building the blade (calibration, modes), the trim, the Floquet analysis.
+void BM_phase_blade(benchmark::State& state) {
+  const rotor::Model model = rotor::load_model(kModel);
+  for (auto _ : state) {
+    rotor::BladeSystem blade(model);
+    benchmark::DoNotOptimize(blade.size());
+  }
+}
+BENCHMARK(BM_phase_blade)->Unit(benchmark::kMillisecond);
+
+void BM_phase_trim(benchmark::State& state) {
+  rotor::BladeSystem blade(rotor::load_model(kModel));
+  for (auto _ : state) benchmark::DoNotOptimize(rotor::solve_forward(blade).residual);
+}
+BENCHMARK(BM_phase_trim)->Unit(benchmark::kMillisecond);
+
+void BM_phase_floquet(benchmark::State& state) {
+  rotor::BladeSystem blade(rotor::load_model(kModel));
+  const rotor::ForwardSolution s = rotor::solve_forward(blade);
+  for (auto _ : state) benchmark::DoNotOptimize(rotor::forward_floquet(blade, s).modes.size());
+}
+BENCHMARK(BM_phase_floquet)->Unit(benchmark::kMillisecond);
+
 void BM_advance_ratio_sweep_10(benchmark::State& state) {
   for (auto _ : state)
     for (int i = 0; i < 10; ++i) benchmark::DoNotOptimize(point(0.05 + 0.04 * i));

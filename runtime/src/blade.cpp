@@ -54,7 +54,7 @@ double torsion_stiffness_with_spring(BeamProperties blade, RootConditions root, 
   auto g = [&](double gj) {
     blade.torsion_stiffness = SpanFunction::constant(gj);
     root.torsion_spring = f * gj;
-    return field_modes(blade, root, Field::torsion, 1, elements).front().omega_squared - goal;
+    return lowest_omega_squared(blade, root, Field::torsion, elements) - goal;
   };
   double lo = 0, g_lo = g(0.0);
   if (g_lo > 0) throw std::invalid_argument("torsion target " + std::to_string(target) +

@@ -4,6 +4,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <array>
@@ -636,6 +638,49 @@ ModeSet rotating_modes(const BeamProperties& blade, const RootConditions& root, 
   return set;
 }
 
+double lowest_omega_squared(const BeamProperties& blade, const RootConditions& root, Field field, int elements) {
+  validate(blade, root, field, 1, elements);
+  if (field == Field::torsion && !has_torsion_data(blade))
+    fail("torsion modes need the radii of gyration k_m1, k_m2 (both are zero)");
+  const Mesh mesh = build_mesh(blade, elements);
+  const FieldModel model = discretise(blade, root, field, mesh);
+  Eigen::MatrixXd full_k, full_m;
+  assemble(model, full_k, full_m);
+  const Eigen::SparseMatrix<double> k = Eigen::MatrixXd(full_k(model.free, model.free)).sparseView();
+  const Eigen::SparseMatrix<double> m = Eigen::MatrixXd(full_m(model.free, model.free)).sparseView();
+  // The shift of solve(): K + sigma M is positive definite, the lowest omega^2 the dominant 1/(omega^2 + sigma).
+  const double sigma = 1.0 + blade.cos_precone_sq;
+  const Eigen::SparseMatrix<double> shifted = k + sigma * m;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(shifted);
+  auto dense = [&] { return solve(model, blade, 1, mesh).front().omega_squared; };
+  if (ldlt.info() != Eigen::Success) return dense();
+  // Start from a positive ramp (the lowest mode of every field has no interior node, so they overlap).
+  Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(k.rows(), 1.0, 2.0);
+  // The Rayleigh quotient from the element energies (sums of squares, as solve() reports omega^2): x'Kx itself
+  // cancels large stiffness entries (~1/h^3) and carries ~1e-10 relative rounding.
+  Eigen::VectorXd full = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.size));
+  auto quotient = [&](const Eigen::VectorXd& v) {
+    full(model.free) = v;
+    const auto [strain, kinetic] = energies(model, full);
+    return strain / kinetic;
+  };
+  double rq = quotient(x), previous = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < 400; ++it) {
+    Eigen::VectorXd y = ldlt.solve(m * x);
+    if (ldlt.info() != Eigen::Success || !y.allFinite()) return dense();
+    x = y / y.norm();
+    const double next = quotient(x);
+    const double change = std::abs(next - rq), scale = std::max(1.0, std::abs(next));
+    rq = next;
+    // Converged: the change is at rounding level, or below 1e-13 and no longer falling (the rounding floor of
+    // an ill-conditioned K, e.g. a very stiff trial blade). The Rayleigh quotient error is change/(1 - r^2),
+    // r the ratio of the two dominant inverse eigenvalues.
+    if (it > 2 && (change <= 1e-15 * scale || (change <= 1e-13 * scale && change >= previous))) return rq;
+    previous = change;
+  }
+  return dense();  // the lowest pair is too close for the power iteration
+}
+
 double stiffness_for_frequency(const BeamProperties& blade, const RootConditions& root, Field field,
                                double target_frequency, bool rotating, int elements) {
   const std::string what = std::string(field_name(field)) + " target " + format_number(target_frequency) + " per rev";
@@ -645,7 +690,7 @@ double stiffness_for_frequency(const BeamProperties& blade, const RootConditions
   const double goal = target_frequency * std::abs(target_frequency);
   auto residual = [&](double stiffness) {
     stiffness_of(trial, field) = SpanFunction::constant(stiffness);
-    return field_modes(trial, root, field, 1, elements).front().omega_squared - goal;
+    return lowest_omega_squared(trial, root, field, elements) - goal;
   };
   const double gtol = 1e-14 * std::max(1.0, std::abs(goal));
 

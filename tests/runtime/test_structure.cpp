@@ -925,3 +925,35 @@ TEST(structure, invalid_input_is_rejected) {
     EXPECT_NE(std::string(error.what()).find("flap_spring"), std::string::npos) << error.what();
   }
 }
+
+// The fast lowest eigenvalue of the calibrations (inverse iteration on a sparse LDL^T) is the dense solver's
+// eigenvalue: uniform cantilever flap and lag, the Hodges-Ormiston torsion with and without a root spring, a
+// negative omega^2 (propeller moment), a hinged lag root with omega^2 = 0; 1e-12 relative (absolute near 0).
+TEST(structure, lowest_omega_squared_equals_dense_eigenvalue) {
+  struct Case {
+    BeamProperties blade;
+    RootConditions root;
+    Field field;
+  };
+  std::vector<Case> cases;
+  cases.push_back({uniform_cantilever(4.0), {}, Field::flap});
+  cases.push_back({uniform_cantilever(4.0), {}, Field::lag});
+  BeamProperties ho = hodges_ormiston_blade();
+  ho.torsion_stiffness = 0.01;
+  cases.push_back({ho, {}, Field::torsion});
+  RootConditions spring;
+  spring.torsion_spring = 0.05;
+  cases.push_back({ho, spring, Field::torsion});
+  BeamProperties negative = torsion_blade(1e-6);
+  negative.k_m1 = 0.024;
+  negative.k_m2 = 0.01;
+  cases.push_back({negative, {}, Field::torsion});
+  RootConditions hinged;
+  hinged.lag = BendingRoot::hinged;
+  cases.push_back({uniform_cantilever(4.0), hinged, Field::lag});
+  for (const Case& c : cases) {
+    const double dense = rotor::field_modes(c.blade, c.root, c.field, 1).front().omega_squared;
+    const double fast = rotor::lowest_omega_squared(c.blade, c.root, c.field);
+    EXPECT_NEAR(fast, dense, 1e-12 * std::max(1.0, std::abs(dense))) << static_cast<int>(c.field);
+  }
+}

@@ -180,6 +180,13 @@ ModeSet rotating_modes(const BeamProperties& blade, const RootConditions& root, 
 std::vector<ModeShape> field_modes(const BeamProperties& blade, const RootConditions& root, Field field,
                                    int modes, int elements = 60);
 
+/// omega^2 (per rev squared) of the lowest mode of one field: the same discrete eigenvalue as
+/// field_modes(..., 1, ...).front().omega_squared (to ~1e-14 relative), by shifted inverse iteration with a
+/// sparse LDL^T of the banded K + sigma M (O(elements) per iteration instead of the dense O(elements^3)
+/// eigensolver); falls back to the dense solver when the iteration stalls (close lowest pair). The calibrations
+/// call it dozens of times per model.
+double lowest_omega_squared(const BeamProperties& blade, const RootConditions& root, Field field, int elements = 60);
+
 /// Calibration: the uniform (constant) stiffness of `field` (EI_z for lag, EI_y for flap, GJ for torsion; by
 /// m0*Omega^2*R^4) that puts its first mode at `target_frequency` (per rev, signed as ModeShape::frequency),
 /// rotating (Omega = 1, blade.cos_precone_sq as given) or nonrotating (centrifugal terms off; frequency still
