@@ -3,6 +3,7 @@
 #include "rotor/floquet.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/FFT>
 
 #include <algorithm>
 #include <cmath>
@@ -154,18 +155,21 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     }
     if (energy.sum() > 0) energy /= energy.sum();
     share[e] = energy;
+    // Power of harmonic j of p over the displacements: one FFT per coordinate (Eigen's kissfft, forward
+    // transform sum_k p_k exp(-2 pi i j k / N), harmonic j in bin j mod N).
     const int hmax = N / 2 - 1;
-    std::vector<std::complex<double>> twiddle(N);
-    for (int k = 0; k < N; ++k) twiddle[k] = std::polar(1.0, -kTwoPi * k / N);
+    Eigen::FFT<double> fft;
+    std::vector<double> power(N, 0.0);
+    std::vector<std::complex<double>> series(N), spectrum;
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < N; ++k) series[k] = p[k][i];
+      fft.fwd(spectrum, series);
+      for (int k = 0; k < N; ++k) power[k] += std::norm(spectrum[k]);
+    }
     double best = -1;
     int jbest = 0;
     for (int j = -hmax; j <= hmax; ++j) {
-      double pw = 0;
-      for (int i = 0; i < n; ++i) {
-        std::complex<double> c = 0;
-        for (int k = 0; k < N; ++k) c += p[k][i] * twiddle[((j * k) % N + N) % N];
-        pw += std::norm(c);
-      }
+      const double pw = power[(j % N + N) % N];
       // ties (a real solution has a symmetric spectrum): the lower |frequency| wins
       const double freq = std::abs(s0.imag() + j);
       if (pw > best * (1 + 1e-9) ||
@@ -238,30 +242,42 @@ PeriodicMatrix::PeriodicMatrix(const std::vector<Eigen::MatrixXd>& samples) : p_
   rows_ = samples.front().rows();
   cols_ = samples.front().cols();
   const int hmax = p_ / 2;
-  a_.assign(hmax + 1, Eigen::MatrixXd::Zero(rows_, cols_));
-  b_.assign(hmax + 1, Eigen::MatrixXd::Zero(rows_, cols_));
+  // coefficients_ columns: constant, cos psi, sin psi, cos 2 psi, sin 2 psi, ... (entries column-major)
+  coefficients_ = Eigen::MatrixXd::Zero(rows_ * cols_, 2 * hmax + 1);
   for (int j = 0; j < p_; ++j) {
     const double psi = kTwoPi * j / p_;
-    for (int h = 0; h <= hmax; ++h) {
-      a_[h] += std::cos(h * psi) * samples[j];
-      b_[h] += std::sin(h * psi) * samples[j];
+    const Eigen::Map<const Eigen::VectorXd> v(samples[j].data(), rows_ * cols_);
+    coefficients_.col(0) += v;
+    for (int h = 1; h <= hmax; ++h) {
+      coefficients_.col(2 * h - 1) += std::cos(h * psi) * v;
+      coefficients_.col(2 * h) += std::sin(h * psi) * v;
     }
   }
-  for (int h = 0; h <= hmax; ++h) {
-    const bool edge = h == 0 || (p_ % 2 == 0 && h == hmax);
+  coefficients_.col(0) /= p_;
+  for (int h = 1; h <= hmax; ++h) {
+    const bool edge = p_ % 2 == 0 && h == hmax;
     const double f = (edge ? 1.0 : 2.0) / p_;
-    a_[h] *= f;
-    b_[h] *= f;
+    coefficients_.col(2 * h - 1) *= f;
+    coefficients_.col(2 * h) *= f;
   }
-  if (p_ % 2 == 0) b_[hmax].setZero();  // sin(P psi/2) vanishes at every sample
+  if (p_ % 2 == 0) coefficients_.col(2 * hmax).setZero();  // sin(P psi/2) vanishes at every sample
 }
 
 Eigen::MatrixXd PeriodicMatrix::operator()(double psi) const {
-  Eigen::MatrixXd out = a_.empty() ? Eigen::MatrixXd() : a_[0];
-  for (std::size_t h = 1; h < a_.size(); ++h) {
-    out += std::cos(h * psi) * a_[h];
-    out += std::sin(h * psi) * b_[h];
+  if (p_ == 0) return {};
+  // cos h psi, sin h psi by the angle-addition recurrence from one sincos (rounding grows like h eps)
+  const Eigen::Index nb = coefficients_.cols();
+  Eigen::VectorXd basis(nb);
+  basis[0] = 1;
+  const double c1 = std::cos(psi), s1 = std::sin(psi);
+  double c = 1, s = 0;
+  for (Eigen::Index k = 1; k + 1 < nb; k += 2) {
+    const double cn = c * c1 - s * s1, sn = s * c1 + c * s1;
+    c = cn, s = sn;
+    basis[k] = c, basis[k + 1] = s;
   }
+  Eigen::MatrixXd out(rows_, cols_);
+  Eigen::Map<Eigen::VectorXd>(out.data(), rows_ * cols_).noalias() = coefficients_ * basis;
   return out;
 }
 

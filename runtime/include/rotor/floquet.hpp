@@ -94,7 +94,7 @@ class PeriodicMatrix {
  private:
   int p_ = 0;
   Eigen::Index rows_ = 0, cols_ = 0;
-  std::vector<Eigen::MatrixXd> a_, b_;  // cos and sin coefficients, harmonic 0 .. P/2
+  Eigen::MatrixXd coefficients_;  // (rows*cols) x (2*(P/2) + 1): constant, then cos h psi, sin h psi, h = 1 .. P/2
 };
 
 }  // namespace rotor
