@@ -272,23 +272,29 @@ std::array<std::array<double, 4>, 3> basis_at(const FieldModel& model, double s,
   return {b.n, b.d1, b.d2};
 }
 
+// Element stiffness and mass by the element's quadrature points.
+void element_matrices(const FieldModel& model, const Element& element, Eigen::Matrix4d& ke, Eigen::Matrix4d& me) {
+  ke.setZero();
+  me.setZero();
+  for (const Point& q : element.points) {
+    const auto [f, d1, d2] = basis_at(model, q.s, element.length);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+        ke(i, j) += q.weight * (q.a * d2[ui] * d2[uj] + q.b * d1[ui] * d1[uj] + q.c * f[ui] * f[uj]);
+        me(i, j) += q.weight * q.d * f[ui] * f[uj];
+      }
+  }
+}
+
 void assemble(const FieldModel& model, Eigen::MatrixXd& stiffness, Eigen::MatrixXd& mass) {
   const auto n = static_cast<Eigen::Index>(model.size);
   stiffness = Eigen::MatrixXd::Zero(n, n);
   mass = Eigen::MatrixXd::Zero(n, n);
   for (std::size_t el = 0; el < model.elements.size(); ++el) {
     const Element& element = model.elements[el];
-    Eigen::Matrix4d ke = Eigen::Matrix4d::Zero();
-    Eigen::Matrix4d me = Eigen::Matrix4d::Zero();
-    for (const Point& q : element.points) {
-      const auto [f, d1, d2] = basis_at(model, q.s, element.length);
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-          const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
-          ke(i, j) += q.weight * (q.a * d2[ui] * d2[uj] + q.b * d1[ui] * d1[uj] + q.c * f[ui] * f[uj]);
-          me(i, j) += q.weight * q.d * f[ui] * f[uj];
-        }
-    }
+    Eigen::Matrix4d ke, me;
+    element_matrices(model, element, ke, me);
     const auto offset = static_cast<Eigen::Index>(model.stride() * el);
     stiffness.block<4, 4>(offset, offset) += ke;
     mass.block<4, 4>(offset, offset) += me;
@@ -644,18 +650,39 @@ double lowest_omega_squared(const BeamProperties& blade, const RootConditions& r
     fail("torsion modes need the radii of gyration k_m1, k_m2 (both are zero)");
   const Mesh mesh = build_mesh(blade, elements);
   const FieldModel model = discretise(blade, root, field, mesh);
-  Eigen::MatrixXd full_k, full_m;
-  assemble(model, full_k, full_m);
-  const Eigen::SparseMatrix<double> k = Eigen::MatrixXd(full_k(model.free, model.free)).sparseView();
-  const Eigen::SparseMatrix<double> m = Eigen::MatrixXd(full_m(model.free, model.free)).sparseView();
-  // The shift of solve(): K + sigma M is positive definite, the lowest omega^2 the dominant 1/(omega^2 + sigma).
+  // K + sigma M on the free degrees of freedom, assembled straight into a sparse matrix (banded: element blocks
+  // overlap in the shared nodal coefficients). The shift of solve(): positive definite, the lowest omega^2 the
+  // dominant 1/(omega^2 + sigma).
   const double sigma = 1.0 + blade.cos_precone_sq;
-  const Eigen::SparseMatrix<double> shifted = k + sigma * m;
+  std::vector<int> index(model.size, -1);
+  for (std::size_t i = 0; i < model.free.size(); ++i) index[static_cast<std::size_t>(model.free[i])] = static_cast<int>(i);
+  std::vector<Eigen::Triplet<double>> kt, mt;
+  for (std::size_t el = 0; el < model.elements.size(); ++el) {
+    const Element& element = model.elements[el];
+    Eigen::Matrix4d ke, me;
+    element_matrices(model, element, ke, me);
+    const std::size_t offset = model.stride() * el;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const int r = index[offset + static_cast<std::size_t>(i)], c = index[offset + static_cast<std::size_t>(j)];
+        if (r < 0 || c < 0) continue;
+        kt.emplace_back(r, c, ke(i, j) + sigma * me(i, j));
+        mt.emplace_back(r, c, me(i, j));
+      }
+  }
+  if (model.spring_dof >= 0 && index[static_cast<std::size_t>(model.spring_dof)] >= 0) {
+    const int r = index[static_cast<std::size_t>(model.spring_dof)];
+    kt.emplace_back(r, r, model.spring);
+  }
+  const auto nf = static_cast<Eigen::Index>(model.free.size());
+  Eigen::SparseMatrix<double> shifted(nf, nf), m(nf, nf);
+  shifted.setFromTriplets(kt.begin(), kt.end());
+  m.setFromTriplets(mt.begin(), mt.end());
   const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(shifted);
   auto dense = [&] { return solve(model, blade, 1, mesh).front().omega_squared; };
   if (ldlt.info() != Eigen::Success) return dense();
   // Start from a positive ramp (the lowest mode of every field has no interior node, so they overlap).
-  Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(k.rows(), 1.0, 2.0);
+  Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nf, 1.0, 2.0);
   // The Rayleigh quotient from the element energies (sums of squares, as solve() reports omega^2): x'Kx itself
   // cancels large stiffness entries (~1/h^3) and carries ~1e-10 relative rounding.
   Eigen::VectorXd full = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.size));
