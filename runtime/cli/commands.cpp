@@ -13,6 +13,10 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <thread>
+#include <mutex>
+#include <atomic>
+#include <algorithm>
 
 #include <unistd.h>
 
@@ -29,8 +33,9 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// Full-precision number for text output and --set values (%.17g, STYLE.md).
-std::string num(double v) { return fmt::format("{:.17g}", v); }
+// The shortest text that reads back as exactly v (fmt's round-trip format): full precision without the
+// binary noise of %.17g (0.3, not 0.29999999999999999).
+std::string num(double v) { return fmt::format("{}", v); }
 
 void model_options(CLI::App& app, Options& o) {
   app.add_option("MODEL", o.model, "model file (docs/model_format.md)")->required();
@@ -247,12 +252,19 @@ int run_forward(const Options& o, bool with_floquet) {
   const auto blade = build(*model, code);
   if (!blade) return code;
   const ForwardOptions fo = forward_options(o);
-  const ForwardSolution s = solve_forward(*blade, fo);
+  ForwardSolution s;
+  try {
+    s = solve_trimmed(*blade, fo);
+  } catch (const ModelError& e) {  // the flap-only blade of flight.trim_fields: flap
+    std::fprintf(stderr, "%s\n", e.what());
+    return kModelError;
+  }
   if (s.status != SolveStatus::converged) {
     std::fprintf(stderr, "%s: %s\n", name, failure_line(s).c_str());
     return kNoConvergence;
   }
   json out = {{"trim", trim_json(s)}, {"response", response_json(*blade, s)}};
+  out["trim"]["trim_fields"] = to_string(model->flight.trim_fields);
   FloquetResult f;
   if (with_floquet) {
     f = forward_floquet(*blade, s, fo);
@@ -316,9 +328,12 @@ std::string gnuplot_quote(const std::string& s) {
   return out + "'";
 }
 
-// Writes DIR/modes.dat (one gnuplot data block per mode label) and DIR/plot.gp, then pipes the script to gnuplot.
-// Returns false (after a warning) when gnuplot is missing or fails; the data files stay.
-bool plot(const fs::path& dir, const std::string& key, const std::vector<SweepPoint>& points) {
+// Writes DIR/modes.dat (one gnuplot data block per mode label) and DIR/plot.gp, then pipes the script to gnuplot:
+// damping.png, frequency.png, root_locus.png in DIR, or (with `damping_only`) only the damping versus the key in
+// that file (.png or .svg; data and script beside it as FILE.dat, FILE.gp). Returns false (after a warning) when
+// gnuplot is missing or fails; the data files stay.
+bool plot(const fs::path& dir, const std::string& key, const std::vector<SweepPoint>& points,
+          const fs::path& damping_only) {
   std::map<std::string, std::vector<std::array<double, 3>>> series;  // label -> (value, real, imag)
   std::vector<std::string> order;
   for (const SweepPoint& p : points)
@@ -326,19 +341,24 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<SweepPo
       if (!series.count(m.label)) order.push_back(m.label);
       series[m.label].push_back({p.value, m.exponent.real(), m.exponent.imag()});
     }
+  const bool single = !damping_only.empty();
+  const fs::path dat_path = single ? fs::path(damping_only.string() + ".dat") : dir / "modes.dat";
+  const fs::path gp_path = single ? fs::path(damping_only.string() + ".gp") : dir / "plot.gp";
   {
-    std::ofstream dat(dir / "modes.dat");
+    std::ofstream dat(dat_path);
     dat << "# " << key << " real imag, one block per mode label (gnuplot index)\n";
     for (std::size_t i = 0; i < order.size(); ++i) {
       dat << "# " << order[i] << "\n";
       for (const auto& r : series[order[i]]) dat << num(r[0]) << ' ' << num(r[1]) << ' ' << num(r[2]) << '\n';
       dat << "\n\n";
     }
-    if (!dat) throw std::runtime_error("cannot write " + (dir / "modes.dat").string());
+    if (!dat) throw std::runtime_error("cannot write " + dat_path.string());
   }
   std::ostringstream gp;
-  const std::string data = gnuplot_quote((dir / "modes.dat").string());
-  gp << "set terminal pngcairo size 900,600 noenhanced\nset grid\nset key outside right\n";
+  const std::string data = gnuplot_quote(dat_path.string());
+  const bool svg = single && damping_only.extension() == ".svg";
+  gp << (svg ? "set terminal svg size 900,600 noenhanced" : "set terminal pngcairo size 900,600 noenhanced")
+     << "\nset grid\nset key outside right\n";
   auto plot_cmd = [&](const std::string& using_cols) {
     gp << "plot ";
     for (std::size_t i = 0; i < order.size(); ++i)
@@ -346,22 +366,24 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<SweepPo
          << " with linespoints title " << gnuplot_quote(order[i]);
     gp << "\n";
   };
-  gp << "set output " << gnuplot_quote((dir / "damping.png").string()) << "\n";
+  gp << "set output " << gnuplot_quote(single ? damping_only.string() : (dir / "damping.png").string()) << "\n";
   gp << "set title 'Damping (real part of the exponent)'\nset xlabel " << gnuplot_quote(key)
      << "\nset ylabel 'Re s (per rev)'\n";
   plot_cmd("1:2");
-  gp << "set output " << gnuplot_quote((dir / "frequency.png").string()) << "\n";
-  gp << "set title 'Frequency'\nset ylabel 'Im s (per rev)'\n";
-  plot_cmd("1:3");
-  gp << "set output " << gnuplot_quote((dir / "root_locus.png").string()) << "\n";
-  gp << "set title " << gnuplot_quote("Root locus over " + key) << "\nset xlabel 'Re s (per rev)'\n"
-     << "set ylabel 'Im s (per rev)'\n";
-  plot_cmd("2:3");
+  if (!single) {
+    gp << "set output " << gnuplot_quote((dir / "frequency.png").string()) << "\n";
+    gp << "set title 'Frequency'\nset ylabel 'Im s (per rev)'\n";
+    plot_cmd("1:3");
+    gp << "set output " << gnuplot_quote((dir / "root_locus.png").string()) << "\n";
+    gp << "set title " << gnuplot_quote("Root locus over " + key) << "\nset xlabel 'Re s (per rev)'\n"
+       << "set ylabel 'Im s (per rev)'\n";
+    plot_cmd("2:3");
+  }
   gp << "unset output\n";
   {
-    std::ofstream f(dir / "plot.gp");
+    std::ofstream f(gp_path);
     f << gp.str();
-    if (!f) throw std::runtime_error("cannot write " + (dir / "plot.gp").string());
+    if (!f) throw std::runtime_error("cannot write " + gp_path.string());
   }
   const auto gnuplot = find_in_path("gnuplot");
   if (!gnuplot) {
@@ -383,149 +405,237 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<SweepPo
   return true;
 }
 
-int run_sweep(const Options& o) {
-  if (o.steps < 2) {
-    std::fprintf(stderr, "rotor sweep: --steps must be at least 2\n");
-    return kUsage;
+// --over KEY=FROM:TO:STEP -> the key and its values (FROM, FROM+STEP, ..., up to TO within 1e-9 STEP).
+bool parse_over(const std::string& spec, std::string& key, std::vector<double>& values) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0) return false;
+  key = spec.substr(0, eq);
+  std::vector<double> v;
+  std::stringstream ss(spec.substr(eq + 1));
+  std::string part;
+  while (std::getline(ss, part, ':')) {
+    char* end = nullptr;
+    const double d = std::strtod(part.c_str(), &end);
+    if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(d)) return false;
+    v.push_back(d);
   }
-  std::vector<SweepPoint> points;
-  bool all_converged = true;
-  // Forward flight (trim + Floquet at every point) when the advance ratio is swept or the model flies forward.
-  bool forward = o.key == "flight.advance_ratio";
-  if (!forward) {
-    int code = kOk;
-    const auto model = load(o.model, o.overrides, code);
-    if (!model) return code;
-    forward = model->flight.advance_ratio > 0.0;
-  }
-  for (int i = 0; i < o.steps; ++i) {
-    SweepPoint p;
-    p.value = i == o.steps - 1 ? o.to : o.from + (o.to - o.from) * i / (o.steps - 1);
-    std::vector<std::string> overrides = o.overrides;
-    overrides.push_back(o.key + "=" + num(p.value));
-    int code = kOk;
-    const auto model = load(o.model, overrides, code);
-    if (!model) return code;
-    const auto blade = build(*model, code);
-    if (!blade) return code;
+  if (v.size() != 3 || v[2] == 0.0 || (v[1] - v[0]) / v[2] < 0) return false;
+  const double count = std::floor((v[1] - v[0]) / v[2] + 1e-9);
+  if (count > 100000) return false;
+  values.clear();
+  // FROM + i STEP rounded to 12 significant digits (0.17, not 0.16999999999999998)
+  for (int i = 0; i <= static_cast<int>(count); ++i) values.push_back(std::stod(fmt::format("{:.12g}", v[0] + i * v[2])));
+  return true;
+}
+
+// One sweep point, independent of every other (so the results do not depend on the thread count): model with the
+// override, blade, then hover or trim + Floquet. A model error at this value is returned in `error`.
+SweepPoint sweep_point(const Options& o, const std::string& key, double value, bool forward, std::string& error) {
+  SweepPoint p;
+  p.value = value;
+  std::vector<std::string> overrides = o.overrides;
+  overrides.push_back(key + "=" + num(value));
+  try {
+    const Model model = load_model(o.model, overrides);
+    if (!forward && model.flight.advance_ratio != 0.0) {
+      error = model.source + ": key 'flight.advance_ratio': the hover analyses need advance_ratio 0";
+      return p;
+    }
+    BladeSystem blade(model);
     if (forward) {
       p.forward = true;
-      p.fs = solve_forward(*blade, forward_options(o));
-      FloquetResult f;
+      p.fs = solve_trimmed(blade, forward_options(o));
       if (p.fs.status == SolveStatus::converged) {
-        f = forward_floquet(*blade, p.fs, forward_options(o));
+        const FloquetResult f = forward_floquet(blade, p.fs, forward_options(o));
         if (!f.ok) {
           p.fs.status = SolveStatus::non_finite;
           p.fs.message = "Floquet analysis failed: " + f.message;
         }
-      }
-      if (p.converged()) {
         for (const FloquetMode& fm : f.modes) {
           HoverMode hm;
           hm.label = fm.label, hm.field = fm.field, hm.index = fm.index, hm.exponent = fm.exponent;
           hm.damping_ratio = fm.damping_ratio, hm.energy_share = fm.energy_share;
           p.modes.push_back(hm);
         }
-        std::fprintf(stderr, "sweep %d/%d %s=%s: trimmed (%d iterations)\n", i + 1, o.steps, o.key.c_str(),
-                     num(p.value).c_str(), p.fs.iterations);
-      } else {
-        all_converged = false;
-        std::fprintf(stderr, "sweep %d/%d %s=%s: %s\n", i + 1, o.steps, o.key.c_str(), num(p.value).c_str(),
-                     failure_line(p.fs).c_str());
       }
-      points.push_back(std::move(p));
-      continue;
+      return p;
     }
-    if (!hover_flight(*model, code)) return code;
-    p.eq = solve_hover(*blade, hover_options(o));
-    if (p.eq.status == SolveStatus::converged) {
-      p.modes = hover_modes(*blade, p.eq);
-      std::fprintf(stderr, "sweep %d/%d %s=%s: converged (%d iterations)\n", i + 1, o.steps, o.key.c_str(),
-                   num(p.value).c_str(), p.eq.iterations);
-    } else {
-      all_converged = false;
-      std::fprintf(stderr, "sweep %d/%d %s=%s: %s\n", i + 1, o.steps, o.key.c_str(), num(p.value).c_str(),
-                   failure_line(p.eq).c_str());
+    p.eq = solve_hover(blade, hover_options(o));
+    if (p.eq.status == SolveStatus::converged) p.modes = hover_modes(blade, p.eq);
+  } catch (const ModelError& e) {
+    error = e.what();
+  }
+  return p;
+}
+
+// Progress on stderr: a bar redrawn in place on a terminal, one line per finished point otherwise (logs, CI).
+class Progress {
+ public:
+  Progress(int total, std::string key) : total_(total), key_(std::move(key)), tty_(isatty(STDERR_FILENO) != 0) {}
+  void done(int index, const SweepPoint& p, const std::string& status) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++finished_;
+    if (!tty_) {
+      std::fprintf(stderr, "sweep %d/%d %s=%s: %s\n", finished_, total_, key_.c_str(), num(p.value).c_str(),
+                   status.c_str());
+      return;
     }
-    points.push_back(std::move(p));
+    const int width = 30, filled = width * finished_ / total_;
+    std::fprintf(stderr, "\rsweep [%s%s] %d/%d (point %d: %s=%s %s)\033[K", std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), finished_, total_, index + 1, key_.c_str(),
+                 num(p.value).c_str(), p.converged() ? "ok" : "FAILED");
+    if (finished_ == total_) std::fprintf(stderr, "\n");
   }
 
-  const fs::path dir(o.out);
+ private:
+  int total_, finished_ = 0;
+  std::string key_;
+  bool tty_;
+  std::mutex mutex_;
+};
+
+// Writes `text` to `path` through a temporary file and a rename: a reader never sees a partial file.
+void write_file(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    if (!f) throw std::runtime_error("cannot write " + path.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot write " + path.string());
+  }
+}
+
+int run_sweep(const Options& o) {
+  std::string key;
+  std::vector<double> values;
+  if (!parse_over(o.over, key, values)) {
+    std::fprintf(stderr, "rotor sweep: --over '%s': expected KEY=FROM:TO:STEP with finite numbers, STEP != 0 "
+                 "towards TO (e.g. flight.advance_ratio=0:0.45:0.05)\n", o.over.c_str());
+    return kUsage;
+  }
+  if (values.size() < 2) {
+    std::fprintf(stderr, "rotor sweep: --over '%s' gives %zu point; a sweep needs at least 2\n", o.over.c_str(),
+                 values.size());
+    return kUsage;
+  }
+  if (!o.plot.empty()) {
+    const std::string ext = fs::path(o.plot).extension().string();
+    if (ext != ".png" && ext != ".svg") {
+      std::fprintf(stderr, "rotor sweep: --plot '%s': expected a .png or .svg file name\n", o.plot.c_str());
+      return kUsage;
+    }
+  }
+  // The model (with the first value) must load: its errors are the user's, exit 3 before any work.
+  bool forward = key == "flight.advance_ratio";
+  {
+    std::vector<std::string> first = o.overrides;
+    first.push_back(key + "=" + num(values.front()));
+    int code = kOk;
+    const auto model = load(o.model, first, code);
+    if (!model) return code;
+    forward = forward || model->flight.advance_ratio > 0.0;
+  }
+  const int total = static_cast<int>(values.size());
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::clamp(o.threads > 0 ? o.threads : hw, 1, total);
+  std::vector<SweepPoint> points(values.size());
+  std::vector<std::string> errors(values.size());
+  std::atomic<int> next{0};
+  Progress progress(total, key);
+  auto worker = [&] {
+    for (int i = next++; i < total; i = next++) {
+      points[i] = sweep_point(o, key, values[i], forward, errors[i]);
+      const SweepPoint& p = points[i];
+      const std::string status =
+          !errors[i].empty() ? "model error"
+          : p.converged()    ? fmt::format("{} ({} iterations)", forward ? "trimmed" : "converged",
+                                           forward ? p.fs.iterations : p.eq.iterations)
+                             : (forward ? failure_line(p.fs) : failure_line(p.eq));
+      progress.done(i, p, status);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  for (int i = 0; i < total; ++i)
+    if (!errors[i].empty()) {
+      std::fprintf(stderr, "%s\n", errors[i].c_str());
+      return kModelError;
+    }
+  bool all_converged = true;
+  for (int i = 0; i < total; ++i)
+    if (!points[i].converged()) {
+      all_converged = false;
+      std::fprintf(stderr, "rotor sweep: point %d (%s=%s): %s\n", i + 1, key.c_str(), num(points[i].value).c_str(),
+                   points[i].forward ? failure_line(points[i].fs).c_str() : failure_line(points[i].eq).c_str());
+    }
+
+  // CSV: one row per (point, mode); an unconverged point is one row with its status and no numbers.
+  std::ostringstream csv;
+  if (forward)
+    csv << key << ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
+        << "damping_ratio\n";
+  else
+    csv << key << ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,"
+        << "damping_ratio\n";
+  json jp = json::array();
+  for (const SweepPoint& p : points) {
+    const std::string status = to_string(p.forward ? p.fs.status : p.eq.status);
+    json e = {{"value", p.value}, {"status", status}};
+    if (!p.converged()) {
+      csv << num(p.value) << ',' << status << ",,,,,,,,,,\n";
+      e["message"] = p.forward ? failure_line(p.fs) : failure_line(p.eq);
+      jp.push_back(e);
+      continue;
+    }
+    std::string head;
+    if (p.forward) {
+      head = fmt::format("{},{},{},{},{},{},{}", status, num(p.fs.trim.theta_0), num(p.fs.trim.theta_1c),
+                         num(p.fs.trim.theta_1s), num(p.fs.trim.shaft_angle), num(p.fs.trim.inflow),
+                         num(p.fs.thrust_coefficient));
+      e["trim"] = trim_json(p.fs);
+      e["exponents"] = modes_json(p.modes);
+    } else {
+      head = fmt::format("{},{},{},{},{},{},{}", status, num(p.eq.collective), num(p.eq.inflow),
+                         num(p.eq.thrust_coefficient), num(p.eq.tip[1]), num(p.eq.tip[0]), num(p.eq.tip[2]));
+      e["equilibrium"] = equilibrium_json(p.eq);
+      e["modes"] = modes_json(p.modes);
+    }
+    for (const HoverMode& m : p.modes)
+      csv << num(p.value) << ',' << head << ',' << m.label << ',' << num(m.exponent.real()) << ','
+          << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << '\n';
+    jp.push_back(e);
+  }
+  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"points", jp}};
+  const bool bundle = !o.out.empty() || (o.csv.empty() && o.plot.empty() && !o.json);
   try {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create directory " + dir.string());
-    // CSV, one row per (point, mode); an unconverged point is one row with its status and no numbers.
-    {
-      std::ofstream csv(dir / "sweep.csv");
-      if (forward) {
-        csv << o.key << ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
-            << "damping_ratio\n";
-      } else {
-        csv << o.key
-            << ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,damping_ratio\n";
-      }
-      for (const SweepPoint& p : points) {
-        if (p.forward) {
-          if (!p.converged()) {
-            csv << num(p.value) << ',' << to_string(p.fs.status) << ",,,,,,,,,,\n";
-            continue;
-          }
-          const std::string tr = fmt::format("{},{},{},{},{},{},{}", to_string(p.fs.status), num(p.fs.trim.theta_0),
-                                             num(p.fs.trim.theta_1c), num(p.fs.trim.theta_1s),
-                                             num(p.fs.trim.shaft_angle), num(p.fs.trim.inflow),
-                                             num(p.fs.thrust_coefficient));
-          for (const HoverMode& m : p.modes)
-            csv << num(p.value) << ',' << tr << ',' << m.label << ',' << num(m.exponent.real()) << ','
-                << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << '\n';
-          continue;
-        }
-        if (p.eq.status != SolveStatus::converged) {
-          csv << num(p.value) << ',' << to_string(p.eq.status) << ",,,,,,,,,,\n";
-          continue;
-        }
-        const std::string eq = fmt::format("{},{},{},{},{},{},{}", to_string(p.eq.status), num(p.eq.collective),
-                                           num(p.eq.inflow), num(p.eq.thrust_coefficient), num(p.eq.tip[1]),
-                                           num(p.eq.tip[0]), num(p.eq.tip[2]));
-        for (const HoverMode& m : p.modes)
-          csv << num(p.value) << ',' << eq << ',' << m.label << ',' << num(m.exponent.real()) << ','
-              << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << '\n';
-      }
-      if (!csv) throw std::runtime_error("cannot write " + (dir / "sweep.csv").string());
+    if (bundle) {
+      const fs::path dir(o.out.empty() ? "rotor-sweep" : o.out);
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create directory " + dir.string());
+      write_file(dir / "sweep.csv", csv.str());
+      write_file(dir / "sweep.json", doc.dump(2) + "\n");
+      if (!o.no_plot) plot(dir, key, points, {});
+      std::fprintf(stderr, "rotor sweep: results in %s\n", dir.c_str());
     }
-    {
-      json jp = json::array();
-      for (const SweepPoint& p : points) {
-        if (p.forward) {
-          json e = {{"value", p.value}, {"status", to_string(p.fs.status)}};
-          if (p.converged()) {
-            e["trim"] = trim_json(p.fs);
-            e["exponents"] = modes_json(p.modes);
-          } else {
-            e["message"] = failure_line(p.fs);
-          }
-          jp.push_back(e);
-          continue;
-        }
-        json e = {{"value", p.value}, {"status", to_string(p.eq.status)}};
-        if (p.eq.status == SolveStatus::converged) {
-          e["equilibrium"] = equilibrium_json(p.eq);
-          e["modes"] = modes_json(p.modes);
-        } else {
-          e["message"] = failure_line(p.eq);
-        }
-        jp.push_back(e);
-      }
-      std::ofstream js(dir / "sweep.json");
-      js << json{{"model", o.model}, {"key", o.key}, {"overrides", o.overrides}, {"points", jp}}.dump(2) << '\n';
-      if (!js) throw std::runtime_error("cannot write " + (dir / "sweep.json").string());
+    if (!o.csv.empty()) write_file(o.csv, csv.str());
+    if (!o.plot.empty()) {
+      const fs::path target(o.plot);
+      const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+      plot(dir, key, points, target);
     }
-    if (!o.no_plot) plot(dir, o.key, points);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rotor sweep: %s\n", e.what());
     return kIoError;
   }
-  std::fprintf(stderr, "rotor sweep: results in %s\n", dir.c_str());
+  if (o.json) fmt::print("{}\n", doc.dump(2));
   return all_converged ? kOk : kNoConvergence;
 }
 
@@ -641,12 +751,17 @@ const std::vector<Command>& commands() {
                 "one model key; CSV, JSON and gnuplot plots in --out",
        [](CLI::App& app, Options& o) {
          model_options(app, o);
-         app.add_option("--key", o.key, "the swept model key, e.g. flight.collective")->required();
-         app.add_option("--from", o.from, "first value")->required();
-         app.add_option("--to", o.to, "last value")->required();
-         app.add_option("--steps", o.steps, "number of points, >= 2")->required();
-         app.add_option("--out", o.out, "output directory (default rotor-sweep)");
-         app.add_flag("--no-plot", o.no_plot, "skip the gnuplot plots");
+         app.add_option("--over", o.over, "KEY=FROM:TO:STEP, any numeric model key, e.g. flight.advance_ratio=0:0.45:0.05")
+             ->required();
+         app.add_option("--threads", o.threads, "points computed in parallel (default: the available cores); the "
+                                                "results do not depend on it")
+             ->check(CLI::PositiveNumber);
+         app.add_option("--out", o.out, "directory for sweep.csv, sweep.json and the plots (the default, rotor-sweep, "
+                                        "when no other output is asked for)");
+         app.add_option("--csv", o.csv, "write the CSV to this file");
+         app.add_option("--plot", o.plot, "write the damping versus KEY plot, one curve per mode, to FILE.png or FILE.svg");
+         app.add_flag("--json", o.json, "print the sweep JSON on stdout");
+         app.add_flag("--no-plot", o.no_plot, "no plots in the --out directory");
          solver_options(app, o);
        },
        run_sweep},

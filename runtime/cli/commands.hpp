@@ -21,10 +21,10 @@ struct Options {
   int max_newton = 30;
   double tolerance = 1e-10;
   // sweep
-  std::string key;
-  double from = 0, to = 0;
-  int steps = 0;
-  std::string out = "rotor-sweep";
+  std::string over;  // KEY=FROM:TO:STEP
+  int threads = 0;   // 0: the available cores
+  std::string out;   // directory bundle (default rotor-sweep when no other output is asked for)
+  std::string csv, plot;
   bool no_plot = false;
 };
 

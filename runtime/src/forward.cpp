@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace rotor {
@@ -168,10 +169,10 @@ struct Problem {
   }
 };
 
-Controls initial_controls(const Model& m, double sigma_a, double ct) {
+Controls initial_controls(const Model& m, double mu, double sigma_a, double ct) {
   Controls c;
   const Flight& fl = m.flight;
-  const double mu = fl.advance_ratio, tw = m.blade.twist, gamma = m.rotor.lock_number;
+  const double tw = m.blade.twist, gamma = m.rotor.lock_number;
   const double nu = m.blade.flap_frequency.value_or(1.0);
   double alpha = fl.shaft_angle.value_or(0.0);
   if (fl.trim == Trim::propulsive && !fl.shaft_angle) {
@@ -216,7 +217,12 @@ Eigen::VectorXd ForwardSolution::q(double psi, int derivative) const {
   return coefficients * (derivative == 0 ? f : derivative == 1 ? fd : fdd);
 }
 
-ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options) {
+namespace {
+
+// solve_forward (fixed == nullptr) or solve_response (controls, shaft angle and inflow held at *fixed).
+// At advance ratio mu, from `start` (its harmonics and trim) when given, else from the closed-form rigid-blade trim.
+ForwardSolution solve(BladeSystem& blade, const ForwardOptions& options, const TrimState* fixed, double mu,
+                      const ForwardSolution* start) {
   const Model& m = blade.model();
   const Flight& fl = m.flight;
   ForwardSolution out;
@@ -226,7 +232,7 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
   P.nb = 2 * P.H + 1;
   P.Ns = options.samples > 0 ? std::max(options.samples, P.nb) : 4 * P.H + 6;
   P.Na = P.n * P.nb;
-  P.mu = fl.advance_ratio;
+  P.mu = mu;
   blade.set_advance_ratio(P.mu);
   const double sigma_a = m.rotor.solidity * m.rotor.lift_slope;
   P.kappa = m.rotor.lock_number > 0 ? 3.0 * sigma_a / m.rotor.lock_number : 1.0;
@@ -246,7 +252,7 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
     return out;
   }
   double ct_estimate = 0;
-  switch (fl.trim) {
+  switch (fixed ? Trim::none : fl.trim) {
     case Trim::propulsive:
       P.propulsive = true;
       P.cw = fl.weight_coefficient.value_or(0.0) * m.rotor.solidity;
@@ -271,15 +277,20 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
       }
       break;
   }
-  if (fl.trim != Trim::none) {
+  if (fl.trim != Trim::none && !fixed) {
     (fl.moment_target == MomentTarget::zero_flapping ? P.flapping : P.moments) = true;
   }
-  if (uniform) {
+  if (uniform && !fixed) {
     P.inflow_eq = true;
     P.free.push_back(kLambda);
   }
-  Controls c = initial_controls(m, sigma_a, ct_estimate);
-  if (fl.trim == Trim::none && !fl.thrust_coefficient && uniform) {
+  Controls c = initial_controls(m, mu, sigma_a, ct_estimate);
+  if (fixed) {
+    P.thrust_eq = false;
+    P.free.clear();
+    c.v[kTheta0] = fixed->theta_0, c.v[kTheta1c] = fixed->theta_1c, c.v[kTheta1s] = fixed->theta_1s;
+    c.v[kAlpha] = fixed->shaft_angle, c.v[kLambda] = fixed->inflow;
+  } else if (fl.trim == Trim::none && !fl.thrust_coefficient && uniform) {
     // fixed controls: inflow estimate from the blade-element thrust at these controls
     const double th = c.v[kTheta0], mu = P.mu;
     double lam = 0.05;
@@ -294,6 +305,11 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
   const int N = P.Na + nt;
 
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(P.n, P.nb);
+  if (start && start->coefficients.rows() == P.n && start->coefficients.cols() == P.nb) {
+    A = start->coefficients;
+    c.v[kTheta0] = start->trim.theta_0, c.v[kTheta1c] = start->trim.theta_1c, c.v[kTheta1s] = start->trim.theta_1s;
+    c.v[kAlpha] = start->trim.shaft_angle, c.v[kLambda] = start->trim.inflow;
+  }
   auto unpack = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& Am, Controls& cm) {
     for (int cc = 0; cc < P.nb; ++cc) Am.col(cc) = z.segment(cc * P.n, P.n);
     for (int i = 0; i < nt; ++i) cm.v[P.free[i]] = z[P.Na + i];
@@ -388,9 +404,73 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
   out.pitch_moment = P.kappa * hub[4];
   out.residual = norm;
   if (status != SolveStatus::converged)
-    out.message = std::string("harmonic balance and trim: ") + to_string(status) + " after " +
+    out.message = std::string(fixed ? "harmonic balance at fixed controls: " : "harmonic balance and trim: ") + to_string(status) + " after " +
                   std::to_string(out.iterations) + " Newton iterations";
   return out;
+}
+
+}  // namespace
+
+std::string fmt_continuation(double reached) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "; continuation in the advance ratio reached only mu = %.4g", reached);
+  return buf;
+}
+
+// Newton from the closed-form start; if that fails, continuation in the advance ratio (mu/4, mu/2, 3mu/4, mu, each
+// started from the previous solution; every step halved again, down to mu/64, where one does not converge). The
+// path depends only on the point itself, so sweeps stay independent of their thread count.
+ForwardSolution continued(BladeSystem& blade, const ForwardOptions& options, const TrimState* fixed) {
+  const double mu = blade.model().flight.advance_ratio;
+  ForwardSolution direct = solve(blade, options, fixed, mu, nullptr);
+  if (direct.status == SolveStatus::converged || mu == 0.0) return direct;
+  ForwardSolution last = solve(blade, options, fixed, 0.0, nullptr);
+  if (last.status != SolveStatus::converged) return direct;
+  double at = 0.0, step = mu / 4;
+  int total = direct.iterations + last.iterations;
+  while (at < mu && step >= mu / 64) {
+    const double next = std::min(mu, at + step);
+    ForwardSolution s = solve(blade, options, fixed, next, &last);
+    total += s.iterations;
+    if (s.status == SolveStatus::converged) {
+      last = std::move(s), at = next;
+    } else {
+      step /= 2;
+    }
+  }
+  if (at < mu) {
+    blade.set_advance_ratio(mu);
+    direct.message += fmt_continuation(at);
+    return direct;
+  }
+  last.iterations = total;
+  return last;
+}
+
+ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options) {
+  return continued(blade, options, nullptr);
+}
+
+ForwardSolution solve_response(BladeSystem& blade, const TrimState& controls, const ForwardOptions& options) {
+  return continued(blade, options, &controls);
+}
+
+ForwardSolution solve_trimmed(BladeSystem& blade, const ForwardOptions& options, ForwardSolution* trim_solution) {
+  const Model& m = blade.model();
+  if (m.flight.trim_fields == TrimFields::all || m.flight.trim == Trim::none) return solve_forward(blade, options);
+  Model flap = m;
+  flap.blade.modes.lag = 0;
+  flap.blade.modes.torsion = 0;
+  BladeSystem flap_blade(flap, blade.options());
+  ForwardSolution t = solve_forward(flap_blade, options);
+  if (trim_solution) *trim_solution = t;
+  if (t.status != SolveStatus::converged) {
+    t.message = "flap-only trim: " + t.message;
+    return t;
+  }
+  ForwardSolution r = solve_response(blade, t.trim, options);
+  r.iterations += t.iterations;
+  return r;
 }
 
 FloquetResult forward_floquet(const BladeSystem& blade, const ForwardSolution& sol, const ForwardOptions& options) {

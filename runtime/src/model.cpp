@@ -131,7 +131,7 @@ const std::vector<std::string> kSectionKeys = {
 const std::vector<std::string> kFlightKeys = {"collective",      "thrust_coefficient", "advance_ratio",
                                               "shaft_angle",     "trim",               "weight_coefficient",
                                               "flat_plate_area", "theta_1c",           "theta_1s",
-                                              "moment_target"};
+                                              "moment_target",   "trim_fields"};
 const std::vector<std::string> kAeroKeys = {"reversed_flow", "inflow", "inflow_ratio"};
 const std::vector<std::string> kAnalysisKeys = {"scheme", "harmonics"};
 
@@ -856,6 +856,8 @@ void read_flight(const Reader& in, const Mapping& s, Flight& f) {
                           ? MomentTarget::zero_flapping
                           : MomentTarget::zero_hub_moments;
   }
+  if (const Entry* t = s.find("trim_fields"))
+    f.trim_fields = choice(in, *t, {"all", "flap"}) == "flap" ? TrimFields::flap : TrimFields::all;
   if (collective) f.collective = angle(in, *collective, kHalfPi);
   if (thrust) f.thrust_coefficient = number_in(in, *thrust, kAnyNumber);
   f.advance_ratio = number_in(in, s.require("advance_ratio", "the advance ratio mu >= 0 (0 for hover)"), kNonNegative);
@@ -1048,6 +1050,8 @@ const char* to_string(Inflow i) {
   }
   return "?";
 }
+
+const char* to_string(TrimFields t) { return t == TrimFields::flap ? "flap" : "all"; }
 
 const char* to_string(MomentTarget t) {
   switch (t) {

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 
@@ -163,10 +164,10 @@ TEST(cli, hover_no_convergence_exits_1) {
 TEST(cli, sweep_writes_results_and_io_error_exits_4) {
   const fs::path dir = fs::path(testing::TempDir()) / ("rotor_sweep_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const RunResult r = rotor("sweep models/blades/rigid_flap_lag.yaml --key flight.collective --from 0 --to 0.2 --steps 3 "
+  const RunResult r = rotor("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.2:0.1 "
                       "--out '" + dir.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("sweep 3/3"), std::string::npos);  // progress on stderr
+  EXPECT_NE(r.err.find("sweep 3/3"), std::string::npos);  // progress on stderr (one line per point: not a tty)
   EXPECT_TRUE(fs::exists(dir / "sweep.csv"));
   const json j = json::parse(std::ifstream(dir / "sweep.json"));
   ASSERT_EQ(j.at("points").size(), 3u);
@@ -177,13 +178,51 @@ TEST(cli, sweep_writes_results_and_io_error_exits_4) {
   std::getline(csv, header);
   EXPECT_EQ(header.rfind("flight.collective,status,", 0), 0u);
   // plots when gnuplot is on the PATH (otherwise a warning)
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+  const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  if (gnuplot) {
     for (const char* png : {"damping.png", "frequency.png", "root_locus.png"})
       EXPECT_GT(fs::file_size(dir / png), 1000u) << png;
   }
-  const RunResult bad = rotor("sweep models/blades/rigid_flap_lag.yaml --key flight.collective --from 0 --to 0.1 --steps 2 "
+  const RunResult bad = rotor("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.1:0.1 "
                         "--no-plot --out /proc/rotor_cannot_write_here");
   EXPECT_EQ(bad.code, 4) << bad.err;
+  // --over syntax errors are usage errors (exit 2) with one line naming the option
+  for (const char* over : {"flight.collective", "flight.collective=0:0.1", "flight.collective=0:0.1:0",
+                           "flight.collective=0.2:0:0.1", "=0:1:0.5", "flight.collective=0:x:0.1"}) {
+    const RunResult u = rotor(std::string("sweep models/blades/rigid_flap_lag.yaml --over '") + over + "' --json");
+    EXPECT_EQ(u.code, 2) << over << ": " << u.err;
+    EXPECT_NE(u.err.find("--over"), std::string::npos) << u.err;
+    EXPECT_TRUE(u.out.empty());
+  }
+  // --plot FILE.svg writes that one damping plot
+  if (gnuplot) {
+    const fs::path svg = dir / "damping_vs_collective.svg";
+    const RunResult p = rotor("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.2:0.1 --plot '" +
+                              svg.string() + "'");
+    ASSERT_EQ(p.code, 0) << p.err;
+    EXPECT_GT(fs::file_size(svg), 1000u);
+  }
+  fs::remove_all(dir);
+}
+
+// Points run in parallel; the results are the same for any thread count (every point is computed on its own).
+TEST(cli, sweep_results_do_not_depend_on_threads) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("rotor_sweep_threads_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::string csv[2];
+  for (int t = 1; t <= 2; ++t) {
+    const fs::path file = dir / ("t" + std::to_string(t) + ".csv");
+    const RunResult r = rotor("sweep models/blades/seed001_soft_inplane.yaml --set blade.modes.torsion=1 "
+                              "--over flight.advance_ratio=0.1:0.3:0.1 --threads " + std::to_string(t) +
+                              " --csv '" + file.string() + "'");
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream f(file);
+    csv[t - 1].assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  EXPECT_GT(csv[0].size(), 200u);
+  EXPECT_EQ(csv[0], csv[1]);
+  EXPECT_NE(csv[0].find("\n0.2,converged,"), std::string::npos) << csv[0];
+  fs::remove_all(dir);
 }
 
 TEST(cli, info_lists_schemes_and_model) {

@@ -78,6 +78,7 @@ class BladeSystem {
   BladeSystem& operator=(const BladeSystem&) = delete;
 
   const Model& model() const { return model_; }
+  const BladeOptions& options() const { return options_; }
   const gen::SchemeEquations& equations() const { return *eq_; }
   bool rigid() const { return model_.blade.structure == Structure::rigid; }
   /// Root station e (hub radius or hinge offset), by R.

@@ -65,6 +65,16 @@ struct ForwardSolution {
 /// controls) with aero.inflow uniform (momentum) or prescribed. Leaves the blade's inputs at the solution.
 ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options = {});
 
+/// The periodic response at fixed controls, shaft angle and inflow (harmonic balance only, no trim equations).
+ForwardSolution solve_response(BladeSystem& blade, const TrimState& controls, const ForwardOptions& options = {});
+
+/// The trim of the model's flight.trim_fields: `all` is solve_forward(blade); `flap` trims a flap-only copy of
+/// the blade (lag and torsion modes off), then solves the response of `blade` at that trim (controls, shaft
+/// angle, inflow). `trim_solution`, if given, receives the flap-only solution. Leaves the blade's inputs at the
+/// solution.
+ForwardSolution solve_trimmed(BladeSystem& blade, const ForwardOptions& options = {},
+                              ForwardSolution* trim_solution = nullptr);
+
 /// Floquet analysis of the blade equations linearised about the periodic solution (the blade's inputs must be
 /// those of `solution`, as solve_forward leaves them; inflow held fixed).
 FloquetResult forward_floquet(const BladeSystem& blade, const ForwardSolution& solution,

@@ -162,6 +162,13 @@ enum class MomentTarget {
   zero_flapping,     ///< zero 1/rev tip flap deflection (tip-path plane = hub plane)
 };
 
+/// Which fields the trim is computed with (`flight.trim_fields`).
+enum class TrimFields {
+  all,   ///< the trim with every field of the model (flap-lag-torsion trim)
+  flap,  ///< the trim of the flap field alone (lag and torsion modes off), then the response and stability of
+         ///< the full blade at those controls and inflow (seed 001 Figs. 4-5, "flap trim")
+};
+
 /// Operating condition (`flight.*`).
 struct Flight {
   /// Collective pitch theta_0, rad: the pitch at x = 0, so the section pitch is theta_0 + theta_tw*x
@@ -184,6 +191,8 @@ struct Flight {
   std::optional<double> theta_1c, theta_1s;
   /// Target of the cyclic trim; default zero_hub_moments (documented).
   MomentTarget moment_target = MomentTarget::zero_hub_moments;
+  /// Fields of the trim; default all (documented).
+  TrimFields trim_fields = TrimFields::all;
 };
 
 /// Inflow model (`aero.inflow`).
@@ -254,5 +263,6 @@ const char* to_string(StiffnessSource s);
 const char* to_string(Trim t);
 const char* to_string(Inflow i);
 const char* to_string(MomentTarget t);
+const char* to_string(TrimFields t);
 
 }  // namespace rotor
