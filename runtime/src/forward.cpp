@@ -424,13 +424,16 @@ ForwardSolution continued(BladeSystem& blade, const ForwardOptions& options, con
   const double mu = blade.model().flight.advance_ratio;
   ForwardSolution direct = solve(blade, options, fixed, mu, nullptr);
   if (direct.status == SolveStatus::converged || mu == 0.0) return direct;
-  ForwardSolution last = solve(blade, options, fixed, 0.0, nullptr);
+  // Steps from a converged neighbour converge in a few iterations: cap them so a fold is found quickly.
+  ForwardOptions step_options = options;
+  step_options.max_newton = std::min(options.max_newton, 12);
+  ForwardSolution last = solve(blade, step_options, fixed, 0.0, nullptr);
   if (last.status != SolveStatus::converged) return direct;
   double at = 0.0, step = mu / 4;
   int total = direct.iterations + last.iterations;
   while (at < mu && step >= mu / 64) {
     const double next = std::min(mu, at + step);
-    ForwardSolution s = solve(blade, options, fixed, next, &last);
+    ForwardSolution s = solve(blade, step_options, fixed, next, &last);
     total += s.iterations;
     if (s.status == SolveStatus::converged) {
       last = std::move(s), at = next;

@@ -205,6 +205,18 @@ TEST(cli, sweep_writes_results_and_io_error_exits_4) {
   fs::remove_all(dir);
 }
 
+// A trim without a solution (seed-001 soft inplane beyond its propulsive-trim fold at mu = 0.42): exit 1, the
+// residual on stderr, nothing on stdout.
+TEST(cli, trim_without_solution_exits_1) {
+  for (const char* cmd : {"trim", "floquet"}) {
+    const RunResult r = rotor(std::string(cmd) +
+                              " models/blades/seed001_soft_inplane.yaml --set flight.advance_ratio=0.45 --json");
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_NE(r.err.find("residual"), std::string::npos) << r.err;
+  }
+}
+
 // Points run in parallel; the results are the same for any thread count (every point is computed on its own).
 TEST(cli, sweep_results_do_not_depend_on_threads) {
   const fs::path dir = fs::path(testing::TempDir()) / ("rotor_sweep_threads_" + std::to_string(::getpid()));

@@ -159,6 +159,50 @@ TEST(forward, unconverged_trim_reports_status_and_residual) {
   EXPECT_FALSE(s.message.empty());
 }
 
+// flight.trim_fields: flap: the controls, shaft angle and inflow are those of the flap-only blade's trim; the
+// full blade then responds at those controls (its own harmonic balance, converged), so its hub moments are no
+// longer zero, and a full trim of the same blade gives different controls (seed 001 Figs. 4-5).
+TEST(forward, flap_trim_then_full_blade_response) {
+  const std::string model = source_path("models/blades/seed001_soft_inplane.yaml");
+  const rotor::Model flap_model = rotor::load_model(model, {"blade.modes.lag=0", "blade.modes.torsion=0"});
+  BladeSystem flap_blade(flap_model);
+  const rotor::ForwardSolution reference = rotor::solve_forward(flap_blade);
+  ASSERT_EQ(reference.status, rotor::SolveStatus::converged) << reference.message;
+
+  BladeSystem blade(rotor::load_model(model, {"flight.trim_fields=flap"}));
+  rotor::ForwardSolution trim;
+  const rotor::ForwardSolution s = rotor::solve_trimmed(blade, {}, &trim);
+  ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+  EXPECT_EQ(trim.coefficients.rows(), flap_blade.size());
+  for (double rotor::TrimState::*v : {&rotor::TrimState::theta_0, &rotor::TrimState::theta_1c,
+                                      &rotor::TrimState::theta_1s, &rotor::TrimState::shaft_angle,
+                                      &rotor::TrimState::inflow}) {
+    EXPECT_NEAR(s.trim.*v, reference.trim.*v, 1e-12);
+    EXPECT_NEAR(trim.trim.*v, reference.trim.*v, 1e-12);
+  }
+  EXPECT_EQ(s.coefficients.rows(), blade.size());
+  EXPECT_LE(s.residual, 1e-10);
+  EXPECT_GT(std::hypot(s.roll_moment, s.pitch_moment), 1e-6);  // the full blade is not trimmed by flap controls
+  BladeSystem full(rotor::load_model(model));
+  const rotor::ForwardSolution f = rotor::solve_trimmed(full);
+  ASSERT_EQ(f.status, rotor::SolveStatus::converged) << f.message;
+  EXPECT_GT(std::abs(f.trim.theta_1s - s.trim.theta_1s) + std::abs(f.trim.theta_1c - s.trim.theta_1c), 1e-4);
+  EXPECT_NEAR(f.roll_moment, 0.0, 1e-10);
+  EXPECT_NEAR(f.pitch_moment, 0.0, 1e-10);
+}
+
+// Beyond mu = 0.42 the propulsive trim of the seed-001 soft-inplane blade has no solution (the shaft angle runs
+// away: 0.14 rad at mu = 0.38, 0.25 at 0.425); Newton and the continuation in mu both fail and say so.
+TEST(forward, trim_beyond_the_fold_fails_with_residual) {
+  BladeSystem blade(rotor::load_model(source_path("models/blades/seed001_soft_inplane.yaml"),
+                                      {"flight.advance_ratio=0.45"}));
+  const rotor::ForwardSolution s = rotor::solve_forward(blade);
+  EXPECT_NE(s.status, rotor::SolveStatus::converged);
+  EXPECT_GT(s.residual, 1e-6);
+  EXPECT_NE(s.message.find("continuation in the advance ratio reached only mu = 0.42"), std::string::npos)
+      << s.message;
+}
+
 TEST(forward, floquet_about_the_trimmed_orbit) {
   const rotor::Model m = rotor::load_model(source_path("models/blades/seed001_soft_inplane.yaml"));
   BladeSystem blade(m);
