@@ -141,23 +141,35 @@ Assembler::Assembler(const gen::SchemeEquations& equations, const Basis& basis, 
   }
 
   // Integration matrices of the Lagrange interpolant through the nodes: S(k, j) = int_e^{x_k} l_j, exact by a
-  // Gauss rule of the same size on [e, x_k] (l_j has degree nodes - 1).
+  // Gauss rule of the same size on [e, x_k] (l_j has degree nodes - 1): the reference rule on [-1, 1] mapped to
+  // each interval, the l_j in barycentric form (O(nodes) per point for all j).
   S_.resize(nodes, nodes);
   T_.resize(nodes, nodes);
-  auto lagrange = [&](int j, double x) {
-    double v = 1;
+  std::vector<double> bw(nodes, 1.0);  // barycentric weights 1 / prod_{m != j} (x_j - x_m)
+  for (int j = 0; j < nodes; ++j)
     for (int m = 0; m < nodes; ++m)
-      if (m != j) v *= (x - rule.x[m]) / (rule.x[j] - rule.x[m]);
-    return v;
-  };
+      if (m != j) bw[j] /= rule.x[j] - rule.x[m];
+  const QuadratureRule ref = gauss_legendre(nodes, -1.0, 1.0);
+  std::vector<double> l(nodes);
   for (int k = 0; k < nodes; ++k) {
-    const QuadratureRule sub = gauss_legendre(nodes, root, rule.x[k]);
-    for (int j = 0; j < nodes; ++j) {
-      double s = 0;
-      for (int m = 0; m < nodes; ++m) s += sub.w[m] * lagrange(j, sub.x[m]);
-      S_(k, j) = s;
-      T_(k, j) = rule.w[j] - s;
+    const double half = 0.5 * (rule.x[k] - root), mid = 0.5 * (rule.x[k] + root);
+    for (int j = 0; j < nodes; ++j) S_(k, j) = 0;
+    for (int m = 0; m < nodes; ++m) {
+      const double x = mid + half * ref.x[m];
+      double sum = 0;
+      int exact = -1;
+      for (int j = 0; j < nodes; ++j) {
+        const double d = x - rule.x[j];
+        if (d == 0) exact = j;
+        l[j] = exact == j ? 0 : bw[j] / d;
+        sum += l[j];
+      }
+      for (int j = 0; j < nodes; ++j) {
+        const double lj = exact >= 0 ? (j == exact ? 1.0 : 0.0) : l[j] / sum;
+        S_(k, j) += half * ref.w[m] * lj;
+      }
     }
+    for (int j = 0; j < nodes; ++j) T_(k, j) = rule.w[j] - S_(k, j);
   }
 
   // The tension must be explicit: p_u may not depend on N.

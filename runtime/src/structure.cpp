@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iterator>
 #include <limits>
 #include <stdexcept>
@@ -330,6 +331,51 @@ std::pair<double, double> energies(const FieldModel& model, const Eigen::VectorX
   return {strain, kinetic};
 }
 
+// The `modes` largest mu of M x = mu (K + sigma M) x by subspace iteration with a sparse LDL^T of the banded
+// K + sigma M and Rayleigh-Ritz on a block of modes + 6 vectors; mu ascending, vectors as columns (only the
+// block). False (the caller uses the dense solver) for a small system, a failed factorisation, a slow rate or
+// no convergence in 200 iterations.
+bool subspace_iteration(const Eigen::MatrixXd& shifted, const Eigen::MatrixXd& m, int modes, Eigen::VectorXd& mu,
+                        Eigen::MatrixXd& vectors) {
+  const Eigen::Index n = shifted.rows(), p = std::min<Eigen::Index>(n, modes + 6);
+  if (n < 4 * p) return false;
+  const Eigen::SparseMatrix<double> ks = shifted.sparseView(), ms = m.sparseView();
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(ks);
+  if (ldlt.info() != Eigen::Success) return false;
+  Eigen::MatrixXd X(n, p);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < p; ++j) X(i, j) = std::sin(0.7 + (j + 1.0) * (i + 1.0) * 3.0 / static_cast<double>(n));
+  Eigen::VectorXd previous = Eigen::VectorXd::Zero(p);
+  int stop = -1;
+  for (int it = 0; it < 200; ++it) {
+    const Eigen::MatrixXd Y = ldlt.solve(ms * X);
+    if (ldlt.info() != Eigen::Success || !Y.allFinite()) return false;
+    const Eigen::MatrixXd kr = Y.transpose() * (ks * Y), mr = Y.transpose() * (ms * Y);
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ritz(mr, kr);
+    if (ritz.info() != Eigen::Success) return false;
+    X = Y * ritz.eigenvectors();  // (K + sigma M)-orthonormal, mu ascending
+    mu = ritz.eigenvalues();
+    if (stop >= 0) {
+      if (it >= stop) {
+        vectors = X;
+        return true;
+      }
+      continue;
+    }
+    // The Ritz values carry ~1e-10 rounding (the projection cancels stiffness entries ~1/h^3), so they only
+    // show that the subspace has been found; then the vectors get enough further iterations to shrink their
+    // error below 1e-16, at the rate r = mu_(p+1)/mu_i <= mu_p/mu_(wanted smallest).
+    const double change = ((mu - previous).tail(modes).cwiseAbs().array() / mu.tail(modes).cwiseAbs().array()).maxCoeff();
+    previous = mu;
+    if (change <= 1e-8 && mu(0) > 0) {
+      const double rate = mu(0) / mu(p - modes);
+      if (!(rate < 0.5)) return false;
+      stop = it + static_cast<int>(std::ceil(std::log(1e-16) / std::log(rate))) + 1;
+    }
+  }
+  return false;
+}
+
 std::vector<ModeShape> solve(const FieldModel& model, const BeamProperties& p, int modes, const Mesh& mesh) {
   const auto& free = model.free;
   const std::string name = field_name(model.field);
@@ -345,12 +391,17 @@ std::vector<ModeShape> solve(const FieldModel& model, const BeamProperties& p, i
   // the wanted lowest omega^2 become the largest, best-resolved mu, and a negative omega^2 is no difficulty.
   const double sigma = 1.0 + p.cos_precone_sq;
   const Eigen::MatrixXd shifted = k + sigma * m;
-  if (Eigen::LLT<Eigen::MatrixXd>(shifted).info() != Eigen::Success)
-    fail(name + ": singular eigenproblem (zero inertia and stiffness over the span?)");
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(m, shifted);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("structure: " + name + ": eigensolver failed");
-
-  const Eigen::VectorXd& mu = solver.eigenvalues();
+  // mu ascending and the matching eigenvectors (columns): the wanted modes are the last ones.
+  Eigen::VectorXd mu;
+  Eigen::MatrixXd vectors;
+  if (!subspace_iteration(shifted, m, modes, mu, vectors)) {
+    if (Eigen::LLT<Eigen::MatrixXd>(shifted).info() != Eigen::Success)
+      fail(name + ": singular eigenproblem (zero inertia and stiffness over the span?)");
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(m, shifted);
+    if (solver.info() != Eigen::Success) throw std::runtime_error("structure: " + name + ": eigensolver failed");
+    mu = solver.eigenvalues();
+    vectors = solver.eigenvectors();
+  }
   const Eigen::Index count = mu.size();
   const double mu_floor = 64.0 * std::numeric_limits<double>::epsilon() * mu(count - 1);
   const Eigen::Index value_stride = model.hermite() ? 2 : 1;  // spacing of nodal displacement coefficients
@@ -361,7 +412,7 @@ std::vector<ModeShape> solve(const FieldModel& model, const BeamProperties& p, i
     if (!(mu(col) > mu_floor))
       fail(name + ": mode " + std::to_string(r + 1) + " has no inertia on this mesh (zero mass or gyration radius?)");
     Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.size));
-    x(free) = solver.eigenvectors().col(col);
+    x(free) = vectors.col(col);
     // Unit tip value; if the tip does not move (not for a free tip, but be safe) unit largest displacement.
     double largest = 0.0;
     for (Eigen::Index i = 0; i < x.size(); i += value_stride)
