@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -20,6 +21,7 @@
 #include "rotor/forward.hpp"
 #include "rotor/hover.hpp"
 #include "rotor/model.hpp"
+#include "rotor/multiblade.hpp"
 #include "rotor/scheme_registry.hpp"
 
 namespace rotor::cli {
@@ -174,6 +176,72 @@ json exponents_json(const FloquetResult& f) {
   return a;
 }
 
+// Stability about the periodic solution in the frame of analysis.frame (docs/multiblade.md): the single-blade
+// Floquet result, or the multiblade one.
+struct Stability {
+  bool ok = false;
+  std::string message;
+  bool multiblade = false;
+  int states = 0;
+  FloquetResult single;
+  MultibladeResult multi;
+};
+
+// Dynamic inflow couples the blades through the rotor loads: it needs the multiblade frame (exit 3 otherwise).
+bool stability_model(const Model& m, int& code) {
+  if (dynamic_inflow(m.aero.inflow) && m.analysis.frame != Frame::multiblade) {
+    std::fprintf(stderr, "%s: key 'aero.inflow': %s inflow couples the blades through the rotor loads; it needs "
+                 "analysis.frame: multiblade\n", m.source.c_str(), to_string(m.aero.inflow));
+    code = kModelError;
+    return false;
+  }
+  return true;
+}
+
+Stability stability(BladeSystem& blade, const ForwardSolution& s, const ForwardOptions& fo) {
+  Stability st;
+  const Model& m = blade.model();
+  if (m.analysis.frame == Frame::multiblade) {
+    st.multiblade = true;
+    const MultibladeSystem sys(blade, s, fo);
+    st.multi = multiblade_stability(sys, layout_of(blade), m.analysis.floquet_method, fo);
+    st.ok = st.multi.ok, st.message = st.multi.message, st.states = st.multi.states;
+    return st;
+  }
+  st.single = forward_floquet(blade, s, fo);
+  st.ok = st.single.ok, st.message = st.single.message, st.states = 2 * blade.size();
+  return st;
+}
+
+// The multiblade modes as Floquet modes (label, field, index, exponent, damping, blade energy shares), for the sweep.
+FloquetResult as_floquet(const Stability& st) {
+  if (!st.multiblade) return st.single;
+  FloquetResult f;
+  f.ok = st.ok, f.message = st.message, f.steps = st.multi.steps, f.refinement_change = st.multi.refinement_change;
+  for (const MultibladeMode& mm : st.multi.modes) {
+    FloquetMode fm;
+    fm.label = mm.label, fm.field = mm.field, fm.index = mm.index, fm.exponent = mm.exponent;
+    fm.multiplier = mm.multiplier, fm.real_multiplier = mm.real_multiplier, fm.damping_ratio = mm.damping_ratio;
+    fm.energy_share = {mm.share[0], mm.share[1], mm.share[2]};
+    f.modes.push_back(fm);
+  }
+  return f;
+}
+
+json multiblade_json(const MultibladeResult& r) {
+  json a = json::array();
+  for (const MultibladeMode& m : r.modes)
+    a.push_back({{"label", m.label},
+                 {"group", m.group},
+                 {"real", m.exponent.real()},
+                 {"imag", m.exponent.imag()},
+                 {"damping_ratio", m.damping_ratio},
+                 {"real_multiplier", m.real_multiplier},
+                 {"participation",
+                  {{"lag", m.share[0]}, {"flap", m.share[1]}, {"torsion", m.share[2]}, {"inflow", m.share[3]}}}});
+  return a;
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 int run_modes(const Options& o) {
   int code = kOk;
@@ -239,11 +307,7 @@ int run_forward(const Options& o, bool with_floquet) {
   int code = kOk;
   const auto model = load(o.model, o.overrides, code);
   if (!model) return code;
-  if (model->aero.inflow == Inflow::dynamic) {
-    std::fprintf(stderr, "%s: key 'aero.inflow': dynamic inflow is not implemented in forward flight (use uniform or "
-                 "prescribed)\n", model->source.c_str());
-    return kModelError;
-  }
+  if (with_floquet && !stability_model(*model, code)) return code;
   const auto blade = build(*model, code);
   if (!blade) return code;
   const ForwardOptions fo = forward_options(o);
@@ -253,16 +317,27 @@ int run_forward(const Options& o, bool with_floquet) {
     return kNoConvergence;
   }
   json out = {{"trim", trim_json(s)}, {"response", response_json(*blade, s)}};
-  FloquetResult f;
+  Stability st;
   if (with_floquet) {
-    f = forward_floquet(*blade, s, fo);
-    if (!f.ok) {
-      std::fprintf(stderr, "%s: Floquet analysis failed: %s\n", name, f.message.c_str());
+    st = stability(*blade, s, fo);
+    if (!st.ok) {
+      std::fprintf(stderr, "%s: Floquet analysis failed: %s\n", name, st.message.c_str());
       return kNoConvergence;
     }
-    out["exponents"] = exponents_json(f);
-    out["floquet"] = {{"steps", f.steps}, {"refinement_change", f.refinement_change}};
+    out["states"] = st.states;
+    if (st.multiblade) {
+      const MultibladeResult& r = st.multi;
+      out["exponents"] = multiblade_json(r);
+      out["floquet"] = {{"frame", "multiblade"}, {"method", to_string(r.method)}, {"blades", r.blades},
+                        {"inflow", to_string(model->aero.inflow)}, {"inflow_states", r.inflow_states},
+                        {"period", r.period}, {"steps", r.steps}, {"refinement_change", r.refinement_change}};
+    } else {
+      out["exponents"] = exponents_json(st.single);
+      out["floquet"] = {{"frame", "single_blade"}, {"method", "floquet"}, {"period", 2 * std::numbers::pi},
+                        {"steps", st.single.steps}, {"refinement_change", st.single.refinement_change}};
+    }
   }
+  const FloquetResult f = as_floquet(st);
   if (o.json) {
     fmt::print("{}\n", out.dump(2));
     return kOk;
@@ -273,11 +348,12 @@ int run_forward(const Options& o, bool with_floquet) {
     fmt::print("{:<20}{}\n", k, num(out["trim"][k].get<double>()));
   fmt::print("{:<20}{}\nresidual            {:.3e}\n", "iterations", s.iterations, s.residual);
   if (with_floquet) {
-    fmt::print("\n# Floquet exponents per rev (s = real +- i imag), {} steps, refinement change {:.2e}\n", f.steps,
-               f.refinement_change);
-    fmt::print("{:<10} {:>24} {:>24} {:>24}\n", "mode", "real", "imag", "damping_ratio");
+    fmt::print("\n# {} exponents per rev (s = real +- i imag), {}, {} states, {} steps, refinement change {:.2e}\n",
+               st.multiblade ? to_string(model->analysis.floquet_method) : "floquet",
+               st.multiblade ? "multiblade" : "single blade", st.states, f.steps, f.refinement_change);
+    fmt::print("{:<24} {:>24} {:>24} {:>24}\n", "mode", "real", "imag", "damping_ratio");
     for (const FloquetMode& m : f.modes)
-      fmt::print("{:<10} {:>24} {:>24} {:>24}\n", m.label, num(m.exponent.real()), num(m.exponent.imag()),
+      fmt::print("{:<24} {:>24} {:>24} {:>24}\n", m.label, num(m.exponent.real()), num(m.exponent.imag()),
                  num(m.damping_ratio));
   }
   return kOk;
@@ -409,11 +485,12 @@ int run_sweep(const Options& o) {
     const auto blade = build(*model, code);
     if (!blade) return code;
     if (forward) {
+      if (!stability_model(*model, code)) return code;
       p.forward = true;
       p.fs = solve_forward(*blade, forward_options(o));
       FloquetResult f;
       if (p.fs.status == SolveStatus::converged) {
-        f = forward_floquet(*blade, p.fs, forward_options(o));
+        f = as_floquet(stability(*blade, p.fs, forward_options(o)));
         if (!f.ok) {
           p.fs.status = SolveStatus::non_finite;
           p.fs.message = "Floquet analysis failed: " + f.message;

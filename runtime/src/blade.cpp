@@ -283,7 +283,7 @@ void BladeSystem::setup(double x, double psi, gen::StationArgs& a, bool conserva
   a.e_A = 0;
   a.k_A = beam_.k_A(x);
   a.precone = model_.rotor.precone;
-  a.lock = conservative ? 0.0 : model_.rotor.lock_number;
+  a.lock = conservative ? 0.0 : airload_scale_ * model_.rotor.lock_number;
   a.lift_slope = model_.rotor.lift_slope;
   a.cd0 = model_.rotor.profile_drag;
   a.chord = b.chord;

@@ -45,27 +45,26 @@ bool first_order(const PeriodicCoefficients& sys, int n, double psi, Eigen::Matr
   return A.allFinite();
 }
 
+// A(psi) of the first-order system; `mid` marks the middle Gauss stage (for the means of M and K).
+using SystemMatrix = std::function<bool(double psi, bool mid, Eigen::MatrixXd& A)>;
+
 struct Integration {
   bool ok = false;
   std::vector<Eigen::MatrixXd> phi;  // Phi(psi_k), k = 0 .. steps (Phi(0) = I)
-  Eigen::MatrixXd M_mean, K_mean;
 };
 
-Integration integrate(const PeriodicCoefficients& sys, int n, int steps, bool keep) {
+// Phi' = A Phi from Phi(0) = I over one period T in `steps` Gauss-Legendre steps.
+Integration integrate(const SystemMatrix& sys, int m, int steps, double T, bool keep) {
   static const Gauss3 g;
   Integration out;
-  const int m = 2 * n;
-  const double h = kTwoPi / steps;
+  const double h = T / steps;
   Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(m, m);
-  out.M_mean = Eigen::MatrixXd::Zero(n, n);
-  out.K_mean = Eigen::MatrixXd::Zero(n, n);
   if (keep) out.phi.push_back(Phi);
   Eigen::MatrixXd A[3], L(3 * m, 3 * m), rhs(3 * m, m);
   for (int k = 0; k < steps; ++k) {
     const double t = k * h;
     for (int i = 0; i < 3; ++i)
-      if (!first_order(sys, n, t + g.c[i] * h, A[i], i == 1 ? &out.M_mean : nullptr, i == 1 ? &out.K_mean : nullptr))
-        return out;
+      if (!sys(t + g.c[i] * h, i == 1, A[i]) || !A[i].allFinite()) return out;
     // Stages k_i = A_i (Phi + h sum_j a_ij k_j): (I - h a_ij A_i) k = A_i Phi, one linear solve per step.
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
@@ -80,10 +79,20 @@ Integration integrate(const PeriodicCoefficients& sys, int n, int steps, bool ke
     if (keep) out.phi.push_back(Phi);
   }
   if (!keep) out.phi.push_back(Phi);
-  out.M_mean /= steps;
-  out.K_mean /= steps;
   out.ok = true;
   return out;
+}
+
+// Largest change of the multipliers' exponents between two monodromies, per rev.
+double refinement(const Eigen::VectorXcd& lambda, const Eigen::MatrixXd& coarse, double T) {
+  const Eigen::VectorXcd lc = Eigen::EigenSolver<Eigen::MatrixXd>(coarse, false).eigenvalues();
+  double worst = 0;
+  for (Eigen::Index i = 0; i < lambda.size(); ++i) {
+    double best = HUGE_VAL;
+    for (Eigen::Index j = 0; j < lc.size(); ++j) best = std::min(best, std::abs(lambda[i] - lc[j]));
+    worst = std::max(worst, best / (T * std::max(std::abs(lambda[i]), 1e-300)));
+  }
+  return worst;
 }
 
 }  // namespace
@@ -103,12 +112,22 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
   const int n = layout.size();
   const int m = 2 * n;
   const int steps = std::max(2, options.steps + (options.steps % 2));
+  const double T = options.period;
   res.steps = steps;
-  const Integration run = integrate(system, n, steps, true);
+  Eigen::MatrixXd M_mean = Eigen::MatrixXd::Zero(n, n), K_mean = Eigen::MatrixXd::Zero(n, n);
+  bool accumulate = true;
+  const SystemMatrix sys = [&](double psi, bool mid, Eigen::MatrixXd& A) {
+    const bool acc = accumulate && mid;
+    return first_order(system, n, psi, A, acc ? &M_mean : nullptr, acc ? &K_mean : nullptr);
+  };
+  const Integration run = integrate(sys, m, steps, T, true);
   if (!run.ok) {
     res.message = "Floquet integration failed (singular mass matrix or non-finite coefficients)";
     return res;
   }
+  M_mean /= steps;
+  K_mean /= steps;
+  accumulate = false;
   res.monodromy = run.phi.back();
   Eigen::EigenSolver<Eigen::MatrixXd> es(res.monodromy);
   if (es.info() != Eigen::Success) {
@@ -119,36 +138,28 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
   const Eigen::MatrixXcd V = es.eigenvectors();
 
   if (options.check_refinement) {
-    const Integration coarse = integrate(system, n, steps / 2, false);
-    if (coarse.ok) {
-      const Eigen::VectorXcd lc = Eigen::EigenSolver<Eigen::MatrixXd>(coarse.phi.back(), false).eigenvalues();
-      double worst = 0;
-      for (int i = 0; i < m; ++i) {
-        double best = HUGE_VAL;
-        for (int j = 0; j < m; ++j) best = std::min(best, std::abs(lambda[i] - lc[j]));
-        worst = std::max(worst, best / (kTwoPi * std::max(std::abs(lambda[i]), 1e-300)));
-      }
-      res.refinement_change = worst;
-    }
+    const Integration coarse = integrate(sys, m, steps / 2, T, false);
+    if (coarse.ok) res.refinement_change = refinement(lambda, coarse.phi.back(), T);
   }
 
   // Resolve each exponent: s0 = log(Lambda)/(2 pi) (principal), x(psi) = Phi(psi) v = exp(s0 psi) p(psi) with p
   // periodic; the harmonic j of p with the most energy (displacements) is the frequency shift: s = s0 + i j.
   const int N = steps;
+  const double w0 = kTwoPi / T;  // frequency of the first harmonic of the period, per rev
   res.exponents.resize(m);
   std::vector<int> shift(m, 0);
   std::vector<Eigen::VectorXd> share(m);
   for (int e = 0; e < m; ++e) {
-    const std::complex<double> s0 = std::log(lambda[e]) / kTwoPi;
+    const std::complex<double> s0 = std::log(lambda[e]) / T;
     const Eigen::VectorXcd v = V.col(e);
     std::vector<Eigen::VectorXcd> p(N);
     Eigen::VectorXd energy = Eigen::VectorXd::Zero(n);
     for (int k = 0; k < N; ++k) {
-      const double psi = kTwoPi * k / N;
+      const double psi = T * k / N;
       p[k] = std::exp(-s0 * psi) * (run.phi[k] * v);
       // Energy of coordinate i in the periodic part (mean stiffness and mass, cross terms shared), summed over psi.
       const Eigen::VectorXcd x = p[k].head(n), xd = p[k].tail(n);
-      const Eigen::VectorXcd Kx = run.K_mean * x, Mxd = run.M_mean * xd;
+      const Eigen::VectorXcd Kx = K_mean * x, Mxd = M_mean * xd;
       for (int i = 0; i < n; ++i)
         energy[i] += std::abs(std::conj(x[i]) * Kx[i]) + std::abs(std::conj(xd[i]) * Mxd[i]);
     }
@@ -167,14 +178,14 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
         pw += std::norm(c);
       }
       // ties (a real solution has a symmetric spectrum): the lower |frequency| wins
-      const double freq = std::abs(s0.imag() + j);
+      const double freq = std::abs(s0.imag() + j * w0);
       if (pw > best * (1 + 1e-9) ||
-          (pw > best * (1 - 1e-9) && freq < std::abs(s0.imag() + jbest) - 1e-12)) {
+          (pw > best * (1 - 1e-9) && freq < std::abs(s0.imag() + jbest * w0) - 1e-12)) {
         best = pw, jbest = j;
       }
     }
     shift[e] = jbest;
-    res.exponents[e] = s0 + std::complex<double>(0.0, jbest);
+    res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
   }
 
   // One mode per conjugate pair (the member with Im Lambda > 0) and per real multiplier.
@@ -228,6 +239,91 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     if (a.exponent.imag() != b.exponent.imag()) return a.exponent.imag() < b.exponent.imag();
     return std::abs(a.exponent) < std::abs(b.exponent);
   });
+  res.ok = true;
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int m, const FloquetOptions& options,
+                                      const Eigen::VectorXd& weights, const Eigen::VectorXd& twist) {
+  FirstOrderFloquet res;
+  const int steps = std::max(2, options.steps + (options.steps % 2));
+  const double T = options.period;
+  res.steps = steps;
+  res.period = T;
+  const SystemMatrix sys = [&](double psi, bool, Eigen::MatrixXd& A) {
+    system(psi, A);
+    return A.rows() == m && A.cols() == m;
+  };
+  const Integration run = integrate(sys, m, steps, T, true);
+  if (!run.ok) {
+    res.message = "Floquet integration failed (singular mass matrix or non-finite coefficients)";
+    return res;
+  }
+  const bool twisted = twist.size() == m;
+  res.monodromy = twisted ? Eigen::MatrixXd(twist.asDiagonal() * run.phi.back()) : run.phi.back();
+  Eigen::EigenSolver<Eigen::MatrixXd> es(res.monodromy);
+  if (es.info() != Eigen::Success) {
+    res.message = "eigenvalues of the monodromy matrix did not converge";
+    return res;
+  }
+  res.multipliers = es.eigenvalues();
+  res.right = es.eigenvectors();
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(res.right);
+  res.left = lu.inverse();
+  if (!res.left.allFinite()) {
+    res.message = "the monodromy matrix is defective (no complete set of eigenvectors)";
+    return res;
+  }
+  if (options.check_refinement) {
+    const Integration coarse = integrate(sys, m, steps / 2, T, false);
+    if (coarse.ok)
+      res.refinement_change = refinement(
+          res.multipliers, twisted ? Eigen::MatrixXd(twist.asDiagonal() * coarse.phi.back()) : coarse.phi.back(), T);
+  }
+
+  // The periodic part on a grid of at most 64 points over the period (harmonics below half of it resolved):
+  // p_e(psi_k) = exp(-s0 psi_k) Phi(psi_k) v_e; with a twist over two periods, p(psi + T) = D p(psi).
+  int stride = 1;
+  while (steps / stride > 64 && steps % (2 * stride) == 0) stride *= 2;
+  const int Nh = steps / stride;
+  const int N = twisted ? 2 * Nh : Nh;
+  const double Tg = twisted ? 2 * T : T;  // length of the grid
+  const double w0 = kTwoPi / Tg;
+  std::vector<Eigen::MatrixXcd> PhiV(N);
+  for (int k = 0; k < Nh; ++k) PhiV[k] = run.phi[k * stride].cast<std::complex<double>>() * res.right;
+  const int hmax = N / 2 - 1;
+  Eigen::MatrixXcd F(N, 2 * hmax + 1);  // F(k, j + hmax) = exp(-2 pi i j k / N)
+  for (int k = 0; k < N; ++k)
+    for (int j = -hmax; j <= hmax; ++j) F(k, j + hmax) = std::polar(1.0, -kTwoPi * ((j * k) % N) / N);
+  res.exponents.resize(m);
+  res.shift.assign(m, 0);
+  res.shapes.resize(m, m);
+  for (int e = 0; e < m; ++e) {
+    const std::complex<double> s0 = std::log(res.multipliers[e]) / T;
+    Eigen::MatrixXcd P(m, N);
+    for (int k = 0; k < Nh; ++k) P.col(k) = std::exp(-s0 * (Tg * k / N)) * PhiV[k].col(e);
+    for (int k = Nh; k < N; ++k) P.col(k) = twist.cast<std::complex<double>>().cwiseProduct(P.col(k - Nh));
+    const Eigen::MatrixXcd c = P * F / static_cast<double>(N);  // m x harmonics
+    Eigen::VectorXd w(m);
+    for (int i = 0; i < m; ++i) {
+      const double part = weights.size() == m ? weights[i] : std::abs(res.left(e, i) * res.right(i, e));
+      const double total = c.row(i).squaredNorm();
+      w[i] = total > 0 ? part / total : 0.0;
+    }
+    double best = -1;
+    int jbest = 0;
+    for (int j = -hmax; j <= hmax; ++j) {
+      double pw = 0;
+      for (int i = 0; i < m; ++i) pw += w[i] * std::norm(c(i, j + hmax));
+      const double freq = std::abs(s0.imag() + j * w0);
+      if (pw > best * (1 + 1e-9) || (pw > best * (1 - 1e-9) && freq < std::abs(s0.imag() + jbest * w0) - 1e-12))
+        best = pw, jbest = j;
+    }
+    res.shift[e] = jbest;
+    res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
+    res.shapes.col(e) = c.col(jbest + hmax);
+  }
   res.ok = true;
   return res;
 }

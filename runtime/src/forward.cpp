@@ -48,6 +48,7 @@ struct Problem {
   // trim equations: which ones
   bool propulsive = false, wind = false, thrust_eq = false, moments = false, flapping = false, inflow_eq = false;
   double ct_target = 0, cw = 0, drag_area = 0, mu = 0, kappa = 1;
+  double induced = 1;  // 0 for aero.inflow: none (no induced inflow in the inflow equation)
   Eigen::RowVectorXd tip_flap;  // tip flap deflection per coordinate
 
   Problem(BladeSystem& b, const ForwardOptions& o) : blade(b), opt(o) {}
@@ -140,9 +141,10 @@ struct Problem {
       // lambda = mu tan a + C_T / (2 sqrt(mu^2 + lambda^2))
       const double V = std::sqrt(mu * mu + lam * lam);
       const double ct = kappa * T;
-      E[r] = lam - mu * std::tan(al) - ct / (2 * V);
-      dE_dhub(r, 2) = -kappa / (2 * V);
-      dE_dc(r, kLambda) = 1 + ct * lam / (2 * V * V * V);
+      const bool in = induced > 0;  // aero.inflow: none has lambda = mu tan a (and V may vanish)
+      E[r] = lam - mu * std::tan(al) - (in ? ct / (2 * V) : 0.0);
+      dE_dhub(r, 2) = in ? -kappa / (2 * V) : 0.0;
+      dE_dc(r, kLambda) = 1 + (in ? ct * lam / (2 * V * V * V) : 0.0);
       dE_dc(r, kAlpha) = -mu / (std::cos(al) * std::cos(al));
       ++r;
     }
@@ -221,12 +223,10 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
   P.tip_flap = Eigen::RowVectorXd::Zero(P.n);
   for (int j = 0; j < P.n; ++j) P.tip_flap[j] = blade.tip(Eigen::VectorXd::Unit(P.n, j))[1];
 
+  // Every inflow model but prescribed solves lambda with the trim: uniform momentum inflow (also the steady state
+  // of the dynamic models, whose perturbations live in rotor/multiblade.hpp), or lambda = mu tan(alpha) for none.
   const bool uniform = m.aero.inflow != Inflow::prescribed;
-  if (m.aero.inflow == Inflow::dynamic) {
-    out.status = SolveStatus::max_iterations;
-    out.message = "aero.inflow: dynamic is not implemented in the forward-flight solver";
-    return out;
-  }
+  P.induced = m.aero.inflow == Inflow::none ? 0.0 : 1.0;
   double ct_estimate = 0;
   switch (fl.trim) {
     case Trim::propulsive:

@@ -133,7 +133,7 @@ const std::vector<std::string> kFlightKeys = {"collective",      "thrust_coeffic
                                               "flat_plate_area", "theta_1c",           "theta_1s",
                                               "moment_target"};
 const std::vector<std::string> kAeroKeys = {"reversed_flow", "inflow", "inflow_ratio"};
-const std::vector<std::string> kAnalysisKeys = {"scheme", "harmonics"};
+const std::vector<std::string> kAnalysisKeys = {"scheme", "harmonics", "frame", "floquet_method"};
 
 std::vector<std::string> prefixed(const std::string& parent, const std::vector<std::string>& names) {
   std::vector<std::string> out;
@@ -892,8 +892,13 @@ void read_aero(const Reader& in, const Mapping& s, Aero& a) {
   s.check_keys(kAeroKeys);
   if (const Entry* e = s.find("reversed_flow")) a.reversed_flow = boolean(in, *e);
   if (const Entry* e = s.find("inflow")) {
-    const std::string v = choice(in, *e, {"uniform", "dynamic", "prescribed"});
-    a.inflow = v == "dynamic" ? Inflow::dynamic : v == "prescribed" ? Inflow::prescribed : Inflow::uniform;
+    const std::string v = choice(in, *e, {"uniform", "dynamic", "prescribed", "none", "pitt_peters", "actuator_disk"});
+    a.inflow = v == "dynamic"         ? Inflow::dynamic
+               : v == "prescribed"    ? Inflow::prescribed
+               : v == "none"          ? Inflow::none
+               : v == "pitt_peters"   ? Inflow::pitt_peters
+               : v == "actuator_disk" ? Inflow::actuator_disk
+                                      : Inflow::uniform;
   }
   const Entry* ratio = s.find("inflow_ratio");
   if (a.inflow == Inflow::prescribed) {
@@ -920,6 +925,28 @@ void read_analysis(const Reader& in, const Mapping& s, Analysis& a) {
     a.scheme = name;
   }
   if (const Entry* e = s.find("harmonics")) a.harmonics = integer(in, *e, 0, 64);
+  if (const Entry* e = s.find("frame"))
+    a.frame = choice(in, *e, {"single_blade", "multiblade"}) == "multiblade" ? Frame::multiblade : Frame::single_blade;
+  if (const Entry* e = s.find("floquet_method"))
+    a.floquet_method = choice(in, *e, {"floquet", "constant_coefficient"}) == "constant_coefficient"
+                           ? FloquetMethod::constant_coefficient
+                           : FloquetMethod::floquet;
+}
+
+// Cross-section checks of the analysis keys: the multiblade transformation needs b >= 2 blades, and the
+// constant-coefficient approximation and the dynamic inflow models live in the fixed frame.
+void check_analysis(const Reader& in, const Mapping& s, const Model& m) {
+  if (m.analysis.frame == Frame::multiblade && m.rotor.blades < 2) {
+    const Entry* e = s.find("frame");
+    in.fail(e->line, e->key,
+            "multiblade needs rotor.blades >= 2 (the Coleman transformation of " + std::to_string(m.rotor.blades) +
+                " blade is the blade itself; use single_blade)");
+  }
+  if (m.analysis.floquet_method == FloquetMethod::constant_coefficient && m.analysis.frame != Frame::multiblade) {
+    const Entry* e = s.find("floquet_method");
+    in.fail(e->line, e->key, "constant_coefficient needs analysis.frame: multiblade (the rotating-frame coefficients "
+                             "are periodic; their average is not a fixed-frame system)");
+  }
 }
 
 Model validate(const Reader& in, const YAML::Node& root_node, const std::string& source) {
@@ -945,7 +972,11 @@ Model validate(const Reader& in, const YAML::Node& root_node, const std::string&
   const std::string kFlight = "a mapping with keys collective or thrust_coefficient, advance_ratio, ...";
   read_flight(in, subsection(in, top.require("flight", kFlight), kFlight), m.flight);
   if (const Entry* e = top.find("aero")) read_aero(in, subsection(in, *e, "a mapping"), m.aero);
-  if (const Entry* e = top.find("analysis")) read_analysis(in, subsection(in, *e, "a mapping"), m.analysis);
+  if (const Entry* e = top.find("analysis")) {
+    const Mapping analysis = subsection(in, *e, "a mapping");
+    read_analysis(in, analysis, m.analysis);
+    check_analysis(in, analysis, m);
+  }
   return m;
 }
 
@@ -1045,6 +1076,25 @@ const char* to_string(Inflow i) {
     case Inflow::uniform: return "uniform";
     case Inflow::dynamic: return "dynamic";
     case Inflow::prescribed: return "prescribed";
+    case Inflow::none: return "none";
+    case Inflow::pitt_peters: return "pitt_peters";
+    case Inflow::actuator_disk: return "actuator_disk";
+  }
+  return "?";
+}
+
+const char* to_string(Frame f) {
+  switch (f) {
+    case Frame::single_blade: return "single_blade";
+    case Frame::multiblade: return "multiblade";
+  }
+  return "?";
+}
+
+const char* to_string(FloquetMethod m) {
+  switch (m) {
+    case FloquetMethod::floquet: return "floquet";
+    case FloquetMethod::constant_coefficient: return "constant_coefficient";
   }
   return "?";
 }

@@ -111,6 +111,12 @@ class BladeSystem {
   /// Linear inflow lambda(x, psi) = lambda_0 + x (lambda_c cos psi + lambda_s sin psi), lambda_0 = inflow().
   /// Default 0.
   void set_inflow_gradient(double lambda_c, double lambda_s) { lambda_c_ = lambda_c, lambda_s_ = lambda_s; }
+  double inflow_c() const { return lambda_c_; }
+  double inflow_s() const { return lambda_s_; }
+  /// Scale of the airloads: the station setup uses scale * rotor.lock_number (default 1). At 0 the residual and
+  /// hub loads are the inertial and structural parts alone; the airloads are linear in the Lock number, so the
+  /// aerodynamic hub loads are the difference (rotor/multiblade.hpp).
+  void set_airload_scale(double scale) { airload_scale_ = scale; }
 
   /// Everything of StationArgs except fields and nonlocal quantities at station x, azimuth psi.
   void setup(double x, double psi, gen::StationArgs& a) const { setup(x, psi, a, false); }
@@ -168,6 +174,7 @@ class BladeSystem {
   Eigen::MatrixXd springs_;
   double collective_ = 0, inflow_ = 0;
   double theta_1c_ = 0, theta_1s_ = 0, mu_ = 0, lambda_c_ = 0, lambda_s_ = 0;
+  double airload_scale_ = 1;
   // Quadrature of the hub loads: nodes, their basis rows (v, v', v'', w, w', w'', phi, phi'), and the
   // cumulative integration matrices S (root to x_k) and T (x_k to tip) of the Lagrange interpolant.
   std::vector<double> hub_x_, hub_w_;

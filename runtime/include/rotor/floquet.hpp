@@ -35,10 +35,14 @@ using PeriodicCoefficients =
 
 /// Integration controls.
 struct FloquetOptions {
-  /// Gauss-Legendre steps per rev of the reported monodromy (the refinement check also runs steps/2).
+  /// Gauss-Legendre steps over one period of the reported monodromy (the refinement check also runs steps/2).
   int steps = 256;
   /// Run the half-step-count integration and report the change of the exponents (refinement_change).
   bool check_refinement = true;
+  /// Period T of the coefficients, in psi (rad): 2 pi for one blade in the rotating frame, 2 pi/b for the
+  /// fixed-frame (multiblade) equations of b >= 3 blades. The exponents are s = log(Lambda)/T, resolved modulo
+  /// 2 pi/T per rev.
+  double period = 2.0 * 3.14159265358979323846;
 };
 
 /// One characteristic exponent (a complex pair once, Im >= 0; a real multiplier on its own).
@@ -78,9 +82,46 @@ struct FloquetResult {
   double refinement_change = -1;
 };
 
-/// Floquet analysis of M q'' + C q' + K q = 0 (period 2 pi, n coordinates laid out by `layout`).
+/// Floquet analysis of M q'' + C q' + K q = 0 (period options.period, default 2 pi; n coordinates laid out by
+/// `layout`).
 FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout& layout,
                       const FloquetOptions& options = {});
+
+/// A periodic first-order system x' = A(psi) x: fills A (m x m).
+using FirstOrderCoefficients = std::function<void(double psi, Eigen::MatrixXd& A)>;
+
+/// Floquet analysis of a first-order system without labels (the caller labels the modes): the multiblade
+/// equations with inflow states (rotor/multiblade.hpp).
+struct FirstOrderFloquet {
+  bool ok = false;
+  std::string message;
+  /// State-transition matrix over one period, m x m.
+  Eigen::MatrixXd monodromy;
+  /// Multipliers Lambda_e and right eigenvectors (columns) of the monodromy; left eigenvectors as rows of
+  /// left (left * right = I).
+  Eigen::VectorXcd multipliers;
+  Eigen::MatrixXcd right, left;
+  /// Resolved exponents s_e = log(Lambda_e)/T + i j_e 2 pi/T (pi/T with a twist), per rev, and the index j_e.
+  std::vector<std::complex<double>> exponents;
+  std::vector<int> shift;
+  /// Column e: the Fourier coefficient of the periodic part p_e(psi) = exp(-s0 psi) Phi(psi) v_e at the chosen
+  /// harmonic j_e (the mode shape that oscillates at the resolved frequency), m x m.
+  Eigen::MatrixXcd shapes;
+  int steps = 0;
+  double period = 0;
+  /// As FloquetResult::refinement_change; -1 if not checked.
+  double refinement_change = -1;
+};
+
+/// Monodromy over options.period by 3-stage Gauss-Legendre, exponents resolved by the dominant harmonic of the
+/// periodic part. `weights` (size m, >= 0) weights each state's normalised harmonic spectrum in that choice; empty:
+/// the participation factors |left_ei right_ie| of the monodromy (invariant under a scaling of the states).
+/// `twist` (size m, entries +-1; empty: none) is for a system periodic up to a sign change of some states,
+/// A(psi + T) = D A(psi) D with D = diag(twist) (the differential coordinate of an even number of blades): the
+/// monodromy is then D Phi(T), and the periodic parts satisfy p(psi + T) = D p(psi), so the frequencies are
+/// resolved in steps of pi/T.
+FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int m, const FloquetOptions& options = {},
+                                      const Eigen::VectorXd& weights = {}, const Eigen::VectorXd& twist = {});
 
 /// Trigonometric interpolant of a 2 pi-periodic matrix function from P equally spaced samples psi_j = 2 pi j/P
 /// (exact for harmonics below P/2; the Nyquist term is split symmetrically).

@@ -186,11 +186,33 @@ struct Flight {
   MomentTarget moment_target = MomentTarget::zero_hub_moments;
 };
 
-/// Inflow model (`aero.inflow`).
+/// Inflow model (`aero.inflow`). The trim of every model except `prescribed` and `none` uses the uniform
+/// momentum inflow; the dynamic models add three inflow states to the multiblade perturbation equations
+/// (docs/multiblade.md).
 enum class Inflow {
-  uniform,     ///< momentum-theory uniform inflow
-  dynamic,     ///< Pitt-Peters dynamic inflow
-  prescribed,  ///< uniform inflow ratio held at aero.inflow_ratio
+  uniform,        ///< momentum-theory uniform inflow, held fixed in the perturbation equations
+  dynamic,        ///< the same as pitt_peters (the older name)
+  prescribed,     ///< uniform inflow ratio held at aero.inflow_ratio
+  none,           ///< no induced inflow: lambda = mu tan(alpha_s) (free stream only)
+  pitt_peters,    ///< Pitt-Peters / Peters-HaQuang three-state dynamic inflow (reference/cases.md §7)
+  actuator_disk,  ///< the actuator-disk three-state model of seed 001 eqs. 3-5 (one mass-flow parameter)
+};
+
+/// True for the three-state dynamic inflow models (pitt_peters, dynamic, actuator_disk).
+inline bool dynamic_inflow(Inflow i) {
+  return i == Inflow::pitt_peters || i == Inflow::dynamic || i == Inflow::actuator_disk;
+}
+
+/// Frame of the perturbation equations (`analysis.frame`).
+enum class Frame {
+  single_blade,  ///< one blade in the rotating frame (period 2 pi)
+  multiblade,    ///< all b blades, Coleman-transformed to the fixed frame (period 2 pi/b for b >= 3)
+};
+
+/// Stability method of the linearised equations (`analysis.floquet_method`).
+enum class FloquetMethod {
+  floquet,               ///< Floquet theory (monodromy over one period)
+  constant_coefficient,  ///< eigenvalues of the fixed-frame matrices averaged over the period (multiblade only)
 };
 
 /// Aerodynamic modelling choices (`aero.*`).
@@ -209,6 +231,10 @@ struct Analysis {
   std::string scheme = "hodges_dowell";
   /// Harmonics H of the periodic response (harmonic balance, forward flight); default 4 (documented).
   int harmonics = 4;
+  /// Frame of the perturbation equations; default single_blade (documented). multiblade needs rotor.blades >= 2.
+  Frame frame = Frame::single_blade;
+  /// Floquet or the constant-coefficient approximation; default floquet. constant_coefficient needs multiblade.
+  FloquetMethod floquet_method = FloquetMethod::floquet;
 };
 
 /// A validated, nondimensional blade/rotor/flight description.
@@ -254,5 +280,7 @@ const char* to_string(StiffnessSource s);
 const char* to_string(Trim t);
 const char* to_string(Inflow i);
 const char* to_string(MomentTarget t);
+const char* to_string(Frame f);
+const char* to_string(FloquetMethod m);
 
 }  // namespace rotor

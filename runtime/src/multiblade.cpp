@@ -1,0 +1,431 @@
+// Multiblade (Coleman) transformation of the linearised blade equations, three-state dynamic inflow coupling,
+// Floquet with the period 2 pi/b and the constant-coefficient approximation. See rotor/multiblade.hpp and
+// docs/multiblade.md.
+#include "rotor/multiblade.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace rotor {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+Coleman::Coleman(int blades) : b_(blades), J_(blades % 2 == 0 ? (blades - 2) / 2 : (blades - 1) / 2) {
+  if (blades < 2) throw std::invalid_argument("the multiblade transformation needs at least 2 blades");
+}
+
+Eigen::MatrixXd Coleman::matrix(double psi, int r) const {
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(b_, b_);
+  for (int k = 0; k < b_; ++k) {
+    const double pk = psi + kTwoPi * k / b_;
+    if (r == 0) T(k, 0) = 1;
+    for (int j = 1; j <= J_; ++j) {
+      const double c = std::cos(j * pk), s = std::sin(j * pk);
+      const double jj = static_cast<double>(j);
+      if (r == 0) T(k, 2 * j - 1) = c, T(k, 2 * j) = s;
+      if (r == 1) T(k, 2 * j - 1) = -jj * s, T(k, 2 * j) = jj * c;
+      if (r == 2) T(k, 2 * j - 1) = -jj * jj * c, T(k, 2 * j) = -jj * jj * s;
+    }
+    if (differential() && r == 0) T(k, b_ - 1) = (k % 2 == 0) ? 1.0 : -1.0;
+  }
+  return T;
+}
+
+Eigen::MatrixXd Coleman::inverse(double psi) const {
+  Eigen::MatrixXd Ti = Eigen::MatrixXd::Zero(b_, b_);
+  for (int k = 0; k < b_; ++k) {
+    const double pk = psi + kTwoPi * k / b_;
+    Ti(0, k) = 1.0 / b_;
+    for (int j = 1; j <= J_; ++j) {
+      Ti(2 * j - 1, k) = 2.0 / b_ * std::cos(j * pk);
+      Ti(2 * j, k) = 2.0 / b_ * std::sin(j * pk);
+    }
+    if (differential()) Ti(b_ - 1, k) = ((k % 2 == 0) ? 1.0 : -1.0) / b_;
+  }
+  return Ti;
+}
+
+int Coleman::harmonic(int g) const {
+  if (g == 0) return 0;
+  if (differential() && g == b_ - 1) return b_ / 2;
+  return (g + 1) / 2;
+}
+
+bool Coleman::sine(int g) const { return g > 0 && !(differential() && g == b_ - 1) && g % 2 == 0; }
+
+std::string Coleman::name(int g) const {
+  if (g == 0) return "collective";
+  if (differential() && g == b_ - 1) return "differential";
+  return std::to_string(harmonic(g)) + (sine(g) ? "s" : "c");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+InflowTangents inflow_tangents(BladeSystem& blade, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               const Eigen::VectorXd& qdd) {
+  const double l0 = blade.inflow(), lc = blade.inflow_c(), ls = blade.inflow_s();
+  constexpr double h = 1e-5;
+  InflowTangents t;
+  t.residual.resize(blade.size(), 3);
+  t.hub.resize(6, 3);
+  for (int p = 0; p < 3; ++p) {
+    Eigen::VectorXd r[2];
+    Eigen::Matrix<double, 6, 1> hub[2];
+    for (int side = 0; side < 2; ++side) {
+      const double d = side == 0 ? h : -h;
+      blade.set_inflow(l0 + (p == 0 ? d : 0.0));
+      blade.set_inflow_gradient(lc + (p == 1 ? d : 0.0), ls + (p == 2 ? d : 0.0));
+      r[side] = blade.residual(psi, q, qd, qdd);
+      hub[side] = blade.hub_loads(psi, q, qd, qdd, false).value;
+    }
+    t.residual.col(p) = (r[0] - r[1]) / (2 * h);
+    t.hub.col(p) = (hub[0] - hub[1]) / (2 * h);
+  }
+  blade.set_inflow(l0);
+  blade.set_inflow_gradient(lc, ls);
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+MultibladeSystem::MultibladeSystem(BladeSystem& blade, const ForwardSolution& sol, const ForwardOptions& options)
+    : coleman_(blade.model().rotor.blades), n_(blade.size()) {
+  const Model& m = blade.model();
+  ni_ = dynamic_inflow(m.aero.inflow) ? 3 : 0;
+  kappa_ = m.rotor.lock_number > 0 ? 3.0 * m.rotor.solidity * m.rotor.lift_slope / m.rotor.lock_number : 1.0;
+  if (ni_ > 0)
+    inflow_ = inflow_dynamics(m.aero.inflow, blade.advance_ratio(), sol.trim.inflow, sol.trim.shaft_angle);
+  const int n = n_;
+  const int P = std::max(options.floquet_samples, 4 * sol.harmonics + 6);
+  std::vector<Eigen::MatrixXd> samples;
+  samples.reserve(P);
+  for (int j = 0; j < P; ++j) {
+    const double psi = kTwoPi * j / P;
+    const Eigen::VectorXd q = sol.q(psi, 0), qd = sol.q(psi, 1), qdd = sol.q(psi, 2);
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n + 3, 3 * n + 3);
+    const Tangents t = blade.tangents(psi, q, qd, qdd);
+    S.block(0, 0, n, n) = t.mass;
+    S.block(0, n, n, n) = t.damping;
+    S.block(0, 2 * n, n, n) = t.stiffness;
+    if (ni_ > 0) {
+      // Aerodynamic hub loads: the airloads are linear in the Lock number, so the full loads minus those at
+      // Lock number 0 (inertial and structural) are the airloads that the wake sees.
+      const BladeSystem::HubLoads full = blade.hub_loads(psi, q, qd, qdd, true);
+      blade.set_airload_scale(0.0);
+      const BladeSystem::HubLoads inertial = blade.hub_loads(psi, q, qd, qdd, true);
+      blade.set_airload_scale(1.0);
+      const InflowTangents it = inflow_tangents(blade, psi, q, qd, qdd);
+      S.block(0, 3 * n, n, 3) = it.residual;
+      for (int r = 0; r < 3; ++r) {
+        const int row = 2 + r;  // F_z, M_x, M_y
+        S.block(n + r, 0, 1, n) = full.mass.row(row) - inertial.mass.row(row);
+        S.block(n + r, n, 1, n) = full.damping.row(row) - inertial.damping.row(row);
+        S.block(n + r, 2 * n, 1, n) = full.stiffness.row(row) - inertial.stiffness.row(row);
+        S.block(n + r, 3 * n, 1, 3) = it.hub.row(row);
+      }
+    }
+    samples.push_back(std::move(S));
+  }
+  stack_ = PeriodicMatrix(samples);
+}
+
+double MultibladeSystem::period() const { return kTwoPi / blades(); }
+
+Eigen::VectorXd MultibladeSystem::twist() const {
+  if (!coleman_.differential()) return {};
+  const int N = blades() * n_;
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(states());
+  for (int i = 0; i < n_; ++i) d[(blades() - 1) * n_ + i] = d[N + (blades() - 1) * n_ + i] = -1;
+  return d;
+}
+
+void MultibladeSystem::fixed(double psi, Fixed& f, bool with_inflow) const {
+  const int b = blades(), n = n_, N = b * n;
+  const Eigen::MatrixXd T = coleman_.matrix(psi, 0), T1 = coleman_.matrix(psi, 1), T2 = coleman_.matrix(psi, 2);
+  const Eigen::MatrixXd Ti = coleman_.inverse(psi);
+  f.M.setZero(N, N), f.C.setZero(N, N), f.K.setZero(N, N);
+  const bool inflow = with_inflow && ni_ > 0;
+  if (inflow) f.G.setZero(N, 3), f.Em.setZero(3, N), f.Ed.setZero(3, N), f.Es.setZero(3, N), f.Ey.setZero(3, 3);
+  const double w = kappa_ / b;
+  for (int k = 0; k < b; ++k) {
+    const double pk = psi + kTwoPi * k / b;
+    const Eigen::MatrixXd S = stack_(pk);
+    const auto Mk = S.block(0, 0, n, n), Ck = S.block(0, n, n, n), Kk = S.block(0, 2 * n, n, n);
+    for (int g = 0; g < b; ++g) {
+      const double tg = Ti(g, k);
+      if (tg == 0.0) continue;
+      for (int h = 0; h < b; ++h) {
+        f.M.block(g * n, h * n, n, n) += (tg * T(k, h)) * Mk;
+        f.C.block(g * n, h * n, n, n) += (tg * 2 * T1(k, h)) * Mk + (tg * T(k, h)) * Ck;
+        f.K.block(g * n, h * n, n, n) += (tg * T2(k, h)) * Mk + (tg * T1(k, h)) * Ck + (tg * T(k, h)) * Kk;
+      }
+      if (inflow) f.G.middleRows(g * n, n) += tg * S.block(0, 3 * n, n, 3);
+    }
+    if (!inflow) continue;
+    // Blade loads (F_z, M_x, M_y, rotating frame) -> disk loads (C_T, C_c, C_s): C_s = M_X = M_x cos - M_y sin,
+    // C_c = -M_Y = -(M_x sin + M_y cos), each kappa/b per blade.
+    const double c = std::cos(pk), s = std::sin(pk);
+    Eigen::Matrix3d W;
+    W << w, 0, 0, 0, -w * s, -w * c, 0, w * c, -w * s;
+    const Eigen::MatrixXd WAm = W * S.block(n, 0, 3, n), WAd = W * S.block(n, n, 3, n),
+                          WAs = W * S.block(n, 2 * n, 3, n);
+    for (int h = 0; h < b; ++h) {
+      f.Em.middleCols(h * n, n) += T(k, h) * WAm;
+      f.Ed.middleCols(h * n, n) += 2 * T1(k, h) * WAm + T(k, h) * WAd;
+      f.Es.middleCols(h * n, n) += T2(k, h) * WAm + T1(k, h) * WAd + T(k, h) * WAs;
+    }
+    f.Ey += W * S.block(n, 3 * n, 3, 3);
+  }
+}
+
+Eigen::MatrixXd MultibladeSystem::assemble(const Fixed& f) const {
+  const int N = blades() * n_, m = states();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, m);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(f.M);
+  A.block(0, N, N, N).setIdentity();
+  const Eigen::MatrixXd X = -lu.solve(f.K), Y = -lu.solve(f.C);
+  A.block(N, 0, N, N) = X;
+  A.block(N, N, N, N) = Y;
+  if (ni_ > 0) {
+    const Eigen::MatrixXd Z = -lu.solve(f.G);
+    A.block(N, 2 * N, N, ni_) = Z;
+    const Eigen::Matrix3d Mi = inflow_.mass.inverse();
+    A.block(2 * N, 0, ni_, N) = Mi * (f.Es + f.Em * X);
+    A.block(2 * N, N, ni_, N) = Mi * (f.Ed + f.Em * Y);
+    A.block(2 * N, 2 * N, ni_, ni_) = Mi * (-inflow_.gain_inverse + f.Ey + f.Em * Z);
+  }
+  return A;
+}
+
+void MultibladeSystem::second_order(double psi, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K) const {
+  Fixed f;
+  fixed(psi, f, false);
+  M = std::move(f.M), C = std::move(f.C), K = std::move(f.K);
+}
+
+void MultibladeSystem::first_order(double psi, Eigen::MatrixXd& A) const {
+  Fixed f;
+  fixed(psi, f, true);
+  A = assemble(f);
+}
+
+Eigen::MatrixXd MultibladeSystem::mean_first_order(int samples) const {
+  // Over the whole rev (the true period for even b, whose differential couplings change sign every 2 pi/b).
+  Fixed mean, f;
+  for (int j = 0; j < samples; ++j) {
+    fixed(kTwoPi * j / samples, f, true);
+    if (j == 0) {
+      mean = f;
+    } else {
+      mean.M += f.M, mean.C += f.C, mean.K += f.K;
+      if (ni_ > 0) mean.G += f.G, mean.Em += f.Em, mean.Ed += f.Ed, mean.Es += f.Es, mean.Ey += f.Ey;
+    }
+  }
+  const double s = 1.0 / samples;
+  mean.M *= s, mean.C *= s, mean.K *= s;
+  if (ni_ > 0) mean.G *= s, mean.Em *= s, mean.Ed *= s, mean.Es *= s, mean.Ey *= s;
+  return assemble(mean);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+namespace {
+
+// Labels the modes of the first-order multiblade system from the participation factors |w_ei v_ie| (left and
+// right eigenvectors; invariant under a scaling of the states, so blade and inflow states compare): each mode
+// takes the slot (blade coordinate i in the collective, a cyclic pair, the differential group, the mean inflow or
+// the cyclic inflow pair) with which it shares the most participation, largest first; a cyclic slot holds two
+// modes, every other slot one. In a cyclic slot the mode shape at the resolved frequency tells the whirl: Q_jc + i Q_js (forward
+// whirl) or Q_jc - i Q_js (backward); backward whirl at omega is the regressing mode omega_R - j, forward whirl at
+// omega >= j the progressing mode omega_R + j, and forward whirl at omega < j the regressing mode of a rotating
+// frequency below j.
+void label(const MultibladeSystem& sys, const CoordinateLayout& layout, const std::vector<std::complex<double>>& s,
+           const Eigen::VectorXcd& multipliers, const Eigen::MatrixXcd& left, const Eigen::MatrixXcd& right,
+           const Eigen::MatrixXcd& shapes, MultibladeResult& res) {
+  const Coleman& cm = sys.coleman();
+  const int b = sys.blades(), n = sys.coordinates(), N = b * n, ni = sys.inflow_states(), m = sys.states();
+  struct Slot {
+    int coordinate = -1, harmonic = 0, capacity = 1, inflow = -1;
+    std::vector<int> states;
+  };
+  std::vector<Slot> slots;
+  for (int i = 0; i < n; ++i) {
+    Slot col;
+    col.coordinate = i;
+    for (int d : {0, N}) col.states.push_back(d + i);
+    slots.push_back(col);
+    for (int j = 1; j <= cm.cyclics(); ++j) {
+      Slot cyc;
+      cyc.coordinate = i, cyc.harmonic = j, cyc.capacity = 2;
+      for (int g : {2 * j - 1, 2 * j})
+        for (int d : {0, N}) cyc.states.push_back(d + g * n + i);
+      slots.push_back(cyc);
+    }
+    if (cm.differential()) {
+      Slot dif;
+      dif.coordinate = i, dif.harmonic = b / 2;
+      for (int d : {0, N}) dif.states.push_back(d + (b - 1) * n + i);
+      slots.push_back(dif);
+    }
+  }
+  if (ni > 0) {  // the three inflow states hold three modes (the skew and the whirl couple them into pairs)
+    Slot in;
+    in.inflow = 0, in.capacity = 3, in.states = {2 * N, 2 * N + 1, 2 * N + 2};
+    slots.push_back(in);
+  }
+  auto field_of = [&](int i) {
+    for (int f = 0; f < 3; ++f)
+      if (i >= layout.offset[f] && i < layout.offset[f] + layout.count[f]) return f;
+    return 1;
+  };
+
+  std::vector<int> pick;
+  for (int e = 0; e < m; ++e)
+    if (multipliers[e].imag() >= 0) pick.push_back(e);
+  const int nm = static_cast<int>(pick.size());
+  std::vector<Eigen::VectorXd> part(nm);
+  for (int k = 0; k < nm; ++k) {
+    const int e = pick[k];
+    Eigen::VectorXd p(m);
+    for (int i = 0; i < m; ++i) p[i] = std::abs(left(e, i) * right(i, e));
+    if (p.sum() > 0) p /= p.sum();
+    Eigen::VectorXd ps(slots.size());
+    for (std::size_t q = 0; q < slots.size(); ++q) {
+      ps[q] = 0;
+      for (int st : slots[q].states) ps[q] += p[st];
+    }
+    part[k] = ps;
+    MultibladeMode mode;
+    std::complex<double> z = s[e];
+    mode.multiplier = multipliers[e];
+    mode.real_multiplier = multipliers[e].imag() == 0.0;
+    mode.exponent = z.imag() < 0 ? std::conj(z) : z;
+    const double a = std::abs(mode.exponent);
+    mode.damping_ratio = a > 0 ? -mode.exponent.real() / a : 0.0;
+    for (int i = 0; i < N; ++i) mode.share[field_of(i % n)] += p[i] + p[N + i];
+    for (int r = 0; r < ni; ++r) mode.share[3] += p[2 * N + r];
+    res.modes.push_back(mode);
+  }
+  std::vector<int> assigned(nm, -1), used(slots.size(), 0);
+  for (int round = 0; round < nm; ++round) {
+    int bk = -1, bq = -1;
+    double best = -1;
+    for (int k = 0; k < nm; ++k)
+      for (std::size_t q = 0; q < slots.size(); ++q)
+        if (assigned[k] < 0 && used[q] < slots[q].capacity && part[k][q] > best)
+          best = part[k][q], bk = k, bq = static_cast<int>(q);
+    if (bk < 0) break;
+    assigned[bk] = bq;
+    ++used[bq];
+  }
+  for (int k = 0; k < nm; ++k) {
+    if (assigned[k] < 0) {  // more modes than slots (overdamped pairs): the best slot regardless of capacity
+      int bq = 0;
+      for (int q = 1; q < static_cast<int>(slots.size()); ++q)
+        if (part[k][q] > part[k][bq]) bq = q;
+      assigned[k] = bq;
+    }
+    const Slot& sl = slots[assigned[k]];
+    MultibladeMode& md = res.modes[k];
+    if (sl.inflow >= 0) {
+      // a real mode by its largest inflow state ("inflow 0", "inflow 1c", "inflow 1s"); a complex one (two inflow
+      // states oscillating together: the skew couples lambda_0 and lambda_c, the rotation lambda_c and lambda_s)
+      // by its two largest, e.g. "inflow 1c+1s"
+      md.group = "inflow";
+      md.index = 0;
+      const int e = pick[k];
+      const char* names[3] = {"0", "1c", "1s"};
+      int order[3] = {0, 1, 2};
+      double pr[3];
+      for (int r = 0; r < 3; ++r) pr[r] = std::abs(left(e, 2 * N + r) * right(2 * N + r, e));
+      std::sort(order, order + 3, [&](int x, int y) { return pr[x] > pr[y] || (pr[x] == pr[y] && x < y); });
+      if (md.real_multiplier) {
+        md.label = std::string("inflow ") + names[order[0]];
+      } else {
+        const int lo = std::min(order[0], order[1]), hi = std::max(order[0], order[1]);
+        md.label = std::string("inflow ") + names[lo] + "+" + names[hi];
+      }
+      continue;
+    }
+    const int f = field_of(sl.coordinate);
+    md.field = static_cast<Field>(f);
+    md.index = sl.coordinate - layout.offset[f] + 1;
+    std::string kind;
+    if (sl.harmonic == 0) {
+      kind = "collective", md.group = "collective";
+    } else if (cm.differential() && sl.harmonic == b / 2) {
+      kind = "differential", md.group = "differential";
+    } else {
+      const int j = sl.harmonic;
+      const int e = pick[k];
+      std::complex<double> qc = shapes((2 * j - 1) * n + sl.coordinate, e), qs = shapes(2 * j * n + sl.coordinate, e);
+      if (s[e].imag() < 0) qc = std::conj(qc), qs = std::conj(qs);
+      const std::complex<double> I(0.0, 1.0);
+      const double forward = std::abs(qc + I * qs), backward = std::abs(qc - I * qs);
+      const bool progressing = forward >= backward && md.exponent.imag() >= j;
+      kind = progressing ? "progressing" : "regressing";
+      if (j > 1) kind += " " + std::to_string(j);
+      md.group = std::to_string(j) + "c";
+    }
+    md.label = std::string(to_string(md.field)) + " " + std::to_string(md.index) + " " + kind;
+  }
+  std::sort(res.modes.begin(), res.modes.end(), [](const MultibladeMode& x, const MultibladeMode& y) {
+    if (x.exponent.imag() != y.exponent.imag()) return x.exponent.imag() < y.exponent.imag();
+    return std::abs(x.exponent) < std::abs(y.exponent);
+  });
+}
+
+}  // namespace
+
+MultibladeResult multiblade_stability(const MultibladeSystem& sys, const CoordinateLayout& layout,
+                                      FloquetMethod method, const ForwardOptions& options) {
+  MultibladeResult res;
+  res.method = method;
+  res.blades = sys.blades();
+  res.states = sys.states();
+  res.inflow_states = sys.inflow_states();
+  res.period = sys.period();
+  const int m = sys.states();
+  if (method == FloquetMethod::constant_coefficient) {
+    const int samples = std::max(64, options.floquet_samples);
+    const Eigen::MatrixXd A = sys.mean_first_order(samples);
+    Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+    if (!A.allFinite() || es.info() != Eigen::Success) {
+      res.message = "eigenvalues of the averaged fixed-frame matrix did not converge (singular mass matrix?)";
+      return res;
+    }
+    const Eigen::MatrixXcd V = es.eigenvectors();
+    const Eigen::MatrixXcd W = Eigen::PartialPivLU<Eigen::MatrixXcd>(V).inverse();
+    const Eigen::VectorXcd lambda = es.eigenvalues();
+    res.exponents.assign(lambda.data(), lambda.data() + m);
+    res.steps = samples;
+    // eigenvalues play the multipliers' part in picking one member of each conjugate pair
+    label(sys, layout, res.exponents, lambda, W, V, V, res);
+    res.ok = true;
+    return res;
+  }
+  FloquetOptions fo = options.floquet;
+  fo.period = sys.period();
+  const double scaled = options.floquet.steps * fo.period / kTwoPi;
+  fo.steps = std::max(2, static_cast<int>(std::ceil(scaled - 1e-9)));
+  const FirstOrderCoefficients A = [&sys](double psi, Eigen::MatrixXd& a) { sys.first_order(psi, a); };
+  const FirstOrderFloquet f = floquet_first_order(A, m, fo, {}, sys.twist());
+  if (!f.ok) {
+    res.message = f.message;
+    return res;
+  }
+  res.steps = f.steps;
+  res.refinement_change = f.refinement_change;
+  res.exponents = f.exponents;
+  label(sys, layout, f.exponents, f.multipliers, f.left, f.right, f.shapes, res);
+  res.ok = true;
+  return res;
+}
+
+}  // namespace rotor

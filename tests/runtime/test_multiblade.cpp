@@ -1,0 +1,374 @@
+// multiblade.*: the Coleman transformation (rotor/multiblade.hpp, docs/multiblade.md) against the single-blade
+// Floquet exponents it must reproduce (b = 3, 4, 5; hover and mu > 0), the three-state inflow models against
+// their closed forms (reference/cases.md §7 and seed 001 eq. 5), the whole chain (hub-load tangents, inflow
+// derivatives, transformation, inflow coupling) against a hand-derived fixed-frame model of the rigid flapping
+// rotor with dynamic inflow, Floquet with the period 2 pi/b against the eigenvalues of a constant-coefficient
+// rotor, and the model errors of the CLI.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+#include "rotor/blade.hpp"
+#include "rotor/forward.hpp"
+#include "rotor/inflow.hpp"
+#include "rotor/model.hpp"
+#include "rotor/multiblade.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rotor::BladeSystem;
+using cplx = std::complex<double>;
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2 * kPi;
+
+// Distance of two exponents modulo an integer frequency shift (per rev).
+double modulo_shift(cplx a, cplx b) {
+  const double d = a.imag() - b.imag();
+  return std::hypot(a.real() - b.real(), d - std::round(d));
+}
+
+// Rigid spring-restrained flap-lag blade (models/blades/rigid_flap_lag.yaml data), b blades, fixed controls.
+// Cyclic pitch and shaft angle only when `cyclic` (without them the hover rotor has constant coefficients).
+std::string rigid_flap_lag(int blades, double mu, const std::string& inflow, bool cyclic = true) {
+  return "rotor: {blades: " + std::to_string(blades) +
+         ", lock_number: 5.0, solidity: 0.1, lift_slope: 6.283185307179586, profile_drag: 0.01, precone: 0.0}\n"
+         "blade: {structure: rigid, hinge_offset: 0.05, flap_frequency: 1.15, lag_frequency: 0.7, torsion: rigid, "
+         "coupling: 1.0, chord: 0.0785398, twist: -0.1}\n"
+         "flight: {collective: 0.12, " +
+         std::string(cyclic ? "theta_1s: -0.04, theta_1c: 0.01, shaft_angle: 0.05, " : "") + "advance_ratio: " +
+         std::to_string(mu) +
+         "}\n"
+         "aero: {inflow: " +
+         inflow +
+         "}\n"
+         "analysis: {scheme: hodges_dowell, harmonics: 4}\n";
+}
+
+TEST(multiblade, coleman_transformation_is_exact) {
+  for (int b = 2; b <= 7; ++b) {
+    const rotor::Coleman cm(b);
+    EXPECT_EQ(cm.cyclics(), b % 2 == 0 ? (b - 2) / 2 : (b - 1) / 2);
+    for (double psi : {0.0, 0.3, 2.1}) {
+      const Eigen::MatrixXd T = cm.matrix(psi), Ti = cm.inverse(psi);
+      EXPECT_LT((Ti * T - Eigen::MatrixXd::Identity(b, b)).norm(), 1e-13) << "b " << b;
+      const double h = 1e-5;
+      const Eigen::MatrixXd d1 = (cm.matrix(psi + h) - cm.matrix(psi - h)) / (2 * h);
+      const double h2 = 1e-4;
+      const Eigen::MatrixXd d2 = (cm.matrix(psi + h2) - 2 * T + cm.matrix(psi - h2)) / (h2 * h2);
+      EXPECT_LT((cm.matrix(psi, 1) - d1).norm(), 1e-8);
+      EXPECT_LT((cm.matrix(psi, 2) - d2).norm(), 1e-5);
+    }
+  }
+  EXPECT_THROW(rotor::Coleman(1), std::invalid_argument);
+  EXPECT_EQ(rotor::Coleman(4).name(3), "differential");
+  EXPECT_EQ(rotor::Coleman(5).name(4), "2s");
+}
+
+// Without dynamic inflow the b blades are uncoupled: every fixed-frame exponent is a single-blade exponent shifted by
+// an integer frequency, and every single-blade exponent appears b times (once per multiblade coordinate).
+TEST(multiblade, exponents_equal_single_blade_modulo_shifts) {
+  for (double mu : {0.0, 0.3}) {
+    for (int b : {3, 4, 5}) {
+      SCOPED_TRACE("b " + std::to_string(b) + " mu " + std::to_string(mu));
+      BladeSystem blade(rotor::parse_model(rigid_flap_lag(b, mu, "uniform"), "flap_lag.yaml"));
+      rotor::ForwardOptions opt;
+      opt.floquet.steps = 600;
+      const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+      ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+      const rotor::FloquetResult single = rotor::forward_floquet(blade, s, opt);
+      ASSERT_TRUE(single.ok) << single.message;
+      const rotor::MultibladeSystem sys(blade, s, opt);
+      EXPECT_EQ(sys.states(), 2 * b * blade.size());
+      EXPECT_NEAR(sys.period(), kTwoPi / b, 1e-15);
+      const rotor::MultibladeResult multi =
+          rotor::multiblade_stability(sys, rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
+      ASSERT_TRUE(multi.ok) << multi.message;
+      ASSERT_EQ(static_cast<int>(multi.exponents.size()), 2 * b * blade.size());
+      std::vector<int> count(single.exponents.size(), 0);
+      double worst = 0;
+      for (cplx sf : multi.exponents) {
+        std::size_t best = 0;
+        for (std::size_t i = 1; i < single.exponents.size(); ++i)
+          if (modulo_shift(sf, single.exponents[i]) < modulo_shift(sf, single.exponents[best])) best = i;
+        worst = std::max(worst, modulo_shift(sf, single.exponents[best]));
+        ++count[best];
+      }
+      std::printf("b %d mu %.1f: %zu fixed-frame exponents, worst distance modulo shifts %.2e\n", b, mu,
+                  multi.exponents.size(), worst);
+      EXPECT_LT(worst, 1e-8);
+      for (int c : count) EXPECT_EQ(c, b);
+      // the regressing and progressing lag modes sit one rev below and above the rotating lag frequency
+      bool regressing = false, progressing = false;
+      for (const rotor::MultibladeMode& m : multi.modes) {
+        if (m.label == "lag 1 regressing") regressing = true;
+        if (m.label == "lag 1 progressing") progressing = true;
+        if (m.label == "lag 1 progressing") EXPECT_GT(m.exponent.imag(), 1.5);
+        if (m.label == "lag 1 regressing") EXPECT_LT(m.exponent.imag(), 0.5);
+      }
+      EXPECT_TRUE(regressing && progressing);
+    }
+  }
+}
+
+// Inflow alone in hover (mu = 0, chi = 0): -M^-1 L^-1 has the closed-form roots. Pitt-Peters (cases.md §7, mean flow
+// V_T = lambda): -75 pi lambda/64 (tau_0 = 64/(75 pi V_T)); the seed-001 model (mass-flow parameter V = 2 lambda
+// throughout, the linearised momentum balance dC_T = 4 lambda dlambda): -75 pi lambda/32; both cyclic roots
+// -(V/2)/(16/(45 pi)) = -45 pi lambda/16. In forward flight both against seed 001 eqs. 3-5 written out as printed
+// there (Peters' convention: states (lambda_0, lambda_s, lambda_c), loads (C_T, C_L, C_M), m22 = m33 = -16/(45 pi),
+// L22 = -4/(1 + sin a_R), L33 = -4 sin a_R/(1 + sin a_R), L13 = L31 = (15 pi/64) sqrt((1 - sin a_R)/(1 + sin a_R)),
+// sin a_R = lambda/V_T), with C_L = -C_s (right roll) and C_M = -C_c (nose up); pitt_peters with cases.md's V_T on
+// the mean-inflow column.
+TEST(multiblade, inflow_models_match_closed_forms) {
+  const double lam = 0.06;
+  for (rotor::Inflow kind : {rotor::Inflow::pitt_peters, rotor::Inflow::actuator_disk}) {
+    const rotor::InflowDynamics d = rotor::inflow_dynamics(kind, 0.0, lam, 0.0);
+    const Eigen::Matrix3d A = -d.mass.inverse() * d.gain_inverse;
+    EXPECT_NEAR(d.total_flow, lam, 1e-15);
+    EXPECT_NEAR(d.mass_flow, 2 * lam, 1e-15);
+    const double s0 = kind == rotor::Inflow::pitt_peters ? -75 * kPi * lam / 64 : -75 * kPi * lam / 32;
+    EXPECT_NEAR(A(0, 0), s0, 1e-14);
+    EXPECT_NEAR(A(1, 1), -45 * kPi * lam / 16, 1e-14);
+    EXPECT_NEAR(A(2, 2), -45 * kPi * lam / 16, 1e-14);
+    EXPECT_NEAR((A - Eigen::Matrix3d(A.diagonal().asDiagonal())).norm(), 0.0, 1e-14);
+  }
+  for (double mu : {0.1, 0.3, 0.5}) {
+    const double l = 0.04, alpha = 0.05;
+    const double vt = std::hypot(mu, l), li = l - mu * std::tan(alpha), v = (mu * mu + l * (l + li)) / vt;
+    const double sa = l / vt, X = std::sqrt((1 - sa) / (1 + sa));
+    Eigen::Matrix3d Lb, Mp;  // seed 001 eq. 5, Peters order (lambda_0, lambda_s, lambda_c)
+    Lb << 0.5, 0, 15 * kPi / 64 * X, 0, -4 / (1 + sa), 0, 15 * kPi / 64 * X, 0, -4 * sa / (1 + sa);
+    Mp = Eigen::Vector3d(128 / (75 * kPi), -16 / (45 * kPi), -16 / (45 * kPi)).asDiagonal();
+    Eigen::Matrix3d P, Q;  // P: Peters states -> (lambda_0, lambda_c, lambda_s); Q: (C_T, C_L, C_M) from (C_T, C_c, C_s)
+    P << 1, 0, 0, 0, 0, 1, 0, 1, 0;
+    Q << 1, 0, 0, 0, 0, -1, 0, -1, 0;
+    for (rotor::Inflow kind : {rotor::Inflow::pitt_peters, rotor::Inflow::actuator_disk}) {
+      SCOPED_TRACE(std::string(rotor::to_string(kind)) + " mu " + std::to_string(mu));
+      const Eigen::Matrix3d L = kind == rotor::Inflow::pitt_peters
+                                    ? Eigen::Matrix3d(Lb * Eigen::Vector3d(1 / vt, 1 / v, 1 / v).asDiagonal())
+                                    : Eigen::Matrix3d(Lb / v);
+      const rotor::InflowDynamics d = rotor::inflow_dynamics(kind, mu, l, alpha);
+      const Eigen::Matrix3d gain = Q.inverse() * L.inverse() * P.transpose();
+      EXPECT_LT((d.gain_inverse - gain).norm(), 1e-12 * gain.norm()) << d.gain_inverse << "\n\n" << gain;
+      EXPECT_LT((d.mass - Q.inverse() * Mp * P.transpose()).norm(), 1e-15);
+      EXPECT_NEAR(d.skew, std::atan2(mu, l), 1e-14);
+      // the inflow alone is stable at any skew (Peters' L is positive definite in his convention)
+      const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::Matrix3d>(-d.mass.inverse() * d.gain_inverse).eigenvalues();
+      for (int i = 0; i < 3; ++i) EXPECT_LT(ev[i].real(), 0.0);
+    }
+  }
+}
+
+// The rigid centrally hinged flapping rotor in hover with dynamic inflow, written out by hand in the fixed frame
+// (b >= 3; chord -> 0, Cd0 = 0, linear scheme, so that the blade-element closed forms hold):
+//   beta0'' + (g/8) beta0' + nu^2 beta0 = -(g/6) l0
+//   beta1c'' + (g/8) beta1c' + 2 beta1s' + (g/8) beta1s + (nu^2 - 1) beta1c = -(g/8) lc
+//   beta1s'' + (g/8) beta1s' - 2 beta1c' - (g/8) beta1c + (nu^2 - 1) beta1s = -(g/8) ls
+//   M y' + L^-1 y = (C_T, C_c, C_s),  C_T = (sigma a/2)(-l0/2 - beta0'/3),
+//   C_c = -(sigma a/16)(lc + beta1c' + beta1s) - (kappa/2)(g/6) theta (lambda beta1s/3 + beta0 ls/4),
+//   C_s = -(sigma a/16)(ls + beta1s' - beta1c) + (kappa/2)(g/6) theta (lambda beta1c/3 + beta0 lc/4),
+// from dL = (g/6)(x^2 theta - x (lambda(x, psi) + x beta')) per span and kappa g/6 = sigma a/2; the last terms are
+// the moment arm z = x beta of the lift's in-plane component -dL U_P/U_T (rotating M_x = -int z F_y dx with
+// F_y = -(g/6) x theta lambda(x, psi)), which the linear scheme keeps (lambda is O(eps), one field factor); beta0
+// is the trim coning and lambda the trim inflow. Its 9 eigenvalues
+// (b = 3) are the reference of the whole chain: hub-load tangents (aerodynamic part), inflow derivatives, Coleman
+// transformation, inflow coupling; and, the hover rotor having constant fixed-frame coefficients, of the Floquet
+// analysis with period 2 pi/3 and of the constant-coefficient approximation.
+TEST(multiblade, rigid_flap_rotor_with_dynamic_inflow_matches_hand_derivation) {
+  const double g = 6.0, nu = 1.1, sa = 0.1 * 5.7;
+  for (rotor::Inflow kind : {rotor::Inflow::pitt_peters, rotor::Inflow::actuator_disk}) {
+    SCOPED_TRACE(rotor::to_string(kind));
+    const std::string yaml = "rotor: {blades: 3, lock_number: 6.0, solidity: 0.1, lift_slope: 5.7, profile_drag: 0.0, "
+                             "precone: 0.0}\n"
+                             "blade: {structure: rigid, hinge_offset: 0.0, flap_frequency: 1.1, torsion: rigid, "
+                             "chord: 1.0e-9, twist: 0.0, modes: {flap: 1, lag: 0}}\n"
+                             "flight: {collective: 0.15, advance_ratio: 0.0}\n"
+                             "aero: {inflow: " +
+                             std::string(rotor::to_string(kind)) +
+                             "}\n"
+                             "analysis: {scheme: linear, harmonics: 2, frame: multiblade}\n";
+    BladeSystem blade(rotor::parse_model(yaml, "flap.yaml"));
+    const rotor::ForwardSolution s = rotor::solve_forward(blade);
+    ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+    const double lam = s.trim.inflow;
+    const rotor::MultibladeSystem sys(blade, s);
+    ASSERT_EQ(sys.states(), 9);
+
+    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(9, 9);  // beta0, beta1c, beta1s, rates, l0, lc, ls
+    R.block(0, 3, 3, 3).setIdentity();
+    R(3, 3) = -g / 8, R(3, 0) = -nu * nu, R(3, 6) = -g / 6;
+    R(4, 4) = -g / 8, R(4, 5) = -2, R(4, 2) = -g / 8, R(4, 1) = -(nu * nu - 1), R(4, 7) = -g / 8;
+    R(5, 5) = -g / 8, R(5, 4) = 2, R(5, 1) = g / 8, R(5, 2) = -(nu * nu - 1), R(5, 8) = -g / 8;
+    const double m0 = 128 / (75 * kPi), m1 = 16 / (45 * kPi), V = 2 * lam;
+    const double l00 = kind == rotor::Inflow::pitt_peters ? 2 * lam : 2 * V;
+    R(6, 6) = (-l00 - sa / 4) / m0, R(6, 3) = -sa / 6 / m0;
+    const double kappa = 3 * sa / g, beta0 = s.coefficients(0, 0), th = 0.15;
+    const double arm_b = kappa / 2 * g / 6 * th * lam / 3, arm_l = kappa / 2 * g / 6 * th * beta0 / 4;
+    R(7, 7) = (-V / 2 - sa / 16) / m1, R(7, 4) = -sa / 16 / m1, R(7, 2) = (-sa / 16 - arm_b) / m1;
+    R(7, 8) = -arm_l / m1;
+    R(8, 8) = (-V / 2 - sa / 16) / m1, R(8, 5) = -sa / 16 / m1, R(8, 1) = (sa / 16 + arm_b) / m1;
+    R(8, 7) = arm_l / m1;
+    const Eigen::VectorXcd ref = Eigen::EigenSolver<Eigen::MatrixXd>(R).eigenvalues();
+
+    Eigen::MatrixXd A0, A1;
+    sys.first_order(0.0, A0);
+    sys.first_order(1.234, A1);
+    EXPECT_LT((A0 - A1).norm(), 1e-10 * A0.norm()) << "hover: constant fixed-frame coefficients";
+    EXPECT_LT((A0 - R).norm(), 1e-8 * R.norm()) << "A\n" << A0 << "\nreference\n" << R;
+
+    const auto layout = rotor::layout_of(blade);
+    for (rotor::FloquetMethod method : {rotor::FloquetMethod::floquet, rotor::FloquetMethod::constant_coefficient}) {
+      const rotor::MultibladeResult r = rotor::multiblade_stability(sys, layout, method);
+      ASSERT_TRUE(r.ok) << r.message;
+      ASSERT_EQ(r.exponents.size(), 9u);
+      double worst = 0;
+      for (cplx e : r.exponents) {
+        double best = HUGE_VAL;
+        for (int i = 0; i < 9; ++i) best = std::min(best, std::abs(e - ref[i]));  // frequencies too, not modulo
+        worst = std::max(worst, best);
+      }
+      std::printf("%s %s: lambda %.6f, worst |s - s_ref| %.2e\n", rotor::to_string(kind), rotor::to_string(method),
+                  lam, worst);
+      EXPECT_LT(worst, 1e-8);
+      int inflow_states = 0;  // a real mode is one state, a complex pair two
+      for (const rotor::MultibladeMode& m : r.modes)
+        if (m.group == "inflow") inflow_states += m.real_multiplier ? 1 : 2;
+      EXPECT_EQ(inflow_states, 3);
+    }
+  }
+}
+
+// A constant-coefficient rotor (hover, elastic-free rigid flap-lag, b = 4 with the differential coordinate and
+// dynamic inflow): the Floquet exponents over the period 2 pi/4, with their frequencies resolved, equal the
+// eigenvalues of the fixed-frame matrix.
+TEST(multiblade, constant_coefficient_rotor_floquet_equals_eigenvalues) {
+  for (int b : {3, 4}) {
+    SCOPED_TRACE("b " + std::to_string(b));
+    BladeSystem blade(rotor::parse_model(rigid_flap_lag(b, 0.0, "pitt_peters", false), "flap_lag.yaml"));
+    const rotor::ForwardSolution s = rotor::solve_forward(blade);
+    ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+    const rotor::MultibladeSystem sys(blade, s);
+    ASSERT_EQ(sys.states(), 2 * b * 2 + 3);
+    Eigen::MatrixXd A;
+    sys.first_order(0.0, A);
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+    rotor::ForwardOptions opt;
+    opt.floquet.steps = 512;
+    const rotor::MultibladeResult r =
+        rotor::multiblade_stability(sys, rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
+    ASSERT_TRUE(r.ok) << r.message;
+    EXPECT_NEAR(r.period, kTwoPi / b, 1e-15);
+    double worst = 0;
+    for (cplx e : r.exponents) {
+      double best = HUGE_VAL;
+      for (Eigen::Index i = 0; i < ev.size(); ++i) best = std::min(best, std::abs(e - ev[i]));
+      worst = std::max(worst, best);
+    }
+    std::printf("b %d: %zu exponents, worst |s - eig| %.2e\n", b, r.exponents.size(), worst);
+    EXPECT_LT(worst, 1e-9);
+    bool differential = false, inflow0 = false;
+    for (const rotor::MultibladeMode& m : r.modes) {
+      if (m.label == "lag 1 differential") differential = true;
+      if (m.label == "inflow 0") inflow0 = true;
+    }
+    EXPECT_EQ(differential, b == 4);
+    EXPECT_TRUE(inflow0);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Through the executable.
+
+std::string rotor_exe() {
+  if (const char* e = std::getenv("ROTOR_EXE")) return e;
+  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "runtime" / "rotor").string();
+}
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+CliRun rotor_cli(const std::string& args) {
+  static int calls = 0;
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("rotor_mb_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
+  fs::create_directories(dir);
+  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
+  const std::string cmd = "cd '" + std::string(ROTOR_SOURCE_DIR) + "' && '" + rotor_exe() + "' " + args + " >'" +
+                          out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  r.out = slurp(out), r.err = slurp(err);
+  return r;
+}
+
+TEST(multiblade, one_blade_or_single_blade_inflow_is_a_model_error) {
+  const std::string model = "models/blades/rigid_flap_lag.yaml";
+  CliRun r = rotor_cli("floquet " + model + " --set rotor.blades=1 --set analysis.frame=multiblade");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("key 'analysis.frame'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--set analysis.frame=multiblade"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rotor.blades >= 2"), std::string::npos) << r.err;
+
+  r = rotor_cli("floquet " + model + " --set aero.inflow=pitt_peters");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, model + ": key 'aero.inflow': pitt_peters inflow couples the blades through the rotor loads; it "
+                           "needs analysis.frame: multiblade\n");
+
+  r = rotor_cli("floquet " + model + " --set analysis.floquet_method=constant_coefficient");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("key 'analysis.floquet_method'"), std::string::npos) << r.err;
+}
+
+// The seed-001 rotor (three blades, two modes per field): 36 states without and 39 with dynamic inflow, as the
+// seed's matrices; every exponent labelled.
+TEST(multiblade, seed001_state_sizes_and_labels) {
+  const std::string base = "floquet models/blades/seed001_soft_inplane.yaml --json --set analysis.frame=multiblade";
+  for (const std::string inflow : {"uniform", "pitt_peters"}) {
+    SCOPED_TRACE(inflow);
+    const CliRun r = rotor_cli(base + " --set aero.inflow=" + inflow);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json j = json::parse(r.out);
+    const int states = inflow == "uniform" ? 36 : 39;
+    EXPECT_EQ(j["states"].get<int>(), states);
+    EXPECT_EQ(j["floquet"]["blades"].get<int>(), 3);
+    EXPECT_NEAR(j["floquet"]["period"].get<double>(), kTwoPi / 3, 1e-15);
+    int inflow_states = 0, regressing = 0;
+    for (const json& e : j["exponents"]) {
+      const std::string label = e["label"];
+      EXPECT_FALSE(label.empty());
+      if (label.rfind("inflow ", 0) == 0) inflow_states += e["real_multiplier"].get<bool>() ? 1 : 2;
+      if (label == "lag 1 regressing") ++regressing;
+    }
+    EXPECT_EQ(inflow_states, inflow == "uniform" ? 0 : 3);
+    EXPECT_EQ(regressing, 1);
+  }
+}
+
+}  // namespace
