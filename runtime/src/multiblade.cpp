@@ -69,29 +69,12 @@ std::string Coleman::name(int g) const {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-InflowTangents inflow_tangents(BladeSystem& blade, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                               const Eigen::VectorXd& qdd) {
-  const double l0 = blade.inflow(), lc = blade.inflow_c(), ls = blade.inflow_s();
-  constexpr double h = 1e-5;
-  InflowTangents t;
-  t.residual.resize(blade.size(), 3);
-  t.hub.resize(6, 3);
-  for (int p = 0; p < 3; ++p) {
-    Eigen::VectorXd r[2];
-    Eigen::Matrix<double, 6, 1> hub[2];
-    for (int side = 0; side < 2; ++side) {
-      const double d = side == 0 ? h : -h;
-      blade.set_inflow(l0 + (p == 0 ? d : 0.0));
-      blade.set_inflow_gradient(lc + (p == 1 ? d : 0.0), ls + (p == 2 ? d : 0.0));
-      r[side] = blade.residual(psi, q, qd, qdd);
-      hub[side] = blade.hub_loads(psi, q, qd, qdd, false).value;
-    }
-    t.residual.col(p) = (r[0] - r[1]) / (2 * h);
-    t.hub.col(p) = (hub[0] - hub[1]) / (2 * h);
-  }
-  blade.set_inflow(l0);
-  blade.set_inflow_gradient(lc, ls);
-  return t;
+InflowTangents inflow_tangents(const BladeSystem& blade, double psi, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {
+  LinearizeRequest request;
+  request.tangents = false;
+  const Linearization l = blade.linearize(psi, q, qd, qdd, request);
+  return {l.residual_inputs.middleCols(BladeSystem::kInputLambda0, 3), l.hub_inputs.middleCols(BladeSystem::kInputLambda0, 3)};
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -110,25 +93,27 @@ MultibladeSystem::MultibladeSystem(BladeSystem& blade, const ForwardSolution& so
     const double psi = kTwoPi * j / P;
     const Eigen::VectorXd q = sol.q(psi, 0), qd = sol.q(psi, 1), qdd = sol.q(psi, 2);
     Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n + 3, 3 * n + 3);
-    const Tangents t = blade.tangents(psi, q, qd, qdd);
-    S.block(0, 0, n, n) = t.mass;
-    S.block(0, n, n, n) = t.damping;
-    S.block(0, 2 * n, n, n) = t.stiffness;
+    LinearizeRequest request;
+    request.hub = request.hub_tangents = request.inputs = ni_ > 0;
+    const Linearization l = blade.linearize(psi, q, qd, qdd, request);
+    S.block(0, 0, n, n) = l.tangents.mass;
+    S.block(0, n, n, n) = l.tangents.damping;
+    S.block(0, 2 * n, n, n) = l.tangents.stiffness;
     if (ni_ > 0) {
       // Aerodynamic hub loads: the airloads are linear in the Lock number, so the full loads minus those at
       // Lock number 0 (inertial and structural) are the airloads that the wake sees.
-      const BladeSystem::HubLoads full = blade.hub_loads(psi, q, qd, qdd, true);
       blade.set_airload_scale(0.0);
-      const BladeSystem::HubLoads inertial = blade.hub_loads(psi, q, qd, qdd, true);
+      LinearizeRequest hub_only;
+      hub_only.tangents = hub_only.inputs = false;
+      const Linearization inertial = blade.linearize(psi, q, qd, qdd, hub_only);
       blade.set_airload_scale(1.0);
-      const InflowTangents it = inflow_tangents(blade, psi, q, qd, qdd);
-      S.block(0, 3 * n, n, 3) = it.residual;
+      S.block(0, 3 * n, n, 3) = l.residual_inputs.middleCols(BladeSystem::kInputLambda0, 3);
       for (int r = 0; r < 3; ++r) {
         const int row = 2 + r;  // F_z, M_x, M_y
-        S.block(n + r, 0, 1, n) = full.mass.row(row) - inertial.mass.row(row);
-        S.block(n + r, n, 1, n) = full.damping.row(row) - inertial.damping.row(row);
-        S.block(n + r, 2 * n, 1, n) = full.stiffness.row(row) - inertial.stiffness.row(row);
-        S.block(n + r, 3 * n, 1, 3) = it.hub.row(row);
+        S.block(n + r, 0, 1, n) = l.hub_tangents.mass.row(row) - inertial.hub_tangents.mass.row(row);
+        S.block(n + r, n, 1, n) = l.hub_tangents.damping.row(row) - inertial.hub_tangents.damping.row(row);
+        S.block(n + r, 2 * n, 1, n) = l.hub_tangents.stiffness.row(row) - inertial.hub_tangents.stiffness.row(row);
+        S.block(n + r, 3 * n, 1, 3) = l.hub_inputs.block(row, BladeSystem::kInputLambda0, 1, 3);
       }
     }
     samples.push_back(std::move(S));

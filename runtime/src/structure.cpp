@@ -4,6 +4,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <array>
@@ -270,23 +272,29 @@ std::array<std::array<double, 4>, 3> basis_at(const FieldModel& model, double s,
   return {b.n, b.d1, b.d2};
 }
 
+// Element stiffness and mass by the element's quadrature points.
+void element_matrices(const FieldModel& model, const Element& element, Eigen::Matrix4d& ke, Eigen::Matrix4d& me) {
+  ke.setZero();
+  me.setZero();
+  for (const Point& q : element.points) {
+    const auto [f, d1, d2] = basis_at(model, q.s, element.length);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+        ke(i, j) += q.weight * (q.a * d2[ui] * d2[uj] + q.b * d1[ui] * d1[uj] + q.c * f[ui] * f[uj]);
+        me(i, j) += q.weight * q.d * f[ui] * f[uj];
+      }
+  }
+}
+
 void assemble(const FieldModel& model, Eigen::MatrixXd& stiffness, Eigen::MatrixXd& mass) {
   const auto n = static_cast<Eigen::Index>(model.size);
   stiffness = Eigen::MatrixXd::Zero(n, n);
   mass = Eigen::MatrixXd::Zero(n, n);
   for (std::size_t el = 0; el < model.elements.size(); ++el) {
     const Element& element = model.elements[el];
-    Eigen::Matrix4d ke = Eigen::Matrix4d::Zero();
-    Eigen::Matrix4d me = Eigen::Matrix4d::Zero();
-    for (const Point& q : element.points) {
-      const auto [f, d1, d2] = basis_at(model, q.s, element.length);
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-          const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
-          ke(i, j) += q.weight * (q.a * d2[ui] * d2[uj] + q.b * d1[ui] * d1[uj] + q.c * f[ui] * f[uj]);
-          me(i, j) += q.weight * q.d * f[ui] * f[uj];
-        }
-    }
+    Eigen::Matrix4d ke, me;
+    element_matrices(model, element, ke, me);
     const auto offset = static_cast<Eigen::Index>(model.stride() * el);
     stiffness.block<4, 4>(offset, offset) += ke;
     mass.block<4, 4>(offset, offset) += me;
@@ -636,6 +644,70 @@ ModeSet rotating_modes(const BeamProperties& blade, const RootConditions& root, 
   return set;
 }
 
+double lowest_omega_squared(const BeamProperties& blade, const RootConditions& root, Field field, int elements) {
+  validate(blade, root, field, 1, elements);
+  if (field == Field::torsion && !has_torsion_data(blade))
+    fail("torsion modes need the radii of gyration k_m1, k_m2 (both are zero)");
+  const Mesh mesh = build_mesh(blade, elements);
+  const FieldModel model = discretise(blade, root, field, mesh);
+  // K + sigma M on the free degrees of freedom, assembled straight into a sparse matrix (banded: element blocks
+  // overlap in the shared nodal coefficients). The shift of solve(): positive definite, the lowest omega^2 the
+  // dominant 1/(omega^2 + sigma).
+  const double sigma = 1.0 + blade.cos_precone_sq;
+  std::vector<int> index(model.size, -1);
+  for (std::size_t i = 0; i < model.free.size(); ++i) index[static_cast<std::size_t>(model.free[i])] = static_cast<int>(i);
+  std::vector<Eigen::Triplet<double>> kt, mt;
+  for (std::size_t el = 0; el < model.elements.size(); ++el) {
+    const Element& element = model.elements[el];
+    Eigen::Matrix4d ke, me;
+    element_matrices(model, element, ke, me);
+    const std::size_t offset = model.stride() * el;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const int r = index[offset + static_cast<std::size_t>(i)], c = index[offset + static_cast<std::size_t>(j)];
+        if (r < 0 || c < 0) continue;
+        kt.emplace_back(r, c, ke(i, j) + sigma * me(i, j));
+        mt.emplace_back(r, c, me(i, j));
+      }
+  }
+  if (model.spring_dof >= 0 && index[static_cast<std::size_t>(model.spring_dof)] >= 0) {
+    const int r = index[static_cast<std::size_t>(model.spring_dof)];
+    kt.emplace_back(r, r, model.spring);
+  }
+  const auto nf = static_cast<Eigen::Index>(model.free.size());
+  Eigen::SparseMatrix<double> shifted(nf, nf), m(nf, nf);
+  shifted.setFromTriplets(kt.begin(), kt.end());
+  m.setFromTriplets(mt.begin(), mt.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(shifted);
+  auto dense = [&] { return solve(model, blade, 1, mesh).front().omega_squared; };
+  if (ldlt.info() != Eigen::Success) return dense();
+  // Start from a positive ramp (the lowest mode of every field has no interior node, so they overlap).
+  Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nf, 1.0, 2.0);
+  // The Rayleigh quotient from the element energies (sums of squares, as solve() reports omega^2): x'Kx itself
+  // cancels large stiffness entries (~1/h^3) and carries ~1e-10 relative rounding.
+  Eigen::VectorXd full = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.size));
+  auto quotient = [&](const Eigen::VectorXd& v) {
+    full(model.free) = v;
+    const auto [strain, kinetic] = energies(model, full);
+    return strain / kinetic;
+  };
+  double rq = quotient(x), previous = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < 400; ++it) {
+    Eigen::VectorXd y = ldlt.solve(m * x);
+    if (ldlt.info() != Eigen::Success || !y.allFinite()) return dense();
+    x = y / y.norm();
+    const double next = quotient(x);
+    const double change = std::abs(next - rq), scale = std::max(1.0, std::abs(next));
+    rq = next;
+    // Converged: the change is at rounding level, or below 1e-13 and no longer falling (the rounding floor of
+    // an ill-conditioned K, e.g. a very stiff trial blade). The Rayleigh quotient error is change/(1 - r^2),
+    // r the ratio of the two dominant inverse eigenvalues.
+    if (it > 2 && (change <= 1e-15 * scale || (change <= 1e-13 * scale && change >= previous))) return rq;
+    previous = change;
+  }
+  return dense();  // the lowest pair is too close for the power iteration
+}
+
 double stiffness_for_frequency(const BeamProperties& blade, const RootConditions& root, Field field,
                                double target_frequency, bool rotating, int elements) {
   const std::string what = std::string(field_name(field)) + " target " + format_number(target_frequency) + " per rev";
@@ -645,7 +717,7 @@ double stiffness_for_frequency(const BeamProperties& blade, const RootConditions
   const double goal = target_frequency * std::abs(target_frequency);
   auto residual = [&](double stiffness) {
     stiffness_of(trial, field) = SpanFunction::constant(stiffness);
-    return field_modes(trial, root, field, 1, elements).front().omega_squared - goal;
+    return lowest_omega_squared(trial, root, field, elements) - goal;
   };
   const double gtol = 1e-14 * std::max(1.0, std::abs(goal));
 

@@ -134,12 +134,11 @@ MultibladeResult multiblade_stability(const MultibladeSystem& system, const Coor
                                       FloquetMethod method, const ForwardOptions& options = {});
 
 /// Derivatives of the blade residual (n x 3) and of the hub loads (6 x 3) with respect to the inflow
-/// (lambda_0, lambda_c, lambda_s) at (psi, q, q', q''). Central differences (step 1e-5) of BladeSystem::residual
-/// and hub_loads until the assembler exposes the input tangents; the blade's inflow is restored.
+/// (lambda_0, lambda_c, lambda_s) at (psi, q, q', q''): the exact input tangents of BladeSystem::linearize.
 struct InflowTangents {
   Eigen::MatrixXd residual, hub;
 };
-InflowTangents inflow_tangents(BladeSystem& blade, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                               const Eigen::VectorXd& qdd);
+InflowTangents inflow_tangents(const BladeSystem& blade, double psi, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
 
 }  // namespace rotor
