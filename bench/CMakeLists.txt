@@ -11,3 +11,6 @@ target_compile_definitions(bench_forward PRIVATE ROTOR_SOURCE_DIR="${PROJECT_SOU
 add_executable(bench_hover bench_hover.cpp)
 target_link_libraries(bench_hover PRIVATE rotor_runtime benchmark::benchmark)
 target_compile_definitions(bench_hover PRIVATE ROTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_multiblade bench_multiblade.cpp)
+target_link_libraries(bench_multiblade PRIVATE rotor_runtime benchmark::benchmark)
+target_compile_definitions(bench_multiblade PRIVATE ROTOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

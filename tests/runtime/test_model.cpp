@@ -331,8 +331,12 @@ TEST(model, validation_messages) {
       {replaced(kBase, "  collective: 0.1\n", "  trim: wind_tunnel\n  thrust_coefficient: 0.005\n"),
        "m.yaml:21: key 'flight.shaft_angle': missing required key; expected the shaft angle, rad, since "
        "flight.trim is wind_tunnel"},
-      {kBase + "aero:\n  inflow: pitt_peters\n",
-       "m.yaml:25: key 'aero.inflow': expected one of uniform, dynamic, prescribed, got 'pitt_peters'"},
+      {kBase + "aero:\n  inflow: pitt_peter\n",
+       "m.yaml:25: key 'aero.inflow': expected one of uniform, dynamic, prescribed, none, pitt_peters, actuator_disk, "
+       "got 'pitt_peter' (did you mean 'pitt_peters'?)"},
+      {kBase + "analysis:\n  frame: multi_blade\n",
+       "m.yaml:25: key 'analysis.frame': expected single_blade or multiblade, got 'multi_blade' (did you mean "
+       "'multiblade'?)"},
       {kBase + "analysis:\n  scheme: quartic\n",
        "m.yaml:25: key 'analysis.scheme': unknown ordering scheme 'quartic' (compiled in: cubic, hodges_dowell, "
        "linear, reddy_warmbrodt)"},
