@@ -84,6 +84,56 @@ Integration integrate(const SystemMatrix& sys, int m, int steps, double T, bool 
   return out;
 }
 
+// The same for a system whose first np states are positions, x_p' = x[np .. 2np) (A's top rows [0 I 0]): the
+// position stages U_i = P(Phi_w + h sum_j a_ij W_j) are eliminated, leaving 3(m - np) unknowns per step,
+// W_i - h^2 X_i P sum_l (a^2)_il W_l - h sum_j a_ij Y_i W_j = X_i (Phi_u + h c_i P Phi_w) + Y_i Phi_w
+// (X_i, Y_i the lower rows of A_i on the positions and the rest, c_i = sum_j a_ij): the same Gauss-Legendre step.
+Integration integrate_reduced(const SystemMatrix& sys, int m, int np, int steps, double T, bool keep) {
+  static const Gauss3 g;
+  Integration out;
+  const int nw = m - np;
+  const double h = T / steps;
+  double a2[3][3], c[3];
+  for (int i = 0; i < 3; ++i) {
+    c[i] = g.a[i][0] + g.a[i][1] + g.a[i][2];
+    for (int l = 0; l < 3; ++l) a2[i][l] = g.a[i][0] * g.a[0][l] + g.a[i][1] * g.a[1][l] + g.a[i][2] * g.a[2][l];
+  }
+  Eigen::MatrixXd Phi = Eigen::MatrixXd::Identity(m, m);
+  if (keep) out.phi.push_back(Phi);
+  Eigen::MatrixXd A[3], L(3 * nw, 3 * nw), rhs(3 * nw, m), XP(nw, nw);
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * h;
+    for (int i = 0; i < 3; ++i)
+      if (!sys(t + g.c[i] * h, i == 1, A[i]) || !A[i].allFinite()) return out;
+    const auto Pu = Phi.topRows(np), Pw = Phi.bottomRows(nw);
+    for (int i = 0; i < 3; ++i) {
+      const auto X = A[i].bottomLeftCorner(nw, np), Y = A[i].bottomRightCorner(nw, nw);
+      XP.setZero();
+      XP.leftCols(np) = X;  // X_i P: P selects the first np of the nw non-position states
+      for (int j = 0; j < 3; ++j) {
+        L.block(i * nw, j * nw, nw, nw) = -(h * h * a2[i][j]) * XP - (h * g.a[i][j]) * Y;
+        if (i == j) L.block(i * nw, j * nw, nw, nw).diagonal().array() += 1.0;
+      }
+      rhs.middleRows(i * nw, nw) = X * (Pu + (h * c[i]) * Pw.topRows(np)) + Y * Pw;
+    }
+    const Eigen::MatrixXd W = Eigen::PartialPivLU<Eigen::MatrixXd>(L).solve(rhs);
+    // Phi_u += h sum_i b_i U_i, U_i = P(Phi_w + h sum_j a_ij W_j); Phi_w += h sum_i b_i W_i
+    Eigen::MatrixXd du = Eigen::MatrixXd::Zero(np, m);
+    for (int i = 0; i < 3; ++i) {
+      Eigen::MatrixXd Ui = Pw.topRows(np);
+      for (int j = 0; j < 3; ++j) Ui += (h * g.a[i][j]) * W.block(j * nw, 0, np, m);
+      du += (h * g.b[i]) * Ui;
+    }
+    for (int i = 0; i < 3; ++i) Phi.bottomRows(nw) += (h * g.b[i]) * W.middleRows(i * nw, nw);
+    Phi.topRows(np) += du;
+    if (!Phi.allFinite()) return out;
+    if (keep) out.phi.push_back(Phi);
+  }
+  if (!keep) out.phi.push_back(Phi);
+  out.ok = true;
+  return out;
+}
+
 // Largest change of the multipliers' exponents between two monodromies, per rev.
 double refinement(const Eigen::VectorXcd& lambda, const Eigen::MatrixXd& coarse, double T) {
   const Eigen::VectorXcd lc = Eigen::EigenSolver<Eigen::MatrixXd>(coarse, false).eigenvalues();
@@ -249,7 +299,7 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
 
 // ---------------------------------------------------------------------------------------------------------------
 FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int m, const FloquetOptions& options,
-                                      const Eigen::VectorXd& weights, const Eigen::VectorXd& twist) {
+                                      const Eigen::VectorXd& weights, const Eigen::VectorXd& twist, int positions) {
   FirstOrderFloquet res;
   const int steps = std::max(2, options.steps + (options.steps % 2));
   const double T = options.period;
@@ -259,7 +309,11 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
     system(psi, A);
     return A.rows() == m && A.cols() == m;
   };
-  const Integration run = integrate(sys, m, steps, T, true);
+  const bool reduced = positions > 0 && 2 * positions <= m;
+  const auto run_integration = [&](int n_steps, bool keep) {
+    return reduced ? integrate_reduced(sys, m, positions, n_steps, T, keep) : integrate(sys, m, n_steps, T, keep);
+  };
+  const Integration run = run_integration(steps, true);
   if (!run.ok) {
     res.message = "Floquet integration failed (singular mass matrix or non-finite coefficients)";
     return res;
@@ -280,7 +334,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
     return res;
   }
   if (options.check_refinement) {
-    const Integration coarse = integrate(sys, m, steps / 2, T, false);
+    const Integration coarse = run_integration(steps / 2, false);
     if (coarse.ok)
       res.refinement_change = refinement(
           res.multipliers, twisted ? Eigen::MatrixXd(twist.asDiagonal() * coarse.phi.back()) : coarse.phi.back(), T);

@@ -400,7 +400,7 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
   const double scaled = options.floquet.steps * fo.period / kTwoPi;
   fo.steps = std::max(2, static_cast<int>(std::ceil(scaled - 1e-9)));
   const FirstOrderCoefficients A = [&sys](double psi, Eigen::MatrixXd& a) { sys.first_order(psi, a); };
-  const FirstOrderFloquet f = floquet_first_order(A, m, fo, {}, sys.twist());
+  const FirstOrderFloquet f = floquet_first_order(A, m, fo, {}, sys.twist(), sys.blades() * sys.coordinates());
   if (!f.ok) {
     res.message = f.message;
     return res;

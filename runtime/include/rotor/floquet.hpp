@@ -119,9 +119,12 @@ struct FirstOrderFloquet {
 /// `twist` (size m, entries +-1; empty: none) is for a system periodic up to a sign change of some states,
 /// A(psi + T) = D A(psi) D with D = diag(twist) (the differential coordinate of an even number of blades): the
 /// monodromy is then D Phi(T), and the periodic parts satisfy p(psi + T) = D p(psi), so the frequencies are
-/// resolved in steps of pi/T.
+/// resolved in steps of pi/T. `positions` > 0 declares the first `positions` states positions whose rates are the
+/// next `positions` states (A's top rows [0 I 0]); the Gauss-Legendre stages of the positions are then eliminated
+/// (the same method, a 3(m - positions) instead of 3m linear solve per step).
 FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int m, const FloquetOptions& options = {},
-                                      const Eigen::VectorXd& weights = {}, const Eigen::VectorXd& twist = {});
+                                      const Eigen::VectorXd& weights = {}, const Eigen::VectorXd& twist = {},
+                                      int positions = 0);
 
 /// Trigonometric interpolant of a 2 pi-periodic matrix function from P equally spaced samples psi_j = 2 pi j/P
 /// (exact for harmonics below P/2; the Nyquist term is split symmetrically).
