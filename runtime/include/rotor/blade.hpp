@@ -112,6 +112,12 @@ class BladeSystem {
   /// Linear inflow lambda(x, psi) = lambda_0 + x (lambda_c cos psi + lambda_s sin psi), lambda_0 = inflow().
   /// Default 0.
   void set_inflow_gradient(double lambda_c, double lambda_s) { lambda_c_ = lambda_c, lambda_s_ = lambda_s; }
+  double inflow_c() const { return lambda_c_; }
+  double inflow_s() const { return lambda_s_; }
+  /// Scale of the airloads: the station setup uses scale * rotor.lock_number (default 1). At 0 the residual and
+  /// hub loads are the inertial and structural parts alone; the airloads are linear in the Lock number, so the
+  /// aerodynamic hub loads are the difference (rotor/multiblade.hpp).
+  void set_airload_scale(double scale) { airload_scale_ = scale; }
 
   /// Everything of StationArgs except fields and nonlocal quantities at station x, azimuth psi.
   void setup(double x, double psi, gen::StationArgs& a) const { setup(x, psi, a, false); }
@@ -180,6 +186,7 @@ class BladeSystem {
   Eigen::MatrixXd springs_;
   double collective_ = 0, inflow_ = 0;
   double theta_1c_ = 0, theta_1s_ = 0, mu_ = 0, lambda_c_ = 0, lambda_s_ = 0;
+  double airload_scale_ = 1;
   double k_m1_ratio_ = 0, k_m2_ratio_ = 0;  // k_m1/k_m, k_m2/k_m
 };
 
