@@ -11,6 +11,7 @@ endif()
 option(ROTOR_BUILD_GENERATOR "Build the GiNaC-based equation generator" ON)
 option(ROTOR_BUILD_TESTS "Build the test suite" ON)
 option(ROTOR_BUILD_BENCH "Build the benchmarks" OFF)
+option(ROTOR_FUZZ "Build only the parser libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
 
 set(ROTOR_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -30,6 +31,13 @@ find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
+
+if(ROTOR_FUZZ)
+  # The parsers and their fuzz targets only (fuzz/CMakeLists.txt); nothing else is configured.
+  pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 if(ROTOR_BUILD_GENERATOR)
   pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln)

@@ -461,10 +461,15 @@ std::string read_file(const std::string& path, const Reader& in) {
 
 Scheme load_scheme(const std::string& path, const std::vector<std::string>& orderable,
                    const std::vector<std::string>& arguments) {
+  return parse_scheme(read_file(path, Reader(path)), path, orderable, arguments);
+}
+
+Scheme parse_scheme(const std::string& bytes, const std::string& path, const std::vector<std::string>& orderable,
+                    const std::vector<std::string>& arguments) {
   const Reader in(path);
   Scheme scheme;
   scheme.path = path;
-  scheme.bytes = read_file(path, in);
+  scheme.bytes = bytes;
 
   std::vector<YAML::Node> documents;
   try {

@@ -82,6 +82,11 @@ class SchemeError : public std::runtime_error {
 Scheme load_scheme(const std::string& path, const std::vector<std::string>& orderable,
                    const std::vector<std::string>& arguments);
 
+/// As load_scheme, from the file's contents `bytes`; `path` stands for the file in messages and gives the stem
+/// that `name:` must match (the fuzz target fuzz/fuzz_scheme.cpp calls this).
+Scheme parse_scheme(const std::string& bytes, const std::string& path, const std::vector<std::string>& orderable,
+                    const std::vector<std::string>& arguments);
+
 /// The closest name in `candidates` to `word` (edit distance <= 2 or a shared prefix), or "".
 std::string near_match(const std::string& word, const std::vector<std::string>& candidates);
 
