@@ -18,6 +18,7 @@
 #include <string_view>
 #include <utility>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 namespace rotorgen {
@@ -217,7 +218,12 @@ class Reader {
 
   [[noreturn]] void fail(int line, const std::string& key, const std::string& message) const {
     std::string text = path_ + ":" + std::to_string(line) + ": key '" + key + "': " + message;
-    std::replace(text.begin(), text.end(), '\n', ' ');  // the contract is one line, whatever yaml-cpp says
+    // The contract is one printable line, whatever the file or yaml-cpp says: every control character (newline,
+    // carriage return, NUL, which would cut what() short, terminal escapes) becomes a space.
+    for (char& c : text) {
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) c = ' ';
+    }
     throw SchemeError(text);
   }
 
@@ -447,6 +453,62 @@ Rule read_rule(const Reader& in, const YAML::Node& node, const std::string& key,
   return rule;
 }
 
+// The YAML documents of a file. yaml-cpp 0.7 (Debian 12) never returns from YAML::LoadAll on a stray ',' at the
+// top level (the file ",", or "- a\n,"): its parser hands out the same empty document forever, allocating a node
+// each time (jbeder/yaml-cpp#1040, fixed upstream by PR #1319 after 0.8.0; found by fuzz/fuzz_scheme.cpp). So the
+// documents are counted with the event parser, stopping when one starts where the previous one did, and only the
+// first is built (by YAML::Load, which reads one document). runtime/src/model.cpp does the same.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts, roots;  // where each document and its root node start
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { root(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { root(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { root(mark); }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void root(const YAML::Mark& mark) {
+    if (roots.size() < starts.size()) roots.push_back(mark);
+  }
+};
+
+struct Documents {
+  YAML::Node first;         // the first document (a null node if there is none)
+  std::size_t count = 0;    // how many documents
+  YAML::Mark second_root;   // where the second one's root node starts (if count > 1)
+  bool stuck = false;       // the parser stopped advancing at `stuck_at` (yaml-cpp#1040)
+  YAML::Mark stuck_at;
+};
+
+// Throws YAML::Exception for malformed YAML, as YAML::LoadAll would.
+Documents read_documents(const std::string& text) {
+  Documents out;
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentMarks marks;
+  while (parser.HandleNextDocument(marks)) {
+    const std::size_t n = marks.starts.size();
+    if (n >= 2 && marks.starts[n - 1].pos == marks.starts[n - 2].pos) {
+      out.stuck = true;
+      out.stuck_at = marks.starts[n - 1];
+      return out;
+    }
+  }
+  out.count = marks.starts.size();
+  if (out.count > 1 && marks.roots.size() > 1) out.second_root = marks.roots[1];
+  if (out.count > 0) out.first = YAML::Load(text);
+  return out;
+}
+
 std::string read_file(const std::string& path, const Reader& in) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) in.fail(0, "", "cannot read file");
@@ -471,19 +533,26 @@ Scheme parse_scheme(const std::string& bytes, const std::string& path, const std
   scheme.path = path;
   scheme.bytes = bytes;
 
-  std::vector<YAML::Node> documents;
+  Documents documents;
   try {
-    documents = YAML::LoadAll(scheme.bytes);
+    documents = read_documents(scheme.bytes);
   } catch (const YAML::Exception& e) {
     in.fail(e.mark.is_null() ? 1 : e.mark.line + 1, "", "malformed YAML: " + e.msg);
   }
-  if (documents.empty() || documents.front().IsNull()) {
+  if (documents.stuck) {
+    const YAML::Mark& at = documents.stuck_at;
+    const std::size_t pos = static_cast<std::size_t>(std::max(at.pos, 0));
+    const std::string what = pos < bytes.size() ? "'" + bytes.substr(pos, 1) + "'" : "end of file";
+    in.fail(at.line + 1, "", "malformed YAML: unexpected " + what + " at column " + std::to_string(at.column + 1));
+  }
+  if (documents.count == 0 || documents.first.IsNull()) {
     in.fail(1, "", "empty file (expected a mapping with keys name, description, orders, truncation)");
   }
-  if (documents.size() > 1) {
-    in.fail(documents[1], "", "expected one YAML document, got " + std::to_string(documents.size()));
+  if (documents.count > 1) {
+    in.fail(documents.second_root.is_null() ? 1 : documents.second_root.line + 1, "",
+            "expected one YAML document, got " + std::to_string(documents.count));
   }
-  const YAML::Node root = documents.front();
+  const YAML::Node root = documents.first;
   if (!root.IsMap()) in.fail(root, "", "top level must be a mapping, got " + Reader::describe(root));
 
   std::vector<std::string> mentionable = orderable;

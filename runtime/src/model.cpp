@@ -6,6 +6,7 @@
 // conversion failure can name its line and key.
 #include "rotor/model.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include <iterator>
 #include <map>
 #include <numeric>
+#include <sstream>
 #include <string_view>
 #include <utility>
 
@@ -106,6 +108,75 @@ bool covers(const std::string& path, const std::string& key) {
   return key.size() == path.size() || key[path.size()] == '.' || key[path.size()] == '[';
 }
 
+// The contract is one printable line, whatever the input or yaml-cpp says: every control character (newline,
+// carriage return, NUL, which would cut what() short, terminal escapes) becomes a space.
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) c = ' ';
+  }
+  return text;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The YAML documents of a file. yaml-cpp 0.7 (Debian 12) never returns from YAML::LoadAll on a stray ',' at the
+// top level (the file ",", or "- a\n,"): its parser hands out the same empty document forever, allocating a node
+// each time (jbeder/yaml-cpp#1040, fixed upstream by PR #1319 after 0.8.0; found by fuzz/fuzz_model.cpp). So the
+// documents are counted with the event parser, stopping when one starts where the previous one did, and only the
+// first is built (by YAML::Load, which reads one document). generator/scheme.cpp does the same.
+
+// Records where each document and its root node start.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts, roots;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { root(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { root(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override { root(mark); }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void root(const YAML::Mark& mark) {
+    if (roots.size() < starts.size()) roots.push_back(mark);
+  }
+};
+
+struct Documents {
+  YAML::Node first;         // the first document (a null node if there is none)
+  std::size_t count = 0;    // how many documents
+  YAML::Mark second_root;   // where the second one's root node starts (if count > 1)
+  bool stuck = false;       // the parser stopped advancing at `stuck_at` (yaml-cpp#1040)
+  YAML::Mark stuck_at;
+};
+
+// Throws YAML::Exception for malformed YAML, as YAML::LoadAll would.
+Documents read_documents(const std::string& text) {
+  Documents out;
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentMarks marks;
+  while (parser.HandleNextDocument(marks)) {
+    const std::size_t n = marks.starts.size();
+    if (n >= 2 && marks.starts[n - 1].pos == marks.starts[n - 2].pos) {
+      out.stuck = true;
+      out.stuck_at = marks.starts[n - 1];
+      return out;
+    }
+  }
+  out.count = marks.starts.size();
+  if (out.count > 1 && marks.roots.size() > 1) out.second_root = marks.roots[1];
+  if (out.count > 0) out.first = YAML::Load(text);
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // The known keys, per section, for messages and suggestions.
 
@@ -184,10 +255,7 @@ class Reader {
       if (covers(key, it->path)) blamed = &*it;
     }
     if (blamed != nullptr) where = "--set " + blamed->text;
-    std::string text = where + ": key '" + key + "': " + message;
-    std::replace(text.begin(), text.end(), '\n', ' ');  // the contract is one line, whatever yaml-cpp says
-    std::replace(text.begin(), text.end(), '\r', ' ');
-    throw ModelError(text);
+    throw ModelError(one_line(where + ": key '" + key + "': " + message));
   }
 
   static int line_of(const YAML::Node& node) {
@@ -477,10 +545,7 @@ std::string path_text(const std::vector<PathToken>& tokens, std::size_t count) {
 }
 
 [[noreturn]] void override_fail(const std::string& text, const std::string& key, const std::string& message) {
-  std::string line = "--set " + text + ": key '" + key + "': " + message;
-  std::replace(line.begin(), line.end(), '\n', ' ');
-  std::replace(line.begin(), line.end(), '\r', ' ');
-  throw ModelError(line);
+  throw ModelError(one_line("--set " + text + ": key '" + key + "': " + message));
 }
 
 // Sets the node at `o.key` (creating missing mappings on the way) to the parsed value. yaml-cpp's Node
@@ -981,16 +1046,23 @@ Model parse_model(const std::string& yaml_text, const std::string& name_for_erro
   std::vector<Override> parsed;
   for (const std::string& text : overrides) parsed.push_back(parse_override(text));
 
-  std::vector<YAML::Node> documents;
+  Documents documents;
   try {
-    documents = YAML::LoadAll(yaml_text);
+    documents = read_documents(yaml_text);
   } catch (const YAML::Exception& e) {
     in.fail(e.mark.is_null() ? 1 : e.mark.line + 1, "", "malformed YAML: " + e.msg);
   }
-  if (documents.size() > 1) {
-    in.fail(Reader::line_of(documents[1]), "", "expected one YAML document, got " + std::to_string(documents.size()));
+  if (documents.stuck) {
+    const YAML::Mark& at = documents.stuck_at;
+    const std::size_t pos = static_cast<std::size_t>(std::max(at.pos, 0));
+    const std::string what = pos < yaml_text.size() ? "'" + yaml_text.substr(pos, 1) + "'" : "end of file";
+    in.fail(at.line + 1, "", "malformed YAML: unexpected " + what + " at column " + std::to_string(at.column + 1));
   }
-  YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  if (documents.count > 1) {
+    in.fail(documents.second_root.is_null() ? 1 : documents.second_root.line + 1, "",
+            "expected one YAML document, got " + std::to_string(documents.count));
+  }
+  YAML::Node root = documents.count == 0 ? YAML::Node() : documents.first;
   if ((!root.IsDefined() || root.IsNull()) && parsed.empty()) {
     in.fail(1, "", "empty file (expected a mapping with keys rotor, blade, flight)");
   }

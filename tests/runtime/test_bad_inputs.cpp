@@ -2,9 +2,14 @@
 // `rotorgen --scheme FILE --out DIR`): the exit code and the exact one-line stderr of its NAME.expect sidecar,
 // nothing on stdout, no crash, no hang (each run under `timeout`). The executables are found next to this
 // test's build folder (BUILD/runtime/rotor, BUILD/generator/rotorgen) or through ROTOR_EXE / ROTORGEN_EXE.
+// fuzz_regressions.*: the same for the inputs the fuzz targets (fuzz/, scripts/fuzz) found, kept in
+// tests/fuzz_regressions/{models,schemes}/, and the --set overrides of tests/fuzz_regressions/overrides/ through
+// rotor::load_model (they hold bytes no command line can carry).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+
+#include "rotor/model.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -70,17 +75,18 @@ Expect expectation(const fs::path& sidecar) {
   return e;
 }
 
-std::vector<fs::path> inputs(const std::string& kind) {
+std::vector<fs::path> inputs(const std::string& folder, const std::string& kind, const char* extension = ".yaml") {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(fs::path(kSrc) / "tests" / "bad_inputs" / kind))
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(fs::path(kSrc) / "tests" / folder / kind))
+    if (e.path().extension() == extension) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }
 
-void check_all(const std::string& kind, const std::string& tool, const std::string& args_after) {
-  const std::vector<fs::path> files = inputs(kind);
-  ASSERT_GE(files.size(), 5u) << kind;
+void check_all(const std::string& kind, const std::string& tool, const std::string& args_after,
+               const std::string& folder = "bad_inputs", std::size_t at_least = 5) {
+  const std::vector<fs::path> files = inputs(folder, kind);
+  ASSERT_GE(files.size(), at_least) << folder << "/" << kind;
   for (const fs::path& file : files) {
     const std::string rel = fs::relative(file, kSrc).string();
     SCOPED_TRACE(rel);
@@ -115,4 +121,53 @@ TEST(bad_inputs, schemes_through_rotorgen) {
   check_all("schemes", rotorgen, "--scheme {} --out '" + out.string() + "'");
   EXPECT_FALSE(fs::exists(out)) << "a refused scheme must not create the output folder";
   fs::remove_all(out);
+}
+
+TEST(fuzz_regressions, models_through_rotor_hover) {
+  const std::string rotor = exe("ROTOR_EXE", "runtime", "rotor");
+  ASSERT_TRUE(fs::exists(rotor)) << rotor;
+  check_all("models", rotor, "hover {}", "fuzz_regressions", 2);
+}
+
+TEST(fuzz_regressions, schemes_through_rotorgen) {
+  const std::string rotorgen = exe("ROTORGEN_EXE", "generator", "rotorgen");
+  if (!fs::exists(rotorgen)) GTEST_SKIP() << "rotorgen not built (ROTOR_BUILD_GENERATOR=OFF): " << rotorgen;
+  const fs::path out = fs::path(testing::TempDir()) / ("rotorgen_fuzz_regressions_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  check_all("schemes", rotorgen, "--scheme {} --out '" + out.string() + "'", "fuzz_regressions", 2);
+  EXPECT_FALSE(fs::exists(out)) << "a refused scheme must not create the output folder";
+  fs::remove_all(out);
+}
+
+// NAME.txt: line 1 the model file, every further line one override (a final newline ends the last one), as
+// `rotor hover MODEL --set LINE...` would pass them; NAME.expect as above (exit 3 = rotor::ModelError).
+TEST(fuzz_regressions, overrides_through_load_model) {
+  const std::vector<fs::path> files = inputs("fuzz_regressions", "overrides", ".txt");
+  ASSERT_GE(files.size(), 2u);
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(fs::relative(file, kSrc).string());
+    fs::path sidecar = file;
+    sidecar.replace_extension(".expect");
+    ASSERT_TRUE(fs::exists(sidecar)) << "every regression input needs NAME.expect";
+    const Expect want = expectation(sidecar);
+    ASSERT_EQ(want.code, 3) << "overrides are model errors";
+    std::string text = slurp(file);
+    if (!text.empty() && text.back() == '\n') text.pop_back();
+    std::vector<std::string> lines;
+    for (std::size_t start = 0;;) {
+      const std::size_t end = text.find('\n', start);
+      lines.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+    ASSERT_GE(lines.size(), 2u);
+    const std::vector<std::string> overrides(lines.begin() + 1, lines.end());
+    std::string message;
+    try {
+      rotor::load_model(lines[0], overrides);  // relative: ctest runs this from the source folder
+    } catch (const rotor::ModelError& e) {
+      message = std::string(e.what()) + "\n";
+    }
+    EXPECT_EQ(message, want.err);
+  }
 }
