@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
 
 #include "rotor/blade.hpp"
 
@@ -29,24 +31,28 @@ struct Gauss3 {
   }
 };
 
-// First-order system matrix [[0, I], [-M^-1 K, -M^-1 C]] at psi; false if M is singular or not finite.
-bool first_order(const PeriodicCoefficients& sys, int n, double psi, Eigen::MatrixXd& A, Eigen::MatrixXd* Msum,
-                 Eigen::MatrixXd* Ksum) {
+// First-order system matrix [[0, I], [-M^-1 K, -M^-1 C]] at psi: converged, non_finite (M, C, K or A) or
+// singular_jacobian (M numerically singular).
+SolveStatus first_order(const PeriodicCoefficients& sys, int n, double psi, Eigen::MatrixXd& A, Eigen::MatrixXd* Msum,
+                        Eigen::MatrixXd* Ksum) {
   Eigen::MatrixXd M(n, n), C(n, n), K(n, n);
   sys(psi, M, C, K);
+  if (!M.allFinite() || !C.allFinite() || !K.allFinite()) return SolveStatus::non_finite;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
-  if (!M.allFinite() || !C.allFinite() || !K.allFinite() || std::abs(lu.determinant()) == 0.0) return false;
+  if (!(lu.rcond() > n * std::numeric_limits<double>::epsilon())) return SolveStatus::singular_jacobian;
   A.setZero(2 * n, 2 * n);
   A.topRightCorner(n, n).setIdentity();
   A.bottomLeftCorner(n, n) = -lu.solve(K);
   A.bottomRightCorner(n, n) = -lu.solve(C);
   if (Msum) *Msum += M;
   if (Ksum) *Ksum += K;
-  return A.allFinite();
+  return A.allFinite() ? SolveStatus::converged : SolveStatus::non_finite;
 }
 
 struct Integration {
   bool ok = false;
+  SolveStatus status = SolveStatus::max_iterations;  // why not ok
+  double psi = 0;                                     // where it stopped
   std::vector<Eigen::MatrixXd> phi;  // Phi(psi_k), k = 0 .. steps (Phi(0) = I)
   Eigen::MatrixXd M_mean, K_mean;
 };
@@ -63,9 +69,11 @@ Integration integrate(const PeriodicCoefficients& sys, int n, int steps, bool ke
   Eigen::MatrixXd A[3], L(3 * m, 3 * m), rhs(3 * m, m);
   for (int k = 0; k < steps; ++k) {
     const double t = k * h;
-    for (int i = 0; i < 3; ++i)
-      if (!first_order(sys, n, t + g.c[i] * h, A[i], i == 1 ? &out.M_mean : nullptr, i == 1 ? &out.K_mean : nullptr))
-        return out;
+    for (int i = 0; i < 3; ++i) {
+      out.psi = t + g.c[i] * h;
+      out.status = first_order(sys, n, out.psi, A[i], i == 1 ? &out.M_mean : nullptr, i == 1 ? &out.K_mean : nullptr);
+      if (out.status != SolveStatus::converged) return out;
+    }
     // Stages k_i = A_i (Phi + h sum_j a_ij k_j): (I - h a_ij A_i) k = A_i Phi, one linear solve per step.
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
@@ -76,13 +84,18 @@ Integration integrate(const PeriodicCoefficients& sys, int n, int steps, bool ke
     }
     const Eigen::MatrixXd stages = Eigen::PartialPivLU<Eigen::MatrixXd>(L).solve(rhs);
     for (int i = 0; i < 3; ++i) Phi += h * g.b[i] * stages.middleRows(i * m, m);
-    if (!Phi.allFinite()) return out;
+    if (!Phi.allFinite()) {
+      out.status = SolveStatus::non_finite;
+      out.psi = t + h;
+      return out;
+    }
     if (keep) out.phi.push_back(Phi);
   }
   if (!keep) out.phi.push_back(Phi);
   out.M_mean /= steps;
   out.K_mean /= steps;
   out.ok = true;
+  out.status = SolveStatus::converged;
   return out;
 }
 
@@ -106,12 +119,15 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
   res.steps = steps;
   const Integration run = integrate(system, n, steps, true);
   if (!run.ok) {
-    res.message = "Floquet integration failed (singular mass matrix or non-finite coefficients)";
+    res.status = run.status;
+    res.message = std::string("Floquet integration stopped at psi = ") + std::to_string(run.psi) + " rad: " +
+                  (run.status == SolveStatus::singular_jacobian ? "singular mass matrix" : "non-finite coefficients or state");
     return res;
   }
   res.monodromy = run.phi.back();
   Eigen::EigenSolver<Eigen::MatrixXd> es(res.monodromy);
   if (es.info() != Eigen::Success) {
+    res.status = SolveStatus::max_iterations;
     res.message = "eigenvalues of the monodromy matrix did not converge";
     return res;
   }
@@ -175,6 +191,14 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     }
     shift[e] = jbest;
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest);
+    if (!std::isfinite(res.exponents[e].real()) || !std::isfinite(res.exponents[e].imag())) {
+      // a multiplier 0 (or inf): log gives -inf, and no exponent is a result
+      res.status = SolveStatus::non_finite;
+      res.message = "non-finite characteristic exponent (Floquet multiplier " + std::to_string(lambda[e].real()) +
+                    (lambda[e].imag() < 0 ? " - " : " + ") + std::to_string(std::abs(lambda[e].imag())) + "i)";
+      res.exponents.clear();
+      return res;
+    }
   }
 
   // One mode per conjugate pair (the member with Im Lambda > 0) and per real multiplier.
@@ -229,6 +253,7 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     return std::abs(a.exponent) < std::abs(b.exponent);
   });
   res.ok = true;
+  res.status = SolveStatus::converged;
   return res;
 }
 

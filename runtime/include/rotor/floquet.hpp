@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rotor/field.hpp"
+#include "rotor/status.hpp"
 
 namespace rotor {
 
@@ -63,8 +64,11 @@ struct FloquetMode {
 
 /// Outcome of the Floquet analysis.
 struct FloquetResult {
-  /// False when the integration gave non-finite numbers or M was singular.
+  /// False when the integration gave non-finite numbers, M was singular, the eigen-solver failed or an exponent
+  /// is not finite; then `status` says which (non_finite, singular_jacobian for M, max_iterations for the
+  /// eigen-solver) and `message` in one line, and there are no modes.
   bool ok = false;
+  SolveStatus status = SolveStatus::max_iterations;
   std::string message;
   /// State-transition matrix over one rev of x = (q, q'), 2n x 2n.
   Eigen::MatrixXd monodromy;

@@ -13,12 +13,9 @@
 #include <vector>
 
 #include "rotor/blade.hpp"
+#include "rotor/status.hpp"
 
 namespace rotor {
-
-/// Outcome of an iterative solve (STYLE.md: numerical failure is a status, not an exception).
-enum class SolveStatus { converged, max_iterations, singular_jacobian, non_finite };
-const char* to_string(SolveStatus s);
 
 /// Iteration controls of the hover equilibrium.
 struct HoverOptions {
