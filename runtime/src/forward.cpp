@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace rotor {
@@ -338,6 +339,12 @@ ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options)
     Eigen::MatrixXd Jac;
     system(z, F, &Jac);
     Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jac);
+    // Numerically singular (e.g. a coordinate without any stiffness): the step would be huge or not finite and
+    // the line search would spend every iteration on it. Healthy trims have rcond >= 1e-8, this one ~1e-22.
+    if (!(lu.rcond() > N * std::numeric_limits<double>::epsilon())) {
+      status = SolveStatus::singular_jacobian;
+      break;
+    }
     const Eigen::VectorXd dz = -lu.solve(F);
     if (!dz.allFinite()) {
       status = std::abs(lu.determinant()) == 0.0 ? SolveStatus::singular_jacobian : SolveStatus::non_finite;
