@@ -257,7 +257,8 @@ int run_forward(const Options& o, bool with_floquet) {
   if (with_floquet) {
     f = forward_floquet(*blade, s, fo);
     if (!f.ok) {
-      std::fprintf(stderr, "%s: Floquet analysis failed: %s\n", name, f.message.c_str());
+      std::fprintf(stderr, "%s: Floquet analysis failed (%s): %s; periodic solution residual %.3e\n", name,
+                   to_string(f.status), f.message.c_str(), s.residual);
       return kNoConvergence;
     }
     out["exponents"] = exponents_json(f);
@@ -415,7 +416,7 @@ int run_sweep(const Options& o) {
       if (p.fs.status == SolveStatus::converged) {
         f = forward_floquet(*blade, p.fs, forward_options(o));
         if (!f.ok) {
-          p.fs.status = SolveStatus::non_finite;
+          p.fs.status = f.status;
           p.fs.message = "Floquet analysis failed: " + f.message;
         }
       }
