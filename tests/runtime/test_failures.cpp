@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -41,9 +42,9 @@ namespace {
 const std::string kSrc = ROTOR_SOURCE_DIR;
 const std::string kRigid = kSrc + "/models/blades/rigid_flap_lag.yaml";
 const std::string kSoft = kSrc + "/models/blades/seed001_soft_inplane.yaml";
-const std::string kSingular = " --set blade.lag_frequency=0";           // on kRigid
-const std::string kNonFinite = " --set rotor.lock_number=1e308";        // on either
-constexpr double kTolerance = 1e-10;                                    // the default Newton tolerance
+const std::string kSingular = " --set blade.lag_frequency=0";  // on kRigid
+const std::string kNonFinite = " --set rotor.lock_number=1e308";  // on either
+constexpr double kTolerance = 1e-10;  // the default Newton tolerance
 
 std::string rotor_exe() {
   if (const char* e = std::getenv("ROTOR_EXE")) return e;
