@@ -17,8 +17,8 @@ inline void check_message(const char* what, const std::string& prefix, const std
     if (static_cast<unsigned char>(*c) < 0x20 || *c == 0x7f) one_line = false;
   const bool keyed = std::strstr(what, ": key '") != nullptr;
   if (located && one_line && keyed) return;
-  std::fprintf(stderr, "contract violated (%s%s%s): %s\n", located ? "" : "not located ", one_line ? "" : "not one line ",
-               keyed ? "" : "no key ", what);
+  std::fprintf(stderr, "contract violated (%s%s%s): %s\n", located ? "" : "not located ",
+               one_line ? "" : "not one line ", keyed ? "" : "no key ", what);
   std::abort();
 }
 

@@ -25,7 +25,8 @@ std::string stem_of(const std::string& text) {
   at += text[at] == '\n' ? key.size() + 1 : key.size();
   while (at < text.size() && text[at] == ' ') ++at;
   std::string stem;
-  while (at < text.size() && (std::isalnum(static_cast<unsigned char>(text[at])) || text[at] == '_')) stem += text[at++];
+  while (at < text.size() && (std::isalnum(static_cast<unsigned char>(text[at])) || text[at] == '_'))
+    stem += text[at++];
   return stem.empty() || stem.size() > 64 ? "fuzz" : stem;
 }
 

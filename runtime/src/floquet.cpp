@@ -120,8 +120,9 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
   const Integration run = integrate(system, n, steps, true);
   if (!run.ok) {
     res.status = run.status;
-    res.message = std::string("Floquet integration stopped at psi = ") + std::to_string(run.psi) + " rad: " +
-                  (run.status == SolveStatus::singular_jacobian ? "singular mass matrix" : "non-finite coefficients or state");
+    const char* why = run.status == SolveStatus::singular_jacobian ? "singular mass matrix"
+                                                                   : "non-finite coefficients or state";
+    res.message = "Floquet integration stopped at psi = " + std::to_string(run.psi) + " rad: " + why;
     return res;
   }
   res.monodromy = run.phi.back();

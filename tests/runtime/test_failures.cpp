@@ -43,6 +43,7 @@ const std::string kSrc = ROTOR_SOURCE_DIR;
 const std::string kRigid = kSrc + "/models/blades/rigid_flap_lag.yaml";
 const std::string kSoft = kSrc + "/models/blades/seed001_soft_inplane.yaml";
 const std::string kSingular = " --set blade.lag_frequency=0";  // on kRigid
+const std::string kForward = " --set flight.advance_ratio=0.2 --set flight.shaft_angle=0";
 const std::string kNonFinite = " --set rotor.lock_number=1e308";  // on either
 constexpr double kTolerance = 1e-10;  // the default Newton tolerance
 
@@ -85,7 +86,8 @@ CliRun run_rotor(const std::string& args) {
 // The residual a failure line reports: "no convergence (STATUS): residual R after N Newton iterations; ...".
 // Returns NaN (and fails) if the line does not have that form or names another status.
 double reported_residual(const std::string& line, const std::string& status) {
-  const std::regex form("no convergence \\(" + status + "\\): residual ([-+0-9.e]+|inf|nan) after [0-9]+ Newton iterations; .+");
+  const std::regex form("no convergence \\(" + status +
+                        "\\): residual ([-+0-9.e]+|inf|nan) after [0-9]+ Newton iterations; .+");
   std::smatch m;
   if (!std::regex_search(line, m, form)) {
     ADD_FAILURE() << "not a '" << status << "' failure line with its residual: " << line;
@@ -126,14 +128,14 @@ TEST(failures, hover_reports_each_status) {
 
 TEST(failures, trim_reports_each_status) {
   // Before the rank test in solve_forward this one spent its 30 iterations and said max_iterations.
-  expect_failure("trim", "'" + kRigid + "'" + kSingular + " --set flight.advance_ratio=0.2 --set flight.shaft_angle=0",
+  expect_failure("trim", "'" + kRigid + "'" + kSingular + kForward,
                  "singular_jacobian");
   expect_failure("trim", "'" + kSoft + "' --max-newton 1", "max_iterations");
   expect_failure("trim", "'" + kSoft + "'" + kNonFinite, "non_finite");
 }
 
 TEST(failures, floquet_reports_each_status_of_its_trim) {
-  expect_failure("floquet", "'" + kRigid + "'" + kSingular + " --set flight.advance_ratio=0.2 --set flight.shaft_angle=0",
+  expect_failure("floquet", "'" + kRigid + "'" + kSingular + kForward,
                  "singular_jacobian");
   expect_failure("floquet", "'" + kSoft + "' --max-newton 1", "max_iterations");
   expect_failure("floquet", "'" + kSoft + "'" + kNonFinite, "non_finite");
@@ -145,8 +147,8 @@ TEST(failures, floquet_reports_each_status_of_its_trim) {
 TEST(failures, sweep_marks_failed_points_without_numbers) {
   const fs::path dir = fs::path(testing::TempDir()) / ("rotor_failures_sweep_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const CliRun r = run_rotor("sweep '" + kRigid + "' --key blade.lag_frequency --from 0 --to 1.5 --steps 2 --no-plot --out '" +
-                      dir.string() + "'");
+  const CliRun r = run_rotor("sweep '" + kRigid + "' --key blade.lag_frequency --from 0 --to 1.5 --steps 2 --no-plot" +
+                             " --out '" + dir.string() + "'");
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_TRUE(r.files.empty());
@@ -155,7 +157,8 @@ TEST(failures, sweep_marks_failed_points_without_numbers) {
   EXPECT_EQ(written, (std::set<std::string>{"sweep.csv", "sweep.json"}));
 
   const auto first = r.err.substr(0, r.err.find('\n'));
-  EXPECT_EQ(first.rfind("sweep 1/2 blade.lag_frequency=0: no convergence (singular_jacobian): residual ", 0), 0u) << first;
+  EXPECT_EQ(first.rfind("sweep 1/2 blade.lag_frequency=0: no convergence (singular_jacobian): residual ", 0), 0u)
+      << first;
   const double residual = reported_residual(first, "singular_jacobian");
   EXPECT_TRUE(std::isfinite(residual) && residual > kTolerance) << first;
 
