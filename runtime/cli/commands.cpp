@@ -339,7 +339,9 @@ int run_forward(const Options& o, bool with_floquet) {
   if (with_floquet) {
     st = stability(*blade, s, fo);
     if (!st.ok) {
-      std::fprintf(stderr, "%s: Floquet analysis failed: %s\n", name, st.message.c_str());
+      std::fprintf(stderr, "%s: Floquet analysis failed (%s): %s; periodic solution residual %.3e\n", name,
+                   to_string(st.multiblade ? SolveStatus::non_finite : st.single.status), st.message.c_str(),
+                   s.residual);
       return kNoConvergence;
     }
     out["states"] = st.states;
@@ -532,7 +534,7 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
       if (p.fs.status == SolveStatus::converged) {
         const FloquetResult f = as_floquet(stability(blade, p.fs, forward_options(o)));
         if (!f.ok) {
-          p.fs.status = SolveStatus::non_finite;
+          p.fs.status = f.status;
           p.fs.message = "Floquet analysis failed: " + f.message;
         }
         for (const FloquetMode& fm : f.modes) {
@@ -560,7 +562,8 @@ class Progress {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++finished_;
     if (!tty_) {
-      std::fprintf(stderr, "sweep %d/%d %s=%s: %s\n", finished_, total_, key_.c_str(), num(p.value).c_str(),
+      // the point's own number (points finish in any order when they run in parallel)
+      std::fprintf(stderr, "sweep %d/%d %s=%s: %s\n", index + 1, total_, key_.c_str(), num(p.value).c_str(),
                    status.c_str());
       return;
     }

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
 
 #include "rotor/blade.hpp"
 
@@ -30,27 +32,31 @@ struct Gauss3 {
   }
 };
 
-// First-order system matrix [[0, I], [-M^-1 K, -M^-1 C]] at psi; false if M is singular or not finite.
-bool first_order(const PeriodicCoefficients& sys, int n, double psi, Eigen::MatrixXd& A, Eigen::MatrixXd* Msum,
-                 Eigen::MatrixXd* Ksum) {
+// First-order system matrix [[0, I], [-M^-1 K, -M^-1 C]] at psi: converged, non_finite (M, C, K or A) or
+// singular_jacobian (M numerically singular).
+SolveStatus first_order(const PeriodicCoefficients& sys, int n, double psi, Eigen::MatrixXd& A, Eigen::MatrixXd* Msum,
+                        Eigen::MatrixXd* Ksum) {
   Eigen::MatrixXd M(n, n), C(n, n), K(n, n);
   sys(psi, M, C, K);
+  if (!M.allFinite() || !C.allFinite() || !K.allFinite()) return SolveStatus::non_finite;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
-  if (!M.allFinite() || !C.allFinite() || !K.allFinite() || std::abs(lu.determinant()) == 0.0) return false;
+  if (!(lu.rcond() > n * std::numeric_limits<double>::epsilon())) return SolveStatus::singular_jacobian;
   A.setZero(2 * n, 2 * n);
   A.topRightCorner(n, n).setIdentity();
   A.bottomLeftCorner(n, n) = -lu.solve(K);
   A.bottomRightCorner(n, n) = -lu.solve(C);
   if (Msum) *Msum += M;
   if (Ksum) *Ksum += K;
-  return A.allFinite();
+  return A.allFinite() ? SolveStatus::converged : SolveStatus::non_finite;
 }
 
 // A(psi) of the first-order system; `mid` marks the middle Gauss stage (for the means of M and K).
-using SystemMatrix = std::function<bool(double psi, bool mid, Eigen::MatrixXd& A)>;
+using SystemMatrix = std::function<SolveStatus(double psi, bool mid, Eigen::MatrixXd& A)>;
 
 struct Integration {
   bool ok = false;
+  SolveStatus status = SolveStatus::max_iterations;  // why not ok
+  double psi = 0;                                     // where it stopped
   std::vector<Eigen::MatrixXd> phi;  // Phi(psi_k), k = 0 .. steps (Phi(0) = I)
 };
 
@@ -64,8 +70,12 @@ Integration integrate(const SystemMatrix& sys, int m, int steps, double T, bool 
   Eigen::MatrixXd A[3], L(3 * m, 3 * m), rhs(3 * m, m);
   for (int k = 0; k < steps; ++k) {
     const double t = k * h;
-    for (int i = 0; i < 3; ++i)
-      if (!sys(t + g.c[i] * h, i == 1, A[i]) || !A[i].allFinite()) return out;
+    for (int i = 0; i < 3; ++i) {
+      out.psi = t + g.c[i] * h;
+      out.status = sys(out.psi, i == 1, A[i]);
+      if (out.status == SolveStatus::converged && !A[i].allFinite()) out.status = SolveStatus::non_finite;
+      if (out.status != SolveStatus::converged) return out;
+    }
     // Stages k_i = A_i (Phi + h sum_j a_ij k_j): (I - h a_ij A_i) k = A_i Phi, one linear solve per step.
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
@@ -76,11 +86,16 @@ Integration integrate(const SystemMatrix& sys, int m, int steps, double T, bool 
     }
     const Eigen::MatrixXd stages = Eigen::PartialPivLU<Eigen::MatrixXd>(L).solve(rhs);
     for (int i = 0; i < 3; ++i) Phi += h * g.b[i] * stages.middleRows(i * m, m);
-    if (!Phi.allFinite()) return out;
+    if (!Phi.allFinite()) {
+      out.status = SolveStatus::non_finite;
+      out.psi = t + h;
+      return out;
+    }
     if (keep) out.phi.push_back(Phi);
   }
   if (!keep) out.phi.push_back(Phi);
   out.ok = true;
+  out.status = SolveStatus::converged;
   return out;
 }
 
@@ -103,8 +118,12 @@ Integration integrate_reduced(const SystemMatrix& sys, int m, int np, int steps,
   Eigen::MatrixXd A[3], L(3 * nw, 3 * nw), rhs(3 * nw, m), XP(nw, nw);
   for (int k = 0; k < steps; ++k) {
     const double t = k * h;
-    for (int i = 0; i < 3; ++i)
-      if (!sys(t + g.c[i] * h, i == 1, A[i]) || !A[i].allFinite()) return out;
+    for (int i = 0; i < 3; ++i) {
+      out.psi = t + g.c[i] * h;
+      out.status = sys(out.psi, i == 1, A[i]);
+      if (out.status == SolveStatus::converged && !A[i].allFinite()) out.status = SolveStatus::non_finite;
+      if (out.status != SolveStatus::converged) return out;
+    }
     const auto Pu = Phi.topRows(np), Pw = Phi.bottomRows(nw);
     for (int i = 0; i < 3; ++i) {
       const auto X = A[i].bottomLeftCorner(nw, np), Y = A[i].bottomRightCorner(nw, nw);
@@ -131,6 +150,7 @@ Integration integrate_reduced(const SystemMatrix& sys, int m, int np, int steps,
   }
   if (!keep) out.phi.push_back(Phi);
   out.ok = true;
+  out.status = SolveStatus::converged;
   return out;
 }
 
@@ -173,7 +193,10 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
   };
   const Integration run = integrate(sys, m, steps, T, true);
   if (!run.ok) {
-    res.message = "Floquet integration failed (singular mass matrix or non-finite coefficients)";
+    res.status = run.status;
+    const char* why = run.status == SolveStatus::singular_jacobian ? "singular mass matrix"
+                                                                   : "non-finite coefficients or state";
+    res.message = "Floquet integration stopped at psi = " + std::to_string(run.psi) + " rad: " + why;
     return res;
   }
   M_mean /= steps;
@@ -182,6 +205,7 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
   res.monodromy = run.phi.back();
   Eigen::EigenSolver<Eigen::MatrixXd> es(res.monodromy);
   if (es.info() != Eigen::Success) {
+    res.status = SolveStatus::max_iterations;
     res.message = "eigenvalues of the monodromy matrix did not converge";
     return res;
   }
@@ -240,6 +264,14 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     }
     shift[e] = jbest;
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
+    if (!std::isfinite(res.exponents[e].real()) || !std::isfinite(res.exponents[e].imag())) {
+      // a multiplier 0 (or inf): log gives -inf, and no exponent is a result
+      res.status = SolveStatus::non_finite;
+      res.message = "non-finite characteristic exponent (Floquet multiplier " + std::to_string(lambda[e].real()) +
+                    (lambda[e].imag() < 0 ? " - " : " + ") + std::to_string(std::abs(lambda[e].imag())) + "i)";
+      res.exponents.clear();
+      return res;
+    }
   }
 
   // One mode per conjugate pair (the member with Im Lambda > 0) and per real multiplier.
@@ -294,6 +326,7 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     return std::abs(a.exponent) < std::abs(b.exponent);
   });
   res.ok = true;
+  res.status = SolveStatus::converged;
   return res;
 }
 
@@ -307,7 +340,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
   res.period = T;
   const SystemMatrix sys = [&](double psi, bool, Eigen::MatrixXd& A) {
     system(psi, A);
-    return A.rows() == m && A.cols() == m;
+    return A.rows() == m && A.cols() == m ? SolveStatus::converged : SolveStatus::non_finite;
   };
   const bool reduced = positions > 0 && 2 * positions <= m;
   const auto run_integration = [&](int n_steps, bool keep) {
@@ -315,7 +348,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
   };
   const Integration run = run_integration(steps, true);
   if (!run.ok) {
-    res.message = "Floquet integration failed (singular mass matrix or non-finite coefficients)";
+    res.message = "Floquet integration stopped at psi = " + std::to_string(run.psi) + " rad: non-finite coefficients or state";
     return res;
   }
   const bool twisted = twist.size() == m;
