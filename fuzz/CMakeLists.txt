@@ -43,12 +43,12 @@ ${_fuzz_names}  };
 ")
 
 add_library(fuzz_model_parser STATIC ${PROJECT_SOURCE_DIR}/runtime/src/model.cpp ${_fuzz_registry})
-target_include_directories(fuzz_model_parser PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include)
+target_include_directories(fuzz_model_parser PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(fuzz_model_parser PUBLIC yaml-cpp)
 target_compile_options(fuzz_model_parser PRIVATE ${_fuzz_lib_flags} ${ROTOR_WARNINGS})
 
 add_library(fuzz_scheme_parser STATIC ${PROJECT_SOURCE_DIR}/generator/scheme.cpp ${PROJECT_SOURCE_DIR}/generator/symbols.cpp)
-target_include_directories(fuzz_scheme_parser PUBLIC ${PROJECT_SOURCE_DIR}/generator)
+target_include_directories(fuzz_scheme_parser PUBLIC ${PROJECT_SOURCE_DIR}/generator ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(fuzz_scheme_parser PUBLIC PkgConfig::GINAC yaml-cpp)
 target_compile_options(fuzz_scheme_parser PRIVATE ${_fuzz_lib_flags} ${ROTOR_WARNINGS})
 

@@ -5,7 +5,7 @@ file(GLOB ROTORGEN_SOURCES CONFIGURE_DEPENDS
 list(REMOVE_ITEM ROTORGEN_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
 add_library(rotorgen_core STATIC ${ROTORGEN_SOURCES})
-target_include_directories(rotorgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(rotorgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common)
 find_package(OpenSSL REQUIRED)  # sha256 of the generator inputs (banner, manifest)
 target_link_libraries(rotorgen_core PUBLIC PkgConfig::GINAC fmt::fmt yaml-cpp OpenSSL::Crypto)
 target_compile_options(rotorgen_core PRIVATE ${ROTOR_WARNINGS})
