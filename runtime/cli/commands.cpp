@@ -105,10 +105,23 @@ std::string failure_line(const HoverEquilibrium& eq) {
 }
 
 // The hover analyses need mu = 0: a forward-flight model there is a model error (exit 3).
+// What the hover analyses cannot do with a model, as its one-line model error (empty if none): they need mu = 0
+// and solve the momentum inflow with the equilibrium (aero.inflow: uniform).
+std::string hover_model_error(const Model& m) {
+  if (m.flight.advance_ratio != 0.0)
+    return fmt::format("{}: key 'flight.advance_ratio': the hover analyses need advance_ratio 0, got {} (use rotor "
+                       "trim or rotor floquet)", m.source, num(m.flight.advance_ratio));
+  if (m.aero.inflow != Inflow::uniform)
+    return fmt::format("{}: key 'aero.inflow': the hover analyses use the momentum inflow (uniform), got {} (for "
+                       "prescribed inflow or dynamic-inflow stability in hover use rotor floquet with "
+                       "flight.advance_ratio 0)", m.source, to_string(m.aero.inflow));
+  return {};
+}
+
 bool hover_flight(const Model& m, int& code) {
-  if (m.flight.advance_ratio == 0.0) return true;
-  std::fprintf(stderr, "%s: key 'flight.advance_ratio': the hover analyses need advance_ratio 0, got %s (use rotor trim "
-               "or rotor floquet)\n", m.source.c_str(), num(m.flight.advance_ratio).c_str());
+  const std::string error = hover_model_error(m);
+  if (error.empty()) return true;
+  std::fprintf(stderr, "%s\n", error.c_str());
   code = kModelError;
   return false;
 }
@@ -521,9 +534,9 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
   overrides.push_back(key + "=" + num(value));
   try {
     const Model model = load_model(o.model, overrides);
-    if (!forward && model.flight.advance_ratio != 0.0) {
-      error = model.source + ": key 'flight.advance_ratio': the hover analyses need advance_ratio 0";
-      return p;
+    if (!forward) {
+      error = hover_model_error(model);
+      if (!error.empty()) return p;
     }
     BladeSystem blade(model);
     if (forward) {

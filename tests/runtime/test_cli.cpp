@@ -205,6 +205,21 @@ TEST(cli, sweep_writes_results_and_io_error_exits_4) {
   fs::remove_all(dir);
 }
 
+// The hover analyses solve the momentum inflow: any other aero.inflow is a model error naming the key, not a
+// silently ignored setting (also in a hover sweep).
+TEST(cli, hover_refuses_other_inflow_models) {
+  for (const char* inflow : {"prescribed --set aero.inflow_ratio=0.05", "none", "pitt_peters"}) {
+    for (const char* cmd : {"hover", "sweep"}) {
+      const std::string extra = std::string(cmd) == "sweep" ? " --over flight.collective=0:0.1:0.1 --json" : " --json";
+      const RunResult r = rotor(std::string(cmd) + " models/blades/hodges_ormiston_hover.yaml --set aero.inflow=" +
+                                inflow + extra);
+      EXPECT_EQ(r.code, 3) << cmd << " " << inflow << ": " << r.err;
+      EXPECT_NE(r.err.find("key 'aero.inflow': the hover analyses use the momentum inflow"), std::string::npos) << r.err;
+      EXPECT_TRUE(r.out.empty());
+    }
+  }
+}
+
 // A trim without a solution (seed-001 soft inplane beyond its propulsive-trim fold at mu = 0.42): exit 1, the
 // residual on stderr, nothing on stdout.
 TEST(cli, trim_without_solution_exits_1) {
