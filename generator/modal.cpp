@@ -146,7 +146,7 @@ struct Projection {
 // With keep_nonlocal, u_F, its rates and N stay symbols in the residual (functions of x inside the span
 // integrals, defined by their sums); otherwise they are multiplied out.
 Projection project(const Derivation& d, const GiNaC::exmap& fields, const ex shape[8], const GiNaC::exset& spatial,
-                   bool keep_nonlocal) {
+                   bool keep_nonlocal, const std::string& span_prefix = "I") {
   const Symbols& S = Symbols::get();
   const ModalSymbols& M = ModalSymbols::get();
   GiNaC::exmap common = fields;
@@ -154,7 +154,7 @@ Projection project(const Derivation& d, const GiNaC::exmap& fields, const ex sha
   common[S("lambda")] = M.lambda0 + M.lambda1 * S("x");
 
   IntegralTable U("U", NamedIntegral::Kind::from_root), N("N", NamedIntegral::Kind::to_tip),
-      I("I", NamedIntegral::Kind::span);
+      I(span_prefix, NamedIntegral::Kind::span);
   GiNaC::exset spatial_all = spatial;
   // A nonlocal quantity as a sum over named integrals: sum_j outer_j * placeholder_j.
   using Nonlocal = std::vector<std::pair<GiNaC::symbol, ex>>;
@@ -329,6 +329,24 @@ ModalModel one_mode_per_field(const Derivation& d) {
   Projection p = project(d, field_map(V, W, P, q, qd, qdd), shape, spatial_symbols(true), true);
   ModalModel m;
   m.title = "One mode per field";
+  m.q = {M.qv, M.qw, M.qp};
+  m.qd = {M.qdv, M.qdw, M.qdp};
+  m.qdd = {M.qddv, M.qddw, M.qddp};
+  m.equation = {"lag", "flap", "torsion"};
+  m.residual = std::move(p.residual);
+  m.integrals = std::move(p.integrals);
+  m.nonlocal = std::move(p.nonlocal);
+  return m;
+}
+
+ModalModel one_mode_per_field_explicit(const Derivation& d) {
+  const ModalSymbols& M = ModalSymbols::get();
+  const ex V[3] = {M.V0, M.V1, M.V2}, W[3] = {M.W0, M.W1, M.W2}, P[2] = {M.P0, M.P1};
+  const ex q[3] = {M.qv, M.qw, M.qp}, qd[3] = {M.qdv, M.qdw, M.qdp}, qdd[3] = {M.qddv, M.qddw, M.qddp};
+  const ex shape[8] = {M.V0, M.V1, M.V2, M.W0, M.W1, M.W2, M.P0, M.P1};
+  Projection p = project(d, field_map(V, W, P, q, qd, qdd), shape, spatial_symbols(true), false, "J");
+  ModalModel m;
+  m.title = "One mode per field (coordinates explicit)";
   m.q = {M.qv, M.qw, M.qp};
   m.qd = {M.qdv, M.qdw, M.qdp};
   m.qdd = {M.qddv, M.qddw, M.qddp};

@@ -56,6 +56,10 @@ struct ModalSymbols {
 
 /// One mode per field with named spatial-integral coefficients.
 ModalModel one_mode_per_field(const Derivation& d);
+/// One mode per field with the nonlocal u_F, its rates and N multiplied out, so that every coordinate is outside
+/// the span integrals, named J_n (their integrands hold the U_k(x), N_j(x) of one_mode_per_field). The
+/// multiblade step linearises this form (docs/multiblade_symbolic.md).
+ModalModel one_mode_per_field_explicit(const Derivation& d);
 /// The rigid spring-restrained flap-lag-torsion blade with hinge offset (closed form in e).
 ModalModel rigid_blade(const Derivation& d);
 

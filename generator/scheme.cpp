@@ -168,7 +168,12 @@ std::string near_match(const std::string& word, const std::vector<std::string>& 
 namespace {
 
 constexpr const char* kTopKeys[] = {
-    "name", "description", "orders", "truncation", "max_field_degree", "modal_harmonics", "rules"};
+    "name", "description", "orders", "truncation", "max_field_degree", "modal_harmonics", "multiblade", "rules"};
+constexpr const char* kMultibladeKeys[] = {"harmonics", "blades"};
+// Blade counts the symbolic multiblade step accepts: the Coleman transformation needs b >= 2; the upper bound
+// only keeps generation time and file sizes bounded.
+constexpr int kMinBlades = 2, kMaxBlades = 12;
+constexpr int kMaxMultibladeHarmonics = 4;
 constexpr const char* kRuleKeys[] = {"action",     "equations",  "sources", "has_all", "has_any",
                                      "min_degree", "max_degree", "from",    "through", "why"};
 
@@ -489,6 +494,8 @@ Scheme load_scheme(const std::string& path, const std::vector<std::string>& orde
   bool has_description = false;
   bool has_orders = false;
   bool has_truncation = false;
+  std::optional<int> multiblade_harmonics;
+  int modal_harmonics_line = 0;
   for (const Reader::Entry& entry : in.entries(root, "")) {
     const YAML::Node& value = entry.value;
     const std::string& key = entry.name;
@@ -556,6 +563,44 @@ Scheme load_scheme(const std::string& path, const std::vector<std::string>& orde
       scheme.max_field_degree = in.integer(value, line, key, 1, "a positive integer");
     } else if (key == "modal_harmonics") {
       scheme.modal_harmonics = in.integer(value, line, key, 1, "an integer >= 1");
+      modal_harmonics_line = line;
+    } else if (key == "multiblade") {
+      if (value.IsScalar() && trim(value.Scalar()) == "none") {
+        scheme.multiblade.enabled = false;
+        continue;
+      }
+      if (!value.IsMap())
+        in.fail(line, key, "expected a mapping with harmonics and blades, or none, got " + Reader::describe(value));
+      for (const Reader::Entry& item : in.entries(value, key)) {
+        const std::string k = key + "." + item.name;
+        if (item.name == "harmonics") {
+          multiblade_harmonics = in.integer(item.value, item.line, k, 1, "an integer >= 1");
+          if (*multiblade_harmonics > kMaxMultibladeHarmonics)
+            in.fail(item.line, k, "at most " + std::to_string(kMaxMultibladeHarmonics) + " harmonics, got '" +
+                                      std::to_string(*multiblade_harmonics) + "'");
+        } else if (item.name == "blades") {
+          if (!item.value.IsSequence() || item.value.size() == 0)
+            in.fail(item.line, k, "expected a non-empty list of blade counts, got " + Reader::describe(item.value));
+          scheme.multiblade.blades.clear();
+          for (std::size_t i = 0; i < item.value.size(); ++i) {
+            const YAML::Node b = item.value[i];
+            const std::string bk = k + "[" + std::to_string(i) + "]";
+            const int n = in.integer(b, Reader::line_of(b), bk, kMinBlades,
+                                     "a blade count from " + std::to_string(kMinBlades) + " to " +
+                                         std::to_string(kMaxBlades));
+            if (n > kMaxBlades)
+              in.fail(b, bk, "expected a blade count from " + std::to_string(kMinBlades) + " to " +
+                                 std::to_string(kMaxBlades) + ", got '" + std::to_string(n) + "'");
+            if (std::find(scheme.multiblade.blades.begin(), scheme.multiblade.blades.end(), n) !=
+                scheme.multiblade.blades.end())
+              in.fail(b, bk, "duplicate blade count '" + std::to_string(n) + "'");
+            scheme.multiblade.blades.push_back(n);
+          }
+          std::sort(scheme.multiblade.blades.begin(), scheme.multiblade.blades.end());
+        } else {
+          in.unknown_key(item.key, k, item.name, names(kMultibladeKeys));
+        }
+      }
     } else if (key == "rules") {
       if (value.IsNull()) continue;  // `rules:` with nothing under it means no rules
       if (!value.IsSequence()) in.fail(line, key, "expected a list of rules, got " + Reader::describe(value));
@@ -574,6 +619,12 @@ Scheme load_scheme(const std::string& path, const std::vector<std::string>& orde
   require(has_description, "description");
   require(has_orders, "orders");
   require(has_truncation, "truncation");
+  scheme.multiblade.harmonics = multiblade_harmonics.value_or(scheme.modal_harmonics);
+  if (scheme.multiblade.enabled && !multiblade_harmonics && scheme.multiblade.harmonics > kMaxMultibladeHarmonics)
+    in.fail(modal_harmonics_line, "modal_harmonics",
+            "at most " + std::to_string(kMaxMultibladeHarmonics) +
+                " harmonics for the multiblade equations (set multiblade.harmonics or multiblade: none), got '" +
+                std::to_string(scheme.modal_harmonics) + "'");
   return scheme;
 }
 

@@ -66,6 +66,13 @@ struct Scheme {
   std::map<Equation, Order> truncation;     // every Equation, highest epsilon power kept (>= 0)
   std::optional<int> max_field_degree;      // drop terms of higher polynomial degree in the fields
   int modal_harmonics = 1;                  // harmonics of the trim state kept in the symbolic modal/multiblade output
+  /// `multiblade:` the symbolic multiblade equations (generated/<scheme>/multiblade_equations.*). `none` turns
+  /// them off; `harmonics` defaults to modal_harmonics, `blades` to [3, 4, 5].
+  struct Multiblade {
+    bool enabled = true;
+    int harmonics = 1;
+    std::vector<int> blades{3, 4, 5};
+  } multiblade;
   std::vector<Rule> rules;
 };
 

@@ -23,6 +23,9 @@ std::string sha256_hex(const std::string& bytes);
 /// The canonical (repository-relative) path of a scheme, used in banners: models/orderings/NAME.yaml.
 std::string canonical_scheme_path(const Scheme& s);
 
+/// The four-line banner of a generated C++ file (STYLE.md "Generated files").
+std::string generated_banner(const Scheme& s, const std::string& hash, const std::string& block);
+
 GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const ConsistencyReport& report);
 
 }  // namespace rotorgen

@@ -48,3 +48,7 @@ rules:
     has_any: [phi, phi_x, phi_t, phi_tt]
     through: 3
     why: "axial partners of the torsion terms that contain u_F"
+# The symbolic multiblade equations (multiblade_equations.*) are off for this scheme: its linearised equations
+# depend quadratically on the trim state, and their Fourier parts expanded in the trim harmonics did not finish in
+# 3 minutes (reddy_warmbrodt: about 4 s). docs/multiblade_symbolic.md.
+multiblade: none

@@ -161,6 +161,9 @@ TEST(scheme, loads_valid) {
   EXPECT_EQ(s.truncation.at(Equation::axial), (Order{0, 1}));
   EXPECT_EQ(s.max_field_degree, 3);
   EXPECT_EQ(s.modal_harmonics, 2);
+  EXPECT_TRUE(s.multiblade.enabled);
+  EXPECT_EQ(s.multiblade.harmonics, 2);  // from modal_harmonics
+  EXPECT_EQ(s.multiblade.blades, (std::vector<int>{3, 4, 5}));
   ASSERT_EQ(s.rules.size(), 2u);
 
   const Rule& keep = s.rules[0];
@@ -195,7 +198,27 @@ truncation: {flap: 2, lag: 2, torsion: 3, axial: 1, hub: 2}
   EXPECT_EQ(s.orders.at("phi"), (Order{0, 1}));
   EXPECT_FALSE(s.max_field_degree);
   EXPECT_EQ(s.modal_harmonics, 1);
+  EXPECT_TRUE(s.multiblade.enabled);
+  EXPECT_EQ(s.multiblade.harmonics, 1);
+  EXPECT_EQ(s.multiblade.blades, (std::vector<int>{3, 4, 5}));
   EXPECT_TRUE(s.rules.empty());
+}
+
+TEST(scheme, multiblade_key) {
+  const std::string base = "name: mb\ndescription: d\norders: {v: 1, w: 1, phi: 0, mu: 1}\n"
+                           "truncation: {flap: 2, lag: 2, torsion: 3, axial: 1, hub: 2}\n";
+  {
+    const TempScheme file("mb", base + "modal_harmonics: 3\nmultiblade:\n  harmonics: 2\n  blades: [5, 2, 4]\n");
+    const Scheme s = rotorgen::load_scheme(file.path(), kOrderable, kArguments);
+    EXPECT_TRUE(s.multiblade.enabled);
+    EXPECT_EQ(s.multiblade.harmonics, 2);  // the explicit value wins over modal_harmonics
+    EXPECT_EQ(s.multiblade.blades, (std::vector<int>{2, 4, 5}));  // sorted
+  }
+  {
+    const TempScheme file("mb", base + "modal_harmonics: 7\nmultiblade: none\n");
+    const Scheme s = rotorgen::load_scheme(file.path(), kOrderable, kArguments);
+    EXPECT_FALSE(s.multiblade.enabled);
+  }
 }
 
 TEST(scheme, bad_files) {
@@ -281,7 +304,24 @@ TEST(scheme, bad_values) {
        "7: key 'rules[0].action': duplicate key 'action' (first given on line 6)"},
       {head + trunc + "chord: 1\n",
        "5: key 'chord': unknown key 'chord' (expected one of name, description, orders, truncation, "
-       "max_field_degree, modal_harmonics, rules)"},
+       "max_field_degree, modal_harmonics, multiblade, rules)"},
+      {head + trunc + "multiblade: {harmonics: 0}\n",
+       "5: key 'multiblade.harmonics': expected an integer >= 1, got '0'"},
+      {head + trunc + "multiblade: {harmonics: 5}\n", "5: key 'multiblade.harmonics': at most 4 harmonics, got '5'"},
+      {head + trunc + "multiblade:\n  blades: [3, 1]\n",
+       "6: key 'multiblade.blades[1]': expected a blade count from 2 to 12, got '1'"},
+      {head + trunc + "multiblade:\n  blades: [3, 13]\n",
+       "6: key 'multiblade.blades[1]': expected a blade count from 2 to 12, got '13'"},
+      {head + trunc + "multiblade:\n  blades: [4, 4]\n", "6: key 'multiblade.blades[1]': duplicate blade count '4'"},
+      {head + trunc + "multiblade:\n  blades: []\n",
+       "6: key 'multiblade.blades': expected a non-empty list of blade counts, got a list"},
+      {head + trunc + "multiblade:\n  blade: [3]\n",
+       "6: key 'multiblade.blade': unknown key 'blade' (did you mean 'blades'?)"},
+      {head + trunc + "multiblade: yes\n",
+       "5: key 'multiblade': expected a mapping with harmonics and blades, or none, got 'yes'"},
+      {head + trunc + "modal_harmonics: 6\n",
+       "5: key 'modal_harmonics': at most 4 harmonics for the multiblade equations (set multiblade.harmonics or "
+       "multiblade: none), got '6'"},
       {head, "1: key 'truncation': missing required key"},
       {"name: x\ndescription: \"  \"\n" + std::string("orders: {v: 1, w: 1, phi: 1, mu: 1/2}\n") + trunc,
        "2: key 'description': must not be empty"},
