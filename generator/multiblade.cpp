@@ -515,33 +515,36 @@ void emit_model(const FourierModel& f, const std::vector<MultibladeMatrices>& mb
   for (const auto& [sym, c] : f.coefficients) cs.outputs.push_back({sym.get_name(), c});
   e.hpp += emit::emit_declaration(cs) + "\n";
   e.cpp += emit::emit_function(cs) + "\n";
-  // rotating function
-  emit::FunctionSpec rs;
-  rs.name = f.name + "_rotating_from_coefficients";
-  rs.doc = fmt::format("Rotating-frame perturbation matrices in Fourier form from the inputs and the coefficients p of "
-                       "{}_coefficients: out[(part*3 + x)*{} + i*{} + j], x = 0 M, 1 C, 2 K; row i = equation, column j = "
-                       "coordinate.",
-                       f.name, nn, n);
-  rs.signature_args = "const " + args + "& a, const double* p, double* out";
-  rs.inputs = inputs;
-  for (std::size_t k = 0; k < f.coefficients.size(); ++k)
-    rs.inputs.emplace_back(f.coefficients[k].first, fmt::format("p[{}]", k));
+  // rotating parts: one function per part, so that no emitted function grows too large for the compiler
   const char* mat[3] = {"M", "C", "K"};
-  for (std::size_t p = 0; p < f.parts.size(); ++p)
+  std::vector<std::pair<GiNaC::symbol, std::string>> rin = inputs;
+  for (std::size_t k = 0; k < f.coefficients.size(); ++k)
+    rin.emplace_back(f.coefficients[k].first, fmt::format("p[{}]", k));
+  std::string calls;
+  for (std::size_t p = 0; p < f.parts.size(); ++p) {
+    emit::FunctionSpec rs;
+    rs.name = f.name + "_rotating_part_" + f.parts[p].label();
+    rs.doc = fmt::format("Rotating-frame part {} of M, C, K from the inputs and the coefficients p of {}_coefficients: "
+                         "out[x*{} + i*{} + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.",
+                         f.parts[p].label(), f.name, nn, n);
+    rs.signature_args = "const " + args + "& a, const double* p, double* out";
+    rs.inputs = rin;
     for (int x = 0; x < 3; ++x)
       for (std::size_t i = 0; i < n; ++i)
         for (std::size_t j = 0; j < n; ++j)
           rs.outputs.push_back({fmt::format("{}[{}][{}] part {}", mat[x], f.dof_names[i], f.dof_names[j],
                                             f.parts[p].label()),
                                 f.value[f.index(p, x, i, j)]});
-  e.hpp += emit::emit_declaration(rs) + "\n";
-  e.cpp += emit::emit_function(rs) + "\n";
-  e.hpp += fmt::format("/// Rotating-frame perturbation matrices in Fourier form (layout of {0}_rotating_from_coefficients).\n"
-                       "void {0}_rotating(const {1}& a, double* out) noexcept;\n\n",
-                       f.name, args);
+    e.hpp += emit::emit_declaration(rs) + "\n";
+    e.cpp += emit::emit_function(rs) + "\n";
+    calls += fmt::format("  {}(a, p, out + {});\n", rs.name, p * 3 * nn);
+  }
+  e.hpp += fmt::format("/// Rotating-frame perturbation matrices in Fourier form: out[(part*3 + x)*{} + i*{} + j], parts "
+                       "k{}RotatingParts.\nvoid {}_rotating(const {}& a, double* out) noexcept;\n\n",
+                       nn, n, P, f.name, args);
   e.cpp += fmt::format("void {0}_rotating(const {1}& a, double* out) noexcept {{\n  double p[{2}];\n"
-                       "  {0}_coefficients(a, p);\n  {0}_rotating_from_coefficients(a, p, out);\n}}\n\n",
-                       f.name, args, ncoef);
+                       "  {0}_coefficients(a, p);\n{3}}}\n\n",
+                       f.name, args, ncoef, calls);
   // fixed frame
   std::vector<std::pair<GiNaC::symbol, std::string>> hin;
   for (std::size_t k = 0; k < f.placeholder.size(); ++k) hin.emplace_back(f.placeholder[k], fmt::format("h[{}]", k));
@@ -691,7 +694,7 @@ std::map<std::string, std::string> multiblade_files(const Scheme& scheme, const 
       "trim of coordinate i, with its exact rates |\n"
       "| $\\theta(\\psi) = \\theta_0 + \\theta_{{1c}}\\cos\\psi + \\theta_{{1s}}\\sin\\psi$ | pitch, with its exact rates |\n"
       "| $\\sin\\theta(\\psi) = S_{{0}} + \\sum_n (S_{{nc}}\\cos n\\psi + S_{{ns}}\\sin n\\psi)$, likewise $\\cos\\theta$ with "
-      "$C_{{0}}, C_{{nc}}, C_{{ns}}$ | the pitch functions, {} harmonics, supplied as data |\n"
+      "$C_{{0}}, C_{{nc}}, C_{{ns}}$ | the pitch functions, harmonics 1 … {} (a truncated Fourier series of $\\sin\\theta(\\psi)$; supplied as data) |\n"
       "| $\\lambda_1 = \\lambda_c\\cos\\psi + \\lambda_s\\sin\\psi$ | inflow gradient |\n",
       canonical_scheme_path(scheme), scheme.name, H, blades, H, H);
   for (const FourierModel& f : models) {
