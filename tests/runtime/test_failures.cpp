@@ -156,9 +156,11 @@ TEST(failures, sweep_marks_failed_points_without_numbers) {
   for (const auto& e : fs::directory_iterator(dir)) written.insert(e.path().filename().string());
   EXPECT_EQ(written, (std::set<std::string>{"sweep.csv", "sweep.json"}));
 
-  const auto first = r.err.substr(0, r.err.find('\n'));
-  EXPECT_EQ(first.rfind("sweep 1/2 blade.lag_frequency=0: no convergence (singular_jacobian): residual ", 0), 0u)
-      << first;
+  // points run in parallel, so the progress lines come in any order: find the failed point's line
+  const std::string tag = "sweep 1/2 blade.lag_frequency=0: no convergence (singular_jacobian): residual ";
+  const auto at = r.err.find(tag);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const auto first = r.err.substr(at, r.err.find('\n', at) - at);
   const double residual = reported_residual(first, "singular_jacobian");
   EXPECT_TRUE(std::isfinite(residual) && residual > kTolerance) << first;
 
