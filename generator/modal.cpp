@@ -321,14 +321,18 @@ GiNaC::exmap field_map(const ex V[3], const ex W[3], const ex P[2], const ex q[3
 
 }  // namespace
 
-ModalModel one_mode_per_field(const Derivation& d) {
+namespace {
+
+// The one-mode-per-field model: implicit (u_F and N kept as named nonlocal integrals) or explicit (multiplied out
+// into integrals named with `prefix`, so every coordinate dependence is visible; the symbolic multiblade needs it).
+ModalModel one_mode(const Derivation& d, bool implicit_nonlocal, const char* title, const char* prefix) {
   const ModalSymbols& M = ModalSymbols::get();
   const ex V[3] = {M.V0, M.V1, M.V2}, W[3] = {M.W0, M.W1, M.W2}, P[2] = {M.P0, M.P1};
   const ex q[3] = {M.qv, M.qw, M.qp}, qd[3] = {M.qdv, M.qdw, M.qdp}, qdd[3] = {M.qddv, M.qddw, M.qddp};
   const ex shape[8] = {M.V0, M.V1, M.V2, M.W0, M.W1, M.W2, M.P0, M.P1};
-  Projection p = project(d, field_map(V, W, P, q, qd, qdd), shape, spatial_symbols(true), true);
+  Projection p = project(d, field_map(V, W, P, q, qd, qdd), shape, spatial_symbols(true), implicit_nonlocal, prefix);
   ModalModel m;
-  m.title = "One mode per field";
+  m.title = title;
   m.q = {M.qv, M.qw, M.qp};
   m.qd = {M.qdv, M.qdw, M.qdp};
   m.qdd = {M.qddv, M.qddw, M.qddp};
@@ -339,22 +343,12 @@ ModalModel one_mode_per_field(const Derivation& d) {
   return m;
 }
 
+}  // namespace
+
+ModalModel one_mode_per_field(const Derivation& d) { return one_mode(d, true, "One mode per field", "I"); }
+
 ModalModel one_mode_per_field_explicit(const Derivation& d) {
-  const ModalSymbols& M = ModalSymbols::get();
-  const ex V[3] = {M.V0, M.V1, M.V2}, W[3] = {M.W0, M.W1, M.W2}, P[2] = {M.P0, M.P1};
-  const ex q[3] = {M.qv, M.qw, M.qp}, qd[3] = {M.qdv, M.qdw, M.qdp}, qdd[3] = {M.qddv, M.qddw, M.qddp};
-  const ex shape[8] = {M.V0, M.V1, M.V2, M.W0, M.W1, M.W2, M.P0, M.P1};
-  Projection p = project(d, field_map(V, W, P, q, qd, qdd), shape, spatial_symbols(true), false, "J");
-  ModalModel m;
-  m.title = "One mode per field (coordinates explicit)";
-  m.q = {M.qv, M.qw, M.qp};
-  m.qd = {M.qdv, M.qdw, M.qdp};
-  m.qdd = {M.qddv, M.qddw, M.qddp};
-  m.equation = {"lag", "flap", "torsion"};
-  m.residual = std::move(p.residual);
-  m.integrals = std::move(p.integrals);
-  m.nonlocal = std::move(p.nonlocal);
-  return m;
+  return one_mode(d, false, "One mode per field (coordinates explicit)", "J");
 }
 
 ModalModel rigid_blade(const Derivation& d) {

@@ -60,6 +60,18 @@ struct Integration {
   std::vector<Eigen::MatrixXd> phi;  // Phi(psi_k), k = 0 .. steps (Phi(0) = I)
 };
 
+// A at the three Gauss points of the step from t (length h); false, with out.status and out.psi saying why and
+// where, when the system fails there or gives a non-finite matrix.
+bool stages(const SystemMatrix& sys, const Gauss3& g, double t, double h, Eigen::MatrixXd A[3], Integration& out) {
+  for (int i = 0; i < 3; ++i) {
+    out.psi = t + g.c[i] * h;
+    out.status = sys(out.psi, i == 1, A[i]);
+    if (out.status == SolveStatus::converged && !A[i].allFinite()) out.status = SolveStatus::non_finite;
+    if (out.status != SolveStatus::converged) return false;
+  }
+  return true;
+}
+
 // Phi' = A Phi from Phi(0) = I over one period T in `steps` Gauss-Legendre steps.
 Integration integrate(const SystemMatrix& sys, int m, int steps, double T, bool keep) {
   static const Gauss3 g;
@@ -70,12 +82,7 @@ Integration integrate(const SystemMatrix& sys, int m, int steps, double T, bool 
   Eigen::MatrixXd A[3], L(3 * m, 3 * m), rhs(3 * m, m);
   for (int k = 0; k < steps; ++k) {
     const double t = k * h;
-    for (int i = 0; i < 3; ++i) {
-      out.psi = t + g.c[i] * h;
-      out.status = sys(out.psi, i == 1, A[i]);
-      if (out.status == SolveStatus::converged && !A[i].allFinite()) out.status = SolveStatus::non_finite;
-      if (out.status != SolveStatus::converged) return out;
-    }
+    if (!stages(sys, g, t, h, A, out)) return out;
     // Stages k_i = A_i (Phi + h sum_j a_ij k_j): (I - h a_ij A_i) k = A_i Phi, one linear solve per step.
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
@@ -118,12 +125,7 @@ Integration integrate_reduced(const SystemMatrix& sys, int m, int np, int steps,
   Eigen::MatrixXd A[3], L(3 * nw, 3 * nw), rhs(3 * nw, m), XP(nw, nw);
   for (int k = 0; k < steps; ++k) {
     const double t = k * h;
-    for (int i = 0; i < 3; ++i) {
-      out.psi = t + g.c[i] * h;
-      out.status = sys(out.psi, i == 1, A[i]);
-      if (out.status == SolveStatus::converged && !A[i].allFinite()) out.status = SolveStatus::non_finite;
-      if (out.status != SolveStatus::converged) return out;
-    }
+    if (!stages(sys, g, t, h, A, out)) return out;
     const auto Pu = Phi.topRows(np), Pw = Phi.bottomRows(nw);
     for (int i = 0; i < 3; ++i) {
       const auto X = A[i].bottomLeftCorner(nw, np), Y = A[i].bottomRightCorner(nw, nw);
