@@ -118,13 +118,15 @@ std::string hover_model_error(const Model& m) {
   return {};
 }
 
-bool hover_flight(const Model& m, int& code) {
-  const std::string error = hover_model_error(m);
+// Prints a non-empty model error as its one line and sets exit code 3; true when there is none.
+bool no_model_error(const std::string& error, int& code) {
   if (error.empty()) return true;
   std::fprintf(stderr, "%s\n", error.c_str());
   code = kModelError;
   return false;
 }
+
+bool hover_flight(const Model& m, int& code) { return no_model_error(hover_model_error(m), code); }
 
 ForwardOptions forward_options(const Options& o) {
   ForwardOptions f;
@@ -205,8 +207,8 @@ struct Stability {
   MultibladeResult multi;
 };
 
-// Dynamic inflow couples the blades through the rotor loads: it needs the multiblade frame (exit 3 otherwise).
-// The stability analysis a model cannot have, as its one-line model error (empty if none).
+// The stability analysis a model cannot have, as its one-line model error (empty if none): dynamic inflow couples
+// the blades through the rotor loads, so it needs the multiblade frame.
 std::string stability_model_error(const Model& m) {
   if (dynamic_inflow(m.aero.inflow) && m.analysis.frame != Frame::multiblade)
     return fmt::format("{}: key 'aero.inflow': {} inflow couples the blades through the rotor loads; it needs "
@@ -214,13 +216,7 @@ std::string stability_model_error(const Model& m) {
   return {};
 }
 
-bool stability_model(const Model& m, int& code) {
-  const std::string error = stability_model_error(m);
-  if (error.empty()) return true;
-  std::fprintf(stderr, "%s\n", error.c_str());
-  code = kModelError;
-  return false;
-}
+bool stability_model(const Model& m, int& code) { return no_model_error(stability_model_error(m), code); }
 
 Stability stability(BladeSystem& blade, const ForwardSolution& s, const ForwardOptions& fo) {
   Stability st;

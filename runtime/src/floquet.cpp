@@ -157,6 +157,21 @@ Integration integrate_reduced(const SystemMatrix& sys, int m, int np, int steps,
 }
 
 // Largest change of the multipliers' exponents between two monodromies, per rev.
+// The harmonic j in [-hmax, hmax] of the periodic part with the most power: s = s0 + i j w0. Ties (a real solution
+// has a symmetric spectrum) go to the lower |frequency|.
+template <class Power>
+int dominant_harmonic(int hmax, double s0_imag, double w0, Power&& power) {
+  double best = -1;
+  int jbest = 0;
+  for (int j = -hmax; j <= hmax; ++j) {
+    const double pw = power(j);
+    const double freq = std::abs(s0_imag + j * w0);
+    if (pw > best * (1 + 1e-9) || (pw > best * (1 - 1e-9) && freq < std::abs(s0_imag + jbest * w0) - 1e-12))
+      best = pw, jbest = j;
+  }
+  return jbest;
+}
+
 double refinement(const Eigen::VectorXcd& lambda, const Eigen::MatrixXd& coarse, double T) {
   const Eigen::VectorXcd lc = Eigen::EigenSolver<Eigen::MatrixXd>(coarse, false).eigenvalues();
   double worst = 0;
@@ -253,17 +268,7 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
       fft.fwd(spectrum, series);
       for (int k = 0; k < N; ++k) power[k] += std::norm(spectrum[k]);
     }
-    double best = -1;
-    int jbest = 0;
-    for (int j = -hmax; j <= hmax; ++j) {
-      const double pw = power[(j % N + N) % N];
-      // ties (a real solution has a symmetric spectrum): the lower |frequency| wins
-      const double freq = std::abs(s0.imag() + j * w0);
-      if (pw > best * (1 + 1e-9) ||
-          (pw > best * (1 - 1e-9) && freq < std::abs(s0.imag() + jbest * w0) - 1e-12)) {
-        best = pw, jbest = j;
-      }
-    }
+    const int jbest = dominant_harmonic(hmax, s0.imag(), w0, [&](int j) { return power[(j % N + N) % N]; });
     shift[e] = jbest;
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
     if (!std::isfinite(res.exponents[e].real()) || !std::isfinite(res.exponents[e].imag())) {
@@ -404,15 +409,11 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
       const double total = c.row(i).squaredNorm();
       w[i] = total > 0 ? part / total : 0.0;
     }
-    double best = -1;
-    int jbest = 0;
-    for (int j = -hmax; j <= hmax; ++j) {
+    const int jbest = dominant_harmonic(hmax, s0.imag(), w0, [&](int j) {
       double pw = 0;
       for (int i = 0; i < m; ++i) pw += w[i] * std::norm(c(i, j + hmax));
-      const double freq = std::abs(s0.imag() + j * w0);
-      if (pw > best * (1 + 1e-9) || (pw > best * (1 - 1e-9) && freq < std::abs(s0.imag() + jbest * w0) - 1e-12))
-        best = pw, jbest = j;
-    }
+      return pw;
+    });
     res.shift[e] = jbest;
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
     res.shapes.col(e) = c.col(jbest + hmax);
