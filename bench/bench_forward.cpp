@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "rotor/blade.hpp"
-#include "rotor/forward.hpp"
-#include "rotor/model.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/model/model.hpp"
 
 namespace {
 

@@ -7,10 +7,10 @@
 
 #include <string>
 
-#include "rotor/blade.hpp"
-#include "rotor/forward.hpp"
-#include "rotor/model.hpp"
-#include "rotor/multiblade.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/model/model.hpp"
+#include "rotor/rotor/multiblade.hpp"
 
 namespace {
 

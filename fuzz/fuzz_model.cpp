@@ -1,4 +1,4 @@
-// libFuzzer target: the model-file parser (rotor::parse_model, runtime/src/model.cpp) on arbitrary bytes.
+// libFuzzer target: the model-file parser (rotor::parse_model, runtime/src/model/model.cpp) on arbitrary bytes.
 // Every input must either load or throw rotor::ModelError with a one-line "fuzz.yaml:LINE: key 'K': ..." message;
 // any other exception, a crash, a hang or a leak is a finding (scripts/fuzz).
 #include <cstddef>
@@ -6,7 +6,7 @@
 #include <string>
 
 #include "contract.hpp"
-#include "rotor/model.hpp"
+#include "rotor/model/model.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

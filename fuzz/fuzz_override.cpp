@@ -1,5 +1,5 @@
 // libFuzzer target: the `--set KEY=VALUE` override parser (rotor::parse_override and the override application
-// and validation inside rotor::parse_model, runtime/src/model.cpp).
+// and validation inside rotor::parse_model, runtime/src/model/model.cpp).
 //
 // Input: line 1 picks the base model (an index into models/blades/*.yaml in name order, modulo their number;
 // anything else is 0); every further line is one override, as `rotor ... --set LINE` would pass it (at most 16).
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "contract.hpp"
-#include "rotor/model.hpp"
+#include "rotor/model/model.hpp"
 
 namespace {
 

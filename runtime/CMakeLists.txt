@@ -1,5 +1,5 @@
 # rotor runtime: Eigen only, no GiNaC. Generated sources are compiled in from generated/.
-file(GLOB ROTOR_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB ROTOR_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 file(GLOB ROTOR_GENERATED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*/*.cpp)
 # The symbolic multiblade equations are for review and the generator tests; the runtime does not use them
 # (tests/CMakeLists.txt builds them into rotor_generated_multiblade).

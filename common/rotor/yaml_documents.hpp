@@ -1,5 +1,5 @@
 // The YAML documents of a text, read without yaml-cpp 0.7's endless loop: shared by the ordering-scheme loader
-// (generator/scheme.cpp) and the model loader (runtime/src/model.cpp); header-only, yaml-cpp only.
+// (generator/scheme.cpp) and the model loader (runtime/src/model/model.cpp); header-only, yaml-cpp only.
 //
 // yaml-cpp 0.7 (Debian 12) never returns from YAML::LoadAll on a stray ',' at the top level (the file ",", or
 // "- a\n,"): its parser hands out the same empty document forever, allocating a node each time

@@ -21,11 +21,11 @@
 
 #include <unistd.h>
 
-#include "rotor/blade.hpp"
-#include "rotor/forward.hpp"
-#include "rotor/hover.hpp"
-#include "rotor/model.hpp"
-#include "rotor/multiblade.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/analysis/hover.hpp"
+#include "rotor/model/model.hpp"
+#include "rotor/rotor/multiblade.hpp"
 #include "rotor/scheme_registry.hpp"
 
 namespace rotor::cli {

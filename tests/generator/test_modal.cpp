@@ -9,7 +9,7 @@
 
 #include "derive.hpp"
 #include "modal.hpp"
-#include "rotor/assembly.hpp"
+#include "rotor/blade/assembly.hpp"
 #include "rotor/scheme_registry.hpp"
 #include "scheme.hpp"
 #include "symbols.hpp"

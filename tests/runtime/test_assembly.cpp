@@ -1,10 +1,10 @@
-// assembly.*: Galerkin assembly of the generated densities (rotor/assembly.hpp).
+// assembly.*: Galerkin assembly of the generated densities (rotor/blade/assembly.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "rotor/assembly.hpp"
+#include "rotor/blade/assembly.hpp"
 #include "rotor/scheme_registry.hpp"
 
 using namespace rotor;

@@ -9,7 +9,7 @@
 
 #include <unistd.h>
 
-#include "rotor/model.hpp"
+#include "rotor/model/model.hpp"
 
 #include <algorithm>
 #include <cstdlib>

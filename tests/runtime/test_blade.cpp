@@ -1,4 +1,4 @@
-// blade.*: BladeSystem built from model files (rotor/blade.hpp): calibration, elastic coupling, rigid blades.
+// blade.*: BladeSystem built from model files (rotor/blade/blade.hpp): calibration, elastic coupling, rigid blades.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "rotor/blade.hpp"
-#include "rotor/hover.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/hover.hpp"
 
 using namespace rotor;
 

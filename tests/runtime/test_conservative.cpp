@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "rotor/assembly.hpp"
+#include "rotor/blade/assembly.hpp"
 #include "rotor/scheme_registry.hpp"
 
 using namespace rotor;

@@ -28,11 +28,11 @@
 
 #include <sys/wait.h>
 
-#include "rotor/blade.hpp"
-#include "rotor/floquet.hpp"
-#include "rotor/forward.hpp"
-#include "rotor/hover.hpp"
-#include "rotor/model.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/floquet.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/analysis/hover.hpp"
+#include "rotor/model/model.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -1,4 +1,4 @@
-// Floquet analysis (rotor/floquet.hpp, docs/forward_flight.md §4): the rigid centrally hinged flapping blade in
+// Floquet analysis (rotor/analysis/floquet.hpp, docs/forward_flight.md §4): the rigid centrally hinged flapping blade in
 // forward flight against an independent Boost.Odeint integration of reference/cases.md §5, Liouville's formula,
 // and a constant-coefficient system against its matrix eigenvalues.
 #include <gtest/gtest.h>
@@ -13,9 +13,9 @@
 #include <numbers>
 #include <string>
 
-#include "rotor/blade.hpp"
-#include "rotor/floquet.hpp"
-#include "rotor/model.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/floquet.hpp"
+#include "rotor/model/model.hpp"
 
 namespace {
 

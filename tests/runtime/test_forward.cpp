@@ -1,4 +1,4 @@
-// Forward flight (rotor/forward.hpp, docs/forward_flight.md): harmonic balance + trim against the closed-form
+// Forward flight (rotor/analysis/forward.hpp, docs/forward_flight.md): harmonic balance + trim against the closed-form
 // uniform-inflow trim of reference/cases.md §6, the periodic-orbit property by time integration, a trim that
 // cannot converge, Floquet about the trimmed orbit, and the forward-flight model keys.
 #include <gtest/gtest.h>
@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "rotor/blade.hpp"
-#include "rotor/forward.hpp"
-#include "rotor/model.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/model/model.hpp"
 
 namespace {
 

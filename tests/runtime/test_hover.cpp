@@ -1,4 +1,4 @@
-// hover.*: hover equilibrium and eigenanalysis (rotor/hover.hpp) against the closed forms of
+// hover.*: hover equilibrium and eigenanalysis (rotor/analysis/hover.hpp) against the closed forms of
 // reference/cases.md §4 and structural checks of the linearisation.
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "rotor/hover.hpp"
+#include "rotor/analysis/hover.hpp"
 
 using namespace rotor;
 

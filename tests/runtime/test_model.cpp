@@ -1,4 +1,4 @@
-// Model files (runtime/include/rotor/model.hpp, docs/model_format.md): every shipped model loads with the
+// Model files (runtime/include/rotor/model/model.hpp, docs/model_format.md): every shipped model loads with the
 // values of its source; every bad file in tests/bad_models/ gives exactly one line naming file:line and key
 // (pinned in full, because that line is the user interface of a typo); --set overrides apply and are
 // validated; every key round-trips into the struct.
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "rotor/model.hpp"
+#include "rotor/model/model.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// multiblade.*: the Coleman transformation (rotor/multiblade.hpp, docs/multiblade.md) against the single-blade
+// multiblade.*: the Coleman transformation (rotor/rotor/multiblade.hpp, docs/multiblade.md) against the single-blade
 // Floquet exponents it must reproduce (b = 3, 4, 5; hover and mu > 0), the three-state inflow models against
 // their closed forms (reference/cases.md §7 and seed 001 eq. 5), the whole chain (hub-load tangents, inflow
 // derivatives, transformation, inflow coupling) against a hand-derived fixed-frame model of the rigid flapping
@@ -25,11 +25,11 @@
 
 #include <sys/wait.h>
 
-#include "rotor/blade.hpp"
-#include "rotor/forward.hpp"
-#include "rotor/inflow.hpp"
-#include "rotor/model.hpp"
-#include "rotor/multiblade.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/rotor/inflow.hpp"
+#include "rotor/model/model.hpp"
+#include "rotor/rotor/multiblade.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
-// Tests of rotor::rotating_modes and the stiffness calibration (runtime/src/structure.cpp).
+// Tests of rotor::rotating_modes and the stiffness calibration (runtime/src/blade/structure.cpp).
 // References: /work/shared/reference/cases.md section 3 (uniform rotating cantilever, torsion) and section 4
 // (rigid blade with hinge offset), plus exact solutions derived in the comments below.
-#include "rotor/structure.hpp"
+#include "rotor/blade/structure.hpp"
 
 #include <gtest/gtest.h>
 

@@ -17,10 +17,10 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "rotor/assembly.hpp"
-#include "rotor/blade.hpp"
-#include "rotor/hover.hpp"
-#include "rotor/model.hpp"
+#include "rotor/blade/assembly.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/hover.hpp"
+#include "rotor/model/model.hpp"
 
 using namespace rotor;
 

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "rotor/field.hpp"
-#include "rotor/status.hpp"
+#include "rotor/blade/field.hpp"
+#include "rotor/analysis/status.hpp"
 
 namespace rotor {
 
@@ -95,7 +95,7 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
 using FirstOrderCoefficients = std::function<void(double psi, Eigen::MatrixXd& A)>;
 
 /// Floquet analysis of a first-order system without labels (the caller labels the modes): the multiblade
-/// equations with inflow states (rotor/multiblade.hpp).
+/// equations with inflow states (rotor/rotor/multiblade.hpp).
 struct FirstOrderFloquet {
   bool ok = false;
   std::string message;

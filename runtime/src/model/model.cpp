@@ -4,7 +4,7 @@
 // generator/scheme.cpp), or "--set KEY=VALUE: key 'KEY': MESSAGE" when the offending value came from an
 // override. yaml-cpp is used only as a parser: values are read as scalars and converted here, so that every
 // conversion failure can name its line and key.
-#include "rotor/model.hpp"
+#include "rotor/model/model.hpp"
 
 #include "rotor/yaml_documents.hpp"
 #include <yaml-cpp/yaml.h>

@@ -4,7 +4,7 @@
 // period 2 pi/b (b >= 3) or the constant-coefficient approximation (docs/multiblade.md).
 //
 // Units: time psi = Omega*t, exponents per rev (multiplier exp(T s) over the period T); coordinates as for one
-// blade (rotor/blade.hpp); inflow states by Omega*R.
+// blade (rotor/blade/blade.hpp); inflow states by Omega*R.
 #pragma once
 
 #include <Eigen/Dense>
@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "rotor/blade.hpp"
-#include "rotor/floquet.hpp"
-#include "rotor/forward.hpp"
-#include "rotor/inflow.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/floquet.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/rotor/inflow.hpp"
 
 namespace rotor {
 
@@ -49,7 +49,7 @@ class Coleman {
 /// The fixed-frame perturbation equations of the rotor about a forward-flight (or hover) solution:
 ///   M_F Q'' + C_F Q' + K_F Q + G_F y = 0,     M_I y' + L^-1 y = E_m Q'' + E_d Q' + E_s Q + E_y y,
 /// Q the b n multiblade coordinates (group-major: the n blade coordinates of 0, then of 1c, ...), y the inflow
-/// states (rotor/inflow.hpp; none without dynamic inflow). M_F = T^-1 M T, C_F = T^-1 (2 M T' + C T),
+/// states (rotor/rotor/inflow.hpp; none without dynamic inflow). M_F = T^-1 M T, C_F = T^-1 (2 M T' + C T),
 /// K_F = T^-1 (M T'' + C T' + K T) with the block-diagonal blade matrices at psi_k and T = Coleman (x) I_n.
 class MultibladeSystem {
  public:

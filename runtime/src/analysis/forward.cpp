@@ -1,6 +1,6 @@
-// Harmonic balance + trim in one Newton system, and Floquet about the periodic orbit. See rotor/forward.hpp and
+// Harmonic balance + trim in one Newton system, and Floquet about the periodic orbit. See rotor/analysis/forward.hpp and
 // docs/forward_flight.md.
-#include "rotor/forward.hpp"
+#include "rotor/analysis/forward.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -249,7 +249,7 @@ ForwardSolution solve(BladeSystem& blade, const ForwardOptions& options, const T
   for (int j = 0; j < P.n; ++j) P.tip_flap[j] = blade.tip(Eigen::VectorXd::Unit(P.n, j))[1];
 
   // Every inflow model but prescribed solves lambda with the trim: uniform momentum inflow (also the steady state
-  // of the dynamic models, whose perturbations live in rotor/multiblade.hpp), or lambda = mu tan(alpha) for none.
+  // of the dynamic models, whose perturbations live in rotor/rotor/multiblade.hpp), or lambda = mu tan(alpha) for none.
   const bool uniform = m.aero.inflow != Inflow::prescribed;
   P.induced = m.aero.inflow == Inflow::none ? 0.0 : 1.0;
   double ct_estimate = 0;

@@ -8,13 +8,13 @@
 
 #include <Eigen/Dense>
 
-#include "rotor/model.hpp"
+#include "rotor/model/model.hpp"
 
 namespace rotor {
 
 /// The linear inflow model M y' + L^-1 y = f about the trim state, with the states
 /// y = (lambda_0, lambda_c, lambda_s), lambda(x, psi) = lambda_0 + x (lambda_c cos psi + lambda_s sin psi) (psi
-/// from downstream, the blade azimuth of rotor/blade.hpp), and the disk loads
+/// from downstream, the blade azimuth of rotor/blade/blade.hpp), and the disk loads
 /// f = (C_T, C_c, C_s), C_c = int dC_T x cos psi, C_s = int dC_T x sin psi (the thrust's first moments; C_s is the
 /// hub roll moment C_Mx, C_c = -C_My in the hub frame of docs/forward_flight.md §1).
 struct InflowDynamics {

@@ -1,7 +1,7 @@
 // Multiblade (Coleman) transformation of the linearised blade equations, three-state dynamic inflow coupling,
-// Floquet with the period 2 pi/b and the constant-coefficient approximation. See rotor/multiblade.hpp and
+// Floquet with the period 2 pi/b and the constant-coefficient approximation. See rotor/rotor/multiblade.hpp and
 // docs/multiblade.md.
-#include "rotor/multiblade.hpp"
+#include "rotor/rotor/multiblade.hpp"
 
 #include <Eigen/Eigenvalues>
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "rotor/blade.hpp"
-#include "rotor/status.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/status.hpp"
 
 namespace rotor {
 

@@ -12,7 +12,7 @@
 #include <functional>
 #include <vector>
 
-#include "rotor/field.hpp"
+#include "rotor/blade/field.hpp"
 
 #include "rotor/generated_interface.hpp"
 

@@ -1,7 +1,7 @@
 // Blade, rotor and flight model files: loading, `--set` overrides and strict validation. The format, key by
 // key, with every unit, range and default: docs/model_format.md.
 //
-// Units throughout (nondimensional, the same as docs/model_format.md and rotor/structure.hpp): lengths by the
+// Units throughout (nondimensional, the same as docs/model_format.md and rotor/blade/structure.hpp): lengths by the
 // rotor radius R (span station x measured from the rotation axis), time by 1/Omega (frequencies per rev), mass
 // per length by m0 (the reference mass per length), bending and torsion stiffness by m0*Omega^2*R^4, root
 // springs by m0*Omega^2*R^3, angles in radians (the file may say "5 deg"; the struct always holds radians).

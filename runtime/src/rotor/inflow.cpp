@@ -1,5 +1,5 @@
-// Three-state dynamic inflow (rotor/inflow.hpp, docs/multiblade.md §3).
-#include "rotor/inflow.hpp"
+// Three-state dynamic inflow (rotor/rotor/inflow.hpp, docs/multiblade.md §3).
+#include "rotor/rotor/inflow.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <optional>
 #include <vector>
 
-#include "rotor/field.hpp"
+#include "rotor/blade/field.hpp"
 
 namespace rotor {
 

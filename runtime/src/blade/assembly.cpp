@@ -1,5 +1,5 @@
-// Galerkin assembly of the generated densities; see rotor/assembly.hpp and docs/assembly.md.
-#include "rotor/assembly.hpp"
+// Galerkin assembly of the generated densities; see rotor/blade/assembly.hpp and docs/assembly.md.
+#include "rotor/blade/assembly.hpp"
 
 #include <cmath>
 #include <numbers>

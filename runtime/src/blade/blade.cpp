@@ -1,6 +1,6 @@
 // BladeSystem: model -> calibrated properties, modal (or rigid) basis, station setup, assembly. See
-// rotor/blade.hpp and docs/analysis.md §1.
-#include "rotor/blade.hpp"
+// rotor/blade/blade.hpp and docs/analysis.md §1.
+#include "rotor/blade/blade.hpp"
 
 #include <cmath>
 #include <stdexcept>

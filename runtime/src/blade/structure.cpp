@@ -1,5 +1,5 @@
 // Rotating uncoupled blade modes by finite elements. Derivation and accuracy: docs/structure.md.
-#include "rotor/structure.hpp"
+#include "rotor/blade/structure.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

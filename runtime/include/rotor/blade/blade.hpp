@@ -13,11 +13,11 @@
 #include <memory>
 #include <vector>
 
-#include "rotor/assembly.hpp"
-#include "rotor/field.hpp"
+#include "rotor/blade/assembly.hpp"
+#include "rotor/blade/field.hpp"
 #include "rotor/generated_interface.hpp"
-#include "rotor/model.hpp"
-#include "rotor/structure.hpp"
+#include "rotor/model/model.hpp"
+#include "rotor/blade/structure.hpp"
 
 namespace rotor {
 
@@ -116,7 +116,7 @@ class BladeSystem {
   double inflow_s() const { return lambda_s_; }
   /// Scale of the airloads: the station setup uses scale * rotor.lock_number (default 1). At 0 the residual and
   /// hub loads are the inertial and structural parts alone; the airloads are linear in the Lock number, so the
-  /// aerodynamic hub loads are the difference (rotor/multiblade.hpp).
+  /// aerodynamic hub loads are the difference (rotor/rotor/multiblade.hpp).
   void set_airload_scale(double scale) { airload_scale_ = scale; }
 
   /// Everything of StationArgs except fields and nonlocal quantities at station x, azimuth psi.

@@ -1,6 +1,6 @@
 // Floquet analysis: monodromy by 3-stage Gauss-Legendre, exponents with the frequency ambiguity resolved from
-// the harmonics of the eigen-solutions, labels as in hover. See rotor/floquet.hpp, docs/forward_flight.md §4.
-#include "rotor/floquet.hpp"
+// the harmonics of the eigen-solutions, labels as in hover. See rotor/analysis/floquet.hpp, docs/forward_flight.md §4.
+#include "rotor/analysis/floquet.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/FFT>
@@ -11,7 +11,7 @@
 #include <numbers>
 #include <string>
 
-#include "rotor/blade.hpp"
+#include "rotor/blade/blade.hpp"
 
 namespace rotor {
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "rotor/blade.hpp"
-#include "rotor/floquet.hpp"
-#include "rotor/hover.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/analysis/floquet.hpp"
+#include "rotor/analysis/hover.hpp"
 
 namespace rotor {
 

@@ -1,6 +1,6 @@
-// Hover equilibrium (Newton + continuation + momentum inflow) and eigenanalysis; see rotor/hover.hpp and
+// Hover equilibrium (Newton + continuation + momentum inflow) and eigenanalysis; see rotor/analysis/hover.hpp and
 // docs/analysis.md.
-#include "rotor/hover.hpp"
+#include "rotor/analysis/hover.hpp"
 
 #include <Eigen/Eigenvalues>
 
