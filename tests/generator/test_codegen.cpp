@@ -78,23 +78,38 @@ double eval(const GiNaC::ex& e, const GiNaC::exmap& m) {
   return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
 }
 
-// Scale of an expression at a point: the sum of the absolute values of its terms (for a relative tolerance
-// that is meaningful where terms cancel).
-double term_scale(const GiNaC::ex& e, const GiNaC::exmap& m) {
-  const GiNaC::ex x = GiNaC::expand(e);
-  double s = 0;
-  if (GiNaC::is_a<GiNaC::add>(x)) {
-    for (std::size_t i = 0; i < x.nops(); ++i) s += std::abs(eval(x.op(i), m));
-  } else {
-    s = std::abs(eval(x, m));
-  }
-  return s;
-}
-
 struct BlockRef {
   const rotor::gen::DensityBlock* block;
   const std::vector<Density>* rows;
 };
+
+// An expression as the list of its expanded terms (one term if it is not a sum).
+using Terms = std::vector<GiNaC::ex>;
+Terms expanded_terms(const GiNaC::ex& e) {
+  const GiNaC::ex x = GiNaC::expand(e);
+  Terms t;
+  if (GiNaC::is_a<GiNaC::add>(x)) {
+    for (std::size_t i = 0; i < x.nops(); ++i) t.push_back(x.op(i));
+  } else {
+    t.push_back(x);
+  }
+  return t;
+}
+
+// Value of a sum of terms at a point (GiNaC evalf), with the sum of the absolute values of its terms (for a
+// relative tolerance that is meaningful where terms cancel).
+struct Reference {
+  double value = 0, scale = 0;
+};
+Reference evaluate(const Terms& terms, const GiNaC::exmap& m) {
+  Reference r;
+  for (const GiNaC::ex& t : terms) {
+    const double v = eval(t, m);
+    r.value += v;
+    r.scale += std::abs(v);
+  }
+  return r;
+}
 
 }  // namespace
 
@@ -129,10 +144,14 @@ TEST(codegen, deterministic) {
   EXPECT_EQ(generate_files(s, d1, check_consistency(d1)).files, generate_files(s, d2, check_consistency(d2)).files);
 }
 
+// The symbolic side of codegen.numeric is prepared once per scheme (the expanded terms of every value and of
+// every tangent), so that the three random stations only evaluate terms: the reference value is the sum of the
+// terms and the tolerance scale the sum of their absolute values, both from the same GiNaC evaluation.
 TEST(codegen, numeric) {
   const Symbols& S = Symbols::get();
   std::mt19937_64 rng(20261213);
   const auto names = shipped_schemes();
+  const auto& groups = tangent_group_names();
   for (const auto& name : names) {
     const rotor::gen::SchemeEquations* eq = rotor::gen::find_scheme(name.c_str());
     ASSERT_NE(eq, nullptr) << "scheme " << name << " is not compiled in (reconfigure cmake)";
@@ -141,24 +160,40 @@ TEST(codegen, numeric) {
     const std::vector<Density> axial{d.axial};
     const BlockRef blocks[4] = {
         {&eq->residual, &d.residual}, {&eq->axial, &axial}, {&eq->foreshortening, &d.foreshortening}, {&eq->hub, &d.hub}};
+    // terms[b][r]: the value of row r of block b; dterms[b][g][c][r]: its derivative by column c of group g.
+    std::vector<std::vector<Terms>> terms(4);
+    std::vector<std::vector<std::vector<std::vector<Terms>>>> dterms(4);
+    for (std::size_t b = 0; b < 4; ++b) {
+      const std::size_t rows = blocks[b].rows->size();
+      ASSERT_EQ(rows, blocks[b].block->rows);
+      for (std::size_t r = 0; r < rows; ++r) terms[b].push_back(expanded_terms((*blocks[b].rows)[r].value));
+      dterms[b].resize(5);
+      for (std::size_t g = 0; g < 5; ++g) {
+        for (const std::string& col : tangent_group(groups[g])) {
+          std::vector<Terms> per_row;
+          for (std::size_t r = 0; r < rows; ++r)
+            per_row.push_back(expanded_terms(trig_normal((*blocks[b].rows)[r].value.diff(S(col)))));
+          dterms[b][g].push_back(std::move(per_row));
+        }
+      }
+    }
     for (int point = 0; point < 3; ++point) {
       const rotor::gen::StationArgs a = random_station(rng);
       const GiNaC::exmap m = subs_map(a);
-      for (const BlockRef& b : blocks) {
-        const std::size_t rows = b.rows->size();
-        ASSERT_EQ(rows, b.block->rows);
+      for (std::size_t b = 0; b < 4; ++b) {
+        const BlockRef& blk = blocks[b];
+        const std::size_t rows = blk.rows->size();
         std::vector<double> out(rows);
-        b.block->value(a, out.data());
+        blk.block->value(a, out.data());
+        std::vector<Reference> value_ref(rows);
         for (std::size_t r = 0; r < rows; ++r) {
-          const GiNaC::ex& e = (*b.rows)[r].value;
-          const double ref = eval(e, m);
-          const double tol = 1e-12 * std::max(term_scale(e, m), 1e-300);
-          EXPECT_NEAR(out[r], ref, tol) << name << " " << (*b.rows)[r].name << " at point " << point;
+          value_ref[r] = evaluate(terms[b][r], m);
+          EXPECT_NEAR(out[r], value_ref[r].value, 1e-12 * std::max(value_ref[r].scale, 1e-300))
+              << name << " " << (*blk.rows)[r].name << " at point " << point;
         }
         // Tangents: against GiNaC's derivative, and against central differences of the compiled values.
-        const rotor::gen::DensityFn fns[5] = {b.block->mass, b.block->damping, b.block->stiffness, b.block->nonlocal,
-                                              b.block->inputs};
-        const auto& groups = tangent_group_names();
+        const rotor::gen::DensityFn fns[5] = {blk.block->mass, blk.block->damping, blk.block->stiffness,
+                                              blk.block->nonlocal, blk.block->inputs};
         for (std::size_t g = 0; g < 5; ++g) {
           const auto& cols = tangent_group(groups[g]);
           std::vector<double> t(rows * cols.size());
@@ -173,18 +208,17 @@ TEST(codegen, numeric) {
             ap.*member += h;
             am.*member -= h;
             std::vector<double> fp(rows), fm(rows);
-            b.block->value(ap, fp.data());
-            b.block->value(am, fm.data());
+            blk.block->value(ap, fp.data());
+            blk.block->value(am, fm.data());
             for (std::size_t r = 0; r < rows; ++r) {
-              const GiNaC::ex de = trig_normal((*b.rows)[r].value.diff(S(cols[c])));
-              const double ref = eval(de, m);
+              const Reference ref = evaluate(dterms[b][g][c][r], m);
               const double got = t[r * cols.size() + c];
-              EXPECT_NEAR(got, ref, 1e-12 * std::max(term_scale(de, m), 1e-300))
-                  << name << " d" << (*b.rows)[r].name << "/d" << cols[c];
+              EXPECT_NEAR(got, ref.value, 1e-12 * std::max(ref.scale, 1e-300))
+                  << name << " d" << (*blk.rows)[r].name << "/d" << cols[c];
               const double fd = (fp[r] - fm[r]) / (2 * h);
-              const double scale = term_scale((*b.rows)[r].value, m) + std::abs(ref);
+              const double scale = value_ref[r].scale + std::abs(ref.value);
               EXPECT_NEAR(got, fd, 1e-7 * std::max(scale, 1e-12))
-                  << name << " finite difference of " << (*b.rows)[r].name << " by " << cols[c];
+                  << name << " finite difference of " << (*blk.rows)[r].name << " by " << cols[c];
             }
           }
         }

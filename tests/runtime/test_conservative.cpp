@@ -73,8 +73,10 @@ VectorXd deformed(int n) {
   return q;
 }
 
+// V(q) = int_0^1 Q(s q, 0, 0) . q ds by Gauss-Legendre in s: the ordered densities are polynomials of low degree in
+// the state, which 10 nodes (exact to degree 19) integrate exactly.
 double potential(const Assembler& as, const VectorXd& q) {
-  const QuadratureRule r = gauss_legendre(20, 0.0, 1.0);
+  const QuadratureRule r = gauss_legendre(10, 0.0, 1.0);
   const VectorXd z = VectorXd::Zero(q.size());
   double V = 0;
   for (std::size_t i = 0; i < r.x.size(); ++i) V += r.w[i] * as.residual(0.0, r.x[i] * q, z, z).dot(q);
@@ -92,11 +94,14 @@ double jacobi_drift(const Assembler& as, double tol, double revs) {
   namespace odeint = boost::numeric::odeint;
   const int n = as.size();
   using State = std::vector<double>;
+  // Residual and mass matrix from one evaluation of the densities.
+  LinearizeRequest request;
+  request.hub = request.hub_tangents = request.inputs = false;
   auto rhs = [&](const State& y, State& dy, double /*psi*/) {
     const VectorXd q = Eigen::Map<const VectorXd>(y.data(), n), qd = Eigen::Map<const VectorXd>(y.data() + n, n);
     const VectorXd z = VectorXd::Zero(n);
-    const MatrixXd M = as.tangents(0.0, q, qd, z).mass;
-    const VectorXd qdd = M.ldlt().solve(-as.residual(0.0, q, qd, z));
+    const Linearization l = as.linearize(0.0, q, qd, z, request);
+    const VectorXd qdd = l.tangents.mass.ldlt().solve(-l.residual);
     for (int i = 0; i < n; ++i) dy[i] = y[n + i], dy[n + i] = qdd[i];
   };
   State y(2 * n, 0.0);
@@ -107,8 +112,10 @@ double jacobi_drift(const Assembler& as, double tol, double revs) {
   };
   const double H0 = H(y);
   double drift = 0;
-  auto stepper = odeint::make_dense_output(tol, tol, odeint::runge_kutta_dopri5<State>());
-  odeint::integrate_const(stepper, rhs, y, 0.0, revs * 2 * M_PI, 0.05,
+  // Runge-Kutta-Fehlberg 7(8): at tol 1e-10 a third of the right-hand sides of Dormand-Prince 5(4).
+  auto stepper = odeint::make_controlled(tol, tol, odeint::runge_kutta_fehlberg78<State>());
+  // H is sampled 20 times a revolution (the controlled stepper steps onto each sample).
+  odeint::integrate_const(stepper, rhs, y, 0.0, revs * 2 * M_PI, M_PI / 10,
                           [&](const State& s, double) { drift = std::max(drift, std::abs(H(s) - H0)); });
   return drift / std::abs(H0);
 }
@@ -137,15 +144,22 @@ TEST(conservative, linear_structure_of_every_scheme) {
 
 // The Jacobi integral of the nonlinear conservative equations is constant to integration accuracy: its drift
 // over two revolutions falls with the integrator's tolerance (a structural defect would leave a floor).
-TEST(conservative, jacobi_integral_is_constant) {
-  for (const gen::SchemeEquations* eq : gen::all_schemes()) {
-    Case c(eq);
-    const double coarse = jacobi_drift(c.as, 1e-6, 2.0);
-    const double fine = jacobi_drift(c.as, 1e-10, 2.0);
-    RecordProperty(std::string(eq->name) + "_drift_1e-6", std::to_string(coarse));
-    RecordProperty(std::string(eq->name) + "_drift_1e-10", std::to_string(fine));
-    std::printf("%s: relative Jacobi drift %.2e (tol 1e-6), %.2e (tol 1e-10)\n", eq->name, coarse, fine);
-    EXPECT_LT(fine, 1e-8) << eq->name;
-    EXPECT_LT(fine, 0.01 * coarse) << eq->name;
-  }
+// One test per scheme, so that ctest runs them side by side.
+class jacobi_integral : public ::testing::TestWithParam<const gen::SchemeEquations*> {};
+
+TEST_P(jacobi_integral, is_constant) {
+  const gen::SchemeEquations* eq = GetParam();
+  Case c(eq);
+  const double coarse = jacobi_drift(c.as, 1e-6, 2.0);
+  const double fine = jacobi_drift(c.as, 1e-10, 2.0);
+  RecordProperty(std::string(eq->name) + "_drift_1e-6", std::to_string(coarse));
+  RecordProperty(std::string(eq->name) + "_drift_1e-10", std::to_string(fine));
+  std::printf("%s: relative Jacobi drift %.2e (tol 1e-6), %.2e (tol 1e-10)\n", eq->name, coarse, fine);
+  EXPECT_LT(fine, 1e-8) << eq->name;
+  EXPECT_LT(fine, 0.01 * coarse) << eq->name;
 }
+
+INSTANTIATE_TEST_SUITE_P(conservative, jacobi_integral, ::testing::ValuesIn(gen::all_schemes()),
+                         [](const ::testing::TestParamInfo<const gen::SchemeEquations*>& info) {
+                           return std::string(info.param->name);
+                         });
