@@ -1,5 +1,6 @@
 // Forward-flight benchmark (docs/forward_flight.md §6): one trim + Floquet point and a 10-point advance-ratio sweep
-// of the seed-001 soft-inplane blade (2 modes per field, propulsive trim, uniform momentum inflow). Targets on
+// (each point calibrating its own blade, and sharing one calibrated blade as `rotor sweep` does) of the seed-001
+// soft-inplane blade (2 modes per field, propulsive trim, uniform momentum inflow). Targets on
 // the 2-core machine: a point under 50 ms, the sweep under 1 s.
 #include <benchmark/benchmark.h>
 
@@ -48,11 +49,30 @@ void BM_phase_floquet(benchmark::State& state) {
 }
 BENCHMARK(BM_phase_floquet)->Unit(benchmark::kMillisecond);
 
+// Every point on its own: the model, a calibrated blade, trim + Floquet (ten calibrations).
 void BM_advance_ratio_sweep_10(benchmark::State& state) {
   for (auto _ : state)
     for (int i = 0; i < 10; ++i) benchmark::DoNotOptimize(point(0.05 + 0.04 * i));
 }
 BENCHMARK(BM_advance_ratio_sweep_10)->Unit(benchmark::kMillisecond);
+
+// The same sweep as `rotor sweep --over flight.advance_ratio=...` runs it: flight.advance_ratio leaves the
+// structure alone (rotor::changes_structure), so the blade is calibrated once and every point's BladeSystem
+// shares that calibration with its own model (sequential here; the CLI's threads share it the same way).
+double shared_point(const rotor::BladeSystem& calibrated, double mu) {
+  const rotor::BladeSystem blade(calibrated, rotor::load_model(kModel, {"flight.advance_ratio=" + std::to_string(mu)}));
+  const rotor::ForwardSolution s = rotor::solve_forward(blade);
+  if (s.status != rotor::SolveStatus::converged) return 0;
+  return rotor::forward_floquet(blade, s).modes.front().exponent.real();
+}
+
+void BM_advance_ratio_sweep_10_shared_blade(benchmark::State& state) {
+  for (auto _ : state) {
+    const rotor::BladeSystem calibrated(rotor::load_model(kModel, {"flight.advance_ratio=0.05"}));
+    for (int i = 0; i < 10; ++i) benchmark::DoNotOptimize(shared_point(calibrated, 0.05 + 0.04 * i));
+  }
+}
+BENCHMARK(BM_advance_ratio_sweep_10_shared_blade)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -218,7 +218,7 @@ std::string stability_model_error(const Model& m) {
 
 bool stability_model(const Model& m, int& code) { return no_model_error(stability_model_error(m), code); }
 
-Stability stability(BladeSystem& blade, const ForwardSolution& s, const ForwardOptions& fo) {
+Stability stability(const BladeSystem& blade, const ForwardSolution& s, const ForwardOptions& fo) {
   Stability st;
   const Model& m = blade.model();
   if (m.analysis.frame == Frame::multiblade) {
@@ -522,8 +522,12 @@ bool parse_over(const std::string& spec, std::string& key, std::vector<double>& 
 }
 
 // One sweep point, independent of every other (so the results do not depend on the thread count): model with the
-// override, blade, then hover or trim + Floquet. A model error at this value is returned in `error`.
-SweepPoint sweep_point(const Options& o, const std::string& key, double value, bool forward, std::string& error) {
+// override, blade, then hover or trim + Floquet. A model error at this value is returned in `error`. With
+// `calibrated` (the swept key leaves the structure alone, changes_structure) the point's blade shares that
+// calibration instead of building its own; `calibration_error` is the model error building it gave (it stands
+// where this point's own BladeSystem would have failed).
+SweepPoint sweep_point(const Options& o, const std::string& key, double value, bool forward,
+                       const BladeSystem* calibrated, const std::string& calibration_error, std::string& error) {
   SweepPoint p;
   p.value = value;
   std::vector<std::string> overrides = o.overrides;
@@ -534,7 +538,16 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
       error = hover_model_error(model);
       if (!error.empty()) return p;
     }
-    BladeSystem blade(model);
+    if (!calibration_error.empty()) {
+      error = calibration_error;
+      return p;
+    }
+    std::optional<BladeSystem> own;
+    if (calibrated)
+      own.emplace(*calibrated, model);
+    else
+      own.emplace(model);
+    const BladeSystem& blade = *own;
     if (forward) {
       error = stability_model_error(model);
       if (!error.empty()) return p;
@@ -628,6 +641,10 @@ int run_sweep(const Options& o) {
   }
   // The model (with the first value) must load: its errors are the user's, exit 3 before any work.
   bool forward = key == "flight.advance_ratio";
+  // A key that leaves the calibrated blade alone (flight, inflow, ...): one calibration for every point, shared
+  // by the threads (BladeSystem is immutable); otherwise each point builds its own.
+  std::unique_ptr<BladeSystem> calibrated;
+  std::string calibration_error;
   {
     std::vector<std::string> first = o.overrides;
     first.push_back(key + "=" + num(values.front()));
@@ -635,6 +652,13 @@ int run_sweep(const Options& o) {
     const auto model = load(o.model, first, code);
     if (!model) return code;
     forward = forward || model->flight.advance_ratio > 0.0;
+    if (!changes_structure(key)) {
+      try {
+        calibrated = std::make_unique<BladeSystem>(*model);
+      } catch (const ModelError& e) {
+        calibration_error = e.what();
+      }
+    }
   }
   const int total = static_cast<int>(values.size());
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -645,7 +669,7 @@ int run_sweep(const Options& o) {
   Progress progress(total, key);
   auto worker = [&] {
     for (int i = next++; i < total; i = next++) {
-      points[i] = sweep_point(o, key, values[i], forward, errors[i]);
+      points[i] = sweep_point(o, key, values[i], forward, calibrated.get(), calibration_error, errors[i]);
       const SweepPoint& p = points[i];
       const std::string status =
           !errors[i].empty() ? "model error"

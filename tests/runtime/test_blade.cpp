@@ -101,9 +101,10 @@ TEST(blade, elastic_coupling_sign) {
     BladeSystem b(load_model(kDir + "hodges_ormiston_hover.yaml", {"blade.coupling=" + std::to_string(R)}));
     const double EIy = b.beam().flap_stiffness(0.5), EIz = b.beam().lag_stiffness(0.5);
     for (double theta : {0.0, 0.2, 0.5, -0.3}) {
-      b.set_collective(theta);
+      OperatingPoint op = initial_operating_point(b.model());
+      op.collective = theta;
       gen::StationArgs a;
-      b.setup(0.5, 0.0, a);
+      b.setup(op, 0.5, 0.0, a);
       double k[64];
       b.equations().residual.stiffness(a, k);
       // rows R_v_xx (2), R_w_xx (5); columns v_xx (2), w_xx (5)
@@ -125,14 +126,15 @@ TEST(blade, nonrotating_frequencies_and_pitch) {
                          {"blade.coupling=" + std::to_string(R), "blade.modes={flap: 5, lag: 5, torsion: 0}"});
     m.rotor.precone = 0;
     BladeSystem b(m);
-    b.set_collective(theta);
+    OperatingPoint op = initial_operating_point(m);
+    op.collective = theta;
     const Eigen::VectorXd z = Eigen::VectorXd::Zero(b.size());
     // Elastic part of the stiffness: the Galerkin integral of the station Hessian in (v'', w'').
     const QuadratureRule rule = gauss_legendre(32, 0.0, 1.0);
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(b.size(), b.size());
     for (std::size_t q = 0; q < rule.x.size(); ++q) {
       gen::StationArgs a;
-      b.setup(rule.x[q], 0.0, a);
+      b.setup(op, rule.x[q], 0.0, a);
       double k[64];
       b.equations().residual.stiffness(a, k);
       Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2, b.size());
@@ -142,7 +144,7 @@ TEST(blade, nonrotating_frequencies_and_pitch) {
       H << k[2 * 8 + 2], k[2 * 8 + 5], k[5 * 8 + 2], k[5 * 8 + 5];
       K += rule.w[q] * B.transpose() * H * B;
     }
-    const Eigen::MatrixXd M = b.tangents(0.0, z, z, z).mass;
+    const Eigen::MatrixXd M = b.tangents(op, 0.0, z, z, z).mass;
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
     const double coupling = K.block(b.offset(Field::lag), b.offset(Field::flap), 5, 5).norm() / K.norm();
     return std::make_pair(Eigen::VectorXd(es.eigenvalues().cwiseSqrt()), coupling);
@@ -208,14 +210,15 @@ TEST(blade, linearization_matches_finite_differences) {
                                     "blade.twist=-0.1", "rotor.precone=0.03"});
     BladeSystem blade(model, {.elements = 30, .nodes = 16});
     double in[BladeSystem::kInputCount] = {0.15, 0.04, -0.06, 0.03, 0.01, -0.02};
+    OperatingPoint op;
     auto set_inputs = [&](const double* p) {
-      blade.set_collective(p[0]);
-      blade.set_cyclic(p[1], p[2]);
-      blade.set_inflow(p[3]);
-      blade.set_inflow_gradient(p[4], p[5]);
+      op.collective = p[0];
+      op.theta_1c = p[1], op.theta_1s = p[2];
+      op.inflow = p[3];
+      op.inflow_c = p[4], op.inflow_s = p[5];
     };
     set_inputs(in);
-    blade.set_advance_ratio(0.3);
+    op.advance_ratio = 0.3;
     const int n = blade.size();
     Eigen::VectorXd q(n), qd(n), qdd(n);
     for (int i = 0; i < n; ++i) {
@@ -224,13 +227,13 @@ TEST(blade, linearization_matches_finite_differences) {
       qdd[i] = 0.05 * std::sin(3.0 + 2 * i);
     }
     const double psi = 2.1, h = 1e-6;
-    const Linearization l = blade.linearize(psi, q, qd, qdd);
+    const Linearization l = blade.linearize(op, psi, q, qd, qdd);
     ASSERT_EQ(l.residual_inputs.cols(), BladeSystem::kInputCount);
-    EXPECT_LT((l.residual - blade.residual(psi, q, qd, qdd)).norm(), 1e-14 * l.residual.norm()) << scheme;
-    EXPECT_LT((l.hub - blade.hub_loads(psi, q, qd, qdd, false).value).norm(), 1e-14 * l.hub.norm()) << scheme;
+    EXPECT_LT((l.residual - blade.residual(op, psi, q, qd, qdd)).norm(), 1e-14 * l.residual.norm()) << scheme;
+    EXPECT_LT((l.hub - blade.hub_loads(op, psi, q, qd, qdd, false).value).norm(), 1e-14 * l.hub.norm()) << scheme;
     auto both = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c) {
       Eigen::VectorXd r(n + 6);
-      r << blade.residual(psi, a, b, c), blade.hub_loads(psi, a, b, c, false).value;
+      r << blade.residual(op, psi, a, b, c), blade.hub_loads(op, psi, a, b, c, false).value;
       return r;
     };
     const Eigen::MatrixXd* exact[3][2] = {{&l.tangents.mass, &l.hub_tangents.mass},

@@ -58,7 +58,7 @@ Eigen::Matrix2d reference_monodromy(double g, double nu, double mu) {
 rotor::PeriodicCoefficients blade_coefficients(const BladeSystem& blade) {
   return [&blade](double psi, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K) {
     const Eigen::VectorXd z = Eigen::VectorXd::Zero(blade.size());
-    const rotor::Tangents t = blade.tangents(psi, z, z, z);
+    const rotor::Tangents t = blade.tangents(rotor::initial_operating_point(blade.model()), psi, z, z, z);
     M = t.mass, C = t.damping, K = t.stiffness;
   };
 }

@@ -78,7 +78,8 @@ TEST(forward, rigid_flap_trim_matches_closed_form) {
 }
 
 // Integrates the nonlinear blade equations (q'' from Q(psi, q, q', q'') = 0 by Newton on q'') for one rev.
-std::vector<double> integrate_rev(const BladeSystem& blade, const Eigen::VectorXd& q0, const Eigen::VectorXd& qd0) {
+std::vector<double> integrate_rev(const BladeSystem& blade, const rotor::OperatingPoint& op, const Eigen::VectorXd& q0,
+                                  const Eigen::VectorXd& qd0) {
   namespace odeint = boost::numeric::odeint;
   using State = std::vector<double>;
   const int n = blade.size();
@@ -88,8 +89,8 @@ std::vector<double> integrate_rev(const BladeSystem& blade, const Eigen::VectorX
     Eigen::VectorXd q(n), qd(n), qdd = Eigen::VectorXd::Zero(n);
     for (int i = 0; i < n; ++i) q[i] = x[i], qd[i] = x[n + i];
     for (int it = 0; it < 3; ++it) {
-      const Eigen::VectorXd r = blade.residual(psi, q, qd, qdd);
-      qdd -= blade.tangents(psi, q, qd, qdd).mass.lu().solve(r);
+      const Eigen::VectorXd r = blade.residual(op, psi, q, qd, qdd);
+      qdd -= blade.tangents(op, psi, q, qd, qdd).mass.lu().solve(r);
     }
     for (int i = 0; i < n; ++i) dx[i] = qd[i], dx[n + i] = qdd[i];
   };
@@ -110,7 +111,7 @@ TEST(forward, harmonic_balance_is_a_periodic_orbit) {
     const rotor::ForwardSolution s = rotor::solve_forward(blade);
     ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
     const Eigen::VectorXd q0 = s.q(0.0, 0), qd0 = s.q(0.0, 1);
-    const std::vector<double> y = integrate_rev(blade, q0, qd0);
+    const std::vector<double> y = integrate_rev(blade, s.operating_point, q0, qd0);
     double err = 0, scale = 0;
     for (int i = 0; i < blade.size(); ++i) {
       err = std::max({err, std::abs(y[i] - q0[i]), std::abs(y[blade.size() + i] - qd0[i])});

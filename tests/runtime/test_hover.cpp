@@ -80,7 +80,7 @@ TEST(hover, conservative_linearisation) {
   EXPECT_GT(eq.q.norm(), 1e-4);  // deformed
   EXPECT_EQ(eq.inflow, 0.0);
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(b.size());
-  const Tangents t = b.tangents(0.0, eq.q, z, z);
+  const Tangents t = b.tangents(eq.operating_point, 0.0, eq.q, z, z);
   EXPECT_LT((t.mass - t.mass.transpose()).norm() / t.mass.norm(), 1e-12);
   EXPECT_LT((t.stiffness - t.stiffness.transpose()).norm() / t.stiffness.norm(), 1e-12);
   EXPECT_GT(t.damping.norm(), 1e-3);
@@ -153,7 +153,7 @@ TEST(hover, equilibrium_is_consistent) {
   EXPECT_NEAR(2 * eq.inflow * eq.inflow, eq.thrust_coefficient, 1e-12);
   EXPECT_LE(eq.residual, 1e-10);
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(b.size());
-  EXPECT_NEAR(b.residual(0.0, eq.q, z, z).norm(), eq.residual, 1e-15);
+  EXPECT_NEAR(b.residual(eq.operating_point, 0.0, eq.q, z, z).norm(), eq.residual, 1e-15);
   EXPECT_GT(eq.tip[1], 0.0);  // thrust bends the blade up
 }
 

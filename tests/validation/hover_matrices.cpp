@@ -54,9 +54,9 @@ int main(int argc, char** argv) {
   std::printf("\n");
 
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
-  Tangents t = blade.tangents(0.0, eq.q, z, z);
-  auto no_air = [&blade](double x, double psi, gen::StationArgs& a) {
-    blade.setup(x, psi, a);
+  Tangents t = blade.tangents(eq.operating_point, 0.0, eq.q, z, z);
+  auto no_air = [&blade, &eq](double x, double psi, gen::StationArgs& a) {
+    blade.setup(eq.operating_point, x, psi, a);
     a.lock = 0;
   };
   const Assembler structural(blade.equations(), blade.basis(), blade.root(), no_air, 32);

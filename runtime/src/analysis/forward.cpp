@@ -21,10 +21,15 @@ struct Controls {
   double v[kVars] = {0, 0, 0, 0, 0};
 };
 
-void apply(BladeSystem& blade, const Controls& c) {
-  blade.set_collective(c.v[kTheta0]);
-  blade.set_cyclic(c.v[kTheta1c], c.v[kTheta1s]);
-  blade.set_inflow(c.v[kLambda]);
+// The operating point of controls c at advance ratio mu (no inflow gradient, full airloads).
+OperatingPoint operating_point(const Controls& c, double mu) {
+  OperatingPoint op;
+  op.collective = c.v[kTheta0];
+  op.theta_1c = c.v[kTheta1c], op.theta_1s = c.v[kTheta1s];
+  op.inflow = c.v[kLambda];
+  op.advance_ratio = mu;
+  op.shaft_angle = c.v[kAlpha];
+  return op;
 }
 
 // Fourier basis phi_c(psi) and its psi-derivatives: c = 0 constant, 2h-1 cos h psi, 2h sin h psi.
@@ -41,7 +46,7 @@ void basis(int H, double psi, Eigen::VectorXd& f, Eigen::VectorXd& fd, Eigen::Ve
 
 // Everything the Newton system needs at one iterate.
 struct Problem {
-  BladeSystem& blade;
+  const BladeSystem& blade;
   const ForwardOptions& opt;
   int n, H, nb, Ns, Na;
   std::vector<double> psi;
@@ -53,7 +58,7 @@ struct Problem {
   double induced = 1;  // 0 for aero.inflow: none (no induced inflow in the inflow equation)
   Eigen::RowVectorXd tip_flap;  // tip flap deflection per coordinate
 
-  Problem(BladeSystem& b, const ForwardOptions& o) : blade(b), opt(o) {}
+  Problem(const BladeSystem& b, const ForwardOptions& o) : blade(b), opt(o) {}
 
   // Per-sample state from the coefficient matrix A (n x nb).
   void state(const Eigen::MatrixXd& A, int k, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const {
@@ -66,7 +71,7 @@ struct Problem {
   void evaluate(const Eigen::MatrixXd& A, const Controls& c, Eigen::VectorXd& R, Eigen::Matrix<double, 6, 1>& hub,
                 Eigen::MatrixXd* J, Eigen::MatrixXd* Jhub, Eigen::MatrixXd* Jc = nullptr,
                 Eigen::MatrixXd* Jhubc = nullptr) {
-    apply(blade, c);
+    const OperatingPoint op = operating_point(c, mu);
     R.setZero(Na);
     hub.setZero();
     if (J) J->setZero(Na, Na);
@@ -83,7 +88,7 @@ struct Problem {
     Eigen::VectorXd q, qd, qdd;
     for (int k = 0; k < Ns; ++k) {
       state(A, k, q, qd, qdd);
-      const Linearization l = blade.linearize(psi[k], q, qd, qdd, request);
+      const Linearization l = blade.linearize(op, psi[k], q, qd, qdd, request);
       const double cp = std::cos(psi[k]), sp = std::sin(psi[k]);
       // rotating (E1 radial, E2 direction of rotation) -> hub frame (X aft at psi = 0), per Ns samples
       Eigen::Matrix<double, 6, 6> Rot = Eigen::Matrix<double, 6, 6>::Zero();
@@ -224,7 +229,7 @@ namespace {
 
 // solve_forward (fixed == nullptr) or solve_response (controls, shaft angle and inflow held at *fixed).
 // At advance ratio mu, from `start` (its harmonics and trim) when given, else from the closed-form rigid-blade trim.
-ForwardSolution solve(BladeSystem& blade, const ForwardOptions& options, const TrimState* fixed, double mu,
+ForwardSolution solve(const BladeSystem& blade, const ForwardOptions& options, const TrimState* fixed, double mu,
                       const ForwardSolution* start) {
   const Model& m = blade.model();
   const Flight& fl = m.flight;
@@ -236,7 +241,6 @@ ForwardSolution solve(BladeSystem& blade, const ForwardOptions& options, const T
   P.Ns = options.samples > 0 ? std::max(options.samples, P.nb) : 4 * P.H + 6;
   P.Na = P.n * P.nb;
   P.mu = mu;
-  blade.set_advance_ratio(P.mu);
   const double sigma_a = m.rotor.solidity * m.rotor.lift_slope;
   P.kappa = m.rotor.lock_number > 0 ? 3.0 * sigma_a / m.rotor.lock_number : 1.0;
   for (int k = 0; k < P.Ns; ++k) {
@@ -352,7 +356,6 @@ ForwardSolution solve(BladeSystem& blade, const ForwardOptions& options, const T
       Jac->block(0, P.Na + i, P.Na, 1) = dR;
       Jac->block(P.Na, P.Na + i, nt, 1) = dEh * dhub + dEc.col(var);
     }
-    apply(blade, cm);
   };
 
   Eigen::VectorXd z = pack(A, c), F;
@@ -404,6 +407,7 @@ ForwardSolution solve(BladeSystem& blade, const ForwardOptions& options, const T
   out.harmonics = P.H;
   out.coefficients = A;
   out.trim = {c.v[kTheta0], c.v[kTheta1c], c.v[kTheta1s], c.v[kAlpha], c.v[kLambda]};
+  out.operating_point = operating_point(c, P.mu);
   out.thrust_coefficient = P.kappa * hub[2];
   out.h_force = P.kappa * hub[0];
   out.side_force = P.kappa * hub[1];
@@ -427,7 +431,7 @@ std::string fmt_continuation(double reached) {
 // Newton from the closed-form start; if that fails, continuation in the advance ratio (mu/4, mu/2, 3mu/4, mu, each
 // started from the previous solution; every step halved again, down to mu/64, where one does not converge). The
 // path depends only on the point itself, so sweeps stay independent of their thread count.
-ForwardSolution continued(BladeSystem& blade, const ForwardOptions& options, const TrimState* fixed) {
+ForwardSolution continued(const BladeSystem& blade, const ForwardOptions& options, const TrimState* fixed) {
   const double mu = blade.model().flight.advance_ratio;
   ForwardSolution direct = solve(blade, options, fixed, mu, nullptr);
   if (direct.status == SolveStatus::converged || mu == 0.0) return direct;
@@ -449,7 +453,6 @@ ForwardSolution continued(BladeSystem& blade, const ForwardOptions& options, con
     }
   }
   if (at < mu) {
-    blade.set_advance_ratio(mu);
     direct.message += fmt_continuation(at);
     return direct;
   }
@@ -457,15 +460,15 @@ ForwardSolution continued(BladeSystem& blade, const ForwardOptions& options, con
   return last;
 }
 
-ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options) {
+ForwardSolution solve_forward(const BladeSystem& blade, const ForwardOptions& options) {
   return continued(blade, options, nullptr);
 }
 
-ForwardSolution solve_response(BladeSystem& blade, const TrimState& controls, const ForwardOptions& options) {
+ForwardSolution solve_response(const BladeSystem& blade, const TrimState& controls, const ForwardOptions& options) {
   return continued(blade, options, &controls);
 }
 
-ForwardSolution solve_trimmed(BladeSystem& blade, const ForwardOptions& options, ForwardSolution* trim_solution) {
+ForwardSolution solve_trimmed(const BladeSystem& blade, const ForwardOptions& options, ForwardSolution* trim_solution) {
   const Model& m = blade.model();
   if (m.flight.trim_fields == TrimFields::all || m.flight.trim == Trim::none) return solve_forward(blade, options);
   Model flap = m;
@@ -488,7 +491,7 @@ FloquetResult forward_floquet(const BladeSystem& blade, const ForwardSolution& s
   std::vector<Eigen::MatrixXd> Ms, Cs, Ks;
   for (int j = 0; j < P; ++j) {
     const double psi = kTwoPi * j / P;
-    const Tangents t = blade.tangents(psi, sol.q(psi, 0), sol.q(psi, 1), sol.q(psi, 2));
+    const Tangents t = blade.tangents(sol.operating_point, psi, sol.q(psi, 0), sol.q(psi, 1), sol.q(psi, 2));
     Ms.push_back(t.mass), Cs.push_back(t.damping), Ks.push_back(t.stiffness);
   }
   const PeriodicMatrix Mi(Ms), Ci(Cs), Ki(Ks);

@@ -14,12 +14,13 @@ namespace {
 
 bool finite(const Eigen::VectorXd& v) { return v.allFinite(); }
 
-// Newton on Q(q) = 0 at the blade's current inputs, from q (updated in place). Backtracking halves the step
-// while ||Q|| does not decrease (at most 10 times; then the shortest step is taken).
-SolveStatus newton(const BladeSystem& blade, Eigen::VectorXd& q, const HoverOptions& opt, HoverEquilibrium& out) {
+// Newton on Q(q) = 0 at operating point op, from q (updated in place). Backtracking halves the step while ||Q||
+// does not decrease (at most 10 times; then the shortest step is taken).
+SolveStatus newton(const BladeSystem& blade, const OperatingPoint& op, Eigen::VectorXd& q, const HoverOptions& opt,
+                   HoverEquilibrium& out) {
   const int n = blade.size();
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd r = blade.residual(0.0, q, z, z);
+  Eigen::VectorXd r = blade.residual(op, 0.0, q, z, z);
   double norm = r.norm();
   if (!std::isfinite(norm)) return SolveStatus::non_finite;
   for (int it = 0; it < opt.max_newton; ++it) {
@@ -27,7 +28,7 @@ SolveStatus newton(const BladeSystem& blade, Eigen::VectorXd& q, const HoverOpti
       out.residual = norm;
       return SolveStatus::converged;
     }
-    const Eigen::MatrixXd K = blade.tangents(0.0, q, z, z).stiffness;
+    const Eigen::MatrixXd K = blade.tangents(op, 0.0, q, z, z).stiffness;
     Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
     if (!lu.isInvertible()) {
       out.residual = norm;
@@ -40,7 +41,7 @@ SolveStatus newton(const BladeSystem& blade, Eigen::VectorXd& q, const HoverOpti
     double nn = 0;
     for (int ls = 0; ls <= 10; ++ls, alpha *= 0.5) {
       qn = q + alpha * dq;
-      rn = blade.residual(0.0, qn, z, z);
+      rn = blade.residual(op, 0.0, qn, z, z);
       nn = rn.norm();
       if (std::isfinite(nn) && nn < norm) break;
     }
@@ -61,18 +62,20 @@ double inflow_estimate(double sigma_a, double theta) {
 }
 
 struct Solver {
-  BladeSystem& blade;
+  const BladeSystem& blade;
   const HoverOptions& opt;
   HoverEquilibrium& out;
   double sigma_a;
+  // The operating point of the iteration: collective and inflow move, mu is the model's.
+  OperatingPoint op;
 
-  // At the blade's collective: lambda with 2 lambda |lambda| = C_T(q(lambda)), q in place. Secant on
+  // At op's collective: lambda with 2 lambda |lambda| = C_T(q(lambda)), q in place. Secant on
   // h(lambda) = 2 lambda |lambda| - C_T, which is smooth through lambda = 0 (unlike lambda - sqrt(C_T/2)).
   SolveStatus inflow(Eigen::VectorXd& q, double& lambda, double& ct) {
     auto h = [&](double l, SolveStatus& s) {
-      blade.set_inflow(l);
-      s = newton(blade, q, opt, out);
-      ct = blade.thrust_coefficient(q);
+      op.inflow = l;
+      s = newton(blade, op, q, opt, out);
+      ct = blade.thrust_coefficient(op, q);
       return 2.0 * l * std::abs(l) - ct;
     };
     SolveStatus s;
@@ -88,9 +91,9 @@ struct Solver {
     for (int it = 0; it < opt.max_outer; ++it) {
       if (std::abs(h0) <= 1e-14 || l1 == l0) {
         lambda = l0;
-        blade.set_inflow(l0);
-        s = newton(blade, q, opt, out);  // q at exactly this lambda
-        ct = blade.thrust_coefficient(q);
+        op.inflow = l0;
+        s = newton(blade, op, q, opt, out);  // q at exactly this lambda
+        ct = blade.thrust_coefficient(op, q);
         return s;
       }
       const double h1 = h(l1, s);
@@ -114,7 +117,7 @@ struct Solver {
       const double next = std::abs(to - at) <= step ? to : at + std::copysign(step, to - at);
       Eigen::VectorXd q_try = q;
       double l_try = (lambda == 0.0 && next != 0.0) ? inflow_estimate(sigma_a, next) : lambda;
-      blade.set_collective(next);
+      op.collective = next;
       const SolveStatus s = inflow(q_try, l_try, ct);
       if (s == SolveStatus::converged) {
         q = q_try, lambda = l_try, at = next;
@@ -122,7 +125,7 @@ struct Solver {
       } else {
         step *= 0.5;
         if (step < 1e-4) {
-          blade.set_collective(next);
+          op.collective = next;
           if (out.message.empty())
             out.message = "no equilibrium at collective " + std::to_string(next) + " rad (continuation step " +
                           "halved below 1e-4 rad from " + std::to_string(at) + ")";
@@ -146,15 +149,13 @@ const char* to_string(SolveStatus s) {
   return "unknown";
 }
 
-HoverEquilibrium solve_hover(BladeSystem& blade, const HoverOptions& options) {
+HoverEquilibrium solve_hover(const BladeSystem& blade, const HoverOptions& options) {
   HoverEquilibrium out;
   const Model& m = blade.model();
   const double sigma_a = m.rotor.solidity * m.rotor.lift_slope;
-  Solver solver{blade, options, out, sigma_a};
+  Solver solver{blade, options, out, sigma_a, initial_operating_point(m)};
   Eigen::VectorXd q = Eigen::VectorXd::Zero(blade.size());
   double lambda = 0, ct = 0;
-  blade.set_collective(0.0);
-  blade.set_inflow(0.0);
   SolveStatus s = solver.inflow(q, lambda, ct);  // theta_0 = 0 (C_T from the twist alone)
 
   if (s == SolveStatus::converged && !m.flight.thrust_coefficient) {
@@ -187,19 +188,20 @@ HoverEquilibrium solve_hover(BladeSystem& blade, const HoverOptions& options) {
     }
     if (s == SolveStatus::converged) {
       // make sure q, lambda belong to exactly the reported collective
-      s = solver.continuation(blade.collective(), th0, q, lambda, ct);
+      s = solver.continuation(solver.op.collective, th0, q, lambda, ct);
     }
   }
 
   out.status = s;
-  out.collective = blade.collective();
+  out.collective = solver.op.collective;
   out.inflow = lambda;
   out.thrust_coefficient = ct;
   out.q = q;
   out.tip = blade.tip(q);
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(blade.size());
-  blade.set_inflow(lambda);
-  out.residual = blade.residual(0.0, q, z, z).norm();
+  solver.op.inflow = lambda;
+  out.operating_point = solver.op;
+  out.residual = blade.residual(out.operating_point, 0.0, q, z, z).norm();
   if (s == SolveStatus::converged && !(out.residual <= options.tolerance)) out.status = SolveStatus::max_iterations;
   if (out.status != SolveStatus::converged && out.message.empty())
     out.message = std::string("hover equilibrium: ") + to_string(out.status);
@@ -284,7 +286,7 @@ std::vector<HoverMode> linear_modes(const BladeSystem& blade, const Tangents& t)
 
 std::vector<HoverMode> hover_modes(const BladeSystem& blade, const HoverEquilibrium& eq) {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(blade.size());
-  return linear_modes(blade, blade.tangents(0.0, eq.q, z, z));
+  return linear_modes(blade, blade.tangents(eq.operating_point, 0.0, eq.q, z, z));
 }
 
 }  // namespace rotor

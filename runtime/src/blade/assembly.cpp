@@ -181,8 +181,9 @@ Assembler::Assembler(const gen::SchemeEquations& equations, const Basis& basis, 
                                               " depends on N");
 }
 
-void Assembler::evaluate(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                         Evaluation& e, bool with_tangents) const {
+void Assembler::evaluate(const StationSetup& setup, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                         const Eigen::VectorXd& qdd, Evaluation& e, bool with_tangents) const {
+  if (!setup) throw std::invalid_argument("Assembler: no station setup");
   if (q.size() != n_ || qd.size() != n_ || qdd.size() != n_)
     throw std::invalid_argument("Assembler: state vectors must have " + std::to_string(n_) + " entries");
   const int K = static_cast<int>(nodes_.size());
@@ -193,7 +194,7 @@ void Assembler::evaluate(double psi, const Eigen::VectorXd& q, const Eigen::Vect
   for (int k = 0; k < K; ++k) {
     const Node& nd = nodes_[k];
     gen::StationArgs& a = e.args[k];
-    setup_(nd.x, psi, a);
+    setup(nd.x, psi, a);
     a.x = nd.x;
     const Eigen::Matrix<double, 8, 1> s = nd.B * q, sd = nd.B * qd, sdd = nd.B * qdd;
     a.v = s[0], a.v_x = s[1], a.v_xx = s[2], a.w = s[3], a.w_x = s[4], a.w_xx = s[5], a.phi = s[6],
@@ -293,19 +294,19 @@ void Assembler::chain(const Evaluation& e, const Local& L, Eigen::MatrixXd& dQ, 
   }
 }
 
-Eigen::VectorXd Assembler::residual(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                    const Eigen::VectorXd& qdd) const {
+Eigen::VectorXd Assembler::residual(const StationSetup& setup, double psi, const Eigen::VectorXd& q,
+                                    const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   Evaluation e;
-  evaluate(psi, q, qd, qdd, e, false);
+  evaluate(setup, psi, q, qd, qdd, e, false);
   Eigen::VectorXd Q = Eigen::VectorXd::Zero(n_);
   for (std::size_t k = 0; k < nodes_.size(); ++k) Q.noalias() += nodes_[k].w * (nodes_[k].B.transpose() * e.R[k]);
   return Q;
 }
 
-SpanState Assembler::span_state(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                const Eigen::VectorXd& qdd) const {
+SpanState Assembler::span_state(const StationSetup& setup, double psi, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   Evaluation e;
-  evaluate(psi, q, qd, qdd, e, false);
+  evaluate(setup, psi, q, qd, qdd, e, false);
   SpanState s;
   for (std::size_t k = 0; k < nodes_.size(); ++k) {
     s.x.push_back(nodes_[k].x);
@@ -315,17 +316,21 @@ SpanState Assembler::span_state(double psi, const Eigen::VectorXd& q, const Eige
   return s;
 }
 
-Tangents Assembler::tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                             const Eigen::VectorXd& qdd) const {
-  return linearize(psi, q, qd, qdd, {.tangents = true, .hub = false, .hub_tangents = false, .inputs = false}).tangents;
+Tangents Assembler::tangents(const StationSetup& setup, double psi, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
+  return linearize(setup, nullptr, psi, q, qd, qdd,
+                   {.tangents = true, .hub = false, .hub_tangents = false, .inputs = false})
+      .tangents;
 }
 
-Linearization Assembler::linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                   const Eigen::VectorXd& qdd, const LinearizeRequest& request) const {
+Linearization Assembler::linearize(const StationSetup& setup, const InputSetup& input_setup, double psi,
+                                   const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                                   const LinearizeRequest& request) const {
   Evaluation e;
   e.hub = request.hub || request.hub_tangents;
   e.inputs = request.inputs && inputs_ > 0;
-  evaluate(psi, q, qd, qdd, e, request.tangents || request.hub_tangents);
+  if (e.inputs && !input_setup) throw std::invalid_argument("Assembler: input derivatives need an input setup");
+  evaluate(setup, psi, q, qd, qdd, e, request.tangents || request.hub_tangents);
   const int K = static_cast<int>(nodes_.size());
   Linearization out;
   out.residual = Eigen::VectorXd::Zero(n_);
@@ -359,7 +364,7 @@ Linearization Assembler::linearize(double psi, const Eigen::VectorXd& q, const E
     std::vector<InputDirection> dir(m);
     L.pu.setZero(K, m);
     for (int k = 0; k < K; ++k) {
-      input_setup_(nodes_[k].x, psi, dir.data());
+      input_setup(nodes_[k].x, psi, dir.data());
       Eigen::Matrix<double, 4, Eigen::Dynamic> D(4, m);
       for (int j = 0; j < m; ++j) D.col(j) << dir[j].theta, dir[j].theta_t, dir[j].theta_tt, dir[j].lambda;
       L.g[k] = e.Fi[k] * D;

@@ -115,12 +115,53 @@ SectionStiffness coupled_stiffness(double EI_y, double EI_z, double coupling, do
   return {EI_y * c * c + EI_z * s * s, EI_y * s * s + EI_z * c * c, (EI_z - EI_y) * s * c};
 }
 
+// The calibrated, discretised blade: immutable once the BladeSystem constructor has built it, shared by every
+// BladeSystem over it (the sharing constructor), read by any number of threads (no caches).
+struct BladeSystem::Calibration {
+  Model model;  // the model it was calibrated from: blade, rotor data and scheme (the structural keys)
+  const gen::SchemeEquations* eq = nullptr;
+  BladeOptions options;
+  BeamProperties beam;
+  RootConditions roots;
+  ModeSet modes;
+  std::unique_ptr<Basis> basis;
+  std::unique_ptr<Assembler> assembler;
+  std::unique_ptr<Assembler> conservative;  // the same basis with the setup at rest
+  Eigen::MatrixXd springs;
+  double k_m1_ratio = 0, k_m2_ratio = 0;  // k_m1/k_m, k_m2/k_m
+
+  // Station arguments at operating point op (nullptr: the conservative blade at rest), input directions at op,
+  // and both bound to op for one Assembler call (op must outlive the call).
+  void setup(const OperatingPoint* op, double x, double psi, gen::StationArgs& a) const;
+  void input_directions(const OperatingPoint& op, double x, double psi, InputDirection* d) const;
+  StationSetup station(const OperatingPoint& op) const;
+  InputSetup inputs(const OperatingPoint& op) const;
+};
+
 // ---------------------------------------------------------------------------------------------------------------
-BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(model), options_(options) {
+BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(model) {
+  // Built in place and then frozen: cal_ points at it from the start (so size(), offset() and
+  // conservative_tangents() work during construction), `c` is the only writable view and ends with the
+  // constructor.
+  const auto owned = std::make_shared<Calibration>();
+  cal_ = owned;
+  Calibration& c = *owned;
+  c.model = model_;
+  c.options = options;
   const Blade& b = model_.blade;
-  eq_ = gen::find_scheme(model_.analysis.scheme.c_str());
-  if (!eq_) model_error(model_, "analysis.scheme", "scheme '" + model_.analysis.scheme + "' is not compiled in");
-  mu_ = model_.flight.advance_ratio;
+  c.eq = gen::find_scheme(model_.analysis.scheme.c_str());
+  if (!c.eq) model_error(model_, "analysis.scheme", "scheme '" + model_.analysis.scheme + "' is not compiled in");
+  const gen::SchemeEquations* eq_ = c.eq;
+  const BladeOptions& options_ = c.options;
+  BeamProperties& beam_ = c.beam;
+  RootConditions& roots_ = c.roots;
+  ModeSet& modes_ = c.modes;
+  std::unique_ptr<Basis>& basis_ = c.basis;
+  std::unique_ptr<Assembler>& assembler_ = c.assembler;
+  std::unique_ptr<Assembler>& conservative_ = c.conservative;
+  Eigen::MatrixXd& springs_ = c.springs;
+  double& k_m1_ratio_ = c.k_m1_ratio;
+  double& k_m2_ratio_ = c.k_m2_ratio;
 
   const double ratio = b.inertia_ratio.value_or(0.0);
   k_m2_ratio_ = 1.0 / std::sqrt(1.0 + ratio * ratio);
@@ -143,9 +184,16 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
 
   const std::array<int, 3> counts{b.modes.lag, b.modes.flap, b.modes.torsion};
   const int nodes = options_.nodes;
-  auto station = [this](double x, double psi, gen::StationArgs& a) { setup(x, psi, a, false); };
-  auto at_rest = [this](double x, double psi, gen::StationArgs& a) { setup(x, psi, a, true); };
-  auto inputs = [this](double x, double psi, InputDirection* d) { input_directions(x, psi, d); };
+  // The assemblers' own setups (the construction check, direct Assembler calls): the model's initial operating
+  // point, and the blade at rest. BladeSystem's evaluations pass their OperatingPoint instead.
+  const Calibration* cp = &c;
+  auto station = [cp, op = initial_operating_point(model_)](double x, double psi, gen::StationArgs& a) {
+    cp->setup(&op, x, psi, a);
+  };
+  auto at_rest = [cp](double x, double psi, gen::StationArgs& a) { cp->setup(nullptr, x, psi, a); };
+  auto inputs = [cp, op = initial_operating_point(model_)](double x, double psi, InputDirection* d) {
+    cp->input_directions(op, x, psi, d);
+  };
 
   if (!rigid()) {
     roots_.flap = roots_.lag = BendingRoot::clamped;
@@ -248,85 +296,138 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
 
 Tangents BladeSystem::conservative_tangents() const {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
-  Tangents t = conservative_->tangents(0.0, z, z, z);
-  t.stiffness += springs_;
+  Tangents t = cal_->conservative->tangents(0.0, z, z, z);
+  t.stiffness += cal_->springs;
   return t;
 }
 
-void BladeSystem::setup(double x, double psi, gen::StationArgs& a, bool conservative) const {
-  const Blade& b = model_.blade;
+// op == nullptr: the conservative blade at rest (zero pitch, inflow and mu, no airloads).
+void BladeSystem::Calibration::setup(const OperatingPoint* op, double x, double psi, gen::StationArgs& a) const {
+  const Blade& b = model.blade;
+  const bool conservative = op == nullptr;
   a = gen::StationArgs{};
   a.x = x;
   const double c = std::cos(psi), s_psi = std::sin(psi);
-  const double theta = conservative ? 0.0 : collective_ + b.twist * x + theta_1c_ * c + theta_1s_ * s_psi;
+  const double theta =
+      conservative ? 0.0 : op->collective + b.twist * x + op->theta_1c * c + op->theta_1s * s_psi;
   a.theta = theta;
   a.theta_x = conservative ? 0.0 : b.twist;
-  a.theta_t = conservative ? 0.0 : -theta_1c_ * s_psi + theta_1s_ * c;
-  a.theta_tt = conservative ? 0.0 : -theta_1c_ * c - theta_1s_ * s_psi;
-  a.lambda = conservative ? 0.0 : inflow_ + x * (lambda_c_ * c + lambda_s_ * s_psi);
+  a.theta_t = conservative ? 0.0 : -op->theta_1c * s_psi + op->theta_1s * c;
+  a.theta_tt = conservative ? 0.0 : -op->theta_1c * c - op->theta_1s * s_psi;
+  a.lambda = conservative ? 0.0 : op->inflow + x * (op->inflow_c * c + op->inflow_s * s_psi);
   a.cos_psi = c;
   a.sin_psi = s_psi;
   a.rev = 1;
-  a.m = beam_.mass(x);
+  a.m = beam.mass(x);
   a.e_g = 0;
-  a.k_m1 = beam_.k_m1(x);
-  a.k_m2 = beam_.k_m2(x);
+  a.k_m1 = beam.k_m1(x);
+  a.k_m2 = beam.k_m2(x);
   // Stiffness axes turn with the pitch applied at the bearing (collective) times R; the built-in pretwist is
   // part of the structure and always turns them.
-  const SectionStiffness s = coupled_stiffness(beam_.flap_stiffness(x), beam_.lag_stiffness(x),
-                                               b.coupling.value_or(1.0), theta - a.theta_x * x);
-  a.EI_y = s.EI_y;
-  a.EI_z = s.EI_z;
-  a.EI_yz = s.EI_yz;
-  a.GJ = beam_.torsion_stiffness(x);
+  const SectionStiffness st = coupled_stiffness(beam.flap_stiffness(x), beam.lag_stiffness(x),
+                                                b.coupling.value_or(1.0), theta - a.theta_x * x);
+  a.EI_y = st.EI_y;
+  a.EI_z = st.EI_z;
+  a.EI_yz = st.EI_yz;
+  a.GJ = beam.torsion_stiffness(x);
   a.e_A = 0;
-  a.k_A = beam_.k_A(x);
-  a.precone = model_.rotor.precone;
-  a.lock = conservative ? 0.0 : airload_scale_ * model_.rotor.lock_number;
-  a.lift_slope = model_.rotor.lift_slope;
-  a.cd0 = model_.rotor.profile_drag;
+  a.k_A = beam.k_A(x);
+  a.precone = model.rotor.precone;
+  a.lock = conservative ? 0.0 : op->airload_scale * model.rotor.lock_number;
+  a.lift_slope = model.rotor.lift_slope;
+  a.cd0 = model.rotor.profile_drag;
   a.chord = b.chord;
   a.x_A = 0;
-  a.mu = conservative ? 0.0 : mu_;
+  a.mu = conservative ? 0.0 : op->advance_ratio;
 }
 
-Eigen::VectorXd BladeSystem::residual(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                      const Eigen::VectorXd& qdd) const {
-  Eigen::VectorXd r = assembler_->residual(psi, q, qd, qdd);
-  r.noalias() += springs_ * q;
+void BladeSystem::Calibration::input_directions(const OperatingPoint& op, double x, double psi,
+                                                InputDirection* d) const {
+  const double c = std::cos(psi), s = std::sin(psi);
+  for (int j = 0; j < kInputCount; ++j) d[j] = InputDirection{};
+  d[kInputTheta0].theta = 1;
+  d[kInputTheta1c].theta = c, d[kInputTheta1c].theta_t = -s, d[kInputTheta1c].theta_tt = -c;
+  d[kInputTheta1s].theta = s, d[kInputTheta1s].theta_t = c, d[kInputTheta1s].theta_tt = -s;
+  d[kInputLambda0].lambda = 1;
+  d[kInputLambdaC].lambda = x * c;
+  d[kInputLambdaS].lambda = x * s;
+  // Stiffness axes turning with the applied pitch (coupled_stiffness): d/d delta, delta = (1 - R) theta_p.
+  const double R = model.blade.coupling.value_or(1.0);
+  if (R == 1.0 || model.blade.structure == Structure::rigid) return;
+  const double EIy = beam.flap_stiffness(x), EIz = beam.lag_stiffness(x);
+  const double delta = (1.0 - R) * (op.collective + op.theta_1c * c + op.theta_1s * s);
+  const double dy = (EIz - EIy) * std::sin(2 * delta), dyz = (EIz - EIy) * std::cos(2 * delta);
+  const double weight[3] = {1.0, c, s};
+  for (int j = 0; j < 3; ++j) {
+    const double f = (1.0 - R) * weight[j];
+    d[j].EI_y = f * dy, d[j].EI_z = -f * dy, d[j].EI_yz = f * dyz;
+  }
+}
+
+BladeSystem::BladeSystem(const BladeSystem& calibrated, const Model& model) : cal_(calibrated.cal_), model_(model) {}
+
+const BladeOptions& BladeSystem::options() const { return cal_->options; }
+const gen::SchemeEquations& BladeSystem::equations() const { return *cal_->eq; }
+const BeamProperties& BladeSystem::beam() const { return cal_->beam; }
+const RootConditions& BladeSystem::root_conditions() const { return cal_->roots; }
+const ModeSet& BladeSystem::modes() const { return cal_->modes; }
+const Basis& BladeSystem::basis() const { return *cal_->basis; }
+const Assembler& BladeSystem::assembler() const { return *cal_->assembler; }
+const Eigen::MatrixXd& BladeSystem::spring_stiffness() const { return cal_->springs; }
+
+void BladeSystem::setup(const OperatingPoint& op, double x, double psi, gen::StationArgs& a) const {
+  cal_->setup(&op, x, psi, a);
+}
+
+StationSetup BladeSystem::Calibration::station(const OperatingPoint& op) const {
+  return [this, &op](double x, double psi, gen::StationArgs& a) { setup(&op, x, psi, a); };
+}
+
+InputSetup BladeSystem::Calibration::inputs(const OperatingPoint& op) const {
+  return [this, &op](double x, double psi, InputDirection* d) { input_directions(op, x, psi, d); };
+}
+
+Eigen::VectorXd BladeSystem::residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
+                                      const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
+  Eigen::VectorXd r = cal_->assembler->residual(cal_->station(op), psi, q, qd, qdd);
+  r.noalias() += cal_->springs * q;
   return r;
 }
 
-Tangents BladeSystem::tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                               const Eigen::VectorXd& qdd) const {
-  Tangents t = assembler_->tangents(psi, q, qd, qdd);
-  t.stiffness += springs_;
+Tangents BladeSystem::tangents(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
+  Tangents t = cal_->assembler->tangents(cal_->station(op), psi, q, qd, qdd);
+  t.stiffness += cal_->springs;
   return t;
 }
 
-double BladeSystem::thrust(const Eigen::VectorXd& q) const {
+double BladeSystem::thrust(const OperatingPoint& op, const Eigen::VectorXd& q) const {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
-  return assembler_->linearize(0.0, q, z, z, {.tangents = false, .hub = true, .hub_tangents = false, .inputs = false})
+  return cal_->assembler
+      ->linearize(cal_->station(op), nullptr, 0.0, q, z, z,
+                  {.tangents = false, .hub = true, .hub_tangents = false, .inputs = false})
       .hub[2];
 }
 
-double BladeSystem::thrust_coefficient(const Eigen::VectorXd& q) const {
-  const Rotor& r = model_.rotor;
+double BladeSystem::thrust_coefficient(const OperatingPoint& op, const Eigen::VectorXd& q) const {
+  const Rotor& r = cal_->model.rotor;
   if (r.lock_number == 0.0) return 0.0;  // no air (only set programmatically; the model file needs gamma > 0)
-  return 3.0 * r.solidity * r.lift_slope / r.lock_number * thrust(q);
+  return 3.0 * r.solidity * r.lift_slope / r.lock_number * thrust(op, q);
 }
 
 std::array<double, 3> BladeSystem::tip(const Eigen::VectorXd& q) const {
   std::array<double, 3> t{0, 0, 0};
   for (Field f : {Field::lag, Field::flap, Field::torsion})
-    for (int i = 0; i < count(f); ++i) t[static_cast<int>(f)] += basis_->shape(f, i, 1.0, 0) * q[offset(f) + i];
+    for (int i = 0; i < count(f); ++i) t[static_cast<int>(f)] += basis().shape(f, i, 1.0, 0) * q[offset(f) + i];
   return t;
 }
 
-BladeSystem::HubLoads BladeSystem::hub_loads(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                             const Eigen::VectorXd& qdd, bool with_tangents) const {
-  Linearization l = assembler_->linearize(
-      psi, q, qd, qdd, {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false});
+BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
+                                             const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                                             bool with_tangents) const {
+  Linearization l = cal_->assembler->linearize(
+      cal_->station(op), nullptr, psi, q, qd, qdd,
+      {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false});
   HubLoads out;
   out.value = l.hub;
   if (with_tangents) {
@@ -337,34 +438,29 @@ BladeSystem::HubLoads BladeSystem::hub_loads(double psi, const Eigen::VectorXd& 
   return out;
 }
 
-Linearization BladeSystem::linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                     const Eigen::VectorXd& qdd, const LinearizeRequest& request) const {
-  Linearization l = assembler_->linearize(psi, q, qd, qdd, request);
-  l.residual.noalias() += springs_ * q;
-  if (request.tangents) l.tangents.stiffness += springs_;
+Linearization BladeSystem::linearize(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
+                                     const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                                     const LinearizeRequest& request) const {
+  Linearization l = cal_->assembler->linearize(cal_->station(op), cal_->inputs(op), psi, q, qd, qdd, request);
+  l.residual.noalias() += cal_->springs * q;
+  if (request.tangents) l.tangents.stiffness += cal_->springs;
   return l;
 }
 
-void BladeSystem::input_directions(double x, double psi, InputDirection* d) const {
-  const double c = std::cos(psi), s = std::sin(psi);
-  for (int j = 0; j < kInputCount; ++j) d[j] = InputDirection{};
-  d[kInputTheta0].theta = 1;
-  d[kInputTheta1c].theta = c, d[kInputTheta1c].theta_t = -s, d[kInputTheta1c].theta_tt = -c;
-  d[kInputTheta1s].theta = s, d[kInputTheta1s].theta_t = c, d[kInputTheta1s].theta_tt = -s;
-  d[kInputLambda0].lambda = 1;
-  d[kInputLambdaC].lambda = x * c;
-  d[kInputLambdaS].lambda = x * s;
-  // Stiffness axes turning with the applied pitch (coupled_stiffness): d/d delta, delta = (1 - R) theta_p.
-  const double R = model_.blade.coupling.value_or(1.0);
-  if (R == 1.0 || rigid()) return;
-  const double EIy = beam_.flap_stiffness(x), EIz = beam_.lag_stiffness(x);
-  const double delta = (1.0 - R) * (collective_ + theta_1c_ * c + theta_1s_ * s);
-  const double dy = (EIz - EIy) * std::sin(2 * delta), dyz = (EIz - EIy) * std::cos(2 * delta);
-  const double weight[3] = {1.0, c, s};
-  for (int j = 0; j < 3; ++j) {
-    const double f = (1.0 - R) * weight[j];
-    d[j].EI_y = f * dy, d[j].EI_z = -f * dy, d[j].EI_yz = f * dyz;
-  }
+OperatingPoint initial_operating_point(const Model& model) {
+  OperatingPoint op;
+  op.advance_ratio = model.flight.advance_ratio;
+  return op;
+}
+
+bool changes_structure(const std::string& key) {
+  // The keys no part of BladeSystem reads (construction, calibration, station setup, thrust coefficient): the
+  // flight condition, the aerodynamic model choices and the analysis choices other than the scheme.
+  auto under = [&key](const char* prefix) { return key.rfind(prefix, 0) == 0; };
+  if (under("flight.") || under("aero.")) return false;
+  for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method", "rotor.blades"})
+    if (key == k) return false;
+  return true;
 }
 
 std::vector<UncoupledMode> uncoupled_modes(const BladeSystem& blade) {

@@ -69,22 +69,27 @@ std::string Coleman::name(int g) const {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-InflowTangents inflow_tangents(const BladeSystem& blade, double psi, const Eigen::VectorXd& q,
-                               const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {
+InflowTangents inflow_tangents(const BladeSystem& blade, const OperatingPoint& op, double psi,
+                               const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {
   LinearizeRequest request;
   request.tangents = false;
-  const Linearization l = blade.linearize(psi, q, qd, qdd, request);
+  const Linearization l = blade.linearize(op, psi, q, qd, qdd, request);
   return {l.residual_inputs.middleCols(BladeSystem::kInputLambda0, 3), l.hub_inputs.middleCols(BladeSystem::kInputLambda0, 3)};
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-MultibladeSystem::MultibladeSystem(BladeSystem& blade, const ForwardSolution& sol, const ForwardOptions& options)
+MultibladeSystem::MultibladeSystem(const BladeSystem& blade, const ForwardSolution& sol,
+                                   const ForwardOptions& options)
     : coleman_(blade.model().rotor.blades), n_(blade.size()) {
   const Model& m = blade.model();
+  const OperatingPoint& op = sol.operating_point;
+  // The same point without airloads: the inertial and structural hub loads.
+  OperatingPoint inertial_op = op;
+  inertial_op.airload_scale = 0.0;
   ni_ = dynamic_inflow(m.aero.inflow) ? 3 : 0;
   kappa_ = m.rotor.lock_number > 0 ? 3.0 * m.rotor.solidity * m.rotor.lift_slope / m.rotor.lock_number : 1.0;
   if (ni_ > 0)
-    inflow_ = inflow_dynamics(m.aero.inflow, blade.advance_ratio(), sol.trim.inflow, sol.trim.shaft_angle);
+    inflow_ = inflow_dynamics(m.aero.inflow, op.advance_ratio, sol.trim.inflow, sol.trim.shaft_angle);
   const int n = n_;
   const int P = std::max(options.floquet_samples, 4 * sol.harmonics + 6);
   std::vector<Eigen::MatrixXd> samples;
@@ -95,18 +100,16 @@ MultibladeSystem::MultibladeSystem(BladeSystem& blade, const ForwardSolution& so
     Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n + 3, 3 * n + 3);
     LinearizeRequest request;
     request.hub = request.hub_tangents = request.inputs = ni_ > 0;
-    const Linearization l = blade.linearize(psi, q, qd, qdd, request);
+    const Linearization l = blade.linearize(op, psi, q, qd, qdd, request);
     S.block(0, 0, n, n) = l.tangents.mass;
     S.block(0, n, n, n) = l.tangents.damping;
     S.block(0, 2 * n, n, n) = l.tangents.stiffness;
     if (ni_ > 0) {
       // Aerodynamic hub loads: the airloads are linear in the Lock number, so the full loads minus those at
       // Lock number 0 (inertial and structural) are the airloads that the wake sees.
-      blade.set_airload_scale(0.0);
       LinearizeRequest hub_only;
       hub_only.tangents = hub_only.inputs = false;
-      const Linearization inertial = blade.linearize(psi, q, qd, qdd, hub_only);
-      blade.set_airload_scale(1.0);
+      const Linearization inertial = blade.linearize(inertial_op, psi, q, qd, qdd, hub_only);
       S.block(0, 3 * n, n, 3) = l.residual_inputs.middleCols(BladeSystem::kInputLambda0, 3);
       for (int r = 0; r < 3; ++r) {
         const int row = 2 + r;  // F_z, M_x, M_y

@@ -49,6 +49,9 @@ struct ForwardSolution {
   int harmonics = 0;
   Eigen::MatrixXd coefficients;
   TrimState trim;
+  /// The operating point of the solution (the trim's controls, inflow and shaft angle at the advance ratio
+  /// solved for): the one to evaluate the blade at about the orbit (forward_floquet, MultibladeSystem do).
+  OperatingPoint operating_point;
   /// Steady rotor loads: thrust C_T (along the shaft), H-force C_H (aft, in the hub plane), side force C_Y,
   /// hub roll and pitch moments C_Mx, C_My (hub frame, about the hub centre).
   double thrust_coefficient = 0, h_force = 0, side_force = 0, roll_moment = 0, pitch_moment = 0;
@@ -62,21 +65,22 @@ struct ForwardSolution {
 };
 
 /// Solves the periodic response and the trim of the model's flight.trim (propulsive, wind_tunnel or fixed
-/// controls) with aero.inflow uniform (momentum) or prescribed. Leaves the blade's inputs at the solution.
-ForwardSolution solve_forward(BladeSystem& blade, const ForwardOptions& options = {});
+/// controls) with aero.inflow uniform (momentum) or prescribed, at the model's flight.advance_ratio. The blade is
+/// not changed (the solution carries its operating point).
+ForwardSolution solve_forward(const BladeSystem& blade, const ForwardOptions& options = {});
 
 /// The periodic response at fixed controls, shaft angle and inflow (harmonic balance only, no trim equations).
-ForwardSolution solve_response(BladeSystem& blade, const TrimState& controls, const ForwardOptions& options = {});
+ForwardSolution solve_response(const BladeSystem& blade, const TrimState& controls,
+                               const ForwardOptions& options = {});
 
 /// The trim of the model's flight.trim_fields: `all` is solve_forward(blade); `flap` trims a flap-only copy of
 /// the blade (lag and torsion modes off), then solves the response of `blade` at that trim (controls, shaft
-/// angle, inflow). `trim_solution`, if given, receives the flap-only solution. Leaves the blade's inputs at the
-/// solution.
-ForwardSolution solve_trimmed(BladeSystem& blade, const ForwardOptions& options = {},
+/// angle, inflow). `trim_solution`, if given, receives the flap-only solution.
+ForwardSolution solve_trimmed(const BladeSystem& blade, const ForwardOptions& options = {},
                               ForwardSolution* trim_solution = nullptr);
 
-/// Floquet analysis of the blade equations linearised about the periodic solution (the blade's inputs must be
-/// those of `solution`, as solve_forward leaves them; inflow held fixed).
+/// Floquet analysis of the blade equations linearised about the periodic solution (at its operating point; inflow
+/// held fixed).
 FloquetResult forward_floquet(const BladeSystem& blade, const ForwardSolution& solution,
                               const ForwardOptions& options = {});
 

@@ -36,6 +36,9 @@ struct HoverEquilibrium {
   double collective = 0;
   /// Uniform inflow lambda, by Omega*R.
   double inflow = 0;
+  /// The operating point of the equilibrium (collective, inflow, the model's advance ratio): the one to
+  /// evaluate the blade at about it (hover_modes does).
+  OperatingPoint operating_point;
   /// Thrust coefficient C_T from the generated hub force.
   double thrust_coefficient = 0;
   /// Generalised coordinates (lag, flap, torsion).
@@ -54,8 +57,8 @@ struct HoverEquilibrium {
 
 /// Solves the hover equilibrium of `blade` at the model's flight.collective or flight.thrust_coefficient by
 /// Newton with the exact stiffness tangent, continuation in collective from 0, and a secant iteration that
-/// makes the inflow the momentum value. Leaves the blade's operating inputs at the solution.
-HoverEquilibrium solve_hover(BladeSystem& blade, const HoverOptions& options = {});
+/// makes the inflow the momentum value. The blade is not changed (its operating point is the result's).
+HoverEquilibrium solve_hover(const BladeSystem& blade, const HoverOptions& options = {});
 
 /// One eigenvalue s of M q'' + C q' + K q = 0 (per rev), with Im s >= 0 (the conjugate is implied).
 struct HoverMode {
@@ -73,8 +76,8 @@ struct HoverMode {
   Eigen::VectorXcd shape;
 };
 
-/// Tangents M, C, K at the equilibrium and their eigenvalues, ascending in Im s (real roots by |s|); the
-/// blade's operating inputs must be those of `eq` (solve_hover leaves them so).
+/// Tangents M, C, K at the equilibrium (at eq.operating_point) and their eigenvalues, ascending in Im s (real
+/// roots by |s|).
 std::vector<HoverMode> hover_modes(const BladeSystem& blade, const HoverEquilibrium& eq);
 
 /// The eigenvalues of M q'' + C q' + K q = 0 labelled as in hover_modes (M must be invertible).

@@ -111,17 +111,39 @@ class Assembler {
 
   /// The generalised residual Q(q, q', q'') at azimuth psi (derivatives with respect to psi).
   Eigen::VectorXd residual(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                           const Eigen::VectorXd& qdd) const;
+                           const Eigen::VectorXd& qdd) const {
+    return residual(setup_, psi, q, qd, qdd);
+  }
   /// Exact tangents at (psi, q, q', q'').
   Tangents tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                    const Eigen::VectorXd& qdd) const;
+                    const Eigen::VectorXd& qdd) const {
+    return tangents(setup_, psi, q, qd, qdd);
+  }
   /// Residual, hub loads, tangents and input derivatives in one pass (what `request` asks for; the rest empty).
   Linearization linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                          const Eigen::VectorXd& qdd, const LinearizeRequest& request = {}) const;
+                          const Eigen::VectorXd& qdd, const LinearizeRequest& request = {}) const {
+    return linearize(setup_, input_setup_, psi, q, qd, qdd, request);
+  }
   /// Number of input parameters.
   int inputs() const { return inputs_; }
   /// u_F and N at the quadrature nodes.
   SpanState span_state(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                       const Eigen::VectorXd& qdd) const {
+    return span_state(setup_, psi, q, qd, qdd);
+  }
+
+  /// The same with the station setup (and input directions) of the call instead of the constructor's: the
+  /// basis, quadrature and integration matrices are shared, the operating state is the caller's
+  /// (BladeSystem passes its OperatingPoint this way, so one Assembler serves any number of threads). `inputs`
+  /// must fill inputs() directions when request.inputs is set and inputs() > 0.
+  Eigen::VectorXd residual(const StationSetup& setup, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                           const Eigen::VectorXd& qdd) const;
+  Tangents tangents(const StationSetup& setup, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                    const Eigen::VectorXd& qdd) const;
+  Linearization linearize(const StationSetup& setup, const InputSetup& inputs, double psi, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                          const LinearizeRequest& request = {}) const;
+  SpanState span_state(const StationSetup& setup, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        const Eigen::VectorXd& qdd) const;
 
  private:
@@ -130,8 +152,8 @@ class Assembler {
     Eigen::Matrix<double, 8, Eigen::Dynamic> B;  // rows: v, v', v'', w, w', w'', phi, phi' per coordinate
   };
   struct Evaluation;  // per-node station arguments and densities
-  void evaluate(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                Evaluation& out, bool with_tangents) const;
+  void evaluate(const StationSetup& setup, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                const Eigen::VectorXd& qdd, Evaluation& out, bool with_tangents) const;
   // Local derivatives along c directions at every node -> derivatives of Q (n x c) and of the hub loads (6 x c)
   // through the u_F and N chain.
   struct Local;

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "rotor/blade/assembly.hpp"
@@ -67,60 +68,76 @@ struct SectionStiffness {
 };
 SectionStiffness coupled_stiffness(double EI_y, double EI_z, double coupling, double theta);
 
-/// A blade model ready for analysis: calibrated, discretised and assembled. Holds the operating inputs
-/// (collective, uniform inflow) that the station setup reads; not copyable (the assembler refers to it).
+/// The operating state of a blade: everything the station setup reads that is not the calibrated structure
+/// (docs/analysis.md §1). A value: each analysis builds its own and passes it into every evaluation, so one
+/// BladeSystem serves any number of analyses and threads at once (the Model/Data split of Pinocchio). The
+/// actuation and control inputs of later issues belong here, next to the controls.
+struct OperatingPoint {
+  /// Collective theta_0 (pitch at x = 0), lateral and longitudinal cyclic, rad: the section pitch is
+  /// theta_0 + theta_tw x + theta_1c cos psi + theta_1s sin psi (with the matching theta_t, theta_tt).
+  double collective = 0, theta_1c = 0, theta_1s = 0;
+  /// Linear inflow lambda(x, psi) = inflow + x (inflow_c cos psi + inflow_s sin psi), by Omega*R, positive down
+  /// through the disk.
+  double inflow = 0, inflow_c = 0, inflow_s = 0;
+  /// Advance ratio mu, by Omega*R.
+  double advance_ratio = 0;
+  /// Shaft angle alpha_s, rad, positive forward. Not read by the station setup (the free stream enters through
+  /// the inflow); the trim's force balance and the dynamic-inflow models read it.
+  double shaft_angle = 0;
+  /// Scale of the airloads: the station setup uses airload_scale * rotor.lock_number. At 0 the residual and hub
+  /// loads are the inertial and structural parts alone; the airloads are linear in the Lock number, so the
+  /// aerodynamic hub loads are the difference (rotor/rotor/multiblade.hpp).
+  double airload_scale = 1;
+};
+
+/// Whether a model key (dotted, as in `--set` and `rotor sweep --over`) changes the calibrated blade (section
+/// properties, calibration, modes, scheme, the rotor data the station setup reads). False only for the keys no
+/// part of BladeSystem reads: flight.*, aero.*, analysis.harmonics, analysis.frame, analysis.floquet_method and
+/// rotor.blades; models that differ only in those can share one calibrated blade (BladeSystem's sharing
+/// constructor). Any other key, known or not, counts as structural.
+bool changes_structure(const std::string& key);
+
+/// A blade model ready for analysis: calibrated, discretised and assembled, and immutable once built (no
+/// operating state: every evaluation takes an OperatingPoint). The calibrated part is held behind a shared
+/// pointer, so a BladeSystem for another flight of the same blade costs no recalibration (the sharing
+/// constructor); all member functions are const and free of caches, so one BladeSystem may be used by several
+/// threads at once. Not copyable (use the sharing constructor).
 class BladeSystem {
  public:
   /// Calibrates and discretises `model` (throws ModelError for a model the analyses cannot use, e.g. an
   /// unreachable frequency, with the key it came from).
   explicit BladeSystem(const Model& model, BladeOptions options = {});
+  /// The calibrated blade of `calibrated` (shared, not recomputed) with the flight, aero and analysis choices of
+  /// `model`, which must differ from calibrated.model() only in keys for which changes_structure() is false
+  /// (the blade, rotor data and scheme are taken from the calibration). model() is `model`.
+  BladeSystem(const BladeSystem& calibrated, const Model& model);
   BladeSystem(const BladeSystem&) = delete;
   BladeSystem& operator=(const BladeSystem&) = delete;
 
   const Model& model() const { return model_; }
-  const BladeOptions& options() const { return options_; }
-  const gen::SchemeEquations& equations() const { return *eq_; }
+  const BladeOptions& options() const;
+  const gen::SchemeEquations& equations() const;
   bool rigid() const { return model_.blade.structure == Structure::rigid; }
   /// Root station e (hub radius or hinge offset), by R.
-  double root() const { return beam_.root; }
+  double root() const { return beam().root; }
   /// The calibrated section properties (rigid blade: mass, k_m, zero bending stiffness).
-  const BeamProperties& beam() const { return beam_; }
-  const RootConditions& root_conditions() const { return roots_; }
+  const BeamProperties& beam() const;
+  const RootConditions& root_conditions() const;
   /// The rotating uncoupled modes at zero pitch used as the basis (elastic blade; empty lists for rigid).
-  const ModeSet& modes() const { return modes_; }
-  const Basis& basis() const { return *basis_; }
-  const Assembler& assembler() const { return *assembler_; }
+  const ModeSet& modes() const;
+  const Basis& basis() const;
+  /// The assembler over the basis; its own station setup (for direct Assembler calls) is the operating point
+  /// `initial_operating_point(model())` of the calibrating model.
+  const Assembler& assembler() const;
 
   /// Number of generalised coordinates (lag, flap, torsion modes in this order), offsets and counts.
-  int size() const { return assembler_->size(); }
-  int offset(Field f) const { return assembler_->offset(f); }
-  int count(Field f) const { return assembler_->count(f); }
+  int size() const { return assembler().size(); }
+  int offset(Field f) const { return assembler().offset(f); }
+  int count(Field f) const { return assembler().count(f); }
 
-  /// Operating inputs: collective theta_0 (rad, pitch at x = 0) and uniform inflow lambda (by Omega*R).
-  void set_collective(double theta_0) { collective_ = theta_0; }
-  void set_inflow(double lambda) { inflow_ = lambda; }
-  double collective() const { return collective_; }
-  double inflow() const { return inflow_; }
-  /// Cyclic pitch, rad: theta = theta_0 + theta_tw x + theta_1c cos psi + theta_1s sin psi (with the matching
-  /// theta_t, theta_tt in the station setup). Default 0.
-  void set_cyclic(double theta_1c, double theta_1s) { theta_1c_ = theta_1c, theta_1s_ = theta_1s; }
-  double theta_1c() const { return theta_1c_; }
-  double theta_1s() const { return theta_1s_; }
-  /// Advance ratio mu (by Omega*R); initially flight.advance_ratio of the model.
-  void set_advance_ratio(double mu) { mu_ = mu; }
-  double advance_ratio() const { return mu_; }
-  /// Linear inflow lambda(x, psi) = lambda_0 + x (lambda_c cos psi + lambda_s sin psi), lambda_0 = inflow().
-  /// Default 0.
-  void set_inflow_gradient(double lambda_c, double lambda_s) { lambda_c_ = lambda_c, lambda_s_ = lambda_s; }
-  double inflow_c() const { return lambda_c_; }
-  double inflow_s() const { return lambda_s_; }
-  /// Scale of the airloads: the station setup uses scale * rotor.lock_number (default 1). At 0 the residual and
-  /// hub loads are the inertial and structural parts alone; the airloads are linear in the Lock number, so the
-  /// aerodynamic hub loads are the difference (rotor/rotor/multiblade.hpp).
-  void set_airload_scale(double scale) { airload_scale_ = scale; }
-
-  /// Everything of StationArgs except fields and nonlocal quantities at station x, azimuth psi.
-  void setup(double x, double psi, gen::StationArgs& a) const { setup(x, psi, a, false); }
+  /// Everything of StationArgs except fields and nonlocal quantities at station x, azimuth psi, operating
+  /// point `op`.
+  void setup(const OperatingPoint& op, double x, double psi, gen::StationArgs& a) const;
 
   /// Tangents of the conservative blade at rest: q = q' = q'' = 0, zero pitch and inflow, no airloads
   /// (lock 0), root springs included. Its stiffness over mass gives the uncoupled frequencies at zero pitch.
@@ -131,21 +148,21 @@ class BladeSystem {
   /// with a root torsion spring K_phi = f*GJ(e) (blade.root_torsion_stiffness), which gives
   /// K_phi * Phi_i(e) * Phi_j(e) on the torsion coordinates i, j (Phi the torsion modes, e the root); the
   /// bending coordinates get none (clamped).
-  const Eigen::MatrixXd& spring_stiffness() const { return springs_; }
+  const Eigen::MatrixXd& spring_stiffness() const;
 
   /// Generalised residual at azimuth psi, root springs included.
-  Eigen::VectorXd residual(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  Eigen::VectorXd residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                            const Eigen::VectorXd& qdd) const;
   /// Exact tangents at (psi, q, q', q''), root springs included.
-  Tangents tangents(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+  Tangents tangents(const OperatingPoint& op, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                     const Eigen::VectorXd& qdd) const;
 
   /// Hub force along the shaft of one blade, int_e^1 F_z dx (generated hub block), static state q (q' = q'' = 0)
   /// at psi = 0; by m0*Omega^2*R^2.
-  double thrust(const Eigen::VectorXd& q) const;
+  double thrust(const OperatingPoint& op, const Eigen::VectorXd& q) const;
   /// Rotor thrust coefficient C_T = T/(rho*pi*R^2*(Omega*R)^2) = (3*sigma*a/gamma) * thrust(q) (all blades
   /// alike; gamma = 3*rho*a*c*R/m0, sigma = b*c/(pi*R)).
-  double thrust_coefficient(const Eigen::VectorXd& q) const;
+  double thrust_coefficient(const OperatingPoint& op, const Eigen::VectorXd& q) const;
   /// Tip lag v(1), flap w(1) (by R) and elastic twist phi(1) (rad) of the state q.
   std::array<double, 3> tip(const Eigen::VectorXd& q) const;
 
@@ -156,39 +173,29 @@ class BladeSystem {
     Eigen::Matrix<double, 6, 1> value;
     Eigen::MatrixXd mass, damping, stiffness;  // d/dq'', d/dq', d/dq
   };
-  HubLoads hub_loads(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                     bool with_tangents) const;
+  HubLoads hub_loads(const OperatingPoint& op, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                     const Eigen::VectorXd& qdd, bool with_tangents) const;
 
   /// The input parameters of Linearization::residual_inputs / hub_inputs, in this column order: collective
   /// theta_0, cyclic theta_1c, theta_1s (rad), inflow lambda_0, lambda_c, lambda_s (by Omega*R; the linear inflow
-  /// of set_inflow_gradient). The derivatives are exact (generated input tangents, the nonlocal chain, and the
+  /// of OperatingPoint). The derivatives are exact (generated input tangents, the nonlocal chain, and the
   /// turning stiffness axes for R < 1).
   enum Input { kInputTheta0 = 0, kInputTheta1c, kInputTheta1s, kInputLambda0, kInputLambdaC, kInputLambdaS };
   static constexpr int kInputCount = 6;
   /// Residual (root springs included), tangents, hub loads and their tangents, and the input derivatives at
   /// (psi, q, q', q'') in one evaluation of the densities.
-  Linearization linearize(double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                          const LinearizeRequest& request = {}) const;
+  Linearization linearize(const OperatingPoint& op, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                          const Eigen::VectorXd& qdd, const LinearizeRequest& request = {}) const;
 
  private:
-  void setup(double x, double psi, gen::StationArgs& a, bool conservative) const;
-  void input_directions(double x, double psi, InputDirection* d) const;
-
+  struct Calibration;  // the calibrated, discretised blade (blade.cpp); shared by every BladeSystem over it
+  std::shared_ptr<const Calibration> cal_;
   Model model_;
-  const gen::SchemeEquations* eq_ = nullptr;
-  BladeOptions options_;
-  BeamProperties beam_;
-  RootConditions roots_;
-  ModeSet modes_;
-  std::unique_ptr<Basis> basis_;
-  std::unique_ptr<Assembler> assembler_;
-  std::unique_ptr<Assembler> conservative_;  // the same basis with setup(..., conservative = true)
-  Eigen::MatrixXd springs_;
-  double collective_ = 0, inflow_ = 0;
-  double theta_1c_ = 0, theta_1s_ = 0, mu_ = 0, lambda_c_ = 0, lambda_s_ = 0;
-  double airload_scale_ = 1;
-  double k_m1_ratio_ = 0, k_m2_ratio_ = 0;  // k_m1/k_m, k_m2/k_m
 };
+
+/// The operating point a model file states on its own, before any solve: zero controls and inflow at the
+/// model's flight.advance_ratio (the state a BladeSystem used to start in).
+OperatingPoint initial_operating_point(const Model& model);
 
 /// One line per rotating uncoupled mode at zero pitch (the `rotor modes` output).
 struct UncoupledMode {

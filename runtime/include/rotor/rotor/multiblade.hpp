@@ -54,9 +54,10 @@ class Coleman {
 class MultibladeSystem {
  public:
   /// Samples the blade tangents (and, with dynamic inflow, the aerodynamic hub-load tangents and the inflow
-  /// derivatives) at options.floquet_samples azimuths about `solution`; the blade's inputs must be those of the
-  /// solution (solve_forward leaves them so) and are restored. Throws std::invalid_argument for b < 2.
-  MultibladeSystem(BladeSystem& blade, const ForwardSolution& solution, const ForwardOptions& options = {});
+  /// derivatives) at options.floquet_samples azimuths about `solution`, at its operating point (the
+  /// aerodynamic hub loads as the difference to the same point at airload_scale 0). Throws
+  /// std::invalid_argument for b < 2.
+  MultibladeSystem(const BladeSystem& blade, const ForwardSolution& solution, const ForwardOptions& options = {});
 
   int blades() const { return coleman_.blades(); }
   const Coleman& coleman() const { return coleman_; }
@@ -134,11 +135,12 @@ MultibladeResult multiblade_stability(const MultibladeSystem& system, const Coor
                                       FloquetMethod method, const ForwardOptions& options = {});
 
 /// Derivatives of the blade residual (n x 3) and of the hub loads (6 x 3) with respect to the inflow
-/// (lambda_0, lambda_c, lambda_s) at (psi, q, q', q''): the exact input tangents of BladeSystem::linearize.
+/// (lambda_0, lambda_c, lambda_s) at operating point op and (psi, q, q', q''): the exact input tangents of
+/// BladeSystem::linearize.
 struct InflowTangents {
   Eigen::MatrixXd residual, hub;
 };
-InflowTangents inflow_tangents(const BladeSystem& blade, double psi, const Eigen::VectorXd& q,
-                               const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
+InflowTangents inflow_tangents(const BladeSystem& blade, const OperatingPoint& op, double psi,
+                               const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd);
 
 }  // namespace rotor
