@@ -283,20 +283,20 @@ TEST(failures, floquet_guards_are_statuses) {
   rotor::FloquetOptions opt;
   opt.steps = 64;
   const rotor::FloquetResult ok = rotor::floquet(oscillator(1.0, 4.0), layout, opt);
-  ASSERT_TRUE(ok.ok) << ok.message;
+  ASSERT_TRUE(ok.ok()) << ok.message;
   EXPECT_EQ(ok.status, rotor::SolveStatus::converged);
   ASSERT_EQ(ok.modes.size(), 1u);
   EXPECT_NEAR(ok.modes[0].exponent.real(), -0.1, 1e-6);
   EXPECT_NEAR(ok.modes[0].exponent.imag(), std::sqrt(3.99), 1e-6);
 
   const rotor::FloquetResult nan = rotor::floquet(oscillator(1.0, std::nan("")), layout, opt);
-  EXPECT_FALSE(nan.ok);
+  EXPECT_FALSE(nan.ok());
   EXPECT_EQ(nan.status, rotor::SolveStatus::non_finite);
   EXPECT_TRUE(nan.modes.empty());
   EXPECT_EQ(nan.message.rfind("Floquet integration stopped at psi = ", 0), 0u) << nan.message;
 
   const rotor::FloquetResult singular = rotor::floquet(oscillator(0.0, 4.0), layout, opt);
-  EXPECT_FALSE(singular.ok);
+  EXPECT_FALSE(singular.ok());
   EXPECT_EQ(singular.status, rotor::SolveStatus::singular_jacobian);
   EXPECT_TRUE(singular.modes.empty());
   EXPECT_NE(singular.message.find("singular mass matrix"), std::string::npos) << singular.message;

@@ -77,7 +77,7 @@ TEST(floquet, rigid_flap_matches_independent_integration) {
     rotor::FloquetOptions opt;
     opt.steps = 512;
     const rotor::FloquetResult r = rotor::floquet(blade_coefficients(blade), rotor::layout_of(blade), opt);
-    ASSERT_TRUE(r.ok) << r.message;
+    ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LT(r.refinement_change, 1e-7);
     // Multipliers: the monodromy of the generated system is that of beta = q (M = I_beta = 1/3 scales out).
     const Eigen::Matrix2d ref = reference_monodromy(c.gamma, c.nu, c.mu);
@@ -115,7 +115,7 @@ TEST(floquet, frequency_ambiguity_resolved_for_flap) {
   const double gamma = 6, nu = 1.1;
   const BladeSystem blade(rotor::parse_model(rigid_flap_yaml(gamma, nu, 0.1), "flap.yaml"));
   const rotor::FloquetResult r = rotor::floquet(blade_coefficients(blade), rotor::layout_of(blade));
-  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(r.ok());
   ASSERT_EQ(r.modes.size(), 1u);
   const double hover = std::sqrt(nu * nu - std::pow(gamma / 16, 2));
   EXPECT_NEAR(r.modes[0].exponent.imag(), hover, 0.02);
@@ -136,7 +136,7 @@ TEST(floquet, constant_coefficients_equal_matrix_eigenvalues) {
   layout.offset = {0, 1, 2};
   layout.count = {1, 1, 1};
   const rotor::FloquetResult r = rotor::floquet(sys, layout);
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   A.topRightCorner(n, n).setIdentity();
   A.bottomLeftCorner(n, n) = -M.inverse() * K;

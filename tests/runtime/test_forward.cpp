@@ -210,7 +210,7 @@ TEST(forward, floquet_about_the_trimmed_orbit) {
   const rotor::ForwardSolution s = rotor::solve_forward(blade);
   ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
   const rotor::FloquetResult f = rotor::forward_floquet(blade, s);
-  ASSERT_TRUE(f.ok) << f.message;
+  ASSERT_TRUE(f.ok()) << f.message;
   EXPECT_LT(f.refinement_change, 1e-4);
   std::printf("seed001 soft inplane mu 0.3: theta0 %.5f th1c %.5f th1s %.5f alpha %.5f lambda %.5f\n", s.trim.theta_0,
               s.trim.theta_1c, s.trim.theta_1s, s.trim.shaft_angle, s.trim.inflow);

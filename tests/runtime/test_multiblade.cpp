@@ -95,13 +95,13 @@ TEST(multiblade, exponents_equal_single_blade_modulo_shifts) {
       const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
       ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
       const rotor::FloquetResult single = rotor::forward_floquet(blade, s, opt);
-      ASSERT_TRUE(single.ok) << single.message;
+      ASSERT_TRUE(single.ok()) << single.message;
       const rotor::MultibladeSystem sys(blade, s, opt);
       EXPECT_EQ(sys.states(), 2 * b * blade.size());
       EXPECT_NEAR(sys.period(), kTwoPi / b, 1e-15);
       const rotor::MultibladeResult multi =
           rotor::multiblade_stability(sys, rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
-      ASSERT_TRUE(multi.ok) << multi.message;
+      ASSERT_TRUE(multi.ok()) << multi.message;
       ASSERT_EQ(static_cast<int>(multi.exponents.size()), 2 * b * blade.size());
       std::vector<int> count(single.exponents.size(), 0);
       double worst = 0;
@@ -237,7 +237,7 @@ TEST(multiblade, rigid_flap_rotor_with_dynamic_inflow_matches_hand_derivation) {
     const auto layout = rotor::layout_of(blade);
     for (rotor::FloquetMethod method : {rotor::FloquetMethod::floquet, rotor::FloquetMethod::constant_coefficient}) {
       const rotor::MultibladeResult r = rotor::multiblade_stability(sys, layout, method);
-      ASSERT_TRUE(r.ok) << r.message;
+      ASSERT_TRUE(r.ok()) << r.message;
       ASSERT_EQ(r.exponents.size(), 9u);
       double worst = 0;
       for (cplx e : r.exponents) {
@@ -274,7 +274,7 @@ TEST(multiblade, constant_coefficient_rotor_floquet_equals_eigenvalues) {
     opt.floquet.steps = 512;
     const rotor::MultibladeResult r =
         rotor::multiblade_stability(sys, rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
-    ASSERT_TRUE(r.ok) << r.message;
+    ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_NEAR(r.period, kTwoPi / b, 1e-15);
     double worst = 0;
     for (cplx e : r.exponents) {

@@ -332,7 +332,6 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     if (a.exponent.imag() != b.exponent.imag()) return a.exponent.imag() < b.exponent.imag();
     return std::abs(a.exponent) < std::abs(b.exponent);
   });
-  res.ok = true;
   res.status = SolveStatus::converged;
   return res;
 }
@@ -355,6 +354,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
   };
   const Integration run = run_integration(steps, true);
   if (!run.ok) {
+    res.status = SolveStatus::non_finite;
     res.message = "Floquet integration stopped at psi = " + std::to_string(run.psi) + " rad: non-finite coefficients or state";
     return res;
   }
@@ -362,6 +362,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
   res.monodromy = twisted ? Eigen::MatrixXd(twist.asDiagonal() * run.phi.back()) : run.phi.back();
   Eigen::EigenSolver<Eigen::MatrixXd> es(res.monodromy);
   if (es.info() != Eigen::Success) {
+    res.status = SolveStatus::max_iterations;
     res.message = "eigenvalues of the monodromy matrix did not converge";
     return res;
   }
@@ -370,6 +371,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu(res.right);
   res.left = lu.inverse();
   if (!res.left.allFinite()) {
+    res.status = SolveStatus::singular_jacobian;
     res.message = "the monodromy matrix is defective (no complete set of eigenvectors)";
     return res;
   }
@@ -418,7 +420,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
     res.shapes.col(e) = c.col(jbest + hmax);
   }
-  res.ok = true;
+  res.status = SolveStatus::converged;
   return res;
 }
 

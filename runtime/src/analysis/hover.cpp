@@ -3,6 +3,7 @@
 #include "rotor/analysis/hover.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
@@ -147,6 +148,18 @@ const char* to_string(SolveStatus s) {
     case SolveStatus::non_finite: return "non_finite";
   }
   return "unknown";
+}
+
+std::string hover_model_error(const Model& m) {
+  // Numbers as the shortest text that reads back exactly (fmt's "{}"), as the CLI prints them.
+  if (m.flight.advance_ratio != 0.0)
+    return fmt::format("{}: key 'flight.advance_ratio': the hover analyses need advance_ratio 0, got {} (use rotor "
+                       "trim or rotor floquet)", m.source, m.flight.advance_ratio);
+  if (m.aero.inflow != Inflow::uniform)
+    return fmt::format("{}: key 'aero.inflow': the hover analyses use the momentum inflow (uniform), got {} (for "
+                       "prescribed inflow or dynamic-inflow stability in hover use rotor floquet with "
+                       "flight.advance_ratio 0)", m.source, to_string(m.aero.inflow));
+  return {};
 }
 
 HoverEquilibrium solve_hover(const BladeSystem& blade, const HoverOptions& options) {

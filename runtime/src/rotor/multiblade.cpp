@@ -385,6 +385,7 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
     const Eigen::MatrixXd A = sys.mean_first_order(samples);
     Eigen::EigenSolver<Eigen::MatrixXd> es(A);
     if (!A.allFinite() || es.info() != Eigen::Success) {
+      res.status = SolveStatus::max_iterations;
       res.message = "eigenvalues of the averaged fixed-frame matrix did not converge (singular mass matrix?)";
       return res;
     }
@@ -395,7 +396,7 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
     res.steps = samples;
     // eigenvalues play the multipliers' part in picking one member of each conjugate pair
     label(sys, layout, res.exponents, lambda, W, V, V, res);
-    res.ok = true;
+    res.status = SolveStatus::converged;
     return res;
   }
   FloquetOptions fo = options.floquet;
@@ -404,7 +405,8 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
   fo.steps = std::max(2, static_cast<int>(std::ceil(scaled - 1e-9)));
   const FirstOrderCoefficients A = [&sys](double psi, Eigen::MatrixXd& a) { sys.first_order(psi, a); };
   const FirstOrderFloquet f = floquet_first_order(A, m, fo, {}, sys.twist(), sys.blades() * sys.coordinates());
-  if (!f.ok) {
+  if (!f.ok()) {
+    res.status = f.status;
     res.message = f.message;
     return res;
   }
@@ -412,7 +414,7 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
   res.refinement_change = f.refinement_change;
   res.exponents = f.exponents;
   label(sys, layout, f.exponents, f.multipliers, f.left, f.right, f.shapes, res);
-  res.ok = true;
+  res.status = SolveStatus::converged;
   return res;
 }
 

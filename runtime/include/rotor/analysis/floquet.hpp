@@ -66,14 +66,10 @@ struct FloquetMode {
   int harmonic_shift = 0;
 };
 
-/// Outcome of the Floquet analysis.
-struct FloquetResult {
-  /// False when the integration gave non-finite numbers, M was singular, the eigen-solver failed or an exponent
-  /// is not finite; then `status` says which (non_finite, singular_jacobian for M, max_iterations for the
-  /// eigen-solver) and `message` in one line, and there are no modes.
-  bool ok = false;
-  SolveStatus status = SolveStatus::max_iterations;
-  std::string message;
+/// Outcome of the Floquet analysis. Not ok() when the integration gave non-finite numbers, M was singular, the
+/// eigen-solver failed or an exponent is not finite; then `status` says which (non_finite, singular_jacobian for
+/// M, max_iterations for the eigen-solver) and `message` in one line, and there are no modes.
+struct FloquetResult : SolveOutcome {
   /// State-transition matrix over one rev of x = (q, q'), 2n x 2n.
   Eigen::MatrixXd monodromy;
   /// All 2n exponents (resolved frequencies), in the eigen-solver's order.
@@ -95,10 +91,10 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
 using FirstOrderCoefficients = std::function<void(double psi, Eigen::MatrixXd& A)>;
 
 /// Floquet analysis of a first-order system without labels (the caller labels the modes): the multiblade
-/// equations with inflow states (rotor/rotor/multiblade.hpp).
-struct FirstOrderFloquet {
-  bool ok = false;
-  std::string message;
+/// equations with inflow states (rotor/rotor/multiblade.hpp). Not ok(): non_finite (the integration stopped),
+/// max_iterations (the eigen-solver of the monodromy failed) or singular_jacobian (a defective monodromy: no
+/// complete set of eigenvectors), with the message.
+struct FirstOrderFloquet : SolveOutcome {
   /// State-transition matrix over one period, m x m.
   Eigen::MatrixXd monodromy;
   /// Multipliers Lambda_e and right eigenvectors (columns) of the monodromy; left eigenvectors as rows of

@@ -42,9 +42,7 @@ struct ForwardOptions {
 };
 
 /// The periodic response with its trim.
-struct ForwardSolution {
-  SolveStatus status = SolveStatus::max_iterations;
-  std::string message;
+struct ForwardSolution : SolveOutcome {
   /// Harmonics H; coefficients n x (2H + 1): columns constant, cos psi, sin psi, cos 2psi, sin 2psi, ...
   int harmonics = 0;
   Eigen::MatrixXd coefficients;

@@ -30,8 +30,7 @@ struct HoverOptions {
 };
 
 /// The hover equilibrium: q' = q'' = 0, Q(q) = 0, lambda = sign(C_T) sqrt(|C_T|/2).
-struct HoverEquilibrium {
-  SolveStatus status = SolveStatus::max_iterations;
+struct HoverEquilibrium : SolveOutcome {
   /// Collective theta_0, rad (given, or found for flight.thrust_coefficient).
   double collective = 0;
   /// Uniform inflow lambda, by Omega*R.
@@ -51,9 +50,12 @@ struct HoverEquilibrium {
   double residual = 0;
   /// ||Q||_2 after each Newton iteration, in order.
   std::vector<double> history;
-  /// One line saying what failed (empty when converged).
-  std::string message;
 };
+
+/// What the hover analyses cannot do with a model, as its one-line model error "FILE: key 'K': ..." (empty if
+/// none): they need flight.advance_ratio 0 and solve the momentum inflow with the equilibrium (aero.inflow:
+/// uniform).
+std::string hover_model_error(const Model& model);
 
 /// Solves the hover equilibrium of `blade` at the model's flight.collective or flight.thrust_coefficient by
 /// Newton with the exact stiffness tangent, continuation in collective from 0, and a secant iteration that

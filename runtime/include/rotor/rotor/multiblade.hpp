@@ -114,10 +114,9 @@ struct MultibladeMode {
   std::array<double, 4> share{0, 0, 0, 0};
 };
 
-/// Outcome of the multiblade stability analysis.
-struct MultibladeResult {
-  bool ok = false;
-  std::string message;
+/// Outcome of the multiblade stability analysis (not ok(): the status of the Floquet integration, or
+/// max_iterations when the eigenvalues of the averaged matrix did not converge, with the message).
+struct MultibladeResult : SolveOutcome {
   FloquetMethod method = FloquetMethod::floquet;
   int blades = 0, states = 0, inflow_states = 0;
   /// Period of the integration (Floquet), steps over it, and the refinement change (-1 if not checked or CCA).

@@ -1,0 +1,36 @@
+// What the subcommands share (commands.cpp, sweep.cpp): model loading with its exit code, the solver options of
+// the command line, the failure lines and the JSON of the results.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "rotor/analysis/forward.hpp"
+#include "rotor/analysis/hover.hpp"
+#include "rotor/model/model.hpp"
+
+namespace rotor::cli {
+
+/// The shortest text that reads back as exactly v.
+std::string num(double v);
+/// Loads the model; a ModelError is printed as its one line and sets `code` to kModelError.
+std::optional<Model> load(const std::string& path, const std::vector<std::string>& overrides, int& code);
+/// --max-newton and --tolerance as solver options.
+HoverOptions hover_options(const Options& o);
+ForwardOptions forward_options(const Options& o);
+/// "no convergence (STATUS): residual R after N Newton iterations; MESSAGE".
+std::string failure_line(const HoverEquilibrium& eq);
+std::string failure_line(const ForwardSolution& s);
+/// The JSON objects of `rotor hover` ("equilibrium", "modes") and `rotor trim` ("trim").
+nlohmann::json equilibrium_json(const HoverEquilibrium& eq);
+nlohmann::json modes_json(const std::vector<HoverMode>& modes);
+nlohmann::json trim_json(const ForwardSolution& s);
+
+/// `rotor sweep` (sweep.cpp).
+int run_sweep(const Options& o);
+
+}  // namespace rotor::cli

@@ -1,0 +1,63 @@
+// The stability of the blade, or of the whole rotor, about a forward-flight solution in the frame the model asks
+// for (analysis.frame, analysis.floquet_method): the single-blade Floquet analysis (docs/forward_flight.md §4) or
+// the multiblade one (docs/multiblade.md), as one result type with one status, so a caller prints one thing.
+//
+// Units: time psi = Omega*t, exponents per rev.
+#pragma once
+
+#include <array>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "rotor/analysis/forward.hpp"
+#include "rotor/analysis/status.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/model/model.hpp"
+
+namespace rotor {
+
+/// One characteristic exponent (a complex pair once, Im s >= 0; a real multiplier on its own).
+struct StabilityMode {
+  /// "lag 1", "flap 2" (single blade), "lag 1 regressing", "inflow 0+1c" (multiblade): FloquetMode::label and
+  /// MultibladeMode::label.
+  std::string label;
+  Field field = Field::flap;
+  int index = 0;
+  /// The multiblade group ("collective", "1c", "differential", "inflow"); empty in the single-blade frame.
+  std::string group;
+  /// s = eta + i omega per rev (frequency resolved) and the multiplier as computed.
+  std::complex<double> exponent, multiplier;
+  bool real_multiplier = false;
+  /// Damping ratio -eta/|s|.
+  double damping_ratio = 0;
+  /// Shares of the lag, flap, torsion and inflow states, summing to 1: the modal energy of the fields over the rev
+  /// in the single-blade frame (inflow 0), the participation factors in the multiblade frame.
+  std::array<double, 4> share{0, 0, 0, 0};
+};
+
+/// Outcome of the stability analysis (not ok(): the status and message of the Floquet integration or eigen-solver;
+/// then there are no modes).
+struct StabilityResult : SolveOutcome {
+  Frame frame = Frame::single_blade;
+  FloquetMethod method = FloquetMethod::floquet;
+  /// Blades of the multiblade transformation (0 in the single-blade frame), first-order states, inflow states.
+  int blades = 0, states = 0, inflow_states = 0;
+  /// Period of the coefficients (2 pi single blade, 2 pi/b multiblade), integration steps over it (samples of the
+  /// average for the constant-coefficient method), refinement change (-1 if not checked).
+  double period = 0;
+  int steps = 0;
+  double refinement_change = -1;
+  /// Modes, ascending in Im s (then |s|).
+  std::vector<StabilityMode> modes;
+};
+
+/// The stability analysis a model cannot have, as its one-line model error "FILE: key 'K': ..." (empty if none):
+/// dynamic inflow couples the blades through the rotor loads, so it needs analysis.frame: multiblade.
+std::string stability_model_error(const Model& model);
+
+/// Floquet (or, multiblade, the constant-coefficient approximation) about `solution` at its operating point, in
+/// the frame of blade.model().analysis.frame.
+StabilityResult stability(const BladeSystem& blade, const ForwardSolution& solution, const ForwardOptions& options = {});
+
+}  // namespace rotor

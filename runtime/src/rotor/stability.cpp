@@ -1,0 +1,44 @@
+// Stability in the model's frame: forward_floquet or the multiblade analysis, as one StabilityResult. See
+// rotor/rotor/stability.hpp.
+#include "rotor/rotor/stability.hpp"
+
+#include <fmt/core.h>
+
+#include "rotor/analysis/floquet.hpp"
+#include "rotor/rotor/multiblade.hpp"
+
+namespace rotor {
+
+std::string stability_model_error(const Model& m) {
+  if (dynamic_inflow(m.aero.inflow) && m.analysis.frame != Frame::multiblade)
+    return fmt::format("{}: key 'aero.inflow': {} inflow couples the blades through the rotor loads; it needs "
+                       "analysis.frame: multiblade", m.source, to_string(m.aero.inflow));
+  return {};
+}
+
+StabilityResult stability(const BladeSystem& blade, const ForwardSolution& s, const ForwardOptions& options) {
+  StabilityResult r;
+  const Model& m = blade.model();
+  r.frame = m.analysis.frame;
+  if (m.analysis.frame == Frame::multiblade) {
+    const MultibladeSystem sys(blade, s, options);
+    const MultibladeResult mr = multiblade_stability(sys, layout_of(blade), m.analysis.floquet_method, options);
+    r.status = mr.status, r.message = mr.message;
+    r.method = mr.method, r.blades = mr.blades, r.states = mr.states, r.inflow_states = mr.inflow_states;
+    r.period = mr.period, r.steps = mr.steps, r.refinement_change = mr.refinement_change;
+    for (const MultibladeMode& mm : mr.modes)
+      r.modes.push_back({mm.label, mm.field, mm.index, mm.group, mm.exponent, mm.multiplier, mm.real_multiplier,
+                         mm.damping_ratio, mm.share});
+    return r;
+  }
+  const FloquetResult f = forward_floquet(blade, s, options);
+  r.status = f.status, r.message = f.message;
+  r.states = 2 * blade.size();
+  r.period = options.floquet.period, r.steps = f.steps, r.refinement_change = f.refinement_change;
+  for (const FloquetMode& fm : f.modes)
+    r.modes.push_back({fm.label, fm.field, fm.index, "", fm.exponent, fm.multiplier, fm.real_multiplier,
+                       fm.damping_ratio, {fm.energy_share[0], fm.energy_share[1], fm.energy_share[2], 0.0}});
+  return r;
+}
+
+}  // namespace rotor
