@@ -252,6 +252,26 @@ TEST(cli, sweep_results_do_not_depend_on_threads) {
   fs::remove_all(dir);
 }
 
+// flight.collective leaves the structure alone, so the sweep calibrates the blade once and shares it; every point
+// is still exactly `rotor hover --set KEY=VALUE` with its own calibration (the same JSON, number for number).
+TEST(cli, sweep_with_a_shared_blade_equals_the_points_alone) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("rotor_shared_" + std::to_string(::getpid()));
+  const RunResult sweep = rotor("sweep models/blades/hodges_ormiston_hover.yaml --over flight.collective=0.1:0.2:0.1 "
+                                "--threads 2 --json --no-plot --out '" + dir.string() + "'");
+  fs::remove_all(dir);
+  ASSERT_EQ(sweep.code, 0) << sweep.err;
+  const json points = json::parse(sweep.out).at("points");
+  ASSERT_EQ(points.size(), 2u);
+  for (const json& p : points) {
+    const RunResult alone = rotor("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=" +
+                                  p.at("value").dump() + " --json");
+    ASSERT_EQ(alone.code, 0) << alone.err;
+    const json j = json::parse(alone.out);
+    EXPECT_EQ(p.at("equilibrium"), j.at("equilibrium"));
+    EXPECT_EQ(p.at("modes"), j.at("modes"));
+  }
+}
+
 TEST(cli, info_lists_schemes_and_model) {
   const RunResult r = rotor("info models/blades/hodges_ormiston_hover.yaml --json");
   ASSERT_EQ(r.code, 0) << r.err;
