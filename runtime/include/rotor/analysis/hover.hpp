@@ -30,12 +30,14 @@ struct HoverOptions {
 };
 
 /// The hover equilibrium: q' = q'' = 0, Q(q) = 0, lambda = sign(C_T) sqrt(|C_T|/2).
-struct HoverEquilibrium {
-  SolveStatus status = SolveStatus::max_iterations;
+struct HoverEquilibrium : SolveOutcome {
   /// Collective theta_0, rad (given, or found for flight.thrust_coefficient).
   double collective = 0;
   /// Uniform inflow lambda, by Omega*R.
   double inflow = 0;
+  /// The operating point of the equilibrium (collective, inflow, the model's advance ratio): the one to
+  /// evaluate the blade at about it (hover_modes does).
+  OperatingPoint operating_point;
   /// Thrust coefficient C_T from the generated hub force.
   double thrust_coefficient = 0;
   /// Generalised coordinates (lag, flap, torsion).
@@ -48,14 +50,17 @@ struct HoverEquilibrium {
   double residual = 0;
   /// ||Q||_2 after each Newton iteration, in order.
   std::vector<double> history;
-  /// One line saying what failed (empty when converged).
-  std::string message;
 };
+
+/// What the hover analyses cannot do with a model, as its one-line model error "FILE: key 'K': ..." (empty if
+/// none): they need flight.advance_ratio 0 and solve the momentum inflow with the equilibrium (aero.inflow:
+/// uniform).
+std::string hover_model_error(const Model& model);
 
 /// Solves the hover equilibrium of `blade` at the model's flight.collective or flight.thrust_coefficient by
 /// Newton with the exact stiffness tangent, continuation in collective from 0, and a secant iteration that
-/// makes the inflow the momentum value. Leaves the blade's operating inputs at the solution.
-HoverEquilibrium solve_hover(BladeSystem& blade, const HoverOptions& options = {});
+/// makes the inflow the momentum value. The blade is not changed (its operating point is the result's).
+HoverEquilibrium solve_hover(const BladeSystem& blade, const HoverOptions& options = {});
 
 /// One eigenvalue s of M q'' + C q' + K q = 0 (per rev), with Im s >= 0 (the conjugate is implied).
 struct HoverMode {
@@ -73,8 +78,8 @@ struct HoverMode {
   Eigen::VectorXcd shape;
 };
 
-/// Tangents M, C, K at the equilibrium and their eigenvalues, ascending in Im s (real roots by |s|); the
-/// blade's operating inputs must be those of `eq` (solve_hover leaves them so).
+/// Tangents M, C, K at the equilibrium (at eq.operating_point) and their eigenvalues, ascending in Im s (real
+/// roots by |s|).
 std::vector<HoverMode> hover_modes(const BladeSystem& blade, const HoverEquilibrium& eq);
 
 /// The eigenvalues of M q'' + C q' + K q = 0 labelled as in hover_modes (M must be invertible).
