@@ -374,15 +374,18 @@ void order_density(Density& dens, const Scheme& scheme, int D, Source src, const
         if (rule.action == Rule::Action::keep) {
           f.kept = true;
           f.reason = "kept by the rule at line " + std::to_string(rule.line);
+          f.rule_line = rule.line;
         } else {
           f.kept = false;
           f.reason = "dropped by the rule at line " + std::to_string(rule.line);
+          f.rule_line = rule.line;
         }
         if (!rule.why.empty()) f.reason += " (" + rule.why + ")";
       }
       // max_field_degree is absolute: applied after the rules, no rule re-admits a term above it.
       if (f.kept && scheme.max_field_degree && f.degree > *scheme.max_field_degree) {
         f.kept = false;
+        f.rule_line = 0;
         f.reason = "field degree " + std::to_string(f.degree) + " > max_field_degree " +
                    std::to_string(*scheme.max_field_degree);
       }

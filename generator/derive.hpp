@@ -20,6 +20,7 @@ struct TermFate {
   int degree = 0;   // polynomial degree in the fields (u_F counts 2)
   bool kept = false;
   std::string reason;  // "order 2 <= truncation 2", "rule at line 31: ...", ...
+  int rule_line = 0;   // line in the scheme file of the rule that decided the fate; 0: no rule did
 };
 
 /// One residual density: the coefficient of one virtual displacement (e.g. delta w') in the weak form,

@@ -68,6 +68,7 @@ ModalModel rigid_blade(const Derivation& d);
 GiNaC::ex resolve_integrals(const ModalModel& m, const GiNaC::ex& e, const GiNaC::exmap& spatial, const GiNaC::ex& root);
 
 /// generated/<scheme>/modal_equations.md.
-std::string modal_markdown(const Scheme& scheme, const ModalModel& elastic, const ModalModel& rigid);
+std::string modal_markdown(const Scheme& scheme, const ModalModel& elastic, const ModalModel& rigid,
+                           const std::string& input_hash);
 
 }  // namespace rotorgen

@@ -491,9 +491,19 @@ void emit_model(const FourierModel& f, const std::vector<MultibladeMatrices>& mb
   }
   e.hpp += "};\n";
   {
-    std::string names;
-    for (std::size_t k = 0; k < f.inputs.size(); ++k) names += fmt::format("{}\"{}\"", k ? ", " : "", f.inputs[k].get_name());
-    e.hpp += fmt::format("/// The members of {} in order ({} doubles).\ninline constexpr const char* k{}InputNames[] = {{{}}};\n\n",
+    // Wrapped at emit::kStatementColumns like the statements of the .cpp, so that a diff shows which names moved.
+    std::string names = "   ";
+    std::size_t column = names.size();
+    for (std::size_t k = 0; k < f.inputs.size(); ++k) {
+      const std::string item = fmt::format(" \"{}\"{}", f.inputs[k].get_name(), k + 1 < f.inputs.size() ? "," : "");
+      if (column + item.size() > emit::kStatementColumns) {
+        names += "\n   ";
+        column = 3;
+      }
+      names += item;
+      column += item.size();
+    }
+    e.hpp += fmt::format("/// The members of {} in order ({} doubles).\ninline constexpr const char* k{}InputNames[] = {{\n{}}};\n\n",
                          args, f.inputs.size(), P, names);
   }
   e.hpp += fmt::format("inline constexpr std::size_t k{}Dofs = {};  // lag, flap, torsion\n", P, n);
@@ -508,7 +518,7 @@ void emit_model(const FourierModel& f, const std::vector<MultibladeMatrices>& mb
   cs.name = f.name + "_coefficients";
   cs.doc = fmt::format("The psi-independent coefficients P_1 ... P_{} of the linearised equations (multiblade_equations.md).",
                        f.coefficients.size());
-  cs.signature_args = "const " + args + "& a, double* out";
+  cs.parameters = {{"const " + args + "& a", "a"}, {"double* out", "out"}};
   cs.inputs = inputs;
   for (const auto& [sym, c] : f.coefficients) cs.outputs.push_back({sym.get_name(), c});
   e.hpp += emit::emit_declaration(cs) + "\n";
@@ -525,7 +535,7 @@ void emit_model(const FourierModel& f, const std::vector<MultibladeMatrices>& mb
     rs.doc = fmt::format("Rotating-frame part {} of M, C, K from the inputs and the coefficients p of {}_coefficients: "
                          "out[x*{} + i*{} + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.",
                          f.parts[p].label(), f.name, nn, n);
-    rs.signature_args = "const " + args + "& a, const double* p, double* out";
+    rs.parameters = {{"const " + args + "& a", "a"}, {"const double* p", "p"}, {"double* out", "out"}};
     rs.inputs = rin;
     for (int x = 0; x < 3; ++x)
       for (std::size_t i = 0; i < n; ++i)
@@ -568,9 +578,10 @@ void emit_model(const FourierModel& f, const std::vector<MultibladeMatrices>& mb
             const std::size_t k = (pp * 3 + static_cast<std::size_t>(x)) * N * N + r * N + c;
             if (mb.value[k].is_zero()) continue;
             ++nonzero;
-            body += fmt::format("  out[{}] = {};  // {}_F[{} {}][{} {}] part {}\n", k, emit::cpp_expr(mb.value[k], hnames),
-                                mat[x], mb.groups[r / n], f.dof_names[r % n], mb.groups[c / n], f.dof_names[c % n],
-                                mb.parts[pp].label());
+            body += emit::format_assignment(
+                "  ", fmt::format("out[{}]", k), emit::cpp_expr(mb.value[k], hnames),
+                fmt::format("{}_F[{} {}][{} {}] part {}", mat[x], mb.groups[r / n], f.dof_names[r % n],
+                            mb.groups[c / n], f.dof_names[c % n], mb.parts[pp].label()));
           }
     const std::string fname = f.name + "_fixed_b" + std::to_string(mb.blades) + "_from_rotating";
     const std::string doc = fmt::format(
@@ -600,45 +611,57 @@ void emit_model(const FourierModel& f, const std::vector<MultibladeMatrices>& mb
   e.md += ".\n";
   if (!f.integrals.empty()) {
     e.md += "\n### Named integrals of this form\n\n$U_k$ and $N_j$ are those of `modal_equations.md` §2; the $J_n$ are "
-            "span integrals $\\int_e^1 (\\cdot)\\,dx$ with every coordinate outside:\n\n| name | definition |\n|---|---|\n";
+            "span integrals $\\int_e^1 (\\cdot)\\,dx$ with every coordinate outside:\n\n";
+    std::vector<std::pair<std::string, std::string>> rows;
     for (const auto& nI : f.integrals) {
       if (nI.kind != NamedIntegral::Kind::span) continue;
-      e.md += fmt::format("| ${}$ | $\\int_e^1 {}\\,dx$ |\n", L(nI.sym), L(nI.integrand));
+      rows.emplace_back(L(nI.sym), fmt::format("\\int_e^1 {}\\,dx", L(nI.integrand)));
     }
+    e.md += emit::latex_table("name", "definition", rows);
   }
   e.md += "\n### Coefficients\n\nThe parameter polynomials that multiply the periodic factors in the linearised "
-          "equations:\n\n| name | value |\n|---|---|\n";
-  for (const auto& [sym, c] : f.coefficients) e.md += fmt::format("| ${}$ | ${}$ |\n", L(sym), L(c));
+          "equations:\n\n";
+  {
+    std::vector<std::pair<std::string, std::string>> rows;
+    for (const auto& [sym, c] : f.coefficients) rows.emplace_back(L(sym), L(c));
+    e.md += emit::latex_table("name", "value", rows);
+  }
   e.md += "\n### Rotating frame: the linearised equations\n\n"
           "$M(\\psi)\\,\\Delta\\ddot q + C(\\psi)\\,\\Delta\\dot q + K(\\psi)\\,\\Delta q = 0$, $M_{ij} = \\partial Q_i/\\partial "
           "\\ddot q_j$, $C_{ij} = \\partial Q_i/\\partial \\dot q_j$, $K_{ij} = \\partial Q_i/\\partial q_j$ at the trim state, with "
           "$\\sin\\theta$, $\\cos\\theta$ written $s_\\theta$, $c_\\theta$. Substituting the trim series of the table above "
-          "gives the Fourier form.\n\n| entry | value |\n|---|---|\n";
-  for (int x = 0; x < 3; ++x)
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < n; ++j) {
-        const ex& v = f.linearised[static_cast<std::size_t>(x) * n * n + i * n + j];
-        if (!v.is_zero())
-          e.md += fmt::format("| ${}_{{{}{}}}$ | ${}$ |\n", mat[x], f.dof_latex[i], f.dof_latex[j], L(v));
-      }
-  std::string parts_md;
+          "gives the Fourier form.\n\n";
+  {
+    std::vector<std::pair<std::string, std::string>> rows;
+    for (int x = 0; x < 3; ++x)
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+          const ex& v = f.linearised[static_cast<std::size_t>(x) * n * n + i * n + j];
+          if (!v.is_zero()) rows.emplace_back(fmt::format("{}_{{{}{}}}", mat[x], f.dof_latex[i], f.dof_latex[j]), L(v));
+        }
+    e.md += emit::latex_table("entry", "value", rows);
+  }
+  std::vector<std::pair<std::string, std::string>> part_rows;
+  std::size_t parts_size = 0;  // bytes of the one-line-per-part table, the measure of kMaxPartsMarkdown
   for (int x = 0; x < 3; ++x)
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j)
         for (std::size_t p = 0; p < f.parts.size(); ++p) {
           const ex& v = f.value[f.index(p, x, i, j)];
-          if (!v.is_zero()) parts_md += fmt::format("| ${}$ | ${}$ |\n", L(f.placeholder[f.index(p, x, i, j)]), L(v));
+          if (v.is_zero()) continue;
+          part_rows.emplace_back(L(f.placeholder[f.index(p, x, i, j)]), L(v));
+          parts_size += part_rows.back().first.size() + part_rows.back().second.size() + 11;
         }
   e.md += "\n### Rotating frame: the perturbation equations in Fourier form\n\n"
           "$X(\\psi) = X^{0} + \\sum_n (X^{nc}\\cos n\\psi + X^{ns}\\sin n\\psi)$ for X = M, C, K, parts ";
   for (std::size_t p = 0; p < f.parts.size(); ++p) e.md += (p ? ", " : "") + f.parts[p].label();
-  if (parts_md.size() <= kMaxPartsMarkdown) {
-    e.md += ". Nonzero parts only:\n\n| part | coefficient |\n|---|---|\n" + parts_md;
+  if (parts_size <= kMaxPartsMarkdown) {
+    e.md += ". Nonzero parts only:\n\n" + emit::latex_table("part", "coefficient", part_rows);
   } else {
     e.md += fmt::format(". Expanded in the trim harmonics they are {} kB of LaTeX, more than this page prints "
-                        "({} kB); they are the outputs of `{}_rotating_from_coefficients` in multiblade_equations.cpp, "
-                        "one commented line per part.\n",
-                        parts_md.size() / 1000, kMaxPartsMarkdown / 1000, f.name);
+                        "({} kB); they are the outputs of `{}_rotating` in multiblade_equations.cpp (one function "
+                        "`{}_rotating_part_*` per part, one commented statement per entry).\n",
+                        parts_size / 1000, kMaxPartsMarkdown / 1000, f.name, f.name);
   }
 }
 
@@ -667,10 +690,13 @@ std::map<std::string, std::string> multiblade_files(const Scheme& scheme, const 
                        H);
   e.cpp = generated_banner(scheme, input_hash,
                            fmt::format("symbolic multiblade equations, trim harmonics 1 ... {}, b = {}", H, blades));
-  e.cpp += "#include \"" + scheme.name + "/multiblade_equations.hpp\"\n\n#include <cmath>\n\nnamespace " + ns + " {\n\n";
-  e.md = fmt::format(
-      "<!-- GENERATED by rotorgen from {}. DO NOT EDIT. Regenerate: cmake --build build --target regenerate -->\n"
-      "# Multiblade equations: {}\n\n"
+  e.cpp += "#include \"" + scheme.name + "/multiblade_equations.hpp\"\n\n#include <cmath>\n#include <numbers>\n\nnamespace " + ns +
+           " {\n\n";
+  e.md = generated_banner(scheme, input_hash,
+                          fmt::format("symbolic multiblade equations, trim harmonics 1 ... {}, b = {}", H, blades),
+                          BannerStyle::markdown);
+  e.md += fmt::format(
+      "\n# Multiblade equations: {}\n\n"
       "The explicit modal models of `modal_equations.md`, linearised about a periodic trim state given by its Fourier "
       "harmonics 1 … {} of every coordinate, and transformed to multiblade (Coleman) coordinates for b = {} "
       "(docs/multiblade_symbolic.md). Dots are derivatives in $\\psi$.\n\n"
@@ -678,10 +704,11 @@ std::map<std::string, std::string> multiblade_files(const Scheme& scheme, const 
       "| $\\bar q_i(\\psi) = \\bar q_{{i,0}} + \\sum_{{n=1}}^{{{}}} (\\bar q_{{i,nc}}\\cos n\\psi + \\bar q_{{i,ns}}\\sin n\\psi)$ | "
       "trim of coordinate i, with its exact rates |\n"
       "| $\\theta(\\psi) = \\theta_0 + \\theta_{{1c}}\\cos\\psi + \\theta_{{1s}}\\sin\\psi$ | pitch, with its exact rates |\n"
-      "| $\\sin\\theta(\\psi) = S_{{0}} + \\sum_n (S_{{nc}}\\cos n\\psi + S_{{ns}}\\sin n\\psi)$, likewise $\\cos\\theta$ with "
-      "$C_{{0}}, C_{{nc}}, C_{{ns}}$ | the pitch functions, harmonics 1 … {} (a truncated Fourier series of $\\sin\\theta(\\psi)$; supplied as data) |\n"
+      "| $\\sin\\theta(\\psi) = S_{{0}} + \\sum_n (S_{{nc}}\\cos n\\psi + S_{{ns}}\\sin n\\psi)$ | "
+      "pitch function, harmonics 1 … {} (a truncated Fourier series of $\\sin\\theta(\\psi)$; supplied as data) |\n"
+      "| $\\cos\\theta(\\psi) = C_{{0}} + \\sum_n (C_{{nc}}\\cos n\\psi + C_{{ns}}\\sin n\\psi)$ | likewise |\n"
       "| $\\lambda_1 = \\lambda_c\\cos\\psi + \\lambda_s\\sin\\psi$ | inflow gradient |\n",
-      canonical_scheme_path(scheme), scheme.name, H, blades, H, H);
+      scheme.name, H, blades, H, H);
   for (const FourierModel& f : models) {
     std::vector<MultibladeMatrices> mbs;
     for (int b : scheme.multiblade.blades) mbs.push_back(coleman(f, b));
@@ -715,13 +742,13 @@ std::map<std::string, std::string> multiblade_files(const Scheme& scheme, const 
         "$K_F = T^{{-1}}(K T + C T' + M T'')$. Each entry below is a block: $X_F^{{h}}[r, c]$ is the $3\\times 3$ block of "
         "equation group r and coordinate group c in part h, and $X^{{h}}$ are the rotating-frame parts (3×3) of each model "
         "above (the same formulas for both models; rotating parts up to harmonic {}). The C++ functions "
-        "`*_fixed_bB_from_rotating` apply exactly these maps entry by entry.\n",
+        "`*_fixed_b*_from_rotating` apply exactly these maps entry by entry.\n",
         hmax);
     for (int b : scheme.multiblade.blades) {
       const MultibladeMatrices mb = coleman(g, b);
       std::string parts;
       for (std::size_t pp = 0; pp < mb.parts.size(); ++pp) parts += (pp ? ", " : "") + mb.parts[pp].label();
-      e.md += fmt::format("\n### b = {}\n\nGroups {}; parts {}.\n\n| block | value |\n|---|---|\n", b,
+      e.md += fmt::format("\n### b = {}\n\nGroups {}; parts {}.\n\n", b,
                           [&] {
                             std::string s;
                             for (std::size_t k = 0; k < mb.groups.size(); ++k) s += (k ? ", " : "") + mb.groups[k];
@@ -729,15 +756,18 @@ std::map<std::string, std::string> multiblade_files(const Scheme& scheme, const 
                           }(),
                           parts);
       const std::size_t N = mb.size;
+      std::vector<std::pair<std::string, std::string>> rows;
       for (std::size_t pp = 0; pp < mb.parts.size(); ++pp)
         for (int x = 0; x < 3; ++x)
           for (std::size_t r = 0; r < N; ++r)
             for (std::size_t c = 0; c < N; ++c) {
               const ex& v = mb.value[(pp * 3 + static_cast<std::size_t>(x)) * N * N + r * N + c];
               if (!v.is_zero())
-                e.md += fmt::format("| ${}_F^{{{}}}[{}, {}]$ | ${}$ |\n", mat[x], mb.parts[pp].label(), mb.groups[r],
-                                    mb.groups[c], emit::latex(v, lx));
+                rows.emplace_back(fmt::format("{}_F^{{{}}}[{}, {}]", mat[x], mb.parts[pp].label(), mb.groups[r],
+                                              mb.groups[c]),
+                                  emit::latex(v, lx));
             }
+      e.md += emit::latex_table("block", "value", rows);
     }
   }
   e.hpp += "}  // namespace " + ns + "\n";

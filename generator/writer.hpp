@@ -23,8 +23,14 @@ std::string sha256_hex(const std::string& bytes);
 /// The canonical (repository-relative) path of a scheme, used in banners: models/orderings/NAME.yaml.
 std::string canonical_scheme_path(const Scheme& s);
 
-/// The four-line banner of a generated C++ file (STYLE.md "Generated files").
-std::string generated_banner(const Scheme& s, const std::string& hash, const std::string& block);
+/// How a banner is commented: `// ` (C++), `<!-- ... -->` (markdown), `# ` (manifest.txt).
+enum class BannerStyle { cpp, markdown, text };
+
+/// The four-line banner of every generated file (STYLE.md "Generated files", docs/generated_code.md): generator
+/// version, source scheme, input hash, what the file holds (`block`), how to regenerate. The one place banners
+/// are written, so that every file carries the version and the input hash.
+std::string generated_banner(const Scheme& s, const std::string& hash, const std::string& block,
+                             BannerStyle style = BannerStyle::cpp);
 
 GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const ConsistencyReport& report);
 

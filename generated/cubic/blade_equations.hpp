@@ -9,7 +9,7 @@
 namespace rotor::gen::cubic {
 
 inline constexpr std::size_t kResidualRows = 8;
-/// weak-form residual densities: coefficients of dv, dv', dv'', dw, dw', dw'', dphi, dphi' (8 values).
+/// weak-form residual densities: coefficients of dv, dv', dv'', dw, dw', dw'', dphi, dphi' (8 values: R_v, R_v_x, R_v_xx, R_w, R_w_x, R_w_xx, R_phi, R_phi_x).
 void residual(const StationArgs& a, double* out) noexcept;
 /// d(residual)/d(mass): 8x8 row-major.
 void residual_mass(const StationArgs& a, double* out) noexcept;
@@ -22,7 +22,7 @@ void residual_nonlocal(const StationArgs& a, double* out) noexcept;
 /// d(residual)/d(inputs): 8x4 row-major.
 void residual_inputs(const StationArgs& a, double* out) noexcept;
 inline constexpr std::size_t kAxialRows = 1;
-/// axial load density p_u (the runtime integrates N(x) = int_x^1 p_u) (1 values).
+/// axial load density p_u (the runtime integrates N(x) = int_x^1 p_u) (1 values: p_u).
 void axial(const StationArgs& a, double* out) noexcept;
 /// d(axial)/d(mass): 1x8 row-major.
 void axial_mass(const StationArgs& a, double* out) noexcept;
@@ -35,7 +35,7 @@ void axial_nonlocal(const StationArgs& a, double* out) noexcept;
 /// d(axial)/d(inputs): 1x4 row-major.
 void axial_inputs(const StationArgs& a, double* out) noexcept;
 inline constexpr std::size_t kForeshorteningRows = 3;
-/// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values).
+/// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values: uF_x, uF_xt, uF_xtt).
 void foreshortening(const StationArgs& a, double* out) noexcept;
 /// d(foreshortening)/d(mass): 3x8 row-major.
 void foreshortening_mass(const StationArgs& a, double* out) noexcept;
@@ -48,7 +48,7 @@ void foreshortening_nonlocal(const StationArgs& a, double* out) noexcept;
 /// d(foreshortening)/d(inputs): 3x4 row-major.
 void foreshortening_inputs(const StationArgs& a, double* out) noexcept;
 inline constexpr std::size_t kHubRows = 6;
-/// root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz (6 values).
+/// root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz (6 values: F_x, F_y, F_z, M_x, M_y, M_z).
 void hub(const StationArgs& a, double* out) noexcept;
 /// d(hub)/d(mass): 6x8 row-major.
 void hub_mass(const StationArgs& a, double* out) noexcept;

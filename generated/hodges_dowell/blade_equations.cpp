@@ -5,12 +5,13 @@
 #include "hodges_dowell/blade_equations.hpp"
 
 #include <cmath>
+#include <numbers>
 
 static_assert(rotor::gen::kInterfaceVersion == 2, "generated code is stale: regenerate");
 
 namespace rotor::gen::hodges_dowell {
 
-/// weak-form residual densities: coefficients of dv, dv', dv'', dw, dw', dw'', dphi, dphi' (8 values).
+/// weak-form residual densities: coefficients of dv, dv', dv'', dw, dw', dw'', dphi, dphi' (8 values: R_v, R_v_x, R_v_xx, R_w, R_w_x, R_w_xx, R_phi, R_phi_x).
 void residual(const StationArgs& a, double* out) noexcept {
   // operations: 3151 (adds 472, muls 2676, divs 1, calls 2)
   // inputs
@@ -60,37 +61,514 @@ void residual(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = 1.0/lift_slope;
-  const double t1 = std::sin(theta);
-  const double t2 = std::cos(theta);
-  const double t3 = mu*mu;
-  const double t4 = sin_psi*sin_psi;
-  const double t5 = x*x;
-  const double t6 = theta_t*theta_t;
-  const double t7 = phi*phi;
-  const double t8 = phi_t*phi_t;
-  const double t9 = chord*chord;
-  const double t10 = x_A*x_A;
-  const double t11 = lambda*lambda;
-  const double t12 = w_t*w_t;
-  const double t13 = t1*t1;
-  const double t14 = k_m1*k_m1;
-  const double t15 = k_m2*k_m2;
-  const double t16 = precone*precone;
-  const double t17 = v_t*v_t;
-  const double t18 = v_x*v_x;
-  const double t19 = v_xx*v_xx;
-  const double t20 = w_xx*w_xx;
-  const double t21 = k_A*k_A;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_431fd9 = std::sin(theta);
+  const double t_2960cf = std::cos(theta);
+  const double t_515ce0 = mu*mu;
+  const double t_eacc05 = sin_psi*sin_psi;
+  const double t_93ba85 = x*x;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_c6cec5 = phi*phi;
+  const double t_2495ba = phi_t*phi_t;
+  const double t_7e1e08 = chord*chord;
+  const double t_5e8da5 = x_A*x_A;
+  const double t_6485a4 = lambda*lambda;
+  const double t_38bcfd = w_t*w_t;
+  const double t_2bd601 = t_431fd9*t_431fd9;
+  const double t_ab4720 = k_m1*k_m1;
+  const double t_57c06d = k_m2*k_m2;
+  const double t_fe982b = precone*precone;
+  const double t_9a8153 = v_t*v_t;
+  const double t_6a09cc = v_x*v_x;
+  const double t_8de224 = v_xx*v_xx;
+  const double t_4d8c0d = w_xx*w_xx;
+  const double t_b4316d = k_A*k_A;
   // outputs
-  out[0] = (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x + (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x + (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta + (1.0/6.0)*lambda*lock*phi*rev*x + (1.0/6.0)*lambda*lock*rev*theta*v_t + (1.0/6.0)*lambda*lock*rev*theta*x - (1.0/3.0)*lambda*lock*rev*w_t + (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t + (1.0/6.0)*lock*phi*rev*w_t*x + (1.0/6.0)*lock*precone*rev*theta*v*x + (1.0/6.0)*lock*rev*theta*v*w_x*x + (1.0/6.0)*lock*rev*theta*v_t*w_t + (1.0/6.0)*lock*rev*theta*w_t*x - 2.0*m*precone*w_t - 2.0*m*uF_t - m*v + m*v_tt + (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*t1 + (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*x*t1 + (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x - (1.0/3.0)*cd0*t0*lock*rev*theta_t*x*x_A*t1 + (1.0/3.0)*cd0*t0*lock*rev*v_t*x + (1.0/6.0)*cd0*t0*lock*t3*rev*t4 + (1.0/6.0)*cd0*t0*lock*rev*t5 + (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t1 + (1.0/6.0)*chord*lambda*lock*rev*theta_t*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t2 + (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t1 - (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t2 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t2 - (1.0/12.0)*chord*lock*precone*rev*theta*x*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t2 - (1.0/12.0)*chord*lock*rev*theta*w_x*x*t2 + (1.0/6.0)*chord*lock*rev*theta*t6*x_A*t2*t1 + (1.0/6.0)*chord*lock*rev*theta_t*w_t*t2 + (1.0/6.0)*chord*lock*rev*t6*x_A + (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi*theta + (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*theta*w_x + 2.0*e_g*m*phi*phi_t*theta_t*t1 - e_g*m*phi*phi_tt*t2 + 2.0*e_g*m*phi*precone*theta_t*t1 + 2.0*e_g*m*phi*theta_t*v_x*t2 + 2.0*e_g*m*phi*theta_t*w_x*t1 - e_g*m*phi*theta_tt*t2 + 2.0*e_g*m*phi*v_xt*t1 - 2.0*e_g*m*phi*w_xt*t2 + e_g*m*phi*t6*t1 + e_g*m*phi*t1 - 2.0*e_g*m*phi_t*precone*t2 - 2.0*e_g*m*phi_t*theta_t*t2 + 2.0*e_g*m*phi_t*v_x*t1 - 2.0*e_g*m*phi_t*w_x*t2 - e_g*m*phi_tt*t1 - 2.0*e_g*m*precone*theta_t*t2 + 2.0*e_g*m*theta_t*v_x*t1 - 2.0*e_g*m*theta_t*w_x*t2 + (1.0/2.0)*e_g*m*t7*theta_tt*t1 - e_g*m*theta_tt*t1 - 2.0*e_g*m*v_xt*t2 - 2.0*e_g*m*w_xt*t1 + (1.0/2.0)*e_g*m*t7*t6*t2 + (1.0/2.0)*e_g*m*t7*t2 - e_g*m*t8*t2 - e_g*m*t6*t2 - e_g*m*t2 - (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t1 - (1.0/3.0)*lambda*lock*rev*theta_t*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t2 - (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t2 + (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t2 - (1.0/24.0)*t9*lock*rev*theta*t6*t2*t1 - (1.0/6.0)*lock*rev*theta*t6*t10*t2*t1 - (1.0/3.0)*lock*rev*theta_t*w_t*x_A*t2 - (1.0/24.0)*t9*lock*rev*t6 - (1.0/6.0)*t11*lock*rev - (1.0/6.0)*lock*rev*t6*t10 - (1.0/6.0)*lock*rev*t12 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t6*x_A*t13 + (1.0/24.0)*3.1415926535897931*t9*t0*lock*rev*t6*t13 - (1.0/6.0)*chord*lock*rev*t6*x_A*t13 + (1.0/24.0)*t9*lock*rev*t6*t13 + (1.0/6.0)*lock*rev*t6*t10*t13;  // R_v
-  out[1] = N*v_x - 2.0*e_g*m*phi*v_t*t1 - e_g*m*phi*x*t1 + 2.0*e_g*m*v_t*t2 - (1.0/2.0)*e_g*m*t7*x*t2 + e_g*m*x*t2 - (1.0/6.0)*lock*rev*theta*w_x*t5*x_A*t2 + 2.0*t14*m*phi*theta_t - 2.0*t15*m*phi*theta_t + 2.0*t14*m*phi_t*t2*t1 - 2.0*t15*m*phi_t*t2*t1 + 2.0*t14*m*theta_t*t2*t1 - 2.0*t15*m*theta_t*t2*t1 - 4.0*t14*m*phi*theta_t*t13 + 4.0*t15*m*phi*theta_t*t13;  // R_v_x
-  out[2] = -EI_y*phi*w_xx + 2.0*EI_yz*phi*v_xx - EI_yz*w_xx + EI_z*phi*w_xx + EI_z*v_xx + 2.0*EI_y*phi*v_xx*t2*t1 + EI_y*t7*v_xx + 2.0*EI_y*t7*w_xx*t2*t1 - EI_y*w_xx*t2*t1 + 4.0*EI_yz*phi*w_xx*t2*t1 - 4.0*EI_yz*t7*v_xx*t2*t1 + 2.0*EI_yz*v_xx*t2*t1 + 2.0*EI_yz*t7*w_xx - 2.0*EI_z*phi*v_xx*t2*t1 - EI_z*t7*v_xx - 2.0*EI_z*t7*w_xx*t2*t1 + EI_z*w_xx*t2*t1 + N*e_A*phi*t1 + (1.0/2.0)*N*e_A*t7*t2 - N*e_A*t2 + 2.0*EI_y*phi*w_xx*t13 - 2.0*EI_y*t7*v_xx*t13 + EI_y*v_xx*t13 - 4.0*EI_yz*phi*v_xx*t13 - 4.0*EI_yz*t7*w_xx*t13 + 2.0*EI_yz*w_xx*t13 - 2.0*EI_z*phi*w_xx*t13 + 2.0*EI_z*t7*v_xx*t13 - EI_z*v_xx*t13;  // R_v_xx
-  out[3] = (1.0/6.0)*cos_psi*lock*mu*precone*rev*x - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x + (1.0/6.0)*lambda*lock*mu*rev*sin_psi + (1.0/6.0)*lambda*lock*rev*v_t + (1.0/6.0)*lambda*lock*rev*x - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x - (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x + (1.0/6.0)*lock*mu*rev*sin_psi*w_t - (1.0/3.0)*lock*phi*rev*v_t*x + (1.0/3.0)*lock*precone*rev*theta*w*x + (1.0/6.0)*lock*precone*rev*v*x + (1.0/3.0)*lock*rev*theta*u_F*x - (1.0/3.0)*lock*rev*theta*v*v_x*x - (1.0/3.0)*lock*rev*theta*v_t*x + (1.0/6.0)*lock*rev*v*w_x*x + (1.0/6.0)*lock*rev*v_t*w_t + (1.0/6.0)*lock*rev*w_t*x + 2.0*m*precone*v_t + m*precone*x + m*w_tt - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t6*x_A*t2*t1 - (1.0/24.0)*3.1415926535897931*t9*t0*lock*rev*t6*t2*t1 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*t2 + (1.0/6.0)*cd0*lambda*t0*lock*rev*x + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*x_A*t2 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x + (1.0/12.0)*chord*lambda*lock*rev*theta_t*t1 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t2 - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t2 - (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t1 - (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t1 - (1.0/12.0)*chord*lock*phi_t*rev*x*t2 - (1.0/6.0)*chord*lock*precone*rev*theta*x*t1 - (1.0/12.0)*chord*lock*precone*rev*x*t2 - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t1 - (1.0/6.0)*chord*lock*rev*theta*w_x*x*t1 - (1.0/12.0)*chord*lock*rev*theta_t*v_t*t2 + (1.0/12.0)*chord*lock*rev*theta_t*w_t*t1 - (1.0/12.0)*chord*lock*rev*theta_t*x*t2 - (1.0/12.0)*chord*lock*rev*w_x*x*t2 + (1.0/6.0)*chord*lock*rev*t6*x_A*t2*t1 + (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi - (1.0/3.0)*cos_psi*lock*t3*rev*sin_psi*theta*v_x + (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*w_x - 2.0*e_g*m*phi*phi_t*theta_t*t2 - e_g*m*phi*phi_tt*t1 - 2.0*e_g*m*phi*precone*theta_t*t2 - e_g*m*phi*theta_tt*t1 - e_g*m*phi*t6*t2 - 2.0*e_g*m*phi_t*precone*t1 - 2.0*e_g*m*phi_t*theta_t*t1 + e_g*m*phi_tt*t2 - 2.0*e_g*m*precone*theta_t*t1 - (1.0/2.0)*e_g*m*t7*theta_tt*t2 + e_g*m*theta_tt*t2 + (1.0/2.0)*e_g*m*t7*t6*t1 - e_g*m*t8*t1 - e_g*m*t6*t1 - (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t1 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t2 + (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lock*t3*phi*rev*t4 - (1.0/6.0)*lock*phi*rev*t5 + (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t1 + (1.0/6.0)*lock*phi_t*rev*x*x_A*t2 + (1.0/3.0)*lock*precone*rev*theta*x*x_A*t1 + (1.0/6.0)*lock*precone*rev*x*x_A*t2 + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t1 + (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t1 - (1.0/6.0)*lock*t3*rev*t4*theta + (1.0/6.0)*lock*t16*rev*theta*t5 - (1.0/6.0)*lock*rev*theta*t17 + (1.0/6.0)*lock*rev*theta*t18*t5 + (1.0/12.0)*lock*rev*theta*w_x*w_x*t5 - (1.0/6.0)*lock*rev*theta*t5 + (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t1 + (1.0/6.0)*lock*rev*theta_t*x*x_A*t2 - (1.0/6.0)*lock*rev*v_x*w_x*t5 + (1.0/6.0)*lock*rev*w_x*x*x_A*t2 - (1.0/24.0)*t9*lock*rev*t6*t2*t1 - (1.0/6.0)*lock*rev*t6*t10*t2*t1 + (1.0/6.0)*chord*lock*rev*theta*t6*x_A*t13 - (1.0/24.0)*t9*lock*rev*theta*t6*t13 - (1.0/6.0)*lock*rev*theta*t6*t10*t13;  // R_w
-  out[4] = N*w_x + 2.0*e_g*m*phi*v_t*t2 + e_g*m*phi*x*t2 + 2.0*e_g*m*v_t*t1 - (1.0/2.0)*e_g*m*t7*x*t1 + e_g*m*x*t1 + 4.0*t14*m*phi*theta_t*t2*t1 - 4.0*t15*m*phi*theta_t*t2*t1 - 2.0*t14*m*phi_t - 2.0*t14*m*theta_t + 2.0*t14*m*phi_t*t13 - 2.0*t15*m*phi_t*t13 + 2.0*t14*m*theta_t*t13 - 2.0*t15*m*theta_t*t13;  // R_w_x
-  out[5] = -EI_y*phi*v_xx + EI_y*w_xx - 2.0*EI_yz*phi*w_xx - EI_yz*v_xx + EI_z*phi*v_xx - 2.0*EI_y*phi*w_xx*t2*t1 + 2.0*EI_y*t7*v_xx*t2*t1 - EI_y*v_xx*t2*t1 - EI_y*t7*w_xx + 4.0*EI_yz*phi*v_xx*t2*t1 + 2.0*EI_yz*t7*v_xx + 4.0*EI_yz*t7*w_xx*t2*t1 - 2.0*EI_yz*w_xx*t2*t1 + 2.0*EI_z*phi*w_xx*t2*t1 - 2.0*EI_z*t7*v_xx*t2*t1 + EI_z*v_xx*t2*t1 + EI_z*t7*w_xx - N*e_A*phi*t2 + (1.0/2.0)*N*e_A*t7*t1 - N*e_A*t1 + 2.0*EI_y*phi*v_xx*t13 + 2.0*EI_y*t7*w_xx*t13 - EI_y*w_xx*t13 + 4.0*EI_yz*phi*w_xx*t13 - 4.0*EI_yz*t7*v_xx*t13 + 2.0*EI_yz*v_xx*t13 - 2.0*EI_z*phi*v_xx*t13 - 2.0*EI_z*t7*w_xx*t13 + EI_z*w_xx*t13;  // R_w_xx
-  out[6] = -EI_y*v_xx*w_xx + 4.0*EI_yz*phi*v_xx*w_xx + EI_z*v_xx*w_xx - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x_A - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*x_A - (1.0/12.0)*chord*lock*phi_t*rev*x*x_A - (1.0/12.0)*chord*lock*precone*rev*x*x_A - (1.0/12.0)*chord*lock*rev*theta_t*v_t*x_A - (1.0/12.0)*chord*lock*rev*theta_t*x*x_A - (1.0/12.0)*chord*lock*rev*w_x*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*x_A + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t6*t10*t1 + (1.0/24.0)*3.1415926535897931*t9*t0*lock*mu*rev*sin_psi*theta_t + (1.0/24.0)*3.1415926535897931*t9*t0*lock*phi_t*rev*x + (1.0/24.0)*3.1415926535897931*t9*t0*lock*precone*rev*x + (1.0/24.0)*3.1415926535897931*t9*t0*lock*rev*theta_t*v_t + (1.0/24.0)*3.1415926535897931*t9*t0*lock*rev*theta_t*x + (1.0/24.0)*3.1415926535897931*t9*t0*lock*rev*w_x*x - (1.0/12.0)*3.1415926535897931*t9*t0*lock*rev*t6*x_A*t1 + (1.0/48.0)*3.1415926535897931*chord*chord*chord*t0*lock*rev*t6*t1 + 4.0*EI_y*phi*v_xx*w_xx*t2*t1 + EI_y*phi*t19 - EI_y*phi*t20 + EI_y*t19*t2*t1 - EI_y*t20*t2*t1 - 4.0*EI_yz*phi*t19*t2*t1 + 4.0*EI_yz*phi*t20*t2*t1 + 4.0*EI_yz*v_xx*w_xx*t2*t1 + EI_yz*t19 - EI_yz*t20 - 4.0*EI_z*phi*v_xx*w_xx*t2*t1 - EI_z*phi*t19 + EI_z*phi*t20 - EI_z*t19*t2*t1 + EI_z*t20*t2*t1 + N*e_A*phi*v_xx*t2 + N*e_A*phi*w_xx*t1 + N*e_A*v_xx*t1 - N*e_A*w_xx*t2 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*x_A + (1.0/6.0)*cd0*lambda*t0*lock*rev*x*x_A*t2 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x*x_A*t1 - (1.0/6.0)*cd0*t0*lock*phi*rev*t5*x_A*t2 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*t10 - (1.0/3.0)*cd0*t0*lock*rev*v_t*x*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*x*x_A*t2 - (1.0/6.0)*cd0*t0*lock*t3*rev*t4*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*t5*x_A*t1 - (1.0/12.0)*chord*lambda*lock*rev*theta_t*x_A*t2*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x_A*t2*t1 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x*x_A*t2*t1 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*x_A*t2*t1 - (1.0/12.0)*chord*lock*precone*rev*theta*x*x_A*t2*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x_A*t2*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A*t2*t1 - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A*t2*t1 - (1.0/12.0)*chord*lock*rev*theta_t*w_t*x_A*t2*t1 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*precone*rev*x*x_A*t2 - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x*x_A*t2 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x*x_A*t1 + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x*x_A*t2 - (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi*theta*x_A*t1 + (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi*x_A*t2 - (1.0/3.0)*cos_psi*lock*t3*rev*sin_psi*theta*v_x*x_A*t2 - (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*theta*w_x*x_A*t1 + (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*w_x*x_A*t2 - e_g*m*phi*precone*x*t1 + e_g*m*phi*v*t2 - e_g*m*phi*v_tt*t2 - e_g*m*phi*v_x*x*t2 - e_g*m*phi*w_tt*t1 - e_g*m*phi*w_x*x*t1 + 2.0*e_g*m*precone*v_t*t2 + 2.0*e_g*m*precone*w_t*t1 + e_g*m*precone*x*t2 + 2.0*e_g*m*uF_t*t1 + e_g*m*v*t1 - 2.0*e_g*m*v_t*v_x*t1 + 2.0*e_g*m*v_t*w_x*t2 - e_g*m*v_tt*t1 - e_g*m*v_x*x*t1 + e_g*m*w_tt*t2 + e_g*m*w_x*x*t2 - (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x_A*t1 + (1.0/6.0)*lambda*lock*mu*rev*sin_psi*x_A*t2 - (1.0/6.0)*lambda*lock*phi*rev*theta*x*x_A*t2 - (1.0/3.0)*lambda*lock*phi*rev*x*x_A*t1 - (1.0/6.0)*lambda*lock*rev*theta*v_t*x_A*t1 - (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t1 + (1.0/6.0)*lambda*lock*rev*theta_t*t10*t2*t1 + (1.0/6.0)*lambda*lock*rev*v_t*x_A*t2 + (1.0/3.0)*lambda*lock*rev*w_t*x_A*t1 + (1.0/6.0)*lambda*lock*rev*x*x_A*t2 + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x*x_A*t1 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*t10*t2*t1 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x_A*t1 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*t10 + (1.0/6.0)*lock*mu*rev*sin_psi*w_t*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*t10 + (1.0/3.0)*lock*phi*rev*theta*v_t*x*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*w_t*x*x_A*t2 + (1.0/6.0)*lock*t3*phi*rev*t4*theta*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*t5*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta_t*x*t10*t2*t1 - (1.0/3.0)*lock*phi*rev*v_t*x*x_A*t2 - (1.0/3.0)*lock*phi*rev*w_t*x*x_A*t1 - (1.0/6.0)*lock*t3*phi*rev*t4*x_A*t2 - (1.0/6.0)*lock*phi*rev*t5*x_A*t2 + (1.0/6.0)*lock*phi_t*rev*theta*x*t10*t2*t1 + (1.0/6.0)*lock*phi_t*rev*x*t10 - (1.0/6.0)*lock*precone*rev*theta*v*x*x_A*t1 + (1.0/3.0)*lock*precone*rev*theta*w*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta*x*t10*t2*t1 + (1.0/6.0)*lock*precone*rev*v*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*x*t10 + (1.0/6.0)*lock*rev*theta*theta_t*v_t*t10*t2*t1 + (1.0/6.0)*lock*rev*theta*theta_t*x*t10*t2*t1 + (1.0/3.0)*lock*rev*theta*u_F*x*x_A*t2 - (1.0/3.0)*lock*rev*theta*v*v_x*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*v*w_x*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*v_t*w_t*x_A*t1 - (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*v_x*w_x*t5*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*w_x*x*t10*t2*t1 - (1.0/6.0)*lock*t3*rev*t4*theta*x_A*t2 + (1.0/12.0)*lock*t7*rev*theta*t5*x_A*t2 + (1.0/6.0)*lock*t16*rev*theta*t5*x_A*t2 - (1.0/6.0)*lock*rev*theta*t17*x_A*t2 + (1.0/6.0)*lock*rev*theta*t18*t5*x_A*t2 - (1.0/6.0)*lock*rev*theta*t5*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*v_t*t10 + (1.0/6.0)*lock*rev*theta_t*w_t*t10*t2*t1 + (1.0/6.0)*lock*rev*theta_t*x*t10 + (1.0/6.0)*lock*rev*v*w_x*x*x_A*t2 + (1.0/6.0)*lock*rev*v_t*w_t*x_A*t2 - (1.0/6.0)*lock*rev*v_x*w_x*t5*x_A*t2 + (1.0/6.0)*lock*rev*w_t*x*x_A*t2 + (1.0/6.0)*lock*rev*w_x*x*t10 + (1.0/6.0)*t11*lock*rev*x_A*t1 + (1.0/6.0)*lock*t7*rev*t5*x_A*t1 + (1.0/6.0)*lock*rev*t12*x_A*t1 - t14*m*phi + t15*m*phi + t14*m*phi_tt + t15*m*phi_tt + t14*m*theta_tt + t15*m*theta_tt - 2.0*t14*m*v_xt*t2*t1 + 2.0*t15*m*v_xt*t2*t1 + 2.0*t14*m*w_xt - t14*m*t2*t1 + t15*m*t2*t1 - 2.0*EI_y*phi*t19*t13 + 2.0*EI_y*phi*t20*t13 + 2.0*EI_y*v_xx*w_xx*t13 - 8.0*EI_yz*phi*v_xx*w_xx*t13 - 2.0*EI_yz*t19*t13 + 2.0*EI_yz*t20*t13 + 2.0*EI_z*phi*t19*t13 - 2.0*EI_z*phi*t20*t13 - 2.0*EI_z*v_xx*w_xx*t13 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*x_A*t13 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*t10*t13 - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x_A*t13 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x_A*t13 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*x_A*t13 + (1.0/12.0)*chord*lock*phi_t*rev*x*x_A*t13 + (1.0/12.0)*chord*lock*precone*rev*x*x_A*t13 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x_A*t13 + (1.0/12.0)*chord*lock*rev*theta_t*v_t*x_A*t13 + (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t13 + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t13 + (1.0/6.0)*lambda*lock*rev*theta*theta_t*t10*t13 - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*t10*t13 - (1.0/3.0)*lock*phi*rev*theta*theta_t*x*t10*t13 - (1.0/6.0)*lock*phi_t*rev*x*t10*t13 - (1.0/6.0)*lock*precone*rev*x*t10*t13 + (1.0/6.0)*lock*rev*theta*theta_t*w_t*t10*t13 - (1.0/6.0)*lock*rev*theta_t*v_t*t10*t13 - (1.0/6.0)*lock*rev*theta_t*x*t10*t13 - (1.0/6.0)*lock*rev*w_x*x*t10*t13 + 2.0*t14*m*phi*t13 - 2.0*t15*m*phi*t13 - 2.0*t14*m*w_xt*t13 + 2.0*t15*m*w_xt*t13;  // R_phi
-  out[7] = GJ*phi_x + N*t21*phi_x + N*t21*theta_x;  // R_phi_x
+  out[0] =  // R_v
+      (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x
+      + (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x
+      + (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta
+      + (1.0/6.0)*lambda*lock*phi*rev*x
+      + (1.0/6.0)*lambda*lock*rev*theta*v_t
+      + (1.0/6.0)*lambda*lock*rev*theta*x
+      - (1.0/3.0)*lambda*lock*rev*w_t
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t
+      + (1.0/6.0)*lock*phi*rev*w_t*x
+      + (1.0/6.0)*lock*precone*rev*theta*v*x
+      + (1.0/6.0)*lock*rev*theta*v*w_x*x
+      + (1.0/6.0)*lock*rev*theta*v_t*w_t
+      + (1.0/6.0)*lock*rev*theta*w_t*x
+      - 2.0*m*precone*w_t
+      - 2.0*m*uF_t
+      - m*v
+      + m*v_tt
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_431fd9
+      + (1.0/6.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      + (1.0/3.0)*cd0*t_903434*lock*mu*rev*sin_psi*x
+      - (1.0/3.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/3.0)*cd0*t_903434*lock*rev*v_t*x
+      + (1.0/6.0)*cd0*t_903434*lock*t_515ce0*rev*t_eacc05
+      + (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85
+      + (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t_431fd9
+      + (1.0/6.0)*chord*lambda*lock*rev*theta_t*t_2960cf
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_2960cf
+      + (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t_2960cf
+      - (1.0/12.0)*chord*lock*precone*rev*theta*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*w_x*x*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2960cf*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta_t*w_t*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x_A
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*theta
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*w_x
+      + 2.0*e_g*m*phi*phi_t*theta_t*t_431fd9
+      - e_g*m*phi*phi_tt*t_2960cf
+      + 2.0*e_g*m*phi*precone*theta_t*t_431fd9
+      + 2.0*e_g*m*phi*theta_t*v_x*t_2960cf
+      + 2.0*e_g*m*phi*theta_t*w_x*t_431fd9
+      - e_g*m*phi*theta_tt*t_2960cf
+      + 2.0*e_g*m*phi*v_xt*t_431fd9
+      - 2.0*e_g*m*phi*w_xt*t_2960cf
+      + e_g*m*phi*t_d927c1*t_431fd9
+      + e_g*m*phi*t_431fd9
+      - 2.0*e_g*m*phi_t*precone*t_2960cf
+      - 2.0*e_g*m*phi_t*theta_t*t_2960cf
+      + 2.0*e_g*m*phi_t*v_x*t_431fd9
+      - 2.0*e_g*m*phi_t*w_x*t_2960cf
+      - e_g*m*phi_tt*t_431fd9
+      - 2.0*e_g*m*precone*theta_t*t_2960cf
+      + 2.0*e_g*m*theta_t*v_x*t_431fd9
+      - 2.0*e_g*m*theta_t*w_x*t_2960cf
+      + (1.0/2.0)*e_g*m*t_c6cec5*theta_tt*t_431fd9
+      - e_g*m*theta_tt*t_431fd9
+      - 2.0*e_g*m*v_xt*t_2960cf
+      - 2.0*e_g*m*w_xt*t_431fd9
+      + (1.0/2.0)*e_g*m*t_c6cec5*t_d927c1*t_2960cf
+      + (1.0/2.0)*e_g*m*t_c6cec5*t_2960cf
+      - e_g*m*t_2495ba*t_2960cf
+      - e_g*m*t_d927c1*t_2960cf
+      - e_g*m*t_2960cf
+      - (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t_431fd9
+      - (1.0/3.0)*lambda*lock*rev*theta_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*theta*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t_2960cf
+      - (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*rev*theta_t*w_t*x_A*t_2960cf
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1
+      - (1.0/6.0)*t_6485a4*lock*rev
+      - (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5
+      - (1.0/6.0)*lock*rev*t_38bcfd
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2bd601
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2bd601
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2bd601
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2bd601
+      + (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2bd601;
+  out[1] =  // R_v_x
+      N*v_x
+      - 2.0*e_g*m*phi*v_t*t_431fd9
+      - e_g*m*phi*x*t_431fd9
+      + 2.0*e_g*m*v_t*t_2960cf
+      - (1.0/2.0)*e_g*m*t_c6cec5*x*t_2960cf
+      + e_g*m*x*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w_x*t_93ba85*x_A*t_2960cf
+      + 2.0*t_ab4720*m*phi*theta_t
+      - 2.0*t_57c06d*m*phi*theta_t
+      + 2.0*t_ab4720*m*phi_t*t_2960cf*t_431fd9
+      - 2.0*t_57c06d*m*phi_t*t_2960cf*t_431fd9
+      + 2.0*t_ab4720*m*theta_t*t_2960cf*t_431fd9
+      - 2.0*t_57c06d*m*theta_t*t_2960cf*t_431fd9
+      - 4.0*t_ab4720*m*phi*theta_t*t_2bd601
+      + 4.0*t_57c06d*m*phi*theta_t*t_2bd601;
+  out[2] =  // R_v_xx
+      -EI_y*phi*w_xx
+      + 2.0*EI_yz*phi*v_xx
+      - EI_yz*w_xx
+      + EI_z*phi*w_xx
+      + EI_z*v_xx
+      + 2.0*EI_y*phi*v_xx*t_2960cf*t_431fd9
+      + EI_y*t_c6cec5*v_xx
+      + 2.0*EI_y*t_c6cec5*w_xx*t_2960cf*t_431fd9
+      - EI_y*w_xx*t_2960cf*t_431fd9
+      + 4.0*EI_yz*phi*w_xx*t_2960cf*t_431fd9
+      - 4.0*EI_yz*t_c6cec5*v_xx*t_2960cf*t_431fd9
+      + 2.0*EI_yz*v_xx*t_2960cf*t_431fd9
+      + 2.0*EI_yz*t_c6cec5*w_xx
+      - 2.0*EI_z*phi*v_xx*t_2960cf*t_431fd9
+      - EI_z*t_c6cec5*v_xx
+      - 2.0*EI_z*t_c6cec5*w_xx*t_2960cf*t_431fd9
+      + EI_z*w_xx*t_2960cf*t_431fd9
+      + N*e_A*phi*t_431fd9
+      + (1.0/2.0)*N*e_A*t_c6cec5*t_2960cf
+      - N*e_A*t_2960cf
+      + 2.0*EI_y*phi*w_xx*t_2bd601
+      - 2.0*EI_y*t_c6cec5*v_xx*t_2bd601
+      + EI_y*v_xx*t_2bd601
+      - 4.0*EI_yz*phi*v_xx*t_2bd601
+      - 4.0*EI_yz*t_c6cec5*w_xx*t_2bd601
+      + 2.0*EI_yz*w_xx*t_2bd601
+      - 2.0*EI_z*phi*w_xx*t_2bd601
+      + 2.0*EI_z*t_c6cec5*v_xx*t_2bd601
+      - EI_z*v_xx*t_2bd601;
+  out[3] =  // R_w
+      (1.0/6.0)*cos_psi*lock*mu*precone*rev*x
+      - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x
+      + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x
+      + (1.0/6.0)*lambda*lock*mu*rev*sin_psi
+      + (1.0/6.0)*lambda*lock*rev*v_t
+      + (1.0/6.0)*lambda*lock*rev*x
+      - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x
+      + (1.0/6.0)*lock*mu*rev*sin_psi*w_t
+      - (1.0/3.0)*lock*phi*rev*v_t*x
+      + (1.0/3.0)*lock*precone*rev*theta*w*x
+      + (1.0/6.0)*lock*precone*rev*v*x
+      + (1.0/3.0)*lock*rev*theta*u_F*x
+      - (1.0/3.0)*lock*rev*theta*v*v_x*x
+      - (1.0/3.0)*lock*rev*theta*v_t*x
+      + (1.0/6.0)*lock*rev*v*w_x*x
+      + (1.0/6.0)*lock*rev*v_t*w_t
+      + (1.0/6.0)*lock*rev*w_t*x
+      + 2.0*m*precone*v_t
+      + m*precone*x
+      + m*w_tt
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      + (1.0/6.0)*cd0*lambda*t_903434*lock*rev*x
+      + (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*cd0*t_903434*lock*rev*w_t*x
+      + (1.0/12.0)*chord*lambda*lock*rev*theta_t*t_431fd9
+      - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t_431fd9
+      - (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*phi_t*rev*x*t_2960cf
+      - (1.0/6.0)*chord*lock*precone*rev*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*precone*rev*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*w_x*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*v_t*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta_t*w_t*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*w_x*x*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*v_x
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x
+      - 2.0*e_g*m*phi*phi_t*theta_t*t_2960cf
+      - e_g*m*phi*phi_tt*t_431fd9
+      - 2.0*e_g*m*phi*precone*theta_t*t_2960cf
+      - e_g*m*phi*theta_tt*t_431fd9
+      - e_g*m*phi*t_d927c1*t_2960cf
+      - 2.0*e_g*m*phi_t*precone*t_431fd9
+      - 2.0*e_g*m*phi_t*theta_t*t_431fd9
+      + e_g*m*phi_tt*t_2960cf
+      - 2.0*e_g*m*precone*theta_t*t_431fd9
+      - (1.0/2.0)*e_g*m*t_c6cec5*theta_tt*t_2960cf
+      + e_g*m*theta_tt*t_2960cf
+      + (1.0/2.0)*e_g*m*t_c6cec5*t_d927c1*t_431fd9
+      - e_g*m*t_2495ba*t_431fd9
+      - e_g*m*t_d927c1*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t_431fd9
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*phi*rev*t_eacc05
+      - (1.0/6.0)*lock*phi*rev*t_93ba85
+      + (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi_t*rev*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*precone*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*precone*rev*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta
+      + (1.0/6.0)*lock*t_fe982b*rev*theta*t_93ba85
+      - (1.0/6.0)*lock*rev*theta*t_9a8153
+      + (1.0/6.0)*lock*rev*theta*t_6a09cc*t_93ba85
+      + (1.0/12.0)*lock*rev*theta*w_x*w_x*t_93ba85
+      - (1.0/6.0)*lock*rev*theta*t_93ba85
+      + (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*v_x*w_x*t_93ba85
+      + (1.0/6.0)*lock*rev*w_x*x*x_A*t_2960cf
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2bd601
+      - (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2bd601
+      - (1.0/6.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2bd601;
+  out[4] =  // R_w_x
+      N*w_x
+      + 2.0*e_g*m*phi*v_t*t_2960cf
+      + e_g*m*phi*x*t_2960cf
+      + 2.0*e_g*m*v_t*t_431fd9
+      - (1.0/2.0)*e_g*m*t_c6cec5*x*t_431fd9
+      + e_g*m*x*t_431fd9
+      + 4.0*t_ab4720*m*phi*theta_t*t_2960cf*t_431fd9
+      - 4.0*t_57c06d*m*phi*theta_t*t_2960cf*t_431fd9
+      - 2.0*t_ab4720*m*phi_t
+      - 2.0*t_ab4720*m*theta_t
+      + 2.0*t_ab4720*m*phi_t*t_2bd601
+      - 2.0*t_57c06d*m*phi_t*t_2bd601
+      + 2.0*t_ab4720*m*theta_t*t_2bd601
+      - 2.0*t_57c06d*m*theta_t*t_2bd601;
+  out[5] =  // R_w_xx
+      -EI_y*phi*v_xx
+      + EI_y*w_xx
+      - 2.0*EI_yz*phi*w_xx
+      - EI_yz*v_xx
+      + EI_z*phi*v_xx
+      - 2.0*EI_y*phi*w_xx*t_2960cf*t_431fd9
+      + 2.0*EI_y*t_c6cec5*v_xx*t_2960cf*t_431fd9
+      - EI_y*v_xx*t_2960cf*t_431fd9
+      - EI_y*t_c6cec5*w_xx
+      + 4.0*EI_yz*phi*v_xx*t_2960cf*t_431fd9
+      + 2.0*EI_yz*t_c6cec5*v_xx
+      + 4.0*EI_yz*t_c6cec5*w_xx*t_2960cf*t_431fd9
+      - 2.0*EI_yz*w_xx*t_2960cf*t_431fd9
+      + 2.0*EI_z*phi*w_xx*t_2960cf*t_431fd9
+      - 2.0*EI_z*t_c6cec5*v_xx*t_2960cf*t_431fd9
+      + EI_z*v_xx*t_2960cf*t_431fd9
+      + EI_z*t_c6cec5*w_xx
+      - N*e_A*phi*t_2960cf
+      + (1.0/2.0)*N*e_A*t_c6cec5*t_431fd9
+      - N*e_A*t_431fd9
+      + 2.0*EI_y*phi*v_xx*t_2bd601
+      + 2.0*EI_y*t_c6cec5*w_xx*t_2bd601
+      - EI_y*w_xx*t_2bd601
+      + 4.0*EI_yz*phi*w_xx*t_2bd601
+      - 4.0*EI_yz*t_c6cec5*v_xx*t_2bd601
+      + 2.0*EI_yz*v_xx*t_2bd601
+      - 2.0*EI_z*phi*v_xx*t_2bd601
+      - 2.0*EI_z*t_c6cec5*w_xx*t_2bd601
+      + EI_z*w_xx*t_2bd601;
+  out[6] =  // R_phi
+      -EI_y*v_xx*w_xx
+      + 4.0*EI_yz*phi*v_xx*w_xx
+      + EI_z*v_xx*w_xx
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x_A
+      - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*x_A
+      - (1.0/12.0)*chord*lock*phi_t*rev*x*x_A
+      - (1.0/12.0)*chord*lock*precone*rev*x*x_A
+      - (1.0/12.0)*chord*lock*rev*theta_t*v_t*x_A
+      - (1.0/12.0)*chord*lock*rev*theta_t*x*x_A
+      - (1.0/12.0)*chord*lock*rev*w_x*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*x_A
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*t_5e8da5*t_431fd9
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*mu*rev*sin_psi*theta_t
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*phi_t*rev*x
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*precone*rev*x
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*v_t
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*x
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*w_x*x
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*x_A*t_431fd9
+      + (1.0/48.0)*std::numbers::pi*chord*chord*chord*t_903434*lock*rev*t_d927c1*t_431fd9
+      + 4.0*EI_y*phi*v_xx*w_xx*t_2960cf*t_431fd9
+      + EI_y*phi*t_8de224
+      - EI_y*phi*t_4d8c0d
+      + EI_y*t_8de224*t_2960cf*t_431fd9
+      - EI_y*t_4d8c0d*t_2960cf*t_431fd9
+      - 4.0*EI_yz*phi*t_8de224*t_2960cf*t_431fd9
+      + 4.0*EI_yz*phi*t_4d8c0d*t_2960cf*t_431fd9
+      + 4.0*EI_yz*v_xx*w_xx*t_2960cf*t_431fd9
+      + EI_yz*t_8de224
+      - EI_yz*t_4d8c0d
+      - 4.0*EI_z*phi*v_xx*w_xx*t_2960cf*t_431fd9
+      - EI_z*phi*t_8de224
+      + EI_z*phi*t_4d8c0d
+      - EI_z*t_8de224*t_2960cf*t_431fd9
+      + EI_z*t_4d8c0d*t_2960cf*t_431fd9
+      + N*e_A*phi*v_xx*t_2960cf
+      + N*e_A*phi*w_xx*t_431fd9
+      + N*e_A*v_xx*t_431fd9
+      - N*e_A*w_xx*t_2960cf
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*x*x_A
+      + (1.0/6.0)*cd0*lambda*t_903434*lock*rev*x*x_A*t_2960cf
+      - (1.0/3.0)*cd0*t_903434*lock*mu*rev*sin_psi*x*x_A*t_431fd9
+      - (1.0/6.0)*cd0*t_903434*lock*phi*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*x*t_5e8da5
+      - (1.0/3.0)*cd0*t_903434*lock*rev*v_t*x*x_A*t_431fd9
+      + (1.0/6.0)*cd0*t_903434*lock*rev*w_t*x*x_A*t_2960cf
+      - (1.0/6.0)*cd0*t_903434*lock*t_515ce0*rev*t_eacc05*x_A*t_431fd9
+      - (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85*x_A*t_431fd9
+      - (1.0/12.0)*chord*lambda*lock*rev*theta_t*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*phi*rev*theta_t*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*precone*rev*theta*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*w_t*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*mu*precone*rev*x*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x*x_A*t_2960cf
+      - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x*x_A*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x*x_A*t_2960cf
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*theta*x_A*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*v_x*x_A*t_2960cf
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*w_x*x_A*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x*x_A*t_2960cf
+      - e_g*m*phi*precone*x*t_431fd9
+      + e_g*m*phi*v*t_2960cf
+      - e_g*m*phi*v_tt*t_2960cf
+      - e_g*m*phi*v_x*x*t_2960cf
+      - e_g*m*phi*w_tt*t_431fd9
+      - e_g*m*phi*w_x*x*t_431fd9
+      + 2.0*e_g*m*precone*v_t*t_2960cf
+      + 2.0*e_g*m*precone*w_t*t_431fd9
+      + e_g*m*precone*x*t_2960cf
+      + 2.0*e_g*m*uF_t*t_431fd9
+      + e_g*m*v*t_431fd9
+      - 2.0*e_g*m*v_t*v_x*t_431fd9
+      + 2.0*e_g*m*v_t*w_x*t_2960cf
+      - e_g*m*v_tt*t_431fd9
+      - e_g*m*v_x*x*t_431fd9
+      + e_g*m*w_tt*t_2960cf
+      + e_g*m*w_x*x*t_2960cf
+      - (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x_A*t_431fd9
+      + (1.0/6.0)*lambda*lock*mu*rev*sin_psi*x_A*t_2960cf
+      - (1.0/6.0)*lambda*lock*phi*rev*theta*x*x_A*t_2960cf
+      - (1.0/3.0)*lambda*lock*phi*rev*x*x_A*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*theta*v_t*x_A*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*v_t*x_A*t_2960cf
+      + (1.0/3.0)*lambda*lock*rev*w_t*x_A*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*phi*rev*sin_psi*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*t_5e8da5
+      + (1.0/6.0)*lock*mu*rev*sin_psi*w_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*t_5e8da5
+      + (1.0/3.0)*lock*phi*rev*theta*v_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi*rev*theta*w_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*t_515ce0*phi*rev*t_eacc05*theta*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi*rev*theta*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi*rev*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*phi*rev*v_t*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*phi*rev*w_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*phi*rev*t_eacc05*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi_t*rev*theta*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*phi_t*rev*x*t_5e8da5
+      - (1.0/6.0)*lock*precone*rev*theta*v*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*precone*rev*theta*w*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*theta*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*precone*rev*v*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*x*t_5e8da5
+      + (1.0/6.0)*lock*rev*theta*theta_t*v_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*u_F*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*theta*v*v_x*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*v*w_x*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*v_t*w_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*v_x*w_x*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*w_x*x*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*x_A*t_2960cf
+      + (1.0/12.0)*lock*t_c6cec5*rev*theta*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*t_fe982b*rev*theta*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*t_9a8153*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*t_6a09cc*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*v_t*t_5e8da5
+      + (1.0/6.0)*lock*rev*theta_t*w_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*x*t_5e8da5
+      + (1.0/6.0)*lock*rev*v*w_x*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*v_t*w_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*v_x*w_x*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*w_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*w_x*x*t_5e8da5
+      + (1.0/6.0)*t_6485a4*lock*rev*x_A*t_431fd9
+      + (1.0/6.0)*lock*t_c6cec5*rev*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*t_38bcfd*x_A*t_431fd9
+      - t_ab4720*m*phi
+      + t_57c06d*m*phi
+      + t_ab4720*m*phi_tt
+      + t_57c06d*m*phi_tt
+      + t_ab4720*m*theta_tt
+      + t_57c06d*m*theta_tt
+      - 2.0*t_ab4720*m*v_xt*t_2960cf*t_431fd9
+      + 2.0*t_57c06d*m*v_xt*t_2960cf*t_431fd9
+      + 2.0*t_ab4720*m*w_xt
+      - t_ab4720*m*t_2960cf*t_431fd9
+      + t_57c06d*m*t_2960cf*t_431fd9
+      - 2.0*EI_y*phi*t_8de224*t_2bd601
+      + 2.0*EI_y*phi*t_4d8c0d*t_2bd601
+      + 2.0*EI_y*v_xx*w_xx*t_2bd601
+      - 8.0*EI_yz*phi*v_xx*w_xx*t_2bd601
+      - 2.0*EI_yz*t_8de224*t_2bd601
+      + 2.0*EI_yz*t_4d8c0d*t_2bd601
+      + 2.0*EI_z*phi*t_8de224*t_2bd601
+      - 2.0*EI_z*phi*t_4d8c0d*t_2bd601
+      - 2.0*EI_z*v_xx*w_xx*t_2bd601
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*x*x_A*t_2bd601
+      + (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*x*t_5e8da5*t_2bd601
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*phi_t*rev*x*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*precone*rev*x*x_A*t_2bd601
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*rev*theta_t*v_t*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t_2bd601
+      + (1.0/6.0)*lambda*lock*rev*theta*theta_t*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*phi*rev*theta*theta_t*x*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*phi_t*rev*x*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*precone*rev*x*t_5e8da5*t_2bd601
+      + (1.0/6.0)*lock*rev*theta*theta_t*w_t*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*rev*theta_t*v_t*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*rev*theta_t*x*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*rev*w_x*x*t_5e8da5*t_2bd601
+      + 2.0*t_ab4720*m*phi*t_2bd601
+      - 2.0*t_57c06d*m*phi*t_2bd601
+      - 2.0*t_ab4720*m*w_xt*t_2bd601
+      + 2.0*t_57c06d*m*w_xt*t_2bd601;
+  out[7] = GJ*phi_x + N*t_b4316d*phi_x + N*t_b4316d*theta_x;  // R_phi_x
 }
 
 /// d(residual)/d(mass): 8x8 row-major.
@@ -104,10 +582,10 @@ void residual_mass(const StationArgs& a, double* out) noexcept {
   const double k_m1 = a.k_m1;
   const double k_m2 = a.k_m2;
   // common subexpressions
-  const double t0 = std::cos(theta);
-  const double t1 = std::sin(theta);
-  const double t2 = -e_g*m*phi*t0 - e_g*m*t1;
-  const double t3 = -e_g*m*phi*t1 + e_g*m*t0;
+  const double t_2960cf = std::cos(theta);
+  const double t_431fd9 = std::sin(theta);
+  const double t_e2b152 = -e_g*m*phi*t_2960cf - e_g*m*t_431fd9;
+  const double t_df18cc = -e_g*m*phi*t_431fd9 + e_g*m*t_2960cf;
   // outputs
   out[0] = m;  // d R_v / d v_tt
   out[1] = 0.0;  // d R_v / d v_xtt
@@ -115,7 +593,7 @@ void residual_mass(const StationArgs& a, double* out) noexcept {
   out[3] = 0.0;  // d R_v / d w_tt
   out[4] = 0.0;  // d R_v / d w_xtt
   out[5] = 0.0;  // d R_v / d w_xxtt
-  out[6] = t2;  // d R_v / d phi_tt
+  out[6] = t_e2b152;  // d R_v / d phi_tt
   out[7] = 0.0;  // d R_v / d phi_xtt
   out[8] = 0.0;  // d R_v_x / d v_tt
   out[9] = 0.0;  // d R_v_x / d v_xtt
@@ -139,7 +617,7 @@ void residual_mass(const StationArgs& a, double* out) noexcept {
   out[27] = m;  // d R_w / d w_tt
   out[28] = 0.0;  // d R_w / d w_xtt
   out[29] = 0.0;  // d R_w / d w_xxtt
-  out[30] = t3;  // d R_w / d phi_tt
+  out[30] = t_df18cc;  // d R_w / d phi_tt
   out[31] = 0.0;  // d R_w / d phi_xtt
   out[32] = 0.0;  // d R_w_x / d v_tt
   out[33] = 0.0;  // d R_w_x / d v_xtt
@@ -157,10 +635,10 @@ void residual_mass(const StationArgs& a, double* out) noexcept {
   out[45] = 0.0;  // d R_w_xx / d w_xxtt
   out[46] = 0.0;  // d R_w_xx / d phi_tt
   out[47] = 0.0;  // d R_w_xx / d phi_xtt
-  out[48] = t2;  // d R_phi / d v_tt
+  out[48] = t_e2b152;  // d R_phi / d v_tt
   out[49] = 0.0;  // d R_phi / d v_xtt
   out[50] = 0.0;  // d R_phi / d v_xxtt
-  out[51] = t3;  // d R_phi / d w_tt
+  out[51] = t_df18cc;  // d R_phi / d w_tt
   out[52] = 0.0;  // d R_phi / d w_xtt
   out[53] = 0.0;  // d R_phi / d w_xxtt
   out[54] = k_m1*k_m1*m + k_m2*k_m2*m;  // d R_phi / d phi_tt
@@ -203,58 +681,84 @@ void residual_damping(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = 1.0/lift_slope;
-  const double t1 = std::sin(theta);
-  const double t2 = cd0*t0*lock*rev*x;
-  const double t3 = std::cos(theta);
-  const double t4 = e_g*m*phi*t1;
-  const double t5 = e_g*m*t3;
-  const double t6 = lambda*lock*rev;
-  const double t7 = lock*mu*rev*sin_psi*theta;
-  const double t8 = lock*phi*rev*x;
-  const double t9 = lock*rev*theta*v_t;
-  const double t10 = lock*rev*theta*x;
-  const double t11 = lock*rev*w_t;
-  const double t12 = m*precone;
-  const double t13 = chord*lock*rev*theta*theta_t*t1;
-  const double t14 = chord*lock*rev*theta_t*t3;
-  const double t15 = lock*rev*theta*theta_t*x_A*t1;
-  const double t16 = lock*rev*theta_t*x_A*t3;
-  const double t17 = e_g*m*phi*t3;
-  const double t18 = e_g*m*t1;
-  const double t19 = e_g*m*precone*t3;
-  const double t20 = e_g*m*v_x*t1;
-  const double t21 = e_g*m*w_x*t3;
-  const double t22 = lock*rev*theta*x*x_A*t3;
-  const double t23 = k_m1*k_m1;
-  const double t24 = t23*m*t3*t1;
-  const double t25 = k_m2*k_m2;
-  const double t26 = t25*m*t3*t1;
-  const double t27 = e_g*m*precone*t1;
-  const double t28 = lock*rev*theta*x*x_A*t1;
-  const double t29 = lock*rev*x*x_A*t3;
-  const double t30 = t23*m;
-  const double t31 = t1*t1;
-  const double t32 = t23*m*t31;
-  const double t33 = t25*m*t31;
-  const double t34 = chord*chord;
-  const double t35 = x_A*x_A;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_431fd9 = std::sin(theta);
+  const double t_766f49 = cd0*t_903434*lock*rev*x;
+  const double t_2960cf = std::cos(theta);
+  const double t_ce4bba = e_g*m*phi*t_431fd9;
+  const double t_0a93b0 = e_g*m*t_2960cf;
+  const double t_783ccb = lambda*lock*rev;
+  const double t_a341da = lock*mu*rev*sin_psi*theta;
+  const double t_bd3ac7 = lock*phi*rev*x;
+  const double t_a66587 = lock*rev*theta*v_t;
+  const double t_2169d6 = lock*rev*theta*x;
+  const double t_cefdf1 = lock*rev*w_t;
+  const double t_91b2e3 = m*precone;
+  const double t_819654 = chord*lock*rev*theta*theta_t*t_431fd9;
+  const double t_4b33b7 = chord*lock*rev*theta_t*t_2960cf;
+  const double t_8619cf = lock*rev*theta*theta_t*x_A*t_431fd9;
+  const double t_534fcf = lock*rev*theta_t*x_A*t_2960cf;
+  const double t_c100fb = e_g*m*phi*t_2960cf;
+  const double t_8613dc = e_g*m*t_431fd9;
+  const double t_51e4be = e_g*m*precone*t_2960cf;
+  const double t_20cb36 = e_g*m*v_x*t_431fd9;
+  const double t_c7b258 = e_g*m*w_x*t_2960cf;
+  const double t_cee1ef = lock*rev*theta*x*x_A*t_2960cf;
+  const double t_ab4720 = k_m1*k_m1;
+  const double t_141bef = t_ab4720*m*t_2960cf*t_431fd9;
+  const double t_57c06d = k_m2*k_m2;
+  const double t_ed6810 = t_57c06d*m*t_2960cf*t_431fd9;
+  const double t_37d7c3 = e_g*m*precone*t_431fd9;
+  const double t_f31a02 = lock*rev*theta*x*x_A*t_431fd9;
+  const double t_827d90 = lock*rev*x*x_A*t_2960cf;
+  const double t_f335d1 = t_ab4720*m;
+  const double t_2bd601 = t_431fd9*t_431fd9;
+  const double t_7139c8 = t_ab4720*m*t_2bd601;
+  const double t_5eb5cc = t_57c06d*m*t_2bd601;
+  const double t_7e1e08 = chord*chord;
+  const double t_5e8da5 = x_A*x_A;
   // outputs
-  out[0] = (1.0/6.0)*lambda*lock*rev*theta + (1.0/6.0)*lock*rev*theta*w_t + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t1 + (1.0/3.0)*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*t3 + (1.0/6.0)*lock*rev*theta*theta_t*x_A*t3;  // d R_v / d v_t
-  out[1] = 2.0*t4 - 2.0*t5;  // d R_v / d v_xt
+  out[0] =  // d R_v / d v_t
+      (1.0/6.0)*lambda*lock*rev*theta
+      + (1.0/6.0)*lock*rev*theta*w_t
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_431fd9
+      + (1.0/3.0)*t_766f49
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*x_A*t_2960cf;
+  out[1] = 2.0*t_ce4bba - 2.0*t_0a93b0;  // d R_v / d v_xt
   out[2] = 0.0;  // d R_v / d v_xxt
-  out[3] = (-1.0/3.0)*t6 + (1.0/6.0)*t7 + (1.0/6.0)*t8 + (1.0/6.0)*t9 + (1.0/6.0)*t10 - (1.0/3.0)*t11 - 2.0*t12 + (1.0/12.0)*t13 + (1.0/6.0)*t14 - (1.0/6.0)*t15 - (1.0/3.0)*t16;  // d R_v / d w_t
-  out[4] = -2.0*t17 - 2.0*t18;  // d R_v / d w_xt
+  out[3] =  // d R_v / d w_t
+      (-1.0/3.0)*t_783ccb
+      + (1.0/6.0)*t_a341da
+      + (1.0/6.0)*t_bd3ac7
+      + (1.0/6.0)*t_a66587
+      + (1.0/6.0)*t_2169d6
+      - (1.0/3.0)*t_cefdf1
+      - 2.0*t_91b2e3
+      + (1.0/12.0)*t_819654
+      + (1.0/6.0)*t_4b33b7
+      - (1.0/6.0)*t_8619cf
+      - (1.0/3.0)*t_534fcf;
+  out[4] = -2.0*t_c100fb - 2.0*t_8613dc;  // d R_v / d w_xt
   out[5] = 0.0;  // d R_v / d w_xxt
-  out[6] = (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t1 - (1.0/12.0)*chord*lock*rev*theta*x*t3 + 2.0*e_g*m*phi*theta_t*t1 - 2.0*e_g*m*phi_t*t3 - 2.0*t19 - 2.0*e_g*m*theta_t*t3 + 2.0*t20 - 2.0*t21 + (1.0/6.0)*t22;  // d R_v / d phi_t
+  out[6] =  // d R_v / d phi_t
+      (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*x*t_2960cf
+      + 2.0*e_g*m*phi*theta_t*t_431fd9
+      - 2.0*e_g*m*phi_t*t_2960cf
+      - 2.0*t_51e4be
+      - 2.0*e_g*m*theta_t*t_2960cf
+      + 2.0*t_20cb36
+      - 2.0*t_c7b258
+      + (1.0/6.0)*t_cee1ef;
   out[7] = 0.0;  // d R_v / d phi_xt
-  out[8] = -2.0*t4 + 2.0*t5;  // d R_v_x / d v_t
+  out[8] = -2.0*t_ce4bba + 2.0*t_0a93b0;  // d R_v_x / d v_t
   out[9] = 0.0;  // d R_v_x / d v_xt
   out[10] = 0.0;  // d R_v_x / d v_xxt
   out[11] = 0.0;  // d R_v_x / d w_t
   out[12] = 0.0;  // d R_v_x / d w_xt
   out[13] = 0.0;  // d R_v_x / d w_xxt
-  out[14] = 2.0*t24 - 2.0*t26;  // d R_v_x / d phi_t
+  out[14] = 2.0*t_141bef - 2.0*t_ed6810;  // d R_v_x / d phi_t
   out[15] = 0.0;  // d R_v_x / d phi_xt
   out[16] = 0.0;  // d R_v_xx / d v_t
   out[17] = 0.0;  // d R_v_xx / d v_xt
@@ -264,21 +768,48 @@ void residual_damping(const StationArgs& a, double* out) noexcept {
   out[21] = 0.0;  // d R_v_xx / d w_xxt
   out[22] = 0.0;  // d R_v_xx / d phi_t
   out[23] = 0.0;  // d R_v_xx / d phi_xt
-  out[24] = (1.0/6.0)*t6 - (1.0/3.0)*t7 - (1.0/3.0)*t8 - (1.0/3.0)*t9 - (1.0/3.0)*t10 + (1.0/6.0)*t11 + 2.0*t12 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t3 - (1.0/6.0)*t13 - (1.0/12.0)*t14 + (1.0/3.0)*t15 + (1.0/6.0)*t16;  // d R_w / d v_t
+  out[24] =  // d R_w / d v_t
+      (1.0/6.0)*t_783ccb
+      - (1.0/3.0)*t_a341da
+      - (1.0/3.0)*t_bd3ac7
+      - (1.0/3.0)*t_a66587
+      - (1.0/3.0)*t_2169d6
+      + (1.0/6.0)*t_cefdf1
+      + 2.0*t_91b2e3
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_2960cf
+      - (1.0/6.0)*t_819654
+      - (1.0/12.0)*t_4b33b7
+      + (1.0/3.0)*t_8619cf
+      + (1.0/6.0)*t_534fcf;
   out[25] = 0.0;  // d R_w / d v_xt
   out[26] = 0.0;  // d R_w / d v_xxt
-  out[27] = (1.0/6.0)*lock*mu*rev*sin_psi + (1.0/6.0)*lock*rev*v_t + (1.0/6.0)*lock*rev*x + (1.0/6.0)*t2 + (1.0/12.0)*chord*lock*rev*theta_t*t1 - (1.0/6.0)*lock*rev*theta_t*x_A*t1;  // d R_w / d w_t
+  out[27] =  // d R_w / d w_t
+      (1.0/6.0)*lock*mu*rev*sin_psi
+      + (1.0/6.0)*lock*rev*v_t
+      + (1.0/6.0)*lock*rev*x
+      + (1.0/6.0)*t_766f49
+      + (1.0/12.0)*chord*lock*rev*theta_t*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*x_A*t_431fd9;
   out[28] = 0.0;  // d R_w / d w_xt
   out[29] = 0.0;  // d R_w / d w_xxt
-  out[30] = (-1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t3 - (1.0/6.0)*chord*lock*rev*theta*x*t1 - (1.0/12.0)*chord*lock*rev*x*t3 - 2.0*e_g*m*phi*theta_t*t3 - 2.0*e_g*m*phi_t*t1 - 2.0*t27 - 2.0*e_g*m*theta_t*t1 + (1.0/3.0)*t28 + (1.0/6.0)*t29;  // d R_w / d phi_t
+  out[30] =  // d R_w / d phi_t
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*x*t_2960cf
+      - 2.0*e_g*m*phi*theta_t*t_2960cf
+      - 2.0*e_g*m*phi_t*t_431fd9
+      - 2.0*t_37d7c3
+      - 2.0*e_g*m*theta_t*t_431fd9
+      + (1.0/3.0)*t_f31a02
+      + (1.0/6.0)*t_827d90;
   out[31] = 0.0;  // d R_w / d phi_xt
-  out[32] = 2.0*t17 + 2.0*t18;  // d R_w_x / d v_t
+  out[32] = 2.0*t_c100fb + 2.0*t_8613dc;  // d R_w_x / d v_t
   out[33] = 0.0;  // d R_w_x / d v_xt
   out[34] = 0.0;  // d R_w_x / d v_xxt
   out[35] = 0.0;  // d R_w_x / d w_t
   out[36] = 0.0;  // d R_w_x / d w_xt
   out[37] = 0.0;  // d R_w_x / d w_xxt
-  out[38] = -2.0*t30 + 2.0*t32 - 2.0*t33;  // d R_w_x / d phi_t
+  out[38] = -2.0*t_f335d1 + 2.0*t_7139c8 - 2.0*t_5eb5cc;  // d R_w_x / d phi_t
   out[39] = 0.0;  // d R_w_x / d phi_xt
   out[40] = 0.0;  // d R_w_xx / d v_t
   out[41] = 0.0;  // d R_w_xx / d v_xt
@@ -288,13 +819,58 @@ void residual_damping(const StationArgs& a, double* out) noexcept {
   out[45] = 0.0;  // d R_w_xx / d w_xxt
   out[46] = 0.0;  // d R_w_xx / d phi_t
   out[47] = 0.0;  // d R_w_xx / d phi_xt
-  out[48] = (-1.0/12.0)*chord*lock*rev*theta_t*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x_A + (1.0/24.0)*3.1415926535897931*t34*t0*lock*rev*theta_t - (1.0/3.0)*cd0*t0*lock*rev*x*x_A*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*x_A*t3*t1 + 2.0*t19 - 2.0*t20 + 2.0*t21 - (1.0/6.0)*lambda*lock*rev*theta*x_A*t1 + (1.0/6.0)*lambda*lock*rev*x_A*t3 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x_A*t3 + (1.0/3.0)*lock*phi*rev*theta*x*x_A*t1 - (1.0/3.0)*lock*phi*rev*x*x_A*t3 + (1.0/6.0)*lock*rev*theta*theta_t*t35*t3*t1 - (1.0/3.0)*lock*rev*theta*v_t*x_A*t3 - (1.0/6.0)*lock*rev*theta*w_t*x_A*t1 - (1.0/3.0)*t22 + (1.0/6.0)*lock*rev*theta_t*t35 + (1.0/6.0)*lock*rev*w_t*x_A*t3 + (1.0/12.0)*chord*lock*rev*theta_t*x_A*t31 - (1.0/6.0)*lock*rev*theta_t*t35*t31;  // d R_phi / d v_t
-  out[49] = -2.0*t24 + 2.0*t26;  // d R_phi / d v_xt
+  out[48] =  // d R_phi / d v_t
+      (-1.0/12.0)*chord*lock*rev*theta_t*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x_A
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t
+      - (1.0/3.0)*cd0*t_903434*lock*rev*x*x_A*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*x_A*t_2960cf*t_431fd9
+      + 2.0*t_51e4be
+      - 2.0*t_20cb36
+      + 2.0*t_c7b258
+      - (1.0/6.0)*lambda*lock*rev*theta*x_A*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*x_A*t_2960cf
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi*rev*theta*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*phi*rev*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*v_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w_t*x_A*t_431fd9
+      - (1.0/3.0)*t_cee1ef
+      + (1.0/6.0)*lock*rev*theta_t*t_5e8da5
+      + (1.0/6.0)*lock*rev*w_t*x_A*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta_t*x_A*t_2bd601
+      - (1.0/6.0)*lock*rev*theta_t*t_5e8da5*t_2bd601;
+  out[49] = -2.0*t_141bef + 2.0*t_ed6810;  // d R_phi / d v_xt
   out[50] = 0.0;  // d R_phi / d v_xxt
-  out[51] = (1.0/6.0)*cd0*t0*lock*rev*x*x_A*t3 - (1.0/12.0)*chord*lock*rev*theta_t*x_A*t3*t1 + 2.0*t27 + (1.0/3.0)*lambda*lock*rev*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*x_A*t3 - (1.0/6.0)*lock*phi*rev*theta*x*x_A*t3 - (1.0/3.0)*lock*phi*rev*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*v_t*x_A*t1 - (1.0/6.0)*t28 + (1.0/6.0)*lock*rev*theta_t*t35*t3*t1 + (1.0/6.0)*lock*rev*v_t*x_A*t3 + (1.0/3.0)*lock*rev*w_t*x_A*t1 + (1.0/6.0)*t29 - (1.0/12.0)*chord*lock*rev*theta*theta_t*x_A*t31 + (1.0/6.0)*lock*rev*theta*theta_t*t35*t31;  // d R_phi / d w_t
-  out[52] = 2.0*t30 - 2.0*t32 + 2.0*t33;  // d R_phi / d w_xt
+  out[51] =  // d R_phi / d w_t
+      (1.0/6.0)*cd0*t_903434*lock*rev*x*x_A*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*x_A*t_2960cf*t_431fd9
+      + 2.0*t_37d7c3
+      + (1.0/3.0)*lambda*lock*rev*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t_431fd9
+      + (1.0/6.0)*lock*mu*rev*sin_psi*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*theta*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*phi*rev*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*v_t*x_A*t_431fd9
+      - (1.0/6.0)*t_f31a02
+      + (1.0/6.0)*lock*rev*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*v_t*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*w_t*x_A*t_431fd9
+      + (1.0/6.0)*t_827d90
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*x_A*t_2bd601
+      + (1.0/6.0)*lock*rev*theta*theta_t*t_5e8da5*t_2bd601;
+  out[52] = 2.0*t_f335d1 - 2.0*t_7139c8 + 2.0*t_5eb5cc;  // d R_phi / d w_xt
   out[53] = 0.0;  // d R_phi / d w_xxt
-  out[54] = (-1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*x_A + (1.0/24.0)*3.1415926535897931*t34*t0*lock*rev*x - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t3*t1 + (1.0/6.0)*lock*rev*theta*x*t35*t3*t1 + (1.0/6.0)*lock*rev*x*t35 + (1.0/12.0)*chord*lock*rev*x*x_A*t31 - (1.0/6.0)*lock*rev*x*t35*t31;  // d R_phi / d phi_t
+  out[54] =  // d R_phi / d phi_t
+      (-1.0/12.0)*chord*lock*rev*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*x_A
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*x
+      - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*x*t_5e8da5
+      + (1.0/12.0)*chord*lock*rev*x*x_A*t_2bd601
+      - (1.0/6.0)*lock*rev*x*t_5e8da5*t_2bd601;
   out[55] = 0.0;  // d R_phi / d phi_xt
   out[56] = 0.0;  // d R_phi_x / d v_t
   out[57] = 0.0;  // d R_phi_x / d v_xt
@@ -351,79 +927,214 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = lock*precone*rev*theta*x;
-  const double t1 = std::cos(theta);
-  const double t2 = std::sin(theta);
-  const double t3 = cos_psi*lock*mu*rev*theta*x;
-  const double t4 = lock*rev*theta*v*x;
-  const double t5 = 1.0/lift_slope;
-  const double t6 = mu*mu;
-  const double t7 = cos_psi*lock*t6*rev*sin_psi*theta;
-  const double t8 = theta_t*theta_t;
-  const double t9 = e_g*m*phi*t1;
-  const double t10 = e_g*m*t2;
-  const double t11 = x*x;
-  const double t12 = e_g*m*phi*x*t1;
-  const double t13 = e_g*m*v_t*t2;
-  const double t14 = e_g*m*x*t2;
-  const double t15 = k_m1*k_m1;
-  const double t16 = k_m2*k_m2;
-  const double t17 = t2*t2;
-  const double t18 = EI_yz*phi;
-  const double t19 = EI_y*phi*t1*t2;
-  const double t20 = phi*phi;
-  const double t21 = EI_y*t20;
-  const double t22 = EI_yz*t20*t1*t2;
-  const double t23 = EI_yz*t1*t2;
-  const double t24 = EI_z*phi*t1*t2;
-  const double t25 = EI_z*t20;
-  const double t26 = EI_y*t20*t17;
-  const double t27 = EI_y*t17;
-  const double t28 = EI_yz*phi*t17;
-  const double t29 = EI_z*t20*t17;
-  const double t30 = EI_z*t17;
-  const double t31 = -EI_yz - EI_y*phi + EI_z*phi + 2.0*EI_y*t20*t1*t2 - EI_y*t1*t2 + 4.0*EI_yz*phi*t1*t2 + 2.0*EI_yz*t20 - 2.0*EI_z*t20*t1*t2 + EI_z*t1*t2 + 2.0*EI_y*phi*t17 - 4.0*EI_yz*t20*t17 + 2.0*EI_yz*t17 - 2.0*EI_z*phi*t17;
-  const double t32 = 2.0*EI_y*phi*v_xx - EI_y*w_xx + 4.0*EI_yz*phi*w_xx + 2.0*EI_yz*v_xx - 2.0*EI_z*phi*v_xx + EI_z*w_xx + 4.0*EI_y*phi*w_xx*t1*t2 + 2.0*EI_y*v_xx*t1*t2 - 8.0*EI_yz*phi*v_xx*t1*t2 + 4.0*EI_yz*w_xx*t1*t2 - 4.0*EI_z*phi*w_xx*t1*t2 - 2.0*EI_z*v_xx*t1*t2 + N*e_A*phi*t1 + N*e_A*t2 - 4.0*EI_y*phi*v_xx*t17 + 2.0*EI_y*w_xx*t17 - 8.0*EI_yz*phi*w_xx*t17 - 4.0*EI_yz*v_xx*t17 + 4.0*EI_z*phi*v_xx*t17 - 2.0*EI_z*w_xx*t17;
-  const double t33 = sin_psi*sin_psi;
-  const double t34 = e_g*m*phi*x*t2;
-  const double t35 = e_g*m*v_t*t1;
-  const double t36 = e_g*m*x*t1;
-  const double t37 = -2.0*EI_y*phi*w_xx - EI_y*v_xx + 4.0*EI_yz*phi*v_xx - 2.0*EI_yz*w_xx + 2.0*EI_z*phi*w_xx + EI_z*v_xx + 4.0*EI_y*phi*v_xx*t1*t2 - 2.0*EI_y*w_xx*t1*t2 + 8.0*EI_yz*phi*w_xx*t1*t2 + 4.0*EI_yz*v_xx*t1*t2 - 4.0*EI_z*phi*v_xx*t1*t2 + 2.0*EI_z*w_xx*t1*t2 + N*e_A*phi*t2 - N*e_A*t1 + 4.0*EI_y*phi*w_xx*t17 + 2.0*EI_y*v_xx*t17 - 8.0*EI_yz*phi*v_xx*t17 + 4.0*EI_yz*w_xx*t17 - 4.0*EI_z*phi*w_xx*t17 - 2.0*EI_z*v_xx*t17;
-  const double t38 = x_A*x_A;
-  const double t39 = v_xx*v_xx;
-  const double t40 = w_xx*w_xx;
+  const double t_5a593b = lock*precone*rev*theta*x;
+  const double t_2960cf = std::cos(theta);
+  const double t_431fd9 = std::sin(theta);
+  const double t_9d7525 = cos_psi*lock*mu*rev*theta*x;
+  const double t_11d9d7 = lock*rev*theta*v*x;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_515ce0 = mu*mu;
+  const double t_14a2c8 = cos_psi*lock*t_515ce0*rev*sin_psi*theta;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_c100fb = e_g*m*phi*t_2960cf;
+  const double t_8613dc = e_g*m*t_431fd9;
+  const double t_93ba85 = x*x;
+  const double t_f4a214 = e_g*m*phi*x*t_2960cf;
+  const double t_ca14c3 = e_g*m*v_t*t_431fd9;
+  const double t_3c2a7d = e_g*m*x*t_431fd9;
+  const double t_ab4720 = k_m1*k_m1;
+  const double t_57c06d = k_m2*k_m2;
+  const double t_2bd601 = t_431fd9*t_431fd9;
+  const double t_17e34e = EI_yz*phi;
+  const double t_171dcd = EI_y*phi*t_2960cf*t_431fd9;
+  const double t_c6cec5 = phi*phi;
+  const double t_c5f1c9 = EI_y*t_c6cec5;
+  const double t_afa057 = EI_yz*t_c6cec5*t_2960cf*t_431fd9;
+  const double t_73d244 = EI_yz*t_2960cf*t_431fd9;
+  const double t_52d2e1 = EI_z*phi*t_2960cf*t_431fd9;
+  const double t_0f8c51 = EI_z*t_c6cec5;
+  const double t_6209b2 = EI_y*t_c6cec5*t_2bd601;
+  const double t_0d0de0 = EI_y*t_2bd601;
+  const double t_31e52b = EI_yz*phi*t_2bd601;
+  const double t_55ed6f = EI_z*t_c6cec5*t_2bd601;
+  const double t_bcead0 = EI_z*t_2bd601;
+  const double t_311f3e =
+      -EI_yz
+      - EI_y*phi
+      + EI_z*phi
+      + 2.0*EI_y*t_c6cec5*t_2960cf*t_431fd9
+      - EI_y*t_2960cf*t_431fd9
+      + 4.0*EI_yz*phi*t_2960cf*t_431fd9
+      + 2.0*EI_yz*t_c6cec5
+      - 2.0*EI_z*t_c6cec5*t_2960cf*t_431fd9
+      + EI_z*t_2960cf*t_431fd9
+      + 2.0*EI_y*phi*t_2bd601
+      - 4.0*EI_yz*t_c6cec5*t_2bd601
+      + 2.0*EI_yz*t_2bd601
+      - 2.0*EI_z*phi*t_2bd601;
+  const double t_e8905c =
+      2.0*EI_y*phi*v_xx
+      - EI_y*w_xx
+      + 4.0*EI_yz*phi*w_xx
+      + 2.0*EI_yz*v_xx
+      - 2.0*EI_z*phi*v_xx
+      + EI_z*w_xx
+      + 4.0*EI_y*phi*w_xx*t_2960cf*t_431fd9
+      + 2.0*EI_y*v_xx*t_2960cf*t_431fd9
+      - 8.0*EI_yz*phi*v_xx*t_2960cf*t_431fd9
+      + 4.0*EI_yz*w_xx*t_2960cf*t_431fd9
+      - 4.0*EI_z*phi*w_xx*t_2960cf*t_431fd9
+      - 2.0*EI_z*v_xx*t_2960cf*t_431fd9
+      + N*e_A*phi*t_2960cf
+      + N*e_A*t_431fd9
+      - 4.0*EI_y*phi*v_xx*t_2bd601
+      + 2.0*EI_y*w_xx*t_2bd601
+      - 8.0*EI_yz*phi*w_xx*t_2bd601
+      - 4.0*EI_yz*v_xx*t_2bd601
+      + 4.0*EI_z*phi*v_xx*t_2bd601
+      - 2.0*EI_z*w_xx*t_2bd601;
+  const double t_eacc05 = sin_psi*sin_psi;
+  const double t_7fb21b = e_g*m*phi*x*t_431fd9;
+  const double t_9eae76 = e_g*m*v_t*t_2960cf;
+  const double t_157bf3 = e_g*m*x*t_2960cf;
+  const double t_06dc5e =
+      -2.0*EI_y*phi*w_xx
+      - EI_y*v_xx
+      + 4.0*EI_yz*phi*v_xx
+      - 2.0*EI_yz*w_xx
+      + 2.0*EI_z*phi*w_xx
+      + EI_z*v_xx
+      + 4.0*EI_y*phi*v_xx*t_2960cf*t_431fd9
+      - 2.0*EI_y*w_xx*t_2960cf*t_431fd9
+      + 8.0*EI_yz*phi*w_xx*t_2960cf*t_431fd9
+      + 4.0*EI_yz*v_xx*t_2960cf*t_431fd9
+      - 4.0*EI_z*phi*v_xx*t_2960cf*t_431fd9
+      + 2.0*EI_z*w_xx*t_2960cf*t_431fd9
+      + N*e_A*phi*t_431fd9
+      - N*e_A*t_2960cf
+      + 4.0*EI_y*phi*w_xx*t_2bd601
+      + 2.0*EI_y*v_xx*t_2bd601
+      - 8.0*EI_yz*phi*v_xx*t_2bd601
+      + 4.0*EI_yz*w_xx*t_2bd601
+      - 4.0*EI_z*phi*w_xx*t_2bd601
+      - 2.0*EI_z*v_xx*t_2bd601;
+  const double t_5e8da5 = x_A*x_A;
+  const double t_8de224 = v_xx*v_xx;
+  const double t_4d8c0d = w_xx*w_xx;
   // outputs
-  out[0] = -m + (1.0/6.0)*t0 + (1.0/6.0)*lock*rev*theta*w_x*x;  // d R_v / d v
-  out[1] = 2.0*e_g*m*phi*theta_t*t1 + 2.0*e_g*m*phi_t*t2 + 2.0*e_g*m*theta_t*t2;  // d R_v / d v_x
+  out[0] = -m + (1.0/6.0)*t_5a593b + (1.0/6.0)*lock*rev*theta*w_x*x;  // d R_v / d v
+  out[1] =  // d R_v / d v_x
+      2.0*e_g*m*phi*theta_t*t_2960cf + 2.0*e_g*m*phi_t*t_431fd9 + 2.0*e_g*m*theta_t*t_431fd9;
   out[2] = 0.0;  // d R_v / d v_xx
   out[3] = 0.0;  // d R_v / d w
-  out[4] = (1.0/6.0)*t3 + (1.0/6.0)*t4 + (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*x*t2 - (1.0/12.0)*chord*lock*rev*theta*x*t1 + (1.0/6.0)*t7 + 2.0*e_g*m*phi*theta_t*t2 - 2.0*e_g*m*phi_t*t1 - 2.0*e_g*m*theta_t*t1 + (1.0/6.0)*lock*rev*theta*x*x_A*t1;  // d R_v / d w_x
+  out[4] =  // d R_v / d w_x
+      (1.0/6.0)*t_9d7525
+      + (1.0/6.0)*t_11d9d7
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*x*t_2960cf
+      + (1.0/6.0)*t_14a2c8
+      + 2.0*e_g*m*phi*theta_t*t_431fd9
+      - 2.0*e_g*m*phi_t*t_2960cf
+      - 2.0*e_g*m*theta_t*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*x*x_A*t_2960cf;
   out[5] = 0.0;  // d R_v / d w_xx
-  out[6] = (1.0/6.0)*lambda*lock*rev*x + (1.0/6.0)*lock*rev*w_t*x + (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t2 - (1.0/12.0)*chord*lock*rev*theta_t*x*t1 + e_g*m*phi*theta_tt*t2 + e_g*m*phi*t8*t1 + t9 + 2.0*e_g*m*phi_t*theta_t*t2 - e_g*m*phi_tt*t1 + 2.0*e_g*m*precone*theta_t*t2 + 2.0*e_g*m*theta_t*v_x*t1 + 2.0*e_g*m*theta_t*w_x*t2 - e_g*m*theta_tt*t1 + 2.0*e_g*m*v_xt*t2 - 2.0*e_g*m*w_xt*t1 + e_g*m*t8*t2 + t10 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*x*x_A*t1;  // d R_v / d phi
+  out[6] =  // d R_v / d phi
+      (1.0/6.0)*lambda*lock*rev*x
+      + (1.0/6.0)*lock*rev*w_t*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*x*t_2960cf
+      + e_g*m*phi*theta_tt*t_431fd9
+      + e_g*m*phi*t_d927c1*t_2960cf
+      + t_c100fb
+      + 2.0*e_g*m*phi_t*theta_t*t_431fd9
+      - e_g*m*phi_tt*t_2960cf
+      + 2.0*e_g*m*precone*theta_t*t_431fd9
+      + 2.0*e_g*m*theta_t*v_x*t_2960cf
+      + 2.0*e_g*m*theta_t*w_x*t_431fd9
+      - e_g*m*theta_tt*t_2960cf
+      + 2.0*e_g*m*v_xt*t_431fd9
+      - 2.0*e_g*m*w_xt*t_2960cf
+      + e_g*m*t_d927c1*t_431fd9
+      + t_8613dc
+      - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*x*x_A*t_2960cf;
   out[7] = 0.0;  // d R_v / d phi_x
   out[8] = 0.0;  // d R_v_x / d v
   out[9] = N;  // d R_v_x / d v_x
   out[10] = 0.0;  // d R_v_x / d v_xx
   out[11] = 0.0;  // d R_v_x / d w
-  out[12] = (-1.0/6.0)*lock*rev*theta*t11*x_A*t1;  // d R_v_x / d w_x
+  out[12] = (-1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_2960cf;  // d R_v_x / d w_x
   out[13] = 0.0;  // d R_v_x / d w_xx
-  out[14] = -t12 - 2.0*t13 - t14 + 2.0*t15*m*theta_t - 2.0*t16*m*theta_t - 4.0*t15*m*theta_t*t17 + 4.0*t16*m*theta_t*t17;  // d R_v_x / d phi
+  out[14] =  // d R_v_x / d phi
+      -t_f4a214
+      - 2.0*t_ca14c3
+      - t_3c2a7d
+      + 2.0*t_ab4720*m*theta_t
+      - 2.0*t_57c06d*m*theta_t
+      - 4.0*t_ab4720*m*theta_t*t_2bd601
+      + 4.0*t_57c06d*m*theta_t*t_2bd601;
   out[15] = 0.0;  // d R_v_x / d phi_x
   out[16] = 0.0;  // d R_v_xx / d v
   out[17] = 0.0;  // d R_v_xx / d v_x
-  out[18] = EI_z + 2.0*t18 + 2.0*t19 + t21 - 4.0*t22 + 2.0*t23 - 2.0*t24 - t25 - 2.0*t26 + t27 - 4.0*t28 + 2.0*t29 - t30;  // d R_v_xx / d v_xx
+  out[18] =  // d R_v_xx / d v_xx
+      EI_z
+      + 2.0*t_17e34e
+      + 2.0*t_171dcd
+      + t_c5f1c9
+      - 4.0*t_afa057
+      + 2.0*t_73d244
+      - 2.0*t_52d2e1
+      - t_0f8c51
+      - 2.0*t_6209b2
+      + t_0d0de0
+      - 4.0*t_31e52b
+      + 2.0*t_55ed6f
+      - t_bcead0;
   out[19] = 0.0;  // d R_v_xx / d w
   out[20] = 0.0;  // d R_v_xx / d w_x
-  out[21] = t31;  // d R_v_xx / d w_xx
-  out[22] = t32;  // d R_v_xx / d phi
+  out[21] = t_311f3e;  // d R_v_xx / d w_xx
+  out[22] = t_e8905c;  // d R_v_xx / d phi
   out[23] = 0.0;  // d R_v_xx / d phi_x
-  out[24] = (1.0/6.0)*lock*precone*rev*x - (1.0/3.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d R_w / d v
-  out[25] = (-1.0/3.0)*t3 - (1.0/3.0)*t4 - (1.0/3.0)*t7 + (1.0/3.0)*lock*rev*theta*v_x*t11 - (1.0/6.0)*lock*rev*w_x*t11;  // d R_w / d v_x
+  out[24] =  // d R_w / d v
+      (1.0/6.0)*lock*precone*rev*x - (1.0/3.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;
+  out[25] =  // d R_w / d v_x
+      (-1.0/3.0)*t_9d7525
+      - (1.0/3.0)*t_11d9d7
+      - (1.0/3.0)*t_14a2c8
+      + (1.0/3.0)*lock*rev*theta*v_x*t_93ba85
+      - (1.0/6.0)*lock*rev*w_x*t_93ba85;
   out[26] = 0.0;  // d R_w / d v_xx
-  out[27] = (1.0/3.0)*t0;  // d R_w / d w
-  out[28] = (1.0/6.0)*cos_psi*lock*mu*rev*x + (1.0/6.0)*lock*rev*v*x - (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*x*t1 - (1.0/6.0)*chord*lock*rev*theta*x*t2 - (1.0/12.0)*chord*lock*rev*x*t1 + (1.0/6.0)*cos_psi*lock*t6*rev*sin_psi + (1.0/6.0)*lock*rev*theta*w_x*t11 + (1.0/3.0)*lock*rev*theta*x*x_A*t2 - (1.0/6.0)*lock*rev*v_x*t11 + (1.0/6.0)*lock*rev*x*x_A*t1;  // d R_w / d w_x
+  out[27] = (1.0/3.0)*t_5a593b;  // d R_w / d w
+  out[28] =  // d R_w / d w_x
+      (1.0/6.0)*cos_psi*lock*mu*rev*x
+      + (1.0/6.0)*lock*rev*v*x
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*x*t_2960cf
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi
+      + (1.0/6.0)*lock*rev*theta*w_x*t_93ba85
+      + (1.0/3.0)*lock*rev*theta*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*v_x*t_93ba85
+      + (1.0/6.0)*lock*rev*x*x_A*t_2960cf;
   out[29] = 0.0;  // d R_w / d w_xx
-  out[30] = (-1.0/3.0)*lock*mu*rev*sin_psi*x - (1.0/3.0)*lock*rev*v_t*x + (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*theta_t*x*t2 - (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t1 - (1.0/12.0)*chord*lock*rev*theta_t*x*t2 - e_g*m*phi*theta_tt*t1 + e_g*m*phi*t8*t2 - 2.0*e_g*m*phi_t*theta_t*t1 - e_g*m*phi_tt*t2 - 2.0*e_g*m*precone*theta_t*t1 - e_g*m*theta_tt*t2 - e_g*m*t8*t1 + (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta_t*x*x_A*t2 - (1.0/6.0)*lock*t6*rev*t33 - (1.0/6.0)*lock*rev*t11;  // d R_w / d phi
+  out[30] =  // d R_w / d phi
+      (-1.0/3.0)*lock*mu*rev*sin_psi*x
+      - (1.0/3.0)*lock*rev*v_t*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*x*t_431fd9
+      - e_g*m*phi*theta_tt*t_2960cf
+      + e_g*m*phi*t_d927c1*t_431fd9
+      - 2.0*e_g*m*phi_t*theta_t*t_2960cf
+      - e_g*m*phi_tt*t_431fd9
+      - 2.0*e_g*m*precone*theta_t*t_2960cf
+      - e_g*m*theta_tt*t_431fd9
+      - e_g*m*t_d927c1*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05
+      - (1.0/6.0)*lock*rev*t_93ba85;
   out[31] = 0.0;  // d R_w / d phi_x
   out[32] = 0.0;  // d R_w_x / d v
   out[33] = 0.0;  // d R_w_x / d v_x
@@ -431,23 +1142,123 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
   out[35] = 0.0;  // d R_w_x / d w
   out[36] = N;  // d R_w_x / d w_x
   out[37] = 0.0;  // d R_w_x / d w_xx
-  out[38] = -t34 + 2.0*t35 + t36 + 4.0*t15*m*theta_t*t1*t2 - 4.0*t16*m*theta_t*t1*t2;  // d R_w_x / d phi
+  out[38] =  // d R_w_x / d phi
+      -t_7fb21b
+      + 2.0*t_9eae76
+      + t_157bf3
+      + 4.0*t_ab4720*m*theta_t*t_2960cf*t_431fd9
+      - 4.0*t_57c06d*m*theta_t*t_2960cf*t_431fd9;
   out[39] = 0.0;  // d R_w_x / d phi_x
   out[40] = 0.0;  // d R_w_xx / d v
   out[41] = 0.0;  // d R_w_xx / d v_x
-  out[42] = t31;  // d R_w_xx / d v_xx
+  out[42] = t_311f3e;  // d R_w_xx / d v_xx
   out[43] = 0.0;  // d R_w_xx / d w
   out[44] = 0.0;  // d R_w_xx / d w_x
-  out[45] = EI_y - 2.0*t18 - 2.0*t19 - t21 + 4.0*t22 - 2.0*t23 + 2.0*t24 + t25 + 2.0*t26 - t27 + 4.0*t28 - 2.0*t29 + t30;  // d R_w_xx / d w_xx
-  out[46] = t37;  // d R_w_xx / d phi
+  out[45] =  // d R_w_xx / d w_xx
+      EI_y
+      - 2.0*t_17e34e
+      - 2.0*t_171dcd
+      - t_c5f1c9
+      + 4.0*t_afa057
+      - 2.0*t_73d244
+      + 2.0*t_52d2e1
+      + t_0f8c51
+      + 2.0*t_6209b2
+      - t_0d0de0
+      + 4.0*t_31e52b
+      - 2.0*t_55ed6f
+      + t_bcead0;
+  out[46] = t_06dc5e;  // d R_w_xx / d phi
   out[47] = 0.0;  // d R_w_xx / d phi_x
-  out[48] = t9 + t10 - (1.0/6.0)*lock*precone*rev*theta*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*x*x_A*t1 - (1.0/3.0)*lock*rev*theta*v_x*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t2 + (1.0/6.0)*lock*rev*w_x*x*x_A*t1;  // d R_phi / d v
-  out[49] = (-1.0/3.0)*cos_psi*lock*mu*rev*theta*x*x_A*t1 - (1.0/3.0)*cos_psi*lock*t6*rev*sin_psi*theta*x_A*t1 - t12 - 2.0*t13 - t14 - (1.0/3.0)*lock*rev*theta*v*x*x_A*t1 + (1.0/3.0)*lock*rev*theta*v_x*t11*x_A*t1 + (1.0/6.0)*lock*rev*theta*w_x*t11*x_A*t2 - (1.0/6.0)*lock*rev*w_x*t11*x_A*t1;  // d R_phi / d v_x
-  out[50] = t32;  // d R_phi / d v_xx
-  out[51] = (1.0/3.0)*lock*precone*rev*theta*x*x_A*t1;  // d R_phi / d w
-  out[52] = (-1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*x*x_A + (1.0/24.0)*3.1415926535897931*chord*chord*t5*lock*rev*x - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t1*t2 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*x*x_A*t2 + (1.0/6.0)*cos_psi*lock*mu*rev*x*x_A*t1 - (1.0/6.0)*cos_psi*lock*t6*rev*sin_psi*theta*x_A*t2 + (1.0/6.0)*cos_psi*lock*t6*rev*sin_psi*x_A*t1 - t34 + 2.0*t35 + t36 - (1.0/6.0)*lock*rev*theta*v*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*v_x*t11*x_A*t2 + (1.0/6.0)*lock*rev*theta*x*t38*t1*t2 + (1.0/6.0)*lock*rev*v*x*x_A*t1 - (1.0/6.0)*lock*rev*v_x*t11*x_A*t1 + (1.0/6.0)*lock*rev*x*t38 + (1.0/12.0)*chord*lock*rev*x*x_A*t17 - (1.0/6.0)*lock*rev*x*t38*t17;  // d R_phi / d w_x
-  out[53] = t37;  // d R_phi / d w_xx
-  out[54] = 4.0*EI_yz*v_xx*w_xx - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A + 4.0*EI_y*v_xx*w_xx*t1*t2 + EI_y*t39 - EI_y*t40 - 4.0*EI_yz*t39*t1*t2 + 4.0*EI_yz*t40*t1*t2 - 4.0*EI_z*v_xx*w_xx*t1*t2 - EI_z*t39 + EI_z*t40 + N*e_A*v_xx*t1 + N*e_A*w_xx*t2 - (1.0/6.0)*cd0*t5*lock*rev*t11*x_A*t1 + (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t1*t2 - e_g*m*precone*x*t2 + e_g*m*v*t1 - e_g*m*v_tt*t1 - e_g*m*v_x*x*t1 - e_g*m*w_tt*t2 - e_g*m*w_x*x*t2 - (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t1 - (1.0/3.0)*lambda*lock*rev*x*x_A*t2 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t2 - (1.0/3.0)*lock*mu*rev*sin_psi*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*t11*x_A*t1 + (1.0/3.0)*lock*phi*rev*t11*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*x*t38 + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t1 + (1.0/6.0)*lock*t6*rev*t33*theta*x_A*t2 + (1.0/6.0)*lock*rev*theta*t11*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*x*t38*t1*t2 - (1.0/3.0)*lock*rev*v_t*x*x_A*t1 - (1.0/3.0)*lock*rev*w_t*x*x_A*t2 - (1.0/6.0)*lock*t6*rev*t33*x_A*t1 - (1.0/6.0)*lock*rev*t11*x_A*t1 - t15*m + t16*m - 2.0*EI_y*t39*t17 + 2.0*EI_y*t40*t17 - 8.0*EI_yz*v_xx*w_xx*t17 + 2.0*EI_z*t39*t17 - 2.0*EI_z*t40*t17 + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*x_A*t17 - (1.0/3.0)*lock*rev*theta*theta_t*x*t38*t17 + 2.0*t15*m*t17 - 2.0*t16*m*t17;  // d R_phi / d phi
+  out[48] =  // d R_phi / d v
+      t_c100fb
+      + t_8613dc
+      - (1.0/6.0)*lock*precone*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*precone*rev*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*theta*v_x*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*w_x*x*x_A*t_2960cf;
+  out[49] =  // d R_phi / d v_x
+      (-1.0/3.0)*cos_psi*lock*mu*rev*theta*x*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*x_A*t_2960cf
+      - t_f4a214
+      - 2.0*t_ca14c3
+      - t_3c2a7d
+      - (1.0/3.0)*lock*rev*theta*v*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*v_x*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*w_x*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*w_x*t_93ba85*x_A*t_2960cf;
+  out[50] = t_e8905c;  // d R_phi / d v_xx
+  out[51] = (1.0/3.0)*lock*precone*rev*theta*x*x_A*t_2960cf;  // d R_phi / d w
+  out[52] =  // d R_phi / d w_x
+      (-1.0/12.0)*chord*lock*rev*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*x_A
+      + (1.0/24.0)*std::numbers::pi*chord*chord*t_903434*lock*rev*x
+      - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*mu*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*mu*rev*x*x_A*t_2960cf
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*x_A*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*x_A*t_2960cf
+      - t_7fb21b
+      + 2.0*t_9eae76
+      + t_157bf3
+      - (1.0/6.0)*lock*rev*theta*v*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*v_x*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*v*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*v_x*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*x*t_5e8da5
+      + (1.0/12.0)*chord*lock*rev*x*x_A*t_2bd601
+      - (1.0/6.0)*lock*rev*x*t_5e8da5*t_2bd601;
+  out[53] = t_06dc5e;  // d R_phi / d w_xx
+  out[54] =  // d R_phi / d phi
+      4.0*EI_yz*v_xx*w_xx
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A
+      + 4.0*EI_y*v_xx*w_xx*t_2960cf*t_431fd9
+      + EI_y*t_8de224
+      - EI_y*t_4d8c0d
+      - 4.0*EI_yz*t_8de224*t_2960cf*t_431fd9
+      + 4.0*EI_yz*t_4d8c0d*t_2960cf*t_431fd9
+      - 4.0*EI_z*v_xx*w_xx*t_2960cf*t_431fd9
+      - EI_z*t_8de224
+      + EI_z*t_4d8c0d
+      + N*e_A*v_xx*t_2960cf
+      + N*e_A*w_xx*t_431fd9
+      - (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t_2960cf*t_431fd9
+      - e_g*m*precone*x*t_431fd9
+      + e_g*m*v*t_2960cf
+      - e_g*m*v_tt*t_2960cf
+      - e_g*m*v_x*x*t_2960cf
+      - e_g*m*w_tt*t_431fd9
+      - e_g*m*w_x*x*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t_2960cf
+      - (1.0/3.0)*lambda*lock*rev*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*t_93ba85*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi*rev*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*x*t_5e8da5
+      + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*rev*v_t*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*w_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*t_93ba85*x_A*t_2960cf
+      - t_ab4720*m
+      + t_57c06d*m
+      - 2.0*EI_y*t_8de224*t_2bd601
+      + 2.0*EI_y*t_4d8c0d*t_2bd601
+      - 8.0*EI_yz*v_xx*w_xx*t_2bd601
+      + 2.0*EI_z*t_8de224*t_2bd601
+      - 2.0*EI_z*t_4d8c0d*t_2bd601
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*x_A*t_2bd601
+      - (1.0/3.0)*lock*rev*theta*theta_t*x*t_5e8da5*t_2bd601
+      + 2.0*t_ab4720*m*t_2bd601
+      - 2.0*t_57c06d*m*t_2bd601;
   out[55] = 0.0;  // d R_phi / d phi_x
   out[56] = 0.0;  // d R_phi_x / d v
   out[57] = 0.0;  // d R_phi_x / d v_x
@@ -480,10 +1291,10 @@ void residual_nonlocal(const StationArgs& a, double* out) noexcept {
   const double lock = a.lock;
   const double x_A = a.x_A;
   // common subexpressions
-  const double t0 = std::sin(theta);
-  const double t1 = phi*phi;
-  const double t2 = std::cos(theta);
-  const double t3 = k_A*k_A;
+  const double t_431fd9 = std::sin(theta);
+  const double t_c6cec5 = phi*phi;
+  const double t_2960cf = std::cos(theta);
+  const double t_b4316d = k_A*k_A;
   // outputs
   out[0] = 0.0;  // d R_v / d u_F
   out[1] = -2.0*m;  // d R_v / d uF_t
@@ -496,7 +1307,7 @@ void residual_nonlocal(const StationArgs& a, double* out) noexcept {
   out[8] = 0.0;  // d R_v_xx / d u_F
   out[9] = 0.0;  // d R_v_xx / d uF_t
   out[10] = 0.0;  // d R_v_xx / d uF_tt
-  out[11] = e_A*phi*t0 + (1.0/2.0)*e_A*t1*t2 - e_A*t2;  // d R_v_xx / d N
+  out[11] = e_A*phi*t_431fd9 + (1.0/2.0)*e_A*t_c6cec5*t_2960cf - e_A*t_2960cf;  // d R_v_xx / d N
   out[12] = (1.0/3.0)*lock*rev*theta*x;  // d R_w / d u_F
   out[13] = 0.0;  // d R_w / d uF_t
   out[14] = 0.0;  // d R_w / d uF_tt
@@ -508,15 +1319,16 @@ void residual_nonlocal(const StationArgs& a, double* out) noexcept {
   out[20] = 0.0;  // d R_w_xx / d u_F
   out[21] = 0.0;  // d R_w_xx / d uF_t
   out[22] = 0.0;  // d R_w_xx / d uF_tt
-  out[23] = -e_A*phi*t2 + (1.0/2.0)*e_A*t1*t0 - e_A*t0;  // d R_w_xx / d N
-  out[24] = (1.0/3.0)*lock*rev*theta*x*x_A*t2;  // d R_phi / d u_F
-  out[25] = 2.0*e_g*m*t0;  // d R_phi / d uF_t
+  out[23] = -e_A*phi*t_2960cf + (1.0/2.0)*e_A*t_c6cec5*t_431fd9 - e_A*t_431fd9;  // d R_w_xx / d N
+  out[24] = (1.0/3.0)*lock*rev*theta*x*x_A*t_2960cf;  // d R_phi / d u_F
+  out[25] = 2.0*e_g*m*t_431fd9;  // d R_phi / d uF_t
   out[26] = 0.0;  // d R_phi / d uF_tt
-  out[27] = e_A*phi*v_xx*t2 + e_A*phi*w_xx*t0 + e_A*v_xx*t0 - e_A*w_xx*t2;  // d R_phi / d N
+  out[27] =  // d R_phi / d N
+      e_A*phi*v_xx*t_2960cf + e_A*phi*w_xx*t_431fd9 + e_A*v_xx*t_431fd9 - e_A*w_xx*t_2960cf;
   out[28] = 0.0;  // d R_phi_x / d u_F
   out[29] = 0.0;  // d R_phi_x / d uF_t
   out[30] = 0.0;  // d R_phi_x / d uF_tt
-  out[31] = t3*phi_x + t3*theta_x;  // d R_phi_x / d N
+  out[31] = t_b4316d*phi_x + t_b4316d*theta_x;  // d R_phi_x / d N
 }
 
 /// d(residual)/d(inputs): 8x4 row-major.
@@ -565,86 +1377,715 @@ void residual_inputs(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = 1.0/lift_slope;
-  const double t1 = std::cos(theta);
-  const double t2 = std::sin(theta);
-  const double t3 = theta_t*theta_t;
-  const double t4 = chord*chord;
-  const double t5 = mu*mu;
-  const double t6 = e_g*m*phi*t1;
-  const double t7 = phi*phi;
-  const double t8 = e_g*m*t7*t2;
-  const double t9 = phi_t*phi_t;
-  const double t10 = e_g*m*t2;
-  const double t11 = x_A*x_A;
-  const double t12 = t2*t2;
-  const double t13 = x*x;
-  const double t14 = k_m1*k_m1;
-  const double t15 = k_m2*k_m2;
-  const double t16 = sin_psi*sin_psi;
-  const double t17 = precone*precone;
-  const double t18 = v_t*v_t;
-  const double t19 = v_x*v_x;
-  const double t20 = cd0*t0*lock*rev*x*x_A*t1;
-  const double t21 = chord*lock*rev*theta_t*x_A*t1*t2;
-  const double t22 = lambda*lock*rev*x_A*t2;
-  const double t23 = lock*mu*rev*sin_psi*theta*x_A*t2;
-  const double t24 = lock*mu*rev*sin_psi*x_A*t1;
-  const double t25 = lock*phi*rev*theta*x*x_A*t1;
-  const double t26 = lock*phi*rev*x*x_A*t2;
-  const double t27 = lock*rev*theta*v_t*x_A*t2;
-  const double t28 = lock*rev*theta*x*x_A*t2;
-  const double t29 = lock*rev*theta_t*t11*t1*t2;
-  const double t30 = lock*rev*v_t*x_A*t1;
-  const double t31 = lock*rev*w_t*x_A*t2;
-  const double t32 = lock*rev*x*x_A*t1;
-  const double t33 = chord*lock*rev*theta*theta_t*x_A*t12;
-  const double t34 = lock*rev*theta*theta_t*t11*t12;
-  const double t35 = t14*m*phi*t1*t2;
-  const double t36 = t15*m*phi*t1*t2;
-  const double t37 = t14*m;
-  const double t38 = t14*m*t12;
-  const double t39 = t15*m*t12;
-  const double t40 = chord*chord*chord;
-  const double t41 = v_xx*v_xx;
-  const double t42 = w_xx*w_xx;
-  const double t43 = t15*m;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_2960cf = std::cos(theta);
+  const double t_431fd9 = std::sin(theta);
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_7e1e08 = chord*chord;
+  const double t_515ce0 = mu*mu;
+  const double t_c100fb = e_g*m*phi*t_2960cf;
+  const double t_c6cec5 = phi*phi;
+  const double t_1389ab = e_g*m*t_c6cec5*t_431fd9;
+  const double t_2495ba = phi_t*phi_t;
+  const double t_8613dc = e_g*m*t_431fd9;
+  const double t_5e8da5 = x_A*x_A;
+  const double t_2bd601 = t_431fd9*t_431fd9;
+  const double t_93ba85 = x*x;
+  const double t_ab4720 = k_m1*k_m1;
+  const double t_57c06d = k_m2*k_m2;
+  const double t_eacc05 = sin_psi*sin_psi;
+  const double t_fe982b = precone*precone;
+  const double t_9a8153 = v_t*v_t;
+  const double t_6a09cc = v_x*v_x;
+  const double t_b428e1 = cd0*t_903434*lock*rev*x*x_A*t_2960cf;
+  const double t_f5e468 = chord*lock*rev*theta_t*x_A*t_2960cf*t_431fd9;
+  const double t_47db97 = lambda*lock*rev*x_A*t_431fd9;
+  const double t_31bcb9 = lock*mu*rev*sin_psi*theta*x_A*t_431fd9;
+  const double t_354806 = lock*mu*rev*sin_psi*x_A*t_2960cf;
+  const double t_3a99dd = lock*phi*rev*theta*x*x_A*t_2960cf;
+  const double t_b41be8 = lock*phi*rev*x*x_A*t_431fd9;
+  const double t_1dbb04 = lock*rev*theta*v_t*x_A*t_431fd9;
+  const double t_f31a02 = lock*rev*theta*x*x_A*t_431fd9;
+  const double t_ba7f69 = lock*rev*theta_t*t_5e8da5*t_2960cf*t_431fd9;
+  const double t_3a6396 = lock*rev*v_t*x_A*t_2960cf;
+  const double t_bf5ffc = lock*rev*w_t*x_A*t_431fd9;
+  const double t_827d90 = lock*rev*x*x_A*t_2960cf;
+  const double t_7ed86f = chord*lock*rev*theta*theta_t*x_A*t_2bd601;
+  const double t_21794a = lock*rev*theta*theta_t*t_5e8da5*t_2bd601;
+  const double t_6fb9a3 = t_ab4720*m*phi*t_2960cf*t_431fd9;
+  const double t_47c037 = t_57c06d*m*phi*t_2960cf*t_431fd9;
+  const double t_f335d1 = t_ab4720*m;
+  const double t_7139c8 = t_ab4720*m*t_2bd601;
+  const double t_5eb5cc = t_57c06d*m*t_2bd601;
+  const double t_c7a912 = chord*chord*chord;
+  const double t_8de224 = v_xx*v_xx;
+  const double t_4d8c0d = w_xx*w_xx;
+  const double t_540186 = t_57c06d*m;
   // outputs
-  out[0] = (1.0/6.0)*cos_psi*lock*mu*precone*rev*x + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x + (1.0/6.0)*lambda*lock*mu*rev*sin_psi + (1.0/6.0)*lambda*lock*rev*v_t + (1.0/6.0)*lambda*lock*rev*x + (1.0/6.0)*lock*mu*rev*sin_psi*w_t + (1.0/6.0)*lock*precone*rev*v*x + (1.0/6.0)*lock*rev*v*w_x*x + (1.0/6.0)*lock*rev*v_t*w_t + (1.0/6.0)*lock*rev*w_t*x + (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*t1 - (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*t3*x_A*t1*t2 + (1.0/12.0)*3.1415926535897931*t4*t0*lock*rev*t3*t1*t2 + (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*x*t1 - (1.0/3.0)*cd0*t0*lock*rev*theta_t*x*x_A*t1 + (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t1 - (1.0/12.0)*chord*lambda*lock*rev*theta_t*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t1 + (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t1 + (1.0/6.0)*chord*lock*phi*rev*theta_t*x*t2 + (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t2 - (1.0/12.0)*chord*lock*phi_t*rev*x*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*x*t2 - (1.0/12.0)*chord*lock*precone*rev*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t2 + (1.0/12.0)*chord*lock*rev*theta*w_x*x*t2 + (1.0/6.0)*chord*lock*rev*theta*t3*x_A - (1.0/12.0)*chord*lock*rev*theta_t*v_t*t1 - (1.0/12.0)*chord*lock*rev*theta_t*w_t*t2 - (1.0/12.0)*chord*lock*rev*theta_t*x*t1 - (1.0/12.0)*chord*lock*rev*w_x*x*t1 - (1.0/6.0)*chord*lock*rev*t3*x_A*t1*t2 + (1.0/6.0)*cos_psi*lock*t5*precone*rev*sin_psi + (1.0/6.0)*cos_psi*lock*t5*rev*sin_psi*w_x + 2.0*e_g*m*phi*phi_t*theta_t*t1 + e_g*m*phi*phi_tt*t2 + 2.0*e_g*m*phi*precone*theta_t*t1 - 2.0*e_g*m*phi*theta_t*v_x*t2 + 2.0*e_g*m*phi*theta_t*w_x*t1 + e_g*m*phi*theta_tt*t2 + 2.0*e_g*m*phi*v_xt*t1 + 2.0*e_g*m*phi*w_xt*t2 + e_g*m*phi*t3*t1 + t6 + 2.0*e_g*m*phi_t*precone*t2 + 2.0*e_g*m*phi_t*theta_t*t2 + 2.0*e_g*m*phi_t*v_x*t1 + 2.0*e_g*m*phi_t*w_x*t2 - e_g*m*phi_tt*t1 + 2.0*e_g*m*precone*theta_t*t2 + 2.0*e_g*m*theta_t*v_x*t1 + 2.0*e_g*m*theta_t*w_x*t2 + (1.0/2.0)*e_g*m*t7*theta_tt*t1 - e_g*m*theta_tt*t1 + 2.0*e_g*m*v_xt*t2 - 2.0*e_g*m*w_xt*t1 - (1.0/2.0)*e_g*m*t7*t3*t2 - (1.0/2.0)*t8 + e_g*m*t9*t2 + e_g*m*t3*t2 + t10 - (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t1 + (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t1 - (1.0/3.0)*lock*phi*rev*theta_t*x*x_A*t2 - (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t2 + (1.0/6.0)*lock*phi_t*rev*x*x_A*t1 - (1.0/6.0)*lock*precone*rev*theta*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t2 - (1.0/24.0)*t4*lock*rev*theta*t3 - (1.0/6.0)*lock*rev*theta*t3*t11 + (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t1 + (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*x*x_A*t1 + (1.0/6.0)*lock*rev*w_x*x*x_A*t1 + (1.0/24.0)*t4*lock*rev*t3*t1*t2 + (1.0/6.0)*lock*rev*t3*t11*t1*t2 - (1.0/3.0)*chord*lock*rev*theta*t3*x_A*t12 + (1.0/12.0)*t4*lock*rev*theta*t3*t12 + (1.0/3.0)*lock*rev*theta*t3*t11*t12;  // d R_v / d theta
-  out[1] = (1.0/3.0)*chord*lock*rev*theta_t*x_A + (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_t*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t2 + (1.0/6.0)*cd0*chord*t0*lock*rev*x*t2 - (1.0/3.0)*cd0*t0*lock*rev*x*x_A*t2 + (1.0/12.0)*chord*lambda*lock*rev*theta*t2 + (1.0/6.0)*chord*lambda*lock*rev*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t1 + (1.0/12.0)*chord*lock*phi*rev*theta*x*t2 - (1.0/12.0)*chord*lock*phi*rev*x*t1 + (1.0/3.0)*chord*lock*rev*theta*theta_t*x_A*t1*t2 - (1.0/12.0)*chord*lock*rev*theta*v_t*t1 + (1.0/12.0)*chord*lock*rev*theta*w_t*t2 - (1.0/12.0)*chord*lock*rev*theta*x*t1 + (1.0/6.0)*chord*lock*rev*w_t*t1 + 2.0*e_g*m*phi*phi_t*t2 + 2.0*e_g*m*phi*precone*t2 + 2.0*e_g*m*phi*theta_t*t2 + 2.0*e_g*m*phi*v_x*t1 + 2.0*e_g*m*phi*w_x*t2 - 2.0*e_g*m*phi_t*t1 - 2.0*e_g*m*precone*t1 + e_g*m*t7*theta_t*t1 - 2.0*e_g*m*theta_t*t1 + 2.0*e_g*m*v_x*t2 - 2.0*e_g*m*w_x*t1 - (1.0/6.0)*lambda*lock*rev*theta*x_A*t2 - (1.0/3.0)*lambda*lock*rev*x_A*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*x*x_A*t2 + (1.0/6.0)*lock*phi*rev*x*x_A*t1 - (1.0/12.0)*t4*lock*rev*theta*theta_t*t1*t2 - (1.0/3.0)*lock*rev*theta*theta_t*t11*t1*t2 + (1.0/6.0)*lock*rev*theta*v_t*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_t*x_A*t2 + (1.0/6.0)*lock*rev*theta*x*x_A*t1 - (1.0/12.0)*t4*lock*rev*theta_t - (1.0/3.0)*lock*rev*theta_t*t11 - (1.0/3.0)*lock*rev*w_t*x_A*t1 - (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x_A*t12 + (1.0/12.0)*3.1415926535897931*t4*t0*lock*rev*theta_t*t12 - (1.0/3.0)*chord*lock*rev*theta_t*x_A*t12 + (1.0/12.0)*t4*lock*rev*theta_t*t12 + (1.0/3.0)*lock*rev*theta_t*t11*t12;  // d R_v / d theta_t
-  out[2] = -t6 + (1.0/2.0)*t8 - t10;  // d R_v / d theta_tt
-  out[3] = (-1.0/3.0)*lambda*lock*rev + (1.0/6.0)*lock*mu*rev*sin_psi*theta + (1.0/6.0)*lock*phi*rev*x + (1.0/6.0)*lock*rev*theta*v_t + (1.0/6.0)*lock*rev*theta*x - (1.0/3.0)*lock*rev*w_t + (1.0/12.0)*chord*lock*rev*theta*theta_t*t2 + (1.0/6.0)*chord*lock*rev*theta_t*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t2 - (1.0/3.0)*lock*rev*theta_t*x_A*t1;  // d R_v / d lambda
-  out[4] = -2.0*e_g*m*phi*v_t*t1 - e_g*m*phi*x*t1 - 2.0*e_g*m*v_t*t2 + (1.0/2.0)*e_g*m*t7*x*t2 - e_g*m*x*t2 + (1.0/6.0)*lock*rev*theta*w_x*t13*x_A*t2 - (1.0/6.0)*lock*rev*w_x*t13*x_A*t1 - 8.0*t14*m*phi*theta_t*t1*t2 + 8.0*t15*m*phi*theta_t*t1*t2 + 2.0*t14*m*phi_t - 2.0*t15*m*phi_t + 2.0*t14*m*theta_t - 2.0*t15*m*theta_t - 4.0*t14*m*phi_t*t12 + 4.0*t15*m*phi_t*t12 - 4.0*t14*m*theta_t*t12 + 4.0*t15*m*theta_t*t12;  // d R_v_x / d theta
-  out[5] = 2.0*t14*m*phi - 2.0*t15*m*phi + 2.0*t14*m*t1*t2 - 2.0*t15*m*t1*t2 - 4.0*t14*m*phi*t12 + 4.0*t15*m*phi*t12;  // d R_v_x / d theta_t
+  out[0] =  // d R_v / d theta
+      (1.0/6.0)*cos_psi*lock*mu*precone*rev*x
+      + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x
+      + (1.0/6.0)*lambda*lock*mu*rev*sin_psi
+      + (1.0/6.0)*lambda*lock*rev*v_t
+      + (1.0/6.0)*lambda*lock*rev*x
+      + (1.0/6.0)*lock*mu*rev*sin_psi*w_t
+      + (1.0/6.0)*lock*precone*rev*v*x
+      + (1.0/6.0)*lock*rev*v*w_x*x
+      + (1.0/6.0)*lock*rev*v_t*w_t
+      + (1.0/6.0)*lock*rev*w_t*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_2960cf
+      - (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      + (1.0/6.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      - (1.0/3.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t_2960cf
+      - (1.0/12.0)*chord*lambda*lock*rev*theta_t*t_431fd9
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      + (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t_2960cf
+      + (1.0/6.0)*chord*lock*phi*rev*theta_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*phi_t*rev*x*t_2960cf
+      + (1.0/12.0)*chord*lock*precone*rev*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*precone*rev*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*w_x*x*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x_A
+      - (1.0/12.0)*chord*lock*rev*theta_t*v_t*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*w_t*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*w_x*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x
+      + 2.0*e_g*m*phi*phi_t*theta_t*t_2960cf
+      + e_g*m*phi*phi_tt*t_431fd9
+      + 2.0*e_g*m*phi*precone*theta_t*t_2960cf
+      - 2.0*e_g*m*phi*theta_t*v_x*t_431fd9
+      + 2.0*e_g*m*phi*theta_t*w_x*t_2960cf
+      + e_g*m*phi*theta_tt*t_431fd9
+      + 2.0*e_g*m*phi*v_xt*t_2960cf
+      + 2.0*e_g*m*phi*w_xt*t_431fd9
+      + e_g*m*phi*t_d927c1*t_2960cf
+      + t_c100fb
+      + 2.0*e_g*m*phi_t*precone*t_431fd9
+      + 2.0*e_g*m*phi_t*theta_t*t_431fd9
+      + 2.0*e_g*m*phi_t*v_x*t_2960cf
+      + 2.0*e_g*m*phi_t*w_x*t_431fd9
+      - e_g*m*phi_tt*t_2960cf
+      + 2.0*e_g*m*precone*theta_t*t_431fd9
+      + 2.0*e_g*m*theta_t*v_x*t_2960cf
+      + 2.0*e_g*m*theta_t*w_x*t_431fd9
+      + (1.0/2.0)*e_g*m*t_c6cec5*theta_tt*t_2960cf
+      - e_g*m*theta_tt*t_2960cf
+      + 2.0*e_g*m*v_xt*t_431fd9
+      - 2.0*e_g*m*w_xt*t_2960cf
+      - (1.0/2.0)*e_g*m*t_c6cec5*t_d927c1*t_431fd9
+      - (1.0/2.0)*t_1389ab
+      + e_g*m*t_2495ba*t_431fd9
+      + e_g*m*t_d927c1*t_431fd9
+      + t_8613dc
+      - (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t_2960cf
+      + (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*phi*rev*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi_t*rev*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*precone*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*precone*rev*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t_431fd9
+      - (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1
+      - (1.0/6.0)*lock*rev*theta*t_d927c1*t_5e8da5
+      + (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*w_x*x*x_A*t_2960cf
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2bd601
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2bd601
+      + (1.0/3.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2bd601;
+  out[1] =  // d R_v / d theta_t
+      (1.0/3.0)*chord*lock*rev*theta_t*x_A
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_t*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_431fd9
+      + (1.0/6.0)*cd0*chord*t_903434*lock*rev*x*t_431fd9
+      - (1.0/3.0)*cd0*t_903434*lock*rev*x*x_A*t_431fd9
+      + (1.0/12.0)*chord*lambda*lock*rev*theta*t_431fd9
+      + (1.0/6.0)*chord*lambda*lock*rev*t_2960cf
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t_2960cf
+      + (1.0/12.0)*chord*lock*phi*rev*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*phi*rev*x*t_2960cf
+      + (1.0/3.0)*chord*lock*rev*theta*theta_t*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*v_t*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*w_t*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*x*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*w_t*t_2960cf
+      + 2.0*e_g*m*phi*phi_t*t_431fd9
+      + 2.0*e_g*m*phi*precone*t_431fd9
+      + 2.0*e_g*m*phi*theta_t*t_431fd9
+      + 2.0*e_g*m*phi*v_x*t_2960cf
+      + 2.0*e_g*m*phi*w_x*t_431fd9
+      - 2.0*e_g*m*phi_t*t_2960cf
+      - 2.0*e_g*m*precone*t_2960cf
+      + e_g*m*t_c6cec5*theta_t*t_2960cf
+      - 2.0*e_g*m*theta_t*t_2960cf
+      + 2.0*e_g*m*v_x*t_431fd9
+      - 2.0*e_g*m*w_x*t_2960cf
+      - (1.0/6.0)*lambda*lock*rev*theta*x_A*t_431fd9
+      - (1.0/3.0)*lambda*lock*rev*x_A*t_2960cf
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi*rev*x*x_A*t_2960cf
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta*theta_t*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*v_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*x*x_A*t_2960cf
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta_t
+      - (1.0/3.0)*lock*rev*theta_t*t_5e8da5
+      - (1.0/3.0)*lock*rev*w_t*x_A*t_2960cf
+      - (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x_A*t_2bd601
+      + (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*t_2bd601
+      - (1.0/3.0)*chord*lock*rev*theta_t*x_A*t_2bd601
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta_t*t_2bd601
+      + (1.0/3.0)*lock*rev*theta_t*t_5e8da5*t_2bd601;
+  out[2] = -t_c100fb + (1.0/2.0)*t_1389ab - t_8613dc;  // d R_v / d theta_tt
+  out[3] =  // d R_v / d lambda
+      (-1.0/3.0)*lambda*lock*rev
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta
+      + (1.0/6.0)*lock*phi*rev*x
+      + (1.0/6.0)*lock*rev*theta*v_t
+      + (1.0/6.0)*lock*rev*theta*x
+      - (1.0/3.0)*lock*rev*w_t
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta_t*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*theta_t*x_A*t_2960cf;
+  out[4] =  // d R_v_x / d theta
+      -2.0*e_g*m*phi*v_t*t_2960cf
+      - e_g*m*phi*x*t_2960cf
+      - 2.0*e_g*m*v_t*t_431fd9
+      + (1.0/2.0)*e_g*m*t_c6cec5*x*t_431fd9
+      - e_g*m*x*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*w_x*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*w_x*t_93ba85*x_A*t_2960cf
+      - 8.0*t_ab4720*m*phi*theta_t*t_2960cf*t_431fd9
+      + 8.0*t_57c06d*m*phi*theta_t*t_2960cf*t_431fd9
+      + 2.0*t_ab4720*m*phi_t
+      - 2.0*t_57c06d*m*phi_t
+      + 2.0*t_ab4720*m*theta_t
+      - 2.0*t_57c06d*m*theta_t
+      - 4.0*t_ab4720*m*phi_t*t_2bd601
+      + 4.0*t_57c06d*m*phi_t*t_2bd601
+      - 4.0*t_ab4720*m*theta_t*t_2bd601
+      + 4.0*t_57c06d*m*theta_t*t_2bd601;
+  out[5] =  // d R_v_x / d theta_t
+      2.0*t_ab4720*m*phi
+      - 2.0*t_57c06d*m*phi
+      + 2.0*t_ab4720*m*t_2960cf*t_431fd9
+      - 2.0*t_57c06d*m*t_2960cf*t_431fd9
+      - 4.0*t_ab4720*m*phi*t_2bd601
+      + 4.0*t_57c06d*m*phi*t_2bd601;
   out[6] = 0.0;  // d R_v_x / d theta_tt
   out[7] = 0.0;  // d R_v_x / d lambda
-  out[8] = 2.0*EI_y*phi*v_xx - EI_y*w_xx + 4.0*EI_yz*phi*w_xx + 2.0*EI_yz*v_xx - 2.0*EI_z*phi*v_xx + EI_z*w_xx + 4.0*EI_y*phi*w_xx*t1*t2 - 4.0*EI_y*t7*v_xx*t1*t2 + 2.0*EI_y*v_xx*t1*t2 + 2.0*EI_y*t7*w_xx - 8.0*EI_yz*phi*v_xx*t1*t2 - 4.0*EI_yz*t7*v_xx - 8.0*EI_yz*t7*w_xx*t1*t2 + 4.0*EI_yz*w_xx*t1*t2 - 4.0*EI_z*phi*w_xx*t1*t2 + 4.0*EI_z*t7*v_xx*t1*t2 - 2.0*EI_z*v_xx*t1*t2 - 2.0*EI_z*t7*w_xx + N*e_A*phi*t1 - (1.0/2.0)*N*e_A*t7*t2 + N*e_A*t2 - 4.0*EI_y*phi*v_xx*t12 - 4.0*EI_y*t7*w_xx*t12 + 2.0*EI_y*w_xx*t12 - 8.0*EI_yz*phi*w_xx*t12 + 8.0*EI_yz*t7*v_xx*t12 - 4.0*EI_yz*v_xx*t12 + 4.0*EI_z*phi*v_xx*t12 + 4.0*EI_z*t7*w_xx*t12 - 2.0*EI_z*w_xx*t12;  // d R_v_xx / d theta
+  out[8] =  // d R_v_xx / d theta
+      2.0*EI_y*phi*v_xx
+      - EI_y*w_xx
+      + 4.0*EI_yz*phi*w_xx
+      + 2.0*EI_yz*v_xx
+      - 2.0*EI_z*phi*v_xx
+      + EI_z*w_xx
+      + 4.0*EI_y*phi*w_xx*t_2960cf*t_431fd9
+      - 4.0*EI_y*t_c6cec5*v_xx*t_2960cf*t_431fd9
+      + 2.0*EI_y*v_xx*t_2960cf*t_431fd9
+      + 2.0*EI_y*t_c6cec5*w_xx
+      - 8.0*EI_yz*phi*v_xx*t_2960cf*t_431fd9
+      - 4.0*EI_yz*t_c6cec5*v_xx
+      - 8.0*EI_yz*t_c6cec5*w_xx*t_2960cf*t_431fd9
+      + 4.0*EI_yz*w_xx*t_2960cf*t_431fd9
+      - 4.0*EI_z*phi*w_xx*t_2960cf*t_431fd9
+      + 4.0*EI_z*t_c6cec5*v_xx*t_2960cf*t_431fd9
+      - 2.0*EI_z*v_xx*t_2960cf*t_431fd9
+      - 2.0*EI_z*t_c6cec5*w_xx
+      + N*e_A*phi*t_2960cf
+      - (1.0/2.0)*N*e_A*t_c6cec5*t_431fd9
+      + N*e_A*t_431fd9
+      - 4.0*EI_y*phi*v_xx*t_2bd601
+      - 4.0*EI_y*t_c6cec5*w_xx*t_2bd601
+      + 2.0*EI_y*w_xx*t_2bd601
+      - 8.0*EI_yz*phi*w_xx*t_2bd601
+      + 8.0*EI_yz*t_c6cec5*v_xx*t_2bd601
+      - 4.0*EI_yz*v_xx*t_2bd601
+      + 4.0*EI_z*phi*v_xx*t_2bd601
+      + 4.0*EI_z*t_c6cec5*w_xx*t_2bd601
+      - 2.0*EI_z*w_xx*t_2bd601;
   out[9] = 0.0;  // d R_v_xx / d theta_t
   out[10] = 0.0;  // d R_v_xx / d theta_tt
   out[11] = 0.0;  // d R_v_xx / d lambda
-  out[12] = (-1.0/3.0)*cos_psi*lock*mu*rev*v_x*x - (1.0/3.0)*lock*mu*rev*sin_psi*v_t - (1.0/3.0)*lock*mu*rev*sin_psi*x + (1.0/3.0)*lock*precone*rev*w*x + (1.0/3.0)*lock*rev*u_F*x - (1.0/3.0)*lock*rev*v*v_x*x - (1.0/3.0)*lock*rev*v_t*x + (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t3*x_A - (1.0/24.0)*3.1415926535897931*t4*t0*lock*rev*t3 + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*t2 - (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*x_A*t2 + (1.0/12.0)*chord*lambda*lock*rev*theta_t*t1 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t2 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t2 - (1.0/4.0)*chord*lock*phi*rev*theta_t*x*t1 - (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t1 - (1.0/12.0)*chord*lock*phi_t*rev*x*t2 - (1.0/6.0)*chord*lock*precone*rev*theta*x*t1 - (1.0/12.0)*chord*lock*precone*rev*x*t2 - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t1 - (1.0/6.0)*chord*lock*rev*theta*w_x*x*t1 + (1.0/3.0)*chord*lock*rev*theta*t3*x_A*t1*t2 - (1.0/12.0)*chord*lock*rev*theta_t*v_t*t2 + (1.0/12.0)*chord*lock*rev*theta_t*w_t*t1 - (1.0/12.0)*chord*lock*rev*theta_t*x*t2 - (1.0/12.0)*chord*lock*rev*w_x*x*t2 + (1.0/6.0)*chord*lock*rev*t3*x_A - (1.0/3.0)*cos_psi*lock*t5*rev*sin_psi*v_x + 2.0*e_g*m*phi*phi_t*theta_t*t2 - e_g*m*phi*phi_tt*t1 + 2.0*e_g*m*phi*precone*theta_t*t2 - e_g*m*phi*theta_tt*t1 + e_g*m*phi*t3*t2 - 2.0*e_g*m*phi_t*precone*t1 - 2.0*e_g*m*phi_t*theta_t*t1 - e_g*m*phi_tt*t2 - 2.0*e_g*m*precone*theta_t*t1 + (1.0/2.0)*e_g*m*t7*theta_tt*t2 - e_g*m*theta_tt*t2 + (1.0/2.0)*e_g*m*t7*t3*t1 - e_g*m*t9*t1 - e_g*m*t3*t1 - (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t1 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t2 - (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t2 + (1.0/2.0)*lock*phi*rev*theta_t*x*x_A*t1 + (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t1 + (1.0/6.0)*lock*phi_t*rev*x*x_A*t2 + (1.0/3.0)*lock*precone*rev*theta*x*x_A*t1 + (1.0/6.0)*lock*precone*rev*x*x_A*t2 + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t1 + (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t1 - (1.0/12.0)*t4*lock*rev*theta*t3*t1*t2 - (1.0/3.0)*lock*rev*theta*t3*t11*t1*t2 + (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t1 + (1.0/6.0)*lock*rev*theta_t*x*x_A*t2 + (1.0/6.0)*lock*rev*w_x*x*x_A*t2 - (1.0/24.0)*t4*lock*rev*t3 - (1.0/6.0)*lock*t5*rev*t16 + (1.0/6.0)*lock*t17*rev*t13 - (1.0/6.0)*lock*rev*t3*t11 - (1.0/6.0)*lock*rev*t18 + (1.0/6.0)*lock*rev*t19*t13 + (1.0/12.0)*lock*rev*w_x*w_x*t13 - (1.0/6.0)*lock*rev*t13 - (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*t3*x_A*t12 + (1.0/12.0)*3.1415926535897931*t4*t0*lock*rev*t3*t12 - (1.0/6.0)*chord*lock*rev*t3*x_A*t12 + (1.0/24.0)*t4*lock*rev*t3*t12 + (1.0/6.0)*lock*rev*t3*t11*t12;  // d R_w / d theta
-  out[13] = (-1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*x*t2 + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x_A*t1*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_t*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t1 - (1.0/12.0)*3.1415926535897931*t4*t0*lock*rev*theta_t*t1*t2 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*t1 + (1.0/6.0)*t20 + (1.0/12.0)*chord*lambda*lock*rev*t2 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*t1 - (1.0/6.0)*chord*lock*phi*rev*theta*x*t1 - (1.0/12.0)*chord*lock*phi*rev*x*t2 - (1.0/6.0)*chord*lock*rev*theta*v_t*t2 - (1.0/6.0)*chord*lock*rev*theta*x*t2 + (1.0/3.0)*t21 - (1.0/12.0)*chord*lock*rev*v_t*t1 + (1.0/12.0)*chord*lock*rev*w_t*t2 - (1.0/12.0)*chord*lock*rev*x*t1 - 2.0*e_g*m*phi*phi_t*t1 - 2.0*e_g*m*phi*precone*t1 - 2.0*e_g*m*phi*theta_t*t1 - 2.0*e_g*m*phi_t*t2 - 2.0*e_g*m*precone*t2 + e_g*m*t7*theta_t*t2 - 2.0*e_g*m*theta_t*t2 - (1.0/6.0)*t22 + (1.0/3.0)*t23 + (1.0/6.0)*t24 + (1.0/3.0)*t25 + (1.0/6.0)*t26 + (1.0/3.0)*t27 + (1.0/3.0)*t28 - (1.0/12.0)*t4*lock*rev*theta_t*t1*t2 - (1.0/3.0)*t29 + (1.0/6.0)*t30 - (1.0/6.0)*t31 + (1.0/6.0)*t32 + (1.0/3.0)*t33 - (1.0/12.0)*t4*lock*rev*theta*theta_t*t12 - (1.0/3.0)*t34;  // d R_w / d theta_t
-  out[14] = -e_g*m*phi*t2 - (1.0/2.0)*e_g*m*t7*t1 + e_g*m*t1;  // d R_w / d theta_tt
-  out[15] = (1.0/6.0)*lock*mu*rev*sin_psi + (1.0/6.0)*lock*rev*v_t + (1.0/6.0)*lock*rev*x + (1.0/6.0)*cd0*t0*lock*rev*x + (1.0/12.0)*chord*lock*rev*theta_t*t2 - (1.0/6.0)*lock*rev*theta_t*x_A*t2;  // d R_w / d lambda
-  out[16] = -2.0*e_g*m*phi*v_t*t2 - e_g*m*phi*x*t2 + 2.0*e_g*m*v_t*t1 - (1.0/2.0)*e_g*m*t7*x*t1 + e_g*m*x*t1 + 4.0*t14*m*phi*theta_t - 4.0*t15*m*phi*theta_t + 4.0*t14*m*phi_t*t1*t2 - 4.0*t15*m*phi_t*t1*t2 + 4.0*t14*m*theta_t*t1*t2 - 4.0*t15*m*theta_t*t1*t2 - 8.0*t14*m*phi*theta_t*t12 + 8.0*t15*m*phi*theta_t*t12;  // d R_w_x / d theta
-  out[17] = 4.0*t35 - 4.0*t36 - 2.0*t37 + 2.0*t38 - 2.0*t39;  // d R_w_x / d theta_t
+  out[12] =  // d R_w / d theta
+      (-1.0/3.0)*cos_psi*lock*mu*rev*v_x*x
+      - (1.0/3.0)*lock*mu*rev*sin_psi*v_t
+      - (1.0/3.0)*lock*mu*rev*sin_psi*x
+      + (1.0/3.0)*lock*precone*rev*w*x
+      + (1.0/3.0)*lock*rev*u_F*x
+      - (1.0/3.0)*lock*rev*v*v_x*x
+      - (1.0/3.0)*lock*rev*v_t*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1
+      + (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      - (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/12.0)*chord*lambda*lock*rev*theta_t*t_2960cf
+      - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_2960cf
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t_431fd9
+      + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t_431fd9
+      - (1.0/4.0)*chord*lock*phi*rev*theta_t*x*t_2960cf
+      - (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t_2960cf
+      - (1.0/12.0)*chord*lock*phi_t*rev*x*t_431fd9
+      - (1.0/6.0)*chord*lock*precone*rev*theta*x*t_2960cf
+      - (1.0/12.0)*chord*lock*precone*rev*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*w_x*x*t_2960cf
+      + (1.0/3.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*v_t*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*w_t*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*w_x*x*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x_A
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*v_x
+      + 2.0*e_g*m*phi*phi_t*theta_t*t_431fd9
+      - e_g*m*phi*phi_tt*t_2960cf
+      + 2.0*e_g*m*phi*precone*theta_t*t_431fd9
+      - e_g*m*phi*theta_tt*t_2960cf
+      + e_g*m*phi*t_d927c1*t_431fd9
+      - 2.0*e_g*m*phi_t*precone*t_2960cf
+      - 2.0*e_g*m*phi_t*theta_t*t_2960cf
+      - e_g*m*phi_tt*t_431fd9
+      - 2.0*e_g*m*precone*theta_t*t_2960cf
+      + (1.0/2.0)*e_g*m*t_c6cec5*theta_tt*t_431fd9
+      - e_g*m*theta_tt*t_431fd9
+      + (1.0/2.0)*e_g*m*t_c6cec5*t_d927c1*t_2960cf
+      - e_g*m*t_2495ba*t_2960cf
+      - e_g*m*t_d927c1*t_2960cf
+      - (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t_2960cf
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t_431fd9
+      + (1.0/2.0)*lock*phi*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi_t*rev*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*precone*rev*theta*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t_2960cf
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*w_x*x*x_A*t_431fd9
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05
+      + (1.0/6.0)*lock*t_fe982b*rev*t_93ba85
+      - (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5
+      - (1.0/6.0)*lock*rev*t_9a8153
+      + (1.0/6.0)*lock*rev*t_6a09cc*t_93ba85
+      + (1.0/12.0)*lock*rev*w_x*w_x*t_93ba85
+      - (1.0/6.0)*lock*rev*t_93ba85
+      - (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2bd601
+      + (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2bd601
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2bd601
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2bd601
+      + (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2bd601;
+  out[13] =  // d R_w / d theta_t
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*x*t_431fd9
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_t*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*t_2960cf*t_431fd9
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*x*t_2960cf
+      + (1.0/6.0)*t_b428e1
+      + (1.0/12.0)*chord*lambda*lock*rev*t_431fd9
+      - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*t_2960cf
+      - (1.0/6.0)*chord*lock*phi*rev*theta*x*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*v_t*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*x*t_431fd9
+      + (1.0/3.0)*t_f5e468
+      - (1.0/12.0)*chord*lock*rev*v_t*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*w_t*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*x*t_2960cf
+      - 2.0*e_g*m*phi*phi_t*t_2960cf
+      - 2.0*e_g*m*phi*precone*t_2960cf
+      - 2.0*e_g*m*phi*theta_t*t_2960cf
+      - 2.0*e_g*m*phi_t*t_431fd9
+      - 2.0*e_g*m*precone*t_431fd9
+      + e_g*m*t_c6cec5*theta_t*t_431fd9
+      - 2.0*e_g*m*theta_t*t_431fd9
+      - (1.0/6.0)*t_47db97
+      + (1.0/3.0)*t_31bcb9
+      + (1.0/6.0)*t_354806
+      + (1.0/3.0)*t_3a99dd
+      + (1.0/6.0)*t_b41be8
+      + (1.0/3.0)*t_1dbb04
+      + (1.0/3.0)*t_f31a02
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta_t*t_2960cf*t_431fd9
+      - (1.0/3.0)*t_ba7f69
+      + (1.0/6.0)*t_3a6396
+      - (1.0/6.0)*t_bf5ffc
+      + (1.0/6.0)*t_827d90
+      + (1.0/3.0)*t_7ed86f
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta*theta_t*t_2bd601
+      - (1.0/3.0)*t_21794a;
+  out[14] =  // d R_w / d theta_tt
+      -e_g*m*phi*t_431fd9 - (1.0/2.0)*e_g*m*t_c6cec5*t_2960cf + e_g*m*t_2960cf;
+  out[15] =  // d R_w / d lambda
+      (1.0/6.0)*lock*mu*rev*sin_psi
+      + (1.0/6.0)*lock*rev*v_t
+      + (1.0/6.0)*lock*rev*x
+      + (1.0/6.0)*cd0*t_903434*lock*rev*x
+      + (1.0/12.0)*chord*lock*rev*theta_t*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*x_A*t_431fd9;
+  out[16] =  // d R_w_x / d theta
+      -2.0*e_g*m*phi*v_t*t_431fd9
+      - e_g*m*phi*x*t_431fd9
+      + 2.0*e_g*m*v_t*t_2960cf
+      - (1.0/2.0)*e_g*m*t_c6cec5*x*t_2960cf
+      + e_g*m*x*t_2960cf
+      + 4.0*t_ab4720*m*phi*theta_t
+      - 4.0*t_57c06d*m*phi*theta_t
+      + 4.0*t_ab4720*m*phi_t*t_2960cf*t_431fd9
+      - 4.0*t_57c06d*m*phi_t*t_2960cf*t_431fd9
+      + 4.0*t_ab4720*m*theta_t*t_2960cf*t_431fd9
+      - 4.0*t_57c06d*m*theta_t*t_2960cf*t_431fd9
+      - 8.0*t_ab4720*m*phi*theta_t*t_2bd601
+      + 8.0*t_57c06d*m*phi*theta_t*t_2bd601;
+  out[17] =  // d R_w_x / d theta_t
+      4.0*t_6fb9a3 - 4.0*t_47c037 - 2.0*t_f335d1 + 2.0*t_7139c8 - 2.0*t_5eb5cc;
   out[18] = 0.0;  // d R_w_x / d theta_tt
   out[19] = 0.0;  // d R_w_x / d lambda
-  out[20] = -2.0*EI_y*phi*w_xx - EI_y*v_xx + 4.0*EI_yz*phi*v_xx - 2.0*EI_yz*w_xx + 2.0*EI_z*phi*w_xx + EI_z*v_xx + 4.0*EI_y*phi*v_xx*t1*t2 + 2.0*EI_y*t7*v_xx + 4.0*EI_y*t7*w_xx*t1*t2 - 2.0*EI_y*w_xx*t1*t2 + 8.0*EI_yz*phi*w_xx*t1*t2 - 8.0*EI_yz*t7*v_xx*t1*t2 + 4.0*EI_yz*v_xx*t1*t2 + 4.0*EI_yz*t7*w_xx - 4.0*EI_z*phi*v_xx*t1*t2 - 2.0*EI_z*t7*v_xx - 4.0*EI_z*t7*w_xx*t1*t2 + 2.0*EI_z*w_xx*t1*t2 + N*e_A*phi*t2 + (1.0/2.0)*N*e_A*t7*t1 - N*e_A*t1 + 4.0*EI_y*phi*w_xx*t12 - 4.0*EI_y*t7*v_xx*t12 + 2.0*EI_y*v_xx*t12 - 8.0*EI_yz*phi*v_xx*t12 - 8.0*EI_yz*t7*w_xx*t12 + 4.0*EI_yz*w_xx*t12 - 4.0*EI_z*phi*w_xx*t12 + 4.0*EI_z*t7*v_xx*t12 - 2.0*EI_z*v_xx*t12;  // d R_w_xx / d theta
+  out[20] =  // d R_w_xx / d theta
+      -2.0*EI_y*phi*w_xx
+      - EI_y*v_xx
+      + 4.0*EI_yz*phi*v_xx
+      - 2.0*EI_yz*w_xx
+      + 2.0*EI_z*phi*w_xx
+      + EI_z*v_xx
+      + 4.0*EI_y*phi*v_xx*t_2960cf*t_431fd9
+      + 2.0*EI_y*t_c6cec5*v_xx
+      + 4.0*EI_y*t_c6cec5*w_xx*t_2960cf*t_431fd9
+      - 2.0*EI_y*w_xx*t_2960cf*t_431fd9
+      + 8.0*EI_yz*phi*w_xx*t_2960cf*t_431fd9
+      - 8.0*EI_yz*t_c6cec5*v_xx*t_2960cf*t_431fd9
+      + 4.0*EI_yz*v_xx*t_2960cf*t_431fd9
+      + 4.0*EI_yz*t_c6cec5*w_xx
+      - 4.0*EI_z*phi*v_xx*t_2960cf*t_431fd9
+      - 2.0*EI_z*t_c6cec5*v_xx
+      - 4.0*EI_z*t_c6cec5*w_xx*t_2960cf*t_431fd9
+      + 2.0*EI_z*w_xx*t_2960cf*t_431fd9
+      + N*e_A*phi*t_431fd9
+      + (1.0/2.0)*N*e_A*t_c6cec5*t_2960cf
+      - N*e_A*t_2960cf
+      + 4.0*EI_y*phi*w_xx*t_2bd601
+      - 4.0*EI_y*t_c6cec5*v_xx*t_2bd601
+      + 2.0*EI_y*v_xx*t_2bd601
+      - 8.0*EI_yz*phi*v_xx*t_2bd601
+      - 8.0*EI_yz*t_c6cec5*w_xx*t_2bd601
+      + 4.0*EI_yz*w_xx*t_2bd601
+      - 4.0*EI_z*phi*w_xx*t_2bd601
+      + 4.0*EI_z*t_c6cec5*v_xx*t_2bd601
+      - 2.0*EI_z*v_xx*t_2bd601;
   out[21] = 0.0;  // d R_w_xx / d theta_t
   out[22] = 0.0;  // d R_w_xx / d theta_tt
   out[23] = 0.0;  // d R_w_xx / d lambda
-  out[24] = 4.0*EI_y*phi*v_xx*w_xx + 4.0*EI_yz*v_xx*w_xx - 4.0*EI_z*phi*v_xx*w_xx - (1.0/12.0)*chord*lambda*lock*rev*theta_t*x_A - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x_A - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*x_A - (1.0/12.0)*chord*lock*precone*rev*theta*x*x_A - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x_A - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A - (1.0/12.0)*chord*lock*rev*theta_t*w_t*x_A + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t3*t11*t1 - (1.0/12.0)*3.1415926535897931*t4*t0*lock*rev*t3*x_A*t1 + (1.0/48.0)*3.1415926535897931*t40*t0*lock*rev*t3*t1 - 4.0*EI_y*phi*t41*t1*t2 + 4.0*EI_y*phi*t42*t1*t2 + 4.0*EI_y*v_xx*w_xx*t1*t2 + EI_y*t41 - EI_y*t42 - 16.0*EI_yz*phi*v_xx*w_xx*t1*t2 - 4.0*EI_yz*phi*t41 + 4.0*EI_yz*phi*t42 - 4.0*EI_yz*t41*t1*t2 + 4.0*EI_yz*t42*t1*t2 + 4.0*EI_z*phi*t41*t1*t2 - 4.0*EI_z*phi*t42*t1*t2 - 4.0*EI_z*v_xx*w_xx*t1*t2 - EI_z*t41 + EI_z*t42 - N*e_A*phi*v_xx*t2 + N*e_A*phi*w_xx*t1 + N*e_A*v_xx*t1 + N*e_A*w_xx*t2 - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*x*x_A*t1*t2 - (1.0/6.0)*cd0*lambda*t0*lock*rev*x*x_A*t2 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x*x_A*t1 + (1.0/6.0)*cd0*t0*lock*phi*rev*t13*x_A*t2 + (1.0/3.0)*cd0*t0*lock*rev*theta_t*x*t11*t1*t2 - (1.0/3.0)*cd0*t0*lock*rev*v_t*x*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*w_t*x*x_A*t2 - (1.0/6.0)*cd0*t0*lock*t5*rev*t16*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*t13*x_A*t1 - (1.0/6.0)*chord*lambda*lock*rev*theta*theta_t*x_A*t1*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x_A*t1*t2 + (1.0/3.0)*chord*lock*phi*rev*theta*theta_t*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*phi_t*rev*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*precone*rev*x*x_A*t1*t2 - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_t*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*theta_t*v_t*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t1*t2 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x*x_A*t1 - (1.0/3.0)*cos_psi*lock*mu*precone*rev*x*x_A*t2 + (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x*x_A*t2 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x*x_A*t1 - (1.0/3.0)*cos_psi*lock*mu*rev*v_x*x*x_A*t1 - (1.0/3.0)*cos_psi*lock*mu*rev*w_x*x*x_A*t2 - (1.0/6.0)*cos_psi*lock*t5*precone*rev*sin_psi*theta*x_A*t1 - (1.0/3.0)*cos_psi*lock*t5*precone*rev*sin_psi*x_A*t2 + (1.0/3.0)*cos_psi*lock*t5*rev*sin_psi*theta*v_x*x_A*t2 - (1.0/6.0)*cos_psi*lock*t5*rev*sin_psi*theta*w_x*x_A*t1 - (1.0/3.0)*cos_psi*lock*t5*rev*sin_psi*v_x*x_A*t1 - (1.0/3.0)*cos_psi*lock*t5*rev*sin_psi*w_x*x_A*t2 - e_g*m*phi*precone*x*t1 - e_g*m*phi*v*t2 + e_g*m*phi*v_tt*t2 + e_g*m*phi*v_x*x*t2 - e_g*m*phi*w_tt*t1 - e_g*m*phi*w_x*x*t1 - 2.0*e_g*m*precone*v_t*t2 + 2.0*e_g*m*precone*w_t*t1 - e_g*m*precone*x*t2 + 2.0*e_g*m*uF_t*t1 + e_g*m*v*t1 - 2.0*e_g*m*v_t*v_x*t1 - 2.0*e_g*m*v_t*w_x*t2 - e_g*m*v_tt*t1 - e_g*m*v_x*x*t1 - e_g*m*w_tt*t2 - e_g*m*w_x*x*t2 - (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x_A*t1 - (1.0/3.0)*lambda*lock*mu*rev*sin_psi*x_A*t2 + (1.0/6.0)*lambda*lock*phi*rev*theta*x*x_A*t2 - (1.0/2.0)*lambda*lock*phi*rev*x*x_A*t1 + (1.0/3.0)*lambda*lock*rev*theta*theta_t*t11*t1*t2 - (1.0/6.0)*lambda*lock*rev*theta*v_t*x_A*t1 - (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t1 + (1.0/6.0)*lambda*lock*rev*theta_t*t11 - (1.0/3.0)*lambda*lock*rev*v_t*x_A*t2 + (1.0/3.0)*lambda*lock*rev*w_t*x_A*t1 - (1.0/3.0)*lambda*lock*rev*x*x_A*t2 + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x*x_A*t1 + (2.0/3.0)*lock*mu*phi*rev*sin_psi*x*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*t11 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x_A*t1 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*t11*t1*t2 - (1.0/3.0)*lock*mu*rev*sin_psi*v_t*x_A*t1 - (1.0/3.0)*lock*mu*rev*sin_psi*w_t*x_A*t2 - (1.0/3.0)*lock*mu*rev*sin_psi*x*x_A*t1 - (2.0/3.0)*lock*phi*rev*theta*theta_t*x*t11*t1*t2 + (1.0/3.0)*lock*phi*rev*theta*v_t*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*w_t*x*x_A*t2 + (1.0/6.0)*lock*t5*phi*rev*t16*theta*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*t13*x_A*t1 + (2.0/3.0)*lock*phi*rev*v_t*x*x_A*t2 - (1.0/2.0)*lock*phi*rev*w_t*x*x_A*t1 + (1.0/3.0)*lock*t5*phi*rev*t16*x_A*t2 + (1.0/3.0)*lock*phi*rev*t13*x_A*t2 + (1.0/6.0)*lock*phi_t*rev*theta*x*t11 - (1.0/6.0)*lock*phi_t*rev*x*t11*t1*t2 - (1.0/6.0)*lock*precone*rev*theta*v*x*x_A*t1 - (1.0/3.0)*lock*precone*rev*theta*w*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta*x*t11 - (1.0/3.0)*lock*precone*rev*v*x*x_A*t2 + (1.0/3.0)*lock*precone*rev*w*x*x_A*t1 - (1.0/6.0)*lock*precone*rev*x*t11*t1*t2 + (1.0/6.0)*lock*rev*theta*theta_t*v_t*t11 + (1.0/3.0)*lock*rev*theta*theta_t*w_t*t11*t1*t2 + (1.0/6.0)*lock*rev*theta*theta_t*x*t11 - (1.0/3.0)*lock*rev*theta*u_F*x*x_A*t2 + (1.0/3.0)*lock*rev*theta*v*v_x*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*v*w_x*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*v_t*w_t*x_A*t1 + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*v_x*w_x*t13*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*w_x*x*t11 + (1.0/6.0)*lock*t5*rev*t16*theta*x_A*t2 - (1.0/12.0)*lock*t7*rev*theta*t13*x_A*t2 - (1.0/6.0)*lock*t17*rev*theta*t13*x_A*t2 + (1.0/6.0)*lock*rev*theta*t18*x_A*t2 - (1.0/6.0)*lock*rev*theta*t19*t13*x_A*t2 + (1.0/6.0)*lock*rev*theta*t13*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*v_t*t11*t1*t2 + (1.0/6.0)*lock*rev*theta_t*w_t*t11 - (1.0/6.0)*lock*rev*theta_t*x*t11*t1*t2 + (1.0/3.0)*lock*rev*u_F*x*x_A*t1 - (1.0/3.0)*lock*rev*v*v_x*x*x_A*t1 - (1.0/3.0)*lock*rev*v*w_x*x*x_A*t2 - (1.0/3.0)*lock*rev*v_t*w_t*x_A*t2 - (1.0/3.0)*lock*rev*v_t*x*x_A*t1 + (1.0/3.0)*lock*rev*v_x*w_x*t13*x_A*t2 - (1.0/3.0)*lock*rev*w_t*x*x_A*t2 - (1.0/6.0)*lock*rev*w_x*x*t11*t1*t2 + (1.0/6.0)*lambda*lambda*lock*rev*x_A*t1 - (1.0/6.0)*lock*t5*rev*t16*x_A*t1 + (1.0/4.0)*lock*t7*rev*t13*x_A*t1 + (1.0/6.0)*lock*t17*rev*t13*x_A*t1 - (1.0/6.0)*lock*rev*t18*x_A*t1 + (1.0/6.0)*lock*rev*t19*t13*x_A*t1 + (1.0/6.0)*lock*rev*w_t*w_t*x_A*t1 - (1.0/6.0)*lock*rev*t13*x_A*t1 + 4.0*t35 - 4.0*t36 - 2.0*t14*m*v_xt + 2.0*t15*m*v_xt - 4.0*t14*m*w_xt*t1*t2 + 4.0*t15*m*w_xt*t1*t2 - t37 + t43 - 8.0*EI_y*phi*v_xx*w_xx*t12 - 2.0*EI_y*t41*t12 + 2.0*EI_y*t42*t12 + 8.0*EI_yz*phi*t41*t12 - 8.0*EI_yz*phi*t42*t12 - 8.0*EI_yz*v_xx*w_xx*t12 + 8.0*EI_z*phi*v_xx*w_xx*t12 + 2.0*EI_z*t41*t12 - 2.0*EI_z*t42*t12 + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x_A*t12 + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x_A*t12 + (1.0/6.0)*chord*lock*phi_t*rev*theta*x*x_A*t12 + (1.0/6.0)*chord*lock*precone*rev*theta*x*x_A*t12 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*x_A*t12 + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*x_A*t12 + (1.0/6.0)*chord*lock*rev*theta*w_x*x*x_A*t12 + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x_A*t12 - (1.0/6.0)*lambda*lock*rev*theta_t*t11*t12 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*t11*t12 - (1.0/3.0)*lock*phi_t*rev*theta*x*t11*t12 - (1.0/3.0)*lock*precone*rev*theta*x*t11*t12 - (1.0/3.0)*lock*rev*theta*theta_t*v_t*t11*t12 - (1.0/3.0)*lock*rev*theta*theta_t*x*t11*t12 - (1.0/3.0)*lock*rev*theta*w_x*x*t11*t12 - (1.0/6.0)*lock*rev*theta_t*w_t*t11*t12 + 4.0*t14*m*v_xt*t12 - 4.0*t15*m*v_xt*t12 + 2.0*t38 - 2.0*t39;  // d R_phi / d theta
-  out[25] = (-1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A - (1.0/12.0)*chord*lock*phi*rev*theta*x*x_A - (1.0/12.0)*chord*lock*rev*v_t*x_A - (1.0/12.0)*chord*lock*rev*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*x_A + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t11*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_t*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*x_A + (1.0/24.0)*3.1415926535897931*t4*t0*lock*mu*rev*sin_psi - (1.0/6.0)*3.1415926535897931*t4*t0*lock*rev*theta_t*x_A*t2 + (1.0/24.0)*3.1415926535897931*t40*t0*lock*rev*theta_t*t2 + (1.0/24.0)*3.1415926535897931*t4*t0*lock*rev*v_t + (1.0/24.0)*3.1415926535897931*t4*t0*lock*rev*x - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A + (1.0/6.0)*cd0*t0*lock*rev*x*t11 - (1.0/12.0)*chord*lambda*lock*rev*x_A*t1*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x_A*t1*t2 + (1.0/12.0)*chord*lock*phi*rev*x*x_A*t1*t2 - (1.0/12.0)*chord*lock*rev*theta*v_t*x_A*t1*t2 - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t1*t2 - (1.0/12.0)*chord*lock*rev*w_t*x_A*t1*t2 + (1.0/6.0)*lambda*lock*rev*t11*t1*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*t11*t1*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*t11 + (1.0/6.0)*lock*phi*rev*theta*x*t11 - (1.0/6.0)*lock*phi*rev*x*t11*t1*t2 + (1.0/6.0)*lock*rev*theta*v_t*t11*t1*t2 + (1.0/6.0)*lock*rev*theta*x*t11*t1*t2 + (1.0/6.0)*lock*rev*v_t*t11 + (1.0/6.0)*lock*rev*w_t*t11*t1*t2 + (1.0/6.0)*lock*rev*x*t11 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*x_A*t12 + (1.0/6.0)*cd0*t0*lock*rev*x*t11*t12 - (1.0/12.0)*chord*lambda*lock*rev*theta*x_A*t12 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A*t12 + (1.0/6.0)*chord*lock*phi*rev*theta*x*x_A*t12 - (1.0/12.0)*chord*lock*rev*theta*w_t*x_A*t12 + (1.0/12.0)*chord*lock*rev*v_t*x_A*t12 + (1.0/12.0)*chord*lock*rev*x*x_A*t12 + (1.0/6.0)*lambda*lock*rev*theta*t11*t12 - (1.0/6.0)*lock*mu*rev*sin_psi*t11*t12 - (1.0/3.0)*lock*phi*rev*theta*x*t11*t12 + (1.0/6.0)*lock*rev*theta*w_t*t11*t12 - (1.0/6.0)*lock*rev*v_t*t11*t12 - (1.0/6.0)*lock*rev*x*t11*t12;  // d R_phi / d theta_t
-  out[26] = t37 + t43;  // d R_phi / d theta_tt
-  out[27] = (1.0/6.0)*t20 - (1.0/12.0)*t21 + (1.0/3.0)*t22 - (1.0/6.0)*t23 + (1.0/6.0)*t24 - (1.0/6.0)*t25 - (1.0/3.0)*t26 - (1.0/6.0)*t27 - (1.0/6.0)*t28 + (1.0/6.0)*t29 + (1.0/6.0)*t30 + (1.0/3.0)*t31 + (1.0/6.0)*t32 - (1.0/12.0)*t33 + (1.0/6.0)*t34;  // d R_phi / d lambda
+  out[24] =  // d R_phi / d theta
+      4.0*EI_y*phi*v_xx*w_xx
+      + 4.0*EI_yz*v_xx*w_xx
+      - 4.0*EI_z*phi*v_xx*w_xx
+      - (1.0/12.0)*chord*lambda*lock*rev*theta_t*x_A
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x_A
+      - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*x_A
+      - (1.0/12.0)*chord*lock*precone*rev*theta*x*x_A
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x_A
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A
+      - (1.0/12.0)*chord*lock*rev*theta*w_x*x*x_A
+      - (1.0/12.0)*chord*lock*rev*theta_t*w_t*x_A
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*t_5e8da5*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*x_A*t_2960cf
+      + (1.0/48.0)*std::numbers::pi*t_c7a912*t_903434*lock*rev*t_d927c1*t_2960cf
+      - 4.0*EI_y*phi*t_8de224*t_2960cf*t_431fd9
+      + 4.0*EI_y*phi*t_4d8c0d*t_2960cf*t_431fd9
+      + 4.0*EI_y*v_xx*w_xx*t_2960cf*t_431fd9
+      + EI_y*t_8de224
+      - EI_y*t_4d8c0d
+      - 16.0*EI_yz*phi*v_xx*w_xx*t_2960cf*t_431fd9
+      - 4.0*EI_yz*phi*t_8de224
+      + 4.0*EI_yz*phi*t_4d8c0d
+      - 4.0*EI_yz*t_8de224*t_2960cf*t_431fd9
+      + 4.0*EI_yz*t_4d8c0d*t_2960cf*t_431fd9
+      + 4.0*EI_z*phi*t_8de224*t_2960cf*t_431fd9
+      - 4.0*EI_z*phi*t_4d8c0d*t_2960cf*t_431fd9
+      - 4.0*EI_z*v_xx*w_xx*t_2960cf*t_431fd9
+      - EI_z*t_8de224
+      + EI_z*t_4d8c0d
+      - N*e_A*phi*v_xx*t_431fd9
+      + N*e_A*phi*w_xx*t_2960cf
+      + N*e_A*v_xx*t_2960cf
+      + N*e_A*w_xx*t_431fd9
+      - (1.0/6.0)*cd0*chord*t_903434*lock*rev*theta_t*x*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*cd0*lambda*t_903434*lock*rev*x*x_A*t_431fd9
+      - (1.0/3.0)*cd0*t_903434*lock*mu*rev*sin_psi*x*x_A*t_2960cf
+      + (1.0/6.0)*cd0*t_903434*lock*phi*rev*t_93ba85*x_A*t_431fd9
+      + (1.0/3.0)*cd0*t_903434*lock*rev*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*cd0*t_903434*lock*rev*v_t*x*x_A*t_2960cf
+      - (1.0/6.0)*cd0*t_903434*lock*rev*w_t*x*x_A*t_431fd9
+      - (1.0/6.0)*cd0*t_903434*lock*t_515ce0*rev*t_eacc05*x_A*t_2960cf
+      - (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*chord*lambda*lock*rev*theta*theta_t*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x_A*t_2960cf*t_431fd9
+      + (1.0/3.0)*chord*lock*phi*rev*theta*theta_t*x*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*phi_t*rev*x*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*precone*rev*x*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_t*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*v_t*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*w_x*x*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*mu*precone*rev*x*x_A*t_431fd9
+      + (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x*x_A*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*mu*rev*v_x*x*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*mu*rev*w_x*x*x_A*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*theta*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*x_A*t_431fd9
+      + (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*v_x*x_A*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*w_x*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*v_x*x_A*t_2960cf
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x*x_A*t_431fd9
+      - e_g*m*phi*precone*x*t_2960cf
+      - e_g*m*phi*v*t_431fd9
+      + e_g*m*phi*v_tt*t_431fd9
+      + e_g*m*phi*v_x*x*t_431fd9
+      - e_g*m*phi*w_tt*t_2960cf
+      - e_g*m*phi*w_x*x*t_2960cf
+      - 2.0*e_g*m*precone*v_t*t_431fd9
+      + 2.0*e_g*m*precone*w_t*t_2960cf
+      - e_g*m*precone*x*t_431fd9
+      + 2.0*e_g*m*uF_t*t_2960cf
+      + e_g*m*v*t_2960cf
+      - 2.0*e_g*m*v_t*v_x*t_2960cf
+      - 2.0*e_g*m*v_t*w_x*t_431fd9
+      - e_g*m*v_tt*t_2960cf
+      - e_g*m*v_x*x*t_2960cf
+      - e_g*m*w_tt*t_431fd9
+      - e_g*m*w_x*x*t_431fd9
+      - (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x_A*t_2960cf
+      - (1.0/3.0)*lambda*lock*mu*rev*sin_psi*x_A*t_431fd9
+      + (1.0/6.0)*lambda*lock*phi*rev*theta*x*x_A*t_431fd9
+      - (1.0/2.0)*lambda*lock*phi*rev*x*x_A*t_2960cf
+      + (1.0/3.0)*lambda*lock*rev*theta*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*theta*v_t*x_A*t_2960cf
+      - (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t_2960cf
+      + (1.0/6.0)*lambda*lock*rev*theta_t*t_5e8da5
+      - (1.0/3.0)*lambda*lock*rev*v_t*x_A*t_431fd9
+      + (1.0/3.0)*lambda*lock*rev*w_t*x_A*t_2960cf
+      - (1.0/3.0)*lambda*lock*rev*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*mu*phi*rev*sin_psi*theta*x*x_A*t_2960cf
+      + (2.0/3.0)*lock*mu*phi*rev*sin_psi*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*t_5e8da5
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x_A*t_2960cf
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*v_t*x_A*t_2960cf
+      - (1.0/3.0)*lock*mu*rev*sin_psi*w_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*x*x_A*t_2960cf
+      - (2.0/3.0)*lock*phi*rev*theta*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*phi*rev*theta*v_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*w_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*t_515ce0*phi*rev*t_eacc05*theta*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*t_93ba85*x_A*t_2960cf
+      + (2.0/3.0)*lock*phi*rev*v_t*x*x_A*t_431fd9
+      - (1.0/2.0)*lock*phi*rev*w_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*t_515ce0*phi*rev*t_eacc05*x_A*t_431fd9
+      + (1.0/3.0)*lock*phi*rev*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi_t*rev*theta*x*t_5e8da5
+      - (1.0/6.0)*lock*phi_t*rev*x*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*precone*rev*theta*v*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*precone*rev*theta*w*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*precone*rev*theta*x*t_5e8da5
+      - (1.0/3.0)*lock*precone*rev*v*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*precone*rev*w*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*precone*rev*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*v_t*t_5e8da5
+      + (1.0/3.0)*lock*rev*theta*theta_t*w_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*x*t_5e8da5
+      - (1.0/3.0)*lock*rev*theta*u_F*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*v*v_x*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*v*w_x*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*v_t*w_t*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*v_x*w_x*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*w_x*x*t_5e8da5
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*x_A*t_431fd9
+      - (1.0/12.0)*lock*t_c6cec5*rev*theta*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_fe982b*rev*theta*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*t_9a8153*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*t_6a09cc*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*v_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*w_t*t_5e8da5
+      - (1.0/6.0)*lock*rev*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*u_F*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*v*v_x*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*v*w_x*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*v_t*w_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*v_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*v_x*w_x*t_93ba85*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*w_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*w_x*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lambda*lambda*lock*rev*x_A*t_2960cf
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*x_A*t_2960cf
+      + (1.0/4.0)*lock*t_c6cec5*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*t_fe982b*rev*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*t_9a8153*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*t_6a09cc*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*w_t*w_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*t_93ba85*x_A*t_2960cf
+      + 4.0*t_6fb9a3
+      - 4.0*t_47c037
+      - 2.0*t_ab4720*m*v_xt
+      + 2.0*t_57c06d*m*v_xt
+      - 4.0*t_ab4720*m*w_xt*t_2960cf*t_431fd9
+      + 4.0*t_57c06d*m*w_xt*t_2960cf*t_431fd9
+      - t_f335d1
+      + t_540186
+      - 8.0*EI_y*phi*v_xx*w_xx*t_2bd601
+      - 2.0*EI_y*t_8de224*t_2bd601
+      + 2.0*EI_y*t_4d8c0d*t_2bd601
+      + 8.0*EI_yz*phi*t_8de224*t_2bd601
+      - 8.0*EI_yz*phi*t_4d8c0d*t_2bd601
+      - 8.0*EI_yz*v_xx*w_xx*t_2bd601
+      + 8.0*EI_z*phi*v_xx*w_xx*t_2bd601
+      + 2.0*EI_z*t_8de224*t_2bd601
+      - 2.0*EI_z*t_4d8c0d*t_2bd601
+      + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*phi_t*rev*theta*x*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*precone*rev*theta*x*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*rev*theta*w_x*x*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x_A*t_2bd601
+      - (1.0/6.0)*lambda*lock*rev*theta_t*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*phi_t*rev*theta*x*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*precone*rev*theta*x*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*rev*theta*theta_t*v_t*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*rev*theta*theta_t*x*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*rev*theta*w_x*x*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*rev*theta_t*w_t*t_5e8da5*t_2bd601
+      + 4.0*t_ab4720*m*v_xt*t_2bd601
+      - 4.0*t_57c06d*m*v_xt*t_2bd601
+      + 2.0*t_7139c8
+      - 2.0*t_5eb5cc;
+  out[25] =  // d R_phi / d theta_t
+      (-1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A
+      - (1.0/12.0)*chord*lock*phi*rev*theta*x*x_A
+      - (1.0/12.0)*chord*lock*rev*v_t*x_A
+      - (1.0/12.0)*chord*lock*rev*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*x_A
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_5e8da5*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_t*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*x_A
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*mu*rev*sin_psi
+      - (1.0/6.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*x_A*t_431fd9
+      + (1.0/24.0)*std::numbers::pi*t_c7a912*t_903434*lock*rev*theta_t*t_431fd9
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*v_t
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*x
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*x*x_A
+      + (1.0/6.0)*cd0*t_903434*lock*rev*x*t_5e8da5
+      - (1.0/12.0)*chord*lambda*lock*rev*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*phi*rev*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*v_t*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*w_t*x_A*t_2960cf*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*mu*rev*sin_psi*t_5e8da5
+      + (1.0/6.0)*lock*phi*rev*theta*x*t_5e8da5
+      - (1.0/6.0)*lock*phi*rev*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*v_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*v_t*t_5e8da5
+      + (1.0/6.0)*lock*rev*w_t*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*x*t_5e8da5
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*x*x_A*t_2bd601
+      + (1.0/6.0)*cd0*t_903434*lock*rev*x*t_5e8da5*t_2bd601
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*x_A*t_2bd601
+      + (1.0/6.0)*chord*lock*phi*rev*theta*x*x_A*t_2bd601
+      - (1.0/12.0)*chord*lock*rev*theta*w_t*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*rev*v_t*x_A*t_2bd601
+      + (1.0/12.0)*chord*lock*rev*x*x_A*t_2bd601
+      + (1.0/6.0)*lambda*lock*rev*theta*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*mu*rev*sin_psi*t_5e8da5*t_2bd601
+      - (1.0/3.0)*lock*phi*rev*theta*x*t_5e8da5*t_2bd601
+      + (1.0/6.0)*lock*rev*theta*w_t*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*rev*v_t*t_5e8da5*t_2bd601
+      - (1.0/6.0)*lock*rev*x*t_5e8da5*t_2bd601;
+  out[26] = t_f335d1 + t_540186;  // d R_phi / d theta_tt
+  out[27] =  // d R_phi / d lambda
+      (1.0/6.0)*t_b428e1
+      - (1.0/12.0)*t_f5e468
+      + (1.0/3.0)*t_47db97
+      - (1.0/6.0)*t_31bcb9
+      + (1.0/6.0)*t_354806
+      - (1.0/6.0)*t_3a99dd
+      - (1.0/3.0)*t_b41be8
+      - (1.0/6.0)*t_1dbb04
+      - (1.0/6.0)*t_f31a02
+      + (1.0/6.0)*t_ba7f69
+      + (1.0/6.0)*t_3a6396
+      + (1.0/3.0)*t_bf5ffc
+      + (1.0/6.0)*t_827d90
+      - (1.0/12.0)*t_7ed86f
+      + (1.0/6.0)*t_21794a;
   out[28] = 0.0;  // d R_phi_x / d theta
   out[29] = 0.0;  // d R_phi_x / d theta_t
   out[30] = 0.0;  // d R_phi_x / d theta_tt
   out[31] = 0.0;  // d R_phi_x / d lambda
 }
 
-/// axial load density p_u (the runtime integrates N(x) = int_x^1 p_u) (1 values).
+/// axial load density p_u (the runtime integrates N(x) = int_x^1 p_u) (1 values: p_u).
 void axial(const StationArgs& a, double* out) noexcept {
   // operations: 29 (adds 5, muls 22, divs 0, calls 2)
   // inputs
@@ -660,10 +2101,16 @@ void axial(const StationArgs& a, double* out) noexcept {
   const double e_g = a.e_g;
   const double lock = a.lock;
   // common subexpressions
-  const double t0 = std::cos(theta);
-  const double t1 = std::sin(theta);
+  const double t_2960cf = std::cos(theta);
+  const double t_431fd9 = std::sin(theta);
   // outputs
-  out[0] = 2.0*m*v_t + m*x - 2.0*e_g*m*phi*theta_t*t0 - 2.0*e_g*m*phi_t*t1 - 2.0*e_g*m*theta_t*t1 - (1.0/6.0)*lock*rev*theta*w_x*x*x;  // p_u
+  out[0] =  // p_u
+      2.0*m*v_t
+      + m*x
+      - 2.0*e_g*m*phi*theta_t*t_2960cf
+      - 2.0*e_g*m*phi_t*t_431fd9
+      - 2.0*e_g*m*theta_t*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*w_x*x*x;
 }
 
 /// d(axial)/d(mass): 1x8 row-major.
@@ -691,7 +2138,7 @@ void axial_damping(const StationArgs& a, double* out) noexcept {
   const double m = a.m;
   const double e_g = a.e_g;
   // common subexpressions
-  const double t0 = std::sin(theta);
+  const double t_431fd9 = std::sin(theta);
   // outputs
   out[0] = 2.0*m;  // d p_u / d v_t
   out[1] = 0.0;  // d p_u / d v_xt
@@ -699,7 +2146,7 @@ void axial_damping(const StationArgs& a, double* out) noexcept {
   out[3] = 0.0;  // d p_u / d w_t
   out[4] = 0.0;  // d p_u / d w_xt
   out[5] = 0.0;  // d p_u / d w_xxt
-  out[6] = -2.0*e_g*m*t0;  // d p_u / d phi_t
+  out[6] = -2.0*e_g*m*t_431fd9;  // d p_u / d phi_t
   out[7] = 0.0;  // d p_u / d phi_xt
 }
 
@@ -715,7 +2162,7 @@ void axial_stiffness(const StationArgs& a, double* out) noexcept {
   const double e_g = a.e_g;
   const double lock = a.lock;
   // common subexpressions
-  const double t0 = std::cos(theta);
+  const double t_2960cf = std::cos(theta);
   // outputs
   out[0] = 0.0;  // d p_u / d v
   out[1] = 0.0;  // d p_u / d v_x
@@ -723,7 +2170,7 @@ void axial_stiffness(const StationArgs& a, double* out) noexcept {
   out[3] = 0.0;  // d p_u / d w
   out[4] = (-1.0/6.0)*lock*rev*theta*x*x;  // d p_u / d w_x
   out[5] = 0.0;  // d p_u / d w_xx
-  out[6] = -2.0*e_g*m*theta_t*t0;  // d p_u / d phi
+  out[6] = -2.0*e_g*m*theta_t*t_2960cf;  // d p_u / d phi
   out[7] = 0.0;  // d p_u / d phi_x
 }
 
@@ -755,16 +2202,20 @@ void axial_inputs(const StationArgs& a, double* out) noexcept {
   const double e_g = a.e_g;
   const double lock = a.lock;
   // common subexpressions
-  const double t0 = std::sin(theta);
-  const double t1 = std::cos(theta);
+  const double t_431fd9 = std::sin(theta);
+  const double t_2960cf = std::cos(theta);
   // outputs
-  out[0] = 2.0*e_g*m*phi*theta_t*t0 - 2.0*e_g*m*phi_t*t1 - 2.0*e_g*m*theta_t*t1 - (1.0/6.0)*lock*rev*w_x*x*x;  // d p_u / d theta
-  out[1] = -2.0*e_g*m*phi*t1 - 2.0*e_g*m*t0;  // d p_u / d theta_t
+  out[0] =  // d p_u / d theta
+      2.0*e_g*m*phi*theta_t*t_431fd9
+      - 2.0*e_g*m*phi_t*t_2960cf
+      - 2.0*e_g*m*theta_t*t_2960cf
+      - (1.0/6.0)*lock*rev*w_x*x*x;
+  out[1] = -2.0*e_g*m*phi*t_2960cf - 2.0*e_g*m*t_431fd9;  // d p_u / d theta_t
   out[2] = 0.0;  // d p_u / d theta_tt
   out[3] = 0.0;  // d p_u / d lambda
 }
 
-/// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values).
+/// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values: uF_x, uF_xt, uF_xtt).
 void foreshortening(const StationArgs& a, double* out) noexcept {
   // operations: 329 (adds 72, muls 255, divs 0, calls 2)
   // inputs
@@ -793,16 +2244,91 @@ void foreshortening(const StationArgs& a, double* out) noexcept {
   const double e_A = a.e_A;
   const double k_A = a.k_A;
   // common subexpressions
-  const double t0 = std::sin(theta);
-  const double t1 = std::cos(theta);
-  const double t2 = phi*phi;
-  const double t3 = k_A*k_A;
-  const double t4 = theta_t*theta_t;
-  const double t5 = phi_t*phi_t;
+  const double t_431fd9 = std::sin(theta);
+  const double t_2960cf = std::cos(theta);
+  const double t_c6cec5 = phi*phi;
+  const double t_b4316d = k_A*k_A;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_2495ba = phi_t*phi_t;
   // outputs
-  out[0] = (1.0/2.0)*v_x*v_x + (1.0/2.0)*w_x*w_x + e_A*phi*v_xx*t0 - e_A*phi*w_xx*t1 + (1.0/2.0)*e_A*t2*v_xx*t1 - e_A*v_xx*t1 + (1.0/2.0)*e_A*t2*w_xx*t0 - e_A*w_xx*t0 + t3*phi_x*theta_x + (1.0/2.0)*t3*phi_x*phi_x;  // uF_x
-  out[1] = v_x*v_xt + w_x*w_xt + e_A*phi*phi_t*v_xx*t1 + e_A*phi*phi_t*w_xx*t0 + e_A*phi*theta_t*v_xx*t1 + e_A*phi*theta_t*w_xx*t0 + e_A*phi*v_xxt*t0 - e_A*phi*w_xxt*t1 + e_A*phi_t*v_xx*t0 - e_A*phi_t*w_xx*t1 - (1.0/2.0)*e_A*t2*theta_t*v_xx*t0 + e_A*theta_t*v_xx*t0 + (1.0/2.0)*e_A*t2*theta_t*w_xx*t1 - e_A*theta_t*w_xx*t1 + (1.0/2.0)*e_A*t2*v_xxt*t1 - e_A*v_xxt*t1 + (1.0/2.0)*e_A*t2*w_xxt*t0 - e_A*w_xxt*t0 + t3*phi_x*phi_xt + t3*phi_xt*theta_x;  // uF_xt
-  out[2] = v_xt*v_xt + w_xt*w_xt + v_x*v_xtt + w_x*w_xtt - 2.0*e_A*phi*phi_t*theta_t*v_xx*t0 + 2.0*e_A*phi*phi_t*theta_t*w_xx*t1 + 2.0*e_A*phi*phi_t*v_xxt*t1 + 2.0*e_A*phi*phi_t*w_xxt*t0 + e_A*phi*phi_tt*v_xx*t1 + e_A*phi*phi_tt*w_xx*t0 + 2.0*e_A*phi*theta_t*v_xxt*t1 + 2.0*e_A*phi*theta_t*w_xxt*t0 + e_A*phi*theta_tt*v_xx*t1 + e_A*phi*theta_tt*w_xx*t0 - e_A*phi*t4*v_xx*t0 + e_A*phi*v_xxtt*t0 + e_A*phi*t4*w_xx*t1 - e_A*phi*w_xxtt*t1 + 2.0*e_A*phi_t*theta_t*v_xx*t1 + 2.0*e_A*phi_t*theta_t*w_xx*t0 + 2.0*e_A*phi_t*v_xxt*t0 - 2.0*e_A*phi_t*w_xxt*t1 + e_A*phi_tt*v_xx*t0 - e_A*phi_tt*w_xx*t1 - e_A*t2*theta_t*v_xxt*t0 + 2.0*e_A*theta_t*v_xxt*t0 + e_A*t2*theta_t*w_xxt*t1 - 2.0*e_A*theta_t*w_xxt*t1 - (1.0/2.0)*e_A*t2*theta_tt*v_xx*t0 + e_A*theta_tt*v_xx*t0 + (1.0/2.0)*e_A*t2*theta_tt*w_xx*t1 - e_A*theta_tt*w_xx*t1 - (1.0/2.0)*e_A*t2*t4*v_xx*t1 + e_A*t5*v_xx*t1 + e_A*t4*v_xx*t1 + (1.0/2.0)*e_A*t2*v_xxtt*t1 - e_A*v_xxtt*t1 - (1.0/2.0)*e_A*t2*t4*w_xx*t0 + e_A*t5*w_xx*t0 + e_A*t4*w_xx*t0 + (1.0/2.0)*e_A*t2*w_xxtt*t0 - e_A*w_xxtt*t0 + t3*phi_x*phi_xtt + t3*phi_xtt*theta_x + t3*phi_xt*phi_xt;  // uF_xtt
+  out[0] =  // uF_x
+      (1.0/2.0)*v_x*v_x
+      + (1.0/2.0)*w_x*w_x
+      + e_A*phi*v_xx*t_431fd9
+      - e_A*phi*w_xx*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*v_xx*t_2960cf
+      - e_A*v_xx*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*w_xx*t_431fd9
+      - e_A*w_xx*t_431fd9
+      + t_b4316d*phi_x*theta_x
+      + (1.0/2.0)*t_b4316d*phi_x*phi_x;
+  out[1] =  // uF_xt
+      v_x*v_xt
+      + w_x*w_xt
+      + e_A*phi*phi_t*v_xx*t_2960cf
+      + e_A*phi*phi_t*w_xx*t_431fd9
+      + e_A*phi*theta_t*v_xx*t_2960cf
+      + e_A*phi*theta_t*w_xx*t_431fd9
+      + e_A*phi*v_xxt*t_431fd9
+      - e_A*phi*w_xxt*t_2960cf
+      + e_A*phi_t*v_xx*t_431fd9
+      - e_A*phi_t*w_xx*t_2960cf
+      - (1.0/2.0)*e_A*t_c6cec5*theta_t*v_xx*t_431fd9
+      + e_A*theta_t*v_xx*t_431fd9
+      + (1.0/2.0)*e_A*t_c6cec5*theta_t*w_xx*t_2960cf
+      - e_A*theta_t*w_xx*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*v_xxt*t_2960cf
+      - e_A*v_xxt*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*w_xxt*t_431fd9
+      - e_A*w_xxt*t_431fd9
+      + t_b4316d*phi_x*phi_xt
+      + t_b4316d*phi_xt*theta_x;
+  out[2] =  // uF_xtt
+      v_xt*v_xt
+      + w_xt*w_xt
+      + v_x*v_xtt
+      + w_x*w_xtt
+      - 2.0*e_A*phi*phi_t*theta_t*v_xx*t_431fd9
+      + 2.0*e_A*phi*phi_t*theta_t*w_xx*t_2960cf
+      + 2.0*e_A*phi*phi_t*v_xxt*t_2960cf
+      + 2.0*e_A*phi*phi_t*w_xxt*t_431fd9
+      + e_A*phi*phi_tt*v_xx*t_2960cf
+      + e_A*phi*phi_tt*w_xx*t_431fd9
+      + 2.0*e_A*phi*theta_t*v_xxt*t_2960cf
+      + 2.0*e_A*phi*theta_t*w_xxt*t_431fd9
+      + e_A*phi*theta_tt*v_xx*t_2960cf
+      + e_A*phi*theta_tt*w_xx*t_431fd9
+      - e_A*phi*t_d927c1*v_xx*t_431fd9
+      + e_A*phi*v_xxtt*t_431fd9
+      + e_A*phi*t_d927c1*w_xx*t_2960cf
+      - e_A*phi*w_xxtt*t_2960cf
+      + 2.0*e_A*phi_t*theta_t*v_xx*t_2960cf
+      + 2.0*e_A*phi_t*theta_t*w_xx*t_431fd9
+      + 2.0*e_A*phi_t*v_xxt*t_431fd9
+      - 2.0*e_A*phi_t*w_xxt*t_2960cf
+      + e_A*phi_tt*v_xx*t_431fd9
+      - e_A*phi_tt*w_xx*t_2960cf
+      - e_A*t_c6cec5*theta_t*v_xxt*t_431fd9
+      + 2.0*e_A*theta_t*v_xxt*t_431fd9
+      + e_A*t_c6cec5*theta_t*w_xxt*t_2960cf
+      - 2.0*e_A*theta_t*w_xxt*t_2960cf
+      - (1.0/2.0)*e_A*t_c6cec5*theta_tt*v_xx*t_431fd9
+      + e_A*theta_tt*v_xx*t_431fd9
+      + (1.0/2.0)*e_A*t_c6cec5*theta_tt*w_xx*t_2960cf
+      - e_A*theta_tt*w_xx*t_2960cf
+      - (1.0/2.0)*e_A*t_c6cec5*t_d927c1*v_xx*t_2960cf
+      + e_A*t_2495ba*v_xx*t_2960cf
+      + e_A*t_d927c1*v_xx*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*v_xxtt*t_2960cf
+      - e_A*v_xxtt*t_2960cf
+      - (1.0/2.0)*e_A*t_c6cec5*t_d927c1*w_xx*t_431fd9
+      + e_A*t_2495ba*w_xx*t_431fd9
+      + e_A*t_d927c1*w_xx*t_431fd9
+      + (1.0/2.0)*e_A*t_c6cec5*w_xxtt*t_431fd9
+      - e_A*w_xxtt*t_431fd9
+      + t_b4316d*phi_x*phi_xtt
+      + t_b4316d*phi_xtt*theta_x
+      + t_b4316d*phi_xt*phi_xt;
 }
 
 /// d(foreshortening)/d(mass): 3x8 row-major.
@@ -820,10 +2346,10 @@ void foreshortening_mass(const StationArgs& a, double* out) noexcept {
   const double e_A = a.e_A;
   const double k_A = a.k_A;
   // common subexpressions
-  const double t0 = std::sin(theta);
-  const double t1 = phi*phi;
-  const double t2 = std::cos(theta);
-  const double t3 = k_A*k_A;
+  const double t_431fd9 = std::sin(theta);
+  const double t_c6cec5 = phi*phi;
+  const double t_2960cf = std::cos(theta);
+  const double t_b4316d = k_A*k_A;
   // outputs
   out[0] = 0.0;  // d uF_x / d v_tt
   out[1] = 0.0;  // d uF_x / d v_xtt
@@ -843,12 +2369,15 @@ void foreshortening_mass(const StationArgs& a, double* out) noexcept {
   out[15] = 0.0;  // d uF_xt / d phi_xtt
   out[16] = 0.0;  // d uF_xtt / d v_tt
   out[17] = v_x;  // d uF_xtt / d v_xtt
-  out[18] = e_A*phi*t0 + (1.0/2.0)*e_A*t1*t2 - e_A*t2;  // d uF_xtt / d v_xxtt
+  out[18] =  // d uF_xtt / d v_xxtt
+      e_A*phi*t_431fd9 + (1.0/2.0)*e_A*t_c6cec5*t_2960cf - e_A*t_2960cf;
   out[19] = 0.0;  // d uF_xtt / d w_tt
   out[20] = w_x;  // d uF_xtt / d w_xtt
-  out[21] = -e_A*phi*t2 + (1.0/2.0)*e_A*t1*t0 - e_A*t0;  // d uF_xtt / d w_xxtt
-  out[22] = e_A*phi*v_xx*t2 + e_A*phi*w_xx*t0 + e_A*v_xx*t0 - e_A*w_xx*t2;  // d uF_xtt / d phi_tt
-  out[23] = t3*phi_x + t3*theta_x;  // d uF_xtt / d phi_xtt
+  out[21] =  // d uF_xtt / d w_xxtt
+      -e_A*phi*t_2960cf + (1.0/2.0)*e_A*t_c6cec5*t_431fd9 - e_A*t_431fd9;
+  out[22] =  // d uF_xtt / d phi_tt
+      e_A*phi*v_xx*t_2960cf + e_A*phi*w_xx*t_431fd9 + e_A*v_xx*t_431fd9 - e_A*w_xx*t_2960cf;
+  out[23] = t_b4316d*phi_x + t_b4316d*theta_x;  // d uF_xtt / d phi_xtt
 }
 
 /// d(foreshortening)/d(damping): 3x8 row-major.
@@ -873,10 +2402,10 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
   const double e_A = a.e_A;
   const double k_A = a.k_A;
   // common subexpressions
-  const double t0 = std::sin(theta);
-  const double t1 = phi*phi;
-  const double t2 = std::cos(theta);
-  const double t3 = k_A*k_A;
+  const double t_431fd9 = std::sin(theta);
+  const double t_c6cec5 = phi*phi;
+  const double t_2960cf = std::cos(theta);
+  const double t_b4316d = k_A*k_A;
   // outputs
   out[0] = 0.0;  // d uF_x / d v_t
   out[1] = 0.0;  // d uF_x / d v_xt
@@ -888,20 +2417,42 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
   out[7] = 0.0;  // d uF_x / d phi_xt
   out[8] = 0.0;  // d uF_xt / d v_t
   out[9] = v_x;  // d uF_xt / d v_xt
-  out[10] = e_A*phi*t0 + (1.0/2.0)*e_A*t1*t2 - e_A*t2;  // d uF_xt / d v_xxt
+  out[10] = e_A*phi*t_431fd9 + (1.0/2.0)*e_A*t_c6cec5*t_2960cf - e_A*t_2960cf;  // d uF_xt / d v_xxt
   out[11] = 0.0;  // d uF_xt / d w_t
   out[12] = w_x;  // d uF_xt / d w_xt
-  out[13] = -e_A*phi*t2 + (1.0/2.0)*e_A*t1*t0 - e_A*t0;  // d uF_xt / d w_xxt
-  out[14] = e_A*phi*v_xx*t2 + e_A*phi*w_xx*t0 + e_A*v_xx*t0 - e_A*w_xx*t2;  // d uF_xt / d phi_t
-  out[15] = t3*phi_x + t3*theta_x;  // d uF_xt / d phi_xt
+  out[13] =  // d uF_xt / d w_xxt
+      -e_A*phi*t_2960cf + (1.0/2.0)*e_A*t_c6cec5*t_431fd9 - e_A*t_431fd9;
+  out[14] =  // d uF_xt / d phi_t
+      e_A*phi*v_xx*t_2960cf + e_A*phi*w_xx*t_431fd9 + e_A*v_xx*t_431fd9 - e_A*w_xx*t_2960cf;
+  out[15] = t_b4316d*phi_x + t_b4316d*theta_x;  // d uF_xt / d phi_xt
   out[16] = 0.0;  // d uF_xtt / d v_t
   out[17] = 2.0*v_xt;  // d uF_xtt / d v_xt
-  out[18] = 2.0*e_A*phi*phi_t*t2 + 2.0*e_A*phi*theta_t*t2 + 2.0*e_A*phi_t*t0 - e_A*t1*theta_t*t0 + 2.0*e_A*theta_t*t0;  // d uF_xtt / d v_xxt
+  out[18] =  // d uF_xtt / d v_xxt
+      2.0*e_A*phi*phi_t*t_2960cf
+      + 2.0*e_A*phi*theta_t*t_2960cf
+      + 2.0*e_A*phi_t*t_431fd9
+      - e_A*t_c6cec5*theta_t*t_431fd9
+      + 2.0*e_A*theta_t*t_431fd9;
   out[19] = 0.0;  // d uF_xtt / d w_t
   out[20] = 2.0*w_xt;  // d uF_xtt / d w_xt
-  out[21] = 2.0*e_A*phi*phi_t*t0 + 2.0*e_A*phi*theta_t*t0 - 2.0*e_A*phi_t*t2 + e_A*t1*theta_t*t2 - 2.0*e_A*theta_t*t2;  // d uF_xtt / d w_xxt
-  out[22] = -2.0*e_A*phi*theta_t*v_xx*t0 + 2.0*e_A*phi*theta_t*w_xx*t2 + 2.0*e_A*phi*v_xxt*t2 + 2.0*e_A*phi*w_xxt*t0 + 2.0*e_A*phi_t*v_xx*t2 + 2.0*e_A*phi_t*w_xx*t0 + 2.0*e_A*theta_t*v_xx*t2 + 2.0*e_A*theta_t*w_xx*t0 + 2.0*e_A*v_xxt*t0 - 2.0*e_A*w_xxt*t2;  // d uF_xtt / d phi_t
-  out[23] = 2.0*t3*phi_xt;  // d uF_xtt / d phi_xt
+  out[21] =  // d uF_xtt / d w_xxt
+      2.0*e_A*phi*phi_t*t_431fd9
+      + 2.0*e_A*phi*theta_t*t_431fd9
+      - 2.0*e_A*phi_t*t_2960cf
+      + e_A*t_c6cec5*theta_t*t_2960cf
+      - 2.0*e_A*theta_t*t_2960cf;
+  out[22] =  // d uF_xtt / d phi_t
+      -2.0*e_A*phi*theta_t*v_xx*t_431fd9
+      + 2.0*e_A*phi*theta_t*w_xx*t_2960cf
+      + 2.0*e_A*phi*v_xxt*t_2960cf
+      + 2.0*e_A*phi*w_xxt*t_431fd9
+      + 2.0*e_A*phi_t*v_xx*t_2960cf
+      + 2.0*e_A*phi_t*w_xx*t_431fd9
+      + 2.0*e_A*theta_t*v_xx*t_2960cf
+      + 2.0*e_A*theta_t*w_xx*t_431fd9
+      + 2.0*e_A*v_xxt*t_431fd9
+      - 2.0*e_A*w_xxt*t_2960cf;
+  out[23] = 2.0*t_b4316d*phi_xt;  // d uF_xtt / d phi_xt
 }
 
 /// d(foreshortening)/d(stiffness): 3x8 row-major.
@@ -933,37 +2484,102 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
   const double e_A = a.e_A;
   const double k_A = a.k_A;
   // common subexpressions
-  const double t0 = std::sin(theta);
-  const double t1 = phi*phi;
-  const double t2 = std::cos(theta);
-  const double t3 = k_A*k_A;
-  const double t4 = theta_t*theta_t;
-  const double t5 = phi_t*phi_t;
+  const double t_431fd9 = std::sin(theta);
+  const double t_c6cec5 = phi*phi;
+  const double t_2960cf = std::cos(theta);
+  const double t_b4316d = k_A*k_A;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_2495ba = phi_t*phi_t;
   // outputs
   out[0] = 0.0;  // d uF_x / d v
   out[1] = v_x;  // d uF_x / d v_x
-  out[2] = e_A*phi*t0 + (1.0/2.0)*e_A*t1*t2 - e_A*t2;  // d uF_x / d v_xx
+  out[2] = e_A*phi*t_431fd9 + (1.0/2.0)*e_A*t_c6cec5*t_2960cf - e_A*t_2960cf;  // d uF_x / d v_xx
   out[3] = 0.0;  // d uF_x / d w
   out[4] = w_x;  // d uF_x / d w_x
-  out[5] = -e_A*phi*t2 + (1.0/2.0)*e_A*t1*t0 - e_A*t0;  // d uF_x / d w_xx
-  out[6] = e_A*phi*v_xx*t2 + e_A*phi*w_xx*t0 + e_A*v_xx*t0 - e_A*w_xx*t2;  // d uF_x / d phi
-  out[7] = t3*phi_x + t3*theta_x;  // d uF_x / d phi_x
+  out[5] = -e_A*phi*t_2960cf + (1.0/2.0)*e_A*t_c6cec5*t_431fd9 - e_A*t_431fd9;  // d uF_x / d w_xx
+  out[6] =  // d uF_x / d phi
+      e_A*phi*v_xx*t_2960cf + e_A*phi*w_xx*t_431fd9 + e_A*v_xx*t_431fd9 - e_A*w_xx*t_2960cf;
+  out[7] = t_b4316d*phi_x + t_b4316d*theta_x;  // d uF_x / d phi_x
   out[8] = 0.0;  // d uF_xt / d v
   out[9] = v_xt;  // d uF_xt / d v_x
-  out[10] = e_A*phi*phi_t*t2 + e_A*phi*theta_t*t2 + e_A*phi_t*t0 - (1.0/2.0)*e_A*t1*theta_t*t0 + e_A*theta_t*t0;  // d uF_xt / d v_xx
+  out[10] =  // d uF_xt / d v_xx
+      e_A*phi*phi_t*t_2960cf
+      + e_A*phi*theta_t*t_2960cf
+      + e_A*phi_t*t_431fd9
+      - (1.0/2.0)*e_A*t_c6cec5*theta_t*t_431fd9
+      + e_A*theta_t*t_431fd9;
   out[11] = 0.0;  // d uF_xt / d w
   out[12] = w_xt;  // d uF_xt / d w_x
-  out[13] = e_A*phi*phi_t*t0 + e_A*phi*theta_t*t0 - e_A*phi_t*t2 + (1.0/2.0)*e_A*t1*theta_t*t2 - e_A*theta_t*t2;  // d uF_xt / d w_xx
-  out[14] = -e_A*phi*theta_t*v_xx*t0 + e_A*phi*theta_t*w_xx*t2 + e_A*phi*v_xxt*t2 + e_A*phi*w_xxt*t0 + e_A*phi_t*v_xx*t2 + e_A*phi_t*w_xx*t0 + e_A*theta_t*v_xx*t2 + e_A*theta_t*w_xx*t0 + e_A*v_xxt*t0 - e_A*w_xxt*t2;  // d uF_xt / d phi
-  out[15] = t3*phi_xt;  // d uF_xt / d phi_x
+  out[13] =  // d uF_xt / d w_xx
+      e_A*phi*phi_t*t_431fd9
+      + e_A*phi*theta_t*t_431fd9
+      - e_A*phi_t*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*theta_t*t_2960cf
+      - e_A*theta_t*t_2960cf;
+  out[14] =  // d uF_xt / d phi
+      -e_A*phi*theta_t*v_xx*t_431fd9
+      + e_A*phi*theta_t*w_xx*t_2960cf
+      + e_A*phi*v_xxt*t_2960cf
+      + e_A*phi*w_xxt*t_431fd9
+      + e_A*phi_t*v_xx*t_2960cf
+      + e_A*phi_t*w_xx*t_431fd9
+      + e_A*theta_t*v_xx*t_2960cf
+      + e_A*theta_t*w_xx*t_431fd9
+      + e_A*v_xxt*t_431fd9
+      - e_A*w_xxt*t_2960cf;
+  out[15] = t_b4316d*phi_xt;  // d uF_xt / d phi_x
   out[16] = 0.0;  // d uF_xtt / d v
   out[17] = v_xtt;  // d uF_xtt / d v_x
-  out[18] = -2.0*e_A*phi*phi_t*theta_t*t0 + e_A*phi*phi_tt*t2 + e_A*phi*theta_tt*t2 - e_A*phi*t4*t0 + 2.0*e_A*phi_t*theta_t*t2 + e_A*phi_tt*t0 - (1.0/2.0)*e_A*t1*theta_tt*t0 + e_A*theta_tt*t0 - (1.0/2.0)*e_A*t1*t4*t2 + e_A*t5*t2 + e_A*t4*t2;  // d uF_xtt / d v_xx
+  out[18] =  // d uF_xtt / d v_xx
+      -2.0*e_A*phi*phi_t*theta_t*t_431fd9
+      + e_A*phi*phi_tt*t_2960cf
+      + e_A*phi*theta_tt*t_2960cf
+      - e_A*phi*t_d927c1*t_431fd9
+      + 2.0*e_A*phi_t*theta_t*t_2960cf
+      + e_A*phi_tt*t_431fd9
+      - (1.0/2.0)*e_A*t_c6cec5*theta_tt*t_431fd9
+      + e_A*theta_tt*t_431fd9
+      - (1.0/2.0)*e_A*t_c6cec5*t_d927c1*t_2960cf
+      + e_A*t_2495ba*t_2960cf
+      + e_A*t_d927c1*t_2960cf;
   out[19] = 0.0;  // d uF_xtt / d w
   out[20] = w_xtt;  // d uF_xtt / d w_x
-  out[21] = 2.0*e_A*phi*phi_t*theta_t*t2 + e_A*phi*phi_tt*t0 + e_A*phi*theta_tt*t0 + e_A*phi*t4*t2 + 2.0*e_A*phi_t*theta_t*t0 - e_A*phi_tt*t2 + (1.0/2.0)*e_A*t1*theta_tt*t2 - e_A*theta_tt*t2 - (1.0/2.0)*e_A*t1*t4*t0 + e_A*t5*t0 + e_A*t4*t0;  // d uF_xtt / d w_xx
-  out[22] = -2.0*e_A*phi*theta_t*v_xxt*t0 + 2.0*e_A*phi*theta_t*w_xxt*t2 - e_A*phi*theta_tt*v_xx*t0 + e_A*phi*theta_tt*w_xx*t2 - e_A*phi*t4*v_xx*t2 + e_A*phi*v_xxtt*t2 - e_A*phi*t4*w_xx*t0 + e_A*phi*w_xxtt*t0 - 2.0*e_A*phi_t*theta_t*v_xx*t0 + 2.0*e_A*phi_t*theta_t*w_xx*t2 + 2.0*e_A*phi_t*v_xxt*t2 + 2.0*e_A*phi_t*w_xxt*t0 + e_A*phi_tt*v_xx*t2 + e_A*phi_tt*w_xx*t0 + 2.0*e_A*theta_t*v_xxt*t2 + 2.0*e_A*theta_t*w_xxt*t0 + e_A*theta_tt*v_xx*t2 + e_A*theta_tt*w_xx*t0 - e_A*t4*v_xx*t0 + e_A*v_xxtt*t0 + e_A*t4*w_xx*t2 - e_A*w_xxtt*t2;  // d uF_xtt / d phi
-  out[23] = t3*phi_xtt;  // d uF_xtt / d phi_x
+  out[21] =  // d uF_xtt / d w_xx
+      2.0*e_A*phi*phi_t*theta_t*t_2960cf
+      + e_A*phi*phi_tt*t_431fd9
+      + e_A*phi*theta_tt*t_431fd9
+      + e_A*phi*t_d927c1*t_2960cf
+      + 2.0*e_A*phi_t*theta_t*t_431fd9
+      - e_A*phi_tt*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*theta_tt*t_2960cf
+      - e_A*theta_tt*t_2960cf
+      - (1.0/2.0)*e_A*t_c6cec5*t_d927c1*t_431fd9
+      + e_A*t_2495ba*t_431fd9
+      + e_A*t_d927c1*t_431fd9;
+  out[22] =  // d uF_xtt / d phi
+      -2.0*e_A*phi*theta_t*v_xxt*t_431fd9
+      + 2.0*e_A*phi*theta_t*w_xxt*t_2960cf
+      - e_A*phi*theta_tt*v_xx*t_431fd9
+      + e_A*phi*theta_tt*w_xx*t_2960cf
+      - e_A*phi*t_d927c1*v_xx*t_2960cf
+      + e_A*phi*v_xxtt*t_2960cf
+      - e_A*phi*t_d927c1*w_xx*t_431fd9
+      + e_A*phi*w_xxtt*t_431fd9
+      - 2.0*e_A*phi_t*theta_t*v_xx*t_431fd9
+      + 2.0*e_A*phi_t*theta_t*w_xx*t_2960cf
+      + 2.0*e_A*phi_t*v_xxt*t_2960cf
+      + 2.0*e_A*phi_t*w_xxt*t_431fd9
+      + e_A*phi_tt*v_xx*t_2960cf
+      + e_A*phi_tt*w_xx*t_431fd9
+      + 2.0*e_A*theta_t*v_xxt*t_2960cf
+      + 2.0*e_A*theta_t*w_xxt*t_431fd9
+      + e_A*theta_tt*v_xx*t_2960cf
+      + e_A*theta_tt*w_xx*t_431fd9
+      - e_A*t_d927c1*v_xx*t_431fd9
+      + e_A*v_xxtt*t_431fd9
+      + e_A*t_d927c1*w_xx*t_2960cf
+      - e_A*w_xxtt*t_2960cf;
+  out[23] = t_b4316d*phi_xtt;  // d uF_xtt / d phi_x
 }
 
 /// d(foreshortening)/d(nonlocal): 3x4 row-major.
@@ -1005,44 +2621,120 @@ void foreshortening_inputs(const StationArgs& a, double* out) noexcept {
   const double theta_tt = a.theta_tt;
   const double e_A = a.e_A;
   // common subexpressions
-  const double t0 = std::cos(theta);
-  const double t1 = std::sin(theta);
-  const double t2 = phi*phi;
-  const double t3 = e_A*phi*v_xx*t0 + e_A*phi*w_xx*t1 - (1.0/2.0)*e_A*t2*v_xx*t1 + e_A*v_xx*t1 + (1.0/2.0)*e_A*t2*w_xx*t0 - e_A*w_xx*t0;
-  const double t4 = e_A*phi*phi_t*v_xx*t1;
-  const double t5 = e_A*phi*phi_t*w_xx*t0;
-  const double t6 = e_A*phi*theta_t*v_xx*t1;
-  const double t7 = e_A*phi*theta_t*w_xx*t0;
-  const double t8 = e_A*phi*v_xxt*t0;
-  const double t9 = e_A*phi*w_xxt*t1;
-  const double t10 = e_A*phi_t*v_xx*t0;
-  const double t11 = e_A*phi_t*w_xx*t1;
-  const double t12 = e_A*t2*theta_t*v_xx*t0;
-  const double t13 = e_A*theta_t*v_xx*t0;
-  const double t14 = e_A*t2*theta_t*w_xx*t1;
-  const double t15 = e_A*theta_t*w_xx*t1;
-  const double t16 = e_A*t2*v_xxt*t1;
-  const double t17 = e_A*v_xxt*t1;
-  const double t18 = e_A*t2*w_xxt*t0;
-  const double t19 = e_A*w_xxt*t0;
-  const double t20 = theta_t*theta_t;
-  const double t21 = phi_t*phi_t;
+  const double t_2960cf = std::cos(theta);
+  const double t_431fd9 = std::sin(theta);
+  const double t_c6cec5 = phi*phi;
+  const double t_29ea29 =
+      e_A*phi*v_xx*t_2960cf
+      + e_A*phi*w_xx*t_431fd9
+      - (1.0/2.0)*e_A*t_c6cec5*v_xx*t_431fd9
+      + e_A*v_xx*t_431fd9
+      + (1.0/2.0)*e_A*t_c6cec5*w_xx*t_2960cf
+      - e_A*w_xx*t_2960cf;
+  const double t_355b62 = e_A*phi*phi_t*v_xx*t_431fd9;
+  const double t_6fb1c9 = e_A*phi*phi_t*w_xx*t_2960cf;
+  const double t_549630 = e_A*phi*theta_t*v_xx*t_431fd9;
+  const double t_1b6b78 = e_A*phi*theta_t*w_xx*t_2960cf;
+  const double t_29cf9a = e_A*phi*v_xxt*t_2960cf;
+  const double t_589a87 = e_A*phi*w_xxt*t_431fd9;
+  const double t_48ae99 = e_A*phi_t*v_xx*t_2960cf;
+  const double t_b2a9b9 = e_A*phi_t*w_xx*t_431fd9;
+  const double t_c170e5 = e_A*t_c6cec5*theta_t*v_xx*t_2960cf;
+  const double t_bbd9b9 = e_A*theta_t*v_xx*t_2960cf;
+  const double t_53b6aa = e_A*t_c6cec5*theta_t*w_xx*t_431fd9;
+  const double t_7e4798 = e_A*theta_t*w_xx*t_431fd9;
+  const double t_70ad7f = e_A*t_c6cec5*v_xxt*t_431fd9;
+  const double t_e807a1 = e_A*v_xxt*t_431fd9;
+  const double t_8fc812 = e_A*t_c6cec5*w_xxt*t_2960cf;
+  const double t_7e5326 = e_A*w_xxt*t_2960cf;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_2495ba = phi_t*phi_t;
   // outputs
-  out[0] = t3;  // d uF_x / d theta
+  out[0] = t_29ea29;  // d uF_x / d theta
   out[1] = 0.0;  // d uF_x / d theta_t
   out[2] = 0.0;  // d uF_x / d theta_tt
   out[3] = 0.0;  // d uF_x / d lambda
-  out[4] = -t4 + t5 - t6 + t7 + t8 + t9 + t10 + t11 - (1.0/2.0)*t12 + t13 - (1.0/2.0)*t14 + t15 - (1.0/2.0)*t16 + t17 + (1.0/2.0)*t18 - t19;  // d uF_xt / d theta
-  out[5] = t3;  // d uF_xt / d theta_t
+  out[4] =  // d uF_xt / d theta
+      -t_355b62
+      + t_6fb1c9
+      - t_549630
+      + t_1b6b78
+      + t_29cf9a
+      + t_589a87
+      + t_48ae99
+      + t_b2a9b9
+      - (1.0/2.0)*t_c170e5
+      + t_bbd9b9
+      - (1.0/2.0)*t_53b6aa
+      + t_7e4798
+      - (1.0/2.0)*t_70ad7f
+      + t_e807a1
+      + (1.0/2.0)*t_8fc812
+      - t_7e5326;
+  out[5] = t_29ea29;  // d uF_xt / d theta_t
   out[6] = 0.0;  // d uF_xt / d theta_tt
   out[7] = 0.0;  // d uF_xt / d lambda
-  out[8] = -2.0*e_A*phi*phi_t*theta_t*v_xx*t0 - 2.0*e_A*phi*phi_t*theta_t*w_xx*t1 - 2.0*e_A*phi*phi_t*v_xxt*t1 + 2.0*e_A*phi*phi_t*w_xxt*t0 - e_A*phi*phi_tt*v_xx*t1 + e_A*phi*phi_tt*w_xx*t0 - 2.0*e_A*phi*theta_t*v_xxt*t1 + 2.0*e_A*phi*theta_t*w_xxt*t0 - e_A*phi*theta_tt*v_xx*t1 + e_A*phi*theta_tt*w_xx*t0 - e_A*phi*t20*v_xx*t0 + e_A*phi*v_xxtt*t0 - e_A*phi*t20*w_xx*t1 + e_A*phi*w_xxtt*t1 - 2.0*e_A*phi_t*theta_t*v_xx*t1 + 2.0*e_A*phi_t*theta_t*w_xx*t0 + 2.0*e_A*phi_t*v_xxt*t0 + 2.0*e_A*phi_t*w_xxt*t1 + e_A*phi_tt*v_xx*t0 + e_A*phi_tt*w_xx*t1 - e_A*t2*theta_t*v_xxt*t0 + 2.0*e_A*theta_t*v_xxt*t0 - e_A*t2*theta_t*w_xxt*t1 + 2.0*e_A*theta_t*w_xxt*t1 - (1.0/2.0)*e_A*t2*theta_tt*v_xx*t0 + e_A*theta_tt*v_xx*t0 - (1.0/2.0)*e_A*t2*theta_tt*w_xx*t1 + e_A*theta_tt*w_xx*t1 + (1.0/2.0)*e_A*t2*t20*v_xx*t1 - e_A*t21*v_xx*t1 - e_A*t20*v_xx*t1 - (1.0/2.0)*e_A*t2*v_xxtt*t1 + e_A*v_xxtt*t1 - (1.0/2.0)*e_A*t2*t20*w_xx*t0 + e_A*t21*w_xx*t0 + e_A*t20*w_xx*t0 + (1.0/2.0)*e_A*t2*w_xxtt*t0 - e_A*w_xxtt*t0;  // d uF_xtt / d theta
-  out[9] = -2.0*t4 + 2.0*t5 - 2.0*t6 + 2.0*t7 + 2.0*t8 + 2.0*t9 + 2.0*t10 + 2.0*t11 - t12 + 2.0*t13 - t14 + 2.0*t15 - t16 + 2.0*t17 + t18 - 2.0*t19;  // d uF_xtt / d theta_t
-  out[10] = t3;  // d uF_xtt / d theta_tt
+  out[8] =  // d uF_xtt / d theta
+      -2.0*e_A*phi*phi_t*theta_t*v_xx*t_2960cf
+      - 2.0*e_A*phi*phi_t*theta_t*w_xx*t_431fd9
+      - 2.0*e_A*phi*phi_t*v_xxt*t_431fd9
+      + 2.0*e_A*phi*phi_t*w_xxt*t_2960cf
+      - e_A*phi*phi_tt*v_xx*t_431fd9
+      + e_A*phi*phi_tt*w_xx*t_2960cf
+      - 2.0*e_A*phi*theta_t*v_xxt*t_431fd9
+      + 2.0*e_A*phi*theta_t*w_xxt*t_2960cf
+      - e_A*phi*theta_tt*v_xx*t_431fd9
+      + e_A*phi*theta_tt*w_xx*t_2960cf
+      - e_A*phi*t_d927c1*v_xx*t_2960cf
+      + e_A*phi*v_xxtt*t_2960cf
+      - e_A*phi*t_d927c1*w_xx*t_431fd9
+      + e_A*phi*w_xxtt*t_431fd9
+      - 2.0*e_A*phi_t*theta_t*v_xx*t_431fd9
+      + 2.0*e_A*phi_t*theta_t*w_xx*t_2960cf
+      + 2.0*e_A*phi_t*v_xxt*t_2960cf
+      + 2.0*e_A*phi_t*w_xxt*t_431fd9
+      + e_A*phi_tt*v_xx*t_2960cf
+      + e_A*phi_tt*w_xx*t_431fd9
+      - e_A*t_c6cec5*theta_t*v_xxt*t_2960cf
+      + 2.0*e_A*theta_t*v_xxt*t_2960cf
+      - e_A*t_c6cec5*theta_t*w_xxt*t_431fd9
+      + 2.0*e_A*theta_t*w_xxt*t_431fd9
+      - (1.0/2.0)*e_A*t_c6cec5*theta_tt*v_xx*t_2960cf
+      + e_A*theta_tt*v_xx*t_2960cf
+      - (1.0/2.0)*e_A*t_c6cec5*theta_tt*w_xx*t_431fd9
+      + e_A*theta_tt*w_xx*t_431fd9
+      + (1.0/2.0)*e_A*t_c6cec5*t_d927c1*v_xx*t_431fd9
+      - e_A*t_2495ba*v_xx*t_431fd9
+      - e_A*t_d927c1*v_xx*t_431fd9
+      - (1.0/2.0)*e_A*t_c6cec5*v_xxtt*t_431fd9
+      + e_A*v_xxtt*t_431fd9
+      - (1.0/2.0)*e_A*t_c6cec5*t_d927c1*w_xx*t_2960cf
+      + e_A*t_2495ba*w_xx*t_2960cf
+      + e_A*t_d927c1*w_xx*t_2960cf
+      + (1.0/2.0)*e_A*t_c6cec5*w_xxtt*t_2960cf
+      - e_A*w_xxtt*t_2960cf;
+  out[9] =  // d uF_xtt / d theta_t
+      -2.0*t_355b62
+      + 2.0*t_6fb1c9
+      - 2.0*t_549630
+      + 2.0*t_1b6b78
+      + 2.0*t_29cf9a
+      + 2.0*t_589a87
+      + 2.0*t_48ae99
+      + 2.0*t_b2a9b9
+      - t_c170e5
+      + 2.0*t_bbd9b9
+      - t_53b6aa
+      + 2.0*t_7e4798
+      - t_70ad7f
+      + 2.0*t_e807a1
+      + t_8fc812
+      - 2.0*t_7e5326;
+  out[10] = t_29ea29;  // d uF_xtt / d theta_tt
   out[11] = 0.0;  // d uF_xtt / d lambda
 }
 
-/// root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz (6 values).
+/// root loads on the hub per length, rotating frame: Fx, Fy, Fz, Mx, My, Mz (6 values: F_x, F_y, F_z, M_x, M_y, M_z).
 void hub(const StationArgs& a, double* out) noexcept {
   // operations: 3307 (adds 464, muls 2840, divs 1, calls 2)
   // inputs
@@ -1082,31 +2774,501 @@ void hub(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = 1.0/lift_slope;
-  const double t1 = std::cos(theta);
-  const double t2 = std::sin(theta);
-  const double t3 = mu*mu;
-  const double t4 = theta_t*theta_t;
-  const double t5 = x*x;
-  const double t6 = sin_psi*sin_psi;
-  const double t7 = precone*precone;
-  const double t8 = chord*chord;
-  const double t9 = x_A*x_A;
-  const double t10 = lambda*lambda;
-  const double t11 = w_t*w_t;
-  const double t12 = t2*t2;
-  const double t13 = v_t*v_t;
-  const double t14 = v_x*v_x;
-  const double t15 = w_x*w_x;
-  const double t16 = x*x*x;
-  const double t17 = e_g*e_g;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_2960cf = std::cos(theta);
+  const double t_431fd9 = std::sin(theta);
+  const double t_515ce0 = mu*mu;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_93ba85 = x*x;
+  const double t_eacc05 = sin_psi*sin_psi;
+  const double t_fe982b = precone*precone;
+  const double t_7e1e08 = chord*chord;
+  const double t_5e8da5 = x_A*x_A;
+  const double t_6485a4 = lambda*lambda;
+  const double t_38bcfd = w_t*w_t;
+  const double t_2bd601 = t_431fd9*t_431fd9;
+  const double t_9a8153 = v_t*v_t;
+  const double t_6a09cc = v_x*v_x;
+  const double t_8c2e66 = w_x*w_x;
+  const double t_030e2c = x*x*x;
+  const double t_1f4a98 = e_g*e_g;
   // outputs
-  out[0] = (1.0/6.0)*lambda*lock*precone*rev*x + (1.0/6.0)*lambda*lock*rev*theta*v_x*x + (1.0/6.0)*lambda*lock*rev*w_x*x - (1.0/3.0)*lock*mu*precone*rev*sin_psi*theta*x - (1.0/3.0)*lock*mu*rev*sin_psi*theta*w_x*x - (1.0/3.0)*lock*precone*rev*theta*v_t*x + (1.0/6.0)*lock*precone*rev*w_t*x - (1.0/3.0)*lock*rev*theta*v_t*w_x*x + (1.0/6.0)*lock*rev*theta*v_x*w_t*x + (1.0/6.0)*lock*rev*w_t*w_x*x - m*precone*w + m*precone*w_tt + m*uF_tt - m*u_F + 2.0*m*v_t + m*x - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_x*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*w_x*x*t1 - (1.0/12.0)*cd0*chord*t0*lock*rev*x*t1 + (1.0/6.0)*cd0*cos_psi*t0*lock*mu*rev*x + (1.0/6.0)*cd0*cos_psi*t0*lock*t3*rev*sin_psi + (1.0/6.0)*cd0*t0*lock*rev*v*x + (1.0/6.0)*cd0*t0*lock*rev*x*x_A*t1 - (1.0/6.0)*chord*lock*precone*rev*theta*theta_t*x*t2 - (1.0/12.0)*chord*lock*precone*rev*theta_t*x*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*x*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_x*x*t2 - (1.0/12.0)*chord*lock*rev*theta_t*w_x*x*t1 - 2.0*e_g*m*phi*theta_t*t1 - 2.0*e_g*m*phi_t*t2 + e_g*m*precone*theta_tt*t1 - e_g*m*precone*t4*t2 - e_g*m*precone*t2 - 2.0*e_g*m*theta_t*v_xt*t2 + 2.0*e_g*m*theta_t*w_xt*t1 - 2.0*e_g*m*theta_t*t2 - e_g*m*theta_tt*v_x*t2 + e_g*m*theta_tt*w_x*t1 - e_g*m*t4*v_x*t1 - e_g*m*v_x*t1 + e_g*m*v_xtt*t1 - e_g*m*t4*w_x*t2 - e_g*m*w_x*t2 + e_g*m*w_xtt*t2 - (1.0/6.0)*lock*phi*precone*rev*t5 - (1.0/6.0)*lock*phi*rev*w_x*t5 + (1.0/3.0)*lock*precone*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*lock*t3*precone*rev*t6*theta - (1.0/6.0)*lock*precone*rev*theta*t5 + (1.0/6.0)*lock*precone*rev*theta_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*v_x*x*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*w_x*x*x_A*t2 - (1.0/6.0)*lock*t3*rev*t6*theta*w_x - (1.0/6.0)*lock*rev*theta*w_x*t5 + (1.0/6.0)*lock*rev*theta_t*w_x*x*x_A*t1 - (1.0/2.0)*m*t7*x;  // F_x
-  out[1] = (-1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x - (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta - (1.0/6.0)*lambda*lock*phi*rev*x - (1.0/6.0)*lambda*lock*rev*theta*v_t - (1.0/6.0)*lambda*lock*rev*theta*x + (1.0/3.0)*lambda*lock*rev*w_t - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t - (1.0/6.0)*lock*phi*rev*w_t*x - (1.0/6.0)*lock*precone*rev*theta*v*x - (1.0/6.0)*lock*rev*theta*v*w_x*x - (1.0/6.0)*lock*rev*theta*v_t*w_t - (1.0/6.0)*lock*rev*theta*w_t*x + 2.0*m*precone*w_t + 2.0*m*uF_t + m*v - m*v_tt - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*t2 - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*x*t2 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*x + (1.0/3.0)*cd0*t0*lock*rev*theta_t*x*x_A*t2 - (1.0/3.0)*cd0*t0*lock*rev*v_t*x - (1.0/6.0)*cd0*t0*lock*t3*rev*t6 - (1.0/6.0)*cd0*t0*lock*rev*t5 - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t2 - (1.0/6.0)*chord*lambda*lock*rev*theta_t*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t2 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta*w_x*x*t1 - (1.0/6.0)*chord*lock*rev*theta*t4*x_A*t1*t2 - (1.0/6.0)*chord*lock*rev*theta_t*w_t*t1 - (1.0/6.0)*chord*lock*rev*t4*x_A - (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi*theta - (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*theta*w_x + e_g*m*phi*theta_tt*t1 - e_g*m*phi*t4*t2 - e_g*m*phi*t2 + 2.0*e_g*m*phi_t*theta_t*t1 + e_g*m*phi_tt*t2 + 2.0*e_g*m*precone*theta_t*t1 - 2.0*e_g*m*theta_t*v_x*t2 + 2.0*e_g*m*theta_t*w_x*t1 + e_g*m*theta_tt*t2 + 2.0*e_g*m*v_xt*t1 + 2.0*e_g*m*w_xt*t2 + e_g*m*t4*t1 + e_g*m*t1 + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t2 + (1.0/3.0)*lambda*lock*rev*theta_t*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t1 - (1.0/6.0)*lock*precone*rev*theta*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t1 + (1.0/24.0)*t8*lock*rev*theta*t4*t1*t2 + (1.0/6.0)*lock*rev*theta*t4*t9*t1*t2 + (1.0/3.0)*lock*rev*theta_t*w_t*x_A*t1 + (1.0/24.0)*t8*lock*rev*t4 + (1.0/6.0)*t10*lock*rev + (1.0/6.0)*lock*rev*t4*t9 + (1.0/6.0)*lock*rev*t11 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t4*x_A*t12 - (1.0/24.0)*3.1415926535897931*t8*t0*lock*rev*t4*t12 + (1.0/6.0)*chord*lock*rev*t4*x_A*t12 - (1.0/24.0)*t8*lock*rev*t4*t12 - (1.0/6.0)*lock*rev*t4*t9*t12;  // F_y
-  out[2] = (-1.0/6.0)*cos_psi*lock*mu*precone*rev*x + (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x - (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x - (1.0/6.0)*lambda*lock*mu*rev*sin_psi - (1.0/6.0)*lambda*lock*rev*v_t - (1.0/6.0)*lambda*lock*rev*x + (1.0/3.0)*lock*mu*phi*rev*sin_psi*x + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x - (1.0/6.0)*lock*mu*rev*sin_psi*w_t + (1.0/3.0)*lock*phi*rev*v_t*x - (1.0/3.0)*lock*precone*rev*theta*w*x - (1.0/6.0)*lock*precone*rev*v*x - (1.0/3.0)*lock*rev*theta*u_F*x + (1.0/3.0)*lock*rev*theta*v*v_x*x + (1.0/3.0)*lock*rev*theta*v_t*x - (1.0/6.0)*lock*rev*v*w_x*x - (1.0/6.0)*lock*rev*v_t*w_t - (1.0/6.0)*lock*rev*w_t*x - m*w_tt + (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t4*x_A*t1*t2 + (1.0/24.0)*3.1415926535897931*t8*t0*lock*rev*t4*t1*t2 + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*t1 - (1.0/6.0)*cd0*lambda*t0*lock*rev*x - (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*x_A*t1 - (1.0/6.0)*cd0*t0*lock*rev*w_t*x - (1.0/12.0)*chord*lambda*lock*rev*theta_t*t2 + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t1 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t1 + (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t2 + (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t2 + (1.0/12.0)*chord*lock*phi_t*rev*x*t1 + (1.0/6.0)*chord*lock*precone*rev*theta*x*t2 + (1.0/12.0)*chord*lock*precone*rev*x*t1 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t2 + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t2 + (1.0/6.0)*chord*lock*rev*theta*w_x*x*t2 + (1.0/12.0)*chord*lock*rev*theta_t*v_t*t1 - (1.0/12.0)*chord*lock*rev*theta_t*w_t*t2 + (1.0/12.0)*chord*lock*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*rev*w_x*x*t1 - (1.0/6.0)*chord*lock*rev*t4*x_A*t1*t2 - (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi + (1.0/3.0)*cos_psi*lock*t3*rev*sin_psi*theta*v_x - (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*w_x + e_g*m*phi*theta_tt*t2 + e_g*m*phi*t4*t1 + 2.0*e_g*m*phi_t*theta_t*t2 - e_g*m*phi_tt*t1 - e_g*m*theta_tt*t1 + e_g*m*t4*t2 + (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t2 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t1 - (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t2 + (1.0/6.0)*lock*t3*phi*rev*t6 + (1.0/6.0)*lock*phi*rev*t5 - (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t2 - (1.0/6.0)*lock*phi_t*rev*x*x_A*t1 - (1.0/6.0)*lock*precone*rev*theta*w_x*t5 - (1.0/3.0)*lock*precone*rev*theta*x*x_A*t2 - (1.0/6.0)*lock*precone*rev*x*x_A*t1 - (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t2 - (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t2 - (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t2 + (1.0/6.0)*lock*t3*rev*t6*theta - (1.0/4.0)*lock*t7*rev*theta*t5 + (1.0/6.0)*lock*rev*theta*t13 - (1.0/6.0)*lock*rev*theta*t14*t5 - (1.0/12.0)*lock*rev*theta*t15*t5 + (1.0/6.0)*lock*rev*theta*t5 - (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t1 + (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*x*x_A*t1 + (1.0/6.0)*lock*rev*v_x*w_x*t5 - (1.0/6.0)*lock*rev*w_x*x*x_A*t1 + (1.0/24.0)*t8*lock*rev*t4*t1*t2 + (1.0/6.0)*lock*rev*t4*t9*t1*t2 - (1.0/6.0)*chord*lock*rev*theta*t4*x_A*t12 + (1.0/24.0)*t8*lock*rev*theta*t4*t12 + (1.0/6.0)*lock*rev*theta*t4*t9*t12;  // F_z
-  out[3] = (1.0/12.0)*chord*lock*rev*theta_t*x*x_A + (1.0/6.0)*lambda*lock*rev*theta*w*x - (1.0/6.0)*lambda*lock*rev*v*x + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v*x + (1.0/3.0)*lock*rev*theta*v*v_t*x + (1.0/6.0)*lock*rev*theta*w*w_t*x - (1.0/6.0)*lock*rev*v*w_t*x - m*precone*v*x + m*precone*v_tt*x - m*v*w - m*v*w_tt + m*v_tt*w + (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*theta_t*t5*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*w*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*x_A - (1.0/24.0)*3.1415926535897931*t8*t0*lock*rev*theta_t*x + (1.0/6.0)*cd0*t0*lock*precone*rev*t16 + (1.0/6.0)*cd0*t0*lock*rev*w*t5 + (1.0/6.0)*cd0*t0*lock*rev*t5*x_A*t2 - (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*t5*t1 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v*x*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A*t1*t2 + (1.0/12.0)*chord*lock*rev*theta_t*v*x*t1 - e_g*m*precone*theta_tt*x*t2 - e_g*m*precone*t4*x*t1 - e_g*m*precone*x*t1 - e_g*m*theta_tt*v*t1 - e_g*m*theta_tt*w*t2 + e_g*m*t4*v*t2 - e_g*m*v*t2 + e_g*m*v_tt*t2 - e_g*m*t4*w*t1 - e_g*m*w*t1 - e_g*m*w_tt*t1 + (1.0/6.0)*lambda*lock*precone*rev*theta*t5 + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t2 - (1.0/6.0)*lambda*lock*rev*x*x_A*t1 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t1 - (1.0/6.0)*lock*phi*rev*theta*t5*x_A*t2 + (1.0/6.0)*lock*phi*rev*v*t5 + (1.0/6.0)*lock*phi*rev*t5*x_A*t1 + (1.0/6.0)*lock*precone*rev*theta*theta_t*t5*x_A*t1 + (1.0/6.0)*lock*precone*rev*theta*w_t*t5 - (1.0/3.0)*lock*rev*theta*theta_t*v*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*w*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x*t9*t1*t2 + (1.0/6.0)*lock*t3*rev*t6*theta*v + (1.0/6.0)*lock*rev*theta*v*t5 + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t2 + (1.0/6.0)*lock*t3*rev*t6*theta*x_A*t1 + (1.0/6.0)*lock*rev*theta*t5*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*v*x*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*x*t9 - (1.0/6.0)*lock*rev*w_t*x*x_A*t1 - t17*m*theta_tt - t17*m*t1*t2 - (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t12 + (1.0/6.0)*lock*rev*theta_t*x*t9*t12;  // M_x
-  out[4] = (1.0/6.0)*lambda*lock*mu*rev*sin_psi*x + (1.0/6.0)*lambda*lock*rev*v_t*x - (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t*x + (1.0/6.0)*lock*mu*rev*sin_psi*w_t*x + (1.0/6.0)*lock*rev*v_t*w_t*x + 2.0*m*precone*v_t*x + 2.0*m*v_t*w + m*w*x + m*w_tt*x - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*t5*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*t5*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*t5*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t5*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*t5*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t4*x*x_A*t1*t2 - (1.0/24.0)*3.1415926535897931*t8*t0*lock*rev*t4*x*t1*t2 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*t5*t1 + (1.0/6.0)*cd0*lambda*t0*lock*rev*t5 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*t5*x_A*t1 + (1.0/6.0)*cd0*t0*lock*rev*w_t*t5 + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x*t2 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x*t1 - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*t5*t1 - (1.0/12.0)*chord*lock*phi*rev*theta_t*t5*t2 - (1.0/6.0)*chord*lock*phi_t*rev*theta*t5*t2 - (1.0/12.0)*chord*lock*phi_t*rev*t5*t1 - (1.0/6.0)*chord*lock*precone*rev*theta*t5*t2 - (1.0/12.0)*chord*lock*precone*rev*t5*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*x*t2 - (1.0/6.0)*chord*lock*rev*theta*theta_t*t5*t2 - (1.0/6.0)*chord*lock*rev*theta*w_x*t5*t2 - (1.0/12.0)*chord*lock*rev*theta_t*v_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x*t2 - (1.0/12.0)*chord*lock*rev*theta_t*t5*t1 - (1.0/12.0)*chord*lock*rev*w_x*t5*t1 + (1.0/6.0)*chord*lock*rev*t4*x*x_A*t1*t2 + (1.0/6.0)*cos_psi*lock*mu*precone*rev*t5 - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*t5 + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*t5 + (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi*x - (1.0/3.0)*cos_psi*lock*t3*rev*sin_psi*theta*v_x*x + (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*w_x*x - e_g*m*phi*theta_tt*x*t2 - e_g*m*phi*t4*x*t1 + e_g*m*phi*x*t1 - 2.0*e_g*m*phi_t*theta_t*x*t2 + e_g*m*phi_tt*x*t1 - 2.0*e_g*m*precone*theta_t*x*t2 - 2.0*e_g*m*theta_t*w*t2 + e_g*m*theta_tt*x*t1 + 2.0*e_g*m*v_t*t2 - e_g*m*t4*x*t2 + e_g*m*x*t2 - (1.0/6.0)*lambda*lock*rev*theta_t*x*x_A*t2 + (1.0/6.0)*lambda*lock*rev*t5 - (1.0/3.0)*lock*mu*phi*rev*sin_psi*t5 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t2 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*t5 + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x*x_A*t1 + (1.0/3.0)*lock*phi*rev*theta*theta_t*t5*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta_t*t5*x_A*t2 - (1.0/3.0)*lock*phi*rev*v_t*t5 - (1.0/6.0)*lock*t3*phi*rev*t6*x - (1.0/6.0)*lock*phi*rev*t16 + (1.0/3.0)*lock*phi_t*rev*theta*t5*x_A*t2 + (1.0/6.0)*lock*phi_t*rev*t5*x_A*t1 + (1.0/3.0)*lock*precone*rev*theta*w*t5 + (1.0/3.0)*lock*precone*rev*theta*t5*x_A*t2 + (1.0/6.0)*lock*precone*rev*v*t5 + (1.0/6.0)*lock*precone*rev*t5*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x*x_A*t2 + (1.0/3.0)*lock*rev*theta*theta_t*t5*x_A*t2 + (1.0/2.0)*lock*rev*theta*u_F*t5 - (1.0/3.0)*lock*rev*theta*v*v_x*t5 - (1.0/3.0)*lock*rev*theta*v_t*t5 + (1.0/6.0)*lock*rev*theta*v_x*t5*x_A*t1 - (1.0/6.0)*lock*rev*theta*w*w_x*t5 + (1.0/3.0)*lock*rev*theta*w_x*t5*x_A*t2 - (1.0/6.0)*lock*t3*rev*t6*theta*x - (1.0/6.0)*lock*rev*theta*t13*x + (1.0/6.0)*lock*t7*rev*theta*t16 + (1.0/6.0)*lock*rev*theta*t14*t16 + (1.0/12.0)*lock*rev*theta*t15*t16 - (1.0/6.0)*lock*rev*theta*t16 + (1.0/6.0)*lock*rev*theta_t*v_t*x*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*w_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*t5*x_A*t1 + (1.0/6.0)*lock*rev*v*w_x*t5 - (1.0/6.0)*lock*rev*v_x*w_x*t16 + (1.0/6.0)*lock*rev*w_t*t5 + (1.0/6.0)*lock*rev*w_x*t5*x_A*t1 - (1.0/24.0)*t8*lock*rev*t4*x*t1*t2 - (1.0/6.0)*lock*rev*t4*x*t9*t1*t2 + m*precone*t5 + (1.0/6.0)*chord*lock*rev*theta*t4*x*x_A*t12 - (1.0/24.0)*t8*lock*rev*theta*t4*x*t12 - (1.0/6.0)*lock*rev*theta*t4*x*t9*t12 - 2.0*t17*m*theta_t*t12;  // M_y
-  out[5] = (-1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x - (1.0/6.0)*lambda*lock*rev*theta*v_t*x + (1.0/3.0)*lambda*lock*rev*w_t*x - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x - (1.0/6.0)*lock*rev*theta*v_t*w_t*x + 2.0*m*precone*w_t*x + 2.0*m*uF_t*x - 2.0*m*v*v_t - m*v_tt*x - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*t5*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*t5*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*t5*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t5*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*t5*t2 - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*t5*t2 - (1.0/3.0)*cd0*t0*lock*mu*rev*sin_psi*t5 + (1.0/3.0)*cd0*t0*lock*rev*theta_t*t5*x_A*t2 - (1.0/3.0)*cd0*t0*lock*rev*v_t*t5 - (1.0/6.0)*cd0*t0*lock*t3*rev*t6*x - (1.0/6.0)*cd0*t0*lock*rev*t16 - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x*t2 - (1.0/6.0)*chord*lambda*lock*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t1 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t5*t2 + (1.0/12.0)*chord*lock*phi*rev*theta_t*t5*t1 + (1.0/12.0)*chord*lock*phi_t*rev*theta*t5*t1 + (1.0/12.0)*chord*lock*precone*rev*theta*t5*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t5*t1 + (1.0/12.0)*chord*lock*rev*theta*w_x*t5*t1 - (1.0/6.0)*chord*lock*rev*theta*t4*x*x_A*t1*t2 - (1.0/6.0)*chord*lock*rev*theta_t*w_t*x*t1 - (1.0/6.0)*chord*lock*rev*t4*x*x_A - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*t5 - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*t5 - (1.0/6.0)*cos_psi*lock*t3*precone*rev*sin_psi*theta*x - (1.0/6.0)*cos_psi*lock*t3*rev*sin_psi*theta*w_x*x + e_g*m*phi*theta_tt*x*t1 - e_g*m*phi*t4*x*t2 + 2.0*e_g*m*phi_t*theta_t*x*t1 + e_g*m*phi_tt*x*t2 + 2.0*e_g*m*precone*theta_t*x*t1 + 2.0*e_g*m*theta_t*v*t2 - 2.0*e_g*m*theta_t*v_x*x*t2 + 2.0*e_g*m*theta_t*w_x*x*t1 + e_g*m*theta_tt*x*t2 - 2.0*e_g*m*v_t*t1 + 2.0*e_g*m*v_xt*x*t1 + 2.0*e_g*m*w_xt*x*t2 + e_g*m*t4*x*t1 - (1.0/6.0)*lambda*lock*phi*rev*t5 + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*lambda*lock*rev*theta*t5 + (1.0/3.0)*lambda*lock*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t1 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t5*x_A*t2 - (1.0/6.0)*lock*phi*rev*theta_t*t5*x_A*t1 - (1.0/6.0)*lock*phi*rev*w_t*t5 - (1.0/6.0)*lock*phi_t*rev*theta*t5*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*t5*x_A*t1 - (1.0/6.0)*lock*rev*theta*w_t*t5 + (1.0/24.0)*t8*lock*rev*theta*t4*x*t1*t2 + (1.0/6.0)*lock*rev*theta*t4*x*t9*t1*t2 + (1.0/3.0)*lock*rev*theta_t*w_t*x*x_A*t1 + (1.0/24.0)*t8*lock*rev*t4*x + (1.0/6.0)*t10*lock*rev*x + (1.0/6.0)*lock*rev*t4*x*t9 + (1.0/6.0)*lock*rev*t11*x + 2.0*t17*m*theta_t*t1*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t4*x*x_A*t12 - (1.0/24.0)*3.1415926535897931*t8*t0*lock*rev*t4*x*t12 + (1.0/6.0)*chord*lock*rev*t4*x*x_A*t12 - (1.0/24.0)*t8*lock*rev*t4*x*t12 - (1.0/6.0)*lock*rev*t4*x*t9*t12;  // M_z
+  out[0] =  // F_x
+      (1.0/6.0)*lambda*lock*precone*rev*x
+      + (1.0/6.0)*lambda*lock*rev*theta*v_x*x
+      + (1.0/6.0)*lambda*lock*rev*w_x*x
+      - (1.0/3.0)*lock*mu*precone*rev*sin_psi*theta*x
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*w_x*x
+      - (1.0/3.0)*lock*precone*rev*theta*v_t*x
+      + (1.0/6.0)*lock*precone*rev*w_t*x
+      - (1.0/3.0)*lock*rev*theta*v_t*w_x*x
+      + (1.0/6.0)*lock*rev*theta*v_x*w_t*x
+      + (1.0/6.0)*lock*rev*w_t*w_x*x
+      - m*precone*w
+      + m*precone*w_tt
+      + m*uF_tt
+      - m*u_F
+      + 2.0*m*v_t
+      + m*x
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_x*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*w_x*x*t_2960cf
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*x*t_2960cf
+      + (1.0/6.0)*cd0*cos_psi*t_903434*lock*mu*rev*x
+      + (1.0/6.0)*cd0*cos_psi*t_903434*lock*t_515ce0*rev*sin_psi
+      + (1.0/6.0)*cd0*t_903434*lock*rev*v*x
+      + (1.0/6.0)*cd0*t_903434*lock*rev*x*x_A*t_2960cf
+      - (1.0/6.0)*chord*lock*precone*rev*theta*theta_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*precone*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_x*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*w_x*x*t_2960cf
+      - 2.0*e_g*m*phi*theta_t*t_2960cf
+      - 2.0*e_g*m*phi_t*t_431fd9
+      + e_g*m*precone*theta_tt*t_2960cf
+      - e_g*m*precone*t_d927c1*t_431fd9
+      - e_g*m*precone*t_431fd9
+      - 2.0*e_g*m*theta_t*v_xt*t_431fd9
+      + 2.0*e_g*m*theta_t*w_xt*t_2960cf
+      - 2.0*e_g*m*theta_t*t_431fd9
+      - e_g*m*theta_tt*v_x*t_431fd9
+      + e_g*m*theta_tt*w_x*t_2960cf
+      - e_g*m*t_d927c1*v_x*t_2960cf
+      - e_g*m*v_x*t_2960cf
+      + e_g*m*v_xtt*t_2960cf
+      - e_g*m*t_d927c1*w_x*t_431fd9
+      - e_g*m*w_x*t_431fd9
+      + e_g*m*w_xtt*t_431fd9
+      - (1.0/6.0)*lock*phi*precone*rev*t_93ba85
+      - (1.0/6.0)*lock*phi*rev*w_x*t_93ba85
+      + (1.0/3.0)*lock*precone*rev*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*precone*rev*t_eacc05*theta
+      - (1.0/6.0)*lock*precone*rev*theta*t_93ba85
+      + (1.0/6.0)*lock*precone*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*v_x*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*theta_t*w_x*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*w_x
+      - (1.0/6.0)*lock*rev*theta*w_x*t_93ba85
+      + (1.0/6.0)*lock*rev*theta_t*w_x*x*x_A*t_2960cf
+      - (1.0/2.0)*m*t_fe982b*x;
+  out[1] =  // F_y
+      (-1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*x
+      - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*x
+      - (1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta
+      - (1.0/6.0)*lambda*lock*phi*rev*x
+      - (1.0/6.0)*lambda*lock*rev*theta*v_t
+      - (1.0/6.0)*lambda*lock*rev*theta*x
+      + (1.0/3.0)*lambda*lock*rev*w_t
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t
+      - (1.0/6.0)*lock*phi*rev*w_t*x
+      - (1.0/6.0)*lock*precone*rev*theta*v*x
+      - (1.0/6.0)*lock*rev*theta*v*w_x*x
+      - (1.0/6.0)*lock*rev*theta*v_t*w_t
+      - (1.0/6.0)*lock*rev*theta*w_t*x
+      + 2.0*m*precone*w_t
+      + 2.0*m*uF_t
+      + m*v
+      - m*v_tt
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_431fd9
+      - (1.0/6.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      - (1.0/3.0)*cd0*t_903434*lock*mu*rev*sin_psi*x
+      + (1.0/3.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_431fd9
+      - (1.0/3.0)*cd0*t_903434*lock*rev*v_t*x
+      - (1.0/6.0)*cd0*t_903434*lock*t_515ce0*rev*t_eacc05
+      - (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t_431fd9
+      - (1.0/6.0)*chord*lambda*lock*rev*theta_t*t_2960cf
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t_2960cf
+      + (1.0/12.0)*chord*lock*precone*rev*theta*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*w_x*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta_t*w_t*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x_A
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*theta
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*w_x
+      + e_g*m*phi*theta_tt*t_2960cf
+      - e_g*m*phi*t_d927c1*t_431fd9
+      - e_g*m*phi*t_431fd9
+      + 2.0*e_g*m*phi_t*theta_t*t_2960cf
+      + e_g*m*phi_tt*t_431fd9
+      + 2.0*e_g*m*precone*theta_t*t_2960cf
+      - 2.0*e_g*m*theta_t*v_x*t_431fd9
+      + 2.0*e_g*m*theta_t*w_x*t_2960cf
+      + e_g*m*theta_tt*t_431fd9
+      + 2.0*e_g*m*v_xt*t_2960cf
+      + 2.0*e_g*m*w_xt*t_431fd9
+      + e_g*m*t_d927c1*t_2960cf
+      + e_g*m*t_2960cf
+      + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t_431fd9
+      + (1.0/3.0)*lambda*lock*rev*theta_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*precone*rev*theta*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w_x*x*x_A*t_2960cf
+      + (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*theta_t*w_t*x_A*t_2960cf
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1
+      + (1.0/6.0)*t_6485a4*lock*rev
+      + (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5
+      + (1.0/6.0)*lock*rev*t_38bcfd
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2bd601
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2bd601
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2bd601
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2bd601
+      - (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2bd601;
+  out[2] =  // F_z
+      (-1.0/6.0)*cos_psi*lock*mu*precone*rev*x
+      + (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*x
+      - (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x
+      - (1.0/6.0)*lambda*lock*mu*rev*sin_psi
+      - (1.0/6.0)*lambda*lock*rev*v_t
+      - (1.0/6.0)*lambda*lock*rev*x
+      + (1.0/3.0)*lock*mu*phi*rev*sin_psi*x
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x
+      - (1.0/6.0)*lock*mu*rev*sin_psi*w_t
+      + (1.0/3.0)*lock*phi*rev*v_t*x
+      - (1.0/3.0)*lock*precone*rev*theta*w*x
+      - (1.0/6.0)*lock*precone*rev*v*x
+      - (1.0/3.0)*lock*rev*theta*u_F*x
+      + (1.0/3.0)*lock*rev*theta*v*v_x*x
+      + (1.0/3.0)*lock*rev*theta*v_t*x
+      - (1.0/6.0)*lock*rev*v*w_x*x
+      - (1.0/6.0)*lock*rev*v_t*w_t
+      - (1.0/6.0)*lock*rev*w_t*x
+      - m*w_tt
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      + (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      - (1.0/6.0)*cd0*lambda*t_903434*lock*rev*x
+      - (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_2960cf
+      - (1.0/6.0)*cd0*t_903434*lock*rev*w_t*x
+      - (1.0/12.0)*chord*lambda*lock*rev*theta_t*t_431fd9
+      + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_431fd9
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*phi*rev*theta_t*x*t_431fd9
+      + (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t_431fd9
+      + (1.0/12.0)*chord*lock*phi_t*rev*x*t_2960cf
+      + (1.0/6.0)*chord*lock*precone*rev*theta*x*t_431fd9
+      + (1.0/12.0)*chord*lock*precone*rev*x*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta*w_x*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*v_t*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*w_t*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*w_x*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi
+      + (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*v_x
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x
+      + e_g*m*phi*theta_tt*t_431fd9
+      + e_g*m*phi*t_d927c1*t_2960cf
+      + 2.0*e_g*m*phi_t*theta_t*t_431fd9
+      - e_g*m*phi_tt*t_2960cf
+      - e_g*m*theta_tt*t_2960cf
+      + e_g*m*t_d927c1*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t_2960cf
+      - (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*t_515ce0*phi*rev*t_eacc05
+      + (1.0/6.0)*lock*phi*rev*t_93ba85
+      - (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi_t*rev*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*precone*rev*theta*w_x*t_93ba85
+      - (1.0/3.0)*lock*precone*rev*theta*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*precone*rev*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta
+      - (1.0/4.0)*lock*t_fe982b*rev*theta*t_93ba85
+      + (1.0/6.0)*lock*rev*theta*t_9a8153
+      - (1.0/6.0)*lock*rev*theta*t_6a09cc*t_93ba85
+      - (1.0/12.0)*lock*rev*theta*t_8c2e66*t_93ba85
+      + (1.0/6.0)*lock*rev*theta*t_93ba85
+      - (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*v_x*w_x*t_93ba85
+      - (1.0/6.0)*lock*rev*w_x*x*x_A*t_2960cf
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2bd601
+      + (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2bd601
+      + (1.0/6.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2bd601;
+  out[3] =  // M_x
+      (1.0/12.0)*chord*lock*rev*theta_t*x*x_A
+      + (1.0/6.0)*lambda*lock*rev*theta*w*x
+      - (1.0/6.0)*lambda*lock*rev*v*x
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*v*x
+      + (1.0/3.0)*lock*rev*theta*v*v_t*x
+      + (1.0/6.0)*lock*rev*theta*w*w_t*x
+      - (1.0/6.0)*lock*rev*v*w_t*x
+      - m*precone*v*x
+      + m*precone*v_tt*x
+      - m*v*w
+      - m*v*w_tt
+      + m*v_tt*w
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*theta_t*t_93ba85*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*w*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*x_A
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*x
+      + (1.0/6.0)*cd0*t_903434*lock*precone*rev*t_030e2c
+      + (1.0/6.0)*cd0*t_903434*lock*rev*w*t_93ba85
+      + (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85*x_A*t_431fd9
+      - (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*t_93ba85*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*v*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*w*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*v*x*t_2960cf
+      - e_g*m*precone*theta_tt*x*t_431fd9
+      - e_g*m*precone*t_d927c1*x*t_2960cf
+      - e_g*m*precone*x*t_2960cf
+      - e_g*m*theta_tt*v*t_2960cf
+      - e_g*m*theta_tt*w*t_431fd9
+      + e_g*m*t_d927c1*v*t_431fd9
+      - e_g*m*v*t_431fd9
+      + e_g*m*v_tt*t_431fd9
+      - e_g*m*t_d927c1*w*t_2960cf
+      - e_g*m*w*t_2960cf
+      - e_g*m*w_tt*t_2960cf
+      + (1.0/6.0)*lambda*lock*precone*rev*theta*t_93ba85
+      + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*theta*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi*rev*v*t_93ba85
+      + (1.0/6.0)*lock*phi*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*theta*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*theta*w_t*t_93ba85
+      - (1.0/3.0)*lock*rev*theta*theta_t*v*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*w*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*v
+      + (1.0/6.0)*lock*rev*theta*v*t_93ba85
+      + (1.0/3.0)*lock*rev*theta*v_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta_t*v*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta_t*x*t_5e8da5
+      - (1.0/6.0)*lock*rev*w_t*x*x_A*t_2960cf
+      - t_1f4a98*m*theta_tt
+      - t_1f4a98*m*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*x*x_A*t_2bd601
+      + (1.0/6.0)*lock*rev*theta_t*x*t_5e8da5*t_2bd601;
+  out[4] =  // M_y
+      (1.0/6.0)*lambda*lock*mu*rev*sin_psi*x
+      + (1.0/6.0)*lambda*lock*rev*v_t*x
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*v_t*x
+      + (1.0/6.0)*lock*mu*rev*sin_psi*w_t*x
+      + (1.0/6.0)*lock*rev*v_t*w_t*x
+      + 2.0*m*precone*v_t*x
+      + 2.0*m*v_t*w
+      + m*w*x
+      + m*w_tt*x
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*t_93ba85*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x*x_A*t_2960cf*t_431fd9
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*x*t_2960cf*t_431fd9
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*t_93ba85*t_2960cf
+      + (1.0/6.0)*cd0*lambda*t_903434*lock*rev*t_93ba85
+      + (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*cd0*t_903434*lock*rev*w_t*t_93ba85
+      + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x*t_431fd9
+      - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x*t_2960cf
+      - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/6.0)*chord*lock*phi_t*rev*theta*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*phi_t*rev*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*precone*rev*theta*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*precone*rev*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*t_93ba85*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*w_x*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*v_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*w_x*t_93ba85*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x*x_A*t_2960cf*t_431fd9
+      + (1.0/6.0)*cos_psi*lock*mu*precone*rev*t_93ba85
+      - (1.0/3.0)*cos_psi*lock*mu*rev*theta*v_x*t_93ba85
+      + (1.0/6.0)*cos_psi*lock*mu*rev*w_x*t_93ba85
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*x
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*v_x*x
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x*x
+      - e_g*m*phi*theta_tt*x*t_431fd9
+      - e_g*m*phi*t_d927c1*x*t_2960cf
+      + e_g*m*phi*x*t_2960cf
+      - 2.0*e_g*m*phi_t*theta_t*x*t_431fd9
+      + e_g*m*phi_tt*x*t_2960cf
+      - 2.0*e_g*m*precone*theta_t*x*t_431fd9
+      - 2.0*e_g*m*theta_t*w*t_431fd9
+      + e_g*m*theta_tt*x*t_2960cf
+      + 2.0*e_g*m*v_t*t_431fd9
+      - e_g*m*t_d927c1*x*t_431fd9
+      + e_g*m*x*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*t_93ba85
+      - (1.0/3.0)*lock*mu*phi*rev*sin_psi*t_93ba85
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*t_93ba85
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi*rev*theta*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta_t*t_93ba85*x_A*t_431fd9
+      - (1.0/3.0)*lock*phi*rev*v_t*t_93ba85
+      - (1.0/6.0)*lock*t_515ce0*phi*rev*t_eacc05*x
+      - (1.0/6.0)*lock*phi*rev*t_030e2c
+      + (1.0/3.0)*lock*phi_t*rev*theta*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi_t*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/3.0)*lock*precone*rev*theta*w*t_93ba85
+      + (1.0/3.0)*lock*precone*rev*theta*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*precone*rev*v*t_93ba85
+      + (1.0/6.0)*lock*precone*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*theta_t*t_93ba85*x_A*t_431fd9
+      + (1.0/2.0)*lock*rev*theta*u_F*t_93ba85
+      - (1.0/3.0)*lock*rev*theta*v*v_x*t_93ba85
+      - (1.0/3.0)*lock*rev*theta*v_t*t_93ba85
+      + (1.0/6.0)*lock*rev*theta*v_x*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w*w_x*t_93ba85
+      + (1.0/3.0)*lock*rev*theta*w_x*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*x
+      - (1.0/6.0)*lock*rev*theta*t_9a8153*x
+      + (1.0/6.0)*lock*t_fe982b*rev*theta*t_030e2c
+      + (1.0/6.0)*lock*rev*theta*t_6a09cc*t_030e2c
+      + (1.0/12.0)*lock*rev*theta*t_8c2e66*t_030e2c
+      - (1.0/6.0)*lock*rev*theta*t_030e2c
+      + (1.0/6.0)*lock*rev*theta_t*v_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta_t*w_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*v*w_x*t_93ba85
+      - (1.0/6.0)*lock*rev*v_x*w_x*t_030e2c
+      + (1.0/6.0)*lock*rev*w_t*t_93ba85
+      + (1.0/6.0)*lock*rev*w_x*t_93ba85*x_A*t_2960cf
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*x*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*t_d927c1*x*t_5e8da5*t_2960cf*t_431fd9
+      + m*precone*t_93ba85
+      + (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x*x_A*t_2bd601
+      - (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1*x*t_2bd601
+      - (1.0/6.0)*lock*rev*theta*t_d927c1*x*t_5e8da5*t_2bd601
+      - 2.0*t_1f4a98*m*theta_t*t_2bd601;
+  out[5] =  // M_z
+      (-1.0/6.0)*lambda*lock*mu*rev*sin_psi*theta*x
+      - (1.0/6.0)*lambda*lock*rev*theta*v_t*x
+      + (1.0/3.0)*lambda*lock*rev*w_t*x
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*w_t*x
+      - (1.0/6.0)*lock*rev*theta*v_t*w_t*x
+      + 2.0*m*precone*w_t*x
+      + 2.0*m*uF_t*x
+      - 2.0*m*v*v_t
+      - m*v_tt*x
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*t_93ba85*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*t_93ba85*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*t_93ba85*t_431fd9
+      - (1.0/6.0)*cd0*chord*t_903434*lock*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/3.0)*cd0*t_903434*lock*mu*rev*sin_psi*t_93ba85
+      + (1.0/3.0)*cd0*t_903434*lock*rev*theta_t*t_93ba85*x_A*t_431fd9
+      - (1.0/3.0)*cd0*t_903434*lock*rev*v_t*t_93ba85
+      - (1.0/6.0)*cd0*t_903434*lock*t_515ce0*rev*t_eacc05*x
+      - (1.0/6.0)*cd0*t_903434*lock*rev*t_030e2c
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x*t_431fd9
+      - (1.0/6.0)*chord*lambda*lock*rev*theta_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t_93ba85*t_431fd9
+      + (1.0/12.0)*chord*lock*phi*rev*theta_t*t_93ba85*t_2960cf
+      + (1.0/12.0)*chord*lock*phi_t*rev*theta*t_93ba85*t_2960cf
+      + (1.0/12.0)*chord*lock*precone*rev*theta*t_93ba85*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*t_93ba85*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*w_x*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta_t*w_t*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x*x_A
+      - (1.0/6.0)*cos_psi*lock*mu*precone*rev*theta*t_93ba85
+      - (1.0/6.0)*cos_psi*lock*mu*rev*theta*w_x*t_93ba85
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*theta*x
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*theta*w_x*x
+      + e_g*m*phi*theta_tt*x*t_2960cf
+      - e_g*m*phi*t_d927c1*x*t_431fd9
+      + 2.0*e_g*m*phi_t*theta_t*x*t_2960cf
+      + e_g*m*phi_tt*x*t_431fd9
+      + 2.0*e_g*m*precone*theta_t*x*t_2960cf
+      + 2.0*e_g*m*theta_t*v*t_431fd9
+      - 2.0*e_g*m*theta_t*v_x*x*t_431fd9
+      + 2.0*e_g*m*theta_t*w_x*x*t_2960cf
+      + e_g*m*theta_tt*x*t_431fd9
+      - 2.0*e_g*m*v_t*t_2960cf
+      + 2.0*e_g*m*v_xt*x*t_2960cf
+      + 2.0*e_g*m*w_xt*x*t_431fd9
+      + e_g*m*t_d927c1*x*t_2960cf
+      - (1.0/6.0)*lambda*lock*phi*rev*t_93ba85
+      + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*theta*t_93ba85
+      + (1.0/3.0)*lambda*lock*rev*theta_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*theta_t*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi*rev*theta_t*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*w_t*t_93ba85
+      - (1.0/6.0)*lock*phi_t*rev*theta*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*v_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*theta_t*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*w_t*t_93ba85
+      + (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1*x*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*t_d927c1*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*theta_t*w_t*x*x_A*t_2960cf
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*x
+      + (1.0/6.0)*t_6485a4*lock*rev*x
+      + (1.0/6.0)*lock*rev*t_d927c1*x*t_5e8da5
+      + (1.0/6.0)*lock*rev*t_38bcfd*x
+      + 2.0*t_1f4a98*m*theta_t*t_2960cf*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x*x_A*t_2bd601
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*x*t_2bd601
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x*x_A*t_2bd601
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*x*t_2bd601
+      - (1.0/6.0)*lock*rev*t_d927c1*x*t_5e8da5*t_2bd601;
 }
 
 /// d(hub)/d(mass): 6x8 row-major.
@@ -1121,17 +3283,17 @@ void hub_mass(const StationArgs& a, double* out) noexcept {
   const double e_g = a.e_g;
   const double precone = a.precone;
   // common subexpressions
-  const double t0 = std::cos(theta);
-  const double t1 = e_g*m*t0;
-  const double t2 = std::sin(theta);
-  const double t3 = e_g*m*t2;
-  const double t4 = m*x;
+  const double t_2960cf = std::cos(theta);
+  const double t_0a93b0 = e_g*m*t_2960cf;
+  const double t_431fd9 = std::sin(theta);
+  const double t_8613dc = e_g*m*t_431fd9;
+  const double t_636182 = m*x;
   // outputs
   out[0] = 0.0;  // d F_x / d v_tt
-  out[1] = t1;  // d F_x / d v_xtt
+  out[1] = t_0a93b0;  // d F_x / d v_xtt
   out[2] = 0.0;  // d F_x / d v_xxtt
   out[3] = m*precone;  // d F_x / d w_tt
-  out[4] = t3;  // d F_x / d w_xtt
+  out[4] = t_8613dc;  // d F_x / d w_xtt
   out[5] = 0.0;  // d F_x / d w_xxtt
   out[6] = 0.0;  // d F_x / d phi_tt
   out[7] = 0.0;  // d F_x / d phi_xtt
@@ -1141,7 +3303,7 @@ void hub_mass(const StationArgs& a, double* out) noexcept {
   out[11] = 0.0;  // d F_y / d w_tt
   out[12] = 0.0;  // d F_y / d w_xtt
   out[13] = 0.0;  // d F_y / d w_xxtt
-  out[14] = t3;  // d F_y / d phi_tt
+  out[14] = t_8613dc;  // d F_y / d phi_tt
   out[15] = 0.0;  // d F_y / d phi_xtt
   out[16] = 0.0;  // d F_z / d v_tt
   out[17] = 0.0;  // d F_z / d v_xtt
@@ -1149,12 +3311,12 @@ void hub_mass(const StationArgs& a, double* out) noexcept {
   out[19] = -m;  // d F_z / d w_tt
   out[20] = 0.0;  // d F_z / d w_xtt
   out[21] = 0.0;  // d F_z / d w_xxtt
-  out[22] = -t1;  // d F_z / d phi_tt
+  out[22] = -t_0a93b0;  // d F_z / d phi_tt
   out[23] = 0.0;  // d F_z / d phi_xtt
-  out[24] = m*precone*x + m*w + t3;  // d M_x / d v_tt
+  out[24] = m*precone*x + m*w + t_8613dc;  // d M_x / d v_tt
   out[25] = 0.0;  // d M_x / d v_xtt
   out[26] = 0.0;  // d M_x / d v_xxtt
-  out[27] = -m*v - t1;  // d M_x / d w_tt
+  out[27] = -m*v - t_0a93b0;  // d M_x / d w_tt
   out[28] = 0.0;  // d M_x / d w_xtt
   out[29] = 0.0;  // d M_x / d w_xxtt
   out[30] = 0.0;  // d M_x / d phi_tt
@@ -1162,18 +3324,18 @@ void hub_mass(const StationArgs& a, double* out) noexcept {
   out[32] = 0.0;  // d M_y / d v_tt
   out[33] = 0.0;  // d M_y / d v_xtt
   out[34] = 0.0;  // d M_y / d v_xxtt
-  out[35] = t4;  // d M_y / d w_tt
+  out[35] = t_636182;  // d M_y / d w_tt
   out[36] = 0.0;  // d M_y / d w_xtt
   out[37] = 0.0;  // d M_y / d w_xxtt
-  out[38] = e_g*m*x*t0;  // d M_y / d phi_tt
+  out[38] = e_g*m*x*t_2960cf;  // d M_y / d phi_tt
   out[39] = 0.0;  // d M_y / d phi_xtt
-  out[40] = -t4;  // d M_z / d v_tt
+  out[40] = -t_636182;  // d M_z / d v_tt
   out[41] = 0.0;  // d M_z / d v_xtt
   out[42] = 0.0;  // d M_z / d v_xxtt
   out[43] = 0.0;  // d M_z / d w_tt
   out[44] = 0.0;  // d M_z / d w_xtt
   out[45] = 0.0;  // d M_z / d w_xxtt
-  out[46] = e_g*m*x*t2;  // d M_z / d phi_tt
+  out[46] = e_g*m*x*t_431fd9;  // d M_z / d phi_tt
   out[47] = 0.0;  // d M_z / d phi_xtt
 }
 
@@ -1204,88 +3366,188 @@ void hub_damping(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = std::sin(theta);
-  const double t1 = e_g*m*theta_t*t0;
-  const double t2 = std::cos(theta);
-  const double t3 = e_g*m*theta_t*t2;
-  const double t4 = e_g*m*t0;
-  const double t5 = 1.0/lift_slope;
-  const double t6 = cd0*t5*lock*rev*x;
-  const double t7 = e_g*m*t2;
-  const double t8 = lambda*lock*rev;
-  const double t9 = lock*mu*rev*sin_psi*theta;
-  const double t10 = lock*phi*rev*x;
-  const double t11 = lock*rev*theta*v_t;
-  const double t12 = lock*rev*theta*x;
-  const double t13 = lock*rev*w_t;
-  const double t14 = chord*lock*rev*theta*theta_t*t0;
-  const double t15 = chord*lock*rev*theta_t*t2;
-  const double t16 = lock*rev*theta*theta_t*x_A*t0;
-  const double t17 = lock*rev*theta_t*x_A*t2;
-  const double t18 = lock*rev*theta*x*x_A*t2;
-  const double t19 = lock*rev*theta*x*x_A*t0;
-  const double t20 = lock*rev*x*x_A*t2;
-  const double t21 = x*x;
-  const double t22 = lambda*lock*rev*x;
-  const double t23 = lock*mu*rev*sin_psi*theta*x;
-  const double t24 = lock*rev*theta*v_t*x;
-  const double t25 = lock*rev*w_t*x;
-  const double t26 = m*precone*x;
-  const double t27 = chord*lock*rev*theta*theta_t*x*t0;
-  const double t28 = chord*lock*rev*theta_t*x*t2;
-  const double t29 = lock*phi*rev*t21;
-  const double t30 = lock*rev*theta*theta_t*x*x_A*t0;
-  const double t31 = lock*rev*theta*t21;
-  const double t32 = lock*rev*theta_t*x*x_A*t2;
-  const double t33 = cd0*t5*lock*rev*t21;
+  const double t_431fd9 = std::sin(theta);
+  const double t_423d5f = e_g*m*theta_t*t_431fd9;
+  const double t_2960cf = std::cos(theta);
+  const double t_5b666d = e_g*m*theta_t*t_2960cf;
+  const double t_8613dc = e_g*m*t_431fd9;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_766f49 = cd0*t_903434*lock*rev*x;
+  const double t_0a93b0 = e_g*m*t_2960cf;
+  const double t_783ccb = lambda*lock*rev;
+  const double t_a341da = lock*mu*rev*sin_psi*theta;
+  const double t_bd3ac7 = lock*phi*rev*x;
+  const double t_a66587 = lock*rev*theta*v_t;
+  const double t_2169d6 = lock*rev*theta*x;
+  const double t_cefdf1 = lock*rev*w_t;
+  const double t_819654 = chord*lock*rev*theta*theta_t*t_431fd9;
+  const double t_4b33b7 = chord*lock*rev*theta_t*t_2960cf;
+  const double t_8619cf = lock*rev*theta*theta_t*x_A*t_431fd9;
+  const double t_534fcf = lock*rev*theta_t*x_A*t_2960cf;
+  const double t_cee1ef = lock*rev*theta*x*x_A*t_2960cf;
+  const double t_f31a02 = lock*rev*theta*x*x_A*t_431fd9;
+  const double t_827d90 = lock*rev*x*x_A*t_2960cf;
+  const double t_93ba85 = x*x;
+  const double t_b29f38 = lambda*lock*rev*x;
+  const double t_872df0 = lock*mu*rev*sin_psi*theta*x;
+  const double t_1587fe = lock*rev*theta*v_t*x;
+  const double t_ec6ab4 = lock*rev*w_t*x;
+  const double t_145d13 = m*precone*x;
+  const double t_f64f7f = chord*lock*rev*theta*theta_t*x*t_431fd9;
+  const double t_2f31f4 = chord*lock*rev*theta_t*x*t_2960cf;
+  const double t_2b218a = lock*phi*rev*t_93ba85;
+  const double t_3827f9 = lock*rev*theta*theta_t*x*x_A*t_431fd9;
+  const double t_84cd86 = lock*rev*theta*t_93ba85;
+  const double t_7d8bb5 = lock*rev*theta_t*x*x_A*t_2960cf;
+  const double t_d9d2fa = cd0*t_903434*lock*rev*t_93ba85;
   // outputs
-  out[0] = 2.0*m - (1.0/3.0)*lock*precone*rev*theta*x - (1.0/3.0)*lock*rev*theta*w_x*x;  // d F_x / d v_t
-  out[1] = -2.0*t1;  // d F_x / d v_xt
+  out[0] =  // d F_x / d v_t
+      2.0*m - (1.0/3.0)*lock*precone*rev*theta*x - (1.0/3.0)*lock*rev*theta*w_x*x;
+  out[1] = -2.0*t_423d5f;  // d F_x / d v_xt
   out[2] = 0.0;  // d F_x / d v_xxt
-  out[3] = (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d F_x / d w_t
-  out[4] = 2.0*t3;  // d F_x / d w_xt
+  out[3] =  // d F_x / d w_t
+      (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;
+  out[4] = 2.0*t_5b666d;  // d F_x / d w_xt
   out[5] = 0.0;  // d F_x / d w_xxt
-  out[6] = -2.0*t4;  // d F_x / d phi_t
+  out[6] = -2.0*t_8613dc;  // d F_x / d phi_t
   out[7] = 0.0;  // d F_x / d phi_xt
-  out[8] = (-1.0/6.0)*lambda*lock*rev*theta - (1.0/6.0)*lock*rev*theta*w_t - (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*theta_t*t0 - (1.0/3.0)*t6 + (1.0/12.0)*chord*lock*rev*theta*theta_t*t2 - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t2;  // d F_y / d v_t
-  out[9] = 2.0*t7;  // d F_y / d v_xt
+  out[8] =  // d F_y / d v_t
+      (-1.0/6.0)*lambda*lock*rev*theta
+      - (1.0/6.0)*lock*rev*theta*w_t
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_431fd9
+      - (1.0/3.0)*t_766f49
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*x_A*t_2960cf;
+  out[9] = 2.0*t_0a93b0;  // d F_y / d v_xt
   out[10] = 0.0;  // d F_y / d v_xxt
-  out[11] = (1.0/3.0)*t8 - (1.0/6.0)*t9 - (1.0/6.0)*t10 - (1.0/6.0)*t11 - (1.0/6.0)*t12 + (1.0/3.0)*t13 + 2.0*m*precone - (1.0/12.0)*t14 - (1.0/6.0)*t15 + (1.0/6.0)*t16 + (1.0/3.0)*t17;  // d F_y / d w_t
-  out[12] = 2.0*t4;  // d F_y / d w_xt
+  out[11] =  // d F_y / d w_t
+      (1.0/3.0)*t_783ccb
+      - (1.0/6.0)*t_a341da
+      - (1.0/6.0)*t_bd3ac7
+      - (1.0/6.0)*t_a66587
+      - (1.0/6.0)*t_2169d6
+      + (1.0/3.0)*t_cefdf1
+      + 2.0*m*precone
+      - (1.0/12.0)*t_819654
+      - (1.0/6.0)*t_4b33b7
+      + (1.0/6.0)*t_8619cf
+      + (1.0/3.0)*t_534fcf;
+  out[12] = 2.0*t_8613dc;  // d F_y / d w_xt
   out[13] = 0.0;  // d F_y / d w_xxt
-  out[14] = (-1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*x*t0 + (1.0/12.0)*chord*lock*rev*theta*x*t2 + 2.0*t3 - (1.0/6.0)*t18;  // d F_y / d phi_t
+  out[14] =  // d F_y / d phi_t
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*x*t_2960cf
+      + 2.0*t_5b666d
+      - (1.0/6.0)*t_cee1ef;
   out[15] = 0.0;  // d F_y / d phi_xt
-  out[16] = (-1.0/6.0)*t8 + (1.0/3.0)*t9 + (1.0/3.0)*t10 + (1.0/3.0)*t11 + (1.0/3.0)*t12 - (1.0/6.0)*t13 + (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*theta_t*t2 + (1.0/6.0)*t14 + (1.0/12.0)*t15 - (1.0/3.0)*t16 - (1.0/6.0)*t17;  // d F_z / d v_t
+  out[16] =  // d F_z / d v_t
+      (-1.0/6.0)*t_783ccb
+      + (1.0/3.0)*t_a341da
+      + (1.0/3.0)*t_bd3ac7
+      + (1.0/3.0)*t_a66587
+      + (1.0/3.0)*t_2169d6
+      - (1.0/6.0)*t_cefdf1
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_2960cf
+      + (1.0/6.0)*t_819654
+      + (1.0/12.0)*t_4b33b7
+      - (1.0/3.0)*t_8619cf
+      - (1.0/6.0)*t_534fcf;
   out[17] = 0.0;  // d F_z / d v_xt
   out[18] = 0.0;  // d F_z / d v_xxt
-  out[19] = (-1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*rev*v_t - (1.0/6.0)*lock*rev*x - (1.0/6.0)*t6 - (1.0/12.0)*chord*lock*rev*theta_t*t0 + (1.0/6.0)*lock*rev*theta_t*x_A*t0;  // d F_z / d w_t
+  out[19] =  // d F_z / d w_t
+      (-1.0/6.0)*lock*mu*rev*sin_psi
+      - (1.0/6.0)*lock*rev*v_t
+      - (1.0/6.0)*lock*rev*x
+      - (1.0/6.0)*t_766f49
+      - (1.0/12.0)*chord*lock*rev*theta_t*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*x_A*t_431fd9;
   out[20] = 0.0;  // d F_z / d w_xt
   out[21] = 0.0;  // d F_z / d w_xxt
-  out[22] = (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*x*t2 + (1.0/6.0)*chord*lock*rev*theta*x*t0 + (1.0/12.0)*chord*lock*rev*x*t2 + 2.0*t1 - (1.0/3.0)*t19 - (1.0/6.0)*t20;  // d F_z / d phi_t
+  out[22] =  // d F_z / d phi_t
+      (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*x*t_2960cf
+      + 2.0*t_423d5f
+      - (1.0/3.0)*t_f31a02
+      - (1.0/6.0)*t_827d90;
   out[23] = 0.0;  // d F_z / d phi_xt
-  out[24] = (1.0/3.0)*lock*rev*theta*v*x + (1.0/3.0)*t18;  // d M_x / d v_t
+  out[24] = (1.0/3.0)*lock*rev*theta*v*x + (1.0/3.0)*t_cee1ef;  // d M_x / d v_t
   out[25] = 0.0;  // d M_x / d v_xt
   out[26] = 0.0;  // d M_x / d v_xxt
-  out[27] = (1.0/6.0)*lock*rev*theta*w*x - (1.0/6.0)*lock*rev*v*x + (1.0/6.0)*lock*precone*rev*theta*t21 + (1.0/6.0)*t19 - (1.0/6.0)*t20;  // d M_x / d w_t
+  out[27] =  // d M_x / d w_t
+      (1.0/6.0)*lock*rev*theta*w*x
+      - (1.0/6.0)*lock*rev*v*x
+      + (1.0/6.0)*lock*precone*rev*theta*t_93ba85
+      + (1.0/6.0)*t_f31a02
+      - (1.0/6.0)*t_827d90;
   out[28] = 0.0;  // d M_x / d w_xt
   out[29] = 0.0;  // d M_x / d w_xxt
   out[30] = 0.0;  // d M_x / d phi_t
   out[31] = 0.0;  // d M_x / d phi_xt
-  out[32] = (1.0/6.0)*t22 - (1.0/3.0)*t23 - (1.0/3.0)*t24 + (1.0/6.0)*t25 + 2.0*t26 + 2.0*m*w - (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*theta_t*x*t2 - (1.0/6.0)*t27 - (1.0/12.0)*t28 + 2.0*t4 - (1.0/3.0)*t29 + (1.0/3.0)*t30 - (1.0/3.0)*t31 + (1.0/6.0)*t32;  // d M_y / d v_t
+  out[32] =  // d M_y / d v_t
+      (1.0/6.0)*t_b29f38
+      - (1.0/3.0)*t_872df0
+      - (1.0/3.0)*t_1587fe
+      + (1.0/6.0)*t_ec6ab4
+      + 2.0*t_145d13
+      + 2.0*m*w
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      - (1.0/6.0)*t_f64f7f
+      - (1.0/12.0)*t_2f31f4
+      + 2.0*t_8613dc
+      - (1.0/3.0)*t_2b218a
+      + (1.0/3.0)*t_3827f9
+      - (1.0/3.0)*t_84cd86
+      + (1.0/6.0)*t_7d8bb5;
   out[33] = 0.0;  // d M_y / d v_xt
   out[34] = 0.0;  // d M_y / d v_xxt
-  out[35] = (1.0/6.0)*lock*mu*rev*sin_psi*x + (1.0/6.0)*lock*rev*v_t*x + (1.0/6.0)*t33 + (1.0/12.0)*chord*lock*rev*theta_t*x*t0 - (1.0/6.0)*lock*rev*theta_t*x*x_A*t0 + (1.0/6.0)*lock*rev*t21;  // d M_y / d w_t
+  out[35] =  // d M_y / d w_t
+      (1.0/6.0)*lock*mu*rev*sin_psi*x
+      + (1.0/6.0)*lock*rev*v_t*x
+      + (1.0/6.0)*t_d9d2fa
+      + (1.0/12.0)*chord*lock*rev*theta_t*x*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*t_93ba85;
   out[36] = 0.0;  // d M_y / d w_xt
   out[37] = 0.0;  // d M_y / d w_xxt
-  out[38] = (-1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*t21*t2 - (1.0/6.0)*chord*lock*rev*theta*t21*t0 - (1.0/12.0)*chord*lock*rev*t21*t2 - 2.0*e_g*m*theta_t*x*t0 + (1.0/3.0)*lock*rev*theta*t21*x_A*t0 + (1.0/6.0)*lock*rev*t21*x_A*t2;  // d M_y / d phi_t
+  out[38] =  // d M_y / d phi_t
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*t_93ba85*t_2960cf
+      - 2.0*e_g*m*theta_t*x*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*t_93ba85*x_A*t_2960cf;
   out[39] = 0.0;  // d M_y / d phi_xt
-  out[40] = (-1.0/6.0)*lambda*lock*rev*theta*x - (1.0/6.0)*lock*rev*theta*w_t*x - 2.0*m*v - (1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*theta_t*x*t0 - (1.0/3.0)*t33 + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t2 - 2.0*t7 - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t2;  // d M_z / d v_t
-  out[41] = 2.0*e_g*m*x*t2;  // d M_z / d v_xt
+  out[40] =  // d M_z / d v_t
+      (-1.0/6.0)*lambda*lock*rev*theta*x
+      - (1.0/6.0)*lock*rev*theta*w_t*x
+      - 2.0*m*v
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      - (1.0/3.0)*t_d9d2fa
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*x*t_2960cf
+      - 2.0*t_0a93b0
+      - (1.0/6.0)*lock*rev*theta*theta_t*x*x_A*t_2960cf;
+  out[41] = 2.0*e_g*m*x*t_2960cf;  // d M_z / d v_xt
   out[42] = 0.0;  // d M_z / d v_xxt
-  out[43] = (1.0/3.0)*t22 - (1.0/6.0)*t23 - (1.0/6.0)*t24 + (1.0/3.0)*t25 + 2.0*t26 - (1.0/12.0)*t27 - (1.0/6.0)*t28 - (1.0/6.0)*t29 + (1.0/6.0)*t30 - (1.0/6.0)*t31 + (1.0/3.0)*t32;  // d M_z / d w_t
-  out[44] = 2.0*e_g*m*x*t0;  // d M_z / d w_xt
+  out[43] =  // d M_z / d w_t
+      (1.0/3.0)*t_b29f38
+      - (1.0/6.0)*t_872df0
+      - (1.0/6.0)*t_1587fe
+      + (1.0/3.0)*t_ec6ab4
+      + 2.0*t_145d13
+      - (1.0/12.0)*t_f64f7f
+      - (1.0/6.0)*t_2f31f4
+      - (1.0/6.0)*t_2b218a
+      + (1.0/6.0)*t_3827f9
+      - (1.0/6.0)*t_84cd86
+      + (1.0/3.0)*t_7d8bb5;
+  out[44] = 2.0*e_g*m*x*t_431fd9;  // d M_z / d w_xt
   out[45] = 0.0;  // d M_z / d w_xxt
-  out[46] = (-1.0/12.0)*3.1415926535897931*chord*t5*lock*rev*t21*t0 + (1.0/12.0)*chord*lock*rev*theta*t21*t2 + 2.0*e_g*m*theta_t*x*t2 - (1.0/6.0)*lock*rev*theta*t21*x_A*t2;  // d M_z / d phi_t
+  out[46] =  // d M_z / d phi_t
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_93ba85*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*t_93ba85*t_2960cf
+      + 2.0*e_g*m*theta_t*x*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_2960cf;
   out[47] = 0.0;  // d M_z / d phi_xt
 }
 
@@ -1320,102 +3582,243 @@ void hub_stiffness(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = 1.0/lift_slope;
-  const double t1 = lambda*lock*rev*theta*x;
-  const double t2 = lock*rev*theta*w_t*x;
-  const double t3 = std::sin(theta);
-  const double t4 = 3.1415926535897931*chord*t0*lock*rev*theta_t*x*t3;
-  const double t5 = std::cos(theta);
-  const double t6 = chord*lock*rev*theta*theta_t*x*t5;
-  const double t7 = e_g*m*theta_tt*t3;
-  const double t8 = theta_t*theta_t;
-  const double t9 = e_g*m*t8*t5;
-  const double t10 = e_g*m*t5;
-  const double t11 = lock*rev*theta*theta_t*x*x_A*t5;
-  const double t12 = lambda*lock*rev*x;
-  const double t13 = lock*mu*rev*sin_psi*theta*x;
-  const double t14 = lock*rev*theta*v_t*x;
-  const double t15 = lock*rev*w_t*x;
-  const double t16 = 3.1415926535897931*chord*t0*lock*rev*theta_t*x*t5;
-  const double t17 = chord*lock*rev*theta*theta_t*x*t3;
-  const double t18 = chord*lock*rev*theta_t*x*t5;
-  const double t19 = e_g*m*theta_tt*t5;
-  const double t20 = e_g*m*t8*t3;
-  const double t21 = e_g*m*t3;
-  const double t22 = x*x;
-  const double t23 = lock*phi*rev*t22;
-  const double t24 = lock*rev*theta*theta_t*x*x_A*t3;
-  const double t25 = mu*mu;
-  const double t26 = sin_psi*sin_psi;
-  const double t27 = lock*t25*rev*t26*theta;
-  const double t28 = lock*rev*theta*t22;
-  const double t29 = lock*rev*theta_t*x*x_A*t5;
-  const double t30 = e_g*m*theta_t*t5;
-  const double t31 = lock*precone*rev*t22;
-  const double t32 = lock*rev*w_x*t22;
-  const double t33 = lock*precone*rev*theta*x;
-  const double t34 = e_g*m*theta_t*t3;
-  const double t35 = cos_psi*lock*mu*rev*theta*x;
-  const double t36 = lock*rev*theta*v*x;
-  const double t37 = cos_psi*lock*t25*rev*sin_psi*theta;
-  const double t38 = lock*rev*theta*v_x*t22;
-  const double t39 = lock*precone*rev*theta*t22;
-  const double t40 = lock*rev*theta*w_x*t22;
-  const double t41 = lock*rev*theta*t22*x_A*t3;
-  const double t42 = lock*rev*v*t22;
-  const double t43 = lock*rev*t22*x_A*t5;
-  const double t44 = cos_psi*lock*mu*rev*theta*t22;
-  const double t45 = cos_psi*lock*t25*rev*sin_psi*theta*x;
-  const double t46 = x*x*x;
-  const double t47 = m*v_t;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_c57025 = lambda*lock*rev*theta*x;
+  const double t_f2a4fe = lock*rev*theta*w_t*x;
+  const double t_431fd9 = std::sin(theta);
+  const double t_d40c0b = std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_431fd9;
+  const double t_2960cf = std::cos(theta);
+  const double t_2b9ecb = chord*lock*rev*theta*theta_t*x*t_2960cf;
+  const double t_ed43f3 = e_g*m*theta_tt*t_431fd9;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_3c436c = e_g*m*t_d927c1*t_2960cf;
+  const double t_0a93b0 = e_g*m*t_2960cf;
+  const double t_ce99a9 = lock*rev*theta*theta_t*x*x_A*t_2960cf;
+  const double t_b29f38 = lambda*lock*rev*x;
+  const double t_872df0 = lock*mu*rev*sin_psi*theta*x;
+  const double t_1587fe = lock*rev*theta*v_t*x;
+  const double t_ec6ab4 = lock*rev*w_t*x;
+  const double t_ea5d6a = std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_2960cf;
+  const double t_f64f7f = chord*lock*rev*theta*theta_t*x*t_431fd9;
+  const double t_2f31f4 = chord*lock*rev*theta_t*x*t_2960cf;
+  const double t_579fec = e_g*m*theta_tt*t_2960cf;
+  const double t_fb2eba = e_g*m*t_d927c1*t_431fd9;
+  const double t_8613dc = e_g*m*t_431fd9;
+  const double t_93ba85 = x*x;
+  const double t_2b218a = lock*phi*rev*t_93ba85;
+  const double t_3827f9 = lock*rev*theta*theta_t*x*x_A*t_431fd9;
+  const double t_515ce0 = mu*mu;
+  const double t_eacc05 = sin_psi*sin_psi;
+  const double t_51bbfb = lock*t_515ce0*rev*t_eacc05*theta;
+  const double t_84cd86 = lock*rev*theta*t_93ba85;
+  const double t_7d8bb5 = lock*rev*theta_t*x*x_A*t_2960cf;
+  const double t_5b666d = e_g*m*theta_t*t_2960cf;
+  const double t_b5e8f2 = lock*precone*rev*t_93ba85;
+  const double t_567855 = lock*rev*w_x*t_93ba85;
+  const double t_5a593b = lock*precone*rev*theta*x;
+  const double t_423d5f = e_g*m*theta_t*t_431fd9;
+  const double t_9d7525 = cos_psi*lock*mu*rev*theta*x;
+  const double t_11d9d7 = lock*rev*theta*v*x;
+  const double t_14a2c8 = cos_psi*lock*t_515ce0*rev*sin_psi*theta;
+  const double t_114e83 = lock*rev*theta*v_x*t_93ba85;
+  const double t_076aaa = lock*precone*rev*theta*t_93ba85;
+  const double t_be79d2 = lock*rev*theta*w_x*t_93ba85;
+  const double t_8e3e1a = lock*rev*theta*t_93ba85*x_A*t_431fd9;
+  const double t_89e143 = lock*rev*v*t_93ba85;
+  const double t_427bd6 = lock*rev*t_93ba85*x_A*t_2960cf;
+  const double t_a46c3d = cos_psi*lock*mu*rev*theta*t_93ba85;
+  const double t_79afd2 = cos_psi*lock*t_515ce0*rev*sin_psi*theta*x;
+  const double t_030e2c = x*x*x;
+  const double t_32fbdf = m*v_t;
   // outputs
-  out[0] = (1.0/6.0)*cd0*t0*lock*rev*x;  // d F_x / d v
-  out[1] = (1.0/6.0)*t1 + (1.0/6.0)*t2 + (1.0/12.0)*t4 - (1.0/12.0)*t6 - t7 - t9 - t10 + (1.0/6.0)*t11;  // d F_x / d v_x
+  out[0] = (1.0/6.0)*cd0*t_903434*lock*rev*x;  // d F_x / d v
+  out[1] =  // d F_x / d v_x
+      (1.0/6.0)*t_c57025
+      + (1.0/6.0)*t_f2a4fe
+      + (1.0/12.0)*t_d40c0b
+      - (1.0/12.0)*t_2b9ecb
+      - t_ed43f3
+      - t_3c436c
+      - t_0a93b0
+      + (1.0/6.0)*t_ce99a9;
   out[2] = 0.0;  // d F_x / d v_xx
   out[3] = -m*precone;  // d F_x / d w
-  out[4] = (1.0/6.0)*t12 - (1.0/3.0)*t13 - (1.0/3.0)*t14 + (1.0/6.0)*t15 - (1.0/12.0)*t16 - (1.0/6.0)*t17 - (1.0/12.0)*t18 + t19 - t20 - t21 - (1.0/6.0)*t23 + (1.0/3.0)*t24 - (1.0/6.0)*t27 - (1.0/6.0)*t28 + (1.0/6.0)*t29;  // d F_x / d w_x
+  out[4] =  // d F_x / d w_x
+      (1.0/6.0)*t_b29f38
+      - (1.0/3.0)*t_872df0
+      - (1.0/3.0)*t_1587fe
+      + (1.0/6.0)*t_ec6ab4
+      - (1.0/12.0)*t_ea5d6a
+      - (1.0/6.0)*t_f64f7f
+      - (1.0/12.0)*t_2f31f4
+      + t_579fec
+      - t_fb2eba
+      - t_8613dc
+      - (1.0/6.0)*t_2b218a
+      + (1.0/3.0)*t_3827f9
+      - (1.0/6.0)*t_51bbfb
+      - (1.0/6.0)*t_84cd86
+      + (1.0/6.0)*t_7d8bb5;
   out[5] = 0.0;  // d F_x / d w_xx
-  out[6] = -2.0*t30 - (1.0/6.0)*t31 - (1.0/6.0)*t32;  // d F_x / d phi
+  out[6] = -2.0*t_5b666d - (1.0/6.0)*t_b5e8f2 - (1.0/6.0)*t_567855;  // d F_x / d phi
   out[7] = 0.0;  // d F_x / d phi_x
-  out[8] = m - (1.0/6.0)*t33 - (1.0/6.0)*lock*rev*theta*w_x*x;  // d F_y / d v
-  out[9] = -2.0*t34;  // d F_y / d v_x
+  out[8] = m - (1.0/6.0)*t_5a593b - (1.0/6.0)*lock*rev*theta*w_x*x;  // d F_y / d v
+  out[9] = -2.0*t_423d5f;  // d F_y / d v_x
   out[10] = 0.0;  // d F_y / d v_xx
   out[11] = 0.0;  // d F_y / d w
-  out[12] = (-1.0/6.0)*t35 - (1.0/6.0)*t36 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t3 + (1.0/12.0)*chord*lock*rev*theta*x*t5 - (1.0/6.0)*t37 + 2.0*t30 - (1.0/6.0)*lock*rev*theta*x*x_A*t5;  // d F_y / d w_x
+  out[12] =  // d F_y / d w_x
+      (-1.0/6.0)*t_9d7525
+      - (1.0/6.0)*t_11d9d7
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*x*t_2960cf
+      - (1.0/6.0)*t_14a2c8
+      + 2.0*t_5b666d
+      - (1.0/6.0)*lock*rev*theta*x*x_A*t_2960cf;
   out[13] = 0.0;  // d F_y / d w_xx
-  out[14] = (-1.0/6.0)*t12 - (1.0/6.0)*t15 - (1.0/12.0)*t16 - (1.0/12.0)*t17 + (1.0/12.0)*t18 + t19 - t20 - t21 + (1.0/6.0)*t24 - (1.0/6.0)*t29;  // d F_y / d phi
+  out[14] =  // d F_y / d phi
+      (-1.0/6.0)*t_b29f38
+      - (1.0/6.0)*t_ec6ab4
+      - (1.0/12.0)*t_ea5d6a
+      - (1.0/12.0)*t_f64f7f
+      + (1.0/12.0)*t_2f31f4
+      + t_579fec
+      - t_fb2eba
+      - t_8613dc
+      + (1.0/6.0)*t_3827f9
+      - (1.0/6.0)*t_7d8bb5;
   out[15] = 0.0;  // d F_y / d phi_x
-  out[16] = (-1.0/6.0)*lock*precone*rev*x + (1.0/3.0)*lock*rev*theta*v_x*x - (1.0/6.0)*lock*rev*w_x*x;  // d F_z / d v
-  out[17] = (1.0/3.0)*t35 + (1.0/3.0)*t36 + (1.0/3.0)*t37 - (1.0/3.0)*t38 + (1.0/6.0)*t32;  // d F_z / d v_x
+  out[16] =  // d F_z / d v
+      (-1.0/6.0)*lock*precone*rev*x + (1.0/3.0)*lock*rev*theta*v_x*x - (1.0/6.0)*lock*rev*w_x*x;
+  out[17] =  // d F_z / d v_x
+      (1.0/3.0)*t_9d7525
+      + (1.0/3.0)*t_11d9d7
+      + (1.0/3.0)*t_14a2c8
+      - (1.0/3.0)*t_114e83
+      + (1.0/6.0)*t_567855;
   out[18] = 0.0;  // d F_z / d v_xx
-  out[19] = (-1.0/3.0)*t33;  // d F_z / d w
-  out[20] = (-1.0/6.0)*cos_psi*lock*mu*rev*x - (1.0/6.0)*lock*rev*v*x + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t5 + (1.0/6.0)*chord*lock*rev*theta*x*t3 + (1.0/12.0)*chord*lock*rev*x*t5 - (1.0/6.0)*cos_psi*lock*t25*rev*sin_psi - (1.0/6.0)*t39 - (1.0/6.0)*t40 - (1.0/3.0)*lock*rev*theta*x*x_A*t3 + (1.0/6.0)*lock*rev*v_x*t22 - (1.0/6.0)*lock*rev*x*x_A*t5;  // d F_z / d w_x
+  out[19] = (-1.0/3.0)*t_5a593b;  // d F_z / d w
+  out[20] =  // d F_z / d w_x
+      (-1.0/6.0)*cos_psi*lock*mu*rev*x
+      - (1.0/6.0)*lock*rev*v*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*x*t_2960cf
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi
+      - (1.0/6.0)*t_076aaa
+      - (1.0/6.0)*t_be79d2
+      - (1.0/3.0)*lock*rev*theta*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*v_x*t_93ba85
+      - (1.0/6.0)*lock*rev*x*x_A*t_2960cf;
   out[21] = 0.0;  // d F_z / d w_xx
-  out[22] = (1.0/3.0)*lock*mu*rev*sin_psi*x + (1.0/3.0)*lock*rev*v_t*x - (1.0/12.0)*t4 + (1.0/6.0)*t6 + (1.0/12.0)*chord*lock*rev*theta_t*x*t3 + t7 + t9 - (1.0/3.0)*t11 - (1.0/6.0)*lock*rev*theta_t*x*x_A*t3 + (1.0/6.0)*lock*t25*rev*t26 + (1.0/6.0)*lock*rev*t22;  // d F_z / d phi
+  out[22] =  // d F_z / d phi
+      (1.0/3.0)*lock*mu*rev*sin_psi*x
+      + (1.0/3.0)*lock*rev*v_t*x
+      - (1.0/12.0)*t_d40c0b
+      + (1.0/6.0)*t_2b9ecb
+      + (1.0/12.0)*chord*lock*rev*theta_t*x*t_431fd9
+      + t_ed43f3
+      + t_3c436c
+      - (1.0/3.0)*t_ce99a9
+      - (1.0/6.0)*lock*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05
+      + (1.0/6.0)*lock*rev*t_93ba85;
   out[23] = 0.0;  // d F_z / d phi_x
-  out[24] = (-1.0/6.0)*t12 + (1.0/3.0)*t13 + (1.0/3.0)*t14 - (1.0/6.0)*t15 - m*precone*x - m*w - m*w_tt + (1.0/12.0)*t16 + (1.0/6.0)*t17 + (1.0/12.0)*t18 - t19 + t20 - t21 + (1.0/6.0)*t23 - (1.0/3.0)*t24 + (1.0/6.0)*t27 + (1.0/6.0)*t28 - (1.0/6.0)*t29;  // d M_x / d v
+  out[24] =  // d M_x / d v
+      (-1.0/6.0)*t_b29f38
+      + (1.0/3.0)*t_872df0
+      + (1.0/3.0)*t_1587fe
+      - (1.0/6.0)*t_ec6ab4
+      - m*precone*x
+      - m*w
+      - m*w_tt
+      + (1.0/12.0)*t_ea5d6a
+      + (1.0/6.0)*t_f64f7f
+      + (1.0/12.0)*t_2f31f4
+      - t_579fec
+      + t_fb2eba
+      - t_8613dc
+      + (1.0/6.0)*t_2b218a
+      - (1.0/3.0)*t_3827f9
+      + (1.0/6.0)*t_51bbfb
+      + (1.0/6.0)*t_84cd86
+      - (1.0/6.0)*t_7d8bb5;
   out[25] = 0.0;  // d M_x / d v_x
   out[26] = 0.0;  // d M_x / d v_xx
-  out[27] = (1.0/6.0)*t1 + (1.0/6.0)*t2 - m*v + m*v_tt + (1.0/12.0)*t4 + (1.0/6.0)*cd0*t0*lock*rev*t22 - (1.0/12.0)*t6 - t7 - t9 - t10 + (1.0/6.0)*t11;  // d M_x / d w
+  out[27] =  // d M_x / d w
+      (1.0/6.0)*t_c57025
+      + (1.0/6.0)*t_f2a4fe
+      - m*v
+      + m*v_tt
+      + (1.0/12.0)*t_d40c0b
+      + (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85
+      - (1.0/12.0)*t_2b9ecb
+      - t_ed43f3
+      - t_3c436c
+      - t_0a93b0
+      + (1.0/6.0)*t_ce99a9;
   out[28] = 0.0;  // d M_x / d w_x
   out[29] = 0.0;  // d M_x / d w_xx
-  out[30] = (-1.0/6.0)*t41 + (1.0/6.0)*t42 + (1.0/6.0)*t43;  // d M_x / d phi
+  out[30] = (-1.0/6.0)*t_8e3e1a + (1.0/6.0)*t_89e143 + (1.0/6.0)*t_427bd6;  // d M_x / d phi
   out[31] = 0.0;  // d M_x / d phi_x
-  out[32] = (1.0/6.0)*t31 - (1.0/3.0)*t38 + (1.0/6.0)*t32;  // d M_y / d v
-  out[33] = (-1.0/3.0)*t44 - (1.0/3.0)*t45 - (1.0/3.0)*lock*rev*theta*v*t22 + (1.0/3.0)*lock*rev*theta*v_x*t46 + (1.0/6.0)*lock*rev*theta*t22*x_A*t5 - (1.0/6.0)*lock*rev*w_x*t46;  // d M_y / d v_x
+  out[32] = (1.0/6.0)*t_b5e8f2 - (1.0/3.0)*t_114e83 + (1.0/6.0)*t_567855;  // d M_y / d v
+  out[33] =  // d M_y / d v_x
+      (-1.0/3.0)*t_a46c3d
+      - (1.0/3.0)*t_79afd2
+      - (1.0/3.0)*lock*rev*theta*v*t_93ba85
+      + (1.0/3.0)*lock*rev*theta*v_x*t_030e2c
+      + (1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*w_x*t_030e2c;
   out[34] = 0.0;  // d M_y / d v_xx
-  out[35] = 2.0*t47 + m*x - 2.0*t34 + (1.0/3.0)*t39 - (1.0/6.0)*t40;  // d M_y / d w
-  out[36] = (-1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t22*t5 - (1.0/6.0)*chord*lock*rev*theta*t22*t3 - (1.0/12.0)*chord*lock*rev*t22*t5 + (1.0/6.0)*cos_psi*lock*mu*rev*t22 + (1.0/6.0)*cos_psi*lock*t25*rev*sin_psi*x - (1.0/6.0)*lock*rev*theta*w*t22 + (1.0/6.0)*lock*rev*theta*w_x*t46 + (1.0/3.0)*t41 + (1.0/6.0)*t42 - (1.0/6.0)*lock*rev*v_x*t46 + (1.0/6.0)*t43;  // d M_y / d w_x
+  out[35] =  // d M_y / d w
+      2.0*t_32fbdf + m*x - 2.0*t_423d5f + (1.0/3.0)*t_076aaa - (1.0/6.0)*t_be79d2;
+  out[36] =  // d M_y / d w_x
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*t_93ba85*t_2960cf
+      + (1.0/6.0)*cos_psi*lock*mu*rev*t_93ba85
+      + (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*x
+      - (1.0/6.0)*lock*rev*theta*w*t_93ba85
+      + (1.0/6.0)*lock*rev*theta*w_x*t_030e2c
+      + (1.0/3.0)*t_8e3e1a
+      + (1.0/6.0)*t_89e143
+      - (1.0/6.0)*lock*rev*v_x*t_030e2c
+      + (1.0/6.0)*t_427bd6;
   out[37] = 0.0;  // d M_y / d w_xx
-  out[38] = (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t22*t3 - (1.0/6.0)*chord*lock*rev*theta*theta_t*t22*t5 - (1.0/12.0)*chord*lock*rev*theta_t*t22*t3 - e_g*m*theta_tt*x*t3 - e_g*m*t8*x*t5 + e_g*m*x*t5 - (1.0/3.0)*lock*mu*rev*sin_psi*t22 + (1.0/3.0)*lock*rev*theta*theta_t*t22*x_A*t5 + (1.0/6.0)*lock*rev*theta_t*t22*x_A*t3 - (1.0/3.0)*lock*rev*v_t*t22 - (1.0/6.0)*lock*t25*rev*t26*x - (1.0/6.0)*lock*rev*t46;  // d M_y / d phi
+  out[38] =  // d M_y / d phi
+      (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*t_93ba85*t_431fd9
+      - e_g*m*theta_tt*x*t_431fd9
+      - e_g*m*t_d927c1*x*t_2960cf
+      + e_g*m*x*t_2960cf
+      - (1.0/3.0)*lock*mu*rev*sin_psi*t_93ba85
+      + (1.0/3.0)*lock*rev*theta*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*t_93ba85*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*v_t*t_93ba85
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*x
+      - (1.0/6.0)*lock*rev*t_030e2c;
   out[39] = 0.0;  // d M_y / d phi_x
-  out[40] = -2.0*t47 + 2.0*t34;  // d M_z / d v
-  out[41] = -2.0*e_g*m*theta_t*x*t3;  // d M_z / d v_x
+  out[40] = -2.0*t_32fbdf + 2.0*t_423d5f;  // d M_z / d v
+  out[41] = -2.0*e_g*m*theta_t*x*t_431fd9;  // d M_z / d v_x
   out[42] = 0.0;  // d M_z / d v_xx
   out[43] = 0.0;  // d M_z / d w
-  out[44] = (-1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t22*t3 + (1.0/12.0)*chord*lock*rev*theta*t22*t5 - (1.0/6.0)*t44 - (1.0/6.0)*t45 + 2.0*e_g*m*theta_t*x*t5;  // d M_z / d w_x
+  out[44] =  // d M_z / d w_x
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_93ba85*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*t_93ba85*t_2960cf
+      - (1.0/6.0)*t_a46c3d
+      - (1.0/6.0)*t_79afd2
+      + 2.0*e_g*m*theta_t*x*t_2960cf;
   out[45] = 0.0;  // d M_z / d w_xx
-  out[46] = (-1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t22*t5 - (1.0/12.0)*chord*lock*rev*theta*theta_t*t22*t3 + (1.0/12.0)*chord*lock*rev*theta_t*t22*t5 + e_g*m*theta_tt*x*t5 - e_g*m*t8*x*t3 - (1.0/6.0)*lambda*lock*rev*t22 + (1.0/6.0)*lock*rev*theta*theta_t*t22*x_A*t3 - (1.0/6.0)*lock*rev*theta_t*t22*x_A*t5 - (1.0/6.0)*lock*rev*w_t*t22;  // d M_z / d phi
+  out[46] =  // d M_z / d phi
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*t_93ba85*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*t_93ba85*t_2960cf
+      + e_g*m*theta_tt*x*t_2960cf
+      - e_g*m*t_d927c1*x*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*t_93ba85
+      + (1.0/6.0)*lock*rev*theta*theta_t*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*w_t*t_93ba85;
   out[47] = 0.0;  // d M_z / d phi_x
 }
 
@@ -1494,112 +3897,769 @@ void hub_inputs(const StationArgs& a, double* out) noexcept {
   const double x_A = a.x_A;
   const double mu = a.mu;
   // common subexpressions
-  const double t0 = 1.0/lift_slope;
-  const double t1 = std::sin(theta);
-  const double t2 = std::cos(theta);
-  const double t3 = cd0*chord*t0*lock*rev*x*t1;
-  const double t4 = cd0*t0*lock*rev*x*x_A*t1;
-  const double t5 = e_g*m*phi*theta_t*t1;
-  const double t6 = e_g*m*phi_t*t2;
-  const double t7 = theta_t*theta_t;
-  const double t8 = e_g*m*precone*t2;
-  const double t9 = e_g*m*theta_t*t2;
-  const double t10 = e_g*m*v_x*t1;
-  const double t11 = e_g*m*w_x*t2;
-  const double t12 = mu*mu;
-  const double t13 = sin_psi*sin_psi;
-  const double t14 = x*x;
-  const double t15 = 3.1415926535897931*chord*t0*lock*precone*rev*x*t2;
-  const double t16 = 3.1415926535897931*chord*t0*lock*rev*w_x*x*t2;
-  const double t17 = chord*lock*precone*rev*theta*x*t1;
-  const double t18 = chord*lock*precone*rev*x*t2;
-  const double t19 = chord*lock*rev*theta*w_x*x*t1;
-  const double t20 = chord*lock*rev*w_x*x*t2;
-  const double t21 = e_g*m*phi*t2;
-  const double t22 = e_g*m*precone*theta_t*t1;
-  const double t23 = e_g*m*theta_t*v_x*t2;
-  const double t24 = e_g*m*theta_t*w_x*t1;
-  const double t25 = e_g*m*v_xt*t1;
-  const double t26 = e_g*m*w_xt*t2;
-  const double t27 = e_g*m*t1;
-  const double t28 = lock*precone*rev*theta*x*x_A*t1;
-  const double t29 = lock*precone*rev*x*x_A*t2;
-  const double t30 = lock*rev*theta*w_x*x*x_A*t1;
-  const double t31 = lock*rev*w_x*x*x_A*t2;
-  const double t32 = lambda*lock*rev*x;
-  const double t33 = lock*rev*w_t*x;
-  const double t34 = chord*chord;
-  const double t35 = chord*lock*rev*theta*theta_t*x*t1;
-  const double t36 = chord*lock*rev*theta_t*x*t2;
-  const double t37 = lock*rev*theta*theta_t*x*x_A*t1;
-  const double t38 = x_A*x_A;
-  const double t39 = lock*rev*theta_t*x*x_A*t2;
-  const double t40 = t1*t1;
-  const double t41 = lock*mu*rev*sin_psi*x;
-  const double t42 = lock*rev*v_t*x;
-  const double t43 = chord*lock*rev*theta_t*x*t1;
-  const double t44 = lock*rev*theta_t*x*x_A*t1;
-  const double t45 = precone*precone;
-  const double t46 = v_t*v_t;
-  const double t47 = v_x*v_x;
-  const double t48 = w_x*w_x;
-  const double t49 = lock*rev*t14;
-  const double t50 = lock*rev*theta*x*x_A*t1;
-  const double t51 = lock*rev*x*x_A*t2;
-  const double t52 = cd0*t0*lock*rev*t14*x_A*t2;
-  const double t53 = chord*lock*rev*theta_t*x*x_A*t2*t1;
-  const double t54 = e_g*m*precone*x*t1;
-  const double t55 = e_g*m*v*t2;
-  const double t56 = e_g*m*w*t1;
-  const double t57 = lambda*lock*rev*x*x_A*t1;
-  const double t58 = lock*mu*rev*sin_psi*theta*x*x_A*t1;
-  const double t59 = lock*mu*rev*sin_psi*x*x_A*t2;
-  const double t60 = lock*phi*rev*theta*t14*x_A*t2;
-  const double t61 = lock*phi*rev*t14*x_A*t1;
-  const double t62 = lock*rev*theta*v_t*x*x_A*t1;
-  const double t63 = lock*rev*theta*t14*x_A*t1;
-  const double t64 = lock*rev*theta_t*x*t38*t2*t1;
-  const double t65 = lock*rev*v_t*x*x_A*t2;
-  const double t66 = lock*rev*w_t*x*x_A*t1;
-  const double t67 = lock*rev*t14*x_A*t2;
-  const double t68 = e_g*e_g;
-  const double t69 = t68*m;
-  const double t70 = chord*lock*rev*theta*theta_t*x*x_A*t40;
-  const double t71 = lock*rev*theta*theta_t*x*t38*t40;
-  const double t72 = t68*m*t40;
-  const double t73 = 3.1415926535897931*chord*t0*lock*precone*rev*t14*t1;
-  const double t74 = chord*lock*precone*rev*theta*t14*t2;
-  const double t75 = e_g*m*precone*theta_t*x*t2;
-  const double t76 = e_g*m*theta_t*w*t2;
-  const double t77 = lock*precone*rev*theta*t14*x_A*t2;
-  const double t78 = e_g*m*phi*x*t1;
-  const double t79 = e_g*m*x*t2;
-  const double t80 = x*x*x;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_431fd9 = std::sin(theta);
+  const double t_2960cf = std::cos(theta);
+  const double t_b17fd7 = cd0*chord*t_903434*lock*rev*x*t_431fd9;
+  const double t_d860f4 = cd0*t_903434*lock*rev*x*x_A*t_431fd9;
+  const double t_fcf3a3 = e_g*m*phi*theta_t*t_431fd9;
+  const double t_e8e5cc = e_g*m*phi_t*t_2960cf;
+  const double t_d927c1 = theta_t*theta_t;
+  const double t_51e4be = e_g*m*precone*t_2960cf;
+  const double t_5b666d = e_g*m*theta_t*t_2960cf;
+  const double t_20cb36 = e_g*m*v_x*t_431fd9;
+  const double t_c7b258 = e_g*m*w_x*t_2960cf;
+  const double t_515ce0 = mu*mu;
+  const double t_eacc05 = sin_psi*sin_psi;
+  const double t_93ba85 = x*x;
+  const double t_a013ba = std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_2960cf;
+  const double t_d786c7 = std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_2960cf;
+  const double t_ec2906 = chord*lock*precone*rev*theta*x*t_431fd9;
+  const double t_bc7617 = chord*lock*precone*rev*x*t_2960cf;
+  const double t_76e670 = chord*lock*rev*theta*w_x*x*t_431fd9;
+  const double t_ee3df6 = chord*lock*rev*w_x*x*t_2960cf;
+  const double t_c100fb = e_g*m*phi*t_2960cf;
+  const double t_60949a = e_g*m*precone*theta_t*t_431fd9;
+  const double t_a8c2d8 = e_g*m*theta_t*v_x*t_2960cf;
+  const double t_b0773a = e_g*m*theta_t*w_x*t_431fd9;
+  const double t_29534d = e_g*m*v_xt*t_431fd9;
+  const double t_b46817 = e_g*m*w_xt*t_2960cf;
+  const double t_8613dc = e_g*m*t_431fd9;
+  const double t_fff89b = lock*precone*rev*theta*x*x_A*t_431fd9;
+  const double t_22dac5 = lock*precone*rev*x*x_A*t_2960cf;
+  const double t_e78abd = lock*rev*theta*w_x*x*x_A*t_431fd9;
+  const double t_d31df4 = lock*rev*w_x*x*x_A*t_2960cf;
+  const double t_b29f38 = lambda*lock*rev*x;
+  const double t_ec6ab4 = lock*rev*w_t*x;
+  const double t_7e1e08 = chord*chord;
+  const double t_f64f7f = chord*lock*rev*theta*theta_t*x*t_431fd9;
+  const double t_2f31f4 = chord*lock*rev*theta_t*x*t_2960cf;
+  const double t_3827f9 = lock*rev*theta*theta_t*x*x_A*t_431fd9;
+  const double t_5e8da5 = x_A*x_A;
+  const double t_7d8bb5 = lock*rev*theta_t*x*x_A*t_2960cf;
+  const double t_2bd601 = t_431fd9*t_431fd9;
+  const double t_3d9a68 = lock*mu*rev*sin_psi*x;
+  const double t_8de2c3 = lock*rev*v_t*x;
+  const double t_1d2c8c = chord*lock*rev*theta_t*x*t_431fd9;
+  const double t_ac80c0 = lock*rev*theta_t*x*x_A*t_431fd9;
+  const double t_fe982b = precone*precone;
+  const double t_9a8153 = v_t*v_t;
+  const double t_6a09cc = v_x*v_x;
+  const double t_8c2e66 = w_x*w_x;
+  const double t_f1e14a = lock*rev*t_93ba85;
+  const double t_f31a02 = lock*rev*theta*x*x_A*t_431fd9;
+  const double t_827d90 = lock*rev*x*x_A*t_2960cf;
+  const double t_a0b3ea = cd0*t_903434*lock*rev*t_93ba85*x_A*t_2960cf;
+  const double t_36f24b = chord*lock*rev*theta_t*x*x_A*t_2960cf*t_431fd9;
+  const double t_376b32 = e_g*m*precone*x*t_431fd9;
+  const double t_06cfbb = e_g*m*v*t_2960cf;
+  const double t_afbffa = e_g*m*w*t_431fd9;
+  const double t_72601e = lambda*lock*rev*x*x_A*t_431fd9;
+  const double t_de6768 = lock*mu*rev*sin_psi*theta*x*x_A*t_431fd9;
+  const double t_d80b52 = lock*mu*rev*sin_psi*x*x_A*t_2960cf;
+  const double t_591ace = lock*phi*rev*theta*t_93ba85*x_A*t_2960cf;
+  const double t_21880f = lock*phi*rev*t_93ba85*x_A*t_431fd9;
+  const double t_11cd20 = lock*rev*theta*v_t*x*x_A*t_431fd9;
+  const double t_8e3e1a = lock*rev*theta*t_93ba85*x_A*t_431fd9;
+  const double t_b210aa = lock*rev*theta_t*x*t_5e8da5*t_2960cf*t_431fd9;
+  const double t_28281c = lock*rev*v_t*x*x_A*t_2960cf;
+  const double t_33f518 = lock*rev*w_t*x*x_A*t_431fd9;
+  const double t_427bd6 = lock*rev*t_93ba85*x_A*t_2960cf;
+  const double t_1f4a98 = e_g*e_g;
+  const double t_d595c8 = t_1f4a98*m;
+  const double t_932f24 = chord*lock*rev*theta*theta_t*x*x_A*t_2bd601;
+  const double t_f251ea = lock*rev*theta*theta_t*x*t_5e8da5*t_2bd601;
+  const double t_ea3905 = t_1f4a98*m*t_2bd601;
+  const double t_22f608 = std::numbers::pi*chord*t_903434*lock*precone*rev*t_93ba85*t_431fd9;
+  const double t_30ccd3 = chord*lock*precone*rev*theta*t_93ba85*t_2960cf;
+  const double t_8a9397 = e_g*m*precone*theta_t*x*t_2960cf;
+  const double t_b015ba = e_g*m*theta_t*w*t_2960cf;
+  const double t_6b8a67 = lock*precone*rev*theta*t_93ba85*x_A*t_2960cf;
+  const double t_7fb21b = e_g*m*phi*x*t_431fd9;
+  const double t_157bf3 = e_g*m*x*t_2960cf;
+  const double t_030e2c = x*x*x;
   // outputs
-  out[0] = (1.0/6.0)*lambda*lock*rev*v_x*x - (1.0/3.0)*lock*mu*precone*rev*sin_psi*x - (1.0/3.0)*lock*mu*rev*sin_psi*w_x*x - (1.0/3.0)*lock*precone*rev*v_t*x - (1.0/3.0)*lock*rev*v_t*w_x*x + (1.0/6.0)*lock*rev*v_x*w_t*x + (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_x*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*w_x*x*t1 + (1.0/12.0)*t3 - (1.0/6.0)*t4 - (1.0/6.0)*chord*lock*precone*rev*theta*theta_t*x*t2 - (1.0/12.0)*chord*lock*precone*rev*theta_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*x*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_x*x*t2 - (1.0/12.0)*chord*lock*rev*theta_t*v_x*x*t2 - (1.0/12.0)*chord*lock*rev*theta_t*w_x*x*t1 + 2.0*t5 - 2.0*t6 - e_g*m*precone*theta_tt*t1 - e_g*m*precone*t7*t2 - t8 - 2.0*e_g*m*theta_t*v_xt*t2 - 2.0*e_g*m*theta_t*w_xt*t1 - 2.0*t9 - e_g*m*theta_tt*v_x*t2 - e_g*m*theta_tt*w_x*t1 + e_g*m*t7*v_x*t1 + t10 - e_g*m*v_xtt*t1 - e_g*m*t7*w_x*t2 - t11 + e_g*m*w_xtt*t2 + (1.0/3.0)*lock*precone*rev*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*precone*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lock*t12*precone*rev*t13 - (1.0/6.0)*lock*precone*rev*t14 - (1.0/6.0)*lock*rev*theta*theta_t*v_x*x*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*w_x*x*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*v_x*x*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*w_x*x*x_A*t1 - (1.0/6.0)*lock*t12*rev*t13*w_x - (1.0/6.0)*lock*rev*w_x*t14;  // d F_x / d theta
-  out[1] = (-1.0/12.0)*t15 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_x*x*t1 - (1.0/12.0)*t16 - (1.0/6.0)*t17 - (1.0/12.0)*t18 - (1.0/12.0)*chord*lock*rev*theta*v_x*x*t2 - (1.0/6.0)*t19 - (1.0/12.0)*t20 - 2.0*t21 - 2.0*t22 - 2.0*t23 - 2.0*t24 - 2.0*t25 + 2.0*t26 - 2.0*t27 + (1.0/3.0)*t28 + (1.0/6.0)*t29 + (1.0/6.0)*lock*rev*theta*v_x*x*x_A*t2 + (1.0/3.0)*t30 + (1.0/6.0)*t31;  // d F_x / d theta_t
-  out[2] = t8 - t10 + t11;  // d F_x / d theta_tt
-  out[3] = (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;  // d F_x / d lambda
-  out[4] = (-1.0/6.0)*cos_psi*lock*mu*precone*rev*x - (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x - (1.0/6.0)*lambda*lock*mu*rev*sin_psi - (1.0/6.0)*lambda*lock*rev*v_t - (1.0/6.0)*t32 - (1.0/6.0)*lock*mu*rev*sin_psi*w_t - (1.0/6.0)*lock*precone*rev*v*x - (1.0/6.0)*lock*rev*v*w_x*x - (1.0/6.0)*lock*rev*v_t*w_t - (1.0/6.0)*t33 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t2 - (1.0/12.0)*t15 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t2 - (1.0/12.0)*t16 + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*t7*x_A*t2*t1 - (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*t7*t2*t1 - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*x*t2 + (1.0/3.0)*cd0*t0*lock*rev*theta_t*x*x_A*t2 - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t2 + (1.0/12.0)*chord*lambda*lock*rev*theta_t*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t2 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t2 - (1.0/6.0)*chord*lock*phi*rev*theta_t*x*t1 - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t1 + (1.0/12.0)*chord*lock*phi_t*rev*x*t2 - (1.0/12.0)*t17 + (1.0/12.0)*t18 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t2 - (1.0/12.0)*t35 - (1.0/12.0)*t19 - (1.0/6.0)*chord*lock*rev*theta*t7*x_A + (1.0/12.0)*chord*lock*rev*theta_t*v_t*t2 + (1.0/12.0)*chord*lock*rev*theta_t*w_t*t1 + (1.0/12.0)*t36 + (1.0/12.0)*t20 + (1.0/6.0)*chord*lock*rev*t7*x_A*t2*t1 - (1.0/6.0)*cos_psi*lock*t12*precone*rev*sin_psi - (1.0/6.0)*cos_psi*lock*t12*rev*sin_psi*w_x - e_g*m*phi*theta_tt*t1 - e_g*m*phi*t7*t2 - t21 - 2.0*e_g*m*phi_t*theta_t*t1 + e_g*m*phi_tt*t2 - 2.0*t22 - 2.0*t23 - 2.0*t24 + e_g*m*theta_tt*t2 - 2.0*t25 + 2.0*t26 - e_g*m*t7*t1 - t27 + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t2 - (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t1 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t2 + (1.0/3.0)*lock*phi*rev*theta_t*x*x_A*t1 + (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t1 - (1.0/6.0)*lock*phi_t*rev*x*x_A*t2 + (1.0/6.0)*t28 - (1.0/6.0)*t29 + (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t2 + (1.0/6.0)*t37 + (1.0/6.0)*t30 + (1.0/24.0)*t34*lock*rev*theta*t7 + (1.0/6.0)*lock*rev*theta*t7*t38 - (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t1 - (1.0/6.0)*t39 - (1.0/6.0)*t31 - (1.0/24.0)*t34*lock*rev*t7*t2*t1 - (1.0/6.0)*lock*rev*t7*t38*t2*t1 + (1.0/3.0)*chord*lock*rev*theta*t7*x_A*t40 - (1.0/12.0)*t34*lock*rev*theta*t7*t40 - (1.0/3.0)*lock*rev*theta*t7*t38*t40;  // d F_y / d theta
-  out[5] = (-1.0/3.0)*chord*lock*rev*theta_t*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_t*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t1 - (1.0/6.0)*t3 + (1.0/3.0)*t4 - (1.0/12.0)*chord*lambda*lock*rev*theta*t1 - (1.0/6.0)*chord*lambda*lock*rev*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t2 - (1.0/12.0)*chord*lock*phi*rev*theta*x*t1 + (1.0/12.0)*chord*lock*phi*rev*x*t2 - (1.0/3.0)*chord*lock*rev*theta*theta_t*x_A*t2*t1 + (1.0/12.0)*chord*lock*rev*theta*v_t*t2 - (1.0/12.0)*chord*lock*rev*theta*w_t*t1 + (1.0/12.0)*chord*lock*rev*theta*x*t2 - (1.0/6.0)*chord*lock*rev*w_t*t2 - 2.0*t5 + 2.0*t6 + 2.0*t8 + 2.0*t9 - 2.0*t10 + 2.0*t11 + (1.0/6.0)*lambda*lock*rev*theta*x_A*t1 + (1.0/3.0)*lambda*lock*rev*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta*x*x_A*t1 - (1.0/6.0)*lock*phi*rev*x*x_A*t2 + (1.0/12.0)*t34*lock*rev*theta*theta_t*t2*t1 + (1.0/3.0)*lock*rev*theta*theta_t*t38*t2*t1 - (1.0/6.0)*lock*rev*theta*v_t*x_A*t2 + (1.0/6.0)*lock*rev*theta*w_t*x_A*t1 - (1.0/6.0)*lock*rev*theta*x*x_A*t2 + (1.0/12.0)*t34*lock*rev*theta_t + (1.0/3.0)*lock*rev*theta_t*t38 + (1.0/3.0)*lock*rev*w_t*x_A*t2 + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x_A*t40 - (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*theta_t*t40 + (1.0/3.0)*chord*lock*rev*theta_t*x_A*t40 - (1.0/12.0)*t34*lock*rev*theta_t*t40 - (1.0/3.0)*lock*rev*theta_t*t38*t40;  // d F_y / d theta_t
-  out[6] = t21 + t27;  // d F_y / d theta_tt
-  out[7] = (1.0/3.0)*lambda*lock*rev - (1.0/6.0)*lock*mu*rev*sin_psi*theta - (1.0/6.0)*lock*phi*rev*x - (1.0/6.0)*lock*rev*theta*v_t - (1.0/6.0)*lock*rev*theta*x + (1.0/3.0)*lock*rev*w_t - (1.0/12.0)*chord*lock*rev*theta*theta_t*t1 - (1.0/6.0)*chord*lock*rev*theta_t*t2 + (1.0/6.0)*lock*rev*theta*theta_t*x_A*t1 + (1.0/3.0)*lock*rev*theta_t*x_A*t2;  // d F_y / d lambda
-  out[8] = (1.0/3.0)*cos_psi*lock*mu*rev*v_x*x + (1.0/3.0)*lock*mu*rev*sin_psi*v_t + (1.0/3.0)*t41 - (1.0/3.0)*lock*precone*rev*w*x - (1.0/3.0)*lock*rev*u_F*x + (1.0/3.0)*lock*rev*v*v_x*x + (1.0/3.0)*t42 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t7*x_A + (1.0/24.0)*3.1415926535897931*t34*t0*lock*rev*t7 - (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*x*t1 + (1.0/6.0)*cd0*t0*lock*rev*theta_t*x*x_A*t1 - (1.0/12.0)*chord*lambda*lock*rev*theta_t*t2 + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t1 - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t1 + (1.0/4.0)*chord*lock*phi*rev*theta_t*x*t2 + (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t2 + (1.0/12.0)*chord*lock*phi_t*rev*x*t1 + (1.0/6.0)*chord*lock*precone*rev*theta*x*t2 + (1.0/12.0)*chord*lock*precone*rev*x*t1 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t2 + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t2 + (1.0/6.0)*chord*lock*rev*theta*w_x*x*t2 - (1.0/3.0)*chord*lock*rev*theta*t7*x_A*t2*t1 + (1.0/12.0)*chord*lock*rev*theta_t*v_t*t1 - (1.0/12.0)*chord*lock*rev*theta_t*w_t*t2 + (1.0/12.0)*t43 + (1.0/12.0)*chord*lock*rev*w_x*x*t1 - (1.0/6.0)*chord*lock*rev*t7*x_A + (1.0/3.0)*cos_psi*lock*t12*rev*sin_psi*v_x + e_g*m*phi*theta_tt*t2 - e_g*m*phi*t7*t1 + 2.0*e_g*m*phi_t*theta_t*t2 + e_g*m*phi_tt*t1 + e_g*m*theta_tt*t1 + e_g*m*t7*t2 + (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t2 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t1 + (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t1 - (1.0/2.0)*lock*phi*rev*theta_t*x*x_A*t2 - (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t2 - (1.0/6.0)*lock*phi_t*rev*x*x_A*t1 - (1.0/3.0)*lock*precone*rev*theta*x*x_A*t2 - (1.0/6.0)*lock*precone*rev*w_x*t14 - (1.0/6.0)*lock*precone*rev*x*x_A*t1 - (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t2 - (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t2 - (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t2 + (1.0/12.0)*t34*lock*rev*theta*t7*t2*t1 + (1.0/3.0)*lock*rev*theta*t7*t38*t2*t1 - (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t1 + (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t2 - (1.0/6.0)*t44 - (1.0/6.0)*lock*rev*w_x*x*x_A*t1 + (1.0/24.0)*t34*lock*rev*t7 + (1.0/6.0)*lock*t12*rev*t13 - (1.0/4.0)*lock*t45*rev*t14 + (1.0/6.0)*lock*rev*t7*t38 + (1.0/6.0)*lock*rev*t46 - (1.0/6.0)*lock*rev*t47*t14 - (1.0/12.0)*lock*rev*t48*t14 + (1.0/6.0)*t49 + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*t7*x_A*t40 - (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*t7*t40 + (1.0/6.0)*chord*lock*rev*t7*x_A*t40 - (1.0/24.0)*t34*lock*rev*t7*t40 - (1.0/6.0)*lock*rev*t7*t38*t40;  // d F_z / d theta
-  out[9] = (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*x*t1 - (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x_A*t2*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_t*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*t2 + (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*theta_t*t2*t1 + (1.0/12.0)*cd0*chord*t0*lock*rev*x*t2 - (1.0/6.0)*cd0*t0*lock*rev*x*x_A*t2 - (1.0/12.0)*chord*lambda*lock*rev*t1 + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*t2 + (1.0/6.0)*chord*lock*phi*rev*theta*x*t2 + (1.0/12.0)*chord*lock*phi*rev*x*t1 + (1.0/6.0)*chord*lock*rev*theta*v_t*t1 + (1.0/6.0)*chord*lock*rev*theta*x*t1 - (1.0/3.0)*chord*lock*rev*theta_t*x_A*t2*t1 + (1.0/12.0)*chord*lock*rev*v_t*t2 - (1.0/12.0)*chord*lock*rev*w_t*t1 + (1.0/12.0)*chord*lock*rev*x*t2 + 2.0*e_g*m*phi*theta_t*t2 + 2.0*e_g*m*phi_t*t1 + 2.0*e_g*m*theta_t*t1 + (1.0/6.0)*lambda*lock*rev*x_A*t1 - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*x_A*t2 - (1.0/3.0)*lock*phi*rev*theta*x*x_A*t2 - (1.0/6.0)*lock*phi*rev*x*x_A*t1 - (1.0/3.0)*lock*rev*theta*v_t*x_A*t1 - (1.0/3.0)*t50 + (1.0/12.0)*t34*lock*rev*theta_t*t2*t1 + (1.0/3.0)*lock*rev*theta_t*t38*t2*t1 - (1.0/6.0)*lock*rev*v_t*x_A*t2 + (1.0/6.0)*lock*rev*w_t*x_A*t1 - (1.0/6.0)*t51 - (1.0/3.0)*chord*lock*rev*theta*theta_t*x_A*t40 + (1.0/12.0)*t34*lock*rev*theta*theta_t*t40 + (1.0/3.0)*lock*rev*theta*theta_t*t38*t40;  // d F_z / d theta_t
-  out[10] = e_g*m*phi*t1 - e_g*m*t2;  // d F_z / d theta_tt
-  out[11] = (-1.0/6.0)*lock*mu*rev*sin_psi - (1.0/6.0)*lock*rev*v_t - (1.0/6.0)*lock*rev*x - (1.0/6.0)*cd0*t0*lock*rev*x - (1.0/12.0)*chord*lock*rev*theta_t*t1 + (1.0/6.0)*lock*rev*theta_t*x_A*t1;  // d F_z / d lambda
-  out[12] = (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A + (1.0/6.0)*lambda*lock*rev*w*x + (1.0/3.0)*lock*mu*rev*sin_psi*v*x + (1.0/3.0)*lock*rev*v*v_t*x + (1.0/6.0)*lock*rev*w*w_t*x + (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*theta_t*t14*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*w*x*t2 + (1.0/6.0)*t52 + (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*t14*t1 - (1.0/12.0)*chord*lock*precone*rev*theta_t*t14*t2 + (1.0/6.0)*chord*lock*rev*theta*theta_t*v*x*t2 + (1.0/12.0)*chord*lock*rev*theta*theta_t*w*x*t1 + (1.0/12.0)*chord*lock*rev*theta_t*v*x*t1 - (1.0/12.0)*chord*lock*rev*theta_t*w*x*t2 - (1.0/12.0)*t53 - e_g*m*precone*theta_tt*x*t2 + e_g*m*precone*t7*x*t1 + t54 + e_g*m*theta_tt*v*t1 - e_g*m*theta_tt*w*t2 + e_g*m*t7*v*t2 - t55 + e_g*m*v_tt*t2 + e_g*m*t7*w*t1 + t56 + e_g*m*w_tt*t1 + (1.0/6.0)*lambda*lock*precone*rev*t14 + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t2 + (1.0/3.0)*t57 - (1.0/3.0)*t58 + (1.0/3.0)*t59 - (1.0/6.0)*t60 - (1.0/3.0)*t61 - (1.0/6.0)*lock*precone*rev*theta*theta_t*t14*x_A*t1 + (1.0/6.0)*lock*precone*rev*theta_t*t14*x_A*t2 + (1.0/6.0)*lock*precone*rev*w_t*t14 - (1.0/3.0)*lock*rev*theta*theta_t*v*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*theta_t*w*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*theta_t*x*t38 - (1.0/3.0)*t62 + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t2 - (1.0/6.0)*lock*t12*rev*t13*theta*x_A*t1 - (1.0/6.0)*t63 - (1.0/6.0)*lock*rev*theta_t*v*x*x_A*t1 + (1.0/6.0)*lock*rev*theta_t*w*x*x_A*t2 + (1.0/6.0)*t64 + (1.0/6.0)*lock*t12*rev*t13*v + (1.0/6.0)*lock*rev*v*t14 + (1.0/3.0)*t65 + (1.0/3.0)*t66 + (1.0/6.0)*lock*t12*rev*t13*x_A*t2 + (1.0/6.0)*t67 - t69 - (1.0/6.0)*t70 + (1.0/3.0)*t71 + 2.0*t72;  // d M_x / d theta
-  out[13] = (1.0/12.0)*chord*lock*rev*x*x_A + (1.0/12.0)*t73 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*x*x_A - (1.0/24.0)*3.1415926535897931*t34*t0*lock*rev*x - (1.0/12.0)*t74 + (1.0/6.0)*chord*lock*rev*theta*v*x*t1 - (1.0/12.0)*chord*lock*rev*theta*w*x*t2 + (1.0/12.0)*chord*lock*rev*theta*x*x_A*t2*t1 + (1.0/12.0)*chord*lock*rev*v*x*t2 - 2.0*t75 + 2.0*e_g*m*theta_t*v*t1 - 2.0*t76 + (1.0/6.0)*t77 - (1.0/3.0)*lock*rev*theta*v*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*w*x*x_A*t2 - (1.0/6.0)*lock*rev*theta*x*t38*t2*t1 - (1.0/6.0)*lock*rev*v*x*x_A*t2 - (1.0/6.0)*lock*rev*x*t38 - (1.0/12.0)*chord*lock*rev*x*x_A*t40 + (1.0/6.0)*lock*rev*x*t38*t40;  // d M_x / d theta_t
-  out[14] = -t54 - t55 - t56 - t69;  // d M_x / d theta_tt
-  out[15] = (1.0/6.0)*lock*rev*theta*w*x - (1.0/6.0)*lock*rev*v*x + (1.0/6.0)*lock*precone*rev*theta*t14 + (1.0/6.0)*t50 - (1.0/6.0)*t51;  // d M_x / d lambda
-  out[16] = (-1.0/3.0)*lock*mu*rev*sin_psi*v_t*x + (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*t14*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*t14*t1 + (1.0/12.0)*t73 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*x*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t14*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*t14*t1 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t7*x*x_A - (1.0/24.0)*3.1415926535897931*t34*t0*lock*rev*t7*x + (1.0/12.0)*cd0*chord*t0*lock*rev*theta_t*t14*t1 - (1.0/6.0)*cd0*t0*lock*rev*theta_t*t14*x_A*t1 + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x*t2 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t2 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x*t1 + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*t14*t1 - (1.0/4.0)*chord*lock*phi*rev*theta_t*t14*t2 - (1.0/6.0)*chord*lock*phi_t*rev*theta*t14*t2 - (1.0/12.0)*chord*lock*phi_t*rev*t14*t1 - (1.0/6.0)*t74 - (1.0/12.0)*chord*lock*precone*rev*t14*t1 - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*x*t2 - (1.0/6.0)*chord*lock*rev*theta*theta_t*t14*t2 - (1.0/6.0)*chord*lock*rev*theta*w_x*t14*t2 + (1.0/3.0)*chord*lock*rev*theta*t7*x*x_A*t2*t1 - (1.0/12.0)*chord*lock*rev*theta_t*v_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x*t2 - (1.0/12.0)*chord*lock*rev*theta_t*t14*t1 - (1.0/12.0)*chord*lock*rev*w_x*t14*t1 + (1.0/6.0)*chord*lock*rev*t7*x*x_A - (1.0/3.0)*cos_psi*lock*mu*rev*v_x*t14 - (1.0/3.0)*cos_psi*lock*t12*rev*sin_psi*v_x*x - e_g*m*phi*theta_tt*x*t2 + e_g*m*phi*t7*x*t1 - t78 - 2.0*e_g*m*phi_t*theta_t*x*t2 - e_g*m*phi_tt*x*t1 - 2.0*t75 - 2.0*t76 - e_g*m*theta_tt*x*t1 + 2.0*e_g*m*v_t*t2 - e_g*m*t7*x*t2 + t79 - (1.0/6.0)*lambda*lock*rev*theta_t*x*x_A*t2 + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t2 + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x*x_A*t1 - (1.0/3.0)*lock*mu*rev*sin_psi*t14 - (1.0/3.0)*lock*phi*rev*theta*theta_t*t14*x_A*t1 + (1.0/2.0)*lock*phi*rev*theta_t*t14*x_A*t2 + (1.0/3.0)*lock*phi_t*rev*theta*t14*x_A*t2 + (1.0/6.0)*lock*phi_t*rev*t14*x_A*t1 + (1.0/3.0)*t77 + (1.0/3.0)*lock*precone*rev*w*t14 + (1.0/6.0)*lock*precone*rev*t14*x_A*t1 + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x*x_A*t2 + (1.0/3.0)*lock*rev*theta*theta_t*t14*x_A*t2 - (1.0/6.0)*lock*rev*theta*v_x*t14*x_A*t1 + (1.0/3.0)*lock*rev*theta*w_x*t14*x_A*t2 - (1.0/12.0)*t34*lock*rev*theta*t7*x*t2*t1 - (1.0/3.0)*lock*rev*theta*t7*x*t38*t2*t1 + (1.0/6.0)*lock*rev*theta_t*v_t*x*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*w_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta_t*t14*x_A*t1 + (1.0/2.0)*lock*rev*u_F*t14 - (1.0/3.0)*lock*rev*v*v_x*t14 - (1.0/3.0)*lock*rev*v_t*t14 + (1.0/6.0)*lock*rev*v_x*t14*x_A*t2 - (1.0/6.0)*lock*rev*w*w_x*t14 + (1.0/6.0)*lock*rev*w_x*t14*x_A*t1 - (1.0/24.0)*t34*lock*rev*t7*x - (1.0/6.0)*lock*t12*rev*t13*x - (1.0/6.0)*lock*rev*t7*x*t38 - (1.0/6.0)*lock*rev*t46*x + (1.0/6.0)*lock*t45*rev*t80 + (1.0/6.0)*lock*rev*t47*t80 + (1.0/12.0)*lock*rev*t48*t80 - (1.0/6.0)*lock*rev*t80 - 4.0*t68*m*theta_t*t2*t1 - (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*t7*x*x_A*t40 + (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*t7*x*t40 - (1.0/6.0)*chord*lock*rev*t7*x*x_A*t40 + (1.0/24.0)*t34*lock*rev*t7*x*t40 + (1.0/6.0)*lock*rev*t7*x*t38*t40;  // d M_y / d theta
-  out[17] = (-1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*t14*t1 + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*x_A*t2*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_t*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t14*t2 - (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*theta_t*x*t2*t1 - (1.0/12.0)*cd0*chord*t0*lock*rev*t14*t2 + (1.0/6.0)*t52 + (1.0/12.0)*chord*lambda*lock*rev*x*t1 - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*x*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*x*t2 - (1.0/6.0)*chord*lock*phi*rev*theta*t14*t2 - (1.0/12.0)*chord*lock*phi*rev*t14*t1 - (1.0/6.0)*chord*lock*rev*theta*v_t*x*t1 - (1.0/6.0)*chord*lock*rev*theta*t14*t1 + (1.0/3.0)*t53 - (1.0/12.0)*chord*lock*rev*v_t*x*t2 + (1.0/12.0)*chord*lock*rev*w_t*x*t1 - (1.0/12.0)*chord*lock*rev*t14*t2 - 2.0*e_g*m*phi*theta_t*x*t2 - 2.0*e_g*m*phi_t*x*t1 - 2.0*t54 - 2.0*e_g*m*theta_t*x*t1 - 2.0*t56 - (1.0/6.0)*t57 + (1.0/3.0)*t58 + (1.0/6.0)*t59 + (1.0/3.0)*t60 + (1.0/6.0)*t61 + (1.0/3.0)*t62 + (1.0/3.0)*t63 - (1.0/12.0)*t34*lock*rev*theta_t*x*t2*t1 - (1.0/3.0)*t64 + (1.0/6.0)*t65 - (1.0/6.0)*t66 + (1.0/6.0)*t67 + (1.0/3.0)*t70 - (1.0/12.0)*t34*lock*rev*theta*theta_t*x*t40 - (1.0/3.0)*t71 - 2.0*t72;  // d M_y / d theta_t
-  out[18] = -t78 + t79;  // d M_y / d theta_tt
-  out[19] = (1.0/6.0)*t41 + (1.0/6.0)*t42 + (1.0/6.0)*cd0*t0*lock*rev*t14 + (1.0/12.0)*t43 - (1.0/6.0)*t44 + (1.0/6.0)*t49;  // d M_y / d lambda
-  out[20] = (-1.0/6.0)*lambda*lock*mu*rev*sin_psi*x - (1.0/6.0)*lambda*lock*rev*v_t*x - (1.0/6.0)*lock*mu*rev*sin_psi*w_t*x - (1.0/6.0)*lock*rev*v_t*w_t*x - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*theta_t*x*t2 + (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*theta_t*t14*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi_t*rev*t14*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*precone*rev*t14*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*v_t*x*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*t14*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*w_x*t14*t2 + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*t7*x*x_A*t2*t1 - (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*t7*x*t2*t1 - (1.0/6.0)*cd0*chord*t0*lock*rev*theta_t*t14*t2 + (1.0/3.0)*cd0*t0*lock*rev*theta_t*t14*x_A*t2 - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x*t2 + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x*t1 - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t1 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x*t2 - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t14*t2 - (1.0/6.0)*chord*lock*phi*rev*theta_t*t14*t1 - (1.0/12.0)*chord*lock*phi_t*rev*theta*t14*t1 + (1.0/12.0)*chord*lock*phi_t*rev*t14*t2 - (1.0/12.0)*chord*lock*precone*rev*theta*t14*t1 + (1.0/12.0)*chord*lock*precone*rev*t14*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x*t1 - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x*t2 - (1.0/12.0)*chord*lock*rev*theta*theta_t*t14*t1 - (1.0/12.0)*chord*lock*rev*theta*w_x*t14*t1 - (1.0/6.0)*chord*lock*rev*theta*t7*x*x_A + (1.0/12.0)*chord*lock*rev*theta_t*v_t*x*t2 + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta_t*t14*t2 + (1.0/12.0)*chord*lock*rev*w_x*t14*t2 + (1.0/6.0)*chord*lock*rev*t7*x*x_A*t2*t1 - (1.0/6.0)*cos_psi*lock*mu*precone*rev*t14 - (1.0/6.0)*cos_psi*lock*mu*rev*w_x*t14 - (1.0/6.0)*cos_psi*lock*t12*precone*rev*sin_psi*x - (1.0/6.0)*cos_psi*lock*t12*rev*sin_psi*w_x*x - e_g*m*phi*theta_tt*x*t1 - e_g*m*phi*t7*x*t2 - 2.0*e_g*m*phi_t*theta_t*x*t1 + e_g*m*phi_tt*x*t2 - 2.0*e_g*m*precone*theta_t*x*t1 + 2.0*e_g*m*theta_t*v*t2 - 2.0*e_g*m*theta_t*v_x*x*t2 - 2.0*e_g*m*theta_t*w_x*x*t1 + e_g*m*theta_tt*x*t2 + 2.0*e_g*m*v_t*t1 - 2.0*e_g*m*v_xt*x*t1 + 2.0*e_g*m*w_xt*x*t2 - e_g*m*t7*x*t1 + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x*x_A*t2 - (1.0/6.0)*lambda*lock*rev*theta_t*x*x_A*t1 - (1.0/6.0)*lambda*lock*rev*t14 + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t1 - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta*theta_t*t14*x_A*t2 + (1.0/3.0)*lock*phi*rev*theta_t*t14*x_A*t1 + (1.0/6.0)*lock*phi_t*rev*theta*t14*x_A*t1 - (1.0/6.0)*lock*phi_t*rev*t14*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*v_t*x*x_A*t1 + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*theta_t*t14*x_A*t1 + (1.0/24.0)*t34*lock*rev*theta*t7*x + (1.0/6.0)*lock*rev*theta*t7*x*t38 - (1.0/6.0)*lock*rev*theta_t*v_t*x*x_A*t2 - (1.0/6.0)*lock*rev*theta_t*w_t*x*x_A*t1 - (1.0/6.0)*lock*rev*theta_t*t14*x_A*t2 - (1.0/6.0)*lock*rev*w_t*t14 - (1.0/24.0)*t34*lock*rev*t7*x*t2*t1 - (1.0/6.0)*lock*rev*t7*x*t38*t2*t1 + 2.0*t68*m*theta_t + (1.0/3.0)*chord*lock*rev*theta*t7*x*x_A*t40 - (1.0/12.0)*t34*lock*rev*theta*t7*x*t40 - (1.0/3.0)*lock*rev*theta*t7*x*t38*t40 - 4.0*t68*m*theta_t*t40;  // d M_z / d theta
-  out[21] = (-1.0/3.0)*chord*lock*rev*theta_t*x*x_A - (1.0/12.0)*3.1415926535897931*chord*t0*lock*mu*rev*sin_psi*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*phi*rev*t14*t2 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*v_t*x*t1 - (1.0/12.0)*3.1415926535897931*chord*t0*lock*rev*t14*t1 - (1.0/6.0)*cd0*chord*t0*lock*rev*t14*t1 + (1.0/3.0)*cd0*t0*lock*rev*t14*x_A*t1 - (1.0/12.0)*chord*lambda*lock*rev*theta*x*t1 - (1.0/6.0)*chord*lambda*lock*rev*x*t2 + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x*t2 - (1.0/12.0)*chord*lock*phi*rev*theta*t14*t1 + (1.0/12.0)*chord*lock*phi*rev*t14*t2 - (1.0/3.0)*chord*lock*rev*theta*theta_t*x*x_A*t2*t1 + (1.0/12.0)*chord*lock*rev*theta*v_t*x*t2 - (1.0/12.0)*chord*lock*rev*theta*w_t*x*t1 + (1.0/12.0)*chord*lock*rev*theta*t14*t2 - (1.0/6.0)*chord*lock*rev*w_t*x*t2 - 2.0*e_g*m*phi*theta_t*x*t1 + 2.0*e_g*m*phi_t*x*t2 + 2.0*e_g*m*precone*x*t2 + 2.0*e_g*m*theta_t*x*t2 + 2.0*e_g*m*v*t1 - 2.0*e_g*m*v_x*x*t1 + 2.0*e_g*m*w_x*x*t2 + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t1 + (1.0/3.0)*lambda*lock*rev*x*x_A*t2 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x*x_A*t2 + (1.0/6.0)*lock*phi*rev*theta*t14*x_A*t1 - (1.0/6.0)*lock*phi*rev*t14*x_A*t2 + (1.0/12.0)*t34*lock*rev*theta*theta_t*x*t2*t1 + (1.0/3.0)*lock*rev*theta*theta_t*x*t38*t2*t1 - (1.0/6.0)*lock*rev*theta*v_t*x*x_A*t2 + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t1 - (1.0/6.0)*lock*rev*theta*t14*x_A*t2 + (1.0/12.0)*t34*lock*rev*theta_t*x + (1.0/3.0)*lock*rev*theta_t*x*t38 + (1.0/3.0)*lock*rev*w_t*x*x_A*t2 + 2.0*t68*m*t2*t1 + (1.0/6.0)*3.1415926535897931*chord*t0*lock*rev*theta_t*x*x_A*t40 - (1.0/12.0)*3.1415926535897931*t34*t0*lock*rev*theta_t*x*t40 + (1.0/3.0)*chord*lock*rev*theta_t*x*x_A*t40 - (1.0/12.0)*t34*lock*rev*theta_t*x*t40 - (1.0/3.0)*lock*rev*theta_t*x*t38*t40;  // d M_z / d theta_t
-  out[22] = e_g*m*phi*x*t2 + e_g*m*x*t1;  // d M_z / d theta_tt
-  out[23] = (1.0/3.0)*t32 - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x - (1.0/6.0)*lock*rev*theta*v_t*x + (1.0/3.0)*t33 - (1.0/12.0)*t35 - (1.0/6.0)*t36 - (1.0/6.0)*lock*phi*rev*t14 + (1.0/6.0)*t37 - (1.0/6.0)*lock*rev*theta*t14 + (1.0/3.0)*t39;  // d M_z / d lambda
+  out[0] =  // d F_x / d theta
+      (1.0/6.0)*lambda*lock*rev*v_x*x
+      - (1.0/3.0)*lock*mu*precone*rev*sin_psi*x
+      - (1.0/3.0)*lock*mu*rev*sin_psi*w_x*x
+      - (1.0/3.0)*lock*precone*rev*v_t*x
+      - (1.0/3.0)*lock*rev*v_t*w_x*x
+      + (1.0/6.0)*lock*rev*v_x*w_t*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*theta_t*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_x*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*w_x*x*t_431fd9
+      + (1.0/12.0)*t_b17fd7
+      - (1.0/6.0)*t_d860f4
+      - (1.0/6.0)*chord*lock*precone*rev*theta*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*precone*rev*theta_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*v_x*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*w_x*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*v_x*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*w_x*x*t_431fd9
+      + 2.0*t_fcf3a3
+      - 2.0*t_e8e5cc
+      - e_g*m*precone*theta_tt*t_431fd9
+      - e_g*m*precone*t_d927c1*t_2960cf
+      - t_51e4be
+      - 2.0*e_g*m*theta_t*v_xt*t_2960cf
+      - 2.0*e_g*m*theta_t*w_xt*t_431fd9
+      - 2.0*t_5b666d
+      - e_g*m*theta_tt*v_x*t_2960cf
+      - e_g*m*theta_tt*w_x*t_431fd9
+      + e_g*m*t_d927c1*v_x*t_431fd9
+      + t_20cb36
+      - e_g*m*v_xtt*t_431fd9
+      - e_g*m*t_d927c1*w_x*t_2960cf
+      - t_c7b258
+      + e_g*m*w_xtt*t_2960cf
+      + (1.0/3.0)*lock*precone*rev*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*precone*rev*t_eacc05
+      - (1.0/6.0)*lock*precone*rev*t_93ba85
+      - (1.0/6.0)*lock*rev*theta*theta_t*v_x*x*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*theta_t*w_x*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*v_x*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*w_x*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*w_x
+      - (1.0/6.0)*lock*rev*w_x*t_93ba85;
+  out[1] =  // d F_x / d theta_t
+      (-1.0/12.0)*t_a013ba
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_x*x*t_431fd9
+      - (1.0/12.0)*t_d786c7
+      - (1.0/6.0)*t_ec2906
+      - (1.0/12.0)*t_bc7617
+      - (1.0/12.0)*chord*lock*rev*theta*v_x*x*t_2960cf
+      - (1.0/6.0)*t_76e670
+      - (1.0/12.0)*t_ee3df6
+      - 2.0*t_c100fb
+      - 2.0*t_60949a
+      - 2.0*t_a8c2d8
+      - 2.0*t_b0773a
+      - 2.0*t_29534d
+      + 2.0*t_b46817
+      - 2.0*t_8613dc
+      + (1.0/3.0)*t_fff89b
+      + (1.0/6.0)*t_22dac5
+      + (1.0/6.0)*lock*rev*theta*v_x*x*x_A*t_2960cf
+      + (1.0/3.0)*t_e78abd
+      + (1.0/6.0)*t_d31df4;
+  out[2] = t_51e4be - t_20cb36 + t_c7b258;  // d F_x / d theta_tt
+  out[3] =  // d F_x / d lambda
+      (1.0/6.0)*lock*precone*rev*x + (1.0/6.0)*lock*rev*theta*v_x*x + (1.0/6.0)*lock*rev*w_x*x;
+  out[4] =  // d F_y / d theta
+      (-1.0/6.0)*cos_psi*lock*mu*precone*rev*x
+      - (1.0/6.0)*cos_psi*lock*mu*rev*w_x*x
+      - (1.0/6.0)*lambda*lock*mu*rev*sin_psi
+      - (1.0/6.0)*lambda*lock*rev*v_t
+      - (1.0/6.0)*t_b29f38
+      - (1.0/6.0)*lock*mu*rev*sin_psi*w_t
+      - (1.0/6.0)*lock*precone*rev*v*x
+      - (1.0/6.0)*lock*rev*v*w_x*x
+      - (1.0/6.0)*lock*rev*v_t*w_t
+      - (1.0/6.0)*t_ec6ab4
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_2960cf
+      - (1.0/12.0)*t_a013ba
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*t_d786c7
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      - (1.0/6.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_2960cf
+      + (1.0/3.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_2960cf
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*t_2960cf
+      + (1.0/12.0)*chord*lambda*lock*rev*theta_t*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_431fd9
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*x*t_2960cf
+      - (1.0/6.0)*chord*lock*phi*rev*theta_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*phi_t*rev*theta*x*t_431fd9
+      + (1.0/12.0)*chord*lock*phi_t*rev*x*t_2960cf
+      - (1.0/12.0)*t_ec2906
+      + (1.0/12.0)*t_bc7617
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*t_2960cf
+      - (1.0/12.0)*t_f64f7f
+      - (1.0/12.0)*t_76e670
+      - (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x_A
+      + (1.0/12.0)*chord*lock*rev*theta_t*v_t*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta_t*w_t*t_431fd9
+      + (1.0/12.0)*t_2f31f4
+      + (1.0/12.0)*t_ee3df6
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x
+      - e_g*m*phi*theta_tt*t_431fd9
+      - e_g*m*phi*t_d927c1*t_2960cf
+      - t_c100fb
+      - 2.0*e_g*m*phi_t*theta_t*t_431fd9
+      + e_g*m*phi_tt*t_2960cf
+      - 2.0*t_60949a
+      - 2.0*t_a8c2d8
+      - 2.0*t_b0773a
+      + e_g*m*theta_tt*t_2960cf
+      - 2.0*t_29534d
+      + 2.0*t_b46817
+      - e_g*m*t_d927c1*t_431fd9
+      - t_8613dc
+      + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x_A*t_2960cf
+      - (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi*rev*theta_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi_t*rev*theta*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi_t*rev*x*x_A*t_2960cf
+      + (1.0/6.0)*t_fff89b
+      - (1.0/6.0)*t_22dac5
+      + (1.0/6.0)*lock*rev*theta*theta_t*v_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x_A*t_2960cf
+      + (1.0/6.0)*t_3827f9
+      + (1.0/6.0)*t_e78abd
+      + (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1
+      + (1.0/6.0)*lock*rev*theta*t_d927c1*t_5e8da5
+      - (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t_431fd9
+      - (1.0/6.0)*t_7d8bb5
+      - (1.0/6.0)*t_d31df4
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/3.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2bd601
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2bd601
+      - (1.0/3.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2bd601;
+  out[5] =  // d F_y / d theta_t
+      (-1.0/3.0)*chord*lock*rev*theta_t*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_t*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_431fd9
+      - (1.0/6.0)*t_b17fd7
+      + (1.0/3.0)*t_d860f4
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*t_431fd9
+      - (1.0/6.0)*chord*lambda*lock*rev*t_2960cf
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta*x*t_431fd9
+      + (1.0/12.0)*chord*lock*phi*rev*x*t_2960cf
+      - (1.0/3.0)*chord*lock*rev*theta*theta_t*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*v_t*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*w_t*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*w_t*t_2960cf
+      - 2.0*t_fcf3a3
+      + 2.0*t_e8e5cc
+      + 2.0*t_51e4be
+      + 2.0*t_5b666d
+      - 2.0*t_20cb36
+      + 2.0*t_c7b258
+      + (1.0/6.0)*lambda*lock*rev*theta*x_A*t_431fd9
+      + (1.0/3.0)*lambda*lock*rev*x_A*t_2960cf
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi*rev*x*x_A*t_2960cf
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta*theta_t*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*v_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*w_t*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*x*x_A*t_2960cf
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta_t
+      + (1.0/3.0)*lock*rev*theta_t*t_5e8da5
+      + (1.0/3.0)*lock*rev*w_t*x_A*t_2960cf
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x_A*t_2bd601
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*t_2bd601
+      + (1.0/3.0)*chord*lock*rev*theta_t*x_A*t_2bd601
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta_t*t_2bd601
+      - (1.0/3.0)*lock*rev*theta_t*t_5e8da5*t_2bd601;
+  out[6] = t_c100fb + t_8613dc;  // d F_y / d theta_tt
+  out[7] =  // d F_y / d lambda
+      (1.0/3.0)*lambda*lock*rev
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta
+      - (1.0/6.0)*lock*phi*rev*x
+      - (1.0/6.0)*lock*rev*theta*v_t
+      - (1.0/6.0)*lock*rev*theta*x
+      + (1.0/3.0)*lock*rev*w_t
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta_t*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta_t*x_A*t_2960cf;
+  out[8] =  // d F_z / d theta
+      (1.0/3.0)*cos_psi*lock*mu*rev*v_x*x
+      + (1.0/3.0)*lock*mu*rev*sin_psi*v_t
+      + (1.0/3.0)*t_3d9a68
+      - (1.0/3.0)*lock*precone*rev*w*x
+      - (1.0/3.0)*lock*rev*u_F*x
+      + (1.0/3.0)*lock*rev*v*v_x*x
+      + (1.0/3.0)*t_8de2c3
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A
+      + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*x*t_431fd9
+      + (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*x*x_A*t_431fd9
+      - (1.0/12.0)*chord*lambda*lock*rev*theta_t*t_2960cf
+      + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*t_2960cf
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*t_431fd9
+      - (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*x*t_431fd9
+      + (1.0/4.0)*chord*lock*phi*rev*theta_t*x*t_2960cf
+      + (1.0/6.0)*chord*lock*phi_t*rev*theta*x*t_2960cf
+      + (1.0/12.0)*chord*lock*phi_t*rev*x*t_431fd9
+      + (1.0/6.0)*chord*lock*precone*rev*theta*x*t_2960cf
+      + (1.0/12.0)*chord*lock*precone*rev*x*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*x*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*w_x*x*t_2960cf
+      - (1.0/3.0)*chord*lock*rev*theta*t_d927c1*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*v_t*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*w_t*t_2960cf
+      + (1.0/12.0)*t_1d2c8c
+      + (1.0/12.0)*chord*lock*rev*w_x*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x_A
+      + (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*v_x
+      + e_g*m*phi*theta_tt*t_2960cf
+      - e_g*m*phi*t_d927c1*t_431fd9
+      + 2.0*e_g*m*phi_t*theta_t*t_2960cf
+      + e_g*m*phi_tt*t_431fd9
+      + e_g*m*theta_tt*t_431fd9
+      + e_g*m*t_d927c1*t_2960cf
+      + (1.0/6.0)*lambda*lock*rev*theta_t*x_A*t_2960cf
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x_A*t_2960cf
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x_A*t_431fd9
+      + (1.0/3.0)*lock*phi*rev*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/2.0)*lock*phi*rev*theta_t*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*phi_t*rev*theta*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi_t*rev*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*precone*rev*theta*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*precone*rev*w_x*t_93ba85
+      - (1.0/6.0)*lock*precone*rev*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*theta_t*v_t*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*theta*theta_t*x*x_A*t_2960cf
+      - (1.0/3.0)*lock*rev*theta*w_x*x*x_A*t_2960cf
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta*t_d927c1*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*t_d927c1*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*v_t*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*w_t*x_A*t_2960cf
+      - (1.0/6.0)*t_ac80c0
+      - (1.0/6.0)*lock*rev*w_x*x*x_A*t_431fd9
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05
+      - (1.0/4.0)*lock*t_fe982b*rev*t_93ba85
+      + (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5
+      + (1.0/6.0)*lock*rev*t_9a8153
+      - (1.0/6.0)*lock*rev*t_6a09cc*t_93ba85
+      - (1.0/12.0)*lock*rev*t_8c2e66*t_93ba85
+      + (1.0/6.0)*t_f1e14a
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x_A*t_2bd601
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*t_2bd601
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x_A*t_2bd601
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*t_2bd601
+      - (1.0/6.0)*lock*rev*t_d927c1*t_5e8da5*t_2bd601;
+  out[9] =  // d F_z / d theta_t
+      (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*x*t_431fd9
+      - (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_t*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*t_2960cf*t_431fd9
+      + (1.0/12.0)*cd0*chord*t_903434*lock*rev*x*t_2960cf
+      - (1.0/6.0)*cd0*t_903434*lock*rev*x*x_A*t_2960cf
+      - (1.0/12.0)*chord*lambda*lock*rev*t_431fd9
+      + (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*t_431fd9
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*t_2960cf
+      + (1.0/6.0)*chord*lock*phi*rev*theta*x*t_2960cf
+      + (1.0/12.0)*chord*lock*phi*rev*x*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta*v_t*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*theta*x*t_431fd9
+      - (1.0/3.0)*chord*lock*rev*theta_t*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*v_t*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*w_t*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*x*t_2960cf
+      + 2.0*e_g*m*phi*theta_t*t_2960cf
+      + 2.0*e_g*m*phi_t*t_431fd9
+      + 2.0*e_g*m*theta_t*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*theta*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*x_A*t_2960cf
+      - (1.0/3.0)*lock*phi*rev*theta*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*phi*rev*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*v_t*x_A*t_431fd9
+      - (1.0/3.0)*t_f31a02
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta_t*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*theta_t*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*v_t*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*w_t*x_A*t_431fd9
+      - (1.0/6.0)*t_827d90
+      - (1.0/3.0)*chord*lock*rev*theta*theta_t*x_A*t_2bd601
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta*theta_t*t_2bd601
+      + (1.0/3.0)*lock*rev*theta*theta_t*t_5e8da5*t_2bd601;
+  out[10] = e_g*m*phi*t_431fd9 - e_g*m*t_2960cf;  // d F_z / d theta_tt
+  out[11] =  // d F_z / d lambda
+      (-1.0/6.0)*lock*mu*rev*sin_psi
+      - (1.0/6.0)*lock*rev*v_t
+      - (1.0/6.0)*lock*rev*x
+      - (1.0/6.0)*cd0*t_903434*lock*rev*x
+      - (1.0/12.0)*chord*lock*rev*theta_t*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*x_A*t_431fd9;
+  out[12] =  // d M_x / d theta
+      (1.0/12.0)*chord*lock*rev*theta*theta_t*x*x_A
+      + (1.0/6.0)*lambda*lock*rev*w*x
+      + (1.0/3.0)*lock*mu*rev*sin_psi*v*x
+      + (1.0/3.0)*lock*rev*v*v_t*x
+      + (1.0/6.0)*lock*rev*w*w_t*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*w*x*t_2960cf
+      + (1.0/6.0)*t_a0b3ea
+      + (1.0/12.0)*chord*lock*precone*rev*theta*theta_t*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*precone*rev*theta_t*t_93ba85*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*theta*theta_t*v*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*theta_t*w*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*v*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*w*x*t_2960cf
+      - (1.0/12.0)*t_36f24b
+      - e_g*m*precone*theta_tt*x*t_2960cf
+      + e_g*m*precone*t_d927c1*x*t_431fd9
+      + t_376b32
+      + e_g*m*theta_tt*v*t_431fd9
+      - e_g*m*theta_tt*w*t_2960cf
+      + e_g*m*t_d927c1*v*t_2960cf
+      - t_06cfbb
+      + e_g*m*v_tt*t_2960cf
+      + e_g*m*t_d927c1*w*t_431fd9
+      + t_afbffa
+      + e_g*m*w_tt*t_431fd9
+      + (1.0/6.0)*lambda*lock*precone*rev*t_93ba85
+      + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t_2960cf
+      + (1.0/3.0)*t_72601e
+      - (1.0/3.0)*t_de6768
+      + (1.0/3.0)*t_d80b52
+      - (1.0/6.0)*t_591ace
+      - (1.0/3.0)*t_21880f
+      - (1.0/6.0)*lock*precone*rev*theta*theta_t*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*precone*rev*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*precone*rev*w_t*t_93ba85
+      - (1.0/3.0)*lock*rev*theta*theta_t*v*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*theta_t*w*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*theta_t*x*t_5e8da5
+      - (1.0/3.0)*t_11cd20
+      + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*theta*x_A*t_431fd9
+      - (1.0/6.0)*t_8e3e1a
+      - (1.0/6.0)*lock*rev*theta_t*v*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*w*x*x_A*t_2960cf
+      + (1.0/6.0)*t_b210aa
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*v
+      + (1.0/6.0)*lock*rev*v*t_93ba85
+      + (1.0/3.0)*t_28281c
+      + (1.0/3.0)*t_33f518
+      + (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*x_A*t_2960cf
+      + (1.0/6.0)*t_427bd6
+      - t_d595c8
+      - (1.0/6.0)*t_932f24
+      + (1.0/3.0)*t_f251ea
+      + 2.0*t_ea3905;
+  out[13] =  // d M_x / d theta_t
+      (1.0/12.0)*chord*lock*rev*x*x_A
+      + (1.0/12.0)*t_22f608
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*x*x_A
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*x
+      - (1.0/12.0)*t_30ccd3
+      + (1.0/6.0)*chord*lock*rev*theta*v*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*w*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta*x*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*v*x*t_2960cf
+      - 2.0*t_8a9397
+      + 2.0*e_g*m*theta_t*v*t_431fd9
+      - 2.0*t_b015ba
+      + (1.0/6.0)*t_6b8a67
+      - (1.0/3.0)*lock*rev*theta*v*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*w*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*x*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*v*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*x*t_5e8da5
+      - (1.0/12.0)*chord*lock*rev*x*x_A*t_2bd601
+      + (1.0/6.0)*lock*rev*x*t_5e8da5*t_2bd601;
+  out[14] = -t_376b32 - t_06cfbb - t_afbffa - t_d595c8;  // d M_x / d theta_tt
+  out[15] =  // d M_x / d lambda
+      (1.0/6.0)*lock*rev*theta*w*x
+      - (1.0/6.0)*lock*rev*v*x
+      + (1.0/6.0)*lock*precone*rev*theta*t_93ba85
+      + (1.0/6.0)*t_f31a02
+      - (1.0/6.0)*t_827d90;
+  out[16] =  // d M_y / d theta
+      (-1.0/3.0)*lock*mu*rev*sin_psi*v_t*x
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*t_93ba85*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*t_93ba85*t_431fd9
+      + (1.0/12.0)*t_22f608
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*x*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_93ba85*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*t_93ba85*t_431fd9
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x*x_A
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*x
+      + (1.0/12.0)*cd0*chord*t_903434*lock*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/6.0)*cd0*t_903434*lock*rev*theta_t*t_93ba85*x_A*t_431fd9
+      + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x*t_2960cf
+      - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x*t_431fd9
+      + (1.0/6.0)*chord*lock*phi*rev*theta*theta_t*t_93ba85*t_431fd9
+      - (1.0/4.0)*chord*lock*phi*rev*theta_t*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*phi_t*rev*theta*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*phi_t*rev*t_93ba85*t_431fd9
+      - (1.0/6.0)*t_30ccd3
+      - (1.0/12.0)*chord*lock*precone*rev*t_93ba85*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*v_t*x*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*theta_t*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*theta*w_x*t_93ba85*t_2960cf
+      + (1.0/3.0)*chord*lock*rev*theta*t_d927c1*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta_t*v_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*w_x*t_93ba85*t_431fd9
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x*x_A
+      - (1.0/3.0)*cos_psi*lock*mu*rev*v_x*t_93ba85
+      - (1.0/3.0)*cos_psi*lock*t_515ce0*rev*sin_psi*v_x*x
+      - e_g*m*phi*theta_tt*x*t_2960cf
+      + e_g*m*phi*t_d927c1*x*t_431fd9
+      - t_7fb21b
+      - 2.0*e_g*m*phi_t*theta_t*x*t_2960cf
+      - e_g*m*phi_tt*x*t_431fd9
+      - 2.0*t_8a9397
+      - 2.0*t_b015ba
+      - e_g*m*theta_tt*x*t_431fd9
+      + 2.0*e_g*m*v_t*t_2960cf
+      - e_g*m*t_d927c1*x*t_2960cf
+      + t_157bf3
+      - (1.0/6.0)*lambda*lock*rev*theta_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x*x_A*t_431fd9
+      - (1.0/3.0)*lock*mu*rev*sin_psi*t_93ba85
+      - (1.0/3.0)*lock*phi*rev*theta*theta_t*t_93ba85*x_A*t_431fd9
+      + (1.0/2.0)*lock*phi*rev*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi_t*rev*theta*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi_t*rev*t_93ba85*x_A*t_431fd9
+      + (1.0/3.0)*t_6b8a67
+      + (1.0/3.0)*lock*precone*rev*w*t_93ba85
+      + (1.0/6.0)*lock*precone*rev*t_93ba85*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*theta_t*v_t*x*x_A*t_2960cf
+      + (1.0/3.0)*lock*rev*theta*theta_t*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta*v_x*t_93ba85*x_A*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*w_x*t_93ba85*x_A*t_2960cf
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta*t_d927c1*x*t_2960cf*t_431fd9
+      - (1.0/3.0)*lock*rev*theta*t_d927c1*x*t_5e8da5*t_2960cf*t_431fd9
+      + (1.0/6.0)*lock*rev*theta_t*v_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*w_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta_t*t_93ba85*x_A*t_431fd9
+      + (1.0/2.0)*lock*rev*u_F*t_93ba85
+      - (1.0/3.0)*lock*rev*v*v_x*t_93ba85
+      - (1.0/3.0)*lock*rev*v_t*t_93ba85
+      + (1.0/6.0)*lock*rev*v_x*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*w*w_x*t_93ba85
+      + (1.0/6.0)*lock*rev*w_x*t_93ba85*x_A*t_431fd9
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*x
+      - (1.0/6.0)*lock*t_515ce0*rev*t_eacc05*x
+      - (1.0/6.0)*lock*rev*t_d927c1*x*t_5e8da5
+      - (1.0/6.0)*lock*rev*t_9a8153*x
+      + (1.0/6.0)*lock*t_fe982b*rev*t_030e2c
+      + (1.0/6.0)*lock*rev*t_6a09cc*t_030e2c
+      + (1.0/12.0)*lock*rev*t_8c2e66*t_030e2c
+      - (1.0/6.0)*lock*rev*t_030e2c
+      - 4.0*t_1f4a98*m*theta_t*t_2960cf*t_431fd9
+      - (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x*x_A*t_2bd601
+      + (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*x*t_2bd601
+      - (1.0/6.0)*chord*lock*rev*t_d927c1*x*x_A*t_2bd601
+      + (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*x*t_2bd601
+      + (1.0/6.0)*lock*rev*t_d927c1*x*t_5e8da5*t_2bd601;
+  out[17] =  // d M_y / d theta_t
+      (-1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*t_93ba85*t_431fd9
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_t*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*x*t_2960cf*t_431fd9
+      - (1.0/12.0)*cd0*chord*t_903434*lock*rev*t_93ba85*t_2960cf
+      + (1.0/6.0)*t_a0b3ea
+      + (1.0/12.0)*chord*lambda*lock*rev*x*t_431fd9
+      - (1.0/6.0)*chord*lock*mu*rev*sin_psi*theta*x*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*x*t_2960cf
+      - (1.0/6.0)*chord*lock*phi*rev*theta*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*t_93ba85*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*v_t*x*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*t_93ba85*t_431fd9
+      + (1.0/3.0)*t_36f24b
+      - (1.0/12.0)*chord*lock*rev*v_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*w_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*t_93ba85*t_2960cf
+      - 2.0*e_g*m*phi*theta_t*x*t_2960cf
+      - 2.0*e_g*m*phi_t*x*t_431fd9
+      - 2.0*t_376b32
+      - 2.0*e_g*m*theta_t*x*t_431fd9
+      - 2.0*t_afbffa
+      - (1.0/6.0)*t_72601e
+      + (1.0/3.0)*t_de6768
+      + (1.0/6.0)*t_d80b52
+      + (1.0/3.0)*t_591ace
+      + (1.0/6.0)*t_21880f
+      + (1.0/3.0)*t_11cd20
+      + (1.0/3.0)*t_8e3e1a
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta_t*x*t_2960cf*t_431fd9
+      - (1.0/3.0)*t_b210aa
+      + (1.0/6.0)*t_28281c
+      - (1.0/6.0)*t_33f518
+      + (1.0/6.0)*t_427bd6
+      + (1.0/3.0)*t_932f24
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta*theta_t*x*t_2bd601
+      - (1.0/3.0)*t_f251ea
+      - 2.0*t_ea3905;
+  out[18] = -t_7fb21b + t_157bf3;  // d M_y / d theta_tt
+  out[19] =  // d M_y / d lambda
+      (1.0/6.0)*t_3d9a68
+      + (1.0/6.0)*t_8de2c3
+      + (1.0/6.0)*cd0*t_903434*lock*rev*t_93ba85
+      + (1.0/12.0)*t_1d2c8c
+      - (1.0/6.0)*t_ac80c0
+      + (1.0/6.0)*t_f1e14a;
+  out[20] =  // d M_z / d theta
+      (-1.0/6.0)*lambda*lock*mu*rev*sin_psi*x
+      - (1.0/6.0)*lambda*lock*rev*v_t*x
+      - (1.0/6.0)*lock*mu*rev*sin_psi*w_t*x
+      - (1.0/6.0)*lock*rev*v_t*w_t*x
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*theta_t*x*t_2960cf
+      + (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi_t*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*precone*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*v_t*x*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*w_x*t_93ba85*t_2960cf
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*t_d927c1*x*x_A*t_2960cf*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*t_d927c1*x*t_2960cf*t_431fd9
+      - (1.0/6.0)*cd0*chord*t_903434*lock*rev*theta_t*t_93ba85*t_2960cf
+      + (1.0/3.0)*cd0*t_903434*lock*rev*theta_t*t_93ba85*x_A*t_2960cf
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*theta_t*x*t_2960cf
+      + (1.0/12.0)*chord*lambda*lock*rev*theta_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*theta_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta*theta_t*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*phi*rev*theta_t*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*phi_t*rev*theta*t_93ba85*t_431fd9
+      + (1.0/12.0)*chord*lock*phi_t*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*precone*rev*theta*t_93ba85*t_431fd9
+      + (1.0/12.0)*chord*lock*precone*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*v_t*x*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*w_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*theta_t*t_93ba85*t_431fd9
+      - (1.0/12.0)*chord*lock*rev*theta*w_x*t_93ba85*t_431fd9
+      - (1.0/6.0)*chord*lock*rev*theta*t_d927c1*x*x_A
+      + (1.0/12.0)*chord*lock*rev*theta_t*v_t*x*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*theta_t*w_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta_t*t_93ba85*t_2960cf
+      + (1.0/12.0)*chord*lock*rev*w_x*t_93ba85*t_2960cf
+      + (1.0/6.0)*chord*lock*rev*t_d927c1*x*x_A*t_2960cf*t_431fd9
+      - (1.0/6.0)*cos_psi*lock*mu*precone*rev*t_93ba85
+      - (1.0/6.0)*cos_psi*lock*mu*rev*w_x*t_93ba85
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*precone*rev*sin_psi*x
+      - (1.0/6.0)*cos_psi*lock*t_515ce0*rev*sin_psi*w_x*x
+      - e_g*m*phi*theta_tt*x*t_431fd9
+      - e_g*m*phi*t_d927c1*x*t_2960cf
+      - 2.0*e_g*m*phi_t*theta_t*x*t_431fd9
+      + e_g*m*phi_tt*x*t_2960cf
+      - 2.0*e_g*m*precone*theta_t*x*t_431fd9
+      + 2.0*e_g*m*theta_t*v*t_2960cf
+      - 2.0*e_g*m*theta_t*v_x*x*t_2960cf
+      - 2.0*e_g*m*theta_t*w_x*x*t_431fd9
+      + e_g*m*theta_tt*x*t_2960cf
+      + 2.0*e_g*m*v_t*t_431fd9
+      - 2.0*e_g*m*v_xt*x*t_431fd9
+      + 2.0*e_g*m*w_xt*x*t_2960cf
+      - e_g*m*t_d927c1*x*t_431fd9
+      + (1.0/6.0)*lambda*lock*rev*theta*theta_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lambda*lock*rev*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lambda*lock*rev*t_93ba85
+      + (1.0/6.0)*lock*mu*rev*sin_psi*theta*theta_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*theta_t*t_93ba85*x_A*t_2960cf
+      + (1.0/3.0)*lock*phi*rev*theta_t*t_93ba85*x_A*t_431fd9
+      + (1.0/6.0)*lock*phi_t*rev*theta*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi_t*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*v_t*x*x_A*t_431fd9
+      + (1.0/6.0)*lock*rev*theta*theta_t*w_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*theta_t*t_93ba85*x_A*t_431fd9
+      + (1.0/24.0)*t_7e1e08*lock*rev*theta*t_d927c1*x
+      + (1.0/6.0)*lock*rev*theta*t_d927c1*x*t_5e8da5
+      - (1.0/6.0)*lock*rev*theta_t*v_t*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*theta_t*w_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta_t*t_93ba85*x_A*t_2960cf
+      - (1.0/6.0)*lock*rev*w_t*t_93ba85
+      - (1.0/24.0)*t_7e1e08*lock*rev*t_d927c1*x*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*t_d927c1*x*t_5e8da5*t_2960cf*t_431fd9
+      + 2.0*t_1f4a98*m*theta_t
+      + (1.0/3.0)*chord*lock*rev*theta*t_d927c1*x*x_A*t_2bd601
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta*t_d927c1*x*t_2bd601
+      - (1.0/3.0)*lock*rev*theta*t_d927c1*x*t_5e8da5*t_2bd601
+      - 4.0*t_1f4a98*m*theta_t*t_2bd601;
+  out[21] =  // d M_z / d theta_t
+      (-1.0/3.0)*chord*lock*rev*theta_t*x*x_A
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*mu*rev*sin_psi*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*phi*rev*t_93ba85*t_2960cf
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*v_t*x*t_431fd9
+      - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*t_93ba85*t_431fd9
+      - (1.0/6.0)*cd0*chord*t_903434*lock*rev*t_93ba85*t_431fd9
+      + (1.0/3.0)*cd0*t_903434*lock*rev*t_93ba85*x_A*t_431fd9
+      - (1.0/12.0)*chord*lambda*lock*rev*theta*x*t_431fd9
+      - (1.0/6.0)*chord*lambda*lock*rev*x*t_2960cf
+      + (1.0/12.0)*chord*lock*mu*rev*sin_psi*theta*x*t_2960cf
+      - (1.0/12.0)*chord*lock*phi*rev*theta*t_93ba85*t_431fd9
+      + (1.0/12.0)*chord*lock*phi*rev*t_93ba85*t_2960cf
+      - (1.0/3.0)*chord*lock*rev*theta*theta_t*x*x_A*t_2960cf*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*v_t*x*t_2960cf
+      - (1.0/12.0)*chord*lock*rev*theta*w_t*x*t_431fd9
+      + (1.0/12.0)*chord*lock*rev*theta*t_93ba85*t_2960cf
+      - (1.0/6.0)*chord*lock*rev*w_t*x*t_2960cf
+      - 2.0*e_g*m*phi*theta_t*x*t_431fd9
+      + 2.0*e_g*m*phi_t*x*t_2960cf
+      + 2.0*e_g*m*precone*x*t_2960cf
+      + 2.0*e_g*m*theta_t*x*t_2960cf
+      + 2.0*e_g*m*v*t_431fd9
+      - 2.0*e_g*m*v_x*x*t_431fd9
+      + 2.0*e_g*m*w_x*x*t_2960cf
+      + (1.0/6.0)*lambda*lock*rev*theta*x*x_A*t_431fd9
+      + (1.0/3.0)*lambda*lock*rev*x*x_A*t_2960cf
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*phi*rev*theta*t_93ba85*x_A*t_431fd9
+      - (1.0/6.0)*lock*phi*rev*t_93ba85*x_A*t_2960cf
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta*theta_t*x*t_2960cf*t_431fd9
+      + (1.0/3.0)*lock*rev*theta*theta_t*x*t_5e8da5*t_2960cf*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*v_t*x*x_A*t_2960cf
+      + (1.0/6.0)*lock*rev*theta*w_t*x*x_A*t_431fd9
+      - (1.0/6.0)*lock*rev*theta*t_93ba85*x_A*t_2960cf
+      + (1.0/12.0)*t_7e1e08*lock*rev*theta_t*x
+      + (1.0/3.0)*lock*rev*theta_t*x*t_5e8da5
+      + (1.0/3.0)*lock*rev*w_t*x*x_A*t_2960cf
+      + 2.0*t_1f4a98*m*t_2960cf*t_431fd9
+      + (1.0/6.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*x_A*t_2bd601
+      - (1.0/12.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*x*t_2bd601
+      + (1.0/3.0)*chord*lock*rev*theta_t*x*x_A*t_2bd601
+      - (1.0/12.0)*t_7e1e08*lock*rev*theta_t*x*t_2bd601
+      - (1.0/3.0)*lock*rev*theta_t*x*t_5e8da5*t_2bd601;
+  out[22] = e_g*m*phi*x*t_2960cf + e_g*m*x*t_431fd9;  // d M_z / d theta_tt
+  out[23] =  // d M_z / d lambda
+      (1.0/3.0)*t_b29f38
+      - (1.0/6.0)*lock*mu*rev*sin_psi*theta*x
+      - (1.0/6.0)*lock*rev*theta*v_t*x
+      + (1.0/3.0)*t_ec6ab4
+      - (1.0/12.0)*t_f64f7f
+      - (1.0/6.0)*t_2f31f4
+      - (1.0/6.0)*lock*phi*rev*t_93ba85
+      + (1.0/6.0)*t_3827f9
+      - (1.0/6.0)*lock*rev*theta*t_93ba85
+      + (1.0/3.0)*t_7d8bb5;
 }
 
 const SchemeEquations& equations() noexcept {

@@ -60,7 +60,12 @@ struct RigidArgs {
   double lambda_0 = 0.0;  // uniform inflow, by Omega R
 };
 /// The members of RigidArgs in order (37 doubles).
-inline constexpr const char* kRigidInputNames[] = {"zeta_0", "zeta_1c", "zeta_1s", "beta_0", "beta_1c", "beta_1s", "phi_0_0", "phi_0_1c", "phi_0_1s", "theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s", "cos_theta_0", "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "m", "e_g", "k_m1", "k_m2", "precone", "lock", "lift_slope", "cd0", "chord", "x_A", "mu", "e", "K_zeta", "K_beta", "K_phi", "lambda_0"};
+inline constexpr const char* kRigidInputNames[] = {
+    "zeta_0", "zeta_1c", "zeta_1s", "beta_0", "beta_1c", "beta_1s", "phi_0_0", "phi_0_1c",
+    "phi_0_1s", "theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s",
+    "cos_theta_0", "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "m", "e_g",
+    "k_m1", "k_m2", "precone", "lock", "lift_slope", "cd0", "chord", "x_A", "mu", "e", "K_zeta",
+    "K_beta", "K_phi", "lambda_0"};
 
 inline constexpr std::size_t kRigidDofs = 3;  // lag, flap, torsion
 /// Parts of the rotating-frame M(psi), C(psi), K(psi): constant, then cos/sin of each harmonic.
@@ -352,7 +357,29 @@ struct ElasticArgs {
   double J_246 = 0.0;  // named integral (multiblade_equations.md)
 };
 /// The members of ElasticArgs in order (225 doubles).
-inline constexpr const char* kElasticInputNames[] = {"q_v_0", "q_v_1c", "q_v_1s", "q_w_0", "q_w_1c", "q_w_1s", "q_phi_0", "q_phi_1c", "q_phi_1s", "theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s", "cos_theta_0", "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "precone", "lock", "lift_slope", "cd0", "mu", "lambda_0", "J_1", "J_2", "J_3", "J_4", "J_5", "J_6", "J_7", "J_8", "J_9", "J_10", "J_11", "J_12", "J_13", "J_14", "J_15", "J_16", "J_17", "J_18", "J_19", "J_20", "J_21", "J_22", "J_23", "J_24", "J_25", "J_26", "J_27", "J_28", "J_29", "J_30", "J_31", "J_32", "J_33", "J_34", "J_35", "J_36", "J_37", "J_38", "J_39", "J_40", "J_41", "J_42", "J_43", "J_44", "J_45", "J_46", "J_47", "J_48", "J_49", "J_50", "J_51", "J_52", "J_53", "J_54", "J_55", "J_56", "J_57", "J_58", "J_59", "J_60", "J_61", "J_63", "J_65", "J_66", "J_67", "J_68", "J_69", "J_70", "J_72", "J_74", "J_75", "J_76", "J_77", "J_78", "J_79", "J_80", "J_81", "J_82", "J_83", "J_84", "J_85", "J_86", "J_87", "J_88", "J_89", "J_90", "J_91", "J_92", "J_93", "J_94", "J_95", "J_96", "J_97", "J_98", "J_99", "J_100", "J_101", "J_102", "J_103", "J_104", "J_105", "J_106", "J_107", "J_108", "J_109", "J_110", "J_111", "J_112", "J_113", "J_114", "J_115", "J_116", "J_117", "J_118", "J_119", "J_120", "J_121", "J_122", "J_123", "J_124", "J_125", "J_126", "J_127", "J_128", "J_129", "J_130", "J_131", "J_132", "J_148", "J_149", "J_150", "J_151", "J_152", "J_153", "J_154", "J_155", "J_156", "J_157", "J_158", "J_159", "J_160", "J_161", "J_162", "J_163", "J_164", "J_165", "J_166", "J_167", "J_168", "J_169", "J_170", "J_171", "J_172", "J_173", "J_174", "J_175", "J_176", "J_177", "J_178", "J_179", "J_180", "J_181", "J_183", "J_184", "J_185", "J_186", "J_187", "J_188", "J_189", "J_190", "J_191", "J_192", "J_193", "J_194", "J_195", "J_196", "J_207", "J_208", "J_209", "J_210", "J_214", "J_215", "J_216", "J_217", "J_218", "J_219", "J_220", "J_221", "J_223", "J_224", "J_225", "J_226", "J_227", "J_242", "J_243", "J_244", "J_245", "J_246"};
+inline constexpr const char* kElasticInputNames[] = {
+    "q_v_0", "q_v_1c", "q_v_1s", "q_w_0", "q_w_1c", "q_w_1s", "q_phi_0", "q_phi_1c", "q_phi_1s",
+    "theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s", "cos_theta_0",
+    "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "precone", "lock", "lift_slope",
+    "cd0", "mu", "lambda_0", "J_1", "J_2", "J_3", "J_4", "J_5", "J_6", "J_7", "J_8", "J_9", "J_10",
+    "J_11", "J_12", "J_13", "J_14", "J_15", "J_16", "J_17", "J_18", "J_19", "J_20", "J_21", "J_22",
+    "J_23", "J_24", "J_25", "J_26", "J_27", "J_28", "J_29", "J_30", "J_31", "J_32", "J_33", "J_34",
+    "J_35", "J_36", "J_37", "J_38", "J_39", "J_40", "J_41", "J_42", "J_43", "J_44", "J_45", "J_46",
+    "J_47", "J_48", "J_49", "J_50", "J_51", "J_52", "J_53", "J_54", "J_55", "J_56", "J_57", "J_58",
+    "J_59", "J_60", "J_61", "J_63", "J_65", "J_66", "J_67", "J_68", "J_69", "J_70", "J_72", "J_74",
+    "J_75", "J_76", "J_77", "J_78", "J_79", "J_80", "J_81", "J_82", "J_83", "J_84", "J_85", "J_86",
+    "J_87", "J_88", "J_89", "J_90", "J_91", "J_92", "J_93", "J_94", "J_95", "J_96", "J_97", "J_98",
+    "J_99", "J_100", "J_101", "J_102", "J_103", "J_104", "J_105", "J_106", "J_107", "J_108",
+    "J_109", "J_110", "J_111", "J_112", "J_113", "J_114", "J_115", "J_116", "J_117", "J_118",
+    "J_119", "J_120", "J_121", "J_122", "J_123", "J_124", "J_125", "J_126", "J_127", "J_128",
+    "J_129", "J_130", "J_131", "J_132", "J_148", "J_149", "J_150", "J_151", "J_152", "J_153",
+    "J_154", "J_155", "J_156", "J_157", "J_158", "J_159", "J_160", "J_161", "J_162", "J_163",
+    "J_164", "J_165", "J_166", "J_167", "J_168", "J_169", "J_170", "J_171", "J_172", "J_173",
+    "J_174", "J_175", "J_176", "J_177", "J_178", "J_179", "J_180", "J_181", "J_183", "J_184",
+    "J_185", "J_186", "J_187", "J_188", "J_189", "J_190", "J_191", "J_192", "J_193", "J_194",
+    "J_195", "J_196", "J_207", "J_208", "J_209", "J_210", "J_214", "J_215", "J_216", "J_217",
+    "J_218", "J_219", "J_220", "J_221", "J_223", "J_224", "J_225", "J_226", "J_227", "J_242",
+    "J_243", "J_244", "J_245", "J_246"};
 
 inline constexpr std::size_t kElasticDofs = 3;  // lag, flap, torsion
 /// Parts of the rotating-frame M(psi), C(psi), K(psi): constant, then cos/sin of each harmonic.

@@ -5,6 +5,7 @@
 #include "linear/multiblade_equations.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace rotor::gen::linear::multiblade {
 
@@ -30,178 +31,351 @@ void rigid_coefficients(const RigidArgs& a, double* out) noexcept {
   const double K_phi = a.K_phi;
   const double lambda_0 = a.lambda_0;
   // common subexpressions
-  const double t0 = e*e_g*m;
-  const double t1 = e_g*m;
-  const double t2 = e*e;
-  const double t3 = t2*e_g*m;
-  const double t4 = e*e_g*m*precone;
-  const double t5 = e_g*m*precone;
-  const double t6 = t2*e_g*m*precone;
-  const double t7 = e*lambda_0*lock*rev*x_A;
-  const double t8 = lambda_0*lock*rev*x_A;
-  const double t9 = t2*lambda_0*lock*rev*x_A;
-  const double t10 = k_m1*k_m1;
-  const double t11 = e*t10*m;
-  const double t12 = k_m2*k_m2;
-  const double t13 = e*t12*m;
-  const double t14 = t10*m;
-  const double t15 = t12*m;
-  const double t16 = 1.0/lift_slope;
-  const double t17 = 3.1415926535897931*chord*e*t16*lock*rev;
-  const double t18 = 3.1415926535897931*chord*t2*t16*lock*rev;
-  const double t19 = e*e*e;
-  const double t20 = 3.1415926535897931*chord*t19*t16*lock*rev;
-  const double t21 = 3.1415926535897931*chord*t16*lock*rev;
-  const double t22 = chord*e*lock*rev;
-  const double t23 = chord*lock*rev;
-  const double t24 = e*lock*rev*x_A;
-  const double t25 = lock*rev*x_A;
-  const double t26 = chord*t2*lock*rev;
-  const double t27 = chord*t19*lock*rev;
-  const double t28 = t2*lock*rev*x_A;
-  const double t29 = t19*lock*rev*x_A;
-  const double t30 = chord*e*lock*rev*x_A;
-  const double t31 = chord*lock*rev*x_A;
-  const double t32 = chord*t2*lock*rev*x_A;
-  const double t33 = x_A*x_A;
-  const double t34 = e*lock*rev*t33;
-  const double t35 = t2*lock*rev*t33;
-  const double t36 = lock*rev*t33;
-  const double t37 = e*lambda_0*lock*rev;
-  const double t38 = lambda_0*lock*rev;
-  const double t39 = t19*lambda_0*lock*rev;
-  const double t40 = e*lock*mu*rev;
-  const double t41 = lock*mu*rev;
-  const double t42 = t19*lock*mu*rev;
-  const double t43 = e*lock*precone*rev*x_A;
-  const double t44 = lock*precone*rev*x_A;
-  const double t45 = t19*lock*precone*rev*x_A;
-  const double t46 = cd0*e*t16*lock*rev*x_A;
-  const double t47 = cd0*t19*t16*lock*rev*x_A;
-  const double t48 = cd0*t16*lock*rev*x_A;
-  const double t49 = lock*mu*rev*x_A;
-  const double t50 = t2*lock*mu*rev*x_A;
-  const double t51 = e*lock*rev;
-  const double t52 = lock*rev;
-  const double t53 = e*e*e*e;
-  const double t54 = t53*lock*rev;
-  const double t55 = 3.1415926535897931*chord*t2*t16*lock*rev*x_A;
-  const double t56 = 3.1415926535897931*chord*t16*lock*rev*x_A;
-  const double t57 = chord*chord;
-  const double t58 = 3.1415926535897931*t57*t2*t16*lock*rev;
-  const double t59 = 3.1415926535897931*t57*t16*lock*rev;
-  const double t60 = t2*lambda_0*lock*rev;
-  const double t61 = e*m*precone;
-  const double t62 = m*precone;
-  const double t63 = t2*m*precone;
-  const double t64 = t19*m*precone;
-  const double t65 = t2*lock*mu*rev;
-  const double t66 = e*lock*mu*rev*x_A;
-  const double t67 = mu*mu;
-  const double t68 = e*lock*t67*rev;
-  const double t69 = t2*lock*t67*rev;
-  const double t70 = lock*t67*rev;
-  const double t71 = e*lock*t67*rev*x_A;
-  const double t72 = lock*t67*rev*x_A;
-  const double t73 = e*lock*precone*rev;
-  const double t74 = lock*precone*rev;
-  const double t75 = t2*lock*precone*rev;
-  const double t76 = t53*lock*precone*rev;
-  const double t77 = t2*lock*rev;
-  const double t78 = cd0*e*t16*lock*rev;
-  const double t79 = cd0*t2*t16*lock*rev;
-  const double t80 = cd0*t53*t16*lock*rev;
-  const double t81 = cd0*t16*lock*rev;
-  const double t82 = e*m;
-  const double t83 = t19*m;
-  const double t84 = t2*m;
+  const double t_db8a02 = e*e_g*m;
+  const double t_a40801 = e_g*m;
+  const double t_3d4a98 = e*e;
+  const double t_eedc5f = t_3d4a98*e_g*m;
+  const double t_97c4ca = e*e_g*m*precone;
+  const double t_8787ae = e_g*m*precone;
+  const double t_79e5d8 = t_3d4a98*e_g*m*precone;
+  const double t_5b55f0 = e*lambda_0*lock*rev*x_A;
+  const double t_90f137 = lambda_0*lock*rev*x_A;
+  const double t_557506 = t_3d4a98*lambda_0*lock*rev*x_A;
+  const double t_ab4720 = k_m1*k_m1;
+  const double t_4e9b86 = e*t_ab4720*m;
+  const double t_57c06d = k_m2*k_m2;
+  const double t_339f1d = e*t_57c06d*m;
+  const double t_f335d1 = t_ab4720*m;
+  const double t_540186 = t_57c06d*m;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_4a9ed3 = std::numbers::pi*chord*e*t_903434*lock*rev;
+  const double t_febe1a = std::numbers::pi*chord*t_3d4a98*t_903434*lock*rev;
+  const double t_f7e0fd = e*e*e;
+  const double t_c470ae = std::numbers::pi*chord*t_f7e0fd*t_903434*lock*rev;
+  const double t_a25c5b = std::numbers::pi*chord*t_903434*lock*rev;
+  const double t_5cfc55 = chord*e*lock*rev;
+  const double t_974600 = chord*lock*rev;
+  const double t_ce8213 = e*lock*rev*x_A;
+  const double t_72c279 = lock*rev*x_A;
+  const double t_b86599 = chord*t_3d4a98*lock*rev;
+  const double t_213fa7 = chord*t_f7e0fd*lock*rev;
+  const double t_04bef5 = t_3d4a98*lock*rev*x_A;
+  const double t_bee939 = t_f7e0fd*lock*rev*x_A;
+  const double t_d77895 = chord*e*lock*rev*x_A;
+  const double t_6631aa = chord*lock*rev*x_A;
+  const double t_04a10e = chord*t_3d4a98*lock*rev*x_A;
+  const double t_5e8da5 = x_A*x_A;
+  const double t_511113 = e*lock*rev*t_5e8da5;
+  const double t_3efb8b = t_3d4a98*lock*rev*t_5e8da5;
+  const double t_712955 = lock*rev*t_5e8da5;
+  const double t_bb129e = e*lambda_0*lock*rev;
+  const double t_64a6ef = lambda_0*lock*rev;
+  const double t_71c45b = t_f7e0fd*lambda_0*lock*rev;
+  const double t_d81729 = e*lock*mu*rev;
+  const double t_faab03 = lock*mu*rev;
+  const double t_3048b6 = t_f7e0fd*lock*mu*rev;
+  const double t_ff3feb = e*lock*precone*rev*x_A;
+  const double t_42537d = lock*precone*rev*x_A;
+  const double t_aecf81 = t_f7e0fd*lock*precone*rev*x_A;
+  const double t_d4be9d = cd0*e*t_903434*lock*rev*x_A;
+  const double t_a7adae = cd0*t_f7e0fd*t_903434*lock*rev*x_A;
+  const double t_0727a2 = cd0*t_903434*lock*rev*x_A;
+  const double t_77acf4 = lock*mu*rev*x_A;
+  const double t_9a6064 = t_3d4a98*lock*mu*rev*x_A;
+  const double t_79a8fe = e*lock*rev;
+  const double t_e39bd4 = lock*rev;
+  const double t_3efd33 = e*e*e*e;
+  const double t_8f176f = t_3efd33*lock*rev;
+  const double t_f1b177 = std::numbers::pi*chord*t_3d4a98*t_903434*lock*rev*x_A;
+  const double t_b7160c = std::numbers::pi*chord*t_903434*lock*rev*x_A;
+  const double t_7e1e08 = chord*chord;
+  const double t_2120a2 = std::numbers::pi*t_7e1e08*t_3d4a98*t_903434*lock*rev;
+  const double t_e840b8 = std::numbers::pi*t_7e1e08*t_903434*lock*rev;
+  const double t_e387d8 = t_3d4a98*lambda_0*lock*rev;
+  const double t_1a0aae = e*m*precone;
+  const double t_91b2e3 = m*precone;
+  const double t_f570f1 = t_3d4a98*m*precone;
+  const double t_cd88a2 = t_f7e0fd*m*precone;
+  const double t_566e8d = t_3d4a98*lock*mu*rev;
+  const double t_8e0222 = e*lock*mu*rev*x_A;
+  const double t_515ce0 = mu*mu;
+  const double t_3bbf12 = e*lock*t_515ce0*rev;
+  const double t_65254b = t_3d4a98*lock*t_515ce0*rev;
+  const double t_abbbaa = lock*t_515ce0*rev;
+  const double t_9eca84 = e*lock*t_515ce0*rev*x_A;
+  const double t_498cb4 = lock*t_515ce0*rev*x_A;
+  const double t_5e77a4 = e*lock*precone*rev;
+  const double t_69e4d3 = lock*precone*rev;
+  const double t_848b63 = t_3d4a98*lock*precone*rev;
+  const double t_af8003 = t_3efd33*lock*precone*rev;
+  const double t_c16ccd = t_3d4a98*lock*rev;
+  const double t_4b8d14 = cd0*e*t_903434*lock*rev;
+  const double t_f3fab5 = cd0*t_3d4a98*t_903434*lock*rev;
+  const double t_b6f380 = cd0*t_3efd33*t_903434*lock*rev;
+  const double t_857b55 = cd0*t_903434*lock*rev;
+  const double t_d9bc75 = e*m;
+  const double t_46fca6 = t_f7e0fd*m;
+  const double t_ec59fd = t_3d4a98*m;
   // outputs
-  out[0] = -2.0*t0 + t1 + t3;  // P_1
-  out[1] = -2.0*t4 + t5 + t6;  // P_2
-  out[2] = -2.0*t4 - (1.0/3.0)*t7 + t5 + (1.0/6.0)*t8 + t6 + (1.0/6.0)*t9;  // P_3
-  out[3] = -2.0*t4 - (1.0/6.0)*t7 + t5 + (1.0/12.0)*t8 + t6 + (1.0/12.0)*t9;  // P_4
-  out[4] = -2.0*t11 + 2.0*t13 + 2.0*t14 - 2.0*t15;  // P_5
-  out[5] = -2.0*t11 + 2.0*t14;  // P_6
-  out[6] = -4.0*t11 + 4.0*t13 + 4.0*t14 - 4.0*t15;  // P_7
-  out[7] = (-1.0/12.0)*t17 + (1.0/12.0)*t18 - (1.0/36.0)*t20 + (1.0/36.0)*t21;  // P_8
-  out[8] = (-1.0/12.0)*t22 + (1.0/36.0)*t23 + (1.0/6.0)*t24 - (1.0/18.0)*t25 + (1.0/12.0)*t26 - (1.0/36.0)*t27 - (1.0/6.0)*t28 + (1.0/18.0)*t29;  // P_9
-  out[9] = (-1.0/12.0)*t30 + (1.0/24.0)*t31 + (1.0/24.0)*t32 + (1.0/6.0)*t34 - (1.0/12.0)*t35 - (1.0/12.0)*t36;  // P_10
-  out[10] = (-1.0/12.0)*t37 + (1.0/18.0)*t38 + (1.0/36.0)*t39;  // P_11
-  out[11] = (-1.0/12.0)*t40 + (1.0/18.0)*t41 + (1.0/36.0)*t42;  // P_12
-  out[12] = (-1.0/12.0)*t43 + (1.0/18.0)*t44 + (1.0/36.0)*t45;  // P_13
-  out[13] = (-1.0/12.0)*t24 + (1.0/18.0)*t25 + (1.0/36.0)*t29;  // P_14
-  out[14] = (-1.0/12.0)*t24 + (1.0/18.0)*t25 - (1.0/12.0)*t46 + (1.0/36.0)*t47 + (1.0/18.0)*t48 + (1.0/36.0)*t29;  // P_15
-  out[15] = (-1.0/12.0)*t8 + (1.0/12.0)*t9;  // P_16
-  out[16] = (-1.0/12.0)*t49 + (1.0/12.0)*t50;  // P_17
-  out[17] = (-1.0/18.0)*t51 + (1.0/24.0)*t52 + (1.0/72.0)*t54;  // P_18
-  out[18] = (-1.0/18.0)*t25 + (1.0/18.0)*t47 - (1.0/18.0)*t48 + (1.0/18.0)*t29;  // P_19
-  out[19] = (-1.0/18.0)*t25 + (1.0/18.0)*t29;  // P_20
-  out[20] = (-1.0/24.0)*t17 + (1.0/72.0)*t20 + (1.0/36.0)*t21;  // P_21
-  out[21] = (-1.0/24.0)*t22 + (1.0/36.0)*t23 + (1.0/12.0)*t24 - (1.0/18.0)*t25 + (1.0/72.0)*t27 - (1.0/36.0)*t29;  // P_22
-  out[22] = (-1.0/24.0)*t31 + (1.0/24.0)*t55 - (1.0/24.0)*t56 - (1.0/48.0)*t58 + (1.0/48.0)*t59 + (1.0/24.0)*t32 - (1.0/12.0)*t35 + (1.0/12.0)*t36;  // P_23
-  out[23] = (-1.0/24.0)*t31 + (1.0/24.0)*t32 - (1.0/12.0)*t35 + (1.0/12.0)*t36;  // P_24
-  out[24] = (-1.0/2.0)*t5 - (1.0/6.0)*t8 + (1.0/2.0)*t6 + (1.0/6.0)*t9;  // P_25
-  out[25] = (-1.0/6.0)*t22 + (1.0/18.0)*t23 + (1.0/3.0)*t24 - (1.0/9.0)*t25 + (1.0/6.0)*t26 - (1.0/18.0)*t27 - (1.0/3.0)*t28 + (1.0/9.0)*t29;  // P_26
-  out[26] = (-1.0/6.0)*t37 + (1.0/18.0)*t38 + (1.0/6.0)*t60 - (1.0/18.0)*t39;  // P_27
-  out[27] = (-1.0/6.0)*t37 - 2.0*t61 + (1.0/18.0)*t38 + (2.0/3.0)*t62 + (1.0/6.0)*t60 - (1.0/18.0)*t39 + 2.0*t63 - (2.0/3.0)*t64;  // P_28
-  out[28] = (-1.0/6.0)*t40 + (1.0/18.0)*t41 + (1.0/6.0)*t65 - (1.0/18.0)*t42;  // P_29
-  out[29] = (-1.0/6.0)*t66 + (1.0/12.0)*t49 + (1.0/12.0)*t50;  // P_30
-  out[30] = (-1.0/6.0)*t68 + (1.0/12.0)*t69 + (1.0/12.0)*t70;  // P_31
-  out[31] = (-1.0/6.0)*t71 + (1.0/6.0)*t72;  // P_32
-  out[32] = (-1.0/6.0)*t43 + (1.0/9.0)*t44 + (1.0/18.0)*t45;  // P_33
-  out[33] = (-1.0/6.0)*t24 + (1.0/9.0)*t25 + (1.0/18.0)*t29;  // P_34
-  out[34] = (-1.0/6.0)*t49 + (1.0/6.0)*t50;  // P_35
-  out[35] = (-1.0/9.0)*t73 + (1.0/24.0)*t74 + (1.0/12.0)*t75 - (1.0/72.0)*t76;  // P_36
-  out[36] = (-1.0/9.0)*t51 + (1.0/24.0)*t52 + (1.0/12.0)*t77 - (1.0/72.0)*t54;  // P_37
-  out[37] = (-1.0/9.0)*t51 + (1.0/24.0)*t52 - (1.0/9.0)*t78 + (1.0/12.0)*t79 - (1.0/72.0)*t80 + (1.0/24.0)*t81 + (1.0/12.0)*t77 - (1.0/72.0)*t54;  // P_38
-  out[38] = (-1.0/9.0)*t25 + (1.0/9.0)*t29;  // P_39
-  out[39] = (-2.0/9.0)*t78 + (1.0/6.0)*t79 - (1.0/36.0)*t80 + (1.0/12.0)*t81;  // P_40
-  out[40] = (-2.0/9.0)*t73 + (1.0/12.0)*t74 + (1.0/6.0)*t75 - (1.0/36.0)*t76;  // P_41
-  out[41] = -t0 + (1.0/2.0)*t1 + (1.0/2.0)*t3;  // P_42
-  out[42] = -t0 + t3;  // P_43
-  out[43] = -t11 - t13 + t14 + t15;  // P_44
-  out[44] = 2.0*t0 - t1 - t3;  // P_45
-  out[45] = 2.0*t4 - t5 - t6;  // P_46
-  out[46] = 2.0*t11 - 2.0*t13 - 2.0*t14 + 2.0*t15;  // P_47
-  out[47] = 2.0*t11 - 2.0*t14;  // P_48
-  out[48] = 4.0*t11 - 4.0*t13 - 4.0*t14 + 4.0*t15;  // P_49
-  out[49] = K_beta + (1.0/3.0)*m - (1.0/2.0)*t82 + (1.0/6.0)*t83;  // P_50
-  out[50] = K_phi + t11 - t13 - t14 + t15;  // P_51
-  out[51] = K_zeta + (1.0/2.0)*t82 - t84 + (1.0/2.0)*t83;  // P_52
-  out[52] = (1.0/12.0)*t22 - (1.0/18.0)*t23 - (1.0/6.0)*t24 + (1.0/9.0)*t25 - (1.0/36.0)*t27 + (1.0/18.0)*t29;  // P_53
-  out[53] = (1.0/12.0)*t22 - (1.0/36.0)*t23 - (1.0/6.0)*t24 + (1.0/18.0)*t25 + (1.0/12.0)*t17 - (1.0/12.0)*t18 + (1.0/36.0)*t20 - (1.0/36.0)*t21 - (1.0/12.0)*t26 + (1.0/36.0)*t27 + (1.0/6.0)*t28 - (1.0/18.0)*t29;  // P_54
-  out[54] = (1.0/12.0)*t22 - (1.0/36.0)*t23 - (1.0/6.0)*t24 + (1.0/18.0)*t25 - (1.0/12.0)*t26 + (1.0/36.0)*t27 + (1.0/6.0)*t28 - (1.0/18.0)*t29;  // P_55
-  out[55] = (1.0/12.0)*t30 - (1.0/24.0)*t31 + (1.0/12.0)*3.1415926535897931*chord*e*t16*lock*rev*x_A - (1.0/24.0)*t55 - (1.0/24.0)*t56 - (1.0/24.0)*3.1415926535897931*t57*e*t16*lock*rev + (1.0/48.0)*t58 + (1.0/48.0)*t59 - (1.0/24.0)*t32 - (1.0/6.0)*t34 + (1.0/12.0)*t35 + (1.0/12.0)*t36;  // P_56
-  out[56] = (1.0/12.0)*t30 - (1.0/24.0)*t31 - (1.0/24.0)*t32 - (1.0/6.0)*t34 + (1.0/12.0)*t35 + (1.0/12.0)*t36;  // P_57
-  out[57] = (1.0/12.0)*t31 - (1.0/12.0)*t32 + (1.0/6.0)*t35 - (1.0/6.0)*t36;  // P_58
-  out[58] = (1.0/12.0)*t43 - (1.0/18.0)*t44 - (1.0/36.0)*t45;  // P_59
-  out[59] = (1.0/12.0)*t24 - (1.0/18.0)*t25 - (1.0/36.0)*t29;  // P_60
-  out[60] = (1.0/12.0)*t49 - (1.0/12.0)*t50;  // P_61
-  out[61] = (1.0/18.0)*t51 - (1.0/24.0)*t52 - (1.0/72.0)*t54;  // P_62
-  out[62] = (1.0/18.0)*t25 - (1.0/18.0)*t29;  // P_63
-  out[63] = (1.0/24.0)*t22 - (1.0/36.0)*t23 - (1.0/12.0)*t24 + (1.0/18.0)*t25 + (1.0/24.0)*t17 - (1.0/72.0)*t20 - (1.0/36.0)*t21 - (1.0/72.0)*t27 + (1.0/36.0)*t29;  // P_64
-  out[64] = (1.0/24.0)*t22 - (1.0/36.0)*t23 - (1.0/12.0)*t24 + (1.0/18.0)*t25 - (1.0/24.0)*t17 + (1.0/72.0)*t20 + (1.0/36.0)*t21 - (1.0/72.0)*t27 + (1.0/36.0)*t29;  // P_65
-  out[65] = (1.0/24.0)*t22 - (1.0/36.0)*t23 - (1.0/12.0)*t24 + (1.0/18.0)*t25 - (1.0/72.0)*t27 + (1.0/36.0)*t29;  // P_66
-  out[66] = (1.0/24.0)*t22 - (1.0/36.0)*t23 - (1.0/12.0)*t24 - (1.0/72.0)*t27 + (1.0/12.0)*t29;  // P_67
-  out[67] = (1.0/24.0)*t31 - (1.0/24.0)*t32 + (1.0/12.0)*t35 - (1.0/12.0)*t36;  // P_68
-  out[68] = (1.0/2.0)*t1 - (1.0/2.0)*t3;  // P_69
-  out[69] = (1.0/3.0)*t37 + 2.0*t61 - (1.0/9.0)*t38 - (2.0/3.0)*t62 - (1.0/3.0)*t60 + (1.0/9.0)*t39 - 2.0*t63 + (2.0/3.0)*t64;  // P_70
-  out[70] = (1.0/3.0)*t40 - (1.0/9.0)*t41 - (1.0/3.0)*t65 + (1.0/9.0)*t42;  // P_71
-  out[71] = (1.0/3.0)*t66 - (1.0/6.0)*t49 - (1.0/6.0)*t50;  // P_72
-  out[72] = (1.0/3.0)*t68 - (1.0/6.0)*t69 - (1.0/6.0)*t70;  // P_73
-  out[73] = (1.0/3.0)*t71 - (1.0/3.0)*t72;  // P_74
-  out[74] = (1.0/3.0)*m - t82 + t84 - (1.0/3.0)*t83;  // P_75
-  out[75] = (1.0/6.0)*t46 - (1.0/18.0)*t47 - (1.0/9.0)*t48;  // P_76
-  out[76] = (1.0/6.0)*t22 - (1.0/18.0)*t23 - (1.0/3.0)*t24 + (1.0/9.0)*t25 - (1.0/6.0)*t26 + (1.0/18.0)*t27 + (1.0/3.0)*t28 - (1.0/9.0)*t29;  // P_77
-  out[77] = (1.0/6.0)*t7 - (1.0/12.0)*t8 - (1.0/12.0)*t9;  // P_78
-  out[78] = (1.0/6.0)*t40 - (1.0/9.0)*t41 - (1.0/18.0)*t42;  // P_79
-  out[79] = (1.0/6.0)*t66 - (1.0/12.0)*t49 - (1.0/12.0)*t50;  // P_80
-  out[80] = (1.0/6.0)*t68 - (1.0/12.0)*t69 - (1.0/12.0)*t70;  // P_81
-  out[81] = (1.0/6.0)*t71 - (1.0/6.0)*t72;  // P_82
-  out[82] = (1.0/6.0)*t24 - (1.0/9.0)*t25 - (1.0/18.0)*t29;  // P_83
-  out[83] = (1.0/6.0)*t49 - (1.0/6.0)*t50;  // P_84
-  out[84] = (2.0/9.0)*t51 - (1.0/12.0)*t52 - (1.0/6.0)*t77 + (1.0/36.0)*t54;  // P_85
-  out[85] = t0 - (1.0/2.0)*t1 - (1.0/2.0)*t3;  // P_86
+  out[0] = -2.0*t_db8a02 + t_a40801 + t_eedc5f;  // P_1
+  out[1] = -2.0*t_97c4ca + t_8787ae + t_79e5d8;  // P_2
+  out[2] =  // P_3
+      -2.0*t_97c4ca
+      - (1.0/3.0)*t_5b55f0
+      + t_8787ae
+      + (1.0/6.0)*t_90f137
+      + t_79e5d8
+      + (1.0/6.0)*t_557506;
+  out[3] =  // P_4
+      -2.0*t_97c4ca
+      - (1.0/6.0)*t_5b55f0
+      + t_8787ae
+      + (1.0/12.0)*t_90f137
+      + t_79e5d8
+      + (1.0/12.0)*t_557506;
+  out[4] = -2.0*t_4e9b86 + 2.0*t_339f1d + 2.0*t_f335d1 - 2.0*t_540186;  // P_5
+  out[5] = -2.0*t_4e9b86 + 2.0*t_f335d1;  // P_6
+  out[6] = -4.0*t_4e9b86 + 4.0*t_339f1d + 4.0*t_f335d1 - 4.0*t_540186;  // P_7
+  out[7] =  // P_8
+      (-1.0/12.0)*t_4a9ed3 + (1.0/12.0)*t_febe1a - (1.0/36.0)*t_c470ae + (1.0/36.0)*t_a25c5b;
+  out[8] =  // P_9
+      (-1.0/12.0)*t_5cfc55
+      + (1.0/36.0)*t_974600
+      + (1.0/6.0)*t_ce8213
+      - (1.0/18.0)*t_72c279
+      + (1.0/12.0)*t_b86599
+      - (1.0/36.0)*t_213fa7
+      - (1.0/6.0)*t_04bef5
+      + (1.0/18.0)*t_bee939;
+  out[9] =  // P_10
+      (-1.0/12.0)*t_d77895
+      + (1.0/24.0)*t_6631aa
+      + (1.0/24.0)*t_04a10e
+      + (1.0/6.0)*t_511113
+      - (1.0/12.0)*t_3efb8b
+      - (1.0/12.0)*t_712955;
+  out[10] = (-1.0/12.0)*t_bb129e + (1.0/18.0)*t_64a6ef + (1.0/36.0)*t_71c45b;  // P_11
+  out[11] = (-1.0/12.0)*t_d81729 + (1.0/18.0)*t_faab03 + (1.0/36.0)*t_3048b6;  // P_12
+  out[12] = (-1.0/12.0)*t_ff3feb + (1.0/18.0)*t_42537d + (1.0/36.0)*t_aecf81;  // P_13
+  out[13] = (-1.0/12.0)*t_ce8213 + (1.0/18.0)*t_72c279 + (1.0/36.0)*t_bee939;  // P_14
+  out[14] =  // P_15
+      (-1.0/12.0)*t_ce8213
+      + (1.0/18.0)*t_72c279
+      - (1.0/12.0)*t_d4be9d
+      + (1.0/36.0)*t_a7adae
+      + (1.0/18.0)*t_0727a2
+      + (1.0/36.0)*t_bee939;
+  out[15] = (-1.0/12.0)*t_90f137 + (1.0/12.0)*t_557506;  // P_16
+  out[16] = (-1.0/12.0)*t_77acf4 + (1.0/12.0)*t_9a6064;  // P_17
+  out[17] = (-1.0/18.0)*t_79a8fe + (1.0/24.0)*t_e39bd4 + (1.0/72.0)*t_8f176f;  // P_18
+  out[18] =  // P_19
+      (-1.0/18.0)*t_72c279 + (1.0/18.0)*t_a7adae - (1.0/18.0)*t_0727a2 + (1.0/18.0)*t_bee939;
+  out[19] = (-1.0/18.0)*t_72c279 + (1.0/18.0)*t_bee939;  // P_20
+  out[20] = (-1.0/24.0)*t_4a9ed3 + (1.0/72.0)*t_c470ae + (1.0/36.0)*t_a25c5b;  // P_21
+  out[21] =  // P_22
+      (-1.0/24.0)*t_5cfc55
+      + (1.0/36.0)*t_974600
+      + (1.0/12.0)*t_ce8213
+      - (1.0/18.0)*t_72c279
+      + (1.0/72.0)*t_213fa7
+      - (1.0/36.0)*t_bee939;
+  out[22] =  // P_23
+      (-1.0/24.0)*t_6631aa
+      + (1.0/24.0)*t_f1b177
+      - (1.0/24.0)*t_b7160c
+      - (1.0/48.0)*t_2120a2
+      + (1.0/48.0)*t_e840b8
+      + (1.0/24.0)*t_04a10e
+      - (1.0/12.0)*t_3efb8b
+      + (1.0/12.0)*t_712955;
+  out[23] =  // P_24
+      (-1.0/24.0)*t_6631aa + (1.0/24.0)*t_04a10e - (1.0/12.0)*t_3efb8b + (1.0/12.0)*t_712955;
+  out[24] =  // P_25
+      (-1.0/2.0)*t_8787ae - (1.0/6.0)*t_90f137 + (1.0/2.0)*t_79e5d8 + (1.0/6.0)*t_557506;
+  out[25] =  // P_26
+      (-1.0/6.0)*t_5cfc55
+      + (1.0/18.0)*t_974600
+      + (1.0/3.0)*t_ce8213
+      - (1.0/9.0)*t_72c279
+      + (1.0/6.0)*t_b86599
+      - (1.0/18.0)*t_213fa7
+      - (1.0/3.0)*t_04bef5
+      + (1.0/9.0)*t_bee939;
+  out[26] =  // P_27
+      (-1.0/6.0)*t_bb129e + (1.0/18.0)*t_64a6ef + (1.0/6.0)*t_e387d8 - (1.0/18.0)*t_71c45b;
+  out[27] =  // P_28
+      (-1.0/6.0)*t_bb129e
+      - 2.0*t_1a0aae
+      + (1.0/18.0)*t_64a6ef
+      + (2.0/3.0)*t_91b2e3
+      + (1.0/6.0)*t_e387d8
+      - (1.0/18.0)*t_71c45b
+      + 2.0*t_f570f1
+      - (2.0/3.0)*t_cd88a2;
+  out[28] =  // P_29
+      (-1.0/6.0)*t_d81729 + (1.0/18.0)*t_faab03 + (1.0/6.0)*t_566e8d - (1.0/18.0)*t_3048b6;
+  out[29] = (-1.0/6.0)*t_8e0222 + (1.0/12.0)*t_77acf4 + (1.0/12.0)*t_9a6064;  // P_30
+  out[30] = (-1.0/6.0)*t_3bbf12 + (1.0/12.0)*t_65254b + (1.0/12.0)*t_abbbaa;  // P_31
+  out[31] = (-1.0/6.0)*t_9eca84 + (1.0/6.0)*t_498cb4;  // P_32
+  out[32] = (-1.0/6.0)*t_ff3feb + (1.0/9.0)*t_42537d + (1.0/18.0)*t_aecf81;  // P_33
+  out[33] = (-1.0/6.0)*t_ce8213 + (1.0/9.0)*t_72c279 + (1.0/18.0)*t_bee939;  // P_34
+  out[34] = (-1.0/6.0)*t_77acf4 + (1.0/6.0)*t_9a6064;  // P_35
+  out[35] =  // P_36
+      (-1.0/9.0)*t_5e77a4 + (1.0/24.0)*t_69e4d3 + (1.0/12.0)*t_848b63 - (1.0/72.0)*t_af8003;
+  out[36] =  // P_37
+      (-1.0/9.0)*t_79a8fe + (1.0/24.0)*t_e39bd4 + (1.0/12.0)*t_c16ccd - (1.0/72.0)*t_8f176f;
+  out[37] =  // P_38
+      (-1.0/9.0)*t_79a8fe
+      + (1.0/24.0)*t_e39bd4
+      - (1.0/9.0)*t_4b8d14
+      + (1.0/12.0)*t_f3fab5
+      - (1.0/72.0)*t_b6f380
+      + (1.0/24.0)*t_857b55
+      + (1.0/12.0)*t_c16ccd
+      - (1.0/72.0)*t_8f176f;
+  out[38] = (-1.0/9.0)*t_72c279 + (1.0/9.0)*t_bee939;  // P_39
+  out[39] =  // P_40
+      (-2.0/9.0)*t_4b8d14 + (1.0/6.0)*t_f3fab5 - (1.0/36.0)*t_b6f380 + (1.0/12.0)*t_857b55;
+  out[40] =  // P_41
+      (-2.0/9.0)*t_5e77a4 + (1.0/12.0)*t_69e4d3 + (1.0/6.0)*t_848b63 - (1.0/36.0)*t_af8003;
+  out[41] = -t_db8a02 + (1.0/2.0)*t_a40801 + (1.0/2.0)*t_eedc5f;  // P_42
+  out[42] = -t_db8a02 + t_eedc5f;  // P_43
+  out[43] = -t_4e9b86 - t_339f1d + t_f335d1 + t_540186;  // P_44
+  out[44] = 2.0*t_db8a02 - t_a40801 - t_eedc5f;  // P_45
+  out[45] = 2.0*t_97c4ca - t_8787ae - t_79e5d8;  // P_46
+  out[46] = 2.0*t_4e9b86 - 2.0*t_339f1d - 2.0*t_f335d1 + 2.0*t_540186;  // P_47
+  out[47] = 2.0*t_4e9b86 - 2.0*t_f335d1;  // P_48
+  out[48] = 4.0*t_4e9b86 - 4.0*t_339f1d - 4.0*t_f335d1 + 4.0*t_540186;  // P_49
+  out[49] = K_beta + (1.0/3.0)*m - (1.0/2.0)*t_d9bc75 + (1.0/6.0)*t_46fca6;  // P_50
+  out[50] = K_phi + t_4e9b86 - t_339f1d - t_f335d1 + t_540186;  // P_51
+  out[51] = K_zeta + (1.0/2.0)*t_d9bc75 - t_ec59fd + (1.0/2.0)*t_46fca6;  // P_52
+  out[52] =  // P_53
+      (1.0/12.0)*t_5cfc55
+      - (1.0/18.0)*t_974600
+      - (1.0/6.0)*t_ce8213
+      + (1.0/9.0)*t_72c279
+      - (1.0/36.0)*t_213fa7
+      + (1.0/18.0)*t_bee939;
+  out[53] =  // P_54
+      (1.0/12.0)*t_5cfc55
+      - (1.0/36.0)*t_974600
+      - (1.0/6.0)*t_ce8213
+      + (1.0/18.0)*t_72c279
+      + (1.0/12.0)*t_4a9ed3
+      - (1.0/12.0)*t_febe1a
+      + (1.0/36.0)*t_c470ae
+      - (1.0/36.0)*t_a25c5b
+      - (1.0/12.0)*t_b86599
+      + (1.0/36.0)*t_213fa7
+      + (1.0/6.0)*t_04bef5
+      - (1.0/18.0)*t_bee939;
+  out[54] =  // P_55
+      (1.0/12.0)*t_5cfc55
+      - (1.0/36.0)*t_974600
+      - (1.0/6.0)*t_ce8213
+      + (1.0/18.0)*t_72c279
+      - (1.0/12.0)*t_b86599
+      + (1.0/36.0)*t_213fa7
+      + (1.0/6.0)*t_04bef5
+      - (1.0/18.0)*t_bee939;
+  out[55] =  // P_56
+      (1.0/12.0)*t_d77895
+      - (1.0/24.0)*t_6631aa
+      + (1.0/12.0)*std::numbers::pi*chord*e*t_903434*lock*rev*x_A
+      - (1.0/24.0)*t_f1b177
+      - (1.0/24.0)*t_b7160c
+      - (1.0/24.0)*std::numbers::pi*t_7e1e08*e*t_903434*lock*rev
+      + (1.0/48.0)*t_2120a2
+      + (1.0/48.0)*t_e840b8
+      - (1.0/24.0)*t_04a10e
+      - (1.0/6.0)*t_511113
+      + (1.0/12.0)*t_3efb8b
+      + (1.0/12.0)*t_712955;
+  out[56] =  // P_57
+      (1.0/12.0)*t_d77895
+      - (1.0/24.0)*t_6631aa
+      - (1.0/24.0)*t_04a10e
+      - (1.0/6.0)*t_511113
+      + (1.0/12.0)*t_3efb8b
+      + (1.0/12.0)*t_712955;
+  out[57] =  // P_58
+      (1.0/12.0)*t_6631aa - (1.0/12.0)*t_04a10e + (1.0/6.0)*t_3efb8b - (1.0/6.0)*t_712955;
+  out[58] = (1.0/12.0)*t_ff3feb - (1.0/18.0)*t_42537d - (1.0/36.0)*t_aecf81;  // P_59
+  out[59] = (1.0/12.0)*t_ce8213 - (1.0/18.0)*t_72c279 - (1.0/36.0)*t_bee939;  // P_60
+  out[60] = (1.0/12.0)*t_77acf4 - (1.0/12.0)*t_9a6064;  // P_61
+  out[61] = (1.0/18.0)*t_79a8fe - (1.0/24.0)*t_e39bd4 - (1.0/72.0)*t_8f176f;  // P_62
+  out[62] = (1.0/18.0)*t_72c279 - (1.0/18.0)*t_bee939;  // P_63
+  out[63] =  // P_64
+      (1.0/24.0)*t_5cfc55
+      - (1.0/36.0)*t_974600
+      - (1.0/12.0)*t_ce8213
+      + (1.0/18.0)*t_72c279
+      + (1.0/24.0)*t_4a9ed3
+      - (1.0/72.0)*t_c470ae
+      - (1.0/36.0)*t_a25c5b
+      - (1.0/72.0)*t_213fa7
+      + (1.0/36.0)*t_bee939;
+  out[64] =  // P_65
+      (1.0/24.0)*t_5cfc55
+      - (1.0/36.0)*t_974600
+      - (1.0/12.0)*t_ce8213
+      + (1.0/18.0)*t_72c279
+      - (1.0/24.0)*t_4a9ed3
+      + (1.0/72.0)*t_c470ae
+      + (1.0/36.0)*t_a25c5b
+      - (1.0/72.0)*t_213fa7
+      + (1.0/36.0)*t_bee939;
+  out[65] =  // P_66
+      (1.0/24.0)*t_5cfc55
+      - (1.0/36.0)*t_974600
+      - (1.0/12.0)*t_ce8213
+      + (1.0/18.0)*t_72c279
+      - (1.0/72.0)*t_213fa7
+      + (1.0/36.0)*t_bee939;
+  out[66] =  // P_67
+      (1.0/24.0)*t_5cfc55
+      - (1.0/36.0)*t_974600
+      - (1.0/12.0)*t_ce8213
+      - (1.0/72.0)*t_213fa7
+      + (1.0/12.0)*t_bee939;
+  out[67] =  // P_68
+      (1.0/24.0)*t_6631aa - (1.0/24.0)*t_04a10e + (1.0/12.0)*t_3efb8b - (1.0/12.0)*t_712955;
+  out[68] = (1.0/2.0)*t_a40801 - (1.0/2.0)*t_eedc5f;  // P_69
+  out[69] =  // P_70
+      (1.0/3.0)*t_bb129e
+      + 2.0*t_1a0aae
+      - (1.0/9.0)*t_64a6ef
+      - (2.0/3.0)*t_91b2e3
+      - (1.0/3.0)*t_e387d8
+      + (1.0/9.0)*t_71c45b
+      - 2.0*t_f570f1
+      + (2.0/3.0)*t_cd88a2;
+  out[70] =  // P_71
+      (1.0/3.0)*t_d81729 - (1.0/9.0)*t_faab03 - (1.0/3.0)*t_566e8d + (1.0/9.0)*t_3048b6;
+  out[71] = (1.0/3.0)*t_8e0222 - (1.0/6.0)*t_77acf4 - (1.0/6.0)*t_9a6064;  // P_72
+  out[72] = (1.0/3.0)*t_3bbf12 - (1.0/6.0)*t_65254b - (1.0/6.0)*t_abbbaa;  // P_73
+  out[73] = (1.0/3.0)*t_9eca84 - (1.0/3.0)*t_498cb4;  // P_74
+  out[74] = (1.0/3.0)*m - t_d9bc75 + t_ec59fd - (1.0/3.0)*t_46fca6;  // P_75
+  out[75] = (1.0/6.0)*t_d4be9d - (1.0/18.0)*t_a7adae - (1.0/9.0)*t_0727a2;  // P_76
+  out[76] =  // P_77
+      (1.0/6.0)*t_5cfc55
+      - (1.0/18.0)*t_974600
+      - (1.0/3.0)*t_ce8213
+      + (1.0/9.0)*t_72c279
+      - (1.0/6.0)*t_b86599
+      + (1.0/18.0)*t_213fa7
+      + (1.0/3.0)*t_04bef5
+      - (1.0/9.0)*t_bee939;
+  out[77] = (1.0/6.0)*t_5b55f0 - (1.0/12.0)*t_90f137 - (1.0/12.0)*t_557506;  // P_78
+  out[78] = (1.0/6.0)*t_d81729 - (1.0/9.0)*t_faab03 - (1.0/18.0)*t_3048b6;  // P_79
+  out[79] = (1.0/6.0)*t_8e0222 - (1.0/12.0)*t_77acf4 - (1.0/12.0)*t_9a6064;  // P_80
+  out[80] = (1.0/6.0)*t_3bbf12 - (1.0/12.0)*t_65254b - (1.0/12.0)*t_abbbaa;  // P_81
+  out[81] = (1.0/6.0)*t_9eca84 - (1.0/6.0)*t_498cb4;  // P_82
+  out[82] = (1.0/6.0)*t_ce8213 - (1.0/9.0)*t_72c279 - (1.0/18.0)*t_bee939;  // P_83
+  out[83] = (1.0/6.0)*t_77acf4 - (1.0/6.0)*t_9a6064;  // P_84
+  out[84] =  // P_85
+      (2.0/9.0)*t_79a8fe - (1.0/12.0)*t_e39bd4 - (1.0/6.0)*t_c16ccd + (1.0/36.0)*t_8f176f;
+  out[85] = t_db8a02 - (1.0/2.0)*t_a40801 - (1.0/2.0)*t_eedc5f;  // P_86
 }
 
 /// Rotating-frame part 0 of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -302,65 +476,287 @@ void rigid_rotating_part_0(const RigidArgs& a, const double* p, double* out) noe
   const double P_85 = p[84];
   const double P_86 = p[85];
   // common subexpressions
-  const double t0 = P_86*sin_theta_0;
-  const double t1 = P_42*cos_theta_0;
-  const double t2 = P_21*sin_theta_0;
-  const double t3 = P_45*cos_theta_1c*theta_1s;
-  const double t4 = P_45*cos_theta_1s*theta_1c;
-  const double t5 = P_45*sin_theta_1c*theta_1s;
-  const double t6 = P_45*sin_theta_1s*theta_1c;
-  const double t7 = P_53*sin_theta_0*theta_0;
-  const double t8 = P_53*sin_theta_1c*theta_1c;
-  const double t9 = P_53*sin_theta_1s*theta_1s;
-  const double t10 = P_64*cos_theta_0;
-  const double t11 = sin_theta_0*sin_theta_0;
-  const double t12 = P_5*t11;
-  const double t13 = sin_theta_1c*sin_theta_1c;
-  const double t14 = P_5*t13;
-  const double t15 = sin_theta_1s*sin_theta_1s;
-  const double t16 = P_5*t15;
-  const double t17 = theta_1c*theta_1c;
-  const double t18 = theta_1s*theta_1s;
-  const double t19 = P_24*cos_theta_0*sin_theta_0*theta_0;
-  const double t20 = P_24*cos_theta_0*sin_theta_1c*theta_1c;
-  const double t21 = P_24*cos_theta_0*sin_theta_1s*theta_1s;
-  const double t22 = P_24*cos_theta_1c*sin_theta_0*theta_1c;
-  const double t23 = P_24*cos_theta_1c*sin_theta_1c*theta_0;
-  const double t24 = P_24*cos_theta_1s*sin_theta_0*theta_1s;
-  const double t25 = P_24*cos_theta_1s*sin_theta_1s*theta_0;
-  const double t26 = P_68*t11;
-  const double t27 = P_68*t13;
-  const double t28 = P_68*t15;
-  const double t29 = P_43*sin_theta_0;
-  const double t30 = P_69*cos_theta_0;
+  const double t_d81265 = P_86*sin_theta_0;
+  const double t_a8b659 = P_42*cos_theta_0;
+  const double t_bcb6a9 = P_21*sin_theta_0;
+  const double t_27806b = P_45*cos_theta_1c*theta_1s;
+  const double t_3f2e78 = P_45*cos_theta_1s*theta_1c;
+  const double t_d95355 = P_45*sin_theta_1c*theta_1s;
+  const double t_4e2c2d = P_45*sin_theta_1s*theta_1c;
+  const double t_328591 = P_53*sin_theta_0*theta_0;
+  const double t_055285 = P_53*sin_theta_1c*theta_1c;
+  const double t_0e6f28 = P_53*sin_theta_1s*theta_1s;
+  const double t_ed10ee = P_64*cos_theta_0;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_a8c6b7 = P_5*t_30bdc4;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_292168 = P_5*t_f9e47c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_790c16 = P_5*t_728cba;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_4f3447 = P_24*cos_theta_0*sin_theta_0*theta_0;
+  const double t_132c94 = P_24*cos_theta_0*sin_theta_1c*theta_1c;
+  const double t_ae0f45 = P_24*cos_theta_0*sin_theta_1s*theta_1s;
+  const double t_ecf7c0 = P_24*cos_theta_1c*sin_theta_0*theta_1c;
+  const double t_6b8b57 = P_24*cos_theta_1c*sin_theta_1c*theta_0;
+  const double t_d5ccf5 = P_24*cos_theta_1s*sin_theta_0*theta_1s;
+  const double t_2f03dd = P_24*cos_theta_1s*sin_theta_1s*theta_0;
+  const double t_db1367 = P_68*t_30bdc4;
+  const double t_506022 = P_68*t_f9e47c;
+  const double t_e43d3a = P_68*t_728cba;
+  const double t_7c325f = P_43*sin_theta_0;
+  const double t_3b3ac0 = P_69*cos_theta_0;
   // outputs
   out[0] = P_75;  // M[zeta][zeta] part 0
   out[1] = 0.0;  // M[zeta][beta] part 0
-  out[2] = t0;  // M[zeta][phi_0] part 0
+  out[2] = t_d81265;  // M[zeta][phi_0] part 0
   out[3] = 0.0;  // M[beta][zeta] part 0
   out[4] = P_75;  // M[beta][beta] part 0
-  out[5] = t1;  // M[beta][phi_0] part 0
-  out[6] = t0;  // M[phi_0][zeta] part 0
-  out[7] = t1;  // M[phi_0][beta] part 0
+  out[5] = t_a8b659;  // M[beta][phi_0] part 0
+  out[6] = t_d81265;  // M[phi_0][zeta] part 0
+  out[7] = t_a8b659;  // M[phi_0][beta] part 0
   out[8] = P_44;  // M[phi_0][phi_0] part 0
-  out[9] = P_40 + P_27*theta_0 + (1.0/2.0)*P_37*lambda_c*theta_1c + (1.0/2.0)*P_37*lambda_s*theta_1s + (1.0/2.0)*P_55*cos_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_55*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_8*sin_theta_1c*theta_1s - (1.0/2.0)*P_8*sin_theta_1s*theta_1c;  // C[zeta][zeta] part 0
-  out[10] = P_70 + (1.0/2.0)*P_26*cos_theta_1c*theta_1s - (1.0/2.0)*P_26*cos_theta_1s*theta_1c + (1.0/2.0)*P_29*theta_1s + P_37*theta_0 + P_45*sin_theta_0 + (1.0/2.0)*P_9*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_9*sin_theta_1s*theta_0*theta_1c;  // C[zeta][beta] part 0
-  out[11] = t2 + (1.0/2.0)*t3 - (1.0/2.0)*t4 + P_46*cos_theta_0 + P_5*cos_theta_0*sin_theta_0 + (1.0/2.0)*P_5*cos_theta_1c*sin_theta_1c + (1.0/2.0)*P_5*cos_theta_1s*sin_theta_1s + P_66*cos_theta_0*theta_0 + (1.0/2.0)*P_66*cos_theta_1c*theta_1c + (1.0/2.0)*P_66*cos_theta_1s*theta_1s;  // C[zeta][phi_0] part 0
-  out[12] = P_28 + P_1*sin_theta_0 + (1.0/2.0)*P_54*cos_theta_1c*theta_1s - (1.0/2.0)*P_54*cos_theta_1s*theta_1c + (1.0/2.0)*P_71*theta_1s + (1.0/2.0)*P_77*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_77*sin_theta_1s*theta_0*theta_1c + P_85*theta_0;  // C[beta][zeta] part 0
-  out[13] = P_38 + (1.0/2.0)*P_9*sin_theta_1c*theta_1s - (1.0/2.0)*P_9*sin_theta_1s*theta_1c;  // C[beta][beta] part 0
-  out[14] = P_48 + (1.0/2.0)*t5 - (1.0/2.0)*t6 + P_46*sin_theta_0 + t7 + (1.0/2.0)*t8 + (1.0/2.0)*t9 + t10 + t12 + (1.0/2.0)*t14 + (1.0/2.0)*t16;  // C[beta][phi_0] part 0
-  out[15] = P_10*sin_theta_0*sin_theta_1c*theta_1s - P_10*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_14*cos_theta_1c*lambda_c + (1.0/2.0)*P_14*cos_theta_1s*lambda_s + P_4*cos_theta_0 + P_47*cos_theta_0*sin_theta_0 + (1.0/2.0)*P_47*cos_theta_1c*sin_theta_1c + (1.0/2.0)*P_47*cos_theta_1s*sin_theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_0*theta_1s + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_0*theta_1c - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_60*lambda_c*sin_theta_0*theta_1c + (1.0/2.0)*P_60*lambda_c*sin_theta_1c*theta_0 + (1.0/2.0)*P_60*lambda_s*sin_theta_0*theta_1s + (1.0/2.0)*P_60*lambda_s*sin_theta_1s*theta_0 + (1.0/2.0)*P_72*cos_theta_0*theta_1s + (1.0/2.0)*P_72*cos_theta_1s*theta_0 + P_76*sin_theta_0 + P_78*sin_theta_0*theta_0 + (1.0/2.0)*P_78*sin_theta_1c*theta_1c + (1.0/2.0)*P_78*sin_theta_1s*theta_1s + P_83*cos_theta_0*theta_0 + (1.0/2.0)*P_83*cos_theta_1c*theta_1c + (1.0/2.0)*P_83*cos_theta_1s*theta_1s - (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t17 + (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t18 - (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t17 + (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t18;  // C[phi_0][zeta] part 0
-  out[16] = P_6 + P_15*cos_theta_0 + P_3*sin_theta_0 + (1.0/2.0)*P_30*cos_theta_1s + (1.0/2.0)*P_34*lambda_c*sin_theta_1c + (1.0/2.0)*P_34*lambda_s*sin_theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c + P_57*sin_theta_0*sin_theta_1c*theta_0*theta_1s - P_57*sin_theta_0*sin_theta_1s*theta_0*theta_1c + P_60*sin_theta_0*theta_0 + (1.0/2.0)*P_60*sin_theta_1c*theta_1c + (1.0/2.0)*P_60*sin_theta_1s*theta_1s + (1.0/2.0)*P_80*sin_theta_0*theta_1s + (1.0/2.0)*P_80*sin_theta_1s*theta_0 + P_47*t11 + (1.0/2.0)*P_47*t13 + (1.0/2.0)*P_47*t15 - (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t17 + (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t18 + (1.0/4.0)*P_57*t13*theta_1c*theta_1s - (1.0/4.0)*P_57*t15*theta_1c*theta_1s;  // C[phi_0][beta] part 0
-  out[17] = P_23 + t19 + (1.0/2.0)*t20 + (1.0/2.0)*t21 + (1.0/2.0)*t22 + (1.0/2.0)*t23 + (1.0/2.0)*t24 + (1.0/2.0)*t25 + t26 + (1.0/2.0)*t27 + (1.0/2.0)*t28;  // C[phi_0][phi_0] part 0
+  out[9] =  // C[zeta][zeta] part 0
+      P_40
+      + P_27*theta_0
+      + (1.0/2.0)*P_37*lambda_c*theta_1c
+      + (1.0/2.0)*P_37*lambda_s*theta_1s
+      + (1.0/2.0)*P_55*cos_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_55*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_8*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_8*sin_theta_1s*theta_1c;
+  out[10] =  // C[zeta][beta] part 0
+      P_70
+      + (1.0/2.0)*P_26*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_26*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_29*theta_1s
+      + P_37*theta_0
+      + P_45*sin_theta_0
+      + (1.0/2.0)*P_9*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_9*sin_theta_1s*theta_0*theta_1c;
+  out[11] =  // C[zeta][phi_0] part 0
+      t_bcb6a9
+      + (1.0/2.0)*t_27806b
+      - (1.0/2.0)*t_3f2e78
+      + P_46*cos_theta_0
+      + P_5*cos_theta_0*sin_theta_0
+      + (1.0/2.0)*P_5*cos_theta_1c*sin_theta_1c
+      + (1.0/2.0)*P_5*cos_theta_1s*sin_theta_1s
+      + P_66*cos_theta_0*theta_0
+      + (1.0/2.0)*P_66*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_66*cos_theta_1s*theta_1s;
+  out[12] =  // C[beta][zeta] part 0
+      P_28
+      + P_1*sin_theta_0
+      + (1.0/2.0)*P_54*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_54*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_71*theta_1s
+      + (1.0/2.0)*P_77*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_77*sin_theta_1s*theta_0*theta_1c
+      + P_85*theta_0;
+  out[13] =  // C[beta][beta] part 0
+      P_38 + (1.0/2.0)*P_9*sin_theta_1c*theta_1s - (1.0/2.0)*P_9*sin_theta_1s*theta_1c;
+  out[14] =  // C[beta][phi_0] part 0
+      P_48
+      + (1.0/2.0)*t_d95355
+      - (1.0/2.0)*t_4e2c2d
+      + P_46*sin_theta_0
+      + t_328591
+      + (1.0/2.0)*t_055285
+      + (1.0/2.0)*t_0e6f28
+      + t_ed10ee
+      + t_a8c6b7
+      + (1.0/2.0)*t_292168
+      + (1.0/2.0)*t_790c16;
+  out[15] =  // C[phi_0][zeta] part 0
+      P_10*sin_theta_0*sin_theta_1c*theta_1s
+      - P_10*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_14*cos_theta_1c*lambda_c
+      + (1.0/2.0)*P_14*cos_theta_1s*lambda_s
+      + P_4*cos_theta_0
+      + P_47*cos_theta_0*sin_theta_0
+      + (1.0/2.0)*P_47*cos_theta_1c*sin_theta_1c
+      + (1.0/2.0)*P_47*cos_theta_1s*sin_theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_0*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_0*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_60*lambda_c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_60*lambda_c*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_60*lambda_s*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_60*lambda_s*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_72*cos_theta_0*theta_1s
+      + (1.0/2.0)*P_72*cos_theta_1s*theta_0
+      + P_76*sin_theta_0
+      + P_78*sin_theta_0*theta_0
+      + (1.0/2.0)*P_78*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_78*sin_theta_1s*theta_1s
+      + P_83*cos_theta_0*theta_0
+      + (1.0/2.0)*P_83*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_83*cos_theta_1s*theta_1s
+      - (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t_25abd9
+      + (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t_b22fac
+      - (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t_25abd9
+      + (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 0
+      P_6
+      + P_15*cos_theta_0
+      + P_3*sin_theta_0
+      + (1.0/2.0)*P_30*cos_theta_1s
+      + (1.0/2.0)*P_34*lambda_c*sin_theta_1c
+      + (1.0/2.0)*P_34*lambda_s*sin_theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c
+      + P_57*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      - P_57*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      + P_60*sin_theta_0*theta_0
+      + (1.0/2.0)*P_60*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_60*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_80*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_80*sin_theta_1s*theta_0
+      + P_47*t_30bdc4
+      + (1.0/2.0)*P_47*t_f9e47c
+      + (1.0/2.0)*P_47*t_728cba
+      - (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_57*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_57*t_728cba*theta_1c*theta_1s;
+  out[17] =  // C[phi_0][phi_0] part 0
+      P_23
+      + t_4f3447
+      + (1.0/2.0)*t_132c94
+      + (1.0/2.0)*t_ae0f45
+      + (1.0/2.0)*t_ecf7c0
+      + (1.0/2.0)*t_6b8b57
+      + (1.0/2.0)*t_d5ccf5
+      + (1.0/2.0)*t_2f03dd
+      + t_db1367
+      + (1.0/2.0)*t_506022
+      + (1.0/2.0)*t_e43d3a;
   out[18] = P_52 + P_36*theta_0;  // K[zeta][zeta] part 0
-  out[19] = (1.0/2.0)*P_12*theta_1c + t2 + (1.0/2.0)*t3 - (1.0/2.0)*t4 + P_67*cos_theta_0*theta_0 + (1.0/2.0)*P_67*cos_theta_1c*theta_1c + (1.0/2.0)*P_67*cos_theta_1s*theta_1s;  // K[zeta][beta] part 0
-  out[20] = P_11 + (1.0/2.0)*P_2*sin_theta_1c*theta_1s - (1.0/2.0)*P_2*sin_theta_1s*theta_1c + (1.0/2.0)*P_22*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_22*sin_theta_1s*theta_0*theta_1c + t29 + P_49*sin_theta_0*sin_theta_1c*theta_1s - P_49*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_65*cos_theta_1c*theta_1s - (1.0/2.0)*P_65*cos_theta_1s*theta_1c - (1.0/2.0)*P_86*cos_theta_1c*theta_1c - (1.0/2.0)*P_86*cos_theta_1s*theta_1s + (1.0/2.0)*P_42*sin_theta_0*t17 + (1.0/2.0)*P_42*sin_theta_0*t18;  // K[zeta][phi_0] part 0
+  out[19] =  // K[zeta][beta] part 0
+      (1.0/2.0)*P_12*theta_1c
+      + t_bcb6a9
+      + (1.0/2.0)*t_27806b
+      - (1.0/2.0)*t_3f2e78
+      + P_67*cos_theta_0*theta_0
+      + (1.0/2.0)*P_67*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_67*cos_theta_1s*theta_1s;
+  out[20] =  // K[zeta][phi_0] part 0
+      P_11
+      + (1.0/2.0)*P_2*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_2*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_22*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_22*sin_theta_1s*theta_0*theta_1c
+      + t_7c325f
+      + P_49*sin_theta_0*sin_theta_1c*theta_1s
+      - P_49*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_65*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_65*cos_theta_1s*theta_1c
+      - (1.0/2.0)*P_86*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_86*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_42*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_42*sin_theta_0*t_b22fac;
   out[21] = P_36 + (1.0/2.0)*P_79*theta_1c;  // K[beta][zeta] part 0
-  out[22] = P_50 + P_41*theta_0 + (1.0/2.0)*t5 - (1.0/2.0)*t6 + t7 + (1.0/2.0)*t8 + (1.0/2.0)*t9 + t10;  // K[beta][beta] part 0
-  out[23] = P_62 + (1.0/2.0)*P_81 + (1.0/2.0)*P_46*cos_theta_1c*theta_1s - (1.0/2.0)*P_46*cos_theta_1s*theta_1c + (1.0/2.0)*P_53*cos_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_53*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_65*sin_theta_1c*theta_1s - (1.0/2.0)*P_65*sin_theta_1s*theta_1c + t30 + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1c*theta_1s - (1.0/2.0)*P_7*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_7*cos_theta_1c*sin_theta_0*theta_1s - (1.0/2.0)*P_7*cos_theta_1s*sin_theta_0*theta_1c - (1.0/2.0)*P_86*sin_theta_1c*theta_1c - (1.0/2.0)*P_86*sin_theta_1s*theta_1s + (1.0/2.0)*P_86*cos_theta_0*t17 + (1.0/2.0)*P_86*cos_theta_0*t18;  // K[beta][phi_0] part 0
-  out[24] = P_13*cos_theta_0 + (1.0/2.0)*P_35*cos_theta_0*theta_1c + (1.0/2.0)*P_35*cos_theta_1c*theta_0 + t29 + P_59*sin_theta_0*theta_0 + (1.0/2.0)*P_59*sin_theta_1c*theta_1c + (1.0/2.0)*P_59*sin_theta_1s*theta_1s + (1.0/8.0)*P_74*cos_theta_1c*theta_1s + (1.0/8.0)*P_74*cos_theta_1s*theta_1c;  // K[phi_0][zeta] part 0
-  out[25] = P_23 + (1.0/2.0)*P_17*sin_theta_0*theta_1c + (1.0/2.0)*P_17*sin_theta_1c*theta_0 + t19 + (1.0/2.0)*t20 + (1.0/2.0)*t21 + (1.0/2.0)*t22 + (1.0/2.0)*t23 + (1.0/2.0)*t24 + (1.0/2.0)*t25 + P_33*cos_theta_0*theta_0 + (1.0/2.0)*P_33*cos_theta_1c*theta_1c + (1.0/2.0)*P_33*cos_theta_1s*theta_1s + (1.0/2.0)*P_61*cos_theta_1c + t30 + (1.0/8.0)*P_82*sin_theta_1c*theta_1s + (1.0/8.0)*P_82*sin_theta_1s*theta_1c + t26 + (1.0/2.0)*t27 + (1.0/2.0)*t28;  // K[phi_0][beta] part 0
-  out[26] = P_51 + P_16*cos_theta_0*theta_0 + (1.0/2.0)*P_16*cos_theta_1c*theta_1c + (1.0/2.0)*P_16*cos_theta_1s*theta_1s + P_19*cos_theta_0 + (1.0/2.0)*P_20*cos_theta_0*lambda_c*theta_1c + (1.0/2.0)*P_20*cos_theta_0*lambda_s*theta_1s + (1.0/2.0)*P_20*cos_theta_1c*lambda_c*theta_0 + (1.0/2.0)*P_20*cos_theta_1s*lambda_s*theta_0 + P_25*sin_theta_0 + (1.0/2.0)*P_32*sin_theta_0*theta_0 + (1.0/8.0)*P_32*sin_theta_1c*theta_1c + (3.0/8.0)*P_32*sin_theta_1s*theta_1s + (1.0/2.0)*P_35*cos_theta_1s + (1.0/2.0)*P_39*lambda_c*sin_theta_1c + (1.0/2.0)*P_39*lambda_s*sin_theta_1s + P_58*sin_theta_0*sin_theta_1c*theta_0*theta_1s - P_58*sin_theta_0*sin_theta_1s*theta_0*theta_1c + P_63*sin_theta_0*theta_0 + (1.0/2.0)*P_63*sin_theta_1c*theta_1c + (1.0/2.0)*P_63*sin_theta_1s*theta_1s + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1c*theta_1s - (1.0/2.0)*P_68*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_68*cos_theta_1c*sin_theta_0*theta_1s - (1.0/2.0)*P_68*cos_theta_1s*sin_theta_0*theta_1c + (1.0/2.0)*P_82*cos_theta_0 + (1.0/2.0)*P_84*sin_theta_0*theta_1s + (1.0/2.0)*P_84*sin_theta_1s*theta_0 + t12 + (1.0/2.0)*t14 + (1.0/2.0)*t16 - (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t17 + (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t18 + (1.0/4.0)*P_58*t13*theta_1c*theta_1s - (1.0/4.0)*P_58*t15*theta_1c*theta_1s;  // K[phi_0][phi_0] part 0
+  out[22] =  // K[beta][beta] part 0
+      P_50
+      + P_41*theta_0
+      + (1.0/2.0)*t_d95355
+      - (1.0/2.0)*t_4e2c2d
+      + t_328591
+      + (1.0/2.0)*t_055285
+      + (1.0/2.0)*t_0e6f28
+      + t_ed10ee;
+  out[23] =  // K[beta][phi_0] part 0
+      P_62
+      + (1.0/2.0)*P_81
+      + (1.0/2.0)*P_46*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_46*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_53*cos_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_53*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_65*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_65*sin_theta_1s*theta_1c
+      + t_3b3ac0
+      + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_7*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_7*cos_theta_1c*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_7*cos_theta_1s*sin_theta_0*theta_1c
+      - (1.0/2.0)*P_86*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_86*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_86*cos_theta_0*t_25abd9
+      + (1.0/2.0)*P_86*cos_theta_0*t_b22fac;
+  out[24] =  // K[phi_0][zeta] part 0
+      P_13*cos_theta_0
+      + (1.0/2.0)*P_35*cos_theta_0*theta_1c
+      + (1.0/2.0)*P_35*cos_theta_1c*theta_0
+      + t_7c325f
+      + P_59*sin_theta_0*theta_0
+      + (1.0/2.0)*P_59*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_59*sin_theta_1s*theta_1s
+      + (1.0/8.0)*P_74*cos_theta_1c*theta_1s
+      + (1.0/8.0)*P_74*cos_theta_1s*theta_1c;
+  out[25] =  // K[phi_0][beta] part 0
+      P_23
+      + (1.0/2.0)*P_17*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_17*sin_theta_1c*theta_0
+      + t_4f3447
+      + (1.0/2.0)*t_132c94
+      + (1.0/2.0)*t_ae0f45
+      + (1.0/2.0)*t_ecf7c0
+      + (1.0/2.0)*t_6b8b57
+      + (1.0/2.0)*t_d5ccf5
+      + (1.0/2.0)*t_2f03dd
+      + P_33*cos_theta_0*theta_0
+      + (1.0/2.0)*P_33*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_33*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_61*cos_theta_1c
+      + t_3b3ac0
+      + (1.0/8.0)*P_82*sin_theta_1c*theta_1s
+      + (1.0/8.0)*P_82*sin_theta_1s*theta_1c
+      + t_db1367
+      + (1.0/2.0)*t_506022
+      + (1.0/2.0)*t_e43d3a;
+  out[26] =  // K[phi_0][phi_0] part 0
+      P_51
+      + P_16*cos_theta_0*theta_0
+      + (1.0/2.0)*P_16*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_16*cos_theta_1s*theta_1s
+      + P_19*cos_theta_0
+      + (1.0/2.0)*P_20*cos_theta_0*lambda_c*theta_1c
+      + (1.0/2.0)*P_20*cos_theta_0*lambda_s*theta_1s
+      + (1.0/2.0)*P_20*cos_theta_1c*lambda_c*theta_0
+      + (1.0/2.0)*P_20*cos_theta_1s*lambda_s*theta_0
+      + P_25*sin_theta_0
+      + (1.0/2.0)*P_32*sin_theta_0*theta_0
+      + (1.0/8.0)*P_32*sin_theta_1c*theta_1c
+      + (3.0/8.0)*P_32*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_35*cos_theta_1s
+      + (1.0/2.0)*P_39*lambda_c*sin_theta_1c
+      + (1.0/2.0)*P_39*lambda_s*sin_theta_1s
+      + P_58*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      - P_58*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      + P_63*sin_theta_0*theta_0
+      + (1.0/2.0)*P_63*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_63*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_68*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_68*cos_theta_1c*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_68*cos_theta_1s*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_82*cos_theta_0
+      + (1.0/2.0)*P_84*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_84*sin_theta_1s*theta_0
+      + t_a8c6b7
+      + (1.0/2.0)*t_292168
+      + (1.0/2.0)*t_790c16
+      - (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_58*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_58*t_728cba*theta_1c*theta_1s;
 }
 
 /// Rotating-frame part 1c of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -447,58 +843,247 @@ void rigid_rotating_part_1c(const RigidArgs& a, const double* p, double* out) no
   const double P_85 = p[84];
   const double P_86 = p[85];
   // common subexpressions
-  const double t0 = P_86*sin_theta_1c;
-  const double t1 = P_42*cos_theta_1c;
-  const double t2 = theta_1c*theta_1c;
-  const double t3 = theta_1s*theta_1s;
-  const double t4 = P_21*sin_theta_1c;
-  const double t5 = P_45*cos_theta_0*theta_1s;
-  const double t6 = P_45*sin_theta_0*theta_1s;
-  const double t7 = P_5*sin_theta_0*sin_theta_1c;
-  const double t8 = P_53*sin_theta_0*theta_1c;
-  const double t9 = P_53*sin_theta_1c*theta_0;
-  const double t10 = P_64*cos_theta_1c;
-  const double t11 = sin_theta_0*sin_theta_0;
-  const double t12 = sin_theta_1c*sin_theta_1c;
-  const double t13 = sin_theta_1s*sin_theta_1s;
-  const double t14 = P_24*cos_theta_0*sin_theta_0*theta_1c;
-  const double t15 = P_24*cos_theta_0*sin_theta_1c*theta_0;
-  const double t16 = P_24*cos_theta_1c*sin_theta_0*theta_0;
-  const double t17 = P_24*cos_theta_1c*sin_theta_1c*theta_1c;
-  const double t18 = P_24*cos_theta_1c*sin_theta_1s*theta_1s;
-  const double t19 = P_24*cos_theta_1s*sin_theta_1c*theta_1s;
-  const double t20 = P_24*cos_theta_1s*sin_theta_1s*theta_1c;
-  const double t21 = P_68*sin_theta_0*sin_theta_1c;
-  const double t22 = P_43*sin_theta_1c;
-  const double t23 = P_69*cos_theta_1c;
+  const double t_825a3d = P_86*sin_theta_1c;
+  const double t_a11f7c = P_42*cos_theta_1c;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_9d9fe5 = P_21*sin_theta_1c;
+  const double t_d27e9d = P_45*cos_theta_0*theta_1s;
+  const double t_ee22fa = P_45*sin_theta_0*theta_1s;
+  const double t_96aebb = P_5*sin_theta_0*sin_theta_1c;
+  const double t_3d786c = P_53*sin_theta_0*theta_1c;
+  const double t_ff53b7 = P_53*sin_theta_1c*theta_0;
+  const double t_1c572f = P_64*cos_theta_1c;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_fc99da = P_24*cos_theta_0*sin_theta_0*theta_1c;
+  const double t_9a75c5 = P_24*cos_theta_0*sin_theta_1c*theta_0;
+  const double t_c9234a = P_24*cos_theta_1c*sin_theta_0*theta_0;
+  const double t_483208 = P_24*cos_theta_1c*sin_theta_1c*theta_1c;
+  const double t_17e14a = P_24*cos_theta_1c*sin_theta_1s*theta_1s;
+  const double t_d5f999 = P_24*cos_theta_1s*sin_theta_1c*theta_1s;
+  const double t_405c81 = P_24*cos_theta_1s*sin_theta_1s*theta_1c;
+  const double t_082e3f = P_68*sin_theta_0*sin_theta_1c;
+  const double t_5e4a6b = P_43*sin_theta_1c;
+  const double t_ea4d6a = P_69*cos_theta_1c;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 1c
   out[1] = 0.0;  // M[zeta][beta] part 1c
-  out[2] = t0;  // M[zeta][phi_0] part 1c
+  out[2] = t_825a3d;  // M[zeta][phi_0] part 1c
   out[3] = 0.0;  // M[beta][zeta] part 1c
   out[4] = 0.0;  // M[beta][beta] part 1c
-  out[5] = t1;  // M[beta][phi_0] part 1c
-  out[6] = t0;  // M[phi_0][zeta] part 1c
-  out[7] = t1;  // M[phi_0][beta] part 1c
+  out[5] = t_a11f7c;  // M[beta][phi_0] part 1c
+  out[6] = t_825a3d;  // M[phi_0][zeta] part 1c
+  out[7] = t_a11f7c;  // M[phi_0][beta] part 1c
   out[8] = 0.0;  // M[phi_0][phi_0] part 1c
-  out[9] = P_27*theta_1c + P_37*lambda_c*theta_0 + P_55*cos_theta_0*theta_0*theta_1s + (1.0/2.0)*P_55*cos_theta_1c*theta_1c*theta_1s + P_8*sin_theta_0*theta_1s - (1.0/4.0)*P_55*cos_theta_1s*t2 + (1.0/4.0)*P_55*cos_theta_1s*t3;  // C[zeta][zeta] part 1c
-  out[10] = P_26*cos_theta_0*theta_1s + P_37*theta_1c + P_45*sin_theta_1c + P_85*lambda_c + P_9*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_9*sin_theta_1c*theta_1c*theta_1s - (1.0/4.0)*P_9*sin_theta_1s*t2 + (1.0/4.0)*P_9*sin_theta_1s*t3;  // C[zeta][beta] part 1c
-  out[11] = t4 + t5 + P_46*cos_theta_1c + P_5*cos_theta_0*sin_theta_1c + P_5*cos_theta_1c*sin_theta_0 + P_66*cos_theta_0*theta_1c + P_66*cos_theta_1c*theta_0;  // C[zeta][phi_0] part 1c
-  out[12] = P_1*sin_theta_1c + P_37*lambda_c + P_54*cos_theta_0*theta_1s + P_77*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_77*sin_theta_1c*theta_1c*theta_1s + P_85*theta_1c - (1.0/4.0)*P_77*sin_theta_1s*t2 + (1.0/4.0)*P_77*sin_theta_1s*t3;  // C[beta][zeta] part 1c
+  out[9] =  // C[zeta][zeta] part 1c
+      P_27*theta_1c
+      + P_37*lambda_c*theta_0
+      + P_55*cos_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_55*cos_theta_1c*theta_1c*theta_1s
+      + P_8*sin_theta_0*theta_1s
+      - (1.0/4.0)*P_55*cos_theta_1s*t_25abd9
+      + (1.0/4.0)*P_55*cos_theta_1s*t_b22fac;
+  out[10] =  // C[zeta][beta] part 1c
+      P_26*cos_theta_0*theta_1s
+      + P_37*theta_1c
+      + P_45*sin_theta_1c
+      + P_85*lambda_c
+      + P_9*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_9*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/4.0)*P_9*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_9*sin_theta_1s*t_b22fac;
+  out[11] =  // C[zeta][phi_0] part 1c
+      t_9d9fe5
+      + t_d27e9d
+      + P_46*cos_theta_1c
+      + P_5*cos_theta_0*sin_theta_1c
+      + P_5*cos_theta_1c*sin_theta_0
+      + P_66*cos_theta_0*theta_1c
+      + P_66*cos_theta_1c*theta_0;
+  out[12] =  // C[beta][zeta] part 1c
+      P_1*sin_theta_1c
+      + P_37*lambda_c
+      + P_54*cos_theta_0*theta_1s
+      + P_77*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_77*sin_theta_1c*theta_1c*theta_1s
+      + P_85*theta_1c
+      - (1.0/4.0)*P_77*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_77*sin_theta_1s*t_b22fac;
   out[13] = P_9*sin_theta_0*theta_1s;  // C[beta][beta] part 1c
-  out[14] = t6 + P_46*sin_theta_1c + 2.0*t7 + t8 + t9 + t10;  // C[beta][phi_0] part 1c
-  out[15] = (-1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1c + P_14*cos_theta_0*lambda_c + P_4*cos_theta_1c + P_47*cos_theta_0*sin_theta_1c + P_47*cos_theta_1c*sin_theta_0 + P_56*theta_1s + P_57*cos_theta_0*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c*theta_1s + (3.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1s - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1c - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1c + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1s + P_60*lambda_c*sin_theta_0*theta_0 + (3.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1c + (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1s + (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1s + (1.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1c + (1.0/4.0)*P_72*cos_theta_1c*theta_1s + (1.0/4.0)*P_72*cos_theta_1s*theta_1c + P_76*sin_theta_1c + P_78*sin_theta_0*theta_1c + P_78*sin_theta_1c*theta_0 + P_83*cos_theta_0*theta_1c + P_83*cos_theta_1c*theta_0 + P_10*t11*theta_1s + (3.0/4.0)*P_10*t12*theta_1s + (1.0/4.0)*P_10*t13*theta_1s - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t2 + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t3 - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t2 + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t3;  // C[phi_0][zeta] part 1c
-  out[16] = P_15*cos_theta_1c + P_3*sin_theta_1c + P_34*lambda_c*sin_theta_0 + 2.0*P_47*sin_theta_0*sin_theta_1c + P_57*cos_theta_0*sin_theta_0*theta_1s + (3.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s + P_57*sin_theta_0*sin_theta_1c*theta_1c*theta_1s - (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1c + P_60*sin_theta_0*theta_1c + P_60*sin_theta_1c*theta_0 + (1.0/4.0)*P_80*sin_theta_1c*theta_1s + (1.0/4.0)*P_80*sin_theta_1s*theta_1c - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t2 + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t3 + P_57*t11*theta_0*theta_1s + (3.0/4.0)*P_57*t12*theta_0*theta_1s + (1.0/4.0)*P_57*t13*theta_0*theta_1s;  // C[phi_0][beta] part 1c
-  out[17] = t14 + t15 + t16 + (3.0/4.0)*t17 + (1.0/4.0)*t18 + (1.0/4.0)*t19 + (1.0/4.0)*t20 + 2.0*t21;  // C[phi_0][phi_0] part 1c
+  out[14] =  // C[beta][phi_0] part 1c
+      t_ee22fa + P_46*sin_theta_1c + 2.0*t_96aebb + t_3d786c + t_ff53b7 + t_1c572f;
+  out[15] =  // C[phi_0][zeta] part 1c
+      (-1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1c
+      + P_14*cos_theta_0*lambda_c
+      + P_4*cos_theta_1c
+      + P_47*cos_theta_0*sin_theta_1c
+      + P_47*cos_theta_1c*sin_theta_0
+      + P_56*theta_1s
+      + P_57*cos_theta_0*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c*theta_1s
+      + (3.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1s
+      + P_60*lambda_c*sin_theta_0*theta_0
+      + (3.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_72*cos_theta_1c*theta_1s
+      + (1.0/4.0)*P_72*cos_theta_1s*theta_1c
+      + P_76*sin_theta_1c
+      + P_78*sin_theta_0*theta_1c
+      + P_78*sin_theta_1c*theta_0
+      + P_83*cos_theta_0*theta_1c
+      + P_83*cos_theta_1c*theta_0
+      + P_10*t_30bdc4*theta_1s
+      + (3.0/4.0)*P_10*t_f9e47c*theta_1s
+      + (1.0/4.0)*P_10*t_728cba*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t_b22fac
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 1c
+      P_15*cos_theta_1c
+      + P_3*sin_theta_1c
+      + P_34*lambda_c*sin_theta_0
+      + 2.0*P_47*sin_theta_0*sin_theta_1c
+      + P_57*cos_theta_0*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s
+      + P_57*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      + P_60*sin_theta_0*theta_1c
+      + P_60*sin_theta_1c*theta_0
+      + (1.0/4.0)*P_80*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_80*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t_25abd9
+      + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t_b22fac
+      + P_57*t_30bdc4*theta_0*theta_1s
+      + (3.0/4.0)*P_57*t_f9e47c*theta_0*theta_1s
+      + (1.0/4.0)*P_57*t_728cba*theta_0*theta_1s;
+  out[17] =  // C[phi_0][phi_0] part 1c
+      t_fc99da
+      + t_9a75c5
+      + t_c9234a
+      + (3.0/4.0)*t_483208
+      + (1.0/4.0)*t_17e14a
+      + (1.0/4.0)*t_d5f999
+      + (1.0/4.0)*t_405c81
+      + 2.0*t_082e3f;
   out[18] = P_36*theta_1c;  // K[zeta][zeta] part 1c
-  out[19] = P_12*theta_0 + t4 + (1.0/4.0)*P_31*theta_1s + t5 + P_67*cos_theta_0*theta_1c + P_67*cos_theta_1c*theta_0;  // K[zeta][beta] part 1c
-  out[20] = P_18*lambda_c + P_2*sin_theta_0*theta_1s + P_22*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_22*sin_theta_1c*theta_1c*theta_1s - (1.0/2.0)*P_42*sin_theta_1s*theta_1c*theta_1s + t22 - (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1c + P_5*theta_1s + P_65*cos_theta_0*theta_1s - P_86*cos_theta_0*theta_1c - (1.0/4.0)*P_22*sin_theta_1s*t2 + (1.0/4.0)*P_22*sin_theta_1s*t3 + (1.0/4.0)*P_42*sin_theta_1c*t2 + (3.0/4.0)*P_42*sin_theta_1c*t3 + P_49*t11*theta_1s + (3.0/4.0)*P_49*t12*theta_1s + (1.0/4.0)*P_49*t13*theta_1s;  // K[zeta][phi_0] part 1c
+  out[19] =  // K[zeta][beta] part 1c
+      P_12*theta_0
+      + t_9d9fe5
+      + (1.0/4.0)*P_31*theta_1s
+      + t_d27e9d
+      + P_67*cos_theta_0*theta_1c
+      + P_67*cos_theta_1c*theta_0;
+  out[20] =  // K[zeta][phi_0] part 1c
+      P_18*lambda_c
+      + P_2*sin_theta_0*theta_1s
+      + P_22*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_22*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/2.0)*P_42*sin_theta_1s*theta_1c*theta_1s
+      + t_5e4a6b
+      - (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1c
+      + P_5*theta_1s
+      + P_65*cos_theta_0*theta_1s
+      - P_86*cos_theta_0*theta_1c
+      - (1.0/4.0)*P_22*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_22*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_42*sin_theta_1c*t_25abd9
+      + (3.0/4.0)*P_42*sin_theta_1c*t_b22fac
+      + P_49*t_30bdc4*theta_1s
+      + (3.0/4.0)*P_49*t_f9e47c*theta_1s
+      + (1.0/4.0)*P_49*t_728cba*theta_1s;
   out[21] = (1.0/4.0)*P_73*theta_1s + P_79*theta_0;  // K[beta][zeta] part 1c
-  out[22] = P_12 + P_41*theta_1c + t6 + t8 + t9 + t10;  // K[beta][beta] part 1c
-  out[23] = P_46*cos_theta_0*theta_1s + P_53*cos_theta_0*theta_0*theta_1s + (1.0/2.0)*P_53*cos_theta_1c*theta_1c*theta_1s + P_65*sin_theta_0*theta_1s + t23 + P_7*cos_theta_0*sin_theta_0*theta_1s + (3.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1s - (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1c - (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1c + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1s - (1.0/2.0)*P_86*cos_theta_1s*theta_1c*theta_1s - P_86*sin_theta_0*theta_1c - (1.0/4.0)*P_53*cos_theta_1s*t2 + (1.0/4.0)*P_53*cos_theta_1s*t3 + (1.0/4.0)*P_86*cos_theta_1c*t2 + (3.0/4.0)*P_86*cos_theta_1c*t3;  // K[beta][phi_0] part 1c
-  out[24] = P_13*cos_theta_1c + P_35*cos_theta_0*theta_0 + (3.0/4.0)*P_35*cos_theta_1c*theta_1c + (1.0/4.0)*P_35*cos_theta_1s*theta_1s + t22 + P_59*sin_theta_0*theta_1c + P_59*sin_theta_1c*theta_0 + (1.0/4.0)*P_74*cos_theta_0*theta_1s + (1.0/4.0)*P_74*cos_theta_1s*theta_0;  // K[phi_0][zeta] part 1c
-  out[25] = P_17*sin_theta_0*theta_0 + (3.0/4.0)*P_17*sin_theta_1c*theta_1c + (1.0/4.0)*P_17*sin_theta_1s*theta_1s + t14 + t15 + t16 + (3.0/4.0)*t17 + (1.0/4.0)*t18 + (1.0/4.0)*t19 + (1.0/4.0)*t20 + (1.0/4.0)*P_32*cos_theta_1s + P_33*cos_theta_0*theta_1c + P_33*cos_theta_1c*theta_0 + P_61*cos_theta_0 + 2.0*t21 + t23 + (1.0/4.0)*P_82*sin_theta_0*theta_1s + (1.0/4.0)*P_82*sin_theta_1s*theta_0;  // K[phi_0][beta] part 1c
-  out[26] = P_16*cos_theta_0*theta_1c + P_16*cos_theta_1c*theta_0 + P_19*cos_theta_1c + P_20*cos_theta_0*lambda_c*theta_0 + (3.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1c + (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1s + (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1s + (1.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1c + P_24*theta_0*theta_1s + P_25*sin_theta_1c + (1.0/4.0)*P_32*sin_theta_0*theta_1c + (1.0/4.0)*P_32*sin_theta_1c*theta_0 + P_39*lambda_c*sin_theta_0 + 2.0*t7 + P_58*sin_theta_0*sin_theta_1c*theta_1c*theta_1s - (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1c + P_63*sin_theta_0*theta_1c + P_63*sin_theta_1c*theta_0 + P_68*cos_theta_0*sin_theta_0*theta_1s + (3.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1s - (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1c - (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1c + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1s + (1.0/4.0)*P_82*cos_theta_1c + (1.0/4.0)*P_84*sin_theta_1c*theta_1s + (1.0/4.0)*P_84*sin_theta_1s*theta_1c - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t2 + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t3 + P_58*t11*theta_0*theta_1s + (3.0/4.0)*P_58*t12*theta_0*theta_1s + (1.0/4.0)*P_58*t13*theta_0*theta_1s;  // K[phi_0][phi_0] part 1c
+  out[22] =  // K[beta][beta] part 1c
+      P_12 + P_41*theta_1c + t_ee22fa + t_3d786c + t_ff53b7 + t_1c572f;
+  out[23] =  // K[beta][phi_0] part 1c
+      P_46*cos_theta_0*theta_1s
+      + P_53*cos_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_53*cos_theta_1c*theta_1c*theta_1s
+      + P_65*sin_theta_0*theta_1s
+      + t_ea4d6a
+      + P_7*cos_theta_0*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_86*cos_theta_1s*theta_1c*theta_1s
+      - P_86*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_53*cos_theta_1s*t_25abd9
+      + (1.0/4.0)*P_53*cos_theta_1s*t_b22fac
+      + (1.0/4.0)*P_86*cos_theta_1c*t_25abd9
+      + (3.0/4.0)*P_86*cos_theta_1c*t_b22fac;
+  out[24] =  // K[phi_0][zeta] part 1c
+      P_13*cos_theta_1c
+      + P_35*cos_theta_0*theta_0
+      + (3.0/4.0)*P_35*cos_theta_1c*theta_1c
+      + (1.0/4.0)*P_35*cos_theta_1s*theta_1s
+      + t_5e4a6b
+      + P_59*sin_theta_0*theta_1c
+      + P_59*sin_theta_1c*theta_0
+      + (1.0/4.0)*P_74*cos_theta_0*theta_1s
+      + (1.0/4.0)*P_74*cos_theta_1s*theta_0;
+  out[25] =  // K[phi_0][beta] part 1c
+      P_17*sin_theta_0*theta_0
+      + (3.0/4.0)*P_17*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_17*sin_theta_1s*theta_1s
+      + t_fc99da
+      + t_9a75c5
+      + t_c9234a
+      + (3.0/4.0)*t_483208
+      + (1.0/4.0)*t_17e14a
+      + (1.0/4.0)*t_d5f999
+      + (1.0/4.0)*t_405c81
+      + (1.0/4.0)*P_32*cos_theta_1s
+      + P_33*cos_theta_0*theta_1c
+      + P_33*cos_theta_1c*theta_0
+      + P_61*cos_theta_0
+      + 2.0*t_082e3f
+      + t_ea4d6a
+      + (1.0/4.0)*P_82*sin_theta_0*theta_1s
+      + (1.0/4.0)*P_82*sin_theta_1s*theta_0;
+  out[26] =  // K[phi_0][phi_0] part 1c
+      P_16*cos_theta_0*theta_1c
+      + P_16*cos_theta_1c*theta_0
+      + P_19*cos_theta_1c
+      + P_20*cos_theta_0*lambda_c*theta_0
+      + (3.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1c
+      + (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1s
+      + (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1s
+      + (1.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1c
+      + P_24*theta_0*theta_1s
+      + P_25*sin_theta_1c
+      + (1.0/4.0)*P_32*sin_theta_0*theta_1c
+      + (1.0/4.0)*P_32*sin_theta_1c*theta_0
+      + P_39*lambda_c*sin_theta_0
+      + 2.0*t_96aebb
+      + P_58*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      + P_63*sin_theta_0*theta_1c
+      + P_63*sin_theta_1c*theta_0
+      + P_68*cos_theta_0*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_82*cos_theta_1c
+      + (1.0/4.0)*P_84*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_84*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t_25abd9
+      + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t_b22fac
+      + P_58*t_30bdc4*theta_0*theta_1s
+      + (3.0/4.0)*P_58*t_f9e47c*theta_0*theta_1s
+      + (1.0/4.0)*P_58*t_728cba*theta_0*theta_1s;
 }
 
 /// Rotating-frame part 1s of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -586,58 +1171,250 @@ void rigid_rotating_part_1s(const RigidArgs& a, const double* p, double* out) no
   const double P_85 = p[84];
   const double P_86 = p[85];
   // common subexpressions
-  const double t0 = P_86*sin_theta_1s;
-  const double t1 = P_42*cos_theta_1s;
-  const double t2 = theta_1c*theta_1c;
-  const double t3 = theta_1s*theta_1s;
-  const double t4 = P_21*sin_theta_1s;
-  const double t5 = P_45*cos_theta_0*theta_1c;
-  const double t6 = P_45*sin_theta_0*theta_1c;
-  const double t7 = P_5*sin_theta_0*sin_theta_1s;
-  const double t8 = P_53*sin_theta_0*theta_1s;
-  const double t9 = P_53*sin_theta_1s*theta_0;
-  const double t10 = P_64*cos_theta_1s;
-  const double t11 = sin_theta_0*sin_theta_0;
-  const double t12 = sin_theta_1c*sin_theta_1c;
-  const double t13 = sin_theta_1s*sin_theta_1s;
-  const double t14 = P_24*cos_theta_0*sin_theta_0*theta_1s;
-  const double t15 = P_24*cos_theta_0*sin_theta_1s*theta_0;
-  const double t16 = P_24*cos_theta_1c*sin_theta_1c*theta_1s;
-  const double t17 = P_24*cos_theta_1c*sin_theta_1s*theta_1c;
-  const double t18 = P_24*cos_theta_1s*sin_theta_0*theta_0;
-  const double t19 = P_24*cos_theta_1s*sin_theta_1c*theta_1c;
-  const double t20 = P_24*cos_theta_1s*sin_theta_1s*theta_1s;
-  const double t21 = P_68*sin_theta_0*sin_theta_1s;
-  const double t22 = P_43*sin_theta_1s;
-  const double t23 = P_69*cos_theta_1s;
+  const double t_270e41 = P_86*sin_theta_1s;
+  const double t_402e32 = P_42*cos_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_12e4b8 = P_21*sin_theta_1s;
+  const double t_9b6ef9 = P_45*cos_theta_0*theta_1c;
+  const double t_78243c = P_45*sin_theta_0*theta_1c;
+  const double t_c83dc3 = P_5*sin_theta_0*sin_theta_1s;
+  const double t_c4a783 = P_53*sin_theta_0*theta_1s;
+  const double t_703a6b = P_53*sin_theta_1s*theta_0;
+  const double t_af5c74 = P_64*cos_theta_1s;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_cde351 = P_24*cos_theta_0*sin_theta_0*theta_1s;
+  const double t_fcf047 = P_24*cos_theta_0*sin_theta_1s*theta_0;
+  const double t_8e4d60 = P_24*cos_theta_1c*sin_theta_1c*theta_1s;
+  const double t_ab31dc = P_24*cos_theta_1c*sin_theta_1s*theta_1c;
+  const double t_7fd98a = P_24*cos_theta_1s*sin_theta_0*theta_0;
+  const double t_fc803f = P_24*cos_theta_1s*sin_theta_1c*theta_1c;
+  const double t_e50964 = P_24*cos_theta_1s*sin_theta_1s*theta_1s;
+  const double t_410e17 = P_68*sin_theta_0*sin_theta_1s;
+  const double t_2bfd04 = P_43*sin_theta_1s;
+  const double t_2cc09c = P_69*cos_theta_1s;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 1s
   out[1] = 0.0;  // M[zeta][beta] part 1s
-  out[2] = t0;  // M[zeta][phi_0] part 1s
+  out[2] = t_270e41;  // M[zeta][phi_0] part 1s
   out[3] = 0.0;  // M[beta][zeta] part 1s
   out[4] = 0.0;  // M[beta][beta] part 1s
-  out[5] = t1;  // M[beta][phi_0] part 1s
-  out[6] = t0;  // M[phi_0][zeta] part 1s
-  out[7] = t1;  // M[phi_0][beta] part 1s
+  out[5] = t_402e32;  // M[beta][phi_0] part 1s
+  out[6] = t_270e41;  // M[phi_0][zeta] part 1s
+  out[7] = t_402e32;  // M[phi_0][beta] part 1s
   out[8] = 0.0;  // M[phi_0][phi_0] part 1s
-  out[9] = P_27*theta_1s + P_37*lambda_s*theta_0 - P_55*cos_theta_0*theta_0*theta_1c - (1.0/2.0)*P_55*cos_theta_1s*theta_1c*theta_1s - P_8*sin_theta_0*theta_1c - (1.0/4.0)*P_55*cos_theta_1c*t2 + (1.0/4.0)*P_55*cos_theta_1c*t3;  // C[zeta][zeta] part 1s
-  out[10] = -P_26*cos_theta_0*theta_1c + P_29*theta_0 + P_37*theta_1s + P_45*sin_theta_1s + P_85*lambda_s - P_9*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_9*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_9*sin_theta_1c*t2 + (1.0/4.0)*P_9*sin_theta_1c*t3;  // C[zeta][beta] part 1s
-  out[11] = t4 - t5 + P_46*cos_theta_1s + P_5*cos_theta_0*sin_theta_1s + P_5*cos_theta_1s*sin_theta_0 + P_66*cos_theta_0*theta_1s + P_66*cos_theta_1s*theta_0;  // C[zeta][phi_0] part 1s
-  out[12] = P_1*sin_theta_1s + P_37*lambda_s - P_54*cos_theta_0*theta_1c + P_71*theta_0 - P_77*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_77*sin_theta_1s*theta_1c*theta_1s + P_85*theta_1s - (1.0/4.0)*P_77*sin_theta_1c*t2 + (1.0/4.0)*P_77*sin_theta_1c*t3;  // C[beta][zeta] part 1s
+  out[9] =  // C[zeta][zeta] part 1s
+      P_27*theta_1s
+      + P_37*lambda_s*theta_0
+      - P_55*cos_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_55*cos_theta_1s*theta_1c*theta_1s
+      - P_8*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_55*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_55*cos_theta_1c*t_b22fac;
+  out[10] =  // C[zeta][beta] part 1s
+      -P_26*cos_theta_0*theta_1c
+      + P_29*theta_0
+      + P_37*theta_1s
+      + P_45*sin_theta_1s
+      + P_85*lambda_s
+      - P_9*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_9*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_9*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_9*sin_theta_1c*t_b22fac;
+  out[11] =  // C[zeta][phi_0] part 1s
+      t_12e4b8
+      - t_9b6ef9
+      + P_46*cos_theta_1s
+      + P_5*cos_theta_0*sin_theta_1s
+      + P_5*cos_theta_1s*sin_theta_0
+      + P_66*cos_theta_0*theta_1s
+      + P_66*cos_theta_1s*theta_0;
+  out[12] =  // C[beta][zeta] part 1s
+      P_1*sin_theta_1s
+      + P_37*lambda_s
+      - P_54*cos_theta_0*theta_1c
+      + P_71*theta_0
+      - P_77*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_77*sin_theta_1s*theta_1c*theta_1s
+      + P_85*theta_1s
+      - (1.0/4.0)*P_77*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_77*sin_theta_1c*t_b22fac;
   out[13] = P_29 - P_9*sin_theta_0*theta_1c;  // C[beta][beta] part 1s
-  out[14] = -t6 + P_46*sin_theta_1s + 2.0*t7 + t8 + t9 + t10;  // C[beta][phi_0] part 1s
-  out[15] = (1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1s + P_14*cos_theta_0*lambda_s + P_4*cos_theta_1s + P_47*cos_theta_0*sin_theta_1s + P_47*cos_theta_1s*sin_theta_0 - P_56*theta_1c - P_57*cos_theta_0*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1c + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1s - (3.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1c + (1.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1s + (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1c + P_60*lambda_s*sin_theta_0*theta_0 + (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1c + (3.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1s + P_72*cos_theta_0*theta_0 + (1.0/4.0)*P_72*cos_theta_1c*theta_1c + (3.0/4.0)*P_72*cos_theta_1s*theta_1s + P_76*sin_theta_1s + P_78*sin_theta_0*theta_1s + P_78*sin_theta_1s*theta_0 + P_83*cos_theta_0*theta_1s + P_83*cos_theta_1s*theta_0 - P_10*t11*theta_1c - (1.0/4.0)*P_10*t12*theta_1c - (3.0/4.0)*P_10*t13*theta_1c - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t2 + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t3 - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t2 + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t3;  // C[phi_0][zeta] part 1s
-  out[16] = P_15*cos_theta_1s + P_3*sin_theta_1s + P_30*cos_theta_0 + P_34*lambda_s*sin_theta_0 + 2.0*P_47*sin_theta_0*sin_theta_1s - P_57*cos_theta_0*sin_theta_0*theta_1c - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s - (3.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c - P_57*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1s + P_60*sin_theta_0*theta_1s + P_60*sin_theta_1s*theta_0 + P_80*sin_theta_0*theta_0 + (1.0/4.0)*P_80*sin_theta_1c*theta_1c + (3.0/4.0)*P_80*sin_theta_1s*theta_1s - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t2 + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t3 - P_57*t11*theta_0*theta_1c - (1.0/4.0)*P_57*t12*theta_0*theta_1c - (3.0/4.0)*P_57*t13*theta_0*theta_1c;  // C[phi_0][beta] part 1s
-  out[17] = t14 + t15 + (1.0/4.0)*t16 + (1.0/4.0)*t17 + t18 + (1.0/4.0)*t19 + (3.0/4.0)*t20 + 2.0*t21;  // C[phi_0][phi_0] part 1s
+  out[14] =  // C[beta][phi_0] part 1s
+      -t_78243c + P_46*sin_theta_1s + 2.0*t_c83dc3 + t_c4a783 + t_703a6b + t_af5c74;
+  out[15] =  // C[phi_0][zeta] part 1s
+      (1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1s
+      + P_14*cos_theta_0*lambda_s
+      + P_4*cos_theta_1s
+      + P_47*cos_theta_0*sin_theta_1s
+      + P_47*cos_theta_1s*sin_theta_0
+      - P_56*theta_1c
+      - P_57*cos_theta_0*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1s
+      - (3.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1c
+      + (1.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1c
+      + P_60*lambda_s*sin_theta_0*theta_0
+      + (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1s
+      + P_72*cos_theta_0*theta_0
+      + (1.0/4.0)*P_72*cos_theta_1c*theta_1c
+      + (3.0/4.0)*P_72*cos_theta_1s*theta_1s
+      + P_76*sin_theta_1s
+      + P_78*sin_theta_0*theta_1s
+      + P_78*sin_theta_1s*theta_0
+      + P_83*cos_theta_0*theta_1s
+      + P_83*cos_theta_1s*theta_0
+      - P_10*t_30bdc4*theta_1c
+      - (1.0/4.0)*P_10*t_f9e47c*theta_1c
+      - (3.0/4.0)*P_10*t_728cba*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 1s
+      P_15*cos_theta_1s
+      + P_3*sin_theta_1s
+      + P_30*cos_theta_0
+      + P_34*lambda_s*sin_theta_0
+      + 2.0*P_47*sin_theta_0*sin_theta_1s
+      - P_57*cos_theta_0*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s
+      - (3.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c
+      - P_57*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + P_60*sin_theta_0*theta_1s
+      + P_60*sin_theta_1s*theta_0
+      + P_80*sin_theta_0*theta_0
+      + (1.0/4.0)*P_80*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_80*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t_b22fac
+      - P_57*t_30bdc4*theta_0*theta_1c
+      - (1.0/4.0)*P_57*t_f9e47c*theta_0*theta_1c
+      - (3.0/4.0)*P_57*t_728cba*theta_0*theta_1c;
+  out[17] =  // C[phi_0][phi_0] part 1s
+      t_cde351
+      + t_fcf047
+      + (1.0/4.0)*t_8e4d60
+      + (1.0/4.0)*t_ab31dc
+      + t_7fd98a
+      + (1.0/4.0)*t_fc803f
+      + (3.0/4.0)*t_e50964
+      + 2.0*t_410e17;
   out[18] = P_36*theta_1s;  // K[zeta][zeta] part 1s
-  out[19] = t4 + (1.0/4.0)*P_31*theta_1c - t5 + P_67*cos_theta_0*theta_1s + P_67*cos_theta_1s*theta_0;  // K[zeta][beta] part 1s
-  out[20] = P_18*lambda_s - P_2*sin_theta_0*theta_1c - P_22*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_22*sin_theta_1s*theta_1c*theta_1s - (1.0/2.0)*P_42*sin_theta_1c*theta_1c*theta_1s + t22 + (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1s - P_5*theta_1c - P_65*cos_theta_0*theta_1c - P_86*cos_theta_0*theta_1s - (1.0/4.0)*P_22*sin_theta_1c*t2 + (1.0/4.0)*P_22*sin_theta_1c*t3 + (3.0/4.0)*P_42*sin_theta_1s*t2 + (1.0/4.0)*P_42*sin_theta_1s*t3 - P_49*t11*theta_1c - (1.0/4.0)*P_49*t12*theta_1c - (3.0/4.0)*P_49*t13*theta_1c;  // K[zeta][phi_0] part 1s
+  out[19] =  // K[zeta][beta] part 1s
+      t_12e4b8
+      + (1.0/4.0)*P_31*theta_1c
+      - t_9b6ef9
+      + P_67*cos_theta_0*theta_1s
+      + P_67*cos_theta_1s*theta_0;
+  out[20] =  // K[zeta][phi_0] part 1s
+      P_18*lambda_s
+      - P_2*sin_theta_0*theta_1c
+      - P_22*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_22*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/2.0)*P_42*sin_theta_1c*theta_1c*theta_1s
+      + t_2bfd04
+      + (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1s
+      - P_5*theta_1c
+      - P_65*cos_theta_0*theta_1c
+      - P_86*cos_theta_0*theta_1s
+      - (1.0/4.0)*P_22*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_22*sin_theta_1c*t_b22fac
+      + (3.0/4.0)*P_42*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_42*sin_theta_1s*t_b22fac
+      - P_49*t_30bdc4*theta_1c
+      - (1.0/4.0)*P_49*t_f9e47c*theta_1c
+      - (3.0/4.0)*P_49*t_728cba*theta_1c;
   out[21] = (1.0/4.0)*P_73*theta_1c;  // K[beta][zeta] part 1s
-  out[22] = P_41*theta_1s - t6 + t8 + t9 + t10;  // K[beta][beta] part 1s
-  out[23] = P_79 - P_46*cos_theta_0*theta_1c - P_53*cos_theta_0*theta_0*theta_1c - (1.0/2.0)*P_53*cos_theta_1s*theta_1c*theta_1s - P_65*sin_theta_0*theta_1c + t23 - P_7*cos_theta_0*sin_theta_0*theta_1c - (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1s - (3.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1c - (1.0/2.0)*P_86*cos_theta_1c*theta_1c*theta_1s - P_86*sin_theta_0*theta_1s - (1.0/4.0)*P_53*cos_theta_1c*t2 + (1.0/4.0)*P_53*cos_theta_1c*t3 + (3.0/4.0)*P_86*cos_theta_1s*t2 + (1.0/4.0)*P_86*cos_theta_1s*t3;  // K[beta][phi_0] part 1s
-  out[24] = P_13*cos_theta_1s + (1.0/4.0)*P_35*cos_theta_1c*theta_1s + (1.0/4.0)*P_35*cos_theta_1s*theta_1c + t22 + P_59*sin_theta_0*theta_1s + P_59*sin_theta_1s*theta_0 + (1.0/4.0)*P_74*cos_theta_0*theta_1c + (1.0/4.0)*P_74*cos_theta_1c*theta_0;  // K[phi_0][zeta] part 1s
-  out[25] = (1.0/4.0)*P_17*sin_theta_1c*theta_1s + (1.0/4.0)*P_17*sin_theta_1s*theta_1c + t14 + t15 + (1.0/4.0)*t16 + (1.0/4.0)*t17 + t18 + (1.0/4.0)*t19 + (3.0/4.0)*t20 + (1.0/4.0)*P_32*cos_theta_1c + P_33*cos_theta_0*theta_1s + P_33*cos_theta_1s*theta_0 + 2.0*t21 + t23 + (1.0/4.0)*P_82*sin_theta_0*theta_1c + (1.0/4.0)*P_82*sin_theta_1c*theta_0;  // K[phi_0][beta] part 1s
-  out[26] = P_16*cos_theta_0*theta_1s + P_16*cos_theta_1s*theta_0 + P_19*cos_theta_1s + P_20*cos_theta_0*lambda_s*theta_0 + (1.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1s + (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1c + (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1c + (3.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1s - P_24*theta_0*theta_1c + P_25*sin_theta_1s + (3.0/4.0)*P_32*sin_theta_0*theta_1s + (3.0/4.0)*P_32*sin_theta_1s*theta_0 + P_35*cos_theta_0 + P_39*lambda_s*sin_theta_0 + 2.0*t7 - P_58*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1s + P_63*sin_theta_0*theta_1s + P_63*sin_theta_1s*theta_0 - P_68*cos_theta_0*sin_theta_0*theta_1c - (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1s - (3.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1c + (3.0/4.0)*P_82*cos_theta_1s + P_84*sin_theta_0*theta_0 + (1.0/4.0)*P_84*sin_theta_1c*theta_1c + (3.0/4.0)*P_84*sin_theta_1s*theta_1s - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t2 + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t3 - P_58*t11*theta_0*theta_1c - (1.0/4.0)*P_58*t12*theta_0*theta_1c - (3.0/4.0)*P_58*t13*theta_0*theta_1c;  // K[phi_0][phi_0] part 1s
+  out[22] = P_41*theta_1s - t_78243c + t_c4a783 + t_703a6b + t_af5c74;  // K[beta][beta] part 1s
+  out[23] =  // K[beta][phi_0] part 1s
+      P_79
+      - P_46*cos_theta_0*theta_1c
+      - P_53*cos_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_53*cos_theta_1s*theta_1c*theta_1s
+      - P_65*sin_theta_0*theta_1c
+      + t_2cc09c
+      - P_7*cos_theta_0*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1s
+      - (3.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_86*cos_theta_1c*theta_1c*theta_1s
+      - P_86*sin_theta_0*theta_1s
+      - (1.0/4.0)*P_53*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_53*cos_theta_1c*t_b22fac
+      + (3.0/4.0)*P_86*cos_theta_1s*t_25abd9
+      + (1.0/4.0)*P_86*cos_theta_1s*t_b22fac;
+  out[24] =  // K[phi_0][zeta] part 1s
+      P_13*cos_theta_1s
+      + (1.0/4.0)*P_35*cos_theta_1c*theta_1s
+      + (1.0/4.0)*P_35*cos_theta_1s*theta_1c
+      + t_2bfd04
+      + P_59*sin_theta_0*theta_1s
+      + P_59*sin_theta_1s*theta_0
+      + (1.0/4.0)*P_74*cos_theta_0*theta_1c
+      + (1.0/4.0)*P_74*cos_theta_1c*theta_0;
+  out[25] =  // K[phi_0][beta] part 1s
+      (1.0/4.0)*P_17*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_17*sin_theta_1s*theta_1c
+      + t_cde351
+      + t_fcf047
+      + (1.0/4.0)*t_8e4d60
+      + (1.0/4.0)*t_ab31dc
+      + t_7fd98a
+      + (1.0/4.0)*t_fc803f
+      + (3.0/4.0)*t_e50964
+      + (1.0/4.0)*P_32*cos_theta_1c
+      + P_33*cos_theta_0*theta_1s
+      + P_33*cos_theta_1s*theta_0
+      + 2.0*t_410e17
+      + t_2cc09c
+      + (1.0/4.0)*P_82*sin_theta_0*theta_1c
+      + (1.0/4.0)*P_82*sin_theta_1c*theta_0;
+  out[26] =  // K[phi_0][phi_0] part 1s
+      P_16*cos_theta_0*theta_1s
+      + P_16*cos_theta_1s*theta_0
+      + P_19*cos_theta_1s
+      + P_20*cos_theta_0*lambda_s*theta_0
+      + (1.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1s
+      + (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1c
+      + (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1c
+      + (3.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1s
+      - P_24*theta_0*theta_1c
+      + P_25*sin_theta_1s
+      + (3.0/4.0)*P_32*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_32*sin_theta_1s*theta_0
+      + P_35*cos_theta_0
+      + P_39*lambda_s*sin_theta_0
+      + 2.0*t_c83dc3
+      - P_58*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + P_63*sin_theta_0*theta_1s
+      + P_63*sin_theta_1s*theta_0
+      - P_68*cos_theta_0*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1s
+      - (3.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1c
+      + (3.0/4.0)*P_82*cos_theta_1s
+      + P_84*sin_theta_0*theta_0
+      + (1.0/4.0)*P_84*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_84*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t_b22fac
+      - P_58*t_30bdc4*theta_0*theta_1c
+      - (1.0/4.0)*P_58*t_f9e47c*theta_0*theta_1c
+      - (3.0/4.0)*P_58*t_728cba*theta_0*theta_1c;
 }
 
 /// Rotating-frame part 2c of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -707,27 +1484,27 @@ void rigid_rotating_part_2c(const RigidArgs& a, const double* p, double* out) no
   const double P_84 = p[83];
   const double P_86 = p[85];
   // common subexpressions
-  const double t0 = P_45*cos_theta_1c*theta_1s;
-  const double t1 = P_45*cos_theta_1s*theta_1c;
-  const double t2 = P_45*sin_theta_1c*theta_1s;
-  const double t3 = P_45*sin_theta_1s*theta_1c;
-  const double t4 = P_53*sin_theta_1c*theta_1c;
-  const double t5 = P_53*sin_theta_1s*theta_1s;
-  const double t6 = sin_theta_1c*sin_theta_1c;
-  const double t7 = P_5*t6;
-  const double t8 = sin_theta_1s*sin_theta_1s;
-  const double t9 = P_5*t8;
-  const double t10 = sin_theta_0*sin_theta_0;
-  const double t11 = P_24*cos_theta_0*sin_theta_1c*theta_1c;
-  const double t12 = P_24*cos_theta_0*sin_theta_1s*theta_1s;
-  const double t13 = P_24*cos_theta_1c*sin_theta_0*theta_1c;
-  const double t14 = P_24*cos_theta_1c*sin_theta_1c*theta_0;
-  const double t15 = P_24*cos_theta_1s*sin_theta_0*theta_1s;
-  const double t16 = P_24*cos_theta_1s*sin_theta_1s*theta_0;
-  const double t17 = P_68*t6;
-  const double t18 = P_68*t8;
-  const double t19 = theta_1c*theta_1c;
-  const double t20 = theta_1s*theta_1s;
+  const double t_27806b = P_45*cos_theta_1c*theta_1s;
+  const double t_3f2e78 = P_45*cos_theta_1s*theta_1c;
+  const double t_d95355 = P_45*sin_theta_1c*theta_1s;
+  const double t_4e2c2d = P_45*sin_theta_1s*theta_1c;
+  const double t_055285 = P_53*sin_theta_1c*theta_1c;
+  const double t_0e6f28 = P_53*sin_theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_292168 = P_5*t_f9e47c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_790c16 = P_5*t_728cba;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_132c94 = P_24*cos_theta_0*sin_theta_1c*theta_1c;
+  const double t_ae0f45 = P_24*cos_theta_0*sin_theta_1s*theta_1s;
+  const double t_ecf7c0 = P_24*cos_theta_1c*sin_theta_0*theta_1c;
+  const double t_6b8b57 = P_24*cos_theta_1c*sin_theta_1c*theta_0;
+  const double t_d5ccf5 = P_24*cos_theta_1s*sin_theta_0*theta_1s;
+  const double t_2f03dd = P_24*cos_theta_1s*sin_theta_1s*theta_0;
+  const double t_506022 = P_68*t_f9e47c;
+  const double t_e43d3a = P_68*t_728cba;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 2c
   out[1] = 0.0;  // M[zeta][beta] part 2c
@@ -738,24 +1515,185 @@ void rigid_rotating_part_2c(const RigidArgs& a, const double* p, double* out) no
   out[6] = 0.0;  // M[phi_0][zeta] part 2c
   out[7] = 0.0;  // M[phi_0][beta] part 2c
   out[8] = 0.0;  // M[phi_0][phi_0] part 2c
-  out[9] = (1.0/2.0)*P_37*lambda_c*theta_1c - (1.0/2.0)*P_37*lambda_s*theta_1s + P_55*cos_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_55*cos_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_55*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_8*sin_theta_1c*theta_1s + (1.0/2.0)*P_8*sin_theta_1s*theta_1c;  // C[zeta][zeta] part 2c
-  out[10] = (1.0/2.0)*P_26*cos_theta_1c*theta_1s + (1.0/2.0)*P_26*cos_theta_1s*theta_1c - (1.0/2.0)*P_29*theta_1s + P_9*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_9*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_9*sin_theta_1s*theta_0*theta_1c;  // C[zeta][beta] part 2c
-  out[11] = (1.0/2.0)*t0 + (1.0/2.0)*t1 + (1.0/2.0)*P_5*cos_theta_1c*sin_theta_1c - (1.0/2.0)*P_5*cos_theta_1s*sin_theta_1s + (1.0/2.0)*P_66*cos_theta_1c*theta_1c - (1.0/2.0)*P_66*cos_theta_1s*theta_1s;  // C[zeta][phi_0] part 2c
-  out[12] = (1.0/2.0)*P_54*cos_theta_1c*theta_1s + (1.0/2.0)*P_54*cos_theta_1s*theta_1c - (1.0/2.0)*P_71*theta_1s + P_77*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_77*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_77*sin_theta_1s*theta_0*theta_1c;  // C[beta][zeta] part 2c
-  out[13] = (1.0/2.0)*P_9*sin_theta_1c*theta_1s + (1.0/2.0)*P_9*sin_theta_1s*theta_1c;  // C[beta][beta] part 2c
-  out[14] = (1.0/2.0)*t2 + (1.0/2.0)*t3 + (1.0/2.0)*t4 - (1.0/2.0)*t5 + (1.0/2.0)*t7 - (1.0/2.0)*t9;  // C[beta][phi_0] part 2c
-  out[15] = P_10*sin_theta_0*sin_theta_1c*theta_1s + P_10*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_14*cos_theta_1c*lambda_c - (1.0/2.0)*P_14*cos_theta_1s*lambda_s + (1.0/2.0)*P_47*cos_theta_1c*sin_theta_1c - (1.0/2.0)*P_47*cos_theta_1s*sin_theta_1s + P_57*cos_theta_0*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_0*theta_1c + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_60*lambda_c*sin_theta_0*theta_1c + (1.0/2.0)*P_60*lambda_c*sin_theta_1c*theta_0 - (1.0/2.0)*P_60*lambda_s*sin_theta_0*theta_1s - (1.0/2.0)*P_60*lambda_s*sin_theta_1s*theta_0 - (1.0/2.0)*P_72*cos_theta_0*theta_1s - (1.0/2.0)*P_72*cos_theta_1s*theta_0 + (1.0/2.0)*P_78*sin_theta_1c*theta_1c - (1.0/2.0)*P_78*sin_theta_1s*theta_1s + (1.0/2.0)*P_83*cos_theta_1c*theta_1c - (1.0/2.0)*P_83*cos_theta_1s*theta_1s;  // C[phi_0][zeta] part 2c
-  out[16] = (-1.0/2.0)*P_30*cos_theta_1s + (1.0/2.0)*P_34*lambda_c*sin_theta_1c - (1.0/2.0)*P_34*lambda_s*sin_theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c + P_57*sin_theta_0*sin_theta_1c*theta_0*theta_1s + P_57*sin_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_60*sin_theta_1c*theta_1c - (1.0/2.0)*P_60*sin_theta_1s*theta_1s - (1.0/2.0)*P_80*sin_theta_0*theta_1s - (1.0/2.0)*P_80*sin_theta_1s*theta_0 + (1.0/2.0)*P_47*t6 - (1.0/2.0)*P_47*t8 + P_57*t10*theta_1c*theta_1s + (1.0/2.0)*P_57*t6*theta_1c*theta_1s + (1.0/2.0)*P_57*t8*theta_1c*theta_1s;  // C[phi_0][beta] part 2c
-  out[17] = (1.0/2.0)*t11 - (1.0/2.0)*t12 + (1.0/2.0)*t13 + (1.0/2.0)*t14 - (1.0/2.0)*t15 - (1.0/2.0)*t16 + (1.0/2.0)*t17 - (1.0/2.0)*t18;  // C[phi_0][phi_0] part 2c
+  out[9] =  // C[zeta][zeta] part 2c
+      (1.0/2.0)*P_37*lambda_c*theta_1c
+      - (1.0/2.0)*P_37*lambda_s*theta_1s
+      + P_55*cos_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_55*cos_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_55*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_8*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_8*sin_theta_1s*theta_1c;
+  out[10] =  // C[zeta][beta] part 2c
+      (1.0/2.0)*P_26*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_26*cos_theta_1s*theta_1c
+      - (1.0/2.0)*P_29*theta_1s
+      + P_9*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_9*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_9*sin_theta_1s*theta_0*theta_1c;
+  out[11] =  // C[zeta][phi_0] part 2c
+      (1.0/2.0)*t_27806b
+      + (1.0/2.0)*t_3f2e78
+      + (1.0/2.0)*P_5*cos_theta_1c*sin_theta_1c
+      - (1.0/2.0)*P_5*cos_theta_1s*sin_theta_1s
+      + (1.0/2.0)*P_66*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_66*cos_theta_1s*theta_1s;
+  out[12] =  // C[beta][zeta] part 2c
+      (1.0/2.0)*P_54*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_54*cos_theta_1s*theta_1c
+      - (1.0/2.0)*P_71*theta_1s
+      + P_77*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_77*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_77*sin_theta_1s*theta_0*theta_1c;
+  out[13] =  // C[beta][beta] part 2c
+      (1.0/2.0)*P_9*sin_theta_1c*theta_1s + (1.0/2.0)*P_9*sin_theta_1s*theta_1c;
+  out[14] =  // C[beta][phi_0] part 2c
+      (1.0/2.0)*t_d95355
+      + (1.0/2.0)*t_4e2c2d
+      + (1.0/2.0)*t_055285
+      - (1.0/2.0)*t_0e6f28
+      + (1.0/2.0)*t_292168
+      - (1.0/2.0)*t_790c16;
+  out[15] =  // C[phi_0][zeta] part 2c
+      P_10*sin_theta_0*sin_theta_1c*theta_1s
+      + P_10*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_14*cos_theta_1c*lambda_c
+      - (1.0/2.0)*P_14*cos_theta_1s*lambda_s
+      + (1.0/2.0)*P_47*cos_theta_1c*sin_theta_1c
+      - (1.0/2.0)*P_47*cos_theta_1s*sin_theta_1s
+      + P_57*cos_theta_0*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_0*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_60*lambda_c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_60*lambda_c*sin_theta_1c*theta_0
+      - (1.0/2.0)*P_60*lambda_s*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_60*lambda_s*sin_theta_1s*theta_0
+      - (1.0/2.0)*P_72*cos_theta_0*theta_1s
+      - (1.0/2.0)*P_72*cos_theta_1s*theta_0
+      + (1.0/2.0)*P_78*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_78*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_83*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_83*cos_theta_1s*theta_1s;
+  out[16] =  // C[phi_0][beta] part 2c
+      (-1.0/2.0)*P_30*cos_theta_1s
+      + (1.0/2.0)*P_34*lambda_c*sin_theta_1c
+      - (1.0/2.0)*P_34*lambda_s*sin_theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c
+      + P_57*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      + P_57*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_60*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_60*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_80*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_80*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_47*t_f9e47c
+      - (1.0/2.0)*P_47*t_728cba
+      + P_57*t_30bdc4*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*t_f9e47c*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*t_728cba*theta_1c*theta_1s;
+  out[17] =  // C[phi_0][phi_0] part 2c
+      (1.0/2.0)*t_132c94
+      - (1.0/2.0)*t_ae0f45
+      + (1.0/2.0)*t_ecf7c0
+      + (1.0/2.0)*t_6b8b57
+      - (1.0/2.0)*t_d5ccf5
+      - (1.0/2.0)*t_2f03dd
+      + (1.0/2.0)*t_506022
+      - (1.0/2.0)*t_e43d3a;
   out[18] = 0.0;  // K[zeta][zeta] part 2c
-  out[19] = (1.0/2.0)*P_12*theta_1c + (1.0/2.0)*t0 + (1.0/2.0)*t1 + (1.0/2.0)*P_67*cos_theta_1c*theta_1c - (1.0/2.0)*P_67*cos_theta_1s*theta_1s;  // K[zeta][beta] part 2c
-  out[20] = (1.0/2.0)*P_2*sin_theta_1c*theta_1s + (1.0/2.0)*P_2*sin_theta_1s*theta_1c + P_22*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_22*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_22*sin_theta_1s*theta_0*theta_1c + P_49*sin_theta_0*sin_theta_1c*theta_1s + P_49*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_65*cos_theta_1c*theta_1s + (1.0/2.0)*P_65*cos_theta_1s*theta_1c - (1.0/2.0)*P_86*cos_theta_1c*theta_1c + (1.0/2.0)*P_86*cos_theta_1s*theta_1s - (1.0/2.0)*P_42*sin_theta_0*t19 + (1.0/2.0)*P_42*sin_theta_0*t20;  // K[zeta][phi_0] part 2c
+  out[19] =  // K[zeta][beta] part 2c
+      (1.0/2.0)*P_12*theta_1c
+      + (1.0/2.0)*t_27806b
+      + (1.0/2.0)*t_3f2e78
+      + (1.0/2.0)*P_67*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_67*cos_theta_1s*theta_1s;
+  out[20] =  // K[zeta][phi_0] part 2c
+      (1.0/2.0)*P_2*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_2*sin_theta_1s*theta_1c
+      + P_22*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_22*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_22*sin_theta_1s*theta_0*theta_1c
+      + P_49*sin_theta_0*sin_theta_1c*theta_1s
+      + P_49*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_65*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_65*cos_theta_1s*theta_1c
+      - (1.0/2.0)*P_86*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_86*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_42*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_42*sin_theta_0*t_b22fac;
   out[21] = (1.0/2.0)*P_79*theta_1c;  // K[beta][zeta] part 2c
-  out[22] = (1.0/2.0)*t2 + (1.0/2.0)*t3 + (1.0/2.0)*t4 - (1.0/2.0)*t5;  // K[beta][beta] part 2c
-  out[23] = (-1.0/2.0)*P_81 + (1.0/2.0)*P_46*cos_theta_1c*theta_1s + (1.0/2.0)*P_46*cos_theta_1s*theta_1c + P_53*cos_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_53*cos_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_53*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_65*sin_theta_1c*theta_1s + (1.0/2.0)*P_65*sin_theta_1s*theta_1c + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_7*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_7*cos_theta_1s*sin_theta_0*theta_1c - (1.0/2.0)*P_86*sin_theta_1c*theta_1c + (1.0/2.0)*P_86*sin_theta_1s*theta_1s - (1.0/2.0)*P_86*cos_theta_0*t19 + (1.0/2.0)*P_86*cos_theta_0*t20;  // K[beta][phi_0] part 2c
-  out[24] = (1.0/2.0)*P_35*cos_theta_0*theta_1c + (1.0/2.0)*P_35*cos_theta_1c*theta_0 + (1.0/2.0)*P_59*sin_theta_1c*theta_1c - (1.0/2.0)*P_59*sin_theta_1s*theta_1s;  // K[phi_0][zeta] part 2c
-  out[25] = (1.0/2.0)*P_17*sin_theta_0*theta_1c + (1.0/2.0)*P_17*sin_theta_1c*theta_0 + (1.0/2.0)*t11 - (1.0/2.0)*t12 + (1.0/2.0)*t13 + (1.0/2.0)*t14 - (1.0/2.0)*t15 - (1.0/2.0)*t16 + (1.0/2.0)*P_33*cos_theta_1c*theta_1c - (1.0/2.0)*P_33*cos_theta_1s*theta_1s + (1.0/2.0)*P_61*cos_theta_1c + (1.0/2.0)*t17 - (1.0/2.0)*t18;  // K[phi_0][beta] part 2c
-  out[26] = (1.0/2.0)*P_16*cos_theta_1c*theta_1c - (1.0/2.0)*P_16*cos_theta_1s*theta_1s + (1.0/2.0)*P_20*cos_theta_0*lambda_c*theta_1c - (1.0/2.0)*P_20*cos_theta_0*lambda_s*theta_1s + (1.0/2.0)*P_20*cos_theta_1c*lambda_c*theta_0 - (1.0/2.0)*P_20*cos_theta_1s*lambda_s*theta_0 + P_24*theta_1c*theta_1s - (1.0/2.0)*P_32*sin_theta_0*theta_0 - (1.0/2.0)*P_32*sin_theta_1s*theta_1s - (1.0/2.0)*P_35*cos_theta_1s + (1.0/2.0)*P_39*lambda_c*sin_theta_1c - (1.0/2.0)*P_39*lambda_s*sin_theta_1s + P_58*sin_theta_0*sin_theta_1c*theta_0*theta_1s + P_58*sin_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_63*sin_theta_1c*theta_1c - (1.0/2.0)*P_63*sin_theta_1s*theta_1s + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_68*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_68*cos_theta_1s*sin_theta_0*theta_1c - (1.0/2.0)*P_82*cos_theta_0 - (1.0/2.0)*P_84*sin_theta_0*theta_1s - (1.0/2.0)*P_84*sin_theta_1s*theta_0 + (1.0/2.0)*t7 - (1.0/2.0)*t9 + P_58*t10*theta_1c*theta_1s + (1.0/2.0)*P_58*t6*theta_1c*theta_1s + (1.0/2.0)*P_58*t8*theta_1c*theta_1s;  // K[phi_0][phi_0] part 2c
+  out[22] =  // K[beta][beta] part 2c
+      (1.0/2.0)*t_d95355 + (1.0/2.0)*t_4e2c2d + (1.0/2.0)*t_055285 - (1.0/2.0)*t_0e6f28;
+  out[23] =  // K[beta][phi_0] part 2c
+      (-1.0/2.0)*P_81
+      + (1.0/2.0)*P_46*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_46*cos_theta_1s*theta_1c
+      + P_53*cos_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_53*cos_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_53*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_65*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_65*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_7*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_7*cos_theta_1s*sin_theta_0*theta_1c
+      - (1.0/2.0)*P_86*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_86*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_86*cos_theta_0*t_25abd9
+      + (1.0/2.0)*P_86*cos_theta_0*t_b22fac;
+  out[24] =  // K[phi_0][zeta] part 2c
+      (1.0/2.0)*P_35*cos_theta_0*theta_1c
+      + (1.0/2.0)*P_35*cos_theta_1c*theta_0
+      + (1.0/2.0)*P_59*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_59*sin_theta_1s*theta_1s;
+  out[25] =  // K[phi_0][beta] part 2c
+      (1.0/2.0)*P_17*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_17*sin_theta_1c*theta_0
+      + (1.0/2.0)*t_132c94
+      - (1.0/2.0)*t_ae0f45
+      + (1.0/2.0)*t_ecf7c0
+      + (1.0/2.0)*t_6b8b57
+      - (1.0/2.0)*t_d5ccf5
+      - (1.0/2.0)*t_2f03dd
+      + (1.0/2.0)*P_33*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_33*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_61*cos_theta_1c
+      + (1.0/2.0)*t_506022
+      - (1.0/2.0)*t_e43d3a;
+  out[26] =  // K[phi_0][phi_0] part 2c
+      (1.0/2.0)*P_16*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_16*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_20*cos_theta_0*lambda_c*theta_1c
+      - (1.0/2.0)*P_20*cos_theta_0*lambda_s*theta_1s
+      + (1.0/2.0)*P_20*cos_theta_1c*lambda_c*theta_0
+      - (1.0/2.0)*P_20*cos_theta_1s*lambda_s*theta_0
+      + P_24*theta_1c*theta_1s
+      - (1.0/2.0)*P_32*sin_theta_0*theta_0
+      - (1.0/2.0)*P_32*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_35*cos_theta_1s
+      + (1.0/2.0)*P_39*lambda_c*sin_theta_1c
+      - (1.0/2.0)*P_39*lambda_s*sin_theta_1s
+      + P_58*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      + P_58*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_63*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_63*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_68*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_68*cos_theta_1s*sin_theta_0*theta_1c
+      - (1.0/2.0)*P_82*cos_theta_0
+      - (1.0/2.0)*P_84*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_84*sin_theta_1s*theta_0
+      + (1.0/2.0)*t_292168
+      - (1.0/2.0)*t_790c16
+      + P_58*t_30bdc4*theta_1c*theta_1s
+      + (1.0/2.0)*P_58*t_f9e47c*theta_1c*theta_1s
+      + (1.0/2.0)*P_58*t_728cba*theta_1c*theta_1s;
 }
 
 /// Rotating-frame part 2s of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -827,25 +1765,25 @@ void rigid_rotating_part_2s(const RigidArgs& a, const double* p, double* out) no
   const double P_84 = p[83];
   const double P_86 = p[85];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = P_45*cos_theta_1c*theta_1c;
-  const double t3 = P_45*cos_theta_1s*theta_1s;
-  const double t4 = P_45*sin_theta_1c*theta_1c;
-  const double t5 = P_45*sin_theta_1s*theta_1s;
-  const double t6 = P_5*sin_theta_1c*sin_theta_1s;
-  const double t7 = P_53*sin_theta_1c*theta_1s;
-  const double t8 = P_53*sin_theta_1s*theta_1c;
-  const double t9 = sin_theta_0*sin_theta_0;
-  const double t10 = sin_theta_1c*sin_theta_1c;
-  const double t11 = sin_theta_1s*sin_theta_1s;
-  const double t12 = P_24*cos_theta_0*sin_theta_1c*theta_1s;
-  const double t13 = P_24*cos_theta_0*sin_theta_1s*theta_1c;
-  const double t14 = P_24*cos_theta_1c*sin_theta_0*theta_1s;
-  const double t15 = P_24*cos_theta_1c*sin_theta_1s*theta_0;
-  const double t16 = P_24*cos_theta_1s*sin_theta_0*theta_1c;
-  const double t17 = P_24*cos_theta_1s*sin_theta_1c*theta_0;
-  const double t18 = P_68*sin_theta_1c*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_706603 = P_45*cos_theta_1c*theta_1c;
+  const double t_eaad89 = P_45*cos_theta_1s*theta_1s;
+  const double t_a2273c = P_45*sin_theta_1c*theta_1c;
+  const double t_068a44 = P_45*sin_theta_1s*theta_1s;
+  const double t_fd57d3 = P_5*sin_theta_1c*sin_theta_1s;
+  const double t_660d16 = P_53*sin_theta_1c*theta_1s;
+  const double t_10fc5f = P_53*sin_theta_1s*theta_1c;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_409ec4 = P_24*cos_theta_0*sin_theta_1c*theta_1s;
+  const double t_818b73 = P_24*cos_theta_0*sin_theta_1s*theta_1c;
+  const double t_f39efe = P_24*cos_theta_1c*sin_theta_0*theta_1s;
+  const double t_0a270e = P_24*cos_theta_1c*sin_theta_1s*theta_0;
+  const double t_0a7594 = P_24*cos_theta_1s*sin_theta_0*theta_1c;
+  const double t_e33fa3 = P_24*cos_theta_1s*sin_theta_1c*theta_0;
+  const double t_f22ad2 = P_68*sin_theta_1c*sin_theta_1s;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 2s
   out[1] = 0.0;  // M[zeta][beta] part 2s
@@ -856,24 +1794,199 @@ void rigid_rotating_part_2s(const RigidArgs& a, const double* p, double* out) no
   out[6] = 0.0;  // M[phi_0][zeta] part 2s
   out[7] = 0.0;  // M[phi_0][beta] part 2s
   out[8] = 0.0;  // M[phi_0][phi_0] part 2s
-  out[9] = (1.0/2.0)*P_37*lambda_c*theta_1s + (1.0/2.0)*P_37*lambda_s*theta_1c - (1.0/2.0)*P_55*cos_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_55*cos_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_8*sin_theta_1c*theta_1c + (1.0/2.0)*P_8*sin_theta_1s*theta_1s - (1.0/2.0)*P_55*cos_theta_0*t0 + (1.0/2.0)*P_55*cos_theta_0*t1;  // C[zeta][zeta] part 2s
-  out[10] = (-1.0/2.0)*P_26*cos_theta_1c*theta_1c + (1.0/2.0)*P_26*cos_theta_1s*theta_1s + (1.0/2.0)*P_29*theta_1c - (1.0/2.0)*P_9*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_9*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_9*sin_theta_0*t0 + (1.0/2.0)*P_9*sin_theta_0*t1;  // C[zeta][beta] part 2s
-  out[11] = (-1.0/2.0)*t2 + (1.0/2.0)*t3 + (1.0/2.0)*P_5*cos_theta_1c*sin_theta_1s + (1.0/2.0)*P_5*cos_theta_1s*sin_theta_1c + (1.0/2.0)*P_66*cos_theta_1c*theta_1s + (1.0/2.0)*P_66*cos_theta_1s*theta_1c;  // C[zeta][phi_0] part 2s
-  out[12] = (-1.0/2.0)*P_54*cos_theta_1c*theta_1c + (1.0/2.0)*P_54*cos_theta_1s*theta_1s + (1.0/2.0)*P_71*theta_1c - (1.0/2.0)*P_77*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_77*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_77*sin_theta_0*t0 + (1.0/2.0)*P_77*sin_theta_0*t1;  // C[beta][zeta] part 2s
-  out[13] = (-1.0/2.0)*P_9*sin_theta_1c*theta_1c + (1.0/2.0)*P_9*sin_theta_1s*theta_1s;  // C[beta][beta] part 2s
-  out[14] = (-1.0/2.0)*t4 + (1.0/2.0)*t5 + t6 + (1.0/2.0)*t7 + (1.0/2.0)*t8;  // C[beta][phi_0] part 2s
-  out[15] = -P_10*sin_theta_0*sin_theta_1c*theta_1c + P_10*sin_theta_0*sin_theta_1s*theta_1s + (1.0/2.0)*P_14*cos_theta_1c*lambda_s + (1.0/2.0)*P_14*cos_theta_1s*lambda_c + (1.0/2.0)*P_47*cos_theta_1c*sin_theta_1s + (1.0/2.0)*P_47*cos_theta_1s*sin_theta_1c - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_0*theta_1c + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_60*lambda_c*sin_theta_0*theta_1s + (1.0/2.0)*P_60*lambda_c*sin_theta_1s*theta_0 + (1.0/2.0)*P_60*lambda_s*sin_theta_0*theta_1c + (1.0/2.0)*P_60*lambda_s*sin_theta_1c*theta_0 + (1.0/2.0)*P_72*cos_theta_0*theta_1c + (1.0/2.0)*P_72*cos_theta_1c*theta_0 + (1.0/2.0)*P_78*sin_theta_1c*theta_1s + (1.0/2.0)*P_78*sin_theta_1s*theta_1c + (1.0/2.0)*P_83*cos_theta_1c*theta_1s + (1.0/2.0)*P_83*cos_theta_1s*theta_1c - (1.0/2.0)*P_57*cos_theta_0*sin_theta_0*t0 + (1.0/2.0)*P_57*cos_theta_0*sin_theta_0*t1 - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*t0 + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*t1 - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*t0 + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*t1;  // C[phi_0][zeta] part 2s
-  out[16] = (1.0/2.0)*P_30*cos_theta_1c + (1.0/2.0)*P_34*lambda_c*sin_theta_1s + (1.0/2.0)*P_34*lambda_s*sin_theta_1c + P_47*sin_theta_1c*sin_theta_1s - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1s - P_57*sin_theta_0*sin_theta_1c*theta_0*theta_1c + P_57*sin_theta_0*sin_theta_1s*theta_0*theta_1s + (1.0/2.0)*P_60*sin_theta_1c*theta_1s + (1.0/2.0)*P_60*sin_theta_1s*theta_1c + (1.0/2.0)*P_80*sin_theta_0*theta_1c + (1.0/2.0)*P_80*sin_theta_1c*theta_0 - (1.0/2.0)*P_57*t9*t0 + (1.0/2.0)*P_57*t9*t1 - (1.0/4.0)*P_57*t10*t0 + (1.0/4.0)*P_57*t10*t1 - (1.0/4.0)*P_57*t11*t0 + (1.0/4.0)*P_57*t11*t1;  // C[phi_0][beta] part 2s
-  out[17] = (1.0/2.0)*t12 + (1.0/2.0)*t13 + (1.0/2.0)*t14 + (1.0/2.0)*t15 + (1.0/2.0)*t16 + (1.0/2.0)*t17 + t18;  // C[phi_0][phi_0] part 2s
+  out[9] =  // C[zeta][zeta] part 2s
+      (1.0/2.0)*P_37*lambda_c*theta_1s
+      + (1.0/2.0)*P_37*lambda_s*theta_1c
+      - (1.0/2.0)*P_55*cos_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_55*cos_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_8*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_8*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_55*cos_theta_0*t_25abd9
+      + (1.0/2.0)*P_55*cos_theta_0*t_b22fac;
+  out[10] =  // C[zeta][beta] part 2s
+      (-1.0/2.0)*P_26*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_26*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_29*theta_1c
+      - (1.0/2.0)*P_9*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_9*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_9*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_9*sin_theta_0*t_b22fac;
+  out[11] =  // C[zeta][phi_0] part 2s
+      (-1.0/2.0)*t_706603
+      + (1.0/2.0)*t_eaad89
+      + (1.0/2.0)*P_5*cos_theta_1c*sin_theta_1s
+      + (1.0/2.0)*P_5*cos_theta_1s*sin_theta_1c
+      + (1.0/2.0)*P_66*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_66*cos_theta_1s*theta_1c;
+  out[12] =  // C[beta][zeta] part 2s
+      (-1.0/2.0)*P_54*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_54*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_71*theta_1c
+      - (1.0/2.0)*P_77*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_77*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_77*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_77*sin_theta_0*t_b22fac;
+  out[13] =  // C[beta][beta] part 2s
+      (-1.0/2.0)*P_9*sin_theta_1c*theta_1c + (1.0/2.0)*P_9*sin_theta_1s*theta_1s;
+  out[14] =  // C[beta][phi_0] part 2s
+      (-1.0/2.0)*t_a2273c + (1.0/2.0)*t_068a44 + t_fd57d3 + (1.0/2.0)*t_660d16 + (1.0/2.0)*t_10fc5f;
+  out[15] =  // C[phi_0][zeta] part 2s
+      -P_10*sin_theta_0*sin_theta_1c*theta_1c
+      + P_10*sin_theta_0*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_14*cos_theta_1c*lambda_s
+      + (1.0/2.0)*P_14*cos_theta_1s*lambda_c
+      + (1.0/2.0)*P_47*cos_theta_1c*sin_theta_1s
+      + (1.0/2.0)*P_47*cos_theta_1s*sin_theta_1c
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_0*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_60*lambda_c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_60*lambda_c*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_60*lambda_s*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_60*lambda_s*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_72*cos_theta_0*theta_1c
+      + (1.0/2.0)*P_72*cos_theta_1c*theta_0
+      + (1.0/2.0)*P_78*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_78*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_83*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_83*cos_theta_1s*theta_1c
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_0*t_b22fac
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 2s
+      (1.0/2.0)*P_30*cos_theta_1c
+      + (1.0/2.0)*P_34*lambda_c*sin_theta_1s
+      + (1.0/2.0)*P_34*lambda_s*sin_theta_1c
+      + P_47*sin_theta_1c*sin_theta_1s
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1s
+      - P_57*sin_theta_0*sin_theta_1c*theta_0*theta_1c
+      + P_57*sin_theta_0*sin_theta_1s*theta_0*theta_1s
+      + (1.0/2.0)*P_60*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_60*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_80*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_80*sin_theta_1c*theta_0
+      - (1.0/2.0)*P_57*t_30bdc4*t_25abd9
+      + (1.0/2.0)*P_57*t_30bdc4*t_b22fac
+      - (1.0/4.0)*P_57*t_f9e47c*t_25abd9
+      + (1.0/4.0)*P_57*t_f9e47c*t_b22fac
+      - (1.0/4.0)*P_57*t_728cba*t_25abd9
+      + (1.0/4.0)*P_57*t_728cba*t_b22fac;
+  out[17] =  // C[phi_0][phi_0] part 2s
+      (1.0/2.0)*t_409ec4
+      + (1.0/2.0)*t_818b73
+      + (1.0/2.0)*t_f39efe
+      + (1.0/2.0)*t_0a270e
+      + (1.0/2.0)*t_0a7594
+      + (1.0/2.0)*t_e33fa3
+      + t_f22ad2;
   out[18] = 0.0;  // K[zeta][zeta] part 2s
-  out[19] = (1.0/2.0)*P_12*theta_1s + (1.0/2.0)*P_31*theta_0 - (1.0/2.0)*t2 + (1.0/2.0)*t3 + (1.0/2.0)*P_67*cos_theta_1c*theta_1s + (1.0/2.0)*P_67*cos_theta_1s*theta_1c;  // K[zeta][beta] part 2s
-  out[20] = (-1.0/2.0)*P_2*sin_theta_1c*theta_1c + (1.0/2.0)*P_2*sin_theta_1s*theta_1s - (1.0/2.0)*P_22*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_22*sin_theta_1s*theta_0*theta_1s - P_42*sin_theta_0*theta_1c*theta_1s - P_49*sin_theta_0*sin_theta_1c*theta_1c + P_49*sin_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_65*cos_theta_1c*theta_1c + (1.0/2.0)*P_65*cos_theta_1s*theta_1s - (1.0/2.0)*P_86*cos_theta_1c*theta_1s - (1.0/2.0)*P_86*cos_theta_1s*theta_1c - (1.0/2.0)*P_22*sin_theta_0*t0 + (1.0/2.0)*P_22*sin_theta_0*t1;  // K[zeta][phi_0] part 2s
+  out[19] =  // K[zeta][beta] part 2s
+      (1.0/2.0)*P_12*theta_1s
+      + (1.0/2.0)*P_31*theta_0
+      - (1.0/2.0)*t_706603
+      + (1.0/2.0)*t_eaad89
+      + (1.0/2.0)*P_67*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_67*cos_theta_1s*theta_1c;
+  out[20] =  // K[zeta][phi_0] part 2s
+      (-1.0/2.0)*P_2*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_2*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_22*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_22*sin_theta_1s*theta_0*theta_1s
+      - P_42*sin_theta_0*theta_1c*theta_1s
+      - P_49*sin_theta_0*sin_theta_1c*theta_1c
+      + P_49*sin_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_65*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_65*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_86*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_86*cos_theta_1s*theta_1c
+      - (1.0/2.0)*P_22*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_22*sin_theta_0*t_b22fac;
   out[21] = (1.0/2.0)*P_73*theta_0 + (1.0/2.0)*P_79*theta_1s;  // K[beta][zeta] part 2s
-  out[22] = (1.0/2.0)*P_31 - (1.0/2.0)*t4 + (1.0/2.0)*t5 + (1.0/2.0)*t7 + (1.0/2.0)*t8;  // K[beta][beta] part 2s
-  out[23] = (-1.0/2.0)*P_46*cos_theta_1c*theta_1c + (1.0/2.0)*P_46*cos_theta_1s*theta_1s - (1.0/2.0)*P_53*cos_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_53*cos_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_65*sin_theta_1c*theta_1c + (1.0/2.0)*P_65*sin_theta_1s*theta_1s - (1.0/2.0)*P_7*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_7*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_7*cos_theta_1s*sin_theta_0*theta_1s - P_86*cos_theta_0*theta_1c*theta_1s - (1.0/2.0)*P_86*sin_theta_1c*theta_1s - (1.0/2.0)*P_86*sin_theta_1s*theta_1c - (1.0/2.0)*P_53*cos_theta_0*t0 + (1.0/2.0)*P_53*cos_theta_0*t1;  // K[beta][phi_0] part 2s
-  out[24] = (1.0/2.0)*P_35*cos_theta_0*theta_1s + (1.0/2.0)*P_35*cos_theta_1s*theta_0 + (1.0/2.0)*P_59*sin_theta_1c*theta_1s + (1.0/2.0)*P_59*sin_theta_1s*theta_1c + (1.0/2.0)*P_74*cos_theta_0*theta_0 + (1.0/4.0)*P_74*cos_theta_1c*theta_1c + (1.0/4.0)*P_74*cos_theta_1s*theta_1s;  // K[phi_0][zeta] part 2s
-  out[25] = (1.0/2.0)*P_17*sin_theta_0*theta_1s + (1.0/2.0)*P_17*sin_theta_1s*theta_0 + (1.0/2.0)*t12 + (1.0/2.0)*t13 + (1.0/2.0)*t14 + (1.0/2.0)*t15 + (1.0/2.0)*t16 + (1.0/2.0)*t17 + (1.0/2.0)*P_32*cos_theta_0 + (1.0/2.0)*P_33*cos_theta_1c*theta_1s + (1.0/2.0)*P_33*cos_theta_1s*theta_1c + (1.0/2.0)*P_61*cos_theta_1s + t18 + (1.0/2.0)*P_82*sin_theta_0*theta_0 + (1.0/4.0)*P_82*sin_theta_1c*theta_1c + (1.0/4.0)*P_82*sin_theta_1s*theta_1s;  // K[phi_0][beta] part 2s
-  out[26] = (1.0/2.0)*P_16*cos_theta_1c*theta_1s + (1.0/2.0)*P_16*cos_theta_1s*theta_1c + (1.0/2.0)*P_20*cos_theta_0*lambda_c*theta_1s + (1.0/2.0)*P_20*cos_theta_0*lambda_s*theta_1c + (1.0/2.0)*P_20*cos_theta_1c*lambda_s*theta_0 + (1.0/2.0)*P_20*cos_theta_1s*lambda_c*theta_0 + (1.0/4.0)*P_32*sin_theta_1c*theta_1s + (1.0/4.0)*P_32*sin_theta_1s*theta_1c + (1.0/2.0)*P_35*cos_theta_1c + (1.0/2.0)*P_39*lambda_c*sin_theta_1s + (1.0/2.0)*P_39*lambda_s*sin_theta_1c + t6 - P_58*sin_theta_0*sin_theta_1c*theta_0*theta_1c + P_58*sin_theta_0*sin_theta_1s*theta_0*theta_1s + (1.0/2.0)*P_63*sin_theta_1c*theta_1s + (1.0/2.0)*P_63*sin_theta_1s*theta_1c - (1.0/2.0)*P_68*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_68*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_68*cos_theta_1s*sin_theta_0*theta_1s + (1.0/2.0)*P_84*sin_theta_0*theta_1c + (1.0/2.0)*P_84*sin_theta_1c*theta_0 - (1.0/2.0)*P_24*t0 + (1.0/2.0)*P_24*t1 - (1.0/2.0)*P_58*t9*t0 + (1.0/2.0)*P_58*t9*t1 - (1.0/4.0)*P_58*t10*t0 + (1.0/4.0)*P_58*t10*t1 - (1.0/4.0)*P_58*t11*t0 + (1.0/4.0)*P_58*t11*t1;  // K[phi_0][phi_0] part 2s
+  out[22] =  // K[beta][beta] part 2s
+      (1.0/2.0)*P_31
+      - (1.0/2.0)*t_a2273c
+      + (1.0/2.0)*t_068a44
+      + (1.0/2.0)*t_660d16
+      + (1.0/2.0)*t_10fc5f;
+  out[23] =  // K[beta][phi_0] part 2s
+      (-1.0/2.0)*P_46*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_46*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_53*cos_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_53*cos_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_65*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_65*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_7*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_7*cos_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_7*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_7*cos_theta_1s*sin_theta_0*theta_1s
+      - P_86*cos_theta_0*theta_1c*theta_1s
+      - (1.0/2.0)*P_86*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_86*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_53*cos_theta_0*t_25abd9
+      + (1.0/2.0)*P_53*cos_theta_0*t_b22fac;
+  out[24] =  // K[phi_0][zeta] part 2s
+      (1.0/2.0)*P_35*cos_theta_0*theta_1s
+      + (1.0/2.0)*P_35*cos_theta_1s*theta_0
+      + (1.0/2.0)*P_59*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_59*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_74*cos_theta_0*theta_0
+      + (1.0/4.0)*P_74*cos_theta_1c*theta_1c
+      + (1.0/4.0)*P_74*cos_theta_1s*theta_1s;
+  out[25] =  // K[phi_0][beta] part 2s
+      (1.0/2.0)*P_17*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_17*sin_theta_1s*theta_0
+      + (1.0/2.0)*t_409ec4
+      + (1.0/2.0)*t_818b73
+      + (1.0/2.0)*t_f39efe
+      + (1.0/2.0)*t_0a270e
+      + (1.0/2.0)*t_0a7594
+      + (1.0/2.0)*t_e33fa3
+      + (1.0/2.0)*P_32*cos_theta_0
+      + (1.0/2.0)*P_33*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_33*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_61*cos_theta_1s
+      + t_f22ad2
+      + (1.0/2.0)*P_82*sin_theta_0*theta_0
+      + (1.0/4.0)*P_82*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_82*sin_theta_1s*theta_1s;
+  out[26] =  // K[phi_0][phi_0] part 2s
+      (1.0/2.0)*P_16*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_16*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_20*cos_theta_0*lambda_c*theta_1s
+      + (1.0/2.0)*P_20*cos_theta_0*lambda_s*theta_1c
+      + (1.0/2.0)*P_20*cos_theta_1c*lambda_s*theta_0
+      + (1.0/2.0)*P_20*cos_theta_1s*lambda_c*theta_0
+      + (1.0/4.0)*P_32*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_32*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_35*cos_theta_1c
+      + (1.0/2.0)*P_39*lambda_c*sin_theta_1s
+      + (1.0/2.0)*P_39*lambda_s*sin_theta_1c
+      + t_fd57d3
+      - P_58*sin_theta_0*sin_theta_1c*theta_0*theta_1c
+      + P_58*sin_theta_0*sin_theta_1s*theta_0*theta_1s
+      + (1.0/2.0)*P_63*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_63*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_68*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_68*cos_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_68*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_68*cos_theta_1s*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_84*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_84*sin_theta_1c*theta_0
+      - (1.0/2.0)*P_24*t_25abd9
+      + (1.0/2.0)*P_24*t_b22fac
+      - (1.0/2.0)*P_58*t_30bdc4*t_25abd9
+      + (1.0/2.0)*P_58*t_30bdc4*t_b22fac
+      - (1.0/4.0)*P_58*t_f9e47c*t_25abd9
+      + (1.0/4.0)*P_58*t_f9e47c*t_b22fac
+      - (1.0/4.0)*P_58*t_728cba*t_25abd9
+      + (1.0/4.0)*P_58*t_728cba*t_b22fac;
 }
 
 /// Rotating-frame part 3c of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -918,14 +2031,14 @@ void rigid_rotating_part_3c(const RigidArgs& a, const double* p, double* out) no
   const double P_84 = p[83];
   const double P_86 = p[85];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
-  const double t4 = P_24*cos_theta_1c*sin_theta_1c*theta_1c;
-  const double t5 = P_24*cos_theta_1c*sin_theta_1s*theta_1s;
-  const double t6 = P_24*cos_theta_1s*sin_theta_1c*theta_1s;
-  const double t7 = P_24*cos_theta_1s*sin_theta_1s*theta_1c;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_483208 = P_24*cos_theta_1c*sin_theta_1c*theta_1c;
+  const double t_17e14a = P_24*cos_theta_1c*sin_theta_1s*theta_1s;
+  const double t_d5f999 = P_24*cos_theta_1s*sin_theta_1c*theta_1s;
+  const double t_405c81 = P_24*cos_theta_1s*sin_theta_1s*theta_1c;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 3c
   out[1] = 0.0;  // M[zeta][beta] part 3c
@@ -936,24 +2049,116 @@ void rigid_rotating_part_3c(const RigidArgs& a, const double* p, double* out) no
   out[6] = 0.0;  // M[phi_0][zeta] part 3c
   out[7] = 0.0;  // M[phi_0][beta] part 3c
   out[8] = 0.0;  // M[phi_0][phi_0] part 3c
-  out[9] = (1.0/2.0)*P_55*cos_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_55*cos_theta_1s*t0 - (1.0/4.0)*P_55*cos_theta_1s*t1;  // C[zeta][zeta] part 3c
-  out[10] = (1.0/2.0)*P_9*sin_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_9*sin_theta_1s*t0 - (1.0/4.0)*P_9*sin_theta_1s*t1;  // C[zeta][beta] part 3c
+  out[9] =  // C[zeta][zeta] part 3c
+      (1.0/2.0)*P_55*cos_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_55*cos_theta_1s*t_25abd9
+      - (1.0/4.0)*P_55*cos_theta_1s*t_b22fac;
+  out[10] =  // C[zeta][beta] part 3c
+      (1.0/2.0)*P_9*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_9*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_9*sin_theta_1s*t_b22fac;
   out[11] = 0.0;  // C[zeta][phi_0] part 3c
-  out[12] = (1.0/2.0)*P_77*sin_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_77*sin_theta_1s*t0 - (1.0/4.0)*P_77*sin_theta_1s*t1;  // C[beta][zeta] part 3c
+  out[12] =  // C[beta][zeta] part 3c
+      (1.0/2.0)*P_77*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_77*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_77*sin_theta_1s*t_b22fac;
   out[13] = 0.0;  // C[beta][beta] part 3c
   out[14] = 0.0;  // C[beta][phi_0] part 3c
-  out[15] = (1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1c + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1s + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1c + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1c - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1s + (1.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1c - (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1s - (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1s - (1.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1c - (1.0/4.0)*P_72*cos_theta_1c*theta_1s - (1.0/4.0)*P_72*cos_theta_1s*theta_1c + (1.0/4.0)*P_10*t2*theta_1s - (1.0/4.0)*P_10*t3*theta_1s + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t0 - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t1 + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t0 - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t1;  // C[phi_0][zeta] part 3c
-  out[16] = (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s + P_57*sin_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1c - (1.0/4.0)*P_80*sin_theta_1c*theta_1s - (1.0/4.0)*P_80*sin_theta_1s*theta_1c + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t0 - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t1 + (1.0/4.0)*P_57*t2*theta_0*theta_1s - (1.0/4.0)*P_57*t3*theta_0*theta_1s;  // C[phi_0][beta] part 3c
-  out[17] = (1.0/4.0)*t4 - (1.0/4.0)*t5 - (1.0/4.0)*t6 - (1.0/4.0)*t7;  // C[phi_0][phi_0] part 3c
+  out[15] =  // C[phi_0][zeta] part 3c
+      (1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1s
+      + (1.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_72*cos_theta_1c*theta_1s
+      - (1.0/4.0)*P_72*cos_theta_1s*theta_1c
+      + (1.0/4.0)*P_10*t_f9e47c*theta_1s
+      - (1.0/4.0)*P_10*t_728cba*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t_25abd9
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_0*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 3c
+      (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s
+      + P_57*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      - (1.0/4.0)*P_80*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_80*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t_25abd9
+      - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_57*t_f9e47c*theta_0*theta_1s
+      - (1.0/4.0)*P_57*t_728cba*theta_0*theta_1s;
+  out[17] =  // C[phi_0][phi_0] part 3c
+      (1.0/4.0)*t_483208 - (1.0/4.0)*t_17e14a - (1.0/4.0)*t_d5f999 - (1.0/4.0)*t_405c81;
   out[18] = 0.0;  // K[zeta][zeta] part 3c
   out[19] = (-1.0/4.0)*P_31*theta_1s;  // K[zeta][beta] part 3c
-  out[20] = (1.0/2.0)*P_22*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_42*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_22*sin_theta_1s*t0 - (1.0/4.0)*P_22*sin_theta_1s*t1 - (1.0/4.0)*P_42*sin_theta_1c*t0 + (1.0/4.0)*P_42*sin_theta_1c*t1 + (1.0/4.0)*P_49*t2*theta_1s - (1.0/4.0)*P_49*t3*theta_1s;  // K[zeta][phi_0] part 3c
+  out[20] =  // K[zeta][phi_0] part 3c
+      (1.0/2.0)*P_22*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_42*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_22*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_22*sin_theta_1s*t_b22fac
+      - (1.0/4.0)*P_42*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_42*sin_theta_1c*t_b22fac
+      + (1.0/4.0)*P_49*t_f9e47c*theta_1s
+      - (1.0/4.0)*P_49*t_728cba*theta_1s;
   out[21] = (-1.0/4.0)*P_73*theta_1s;  // K[beta][zeta] part 3c
   out[22] = 0.0;  // K[beta][beta] part 3c
-  out[23] = (1.0/2.0)*P_53*cos_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1s + (1.0/2.0)*P_86*cos_theta_1s*theta_1c*theta_1s + (1.0/4.0)*P_53*cos_theta_1s*t0 - (1.0/4.0)*P_53*cos_theta_1s*t1 - (1.0/4.0)*P_86*cos_theta_1c*t0 + (1.0/4.0)*P_86*cos_theta_1c*t1;  // K[beta][phi_0] part 3c
-  out[24] = (1.0/4.0)*P_35*cos_theta_1c*theta_1c - (1.0/4.0)*P_35*cos_theta_1s*theta_1s - (1.0/4.0)*P_74*cos_theta_0*theta_1s - (1.0/4.0)*P_74*cos_theta_1s*theta_0;  // K[phi_0][zeta] part 3c
-  out[25] = (1.0/4.0)*P_17*sin_theta_1c*theta_1c - (1.0/4.0)*P_17*sin_theta_1s*theta_1s + (1.0/4.0)*t4 - (1.0/4.0)*t5 - (1.0/4.0)*t6 - (1.0/4.0)*t7 - (1.0/4.0)*P_32*cos_theta_1s - (1.0/4.0)*P_82*sin_theta_0*theta_1s - (1.0/4.0)*P_82*sin_theta_1s*theta_0;  // K[phi_0][beta] part 3c
-  out[26] = (1.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1c - (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1s - (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1s - (1.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1c - (1.0/4.0)*P_32*sin_theta_0*theta_1c - (1.0/4.0)*P_32*sin_theta_1c*theta_0 + P_58*sin_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1c + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1s - (1.0/4.0)*P_82*cos_theta_1c - (1.0/4.0)*P_84*sin_theta_1c*theta_1s - (1.0/4.0)*P_84*sin_theta_1s*theta_1c + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t0 - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t1 + (1.0/4.0)*P_58*t2*theta_0*theta_1s - (1.0/4.0)*P_58*t3*theta_0*theta_1s;  // K[phi_0][phi_0] part 3c
+  out[23] =  // K[beta][phi_0] part 3c
+      (1.0/2.0)*P_53*cos_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_86*cos_theta_1s*theta_1c*theta_1s
+      + (1.0/4.0)*P_53*cos_theta_1s*t_25abd9
+      - (1.0/4.0)*P_53*cos_theta_1s*t_b22fac
+      - (1.0/4.0)*P_86*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_86*cos_theta_1c*t_b22fac;
+  out[24] =  // K[phi_0][zeta] part 3c
+      (1.0/4.0)*P_35*cos_theta_1c*theta_1c
+      - (1.0/4.0)*P_35*cos_theta_1s*theta_1s
+      - (1.0/4.0)*P_74*cos_theta_0*theta_1s
+      - (1.0/4.0)*P_74*cos_theta_1s*theta_0;
+  out[25] =  // K[phi_0][beta] part 3c
+      (1.0/4.0)*P_17*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_17*sin_theta_1s*theta_1s
+      + (1.0/4.0)*t_483208
+      - (1.0/4.0)*t_17e14a
+      - (1.0/4.0)*t_d5f999
+      - (1.0/4.0)*t_405c81
+      - (1.0/4.0)*P_32*cos_theta_1s
+      - (1.0/4.0)*P_82*sin_theta_0*theta_1s
+      - (1.0/4.0)*P_82*sin_theta_1s*theta_0;
+  out[26] =  // K[phi_0][phi_0] part 3c
+      (1.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1c
+      - (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1s
+      - (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1s
+      - (1.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1c
+      - (1.0/4.0)*P_32*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_32*sin_theta_1c*theta_0
+      + P_58*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_82*cos_theta_1c
+      - (1.0/4.0)*P_84*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_84*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t_25abd9
+      - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_58*t_f9e47c*theta_0*theta_1s
+      - (1.0/4.0)*P_58*t_728cba*theta_0*theta_1s;
 }
 
 /// Rotating-frame part 3s of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -998,14 +2203,14 @@ void rigid_rotating_part_3s(const RigidArgs& a, const double* p, double* out) no
   const double P_84 = p[83];
   const double P_86 = p[85];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
-  const double t4 = P_24*cos_theta_1c*sin_theta_1c*theta_1s;
-  const double t5 = P_24*cos_theta_1c*sin_theta_1s*theta_1c;
-  const double t6 = P_24*cos_theta_1s*sin_theta_1c*theta_1c;
-  const double t7 = P_24*cos_theta_1s*sin_theta_1s*theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_8e4d60 = P_24*cos_theta_1c*sin_theta_1c*theta_1s;
+  const double t_ab31dc = P_24*cos_theta_1c*sin_theta_1s*theta_1c;
+  const double t_fc803f = P_24*cos_theta_1s*sin_theta_1c*theta_1c;
+  const double t_e50964 = P_24*cos_theta_1s*sin_theta_1s*theta_1s;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 3s
   out[1] = 0.0;  // M[zeta][beta] part 3s
@@ -1016,24 +2221,116 @@ void rigid_rotating_part_3s(const RigidArgs& a, const double* p, double* out) no
   out[6] = 0.0;  // M[phi_0][zeta] part 3s
   out[7] = 0.0;  // M[phi_0][beta] part 3s
   out[8] = 0.0;  // M[phi_0][phi_0] part 3s
-  out[9] = (1.0/2.0)*P_55*cos_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_55*cos_theta_1c*t0 + (1.0/4.0)*P_55*cos_theta_1c*t1;  // C[zeta][zeta] part 3s
-  out[10] = (1.0/2.0)*P_9*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_9*sin_theta_1c*t0 + (1.0/4.0)*P_9*sin_theta_1c*t1;  // C[zeta][beta] part 3s
+  out[9] =  // C[zeta][zeta] part 3s
+      (1.0/2.0)*P_55*cos_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_55*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_55*cos_theta_1c*t_b22fac;
+  out[10] =  // C[zeta][beta] part 3s
+      (1.0/2.0)*P_9*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_9*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_9*sin_theta_1c*t_b22fac;
   out[11] = 0.0;  // C[zeta][phi_0] part 3s
-  out[12] = (1.0/2.0)*P_77*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_77*sin_theta_1c*t0 + (1.0/4.0)*P_77*sin_theta_1c*t1;  // C[beta][zeta] part 3s
+  out[12] =  // C[beta][zeta] part 3s
+      (1.0/2.0)*P_77*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_77*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_77*sin_theta_1c*t_b22fac;
   out[13] = 0.0;  // C[beta][beta] part 3s
   out[14] = 0.0;  // C[beta][phi_0] part 3s
-  out[15] = (1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1c + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1s + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1c + (1.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1s + (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1c + (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1c - (1.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1s + (1.0/4.0)*P_72*cos_theta_1c*theta_1c - (1.0/4.0)*P_72*cos_theta_1s*theta_1s - (1.0/4.0)*P_10*t2*theta_1c + (1.0/4.0)*P_10*t3*theta_1c - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t0 + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t1 - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t0 + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t1;  // C[phi_0][zeta] part 3s
-  out[16] = (-1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c + P_57*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1s + (1.0/4.0)*P_80*sin_theta_1c*theta_1c - (1.0/4.0)*P_80*sin_theta_1s*theta_1s - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t0 + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t1 - (1.0/4.0)*P_57*t2*theta_0*theta_1c + (1.0/4.0)*P_57*t3*theta_0*theta_1c;  // C[phi_0][beta] part 3s
-  out[17] = (1.0/4.0)*t4 + (1.0/4.0)*t5 + (1.0/4.0)*t6 - (1.0/4.0)*t7;  // C[phi_0][phi_0] part 3s
+  out[15] =  // C[phi_0][zeta] part 3s
+      (1.0/2.0)*P_10*sin_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_0*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_0*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_0*theta_1c
+      + (1.0/4.0)*P_60*lambda_c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_60*lambda_c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_60*lambda_s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_60*lambda_s*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_72*cos_theta_1c*theta_1c
+      - (1.0/4.0)*P_72*cos_theta_1s*theta_1s
+      - (1.0/4.0)*P_10*t_f9e47c*theta_1c
+      + (1.0/4.0)*P_10*t_728cba*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t_25abd9
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_0*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 3s
+      (-1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c
+      + P_57*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + (1.0/4.0)*P_80*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_80*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_57*sin_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_57*t_f9e47c*theta_0*theta_1c
+      + (1.0/4.0)*P_57*t_728cba*theta_0*theta_1c;
+  out[17] =  // C[phi_0][phi_0] part 3s
+      (1.0/4.0)*t_8e4d60 + (1.0/4.0)*t_ab31dc + (1.0/4.0)*t_fc803f - (1.0/4.0)*t_e50964;
   out[18] = 0.0;  // K[zeta][zeta] part 3s
   out[19] = (1.0/4.0)*P_31*theta_1c;  // K[zeta][beta] part 3s
-  out[20] = (1.0/2.0)*P_22*sin_theta_1s*theta_1c*theta_1s - (1.0/2.0)*P_42*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1s - (1.0/4.0)*P_22*sin_theta_1c*t0 + (1.0/4.0)*P_22*sin_theta_1c*t1 - (1.0/4.0)*P_42*sin_theta_1s*t0 + (1.0/4.0)*P_42*sin_theta_1s*t1 - (1.0/4.0)*P_49*t2*theta_1c + (1.0/4.0)*P_49*t3*theta_1c;  // K[zeta][phi_0] part 3s
+  out[20] =  // K[zeta][phi_0] part 3s
+      (1.0/2.0)*P_22*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/2.0)*P_42*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_49*sin_theta_1c*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_22*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_22*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_42*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_42*sin_theta_1s*t_b22fac
+      - (1.0/4.0)*P_49*t_f9e47c*theta_1c
+      + (1.0/4.0)*P_49*t_728cba*theta_1c;
   out[21] = (1.0/4.0)*P_73*theta_1c;  // K[beta][zeta] part 3s
   out[22] = 0.0;  // K[beta][beta] part 3s
-  out[23] = (1.0/2.0)*P_53*cos_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1c - (1.0/2.0)*P_86*cos_theta_1c*theta_1c*theta_1s - (1.0/4.0)*P_53*cos_theta_1c*t0 + (1.0/4.0)*P_53*cos_theta_1c*t1 - (1.0/4.0)*P_86*cos_theta_1s*t0 + (1.0/4.0)*P_86*cos_theta_1s*t1;  // K[beta][phi_0] part 3s
-  out[24] = (1.0/4.0)*P_35*cos_theta_1c*theta_1s + (1.0/4.0)*P_35*cos_theta_1s*theta_1c + (1.0/4.0)*P_74*cos_theta_0*theta_1c + (1.0/4.0)*P_74*cos_theta_1c*theta_0;  // K[phi_0][zeta] part 3s
-  out[25] = (1.0/4.0)*P_17*sin_theta_1c*theta_1s + (1.0/4.0)*P_17*sin_theta_1s*theta_1c + (1.0/4.0)*t4 + (1.0/4.0)*t5 + (1.0/4.0)*t6 - (1.0/4.0)*t7 + (1.0/4.0)*P_32*cos_theta_1c + (1.0/4.0)*P_82*sin_theta_0*theta_1c + (1.0/4.0)*P_82*sin_theta_1c*theta_0;  // K[phi_0][beta] part 3s
-  out[26] = (1.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1s + (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1c + (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1c - (1.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1s - (1.0/4.0)*P_32*sin_theta_0*theta_1s - (1.0/4.0)*P_32*sin_theta_1s*theta_0 + P_58*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1s - (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1c - (1.0/4.0)*P_82*cos_theta_1s + (1.0/4.0)*P_84*sin_theta_1c*theta_1c - (1.0/4.0)*P_84*sin_theta_1s*theta_1s - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t0 + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t1 - (1.0/4.0)*P_58*t2*theta_0*theta_1c + (1.0/4.0)*P_58*t3*theta_0*theta_1c;  // K[phi_0][phi_0] part 3s
+  out[23] =  // K[beta][phi_0] part 3s
+      (1.0/2.0)*P_53*cos_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_7*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_7*cos_theta_1s*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_86*cos_theta_1c*theta_1c*theta_1s
+      - (1.0/4.0)*P_53*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_53*cos_theta_1c*t_b22fac
+      - (1.0/4.0)*P_86*cos_theta_1s*t_25abd9
+      + (1.0/4.0)*P_86*cos_theta_1s*t_b22fac;
+  out[24] =  // K[phi_0][zeta] part 3s
+      (1.0/4.0)*P_35*cos_theta_1c*theta_1s
+      + (1.0/4.0)*P_35*cos_theta_1s*theta_1c
+      + (1.0/4.0)*P_74*cos_theta_0*theta_1c
+      + (1.0/4.0)*P_74*cos_theta_1c*theta_0;
+  out[25] =  // K[phi_0][beta] part 3s
+      (1.0/4.0)*P_17*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_17*sin_theta_1s*theta_1c
+      + (1.0/4.0)*t_8e4d60
+      + (1.0/4.0)*t_ab31dc
+      + (1.0/4.0)*t_fc803f
+      - (1.0/4.0)*t_e50964
+      + (1.0/4.0)*P_32*cos_theta_1c
+      + (1.0/4.0)*P_82*sin_theta_0*theta_1c
+      + (1.0/4.0)*P_82*sin_theta_1c*theta_0;
+  out[26] =  // K[phi_0][phi_0] part 3s
+      (1.0/4.0)*P_20*cos_theta_1c*lambda_c*theta_1s
+      + (1.0/4.0)*P_20*cos_theta_1c*lambda_s*theta_1c
+      + (1.0/4.0)*P_20*cos_theta_1s*lambda_c*theta_1c
+      - (1.0/4.0)*P_20*cos_theta_1s*lambda_s*theta_1s
+      - (1.0/4.0)*P_32*sin_theta_0*theta_1s
+      - (1.0/4.0)*P_32*sin_theta_1s*theta_0
+      + P_58*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      - (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_68*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_68*cos_theta_1s*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_82*cos_theta_1s
+      + (1.0/4.0)*P_84*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_84*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_58*sin_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_58*t_f9e47c*theta_0*theta_1c
+      + (1.0/4.0)*P_58*t_728cba*theta_0*theta_1c;
 }
 
 /// Rotating-frame part 4c of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -1052,10 +2349,10 @@ void rigid_rotating_part_4c(const RigidArgs& a, const double* p, double* out) no
   const double P_74 = p[73];
   const double P_82 = p[81];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 4c
   out[1] = 0.0;  // M[zeta][beta] part 4c
@@ -1072,8 +2369,18 @@ void rigid_rotating_part_4c(const RigidArgs& a, const double* p, double* out) no
   out[12] = 0.0;  // C[beta][zeta] part 4c
   out[13] = 0.0;  // C[beta][beta] part 4c
   out[14] = 0.0;  // C[beta][phi_0] part 4c
-  out[15] = (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s + (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t0 - (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t1 + (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t0 - (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t1;  // C[phi_0][zeta] part 4c
-  out[16] = (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t0 - (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t1 + (1.0/4.0)*P_57*t2*theta_1c*theta_1s - (1.0/4.0)*P_57*t3*theta_1c*theta_1s;  // C[phi_0][beta] part 4c
+  out[15] =  // C[phi_0][zeta] part 4c
+      (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t_25abd9
+      - (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t_25abd9
+      - (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1c*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 4c
+      (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_57*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_57*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_57*t_728cba*theta_1c*theta_1s;
   out[17] = 0.0;  // C[phi_0][phi_0] part 4c
   out[18] = 0.0;  // K[zeta][zeta] part 4c
   out[19] = 0.0;  // K[zeta][beta] part 4c
@@ -1081,9 +2388,17 @@ void rigid_rotating_part_4c(const RigidArgs& a, const double* p, double* out) no
   out[21] = 0.0;  // K[beta][zeta] part 4c
   out[22] = 0.0;  // K[beta][beta] part 4c
   out[23] = 0.0;  // K[beta][phi_0] part 4c
-  out[24] = (-1.0/8.0)*P_74*cos_theta_1c*theta_1s - (1.0/8.0)*P_74*cos_theta_1s*theta_1c;  // K[phi_0][zeta] part 4c
-  out[25] = (-1.0/8.0)*P_82*sin_theta_1c*theta_1s - (1.0/8.0)*P_82*sin_theta_1s*theta_1c;  // K[phi_0][beta] part 4c
-  out[26] = (-1.0/8.0)*P_32*sin_theta_1c*theta_1c + (1.0/8.0)*P_32*sin_theta_1s*theta_1s + (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t0 - (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t1 + (1.0/4.0)*P_58*t2*theta_1c*theta_1s - (1.0/4.0)*P_58*t3*theta_1c*theta_1s;  // K[phi_0][phi_0] part 4c
+  out[24] =  // K[phi_0][zeta] part 4c
+      (-1.0/8.0)*P_74*cos_theta_1c*theta_1s - (1.0/8.0)*P_74*cos_theta_1s*theta_1c;
+  out[25] =  // K[phi_0][beta] part 4c
+      (-1.0/8.0)*P_82*sin_theta_1c*theta_1s - (1.0/8.0)*P_82*sin_theta_1s*theta_1c;
+  out[26] =  // K[phi_0][phi_0] part 4c
+      (-1.0/8.0)*P_32*sin_theta_1c*theta_1c
+      + (1.0/8.0)*P_32*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_58*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_58*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_58*t_728cba*theta_1c*theta_1s;
 }
 
 /// Rotating-frame part 4s of M, C, K from the inputs and the coefficients p of rigid_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -1102,10 +2417,10 @@ void rigid_rotating_part_4s(const RigidArgs& a, const double* p, double* out) no
   const double P_74 = p[73];
   const double P_82 = p[81];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
   // outputs
   out[0] = 0.0;  // M[zeta][zeta] part 4s
   out[1] = 0.0;  // M[zeta][beta] part 4s
@@ -1122,8 +2437,19 @@ void rigid_rotating_part_4s(const RigidArgs& a, const double* p, double* out) no
   out[12] = 0.0;  // C[beta][zeta] part 4s
   out[13] = 0.0;  // C[beta][beta] part 4s
   out[14] = 0.0;  // C[beta][phi_0] part 4s
-  out[15] = (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c*theta_1s - (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1c*t0 + (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1c*t1 + (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1s*t0 - (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1s*t1;  // C[phi_0][zeta] part 4s
-  out[16] = (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s - (1.0/8.0)*P_57*t2*t0 + (1.0/8.0)*P_57*t2*t1 + (1.0/8.0)*P_57*t3*t0 - (1.0/8.0)*P_57*t3*t1;  // C[phi_0][beta] part 4s
+  out[15] =  // C[phi_0][zeta] part 4s
+      (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1c*t_25abd9
+      + (1.0/8.0)*P_57*cos_theta_1c*sin_theta_1c*t_b22fac
+      + (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1s*t_25abd9
+      - (1.0/8.0)*P_57*cos_theta_1s*sin_theta_1s*t_b22fac;
+  out[16] =  // C[phi_0][beta] part 4s
+      (1.0/2.0)*P_57*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/8.0)*P_57*t_f9e47c*t_25abd9
+      + (1.0/8.0)*P_57*t_f9e47c*t_b22fac
+      + (1.0/8.0)*P_57*t_728cba*t_25abd9
+      - (1.0/8.0)*P_57*t_728cba*t_b22fac;
   out[17] = 0.0;  // C[phi_0][phi_0] part 4s
   out[18] = 0.0;  // K[zeta][zeta] part 4s
   out[19] = 0.0;  // K[zeta][beta] part 4s
@@ -1131,9 +2457,18 @@ void rigid_rotating_part_4s(const RigidArgs& a, const double* p, double* out) no
   out[21] = 0.0;  // K[beta][zeta] part 4s
   out[22] = 0.0;  // K[beta][beta] part 4s
   out[23] = 0.0;  // K[beta][phi_0] part 4s
-  out[24] = (1.0/8.0)*P_74*cos_theta_1c*theta_1c - (1.0/8.0)*P_74*cos_theta_1s*theta_1s;  // K[phi_0][zeta] part 4s
-  out[25] = (1.0/8.0)*P_82*sin_theta_1c*theta_1c - (1.0/8.0)*P_82*sin_theta_1s*theta_1s;  // K[phi_0][beta] part 4s
-  out[26] = (-1.0/8.0)*P_32*sin_theta_1c*theta_1s - (1.0/8.0)*P_32*sin_theta_1s*theta_1c + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s - (1.0/8.0)*P_58*t2*t0 + (1.0/8.0)*P_58*t2*t1 + (1.0/8.0)*P_58*t3*t0 - (1.0/8.0)*P_58*t3*t1;  // K[phi_0][phi_0] part 4s
+  out[24] =  // K[phi_0][zeta] part 4s
+      (1.0/8.0)*P_74*cos_theta_1c*theta_1c - (1.0/8.0)*P_74*cos_theta_1s*theta_1s;
+  out[25] =  // K[phi_0][beta] part 4s
+      (1.0/8.0)*P_82*sin_theta_1c*theta_1c - (1.0/8.0)*P_82*sin_theta_1s*theta_1s;
+  out[26] =  // K[phi_0][phi_0] part 4s
+      (-1.0/8.0)*P_32*sin_theta_1c*theta_1s
+      - (1.0/8.0)*P_32*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_58*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/8.0)*P_58*t_f9e47c*t_25abd9
+      + (1.0/8.0)*P_58*t_f9e47c*t_b22fac
+      + (1.0/8.0)*P_58*t_728cba*t_25abd9
+      - (1.0/8.0)*P_58*t_728cba*t_b22fac;
 }
 
 void rigid_rotating(const RigidArgs& a, double* out) noexcept {
@@ -1466,17 +2801,24 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[423] = h[159];  // K_F[0 phi_0][0 zeta] part 3c
   out[424] = h[160];  // K_F[0 phi_0][0 beta] part 3c
   out[425] = h[161];  // K_F[0 phi_0][0 phi_0] part 3c
-  out[426] = (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[0 phi_0][1c zeta] part 3c
-  out[427] = (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[0 phi_0][1c beta] part 3c
-  out[428] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[0 phi_0][1c phi_0] part 3c
-  out[429] = (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[0 phi_0][1s zeta] part 3c
-  out[430] = (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[0 phi_0][1s beta] part 3c
-  out[431] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[0 phi_0][1s phi_0] part 3c
+  out[426] =  // K_F[0 phi_0][1c zeta] part 3c
+      (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[427] =  // K_F[0 phi_0][1c beta] part 3c
+      (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[428] =  // K_F[0 phi_0][1c phi_0] part 3c
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
+  out[429] =  // K_F[0 phi_0][1s zeta] part 3c
+      (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[430] =  // K_F[0 phi_0][1s beta] part 3c
+      (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[431] =  // K_F[0 phi_0][1s phi_0] part 3c
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
   out[433] = h[100];  // K_F[1c zeta][0 beta] part 3c
   out[434] = h[101];  // K_F[1c zeta][0 phi_0] part 3c
   out[435] = (1.0/2.0)*h[63] + (1.0/2.0)*h[45];  // K_F[1c zeta][1c zeta] part 3c
   out[436] = (1.0/2.0)*h[64] + (1.0/2.0)*h[46] + h[154];  // K_F[1c zeta][1c beta] part 3c
-  out[437] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + h[155] - (1.0/2.0)*h[29];  // K_F[1c zeta][1c phi_0] part 3c
+  out[437] =  // K_F[1c zeta][1c phi_0] part 3c
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + h[155] - (1.0/2.0)*h[29];
   out[438] = (1.0/2.0)*h[36] + h[144] - (1.0/2.0)*h[72];  // K_F[1c zeta][1s zeta] part 3c
   out[439] = (1.0/2.0)*h[37] + h[145] - (1.0/2.0)*h[73];  // K_F[1c zeta][1s beta] part 3c
   out[440] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[56];  // K_F[1c zeta][1s phi_0] part 3c
@@ -1485,18 +2827,23 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[443] = h[104];  // K_F[1c beta][0 phi_0] part 3c
   out[444] = (1.0/2.0)*h[66] + (1.0/2.0)*h[48] + h[156];  // K_F[1c beta][1c zeta] part 3c
   out[445] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[1c beta][1c beta] part 3c
-  out[446] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + h[158] - (1.0/2.0)*h[32];  // K_F[1c beta][1c phi_0] part 3c
+  out[446] =  // K_F[1c beta][1c phi_0] part 3c
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + h[158] - (1.0/2.0)*h[32];
   out[447] = (1.0/2.0)*h[39] + h[147] - (1.0/2.0)*h[75];  // K_F[1c beta][1s zeta] part 3c
   out[448] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[1c beta][1s beta] part 3c
   out[449] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[59];  // K_F[1c beta][1s phi_0] part 3c
   out[450] = h[105] + h[213];  // K_F[1c phi_0][0 zeta] part 3c
   out[451] = h[106] + h[214];  // K_F[1c phi_0][0 beta] part 3c
   out[452] = h[107] + h[215];  // K_F[1c phi_0][0 phi_0] part 3c
-  out[453] = (1.0/2.0)*h[69] + (1.0/2.0)*h[51] + h[159] - (1.0/2.0)*h[33];  // K_F[1c phi_0][1c zeta] part 3c
-  out[454] = (1.0/2.0)*h[70] + (1.0/2.0)*h[52] + h[160] - (1.0/2.0)*h[34];  // K_F[1c phi_0][1c beta] part 3c
+  out[453] =  // K_F[1c phi_0][1c zeta] part 3c
+      (1.0/2.0)*h[69] + (1.0/2.0)*h[51] + h[159] - (1.0/2.0)*h[33];
+  out[454] =  // K_F[1c phi_0][1c beta] part 3c
+      (1.0/2.0)*h[70] + (1.0/2.0)*h[52] + h[160] - (1.0/2.0)*h[34];
   out[455] = (1.0/2.0)*h[71] + (1.0/2.0)*h[53] + h[161];  // K_F[1c phi_0][1c phi_0] part 3c
-  out[456] = (1.0/2.0)*h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];  // K_F[1c phi_0][1s zeta] part 3c
-  out[457] = (1.0/2.0)*h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];  // K_F[1c phi_0][1s beta] part 3c
+  out[456] =  // K_F[1c phi_0][1s zeta] part 3c
+      (1.0/2.0)*h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];
+  out[457] =  // K_F[1c phi_0][1s beta] part 3c
+      (1.0/2.0)*h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];
   out[458] = (1.0/2.0)*h[44] + h[152] - (1.0/2.0)*h[80];  // K_F[1c phi_0][1s phi_0] part 3c
   out[460] = -h[127];  // K_F[1s zeta][0 beta] part 3c
   out[461] = -h[128];  // K_F[1s zeta][0 phi_0] part 3c
@@ -1505,7 +2852,8 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[464] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[56];  // K_F[1s zeta][1c phi_0] part 3c
   out[465] = (-1.0/2.0)*h[63] - (1.0/2.0)*h[45];  // K_F[1s zeta][1s zeta] part 3c
   out[466] = (-1.0/2.0)*h[64] - (1.0/2.0)*h[46] + h[154];  // K_F[1s zeta][1s beta] part 3c
-  out[467] = (-1.0/2.0)*h[65] - (1.0/2.0)*h[47] + h[155] + (1.0/2.0)*h[29];  // K_F[1s zeta][1s phi_0] part 3c
+  out[467] =  // K_F[1s zeta][1s phi_0] part 3c
+      (-1.0/2.0)*h[65] - (1.0/2.0)*h[47] + h[155] + (1.0/2.0)*h[29];
   out[468] = -h[129];  // K_F[1s beta][0 zeta] part 3c
   out[469] = -h[130];  // K_F[1s beta][0 beta] part 3c
   out[470] = -h[131];  // K_F[1s beta][0 phi_0] part 3c
@@ -1514,15 +2862,20 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[473] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[59];  // K_F[1s beta][1c phi_0] part 3c
   out[474] = (-1.0/2.0)*h[66] - (1.0/2.0)*h[48] + h[156];  // K_F[1s beta][1s zeta] part 3c
   out[475] = (-1.0/2.0)*h[67] - (1.0/2.0)*h[49];  // K_F[1s beta][1s beta] part 3c
-  out[476] = (-1.0/2.0)*h[68] - (1.0/2.0)*h[50] + h[158] + (1.0/2.0)*h[32];  // K_F[1s beta][1s phi_0] part 3c
+  out[476] =  // K_F[1s beta][1s phi_0] part 3c
+      (-1.0/2.0)*h[68] - (1.0/2.0)*h[50] + h[158] + (1.0/2.0)*h[32];
   out[477] = -h[132] + h[240];  // K_F[1s phi_0][0 zeta] part 3c
   out[478] = -h[133] + h[241];  // K_F[1s phi_0][0 beta] part 3c
   out[479] = -h[134] + h[242];  // K_F[1s phi_0][0 phi_0] part 3c
-  out[480] = (1.0/2.0)*h[42] - h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];  // K_F[1s phi_0][1c zeta] part 3c
-  out[481] = (1.0/2.0)*h[43] - h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];  // K_F[1s phi_0][1c beta] part 3c
+  out[480] =  // K_F[1s phi_0][1c zeta] part 3c
+      (1.0/2.0)*h[42] - h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];
+  out[481] =  // K_F[1s phi_0][1c beta] part 3c
+      (1.0/2.0)*h[43] - h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];
   out[482] = (1.0/2.0)*h[44] - h[152] - (1.0/2.0)*h[80];  // K_F[1s phi_0][1c phi_0] part 3c
-  out[483] = (-1.0/2.0)*h[69] - (1.0/2.0)*h[51] + h[159] + (1.0/2.0)*h[33];  // K_F[1s phi_0][1s zeta] part 3c
-  out[484] = (-1.0/2.0)*h[70] - (1.0/2.0)*h[52] + h[160] + (1.0/2.0)*h[34];  // K_F[1s phi_0][1s beta] part 3c
+  out[483] =  // K_F[1s phi_0][1s zeta] part 3c
+      (-1.0/2.0)*h[69] - (1.0/2.0)*h[51] + h[159] + (1.0/2.0)*h[33];
+  out[484] =  // K_F[1s phi_0][1s beta] part 3c
+      (-1.0/2.0)*h[70] - (1.0/2.0)*h[52] + h[160] + (1.0/2.0)*h[34];
   out[485] = (-1.0/2.0)*h[71] - (1.0/2.0)*h[53] + h[161];  // K_F[1s phi_0][1s phi_0] part 3c
   out[518] = (1.0/2.0)*h[56];  // M_F[1c zeta][1c phi_0] part 3s
   out[521] = (1.0/2.0)*h[29];  // M_F[1c zeta][1s phi_0] part 3s
@@ -1637,17 +2990,24 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[666] = h[186];  // K_F[0 phi_0][0 zeta] part 3s
   out[667] = h[187];  // K_F[0 phi_0][0 beta] part 3s
   out[668] = h[188];  // K_F[0 phi_0][0 phi_0] part 3s
-  out[669] = (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[0 phi_0][1c zeta] part 3s
-  out[670] = (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[0 phi_0][1c beta] part 3s
-  out[671] = (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[0 phi_0][1c phi_0] part 3s
-  out[672] = (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];  // K_F[0 phi_0][1s zeta] part 3s
-  out[673] = (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];  // K_F[0 phi_0][1s beta] part 3s
-  out[674] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];  // K_F[0 phi_0][1s phi_0] part 3s
+  out[669] =  // K_F[0 phi_0][1c zeta] part 3s
+      (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[670] =  // K_F[0 phi_0][1c beta] part 3s
+      (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[671] =  // K_F[0 phi_0][1c phi_0] part 3s
+      (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
+  out[672] =  // K_F[0 phi_0][1s zeta] part 3s
+      (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];
+  out[673] =  // K_F[0 phi_0][1s beta] part 3s
+      (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];
+  out[674] =  // K_F[0 phi_0][1s phi_0] part 3s
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];
   out[676] = h[127];  // K_F[1c zeta][0 beta] part 3s
   out[677] = h[128];  // K_F[1c zeta][0 phi_0] part 3s
   out[678] = (-1.0/2.0)*h[36] + (1.0/2.0)*h[72];  // K_F[1c zeta][1c zeta] part 3s
   out[679] = (-1.0/2.0)*h[37] + (1.0/2.0)*h[73] + h[181];  // K_F[1c zeta][1c beta] part 3s
-  out[680] = (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + h[182] - (1.0/2.0)*h[56];  // K_F[1c zeta][1c phi_0] part 3s
+  out[680] =  // K_F[1c zeta][1c phi_0] part 3s
+      (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + h[182] - (1.0/2.0)*h[56];
   out[681] = (1.0/2.0)*h[63] + h[171] + (1.0/2.0)*h[45];  // K_F[1c zeta][1s zeta] part 3s
   out[682] = (1.0/2.0)*h[64] + h[172] + (1.0/2.0)*h[46];  // K_F[1c zeta][1s beta] part 3s
   out[683] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[29];  // K_F[1c zeta][1s phi_0] part 3s
@@ -1656,18 +3016,23 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[686] = h[131];  // K_F[1c beta][0 phi_0] part 3s
   out[687] = (-1.0/2.0)*h[39] + (1.0/2.0)*h[75] + h[183];  // K_F[1c beta][1c zeta] part 3s
   out[688] = (-1.0/2.0)*h[40] + (1.0/2.0)*h[76];  // K_F[1c beta][1c beta] part 3s
-  out[689] = (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + h[185] - (1.0/2.0)*h[59];  // K_F[1c beta][1c phi_0] part 3s
+  out[689] =  // K_F[1c beta][1c phi_0] part 3s
+      (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + h[185] - (1.0/2.0)*h[59];
   out[690] = (1.0/2.0)*h[66] + h[174] + (1.0/2.0)*h[48];  // K_F[1c beta][1s zeta] part 3s
   out[691] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[1c beta][1s beta] part 3s
   out[692] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[32];  // K_F[1c beta][1s phi_0] part 3s
   out[693] = h[132] + h[240];  // K_F[1c phi_0][0 zeta] part 3s
   out[694] = h[133] + h[241];  // K_F[1c phi_0][0 beta] part 3s
   out[695] = h[134] + h[242];  // K_F[1c phi_0][0 phi_0] part 3s
-  out[696] = (-1.0/2.0)*h[42] + (1.0/2.0)*h[78] + h[186] - (1.0/2.0)*h[60];  // K_F[1c phi_0][1c zeta] part 3s
-  out[697] = (-1.0/2.0)*h[43] + (1.0/2.0)*h[79] + h[187] - (1.0/2.0)*h[61];  // K_F[1c phi_0][1c beta] part 3s
+  out[696] =  // K_F[1c phi_0][1c zeta] part 3s
+      (-1.0/2.0)*h[42] + (1.0/2.0)*h[78] + h[186] - (1.0/2.0)*h[60];
+  out[697] =  // K_F[1c phi_0][1c beta] part 3s
+      (-1.0/2.0)*h[43] + (1.0/2.0)*h[79] + h[187] - (1.0/2.0)*h[61];
   out[698] = (-1.0/2.0)*h[44] + (1.0/2.0)*h[80] + h[188];  // K_F[1c phi_0][1c phi_0] part 3s
-  out[699] = (1.0/2.0)*h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];  // K_F[1c phi_0][1s zeta] part 3s
-  out[700] = (1.0/2.0)*h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];  // K_F[1c phi_0][1s beta] part 3s
+  out[699] =  // K_F[1c phi_0][1s zeta] part 3s
+      (1.0/2.0)*h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];
+  out[700] =  // K_F[1c phi_0][1s beta] part 3s
+      (1.0/2.0)*h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];
   out[701] = (1.0/2.0)*h[71] + h[179] + (1.0/2.0)*h[53];  // K_F[1c phi_0][1s phi_0] part 3s
   out[703] = h[100];  // K_F[1s zeta][0 beta] part 3s
   out[704] = h[101];  // K_F[1s zeta][0 phi_0] part 3s
@@ -1676,7 +3041,8 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[707] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[29];  // K_F[1s zeta][1c phi_0] part 3s
   out[708] = (1.0/2.0)*h[36] - (1.0/2.0)*h[72];  // K_F[1s zeta][1s zeta] part 3s
   out[709] = (1.0/2.0)*h[37] - (1.0/2.0)*h[73] + h[181];  // K_F[1s zeta][1s beta] part 3s
-  out[710] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + h[182] + (1.0/2.0)*h[56];  // K_F[1s zeta][1s phi_0] part 3s
+  out[710] =  // K_F[1s zeta][1s phi_0] part 3s
+      (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + h[182] + (1.0/2.0)*h[56];
   out[711] = h[102];  // K_F[1s beta][0 zeta] part 3s
   out[712] = h[103];  // K_F[1s beta][0 beta] part 3s
   out[713] = h[104];  // K_F[1s beta][0 phi_0] part 3s
@@ -1685,15 +3051,20 @@ void rigid_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[716] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[32];  // K_F[1s beta][1c phi_0] part 3s
   out[717] = (1.0/2.0)*h[39] - (1.0/2.0)*h[75] + h[183];  // K_F[1s beta][1s zeta] part 3s
   out[718] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[1s beta][1s beta] part 3s
-  out[719] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + h[185] + (1.0/2.0)*h[59];  // K_F[1s beta][1s phi_0] part 3s
+  out[719] =  // K_F[1s beta][1s phi_0] part 3s
+      (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + h[185] + (1.0/2.0)*h[59];
   out[720] = h[105] - h[213];  // K_F[1s phi_0][0 zeta] part 3s
   out[721] = h[106] - h[214];  // K_F[1s phi_0][0 beta] part 3s
   out[722] = h[107] - h[215];  // K_F[1s phi_0][0 phi_0] part 3s
-  out[723] = (1.0/2.0)*h[69] - h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];  // K_F[1s phi_0][1c zeta] part 3s
-  out[724] = (1.0/2.0)*h[70] - h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];  // K_F[1s phi_0][1c beta] part 3s
+  out[723] =  // K_F[1s phi_0][1c zeta] part 3s
+      (1.0/2.0)*h[69] - h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];
+  out[724] =  // K_F[1s phi_0][1c beta] part 3s
+      (1.0/2.0)*h[70] - h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];
   out[725] = (1.0/2.0)*h[71] - h[179] + (1.0/2.0)*h[53];  // K_F[1s phi_0][1c phi_0] part 3s
-  out[726] = (1.0/2.0)*h[42] - (1.0/2.0)*h[78] + h[186] + (1.0/2.0)*h[60];  // K_F[1s phi_0][1s zeta] part 3s
-  out[727] = (1.0/2.0)*h[43] - (1.0/2.0)*h[79] + h[187] + (1.0/2.0)*h[61];  // K_F[1s phi_0][1s beta] part 3s
+  out[726] =  // K_F[1s phi_0][1s zeta] part 3s
+      (1.0/2.0)*h[42] - (1.0/2.0)*h[78] + h[186] + (1.0/2.0)*h[60];
+  out[727] =  // K_F[1s phi_0][1s beta] part 3s
+      (1.0/2.0)*h[43] - (1.0/2.0)*h[79] + h[187] + (1.0/2.0)*h[61];
   out[728] = (1.0/2.0)*h[44] - (1.0/2.0)*h[80] + h[188];  // K_F[1s phi_0][1s phi_0] part 3s
   out[858] = (1.0/2.0)*h[204];  // C_F[1c phi_0][1c zeta] part 6c
   out[859] = (1.0/2.0)*h[205];  // C_F[1c phi_0][1c beta] part 6c
@@ -2070,29 +3441,43 @@ void rigid_fixed_b4_from_rotating(const double* h, double* out) noexcept {
   out[829] = h[100];  // K_F[d zeta][0 beta] part 2c
   out[830] = h[101];  // K_F[d zeta][0 phi_0] part 2c
   out[831] = (1.0/2.0)*h[63] - (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[d zeta][1c zeta] part 2c
-  out[832] = (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];  // K_F[d zeta][1c beta] part 2c
-  out[833] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[d zeta][1c phi_0] part 2c
+  out[832] =  // K_F[d zeta][1c beta] part 2c
+      (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];
+  out[833] =  // K_F[d zeta][1c phi_0] part 2c
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[834] = (1.0/2.0)*h[36] + (1.0/2.0)*h[144] - (1.0/2.0)*h[72];  // K_F[d zeta][1s zeta] part 2c
-  out[835] = (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[d zeta][1s beta] part 2c
-  out[836] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];  // K_F[d zeta][1s phi_0] part 2c
+  out[835] =  // K_F[d zeta][1s beta] part 2c
+      (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[836] =  // K_F[d zeta][1s phi_0] part 2c
+      (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];
   out[840] = h[102];  // K_F[d beta][0 zeta] part 2c
   out[841] = h[103];  // K_F[d beta][0 beta] part 2c
   out[842] = h[104];  // K_F[d beta][0 phi_0] part 2c
-  out[843] = (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];  // K_F[d beta][1c zeta] part 2c
+  out[843] =  // K_F[d beta][1c zeta] part 2c
+      (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];
   out[844] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[d beta][1c beta] part 2c
-  out[845] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[d beta][1c phi_0] part 2c
-  out[846] = (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[d beta][1s zeta] part 2c
+  out[845] =  // K_F[d beta][1c phi_0] part 2c
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
+  out[846] =  // K_F[d beta][1s zeta] part 2c
+      (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[847] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[d beta][1s beta] part 2c
-  out[848] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];  // K_F[d beta][1s phi_0] part 2c
+  out[848] =  // K_F[d beta][1s phi_0] part 2c
+      (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];
   out[852] = h[105];  // K_F[d phi_0][0 zeta] part 2c
   out[853] = h[106];  // K_F[d phi_0][0 beta] part 2c
   out[854] = h[107];  // K_F[d phi_0][0 phi_0] part 2c
-  out[855] = (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[d phi_0][1c zeta] part 2c
-  out[856] = (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[d phi_0][1c beta] part 2c
-  out[857] = (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];  // K_F[d phi_0][1c phi_0] part 2c
-  out[858] = (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];  // K_F[d phi_0][1s zeta] part 2c
-  out[859] = (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];  // K_F[d phi_0][1s beta] part 2c
-  out[860] = (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[d phi_0][1s phi_0] part 2c
+  out[855] =  // K_F[d phi_0][1c zeta] part 2c
+      (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[856] =  // K_F[d phi_0][1c beta] part 2c
+      (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[857] =  // K_F[d phi_0][1c phi_0] part 2c
+      (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];
+  out[858] =  // K_F[d phi_0][1s zeta] part 2c
+      (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];
+  out[859] =  // K_F[d phi_0][1s beta] part 2c
+      (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];
+  out[860] =  // K_F[d phi_0][1s phi_0] part 2c
+      (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
   out[911] = h[56];  // M_F[1c zeta][d phi_0] part 2s
   out[923] = h[59];  // M_F[1c beta][d phi_0] part 2s
   out[933] = h[60];  // M_F[1c phi_0][d zeta] part 2s
@@ -2191,30 +3576,45 @@ void rigid_fixed_b4_from_rotating(const double* h, double* out) noexcept {
   out[1259] = h[53] - h[161];  // K_F[1s phi_0][d phi_0] part 2s
   out[1261] = h[127];  // K_F[d zeta][0 beta] part 2s
   out[1262] = h[128];  // K_F[d zeta][0 phi_0] part 2s
-  out[1263] = (-1.0/2.0)*h[36] + (1.0/2.0)*h[144] + (1.0/2.0)*h[72];  // K_F[d zeta][1c zeta] part 2s
-  out[1264] = (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[d zeta][1c beta] part 2s
-  out[1265] = (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];  // K_F[d zeta][1c phi_0] part 2s
+  out[1263] =  // K_F[d zeta][1c zeta] part 2s
+      (-1.0/2.0)*h[36] + (1.0/2.0)*h[144] + (1.0/2.0)*h[72];
+  out[1264] =  // K_F[d zeta][1c beta] part 2s
+      (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[1265] =  // K_F[d zeta][1c phi_0] part 2s
+      (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];
   out[1266] = (1.0/2.0)*h[63] + (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[d zeta][1s zeta] part 2s
-  out[1267] = (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];  // K_F[d zeta][1s beta] part 2s
-  out[1268] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[d zeta][1s phi_0] part 2s
+  out[1267] =  // K_F[d zeta][1s beta] part 2s
+      (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];
+  out[1268] =  // K_F[d zeta][1s phi_0] part 2s
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[1272] = h[129];  // K_F[d beta][0 zeta] part 2s
   out[1273] = h[130];  // K_F[d beta][0 beta] part 2s
   out[1274] = h[131];  // K_F[d beta][0 phi_0] part 2s
-  out[1275] = (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[d beta][1c zeta] part 2s
+  out[1275] =  // K_F[d beta][1c zeta] part 2s
+      (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[1276] = (-1.0/2.0)*h[40] + (1.0/2.0)*h[76];  // K_F[d beta][1c beta] part 2s
-  out[1277] = (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];  // K_F[d beta][1c phi_0] part 2s
-  out[1278] = (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];  // K_F[d beta][1s zeta] part 2s
+  out[1277] =  // K_F[d beta][1c phi_0] part 2s
+      (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];
+  out[1278] =  // K_F[d beta][1s zeta] part 2s
+      (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];
   out[1279] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[d beta][1s beta] part 2s
-  out[1280] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[d beta][1s phi_0] part 2s
+  out[1280] =  // K_F[d beta][1s phi_0] part 2s
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
   out[1284] = h[132];  // K_F[d phi_0][0 zeta] part 2s
   out[1285] = h[133];  // K_F[d phi_0][0 beta] part 2s
   out[1286] = h[134];  // K_F[d phi_0][0 phi_0] part 2s
-  out[1287] = (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];  // K_F[d phi_0][1c zeta] part 2s
-  out[1288] = (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];  // K_F[d phi_0][1c beta] part 2s
-  out[1289] = (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[d phi_0][1c phi_0] part 2s
-  out[1290] = (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[d phi_0][1s zeta] part 2s
-  out[1291] = (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[d phi_0][1s beta] part 2s
-  out[1292] = (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];  // K_F[d phi_0][1s phi_0] part 2s
+  out[1287] =  // K_F[d phi_0][1c zeta] part 2s
+      (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];
+  out[1288] =  // K_F[d phi_0][1c beta] part 2s
+      (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];
+  out[1289] =  // K_F[d phi_0][1c phi_0] part 2s
+      (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
+  out[1290] =  // K_F[d phi_0][1s zeta] part 2s
+      (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[1291] =  // K_F[d phi_0][1s beta] part 2s
+      (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[1292] =  // K_F[d phi_0][1s phi_0] part 2s
+      (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];
   out[1443] = (1.0/2.0)*h[144];  // C_F[0 zeta][1c zeta] part 4c
   out[1444] = (1.0/2.0)*h[145];  // C_F[0 zeta][1c beta] part 4c
   out[1446] = (-1.0/2.0)*h[171];  // C_F[0 zeta][1s zeta] part 4c
@@ -2859,10 +4259,12 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[503] = h[11] + (1.0/2.0)*h[92] + (1.0/2.0)*h[128];  // K_F[1c zeta][1s phi_0] part 0
   out[504] = -h[63] - h[171] + (1.0/2.0)*h[45];  // K_F[1c zeta][2c zeta] part 0
   out[505] = -h[64] - h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];  // K_F[1c zeta][2c beta] part 0
-  out[506] = -h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - 2.0*h[29];  // K_F[1c zeta][2c phi_0] part 0
+  out[506] =  // K_F[1c zeta][2c phi_0] part 0
+      -h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - 2.0*h[29];
   out[507] = h[36] + h[144] + (1.0/2.0)*h[72];  // K_F[1c zeta][2s zeta] part 0
   out[508] = h[37] + h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[1c zeta][2s beta] part 0
-  out[509] = h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - 2.0*h[56];  // K_F[1c zeta][2s phi_0] part 0
+  out[509] =  // K_F[1c zeta][2s phi_0] part 0
+      h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - 2.0*h[56];
   out[510] = h[48];  // K_F[1c beta][0 zeta] part 0
   out[511] = h[49];  // K_F[1c beta][0 beta] part 0
   out[512] = h[50];  // K_F[1c beta][0 phi_0] part 0
@@ -2874,10 +4276,12 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[518] = h[14] + (1.0/2.0)*h[95] + (1.0/2.0)*h[131];  // K_F[1c beta][1s phi_0] part 0
   out[519] = -h[66] - h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];  // K_F[1c beta][2c zeta] part 0
   out[520] = -h[67] + (1.0/2.0)*h[49];  // K_F[1c beta][2c beta] part 0
-  out[521] = -h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - 2.0*h[32];  // K_F[1c beta][2c phi_0] part 0
+  out[521] =  // K_F[1c beta][2c phi_0] part 0
+      -h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - 2.0*h[32];
   out[522] = h[39] + h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[1c beta][2s zeta] part 0
   out[523] = h[40] + (1.0/2.0)*h[76];  // K_F[1c beta][2s beta] part 0
-  out[524] = h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - 2.0*h[59];  // K_F[1c beta][2s phi_0] part 0
+  out[524] =  // K_F[1c beta][2s phi_0] part 0
+      h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - 2.0*h[59];
   out[525] = h[51];  // K_F[1c phi_0][0 zeta] part 0
   out[526] = h[52];  // K_F[1c phi_0][0 beta] part 0
   out[527] = h[53];  // K_F[1c phi_0][0 phi_0] part 0
@@ -2887,11 +4291,16 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[531] = h[15] + (1.0/2.0)*h[96] + (1.0/2.0)*h[132];  // K_F[1c phi_0][1s zeta] part 0
   out[532] = h[16] + (1.0/2.0)*h[97] + (1.0/2.0)*h[133];  // K_F[1c phi_0][1s beta] part 0
   out[533] = h[17] + (1.0/2.0)*h[98] + (1.0/2.0)*h[134];  // K_F[1c phi_0][1s phi_0] part 0
-  out[534] = -h[69] - h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - 2.0*h[33];  // K_F[1c phi_0][2c zeta] part 0
-  out[535] = -h[70] - h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - 2.0*h[34];  // K_F[1c phi_0][2c beta] part 0
-  out[536] = -h[71] - h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];  // K_F[1c phi_0][2c phi_0] part 0
-  out[537] = h[42] + h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - 2.0*h[60];  // K_F[1c phi_0][2s zeta] part 0
-  out[538] = h[43] + h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - 2.0*h[61];  // K_F[1c phi_0][2s beta] part 0
+  out[534] =  // K_F[1c phi_0][2c zeta] part 0
+      -h[69] - h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - 2.0*h[33];
+  out[535] =  // K_F[1c phi_0][2c beta] part 0
+      -h[70] - h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - 2.0*h[34];
+  out[536] =  // K_F[1c phi_0][2c phi_0] part 0
+      -h[71] - h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];
+  out[537] =  // K_F[1c phi_0][2s zeta] part 0
+      h[42] + h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - 2.0*h[60];
+  out[538] =  // K_F[1c phi_0][2s beta] part 0
+      h[43] + h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - 2.0*h[61];
   out[539] = h[44] + h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[1c phi_0][2s phi_0] part 0
   out[540] = h[72];  // K_F[1s zeta][0 zeta] part 0
   out[541] = h[73];  // K_F[1s zeta][0 beta] part 0
@@ -2904,10 +4313,12 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[548] = (1.0/2.0)*h[119] + h[20] - (1.0/2.0)*h[101] - h[2];  // K_F[1s zeta][1s phi_0] part 0
   out[549] = -h[36] + h[144] - (1.0/2.0)*h[72];  // K_F[1s zeta][2c zeta] part 0
   out[550] = -h[37] + h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[1s zeta][2c beta] part 0
-  out[551] = -h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + 2.0*h[56];  // K_F[1s zeta][2c phi_0] part 0
+  out[551] =  // K_F[1s zeta][2c phi_0] part 0
+      -h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + 2.0*h[56];
   out[552] = -h[63] + h[171] + (1.0/2.0)*h[45];  // K_F[1s zeta][2s zeta] part 0
   out[553] = -h[64] + h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];  // K_F[1s zeta][2s beta] part 0
-  out[554] = -h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - 2.0*h[29];  // K_F[1s zeta][2s phi_0] part 0
+  out[554] =  // K_F[1s zeta][2s phi_0] part 0
+      -h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - 2.0*h[29];
   out[555] = h[75];  // K_F[1s beta][0 zeta] part 0
   out[556] = h[76];  // K_F[1s beta][0 beta] part 0
   out[557] = h[77];  // K_F[1s beta][0 phi_0] part 0
@@ -2919,10 +4330,12 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[563] = (1.0/2.0)*h[122] + h[23] - (1.0/2.0)*h[104] - h[5];  // K_F[1s beta][1s phi_0] part 0
   out[564] = -h[39] + h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[1s beta][2c zeta] part 0
   out[565] = -h[40] - (1.0/2.0)*h[76];  // K_F[1s beta][2c beta] part 0
-  out[566] = -h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + 2.0*h[59];  // K_F[1s beta][2c phi_0] part 0
+  out[566] =  // K_F[1s beta][2c phi_0] part 0
+      -h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + 2.0*h[59];
   out[567] = -h[66] + h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];  // K_F[1s beta][2s zeta] part 0
   out[568] = -h[67] + (1.0/2.0)*h[49];  // K_F[1s beta][2s beta] part 0
-  out[569] = -h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - 2.0*h[32];  // K_F[1s beta][2s phi_0] part 0
+  out[569] =  // K_F[1s beta][2s phi_0] part 0
+      -h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - 2.0*h[32];
   out[570] = h[78];  // K_F[1s phi_0][0 zeta] part 0
   out[571] = h[79];  // K_F[1s phi_0][0 beta] part 0
   out[572] = h[80];  // K_F[1s phi_0][0 phi_0] part 0
@@ -2932,20 +4345,30 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[576] = (1.0/2.0)*h[123] + h[24] - (1.0/2.0)*h[105] - h[6];  // K_F[1s phi_0][1s zeta] part 0
   out[577] = (1.0/2.0)*h[124] + h[25] - (1.0/2.0)*h[106] - h[7];  // K_F[1s phi_0][1s beta] part 0
   out[578] = (1.0/2.0)*h[125] + h[26] - (1.0/2.0)*h[107] - h[8];  // K_F[1s phi_0][1s phi_0] part 0
-  out[579] = -h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + 2.0*h[60];  // K_F[1s phi_0][2c zeta] part 0
-  out[580] = -h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + 2.0*h[61];  // K_F[1s phi_0][2c beta] part 0
-  out[581] = -h[44] + h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[1s phi_0][2c phi_0] part 0
-  out[582] = -h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - 2.0*h[33];  // K_F[1s phi_0][2s zeta] part 0
-  out[583] = -h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - 2.0*h[34];  // K_F[1s phi_0][2s beta] part 0
-  out[584] = -h[71] + h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];  // K_F[1s phi_0][2s phi_0] part 0
+  out[579] =  // K_F[1s phi_0][2c zeta] part 0
+      -h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + 2.0*h[60];
+  out[580] =  // K_F[1s phi_0][2c beta] part 0
+      -h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + 2.0*h[61];
+  out[581] =  // K_F[1s phi_0][2c phi_0] part 0
+      -h[44] + h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
+  out[582] =  // K_F[1s phi_0][2s zeta] part 0
+      -h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - 2.0*h[33];
+  out[583] =  // K_F[1s phi_0][2s beta] part 0
+      -h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - 2.0*h[34];
+  out[584] =  // K_F[1s phi_0][2s phi_0] part 0
+      -h[71] + h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];
   out[586] = h[100];  // K_F[2c zeta][0 beta] part 0
   out[587] = h[101];  // K_F[2c zeta][0 phi_0] part 0
   out[588] = (1.0/2.0)*h[63] - (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[2c zeta][1c zeta] part 0
-  out[589] = (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];  // K_F[2c zeta][1c beta] part 0
-  out[590] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[2c zeta][1c phi_0] part 0
+  out[589] =  // K_F[2c zeta][1c beta] part 0
+      (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];
+  out[590] =  // K_F[2c zeta][1c phi_0] part 0
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[591] = (1.0/2.0)*h[36] + (1.0/2.0)*h[144] - (1.0/2.0)*h[72];  // K_F[2c zeta][1s zeta] part 0
-  out[592] = (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[2c zeta][1s beta] part 0
-  out[593] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];  // K_F[2c zeta][1s phi_0] part 0
+  out[592] =  // K_F[2c zeta][1s beta] part 0
+      (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[593] =  // K_F[2c zeta][1s phi_0] part 0
+      (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];
   out[594] = h[18] - 4.0*h[0];  // K_F[2c zeta][2c zeta] part 0
   out[595] = h[19];  // K_F[2c zeta][2c beta] part 0
   out[596] = h[20] - 4.0*h[2];  // K_F[2c zeta][2c phi_0] part 0
@@ -2955,12 +4378,16 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[600] = h[102];  // K_F[2c beta][0 zeta] part 0
   out[601] = h[103];  // K_F[2c beta][0 beta] part 0
   out[602] = h[104];  // K_F[2c beta][0 phi_0] part 0
-  out[603] = (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];  // K_F[2c beta][1c zeta] part 0
+  out[603] =  // K_F[2c beta][1c zeta] part 0
+      (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];
   out[604] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[2c beta][1c beta] part 0
-  out[605] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[2c beta][1c phi_0] part 0
-  out[606] = (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[2c beta][1s zeta] part 0
+  out[605] =  // K_F[2c beta][1c phi_0] part 0
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
+  out[606] =  // K_F[2c beta][1s zeta] part 0
+      (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[607] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[2c beta][1s beta] part 0
-  out[608] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];  // K_F[2c beta][1s phi_0] part 0
+  out[608] =  // K_F[2c beta][1s phi_0] part 0
+      (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];
   out[609] = h[21];  // K_F[2c beta][2c zeta] part 0
   out[610] = h[22] - 4.0*h[4];  // K_F[2c beta][2c beta] part 0
   out[611] = h[23] - 4.0*h[5];  // K_F[2c beta][2c phi_0] part 0
@@ -2970,12 +4397,18 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[615] = h[105];  // K_F[2c phi_0][0 zeta] part 0
   out[616] = h[106];  // K_F[2c phi_0][0 beta] part 0
   out[617] = h[107];  // K_F[2c phi_0][0 phi_0] part 0
-  out[618] = (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[2c phi_0][1c zeta] part 0
-  out[619] = (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[2c phi_0][1c beta] part 0
-  out[620] = (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];  // K_F[2c phi_0][1c phi_0] part 0
-  out[621] = (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];  // K_F[2c phi_0][1s zeta] part 0
-  out[622] = (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];  // K_F[2c phi_0][1s beta] part 0
-  out[623] = (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[2c phi_0][1s phi_0] part 0
+  out[618] =  // K_F[2c phi_0][1c zeta] part 0
+      (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[619] =  // K_F[2c phi_0][1c beta] part 0
+      (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[620] =  // K_F[2c phi_0][1c phi_0] part 0
+      (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];
+  out[621] =  // K_F[2c phi_0][1s zeta] part 0
+      (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];
+  out[622] =  // K_F[2c phi_0][1s beta] part 0
+      (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];
+  out[623] =  // K_F[2c phi_0][1s phi_0] part 0
+      (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
   out[624] = -h[231] + h[24] + (1.0/2.0)*h[213] - 4.0*h[6];  // K_F[2c phi_0][2c zeta] part 0
   out[625] = -h[232] + h[25] + (1.0/2.0)*h[214] - 4.0*h[7];  // K_F[2c phi_0][2c beta] part 0
   out[626] = h[26] + (1.0/2.0)*h[215] - 4.0*h[8];  // K_F[2c phi_0][2c phi_0] part 0
@@ -2985,11 +4418,15 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[631] = h[127];  // K_F[2s zeta][0 beta] part 0
   out[632] = h[128];  // K_F[2s zeta][0 phi_0] part 0
   out[633] = (-1.0/2.0)*h[36] + (1.0/2.0)*h[144] + (1.0/2.0)*h[72];  // K_F[2s zeta][1c zeta] part 0
-  out[634] = (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[2s zeta][1c beta] part 0
-  out[635] = (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];  // K_F[2s zeta][1c phi_0] part 0
+  out[634] =  // K_F[2s zeta][1c beta] part 0
+      (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[635] =  // K_F[2s zeta][1c phi_0] part 0
+      (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];
   out[636] = (1.0/2.0)*h[63] + (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[2s zeta][1s zeta] part 0
-  out[637] = (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];  // K_F[2s zeta][1s beta] part 0
-  out[638] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[2s zeta][1s phi_0] part 0
+  out[637] =  // K_F[2s zeta][1s beta] part 0
+      (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];
+  out[638] =  // K_F[2s zeta][1s phi_0] part 0
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[639] = -2.0*h[9];  // K_F[2s zeta][2c zeta] part 0
   out[640] = -2.0*h[10];  // K_F[2s zeta][2c beta] part 0
   out[641] = -2.0*h[11];  // K_F[2s zeta][2c phi_0] part 0
@@ -2999,12 +4436,16 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[645] = h[129];  // K_F[2s beta][0 zeta] part 0
   out[646] = h[130];  // K_F[2s beta][0 beta] part 0
   out[647] = h[131];  // K_F[2s beta][0 phi_0] part 0
-  out[648] = (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[2s beta][1c zeta] part 0
+  out[648] =  // K_F[2s beta][1c zeta] part 0
+      (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[649] = (-1.0/2.0)*h[40] + (1.0/2.0)*h[76];  // K_F[2s beta][1c beta] part 0
-  out[650] = (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];  // K_F[2s beta][1c phi_0] part 0
-  out[651] = (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];  // K_F[2s beta][1s zeta] part 0
+  out[650] =  // K_F[2s beta][1c phi_0] part 0
+      (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];
+  out[651] =  // K_F[2s beta][1s zeta] part 0
+      (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];
   out[652] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[2s beta][1s beta] part 0
-  out[653] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[2s beta][1s phi_0] part 0
+  out[653] =  // K_F[2s beta][1s phi_0] part 0
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
   out[654] = -2.0*h[12];  // K_F[2s beta][2c zeta] part 0
   out[655] = -2.0*h[13];  // K_F[2s beta][2c beta] part 0
   out[656] = -2.0*h[14];  // K_F[2s beta][2c phi_0] part 0
@@ -3014,12 +4455,18 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[660] = h[132];  // K_F[2s phi_0][0 zeta] part 0
   out[661] = h[133];  // K_F[2s phi_0][0 beta] part 0
   out[662] = h[134];  // K_F[2s phi_0][0 phi_0] part 0
-  out[663] = (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];  // K_F[2s phi_0][1c zeta] part 0
-  out[664] = (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];  // K_F[2s phi_0][1c beta] part 0
-  out[665] = (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[2s phi_0][1c phi_0] part 0
-  out[666] = (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[2s phi_0][1s zeta] part 0
-  out[667] = (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[2s phi_0][1s beta] part 0
-  out[668] = (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];  // K_F[2s phi_0][1s phi_0] part 0
+  out[663] =  // K_F[2s phi_0][1c zeta] part 0
+      (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];
+  out[664] =  // K_F[2s phi_0][1c beta] part 0
+      (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];
+  out[665] =  // K_F[2s phi_0][1c phi_0] part 0
+      (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
+  out[666] =  // K_F[2s phi_0][1s zeta] part 0
+      (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[667] =  // K_F[2s phi_0][1s beta] part 0
+      (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[668] =  // K_F[2s phi_0][1s phi_0] part 0
+      (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];
   out[669] = -2.0*h[15] + h[204] + (1.0/2.0)*h[240];  // K_F[2s phi_0][2c zeta] part 0
   out[670] = -2.0*h[16] + h[205] + (1.0/2.0)*h[241];  // K_F[2s phi_0][2c beta] part 0
   out[671] = -2.0*h[17] + (1.0/2.0)*h[242];  // K_F[2s phi_0][2c phi_0] part 0
@@ -3259,11 +4706,15 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1206] = (1.0/2.0)*h[150] - (1.0/2.0)*h[186];  // K_F[1c phi_0][1s zeta] part 5c
   out[1207] = (1.0/2.0)*h[151] - (1.0/2.0)*h[187];  // K_F[1c phi_0][1s beta] part 5c
   out[1208] = (1.0/2.0)*h[152] - (1.0/2.0)*h[188];  // K_F[1c phi_0][1s phi_0] part 5c
-  out[1209] = h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[1c phi_0][2c zeta] part 5c
-  out[1210] = h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[1c phi_0][2c beta] part 5c
+  out[1209] =  // K_F[1c phi_0][2c zeta] part 5c
+      h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1210] =  // K_F[1c phi_0][2c beta] part 5c
+      h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
   out[1211] = h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[1c phi_0][2c phi_0] part 5c
-  out[1212] = h[96] + h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];  // K_F[1c phi_0][2s zeta] part 5c
-  out[1213] = h[97] + h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];  // K_F[1c phi_0][2s beta] part 5c
+  out[1212] =  // K_F[1c phi_0][2s zeta] part 5c
+      h[96] + h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];
+  out[1213] =  // K_F[1c phi_0][2s beta] part 5c
+      h[97] + h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];
   out[1214] = h[98] - (1.0/2.0)*h[134] - (1.0/2.0)*h[242];  // K_F[1c phi_0][2s phi_0] part 5c
   out[1218] = (1.0/2.0)*h[144];  // K_F[1s zeta][1c zeta] part 5c
   out[1219] = (1.0/2.0)*h[145] - (1.0/2.0)*h[181];  // K_F[1s zeta][1c beta] part 5c
@@ -3296,11 +4747,15 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1251] = (-1.0/2.0)*h[177] - (1.0/2.0)*h[159];  // K_F[1s phi_0][1s zeta] part 5c
   out[1252] = (-1.0/2.0)*h[178] - (1.0/2.0)*h[160];  // K_F[1s phi_0][1s beta] part 5c
   out[1253] = (-1.0/2.0)*h[179] - (1.0/2.0)*h[161];  // K_F[1s phi_0][1s phi_0] part 5c
-  out[1254] = h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[1s phi_0][2c zeta] part 5c
-  out[1255] = h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[1s phi_0][2c beta] part 5c
+  out[1254] =  // K_F[1s phi_0][2c zeta] part 5c
+      h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1255] =  // K_F[1s phi_0][2c beta] part 5c
+      h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
   out[1256] = h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[1s phi_0][2c phi_0] part 5c
-  out[1257] = -h[123] + h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[1s phi_0][2s zeta] part 5c
-  out[1258] = -h[124] + h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[1s phi_0][2s beta] part 5c
+  out[1257] =  // K_F[1s phi_0][2s zeta] part 5c
+      -h[123] + h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1258] =  // K_F[1s phi_0][2s beta] part 5c
+      -h[124] + h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
   out[1259] = -h[125] - (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[1s phi_0][2s phi_0] part 5c
   out[1261] = h[154];  // K_F[2c zeta][0 beta] part 5c
   out[1262] = h[155];  // K_F[2c zeta][0 phi_0] part 5c
@@ -3333,12 +4788,18 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1290] = h[159];  // K_F[2c phi_0][0 zeta] part 5c
   out[1291] = h[160];  // K_F[2c phi_0][0 beta] part 5c
   out[1292] = h[161];  // K_F[2c phi_0][0 phi_0] part 5c
-  out[1293] = (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[2c phi_0][1c zeta] part 5c
-  out[1294] = (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[2c phi_0][1c beta] part 5c
-  out[1295] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[2c phi_0][1c phi_0] part 5c
-  out[1296] = (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[2c phi_0][1s zeta] part 5c
-  out[1297] = (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[2c phi_0][1s beta] part 5c
-  out[1298] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[2c phi_0][1s phi_0] part 5c
+  out[1293] =  // K_F[2c phi_0][1c zeta] part 5c
+      (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1294] =  // K_F[2c phi_0][1c beta] part 5c
+      (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[1295] =  // K_F[2c phi_0][1c phi_0] part 5c
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
+  out[1296] =  // K_F[2c phi_0][1s zeta] part 5c
+      (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1297] =  // K_F[2c phi_0][1s beta] part 5c
+      (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[1298] =  // K_F[2c phi_0][1s phi_0] part 5c
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
   out[1299] = h[69] + (1.0/2.0)*h[51] - 2.0*h[33];  // K_F[2c phi_0][2c zeta] part 5c
   out[1300] = h[70] + (1.0/2.0)*h[52] - 2.0*h[34];  // K_F[2c phi_0][2c beta] part 5c
   out[1301] = h[71] + (1.0/2.0)*h[53];  // K_F[2c phi_0][2c phi_0] part 5c
@@ -3376,12 +4837,18 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1335] = -h[186];  // K_F[2s phi_0][0 zeta] part 5c
   out[1336] = -h[187];  // K_F[2s phi_0][0 beta] part 5c
   out[1337] = -h[188];  // K_F[2s phi_0][0 phi_0] part 5c
-  out[1338] = (1.0/2.0)*h[96] - (1.0/2.0)*h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];  // K_F[2s phi_0][1c zeta] part 5c
-  out[1339] = (1.0/2.0)*h[97] - (1.0/2.0)*h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];  // K_F[2s phi_0][1c beta] part 5c
-  out[1340] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] - (1.0/2.0)*h[242];  // K_F[2s phi_0][1c phi_0] part 5c
-  out[1341] = (-1.0/2.0)*h[123] - (1.0/2.0)*h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[2s phi_0][1s zeta] part 5c
-  out[1342] = (-1.0/2.0)*h[124] - (1.0/2.0)*h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[2s phi_0][1s beta] part 5c
-  out[1343] = (-1.0/2.0)*h[125] - (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[2s phi_0][1s phi_0] part 5c
+  out[1338] =  // K_F[2s phi_0][1c zeta] part 5c
+      (1.0/2.0)*h[96] - (1.0/2.0)*h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];
+  out[1339] =  // K_F[2s phi_0][1c beta] part 5c
+      (1.0/2.0)*h[97] - (1.0/2.0)*h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];
+  out[1340] =  // K_F[2s phi_0][1c phi_0] part 5c
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] - (1.0/2.0)*h[242];
+  out[1341] =  // K_F[2s phi_0][1s zeta] part 5c
+      (-1.0/2.0)*h[123] - (1.0/2.0)*h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1342] =  // K_F[2s phi_0][1s beta] part 5c
+      (-1.0/2.0)*h[124] - (1.0/2.0)*h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[1343] =  // K_F[2s phi_0][1s phi_0] part 5c
+      (-1.0/2.0)*h[125] - (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
   out[1344] = h[42] - (1.0/2.0)*h[78] + 2.0*h[60];  // K_F[2s phi_0][2c zeta] part 5c
   out[1345] = h[43] - (1.0/2.0)*h[79] + 2.0*h[61];  // K_F[2s phi_0][2c beta] part 5c
   out[1346] = h[44] - (1.0/2.0)*h[80];  // K_F[2s phi_0][2c phi_0] part 5c
@@ -3621,11 +5088,15 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1881] = (1.0/2.0)*h[177] + (1.0/2.0)*h[159];  // K_F[1c phi_0][1s zeta] part 5s
   out[1882] = (1.0/2.0)*h[178] + (1.0/2.0)*h[160];  // K_F[1c phi_0][1s beta] part 5s
   out[1883] = (1.0/2.0)*h[179] + (1.0/2.0)*h[161];  // K_F[1c phi_0][1s phi_0] part 5s
-  out[1884] = -h[96] - h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[1c phi_0][2c zeta] part 5s
-  out[1885] = -h[97] - h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[1c phi_0][2c beta] part 5s
+  out[1884] =  // K_F[1c phi_0][2c zeta] part 5s
+      -h[96] - h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1885] =  // K_F[1c phi_0][2c beta] part 5s
+      -h[97] - h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
   out[1886] = -h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[1c phi_0][2c phi_0] part 5s
-  out[1887] = h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[1c phi_0][2s zeta] part 5s
-  out[1888] = h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[1c phi_0][2s beta] part 5s
+  out[1887] =  // K_F[1c phi_0][2s zeta] part 5s
+      h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1888] =  // K_F[1c phi_0][2s beta] part 5s
+      h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
   out[1889] = h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[1c phi_0][2s phi_0] part 5s
   out[1893] = (1.0/2.0)*h[171];  // K_F[1s zeta][1c zeta] part 5s
   out[1894] = (1.0/2.0)*h[172] + (1.0/2.0)*h[154];  // K_F[1s zeta][1c beta] part 5s
@@ -3658,11 +5129,15 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1926] = (1.0/2.0)*h[150] - (1.0/2.0)*h[186];  // K_F[1s phi_0][1s zeta] part 5s
   out[1927] = (1.0/2.0)*h[151] - (1.0/2.0)*h[187];  // K_F[1s phi_0][1s beta] part 5s
   out[1928] = (1.0/2.0)*h[152] - (1.0/2.0)*h[188];  // K_F[1s phi_0][1s phi_0] part 5s
-  out[1929] = h[123] - h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];  // K_F[1s phi_0][2c zeta] part 5s
-  out[1930] = h[124] - h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];  // K_F[1s phi_0][2c beta] part 5s
+  out[1929] =  // K_F[1s phi_0][2c zeta] part 5s
+      h[123] - h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];
+  out[1930] =  // K_F[1s phi_0][2c beta] part 5s
+      h[124] - h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];
   out[1931] = h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];  // K_F[1s phi_0][2c phi_0] part 5s
-  out[1932] = h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[1s phi_0][2s zeta] part 5s
-  out[1933] = h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[1s phi_0][2s beta] part 5s
+  out[1932] =  // K_F[1s phi_0][2s zeta] part 5s
+      h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1933] =  // K_F[1s phi_0][2s beta] part 5s
+      h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
   out[1934] = h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[1s phi_0][2s phi_0] part 5s
   out[1936] = h[181];  // K_F[2c zeta][0 beta] part 5s
   out[1937] = h[182];  // K_F[2c zeta][0 phi_0] part 5s
@@ -3695,12 +5170,18 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1965] = h[186];  // K_F[2c phi_0][0 zeta] part 5s
   out[1966] = h[187];  // K_F[2c phi_0][0 beta] part 5s
   out[1967] = h[188];  // K_F[2c phi_0][0 phi_0] part 5s
-  out[1968] = (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[2c phi_0][1c zeta] part 5s
-  out[1969] = (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[2c phi_0][1c beta] part 5s
-  out[1970] = (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[2c phi_0][1c phi_0] part 5s
-  out[1971] = (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];  // K_F[2c phi_0][1s zeta] part 5s
-  out[1972] = (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];  // K_F[2c phi_0][1s beta] part 5s
-  out[1973] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];  // K_F[2c phi_0][1s phi_0] part 5s
+  out[1968] =  // K_F[2c phi_0][1c zeta] part 5s
+      (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1969] =  // K_F[2c phi_0][1c beta] part 5s
+      (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[1970] =  // K_F[2c phi_0][1c phi_0] part 5s
+      (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
+  out[1971] =  // K_F[2c phi_0][1s zeta] part 5s
+      (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];
+  out[1972] =  // K_F[2c phi_0][1s beta] part 5s
+      (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];
+  out[1973] =  // K_F[2c phi_0][1s phi_0] part 5s
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];
   out[1974] = -h[42] + (1.0/2.0)*h[78] - 2.0*h[60];  // K_F[2c phi_0][2c zeta] part 5s
   out[1975] = -h[43] + (1.0/2.0)*h[79] - 2.0*h[61];  // K_F[2c phi_0][2c beta] part 5s
   out[1976] = -h[44] + (1.0/2.0)*h[80];  // K_F[2c phi_0][2c phi_0] part 5s
@@ -3738,12 +5219,18 @@ void rigid_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[2010] = h[159];  // K_F[2s phi_0][0 zeta] part 5s
   out[2011] = h[160];  // K_F[2s phi_0][0 beta] part 5s
   out[2012] = h[161];  // K_F[2s phi_0][0 phi_0] part 5s
-  out[2013] = (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[2s phi_0][1c zeta] part 5s
-  out[2014] = (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[2s phi_0][1c beta] part 5s
-  out[2015] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[2s phi_0][1c phi_0] part 5s
-  out[2016] = (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[2s phi_0][1s zeta] part 5s
-  out[2017] = (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[2s phi_0][1s beta] part 5s
-  out[2018] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[2s phi_0][1s phi_0] part 5s
+  out[2013] =  // K_F[2s phi_0][1c zeta] part 5s
+      (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[2014] =  // K_F[2s phi_0][1c beta] part 5s
+      (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[2015] =  // K_F[2s phi_0][1c phi_0] part 5s
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
+  out[2016] =  // K_F[2s phi_0][1s zeta] part 5s
+      (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[2017] =  // K_F[2s phi_0][1s beta] part 5s
+      (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[2018] =  // K_F[2s phi_0][1s phi_0] part 5s
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
   out[2019] = h[69] + (1.0/2.0)*h[51] - 2.0*h[33];  // K_F[2s phi_0][2c zeta] part 5s
   out[2020] = h[70] + (1.0/2.0)*h[52] - 2.0*h[34];  // K_F[2s phi_0][2c beta] part 5s
   out[2021] = h[71] + (1.0/2.0)*h[53];  // K_F[2s phi_0][2c phi_0] part 5s
@@ -3852,101 +5339,117 @@ void elastic_coefficients(const ElasticArgs& a, double* out) noexcept {
   const double J_135 = a.J_135;
   const double J_136 = a.J_136;
   // common subexpressions
-  const double t0 = J_28*precone;
-  const double t1 = J_42*precone;
-  const double t2 = J_76*lambda_0*lock*rev;
-  const double t3 = J_115*lock*rev;
-  const double t4 = J_117*lock*rev;
-  const double t5 = 1.0/lift_slope;
-  const double t6 = J_25*lock*rev;
-  const double t7 = J_30*lock*rev;
-  const double t8 = 3.1415926535897931*J_25*t5*lock*rev;
-  const double t9 = J_26*lock*rev;
-  const double t10 = J_32*lock*rev;
-  const double t11 = J_40*lock*rev;
-  const double t12 = J_44*lock*rev;
-  const double t13 = 3.1415926535897931*J_40*t5*lock*rev;
-  const double t14 = J_48*lock*rev;
-  const double t15 = J_54*lock*rev;
-  const double t16 = J_71*lock*rev;
-  const double t17 = J_77*lock*rev;
-  const double t18 = J_83*lock*rev;
-  const double t19 = J_86*lock*rev;
-  const double t20 = mu*mu;
-  const double t21 = J_76*lock*mu*rev;
-  const double t22 = J_79*lock*rev;
-  const double t23 = J_82*lambda_0*lock*rev;
-  const double t24 = J_84*precone;
-  const double t25 = J_82*lock*mu*rev;
-  const double t26 = J_85*lock*rev;
-  const double t27 = J_30*lock*precone*rev;
-  const double t28 = J_31*lambda_0*lock*rev;
-  const double t29 = J_45*lock*mu*rev;
-  const double t30 = J_53*lock*mu*rev;
-  const double t31 = J_55*lock*t20*rev;
-  const double t32 = J_78*lock*t20*rev;
+  const double t_ba3733 = J_28*precone;
+  const double t_b93ac9 = J_42*precone;
+  const double t_fbd77a = J_76*lambda_0*lock*rev;
+  const double t_99e0c4 = J_115*lock*rev;
+  const double t_97758b = J_117*lock*rev;
+  const double t_903434 = 1.0/lift_slope;
+  const double t_013c9b = J_25*lock*rev;
+  const double t_491f66 = J_30*lock*rev;
+  const double t_e99a87 = std::numbers::pi*J_25*t_903434*lock*rev;
+  const double t_08d0c5 = J_26*lock*rev;
+  const double t_2df7f1 = J_32*lock*rev;
+  const double t_d5962b = J_40*lock*rev;
+  const double t_d93e36 = J_44*lock*rev;
+  const double t_fc2ca4 = std::numbers::pi*J_40*t_903434*lock*rev;
+  const double t_dedab9 = J_48*lock*rev;
+  const double t_72c74c = J_54*lock*rev;
+  const double t_0612a2 = J_71*lock*rev;
+  const double t_75e820 = J_77*lock*rev;
+  const double t_eed4a4 = J_83*lock*rev;
+  const double t_352468 = J_86*lock*rev;
+  const double t_515ce0 = mu*mu;
+  const double t_634f75 = J_76*lock*mu*rev;
+  const double t_741d5a = J_79*lock*rev;
+  const double t_86c08a = J_82*lambda_0*lock*rev;
+  const double t_07ae85 = J_84*precone;
+  const double t_f02037 = J_82*lock*mu*rev;
+  const double t_534777 = J_85*lock*rev;
+  const double t_72a9cf = J_30*lock*precone*rev;
+  const double t_1c5de5 = J_31*lambda_0*lock*rev;
+  const double t_e198b9 = J_45*lock*mu*rev;
+  const double t_05d095 = J_53*lock*mu*rev;
+  const double t_197a68 = J_55*lock*t_515ce0*rev;
+  const double t_93062d = J_78*lock*t_515ce0*rev;
   // outputs
   out[0] = -2.0*J_11 - 4.0*J_35 + 4.0*J_36;  // P_1
   out[1] = -2.0*J_14 + 2.0*J_81;  // P_2
-  out[2] = -2.0*t0;  // P_3
+  out[2] = -2.0*t_ba3733;  // P_3
   out[3] = -2.0*J_35 + 2.0*J_36;  // P_4
-  out[4] = -2.0*t1;  // P_5
+  out[4] = -2.0*t_b93ac9;  // P_5
   out[5] = -2.0*J_51 + 2.0*J_52;  // P_6
   out[6] = -J_1 + J_7;  // P_7
   out[7] = -J_110 + J_21 + J_8;  // P_8
   out[8] = -J_19 + J_50;  // P_9
   out[9] = -J_3 + J_9;  // P_10
   out[10] = -J_4 + (1.0/6.0)*J_85*lock*precone*rev;  // P_11
-  out[11] = -J_73*precone - (1.0/3.0)*t2;  // P_12
+  out[11] = -J_73*precone - (1.0/3.0)*t_fbd77a;  // P_12
   out[12] = (-1.0/12.0)*J_109*lock*rev + (1.0/6.0)*J_112*lock*rev;  // P_13
-  out[13] = (-1.0/12.0)*t3 + (1.0/6.0)*t4 - (1.0/12.0)*3.1415926535897931*J_115*t5*lock*rev;  // P_14
-  out[14] = (-1.0/12.0)*t6 + (1.0/6.0)*t7;  // P_15
-  out[15] = (-1.0/12.0)*t6 + (1.0/6.0)*t7 + (1.0/12.0)*t8;  // P_16
-  out[16] = (-1.0/12.0)*t9 + (1.0/6.0)*t10;  // P_17
-  out[17] = (-1.0/12.0)*t9 + (1.0/6.0)*t10 - (1.0/12.0)*3.1415926535897931*J_26*t5*lock*rev + (1.0/24.0)*3.1415926535897931*J_27*t5*lock*rev;  // P_18
-  out[18] = (-1.0/12.0)*t11 + (1.0/6.0)*t12 + (1.0/12.0)*t13;  // P_19
-  out[19] = (-1.0/12.0)*t11 + (1.0/6.0)*t12 - (1.0/12.0)*t13;  // P_20
+  out[13] =  // P_14
+      (-1.0/12.0)*t_99e0c4
+      + (1.0/6.0)*t_97758b
+      - (1.0/12.0)*std::numbers::pi*J_115*t_903434*lock*rev;
+  out[14] = (-1.0/12.0)*t_013c9b + (1.0/6.0)*t_491f66;  // P_15
+  out[15] = (-1.0/12.0)*t_013c9b + (1.0/6.0)*t_491f66 + (1.0/12.0)*t_e99a87;  // P_16
+  out[16] = (-1.0/12.0)*t_08d0c5 + (1.0/6.0)*t_2df7f1;  // P_17
+  out[17] =  // P_18
+      (-1.0/12.0)*t_08d0c5
+      + (1.0/6.0)*t_2df7f1
+      - (1.0/12.0)*std::numbers::pi*J_26*t_903434*lock*rev
+      + (1.0/24.0)*std::numbers::pi*J_27*t_903434*lock*rev;
+  out[18] = (-1.0/12.0)*t_d5962b + (1.0/6.0)*t_d93e36 + (1.0/12.0)*t_fc2ca4;  // P_19
+  out[19] = (-1.0/12.0)*t_d5962b + (1.0/6.0)*t_d93e36 - (1.0/12.0)*t_fc2ca4;  // P_20
   out[20] = (-1.0/12.0)*J_41*lock*rev + (1.0/6.0)*J_46*lock*rev;  // P_21
-  out[21] = (-1.0/12.0)*t14 + (1.0/6.0)*t15;  // P_22
-  out[22] = (-1.0/12.0)*t14 + (1.0/6.0)*t15 - (1.0/12.0)*3.1415926535897931*J_48*t5*lock*rev + (1.0/24.0)*3.1415926535897931*J_49*t5*lock*rev;  // P_23
-  out[23] = (-1.0/12.0)*t16 + (1.0/6.0)*t17;  // P_24
-  out[24] = (-1.0/12.0)*t16 + (1.0/6.0)*t17 - (1.0/12.0)*3.1415926535897931*J_71*t5*lock*rev + (1.0/24.0)*3.1415926535897931*J_72*t5*lock*rev;  // P_25
-  out[25] = (-1.0/12.0)*t18 + (1.0/6.0)*t19 - (1.0/12.0)*3.1415926535897931*J_83*t5*lock*rev;  // P_26
-  out[26] = (-1.0/3.0)*J_102*lock*t20*rev;  // P_27
+  out[21] = (-1.0/12.0)*t_dedab9 + (1.0/6.0)*t_72c74c;  // P_22
+  out[22] =  // P_23
+      (-1.0/12.0)*t_dedab9
+      + (1.0/6.0)*t_72c74c
+      - (1.0/12.0)*std::numbers::pi*J_48*t_903434*lock*rev
+      + (1.0/24.0)*std::numbers::pi*J_49*t_903434*lock*rev;
+  out[23] = (-1.0/12.0)*t_0612a2 + (1.0/6.0)*t_75e820;  // P_24
+  out[24] =  // P_25
+      (-1.0/12.0)*t_0612a2
+      + (1.0/6.0)*t_75e820
+      - (1.0/12.0)*std::numbers::pi*J_71*t_903434*lock*rev
+      + (1.0/24.0)*std::numbers::pi*J_72*t_903434*lock*rev;
+  out[25] =  // P_26
+      (-1.0/12.0)*t_eed4a4 + (1.0/6.0)*t_352468 - (1.0/12.0)*std::numbers::pi*J_83*t_903434*lock*rev;
+  out[26] = (-1.0/3.0)*J_102*lock*t_515ce0*rev;  // P_27
   out[27] = (-1.0/3.0)*J_103*lock*mu*rev;  // P_28
-  out[28] = (-1.0/3.0)*J_30*cd0*t5*lock*rev;  // P_29
-  out[29] = (-1.0/3.0)*t7;  // P_30
+  out[28] = (-1.0/3.0)*J_30*cd0*t_903434*lock*rev;  // P_29
+  out[29] = (-1.0/3.0)*t_491f66;  // P_30
   out[30] = (-1.0/3.0)*J_31*lock*mu*rev;  // P_31
   out[31] = (-1.0/3.0)*J_37*lock*mu*rev;  // P_32
-  out[32] = (-1.0/3.0)*J_38*lock*t20*rev;  // P_33
+  out[32] = (-1.0/3.0)*J_38*lock*t_515ce0*rev;  // P_33
   out[33] = (-1.0/3.0)*J_43*lock*mu*rev;  // P_34
-  out[34] = (-1.0/3.0)*t21;  // P_35
-  out[35] = (-1.0/3.0)*t22;  // P_36
-  out[36] = (-1.0/3.0)*t23 - 2.0*t24;  // P_37
-  out[37] = (-1.0/3.0)*t25;  // P_38
-  out[38] = (-1.0/3.0)*t26;  // P_39
+  out[34] = (-1.0/3.0)*t_634f75;  // P_35
+  out[35] = (-1.0/3.0)*t_741d5a;  // P_36
+  out[36] = (-1.0/3.0)*t_86c08a - 2.0*t_07ae85;  // P_37
+  out[37] = (-1.0/3.0)*t_f02037;  // P_38
+  out[38] = (-1.0/3.0)*t_534777;  // P_39
   out[39] = (-1.0/6.0)*J_104*lock*rev - (1.0/12.0)*J_88*lock*rev + (1.0/6.0)*J_91*lock*rev;  // P_40
-  out[40] = (-1.0/6.0)*t3 + (1.0/3.0)*t4;  // P_41
-  out[41] = (-1.0/6.0)*t27;  // P_42
-  out[42] = (-1.0/6.0)*t7;  // P_43
-  out[43] = (-1.0/6.0)*t28;  // P_44
-  out[44] = (-1.0/6.0)*J_39*lock*t20*rev;  // P_45
-  out[45] = (-1.0/6.0)*t11 + (1.0/3.0)*t12;  // P_46
-  out[46] = (-1.0/6.0)*t12;  // P_47
-  out[47] = (-1.0/6.0)*t29;  // P_48
+  out[40] = (-1.0/6.0)*t_99e0c4 + (1.0/3.0)*t_97758b;  // P_41
+  out[41] = (-1.0/6.0)*t_72a9cf;  // P_42
+  out[42] = (-1.0/6.0)*t_491f66;  // P_43
+  out[43] = (-1.0/6.0)*t_1c5de5;  // P_44
+  out[44] = (-1.0/6.0)*J_39*lock*t_515ce0*rev;  // P_45
+  out[45] = (-1.0/6.0)*t_d5962b + (1.0/3.0)*t_d93e36;  // P_46
+  out[46] = (-1.0/6.0)*t_d93e36;  // P_47
+  out[47] = (-1.0/6.0)*t_e198b9;  // P_48
   out[48] = (-1.0/6.0)*J_47*lock*rev;  // P_49
-  out[49] = (-1.0/6.0)*t30;  // P_50
-  out[50] = (-1.0/6.0)*t31;  // P_51
-  out[51] = (-1.0/6.0)*t2;  // P_52
-  out[52] = (-1.0/6.0)*t32;  // P_53
-  out[53] = (-1.0/6.0)*t22;  // P_54
-  out[54] = (-1.0/6.0)*t22 - (1.0/6.0)*J_79*cd0*t5*lock*rev;  // P_55
-  out[55] = (-1.0/6.0)*t18 + (1.0/3.0)*t19;  // P_56
+  out[49] = (-1.0/6.0)*t_05d095;  // P_50
+  out[50] = (-1.0/6.0)*t_197a68;  // P_51
+  out[51] = (-1.0/6.0)*t_fbd77a;  // P_52
+  out[52] = (-1.0/6.0)*t_93062d;  // P_53
+  out[53] = (-1.0/6.0)*t_741d5a;  // P_54
+  out[54] = (-1.0/6.0)*t_741d5a - (1.0/6.0)*J_79*cd0*t_903434*lock*rev;  // P_55
+  out[55] = (-1.0/6.0)*t_eed4a4 + (1.0/3.0)*t_352468;  // P_56
   out[56] = 2.0*J_12 + 4.0*J_51 - 4.0*J_52;  // P_57
-  out[57] = 2.0*t0;  // P_58
-  out[58] = 2.0*t0 + (1.0/6.0)*t28;  // P_59
+  out[57] = 2.0*t_ba3733;  // P_58
+  out[58] = 2.0*t_ba3733 + (1.0/6.0)*t_1c5de5;  // P_59
   out[59] = 2.0*J_35 - 2.0*J_36;  // P_60
-  out[60] = 2.0*t1 + (1.0/3.0)*J_45*lambda_0*lock*rev;  // P_61
+  out[60] = 2.0*t_b93ac9 + (1.0/3.0)*J_45*lambda_0*lock*rev;  // P_61
   out[61] = 2.0*J_51 - 2.0*J_52;  // P_62
   out[62] = 2.0*J_74 - 2.0*J_75;  // P_63
   out[63] = J_10 + J_20 - J_74 + J_75;  // P_64
@@ -3955,42 +5458,42 @@ void elastic_coefficients(const ElasticArgs& a, double* out) noexcept {
   out[66] = J_23 + J_3;  // P_67
   out[67] = J_74 + J_75;  // P_68
   out[68] = (1.0/12.0)*J_133*lock*rev - (1.0/6.0)*J_136*lock*rev;  // P_69
-  out[69] = (1.0/12.0)*t6 - (1.0/6.0)*t7;  // P_70
-  out[70] = (1.0/12.0)*t9 - (1.0/6.0)*t10;  // P_71
-  out[71] = (1.0/12.0)*t14 - (1.0/6.0)*t15;  // P_72
-  out[72] = (1.0/12.0)*t16 - (1.0/6.0)*t17;  // P_73
-  out[73] = (1.0/12.0)*t18 - (1.0/6.0)*t19;  // P_74
-  out[74] = (1.0/12.0)*3.1415926535897931*J_109*t5*lock*rev;  // P_75
-  out[75] = (1.0/12.0)*t8;  // P_76
-  out[76] = (1.0/12.0)*3.1415926535897931*J_88*t5*lock*rev;  // P_77
-  out[77] = (1.0/3.0)*J_111*cd0*t5*lock*rev;  // P_78
+  out[69] = (1.0/12.0)*t_013c9b - (1.0/6.0)*t_491f66;  // P_70
+  out[70] = (1.0/12.0)*t_08d0c5 - (1.0/6.0)*t_2df7f1;  // P_71
+  out[71] = (1.0/12.0)*t_dedab9 - (1.0/6.0)*t_72c74c;  // P_72
+  out[72] = (1.0/12.0)*t_0612a2 - (1.0/6.0)*t_75e820;  // P_73
+  out[73] = (1.0/12.0)*t_eed4a4 - (1.0/6.0)*t_352468;  // P_74
+  out[74] = (1.0/12.0)*std::numbers::pi*J_109*t_903434*lock*rev;  // P_75
+  out[75] = (1.0/12.0)*t_e99a87;  // P_76
+  out[76] = (1.0/12.0)*std::numbers::pi*J_88*t_903434*lock*rev;  // P_77
+  out[77] = (1.0/3.0)*J_111*cd0*t_903434*lock*rev;  // P_78
   out[78] = (1.0/3.0)*J_135*lock*precone*rev;  // P_79
   out[79] = (1.0/3.0)*J_44*lock*precone*rev;  // P_80
-  out[80] = (1.0/3.0)*t12;  // P_81
-  out[81] = (1.0/3.0)*t21;  // P_82
+  out[80] = (1.0/3.0)*t_d93e36;  // P_81
+  out[81] = (1.0/3.0)*t_634f75;  // P_82
   out[82] = (1.0/6.0)*J_108*lambda_0*lock*rev;  // P_83
   out[83] = (1.0/6.0)*J_111*lock*precone*rev;  // P_84
   out[84] = (1.0/6.0)*J_111*lock*rev;  // P_85
-  out[85] = (1.0/6.0)*J_114*lock*t20*rev;  // P_86
+  out[85] = (1.0/6.0)*J_114*lock*t_515ce0*rev;  // P_86
   out[86] = (1.0/6.0)*J_116*lock*mu*rev;  // P_87
   out[87] = (1.0/6.0)*J_132*lock*mu*rev;  // P_88
-  out[88] = (1.0/6.0)*J_135*lock*rev + (1.0/6.0)*J_135*cd0*t5*lock*rev;  // P_89
+  out[88] = (1.0/6.0)*J_135*lock*rev + (1.0/6.0)*J_135*cd0*t_903434*lock*rev;  // P_89
   out[89] = (1.0/6.0)*J_29*lambda_0*lock*rev;  // P_90
-  out[90] = (1.0/6.0)*t27;  // P_91
-  out[91] = (1.0/6.0)*t7;  // P_92
+  out[90] = (1.0/6.0)*t_72a9cf;  // P_91
+  out[91] = (1.0/6.0)*t_491f66;  // P_92
   out[92] = (1.0/6.0)*J_33*lock*rev;  // P_93
-  out[93] = (1.0/6.0)*t12 + (1.0/6.0)*J_44*cd0*t5*lock*rev;  // P_94
-  out[94] = (1.0/6.0)*t29;  // P_95
-  out[95] = (1.0/6.0)*t30;  // P_96
-  out[96] = (1.0/6.0)*t31;  // P_97
-  out[97] = (1.0/6.0)*t16 - (1.0/3.0)*t17;  // P_98
-  out[98] = (1.0/6.0)*t32;  // P_99
-  out[99] = (1.0/6.0)*t22;  // P_100
-  out[100] = (1.0/6.0)*t23 + 2.0*t24;  // P_101
-  out[101] = (1.0/6.0)*t25;  // P_102
-  out[102] = (1.0/6.0)*t18 - (1.0/3.0)*t19;  // P_103
-  out[103] = (1.0/6.0)*t26;  // P_104
-  out[104] = (1.0/6.0)*J_87*lock*t20*rev;  // P_105
+  out[93] = (1.0/6.0)*t_d93e36 + (1.0/6.0)*J_44*cd0*t_903434*lock*rev;  // P_94
+  out[94] = (1.0/6.0)*t_e198b9;  // P_95
+  out[95] = (1.0/6.0)*t_05d095;  // P_96
+  out[96] = (1.0/6.0)*t_197a68;  // P_97
+  out[97] = (1.0/6.0)*t_0612a2 - (1.0/3.0)*t_75e820;  // P_98
+  out[98] = (1.0/6.0)*t_93062d;  // P_99
+  out[99] = (1.0/6.0)*t_741d5a;  // P_100
+  out[100] = (1.0/6.0)*t_86c08a + 2.0*t_07ae85;  // P_101
+  out[101] = (1.0/6.0)*t_f02037;  // P_102
+  out[102] = (1.0/6.0)*t_eed4a4 - (1.0/3.0)*t_352468;  // P_103
+  out[103] = (1.0/6.0)*t_534777;  // P_104
+  out[104] = (1.0/6.0)*J_87*lock*t_515ce0*rev;  // P_105
   out[105] = (1.0/6.0)*J_90*lock*mu*rev;  // P_106
 }
 
@@ -4120,50 +5623,311 @@ void elastic_rotating_part_0(const ElasticArgs& a, const double* p, double* out)
   const double P_104 = p[103];
   const double P_106 = p[105];
   // common subexpressions
-  const double t0 = J_28*sin_theta_0;
-  const double t1 = J_42*cos_theta_0;
-  const double t2 = J_89*sin_theta_0;
-  const double t3 = sin_theta_0*sin_theta_0;
-  const double t4 = sin_theta_1c*sin_theta_1c;
-  const double t5 = sin_theta_1s*sin_theta_1s;
-  const double t6 = theta_1c*theta_1c;
-  const double t7 = theta_1s*theta_1s;
-  const double t8 = P_7*cos_theta_0*sin_theta_0;
-  const double t9 = P_7*cos_theta_1c*sin_theta_1c;
-  const double t10 = P_7*cos_theta_1s*sin_theta_1s;
-  const double t11 = J_4*t3;
-  const double t12 = J_4*t4;
-  const double t13 = J_4*t5;
-  const double t14 = P_65*sin_theta_0;
-  const double t15 = P_9*cos_theta_0;
+  const double t_33cf92 = J_28*sin_theta_0;
+  const double t_847e33 = J_42*cos_theta_0;
+  const double t_aeb5bf = J_89*sin_theta_0;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_fe4f82 = P_7*cos_theta_0*sin_theta_0;
+  const double t_8ea7ea = P_7*cos_theta_1c*sin_theta_1c;
+  const double t_f90bee = P_7*cos_theta_1s*sin_theta_1s;
+  const double t_abdf3a = J_4*t_30bdc4;
+  const double t_14daec = J_4*t_f9e47c;
+  const double t_bcdbe3 = J_4*t_728cba;
+  const double t_b07ae4 = P_65*sin_theta_0;
+  const double t_e29b9a = P_9*cos_theta_0;
   // outputs
   out[0] = J_110;  // M[q_v][q_v] part 0
   out[1] = 0.0;  // M[q_v][q_w] part 0
-  out[2] = -t0;  // M[q_v][q_phi] part 0
+  out[2] = -t_33cf92;  // M[q_v][q_phi] part 0
   out[3] = 0.0;  // M[q_w][q_v] part 0
   out[4] = J_134;  // M[q_w][q_w] part 0
-  out[5] = t1;  // M[q_w][q_phi] part 0
-  out[6] = -t0;  // M[q_phi][q_v] part 0
-  out[7] = t1;  // M[q_phi][q_w] part 0
+  out[5] = t_847e33;  // M[q_w][q_phi] part 0
+  out[6] = -t_33cf92;  // M[q_phi][q_v] part 0
+  out[7] = t_847e33;  // M[q_phi][q_w] part 0
   out[8] = P_68;  // M[q_phi][q_phi] part 0
-  out[9] = P_78 + (1.0/2.0)*P_13*cos_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_13*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_75*sin_theta_1c*theta_1s - (1.0/2.0)*P_75*sin_theta_1s*theta_1c + P_83*theta_0 + (1.0/2.0)*P_85*lambda_c*theta_1c + (1.0/2.0)*P_85*lambda_s*theta_1s;  // C[q_v][q_v] part 0
-  out[10] = P_37 - 2.0*t2 + (1.0/2.0)*P_102*theta_1s + (1.0/2.0)*P_103*cos_theta_1c*theta_1s - (1.0/2.0)*P_103*cos_theta_1s*theta_1c + P_104*theta_0 + (1.0/2.0)*P_74*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_74*sin_theta_1s*theta_0*theta_1c;  // C[q_v][q_w] part 0
-  out[11] = -J_28*cos_theta_1c*theta_1s + J_28*cos_theta_1s*theta_1c + P_15*cos_theta_0*theta_0 + (1.0/2.0)*P_15*cos_theta_1c*theta_1c + (1.0/2.0)*P_15*cos_theta_1s*theta_1s + P_3*cos_theta_0 + P_60*cos_theta_0*sin_theta_0 + (1.0/2.0)*P_60*cos_theta_1c*sin_theta_1c + (1.0/2.0)*P_60*cos_theta_1s*sin_theta_1s + P_76*sin_theta_0;  // C[q_v][q_phi] part 0
-  out[12] = P_101 + 2.0*t2 + (1.0/2.0)*P_26*cos_theta_1c*theta_1s - (1.0/2.0)*P_26*cos_theta_1s*theta_1c + (1.0/2.0)*P_38*theta_1s + P_39*theta_0 + (1.0/2.0)*P_56*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_56*sin_theta_1s*theta_0*theta_1c;  // C[q_w][q_v] part 0
-  out[13] = P_89 + (1.0/2.0)*P_69*sin_theta_1c*theta_1s - (1.0/2.0)*P_69*sin_theta_1s*theta_1c;  // C[q_w][q_w] part 0
-  out[14] = -2.0*J_51 - J_42*sin_theta_1c*theta_1s + J_42*sin_theta_1s*theta_1c + P_20*cos_theta_0 + P_46*sin_theta_0*theta_0 + (1.0/2.0)*P_46*sin_theta_1c*theta_1c + (1.0/2.0)*P_46*sin_theta_1s*theta_1s + P_5*sin_theta_0 + P_62*t3 + (1.0/2.0)*P_62*t4 + (1.0/2.0)*P_62*t5;  // C[q_w][q_phi] part 0
-  out[15] = (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_0*theta_1s + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s - (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_0*theta_1c - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s + P_29*sin_theta_0 + P_30*cos_theta_0*theta_0 + (1.0/2.0)*P_30*cos_theta_1c*theta_1c + (1.0/2.0)*P_30*cos_theta_1s*theta_1s + (1.0/2.0)*P_31*cos_theta_0*theta_1s + (1.0/2.0)*P_31*cos_theta_1s*theta_0 + P_4*cos_theta_0*sin_theta_0 + (1.0/2.0)*P_4*cos_theta_1c*sin_theta_1c + (1.0/2.0)*P_4*cos_theta_1s*sin_theta_1s + (1.0/2.0)*P_43*lambda_c*sin_theta_0*theta_1c + (1.0/2.0)*P_43*lambda_c*sin_theta_1c*theta_0 + (1.0/2.0)*P_43*lambda_s*sin_theta_0*theta_1s + (1.0/2.0)*P_43*lambda_s*sin_theta_1s*theta_0 + P_44*sin_theta_0*theta_0 + (1.0/2.0)*P_44*sin_theta_1c*theta_1c + (1.0/2.0)*P_44*sin_theta_1s*theta_1s + P_59*cos_theta_0 + P_71*sin_theta_0*sin_theta_1c*theta_1s - P_71*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_92*cos_theta_1c*lambda_c + (1.0/2.0)*P_92*cos_theta_1s*lambda_s - (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t6 + (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t7 - (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t6 + (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t7;  // C[q_phi][q_v] part 0
-  out[16] = 2.0*J_51 + (1.0/2.0)*P_21*cos_theta_0*sin_theta_1c*theta_1s - (1.0/2.0)*P_21*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_21*cos_theta_1c*sin_theta_0*theta_1s - (1.0/2.0)*P_21*cos_theta_1s*sin_theta_0*theta_1c + P_21*sin_theta_0*sin_theta_1c*theta_0*theta_1s - P_21*sin_theta_0*sin_theta_1s*theta_0*theta_1c + P_47*sin_theta_0*theta_0 + (1.0/2.0)*P_47*sin_theta_1c*theta_1c + (1.0/2.0)*P_47*sin_theta_1s*theta_1s + (1.0/2.0)*P_48*sin_theta_0*theta_1s + (1.0/2.0)*P_48*sin_theta_1s*theta_0 + P_61*sin_theta_0 + (1.0/2.0)*P_81*lambda_c*sin_theta_1c + (1.0/2.0)*P_81*lambda_s*sin_theta_1s + P_94*cos_theta_0 + (1.0/2.0)*P_95*cos_theta_1s - (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t6 + (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t7 + (1.0/4.0)*P_21*t4*theta_1c*theta_1s - (1.0/4.0)*P_21*t5*theta_1c*theta_1s + P_6*t3 + (1.0/2.0)*P_6*t4 + (1.0/2.0)*P_6*t5;  // C[q_phi][q_w] part 0
-  out[17] = P_25 + P_24*cos_theta_0*sin_theta_0*theta_0 + (1.0/2.0)*P_24*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_24*cos_theta_0*sin_theta_1s*theta_1s + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_1c*theta_0 + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_0*theta_1s + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_1s*theta_0 + P_73*t3 + (1.0/2.0)*P_73*t4 + (1.0/2.0)*P_73*t5;  // C[q_phi][q_phi] part 0
-  out[18] = P_8 + 2.0*J_5*cos_theta_0*sin_theta_0 + J_5*cos_theta_1c*sin_theta_1c + J_5*cos_theta_1s*sin_theta_1s + (1.0/2.0)*P_2*sin_theta_1c*theta_1s - (1.0/2.0)*P_2*sin_theta_1s*theta_1c + P_84*theta_0 + P_66*t3 + (1.0/2.0)*P_66*t4 + (1.0/2.0)*P_66*t5;  // K[q_v][q_v] part 0
-  out[19] = -J_4 - J_89*cos_theta_1c*theta_1s + J_89*cos_theta_1s*theta_1c + (1.0/2.0)*P_106*theta_1c + P_40*cos_theta_0*theta_0 + (1.0/2.0)*P_40*cos_theta_1c*theta_1c + (1.0/2.0)*P_40*cos_theta_1s*theta_1s + t8 + (1.0/2.0)*t9 + (1.0/2.0)*t10 + P_77*sin_theta_0 + 2.0*t11 + t12 + t13;  // K[q_v][q_w] part 0
-  out[20] = P_90 + (1.0/2.0)*J_28*cos_theta_1c*theta_1c + (1.0/2.0)*J_28*cos_theta_1s*theta_1s + P_1*sin_theta_0*sin_theta_1c*theta_1s - P_1*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_16*cos_theta_1c*theta_1s - (1.0/2.0)*P_16*cos_theta_1s*theta_1c + (1.0/2.0)*P_58*sin_theta_1c*theta_1s - (1.0/2.0)*P_58*sin_theta_1s*theta_1c + t14 + (1.0/2.0)*P_70*sin_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_70*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*J_28*sin_theta_0*t6 + (1.0/2.0)*J_28*sin_theta_0*t7;  // K[q_v][q_phi] part 0
-  out[21] = P_11 + (1.0/2.0)*P_28*theta_1c + t8 + (1.0/2.0)*t9 + (1.0/2.0)*t10 + 2.0*t11 + t12 + t13;  // K[q_w][q_v] part 0
-  out[22] = P_67 - J_16*sin_theta_1c*theta_1s + J_16*sin_theta_1s*theta_1c - 2.0*J_6*cos_theta_0*sin_theta_0 - J_6*cos_theta_1c*sin_theta_1c - J_6*cos_theta_1s*sin_theta_1s + P_14*cos_theta_0 + P_41*sin_theta_0*theta_0 + (1.0/2.0)*P_41*sin_theta_1c*theta_1c + (1.0/2.0)*P_41*sin_theta_1s*theta_1s + P_79*theta_0 + P_10*t3 + (1.0/2.0)*P_10*t4 + (1.0/2.0)*P_10*t5;  // K[q_w][q_w] part 0
-  out[23] = (1.0/2.0)*P_45 + P_49 + (1.0/2.0)*J_42*sin_theta_1c*theta_1c + (1.0/2.0)*J_42*sin_theta_1s*theta_1s + (1.0/2.0)*P_19*sin_theta_1c*theta_1s - (1.0/2.0)*P_19*sin_theta_1s*theta_1c + (1.0/2.0)*P_46*cos_theta_1c*theta_0*theta_1s - (1.0/2.0)*P_46*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_5*cos_theta_1c*theta_1s - (1.0/2.0)*P_5*cos_theta_1s*theta_1c + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c + t15 - (1.0/2.0)*J_42*cos_theta_0*t6 - (1.0/2.0)*J_42*cos_theta_0*t7;  // K[q_w][q_phi] part 0
-  out[24] = -2.0*J_11*sin_theta_0*sin_theta_1c*theta_1s + 2.0*J_11*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_32*cos_theta_0*theta_1c + (1.0/2.0)*P_32*cos_theta_1c*theta_0 + (1.0/8.0)*P_33*cos_theta_1c*theta_1s + (1.0/8.0)*P_33*cos_theta_1s*theta_1c + P_42*sin_theta_0*theta_0 + (1.0/2.0)*P_42*sin_theta_1c*theta_1c + (1.0/2.0)*P_42*sin_theta_1s*theta_1s + t14 + P_91*cos_theta_0;  // K[q_phi][q_v] part 0
-  out[25] = P_23 + J_12*cos_theta_0*sin_theta_1c*theta_1s - J_12*cos_theta_0*sin_theta_1s*theta_1c + J_12*cos_theta_1c*sin_theta_0*theta_1s - J_12*cos_theta_1s*sin_theta_0*theta_1c + P_22*cos_theta_0*sin_theta_0*theta_0 + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1s*theta_1s + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_1c*theta_0 + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_0*theta_1s + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_1s*theta_0 + (1.0/2.0)*P_50*sin_theta_0*theta_1c + (1.0/2.0)*P_50*sin_theta_1c*theta_0 + (1.0/8.0)*P_51*sin_theta_1c*theta_1s + (1.0/8.0)*P_51*sin_theta_1s*theta_1c + P_80*cos_theta_0*theta_0 + (1.0/2.0)*P_80*cos_theta_1c*theta_1c + (1.0/2.0)*P_80*cos_theta_1s*theta_1s + t15 + (1.0/2.0)*P_96*cos_theta_1c + P_72*t3 + (1.0/2.0)*P_72*t4 + (1.0/2.0)*P_72*t5;  // K[q_phi][q_w] part 0
-  out[26] = P_64 - J_13*sin_theta_1c*theta_1s + J_13*sin_theta_1s*theta_1c + P_100*sin_theta_0*theta_0 + (1.0/2.0)*P_100*sin_theta_1c*theta_1c + (1.0/2.0)*P_100*sin_theta_1s*theta_1s + P_12*sin_theta_0 + (1.0/2.0)*P_35*cos_theta_1s + (1.0/2.0)*P_36*lambda_c*sin_theta_1c + (1.0/2.0)*P_36*lambda_s*sin_theta_1s + P_52*cos_theta_0*theta_0 + (1.0/2.0)*P_52*cos_theta_1c*theta_1c + (1.0/2.0)*P_52*cos_theta_1s*theta_1s + (1.0/2.0)*P_53*cos_theta_0 + (1.0/2.0)*P_54*cos_theta_0*lambda_c*theta_1c + (1.0/2.0)*P_54*cos_theta_0*lambda_s*theta_1s + (1.0/2.0)*P_54*cos_theta_1c*lambda_c*theta_0 + (1.0/2.0)*P_54*cos_theta_1s*lambda_s*theta_0 + P_55*cos_theta_0 + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1c*theta_1s - (1.0/2.0)*P_73*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_73*cos_theta_1c*sin_theta_0*theta_1s - (1.0/2.0)*P_73*cos_theta_1s*sin_theta_0*theta_1c + (1.0/2.0)*P_82*sin_theta_0*theta_1s + (1.0/2.0)*P_82*sin_theta_1s*theta_0 + P_98*sin_theta_0*sin_theta_1c*theta_0*theta_1s - P_98*sin_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_99*sin_theta_0*theta_0 + (1.0/8.0)*P_99*sin_theta_1c*theta_1c + (3.0/8.0)*P_99*sin_theta_1s*theta_1s + P_63*t3 + (1.0/2.0)*P_63*t4 + (1.0/2.0)*P_63*t5 - (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t6 + (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t7 + (1.0/4.0)*P_98*t4*theta_1c*theta_1s - (1.0/4.0)*P_98*t5*theta_1c*theta_1s;  // K[q_phi][q_phi] part 0
+  out[9] =  // C[q_v][q_v] part 0
+      P_78
+      + (1.0/2.0)*P_13*cos_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_13*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_75*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_75*sin_theta_1s*theta_1c
+      + P_83*theta_0
+      + (1.0/2.0)*P_85*lambda_c*theta_1c
+      + (1.0/2.0)*P_85*lambda_s*theta_1s;
+  out[10] =  // C[q_v][q_w] part 0
+      P_37
+      - 2.0*t_aeb5bf
+      + (1.0/2.0)*P_102*theta_1s
+      + (1.0/2.0)*P_103*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_103*cos_theta_1s*theta_1c
+      + P_104*theta_0
+      + (1.0/2.0)*P_74*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_74*sin_theta_1s*theta_0*theta_1c;
+  out[11] =  // C[q_v][q_phi] part 0
+      -J_28*cos_theta_1c*theta_1s
+      + J_28*cos_theta_1s*theta_1c
+      + P_15*cos_theta_0*theta_0
+      + (1.0/2.0)*P_15*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_15*cos_theta_1s*theta_1s
+      + P_3*cos_theta_0
+      + P_60*cos_theta_0*sin_theta_0
+      + (1.0/2.0)*P_60*cos_theta_1c*sin_theta_1c
+      + (1.0/2.0)*P_60*cos_theta_1s*sin_theta_1s
+      + P_76*sin_theta_0;
+  out[12] =  // C[q_w][q_v] part 0
+      P_101
+      + 2.0*t_aeb5bf
+      + (1.0/2.0)*P_26*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_26*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_38*theta_1s
+      + P_39*theta_0
+      + (1.0/2.0)*P_56*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_56*sin_theta_1s*theta_0*theta_1c;
+  out[13] =  // C[q_w][q_w] part 0
+      P_89 + (1.0/2.0)*P_69*sin_theta_1c*theta_1s - (1.0/2.0)*P_69*sin_theta_1s*theta_1c;
+  out[14] =  // C[q_w][q_phi] part 0
+      -2.0*J_51
+      - J_42*sin_theta_1c*theta_1s
+      + J_42*sin_theta_1s*theta_1c
+      + P_20*cos_theta_0
+      + P_46*sin_theta_0*theta_0
+      + (1.0/2.0)*P_46*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_46*sin_theta_1s*theta_1s
+      + P_5*sin_theta_0
+      + P_62*t_30bdc4
+      + (1.0/2.0)*P_62*t_f9e47c
+      + (1.0/2.0)*P_62*t_728cba;
+  out[15] =  // C[q_phi][q_v] part 0
+      (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_0*theta_1s
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_0*theta_1c
+      - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s
+      + P_29*sin_theta_0
+      + P_30*cos_theta_0*theta_0
+      + (1.0/2.0)*P_30*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_30*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_31*cos_theta_0*theta_1s
+      + (1.0/2.0)*P_31*cos_theta_1s*theta_0
+      + P_4*cos_theta_0*sin_theta_0
+      + (1.0/2.0)*P_4*cos_theta_1c*sin_theta_1c
+      + (1.0/2.0)*P_4*cos_theta_1s*sin_theta_1s
+      + (1.0/2.0)*P_43*lambda_c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_43*lambda_c*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_43*lambda_s*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_43*lambda_s*sin_theta_1s*theta_0
+      + P_44*sin_theta_0*theta_0
+      + (1.0/2.0)*P_44*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_44*sin_theta_1s*theta_1s
+      + P_59*cos_theta_0
+      + P_71*sin_theta_0*sin_theta_1c*theta_1s
+      - P_71*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_92*cos_theta_1c*lambda_c
+      + (1.0/2.0)*P_92*cos_theta_1s*lambda_s
+      - (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t_25abd9
+      + (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t_b22fac
+      - (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t_25abd9
+      + (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t_b22fac;
+  out[16] =  // C[q_phi][q_w] part 0
+      2.0*J_51
+      + (1.0/2.0)*P_21*cos_theta_0*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_21*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_21*cos_theta_1c*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_21*cos_theta_1s*sin_theta_0*theta_1c
+      + P_21*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      - P_21*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      + P_47*sin_theta_0*theta_0
+      + (1.0/2.0)*P_47*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_47*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_48*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_48*sin_theta_1s*theta_0
+      + P_61*sin_theta_0
+      + (1.0/2.0)*P_81*lambda_c*sin_theta_1c
+      + (1.0/2.0)*P_81*lambda_s*sin_theta_1s
+      + P_94*cos_theta_0
+      + (1.0/2.0)*P_95*cos_theta_1s
+      - (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_21*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_21*t_728cba*theta_1c*theta_1s
+      + P_6*t_30bdc4
+      + (1.0/2.0)*P_6*t_f9e47c
+      + (1.0/2.0)*P_6*t_728cba;
+  out[17] =  // C[q_phi][q_phi] part 0
+      P_25
+      + P_24*cos_theta_0*sin_theta_0*theta_0
+      + (1.0/2.0)*P_24*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_24*cos_theta_0*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_1s*theta_0
+      + P_73*t_30bdc4
+      + (1.0/2.0)*P_73*t_f9e47c
+      + (1.0/2.0)*P_73*t_728cba;
+  out[18] =  // K[q_v][q_v] part 0
+      P_8
+      + 2.0*J_5*cos_theta_0*sin_theta_0
+      + J_5*cos_theta_1c*sin_theta_1c
+      + J_5*cos_theta_1s*sin_theta_1s
+      + (1.0/2.0)*P_2*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_2*sin_theta_1s*theta_1c
+      + P_84*theta_0
+      + P_66*t_30bdc4
+      + (1.0/2.0)*P_66*t_f9e47c
+      + (1.0/2.0)*P_66*t_728cba;
+  out[19] =  // K[q_v][q_w] part 0
+      -J_4
+      - J_89*cos_theta_1c*theta_1s
+      + J_89*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_106*theta_1c
+      + P_40*cos_theta_0*theta_0
+      + (1.0/2.0)*P_40*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_40*cos_theta_1s*theta_1s
+      + t_fe4f82
+      + (1.0/2.0)*t_8ea7ea
+      + (1.0/2.0)*t_f90bee
+      + P_77*sin_theta_0
+      + 2.0*t_abdf3a
+      + t_14daec
+      + t_bcdbe3;
+  out[20] =  // K[q_v][q_phi] part 0
+      P_90
+      + (1.0/2.0)*J_28*cos_theta_1c*theta_1c
+      + (1.0/2.0)*J_28*cos_theta_1s*theta_1s
+      + P_1*sin_theta_0*sin_theta_1c*theta_1s
+      - P_1*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_16*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_16*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_58*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_58*sin_theta_1s*theta_1c
+      + t_b07ae4
+      + (1.0/2.0)*P_70*sin_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_70*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*J_28*sin_theta_0*t_25abd9
+      + (1.0/2.0)*J_28*sin_theta_0*t_b22fac;
+  out[21] =  // K[q_w][q_v] part 0
+      P_11
+      + (1.0/2.0)*P_28*theta_1c
+      + t_fe4f82
+      + (1.0/2.0)*t_8ea7ea
+      + (1.0/2.0)*t_f90bee
+      + 2.0*t_abdf3a
+      + t_14daec
+      + t_bcdbe3;
+  out[22] =  // K[q_w][q_w] part 0
+      P_67
+      - J_16*sin_theta_1c*theta_1s
+      + J_16*sin_theta_1s*theta_1c
+      - 2.0*J_6*cos_theta_0*sin_theta_0
+      - J_6*cos_theta_1c*sin_theta_1c
+      - J_6*cos_theta_1s*sin_theta_1s
+      + P_14*cos_theta_0
+      + P_41*sin_theta_0*theta_0
+      + (1.0/2.0)*P_41*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_41*sin_theta_1s*theta_1s
+      + P_79*theta_0
+      + P_10*t_30bdc4
+      + (1.0/2.0)*P_10*t_f9e47c
+      + (1.0/2.0)*P_10*t_728cba;
+  out[23] =  // K[q_w][q_phi] part 0
+      (1.0/2.0)*P_45
+      + P_49
+      + (1.0/2.0)*J_42*sin_theta_1c*theta_1c
+      + (1.0/2.0)*J_42*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_19*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_19*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_46*cos_theta_1c*theta_0*theta_1s
+      - (1.0/2.0)*P_46*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_5*cos_theta_1c*theta_1s
+      - (1.0/2.0)*P_5*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c
+      + t_e29b9a
+      - (1.0/2.0)*J_42*cos_theta_0*t_25abd9
+      - (1.0/2.0)*J_42*cos_theta_0*t_b22fac;
+  out[24] =  // K[q_phi][q_v] part 0
+      -2.0*J_11*sin_theta_0*sin_theta_1c*theta_1s
+      + 2.0*J_11*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_32*cos_theta_0*theta_1c
+      + (1.0/2.0)*P_32*cos_theta_1c*theta_0
+      + (1.0/8.0)*P_33*cos_theta_1c*theta_1s
+      + (1.0/8.0)*P_33*cos_theta_1s*theta_1c
+      + P_42*sin_theta_0*theta_0
+      + (1.0/2.0)*P_42*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_42*sin_theta_1s*theta_1s
+      + t_b07ae4
+      + P_91*cos_theta_0;
+  out[25] =  // K[q_phi][q_w] part 0
+      P_23
+      + J_12*cos_theta_0*sin_theta_1c*theta_1s
+      - J_12*cos_theta_0*sin_theta_1s*theta_1c
+      + J_12*cos_theta_1c*sin_theta_0*theta_1s
+      - J_12*cos_theta_1s*sin_theta_0*theta_1c
+      + P_22*cos_theta_0*sin_theta_0*theta_0
+      + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_50*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_50*sin_theta_1c*theta_0
+      + (1.0/8.0)*P_51*sin_theta_1c*theta_1s
+      + (1.0/8.0)*P_51*sin_theta_1s*theta_1c
+      + P_80*cos_theta_0*theta_0
+      + (1.0/2.0)*P_80*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_80*cos_theta_1s*theta_1s
+      + t_e29b9a
+      + (1.0/2.0)*P_96*cos_theta_1c
+      + P_72*t_30bdc4
+      + (1.0/2.0)*P_72*t_f9e47c
+      + (1.0/2.0)*P_72*t_728cba;
+  out[26] =  // K[q_phi][q_phi] part 0
+      P_64
+      - J_13*sin_theta_1c*theta_1s
+      + J_13*sin_theta_1s*theta_1c
+      + P_100*sin_theta_0*theta_0
+      + (1.0/2.0)*P_100*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_100*sin_theta_1s*theta_1s
+      + P_12*sin_theta_0
+      + (1.0/2.0)*P_35*cos_theta_1s
+      + (1.0/2.0)*P_36*lambda_c*sin_theta_1c
+      + (1.0/2.0)*P_36*lambda_s*sin_theta_1s
+      + P_52*cos_theta_0*theta_0
+      + (1.0/2.0)*P_52*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_52*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_53*cos_theta_0
+      + (1.0/2.0)*P_54*cos_theta_0*lambda_c*theta_1c
+      + (1.0/2.0)*P_54*cos_theta_0*lambda_s*theta_1s
+      + (1.0/2.0)*P_54*cos_theta_1c*lambda_c*theta_0
+      + (1.0/2.0)*P_54*cos_theta_1s*lambda_s*theta_0
+      + P_55*cos_theta_0
+      + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1c*theta_1s
+      - (1.0/2.0)*P_73*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_73*cos_theta_1c*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_73*cos_theta_1s*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_82*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_82*sin_theta_1s*theta_0
+      + P_98*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      - P_98*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_99*sin_theta_0*theta_0
+      + (1.0/8.0)*P_99*sin_theta_1c*theta_1c
+      + (3.0/8.0)*P_99*sin_theta_1s*theta_1s
+      + P_63*t_30bdc4
+      + (1.0/2.0)*P_63*t_f9e47c
+      + (1.0/2.0)*P_63*t_728cba
+      - (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_98*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_98*t_728cba*theta_1c*theta_1s;
 }
 
 /// Rotating-frame part 1c of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4277,47 +6041,268 @@ void elastic_rotating_part_1c(const ElasticArgs& a, const double* p, double* out
   const double P_105 = p[104];
   const double P_106 = p[105];
   // common subexpressions
-  const double t0 = J_28*sin_theta_1c;
-  const double t1 = J_42*cos_theta_1c;
-  const double t2 = theta_1c*theta_1c;
-  const double t3 = theta_1s*theta_1s;
-  const double t4 = J_89*sin_theta_1c;
-  const double t5 = sin_theta_0*sin_theta_0;
-  const double t6 = sin_theta_1c*sin_theta_1c;
-  const double t7 = sin_theta_1s*sin_theta_1s;
-  const double t8 = J_4*sin_theta_0*sin_theta_1c;
-  const double t9 = P_7*cos_theta_0*sin_theta_1c;
-  const double t10 = P_7*cos_theta_1c*sin_theta_0;
-  const double t11 = P_65*sin_theta_1c;
-  const double t12 = P_9*cos_theta_1c;
+  const double t_ce9aef = J_28*sin_theta_1c;
+  const double t_39a60e = J_42*cos_theta_1c;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_a136e9 = J_89*sin_theta_1c;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_180974 = J_4*sin_theta_0*sin_theta_1c;
+  const double t_2ac1f9 = P_7*cos_theta_0*sin_theta_1c;
+  const double t_058e82 = P_7*cos_theta_1c*sin_theta_0;
+  const double t_c5418f = P_65*sin_theta_1c;
+  const double t_a1c034 = P_9*cos_theta_1c;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 1c
   out[1] = 0.0;  // M[q_v][q_w] part 1c
-  out[2] = -t0;  // M[q_v][q_phi] part 1c
+  out[2] = -t_ce9aef;  // M[q_v][q_phi] part 1c
   out[3] = 0.0;  // M[q_w][q_v] part 1c
   out[4] = 0.0;  // M[q_w][q_w] part 1c
-  out[5] = t1;  // M[q_w][q_phi] part 1c
-  out[6] = -t0;  // M[q_phi][q_v] part 1c
-  out[7] = t1;  // M[q_phi][q_w] part 1c
+  out[5] = t_39a60e;  // M[q_w][q_phi] part 1c
+  out[6] = -t_ce9aef;  // M[q_phi][q_v] part 1c
+  out[7] = t_39a60e;  // M[q_phi][q_w] part 1c
   out[8] = 0.0;  // M[q_phi][q_phi] part 1c
-  out[9] = P_13*cos_theta_0*theta_0*theta_1s + (1.0/2.0)*P_13*cos_theta_1c*theta_1c*theta_1s + P_75*sin_theta_0*theta_1s + P_83*theta_1c + P_85*lambda_c*theta_0 - (1.0/4.0)*P_13*cos_theta_1s*t2 + (1.0/4.0)*P_13*cos_theta_1s*t3;  // C[q_v][q_v] part 1c
-  out[10] = -2.0*t4 + P_103*cos_theta_0*theta_1s + P_104*theta_1c + P_39*lambda_c + P_74*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_74*sin_theta_1c*theta_1c*theta_1s - (1.0/4.0)*P_74*sin_theta_1s*t2 + (1.0/4.0)*P_74*sin_theta_1s*t3;  // C[q_v][q_w] part 1c
-  out[11] = -2.0*J_28*cos_theta_0*theta_1s + P_15*cos_theta_0*theta_1c + P_15*cos_theta_1c*theta_0 + P_3*cos_theta_1c + P_60*cos_theta_0*sin_theta_1c + P_60*cos_theta_1c*sin_theta_0 + P_76*sin_theta_1c;  // C[q_v][q_phi] part 1c
-  out[12] = 2.0*t4 + P_104*lambda_c + P_26*cos_theta_0*theta_1s + P_39*theta_1c + P_56*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_56*sin_theta_1c*theta_1c*theta_1s - (1.0/4.0)*P_56*sin_theta_1s*t2 + (1.0/4.0)*P_56*sin_theta_1s*t3;  // C[q_w][q_v] part 1c
+  out[9] =  // C[q_v][q_v] part 1c
+      P_13*cos_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_13*cos_theta_1c*theta_1c*theta_1s
+      + P_75*sin_theta_0*theta_1s
+      + P_83*theta_1c
+      + P_85*lambda_c*theta_0
+      - (1.0/4.0)*P_13*cos_theta_1s*t_25abd9
+      + (1.0/4.0)*P_13*cos_theta_1s*t_b22fac;
+  out[10] =  // C[q_v][q_w] part 1c
+      -2.0*t_a136e9
+      + P_103*cos_theta_0*theta_1s
+      + P_104*theta_1c
+      + P_39*lambda_c
+      + P_74*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_74*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/4.0)*P_74*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_74*sin_theta_1s*t_b22fac;
+  out[11] =  // C[q_v][q_phi] part 1c
+      -2.0*J_28*cos_theta_0*theta_1s
+      + P_15*cos_theta_0*theta_1c
+      + P_15*cos_theta_1c*theta_0
+      + P_3*cos_theta_1c
+      + P_60*cos_theta_0*sin_theta_1c
+      + P_60*cos_theta_1c*sin_theta_0
+      + P_76*sin_theta_1c;
+  out[12] =  // C[q_w][q_v] part 1c
+      2.0*t_a136e9
+      + P_104*lambda_c
+      + P_26*cos_theta_0*theta_1s
+      + P_39*theta_1c
+      + P_56*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_56*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/4.0)*P_56*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_56*sin_theta_1s*t_b22fac;
   out[13] = P_69*sin_theta_0*theta_1s;  // C[q_w][q_w] part 1c
-  out[14] = -2.0*J_42*sin_theta_0*theta_1s + P_20*cos_theta_1c + P_46*sin_theta_0*theta_1c + P_46*sin_theta_1c*theta_0 + P_5*sin_theta_1c + 2.0*P_62*sin_theta_0*sin_theta_1c;  // C[q_w][q_phi] part 1c
-  out[15] = P_17*cos_theta_0*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_1c*theta_1s + (3.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1s - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1c - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1c + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1s + P_18*theta_1s + P_29*sin_theta_1c + P_30*cos_theta_0*theta_1c + P_30*cos_theta_1c*theta_0 + (1.0/4.0)*P_31*cos_theta_1c*theta_1s + (1.0/4.0)*P_31*cos_theta_1s*theta_1c + P_4*cos_theta_0*sin_theta_1c + P_4*cos_theta_1c*sin_theta_0 + P_43*lambda_c*sin_theta_0*theta_0 + (3.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1c + (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1s + (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1s + (1.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1c + P_44*sin_theta_0*theta_1c + P_44*sin_theta_1c*theta_0 + P_59*cos_theta_1c - (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1c + P_92*cos_theta_0*lambda_c - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t2 + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t3 - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t2 + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t3 + P_71*t5*theta_1s + (3.0/4.0)*P_71*t6*theta_1s + (1.0/4.0)*P_71*t7*theta_1s;  // C[q_phi][q_v] part 1c
-  out[16] = P_21*cos_theta_0*sin_theta_0*theta_1s + (3.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1s - (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1c - (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1c + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1s + P_21*sin_theta_0*sin_theta_1c*theta_1c*theta_1s - (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1c + P_47*sin_theta_0*theta_1c + P_47*sin_theta_1c*theta_0 + (1.0/4.0)*P_48*sin_theta_1c*theta_1s + (1.0/4.0)*P_48*sin_theta_1s*theta_1c + 2.0*P_6*sin_theta_0*sin_theta_1c + P_61*sin_theta_1c + P_81*lambda_c*sin_theta_0 + P_94*cos_theta_1c - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t2 + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t3 + P_21*t5*theta_0*theta_1s + (3.0/4.0)*P_21*t6*theta_0*theta_1s + (1.0/4.0)*P_21*t7*theta_0*theta_1s;  // C[q_phi][q_w] part 1c
-  out[17] = P_24*cos_theta_0*sin_theta_0*theta_1c + P_24*cos_theta_0*sin_theta_1c*theta_0 + P_24*cos_theta_1c*sin_theta_0*theta_0 + (3.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1c + 2.0*P_73*sin_theta_0*sin_theta_1c;  // C[q_phi][q_phi] part 1c
-  out[18] = 2.0*J_5*cos_theta_0*sin_theta_1c + 2.0*J_5*cos_theta_1c*sin_theta_0 + P_2*sin_theta_0*theta_1s + 2.0*P_66*sin_theta_0*sin_theta_1c + P_84*theta_1c;  // K[q_v][q_v] part 1c
-  out[19] = 4.0*t8 - 2.0*J_89*cos_theta_0*theta_1s + (1.0/4.0)*P_105*theta_1s + P_106*theta_0 + P_40*cos_theta_0*theta_1c + P_40*cos_theta_1c*theta_0 + t9 + t10 + P_77*sin_theta_1c;  // K[q_v][q_w] part 1c
-  out[20] = J_28*cos_theta_0*theta_1c - (1.0/2.0)*J_28*sin_theta_1s*theta_1c*theta_1s - (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1c + P_16*cos_theta_0*theta_1s + P_58*sin_theta_0*theta_1s + P_60*theta_1s + t11 + P_70*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_70*sin_theta_1c*theta_1c*theta_1s + P_93*lambda_c + (1.0/4.0)*J_28*sin_theta_1c*t2 + (3.0/4.0)*J_28*sin_theta_1c*t3 + P_1*t5*theta_1s + (3.0/4.0)*P_1*t6*theta_1s + (1.0/4.0)*P_1*t7*theta_1s - (1.0/4.0)*P_70*sin_theta_1s*t2 + (1.0/4.0)*P_70*sin_theta_1s*t3;  // K[q_v][q_phi] part 1c
-  out[21] = 4.0*t8 + (1.0/4.0)*P_27*theta_1s + P_28*theta_0 + t9 + t10;  // K[q_w][q_v] part 1c
-  out[22] = P_87 - 2.0*J_16*sin_theta_0*theta_1s - 2.0*J_6*cos_theta_0*sin_theta_1c - 2.0*J_6*cos_theta_1c*sin_theta_0 + 2.0*P_10*sin_theta_0*sin_theta_1c + P_14*cos_theta_1c + P_41*sin_theta_0*theta_1c + P_41*sin_theta_1c*theta_0 + P_79*theta_1c;  // K[q_w][q_w] part 1c
-  out[23] = (1.0/2.0)*J_42*cos_theta_1s*theta_1c*theta_1s + J_42*sin_theta_0*theta_1c + P_19*sin_theta_0*theta_1s + P_46*cos_theta_0*theta_0*theta_1s + (1.0/2.0)*P_46*cos_theta_1c*theta_1c*theta_1s + P_5*cos_theta_0*theta_1s + P_57*cos_theta_0*sin_theta_0*theta_1s + (3.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s + t12 - (1.0/4.0)*J_42*cos_theta_1c*t2 - (3.0/4.0)*J_42*cos_theta_1c*t3 - (1.0/4.0)*P_46*cos_theta_1s*t2 + (1.0/4.0)*P_46*cos_theta_1s*t3;  // K[q_w][q_phi] part 1c
-  out[24] = J_11*sin_theta_1c*sin_theta_1s*theta_1c + P_32*cos_theta_0*theta_0 + (3.0/4.0)*P_32*cos_theta_1c*theta_1c + (1.0/4.0)*P_32*cos_theta_1s*theta_1s + (1.0/4.0)*P_33*cos_theta_0*theta_1s + (1.0/4.0)*P_33*cos_theta_1s*theta_0 + P_42*sin_theta_0*theta_1c + P_42*sin_theta_1c*theta_0 + t11 + P_91*cos_theta_1c - 2.0*J_11*t5*theta_1s - (3.0/2.0)*J_11*t6*theta_1s - (1.0/2.0)*J_11*t7*theta_1s;  // K[q_phi][q_v] part 1c
-  out[25] = 2.0*J_12*cos_theta_0*sin_theta_0*theta_1s + (3.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1s - (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1c - (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1c + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1s + P_22*cos_theta_0*sin_theta_0*theta_1c + P_22*cos_theta_0*sin_theta_1c*theta_0 + P_22*cos_theta_1c*sin_theta_0*theta_0 + (3.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1c + P_50*sin_theta_0*theta_0 + (3.0/4.0)*P_50*sin_theta_1c*theta_1c + (1.0/4.0)*P_50*sin_theta_1s*theta_1s + (1.0/4.0)*P_51*sin_theta_0*theta_1s + (1.0/4.0)*P_51*sin_theta_1s*theta_0 + 2.0*P_72*sin_theta_0*sin_theta_1c + P_80*cos_theta_0*theta_1c + P_80*cos_theta_1c*theta_0 + t12 + P_96*cos_theta_0 + (1.0/4.0)*P_97*cos_theta_1s;  // K[q_phi][q_w] part 1c
-  out[26] = -2.0*J_13*sin_theta_0*theta_1s + P_100*sin_theta_0*theta_1c + P_100*sin_theta_1c*theta_0 + P_12*sin_theta_1c + P_24*theta_0*theta_1s + P_36*lambda_c*sin_theta_0 + P_52*cos_theta_0*theta_1c + P_52*cos_theta_1c*theta_0 + (1.0/4.0)*P_53*cos_theta_1c + P_54*cos_theta_0*lambda_c*theta_0 + (3.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1c + (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1s + (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1s + (1.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1c + P_55*cos_theta_1c + 2.0*P_63*sin_theta_0*sin_theta_1c + P_73*cos_theta_0*sin_theta_0*theta_1s + (3.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1s - (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1c - (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1c + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1s + (1.0/4.0)*P_82*sin_theta_1c*theta_1s + (1.0/4.0)*P_82*sin_theta_1s*theta_1c + P_98*sin_theta_0*sin_theta_1c*theta_1c*theta_1s - (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1c + (1.0/4.0)*P_99*sin_theta_0*theta_1c + (1.0/4.0)*P_99*sin_theta_1c*theta_0 - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t2 + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t3 + P_98*t5*theta_0*theta_1s + (3.0/4.0)*P_98*t6*theta_0*theta_1s + (1.0/4.0)*P_98*t7*theta_0*theta_1s;  // K[q_phi][q_phi] part 1c
+  out[14] =  // C[q_w][q_phi] part 1c
+      -2.0*J_42*sin_theta_0*theta_1s
+      + P_20*cos_theta_1c
+      + P_46*sin_theta_0*theta_1c
+      + P_46*sin_theta_1c*theta_0
+      + P_5*sin_theta_1c
+      + 2.0*P_62*sin_theta_0*sin_theta_1c;
+  out[15] =  // C[q_phi][q_v] part 1c
+      P_17*cos_theta_0*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_1c*theta_1s
+      + (3.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1s
+      - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1c
+      - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1c
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1s
+      + P_18*theta_1s
+      + P_29*sin_theta_1c
+      + P_30*cos_theta_0*theta_1c
+      + P_30*cos_theta_1c*theta_0
+      + (1.0/4.0)*P_31*cos_theta_1c*theta_1s
+      + (1.0/4.0)*P_31*cos_theta_1s*theta_1c
+      + P_4*cos_theta_0*sin_theta_1c
+      + P_4*cos_theta_1c*sin_theta_0
+      + P_43*lambda_c*sin_theta_0*theta_0
+      + (3.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1c
+      + P_44*sin_theta_0*theta_1c
+      + P_44*sin_theta_1c*theta_0
+      + P_59*cos_theta_1c
+      - (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1c
+      + P_92*cos_theta_0*lambda_c
+      - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t_b22fac
+      - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t_b22fac
+      + P_71*t_30bdc4*theta_1s
+      + (3.0/4.0)*P_71*t_f9e47c*theta_1s
+      + (1.0/4.0)*P_71*t_728cba*theta_1s;
+  out[16] =  // C[q_phi][q_w] part 1c
+      P_21*cos_theta_0*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1s
+      + P_21*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      + P_47*sin_theta_0*theta_1c
+      + P_47*sin_theta_1c*theta_0
+      + (1.0/4.0)*P_48*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_48*sin_theta_1s*theta_1c
+      + 2.0*P_6*sin_theta_0*sin_theta_1c
+      + P_61*sin_theta_1c
+      + P_81*lambda_c*sin_theta_0
+      + P_94*cos_theta_1c
+      - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t_25abd9
+      + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t_b22fac
+      + P_21*t_30bdc4*theta_0*theta_1s
+      + (3.0/4.0)*P_21*t_f9e47c*theta_0*theta_1s
+      + (1.0/4.0)*P_21*t_728cba*theta_0*theta_1s;
+  out[17] =  // C[q_phi][q_phi] part 1c
+      P_24*cos_theta_0*sin_theta_0*theta_1c
+      + P_24*cos_theta_0*sin_theta_1c*theta_0
+      + P_24*cos_theta_1c*sin_theta_0*theta_0
+      + (3.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1c
+      + 2.0*P_73*sin_theta_0*sin_theta_1c;
+  out[18] =  // K[q_v][q_v] part 1c
+      2.0*J_5*cos_theta_0*sin_theta_1c
+      + 2.0*J_5*cos_theta_1c*sin_theta_0
+      + P_2*sin_theta_0*theta_1s
+      + 2.0*P_66*sin_theta_0*sin_theta_1c
+      + P_84*theta_1c;
+  out[19] =  // K[q_v][q_w] part 1c
+      4.0*t_180974
+      - 2.0*J_89*cos_theta_0*theta_1s
+      + (1.0/4.0)*P_105*theta_1s
+      + P_106*theta_0
+      + P_40*cos_theta_0*theta_1c
+      + P_40*cos_theta_1c*theta_0
+      + t_2ac1f9
+      + t_058e82
+      + P_77*sin_theta_1c;
+  out[20] =  // K[q_v][q_phi] part 1c
+      J_28*cos_theta_0*theta_1c
+      - (1.0/2.0)*J_28*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1c
+      + P_16*cos_theta_0*theta_1s
+      + P_58*sin_theta_0*theta_1s
+      + P_60*theta_1s
+      + t_c5418f
+      + P_70*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_70*sin_theta_1c*theta_1c*theta_1s
+      + P_93*lambda_c
+      + (1.0/4.0)*J_28*sin_theta_1c*t_25abd9
+      + (3.0/4.0)*J_28*sin_theta_1c*t_b22fac
+      + P_1*t_30bdc4*theta_1s
+      + (3.0/4.0)*P_1*t_f9e47c*theta_1s
+      + (1.0/4.0)*P_1*t_728cba*theta_1s
+      - (1.0/4.0)*P_70*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_70*sin_theta_1s*t_b22fac;
+  out[21] =  // K[q_w][q_v] part 1c
+      4.0*t_180974 + (1.0/4.0)*P_27*theta_1s + P_28*theta_0 + t_2ac1f9 + t_058e82;
+  out[22] =  // K[q_w][q_w] part 1c
+      P_87
+      - 2.0*J_16*sin_theta_0*theta_1s
+      - 2.0*J_6*cos_theta_0*sin_theta_1c
+      - 2.0*J_6*cos_theta_1c*sin_theta_0
+      + 2.0*P_10*sin_theta_0*sin_theta_1c
+      + P_14*cos_theta_1c
+      + P_41*sin_theta_0*theta_1c
+      + P_41*sin_theta_1c*theta_0
+      + P_79*theta_1c;
+  out[23] =  // K[q_w][q_phi] part 1c
+      (1.0/2.0)*J_42*cos_theta_1s*theta_1c*theta_1s
+      + J_42*sin_theta_0*theta_1c
+      + P_19*sin_theta_0*theta_1s
+      + P_46*cos_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_46*cos_theta_1c*theta_1c*theta_1s
+      + P_5*cos_theta_0*theta_1s
+      + P_57*cos_theta_0*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s
+      + t_a1c034
+      - (1.0/4.0)*J_42*cos_theta_1c*t_25abd9
+      - (3.0/4.0)*J_42*cos_theta_1c*t_b22fac
+      - (1.0/4.0)*P_46*cos_theta_1s*t_25abd9
+      + (1.0/4.0)*P_46*cos_theta_1s*t_b22fac;
+  out[24] =  // K[q_phi][q_v] part 1c
+      J_11*sin_theta_1c*sin_theta_1s*theta_1c
+      + P_32*cos_theta_0*theta_0
+      + (3.0/4.0)*P_32*cos_theta_1c*theta_1c
+      + (1.0/4.0)*P_32*cos_theta_1s*theta_1s
+      + (1.0/4.0)*P_33*cos_theta_0*theta_1s
+      + (1.0/4.0)*P_33*cos_theta_1s*theta_0
+      + P_42*sin_theta_0*theta_1c
+      + P_42*sin_theta_1c*theta_0
+      + t_c5418f
+      + P_91*cos_theta_1c
+      - 2.0*J_11*t_30bdc4*theta_1s
+      - (3.0/2.0)*J_11*t_f9e47c*theta_1s
+      - (1.0/2.0)*J_11*t_728cba*theta_1s;
+  out[25] =  // K[q_phi][q_w] part 1c
+      2.0*J_12*cos_theta_0*sin_theta_0*theta_1s
+      + (3.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1s
+      - (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1c
+      - (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1c
+      + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1s
+      + P_22*cos_theta_0*sin_theta_0*theta_1c
+      + P_22*cos_theta_0*sin_theta_1c*theta_0
+      + P_22*cos_theta_1c*sin_theta_0*theta_0
+      + (3.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1c
+      + P_50*sin_theta_0*theta_0
+      + (3.0/4.0)*P_50*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_50*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_51*sin_theta_0*theta_1s
+      + (1.0/4.0)*P_51*sin_theta_1s*theta_0
+      + 2.0*P_72*sin_theta_0*sin_theta_1c
+      + P_80*cos_theta_0*theta_1c
+      + P_80*cos_theta_1c*theta_0
+      + t_a1c034
+      + P_96*cos_theta_0
+      + (1.0/4.0)*P_97*cos_theta_1s;
+  out[26] =  // K[q_phi][q_phi] part 1c
+      -2.0*J_13*sin_theta_0*theta_1s
+      + P_100*sin_theta_0*theta_1c
+      + P_100*sin_theta_1c*theta_0
+      + P_12*sin_theta_1c
+      + P_24*theta_0*theta_1s
+      + P_36*lambda_c*sin_theta_0
+      + P_52*cos_theta_0*theta_1c
+      + P_52*cos_theta_1c*theta_0
+      + (1.0/4.0)*P_53*cos_theta_1c
+      + P_54*cos_theta_0*lambda_c*theta_0
+      + (3.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1c
+      + (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1s
+      + (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1s
+      + (1.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1c
+      + P_55*cos_theta_1c
+      + 2.0*P_63*sin_theta_0*sin_theta_1c
+      + P_73*cos_theta_0*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1c
+      - (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_82*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_82*sin_theta_1s*theta_1c
+      + P_98*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      + (1.0/4.0)*P_99*sin_theta_0*theta_1c
+      + (1.0/4.0)*P_99*sin_theta_1c*theta_0
+      - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t_25abd9
+      + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t_b22fac
+      + P_98*t_30bdc4*theta_0*theta_1s
+      + (3.0/4.0)*P_98*t_f9e47c*theta_0*theta_1s
+      + (1.0/4.0)*P_98*t_728cba*theta_0*theta_1s;
 }
 
 /// Rotating-frame part 1s of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4433,47 +6418,270 @@ void elastic_rotating_part_1s(const ElasticArgs& a, const double* p, double* out
   const double P_104 = p[103];
   const double P_105 = p[104];
   // common subexpressions
-  const double t0 = J_28*sin_theta_1s;
-  const double t1 = J_42*cos_theta_1s;
-  const double t2 = theta_1c*theta_1c;
-  const double t3 = theta_1s*theta_1s;
-  const double t4 = J_89*sin_theta_1s;
-  const double t5 = sin_theta_0*sin_theta_0;
-  const double t6 = sin_theta_1c*sin_theta_1c;
-  const double t7 = sin_theta_1s*sin_theta_1s;
-  const double t8 = J_4*sin_theta_0*sin_theta_1s;
-  const double t9 = P_7*cos_theta_0*sin_theta_1s;
-  const double t10 = P_7*cos_theta_1s*sin_theta_0;
-  const double t11 = P_65*sin_theta_1s;
-  const double t12 = P_9*cos_theta_1s;
+  const double t_594f55 = J_28*sin_theta_1s;
+  const double t_96c067 = J_42*cos_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_8ae6cb = J_89*sin_theta_1s;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_4316ab = J_4*sin_theta_0*sin_theta_1s;
+  const double t_b7aef1 = P_7*cos_theta_0*sin_theta_1s;
+  const double t_2db483 = P_7*cos_theta_1s*sin_theta_0;
+  const double t_01ca27 = P_65*sin_theta_1s;
+  const double t_6420dc = P_9*cos_theta_1s;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 1s
   out[1] = 0.0;  // M[q_v][q_w] part 1s
-  out[2] = -t0;  // M[q_v][q_phi] part 1s
+  out[2] = -t_594f55;  // M[q_v][q_phi] part 1s
   out[3] = 0.0;  // M[q_w][q_v] part 1s
   out[4] = 0.0;  // M[q_w][q_w] part 1s
-  out[5] = t1;  // M[q_w][q_phi] part 1s
-  out[6] = -t0;  // M[q_phi][q_v] part 1s
-  out[7] = t1;  // M[q_phi][q_w] part 1s
+  out[5] = t_96c067;  // M[q_w][q_phi] part 1s
+  out[6] = -t_594f55;  // M[q_phi][q_v] part 1s
+  out[7] = t_96c067;  // M[q_phi][q_w] part 1s
   out[8] = 0.0;  // M[q_phi][q_phi] part 1s
-  out[9] = -P_13*cos_theta_0*theta_0*theta_1c - (1.0/2.0)*P_13*cos_theta_1s*theta_1c*theta_1s - P_75*sin_theta_0*theta_1c + P_83*theta_1s + P_85*lambda_s*theta_0 - (1.0/4.0)*P_13*cos_theta_1c*t2 + (1.0/4.0)*P_13*cos_theta_1c*t3;  // C[q_v][q_v] part 1s
-  out[10] = -2.0*t4 + P_102*theta_0 - P_103*cos_theta_0*theta_1c + P_104*theta_1s + P_39*lambda_s - P_74*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_74*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_74*sin_theta_1c*t2 + (1.0/4.0)*P_74*sin_theta_1c*t3;  // C[q_v][q_w] part 1s
-  out[11] = 2.0*J_28*cos_theta_0*theta_1c + P_15*cos_theta_0*theta_1s + P_15*cos_theta_1s*theta_0 + P_3*cos_theta_1s + P_60*cos_theta_0*sin_theta_1s + P_60*cos_theta_1s*sin_theta_0 + P_76*sin_theta_1s;  // C[q_v][q_phi] part 1s
-  out[12] = 2.0*t4 + P_104*lambda_s - P_26*cos_theta_0*theta_1c + P_38*theta_0 + P_39*theta_1s - P_56*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_56*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_56*sin_theta_1c*t2 + (1.0/4.0)*P_56*sin_theta_1c*t3;  // C[q_w][q_v] part 1s
+  out[9] =  // C[q_v][q_v] part 1s
+      -P_13*cos_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_13*cos_theta_1s*theta_1c*theta_1s
+      - P_75*sin_theta_0*theta_1c
+      + P_83*theta_1s
+      + P_85*lambda_s*theta_0
+      - (1.0/4.0)*P_13*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_13*cos_theta_1c*t_b22fac;
+  out[10] =  // C[q_v][q_w] part 1s
+      -2.0*t_8ae6cb
+      + P_102*theta_0
+      - P_103*cos_theta_0*theta_1c
+      + P_104*theta_1s
+      + P_39*lambda_s
+      - P_74*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_74*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_74*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_74*sin_theta_1c*t_b22fac;
+  out[11] =  // C[q_v][q_phi] part 1s
+      2.0*J_28*cos_theta_0*theta_1c
+      + P_15*cos_theta_0*theta_1s
+      + P_15*cos_theta_1s*theta_0
+      + P_3*cos_theta_1s
+      + P_60*cos_theta_0*sin_theta_1s
+      + P_60*cos_theta_1s*sin_theta_0
+      + P_76*sin_theta_1s;
+  out[12] =  // C[q_w][q_v] part 1s
+      2.0*t_8ae6cb
+      + P_104*lambda_s
+      - P_26*cos_theta_0*theta_1c
+      + P_38*theta_0
+      + P_39*theta_1s
+      - P_56*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_56*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_56*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_56*sin_theta_1c*t_b22fac;
   out[13] = P_88 - P_69*sin_theta_0*theta_1c;  // C[q_w][q_w] part 1s
-  out[14] = 2.0*J_42*sin_theta_0*theta_1c + P_20*cos_theta_1s + P_46*sin_theta_0*theta_1s + P_46*sin_theta_1s*theta_0 + P_5*sin_theta_1s + 2.0*P_62*sin_theta_0*sin_theta_1s;  // C[q_w][q_phi] part 1s
-  out[15] = -P_17*cos_theta_0*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1c + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_1c*theta_1s + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1s - (3.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1c - P_18*theta_1c + P_29*sin_theta_1s + P_30*cos_theta_0*theta_1s + P_30*cos_theta_1s*theta_0 + P_31*cos_theta_0*theta_0 + (1.0/4.0)*P_31*cos_theta_1c*theta_1c + (3.0/4.0)*P_31*cos_theta_1s*theta_1s + P_4*cos_theta_0*sin_theta_1s + P_4*cos_theta_1s*sin_theta_0 + (1.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1s + (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1c + P_43*lambda_s*sin_theta_0*theta_0 + (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1c + (3.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1s + P_44*sin_theta_0*theta_1s + P_44*sin_theta_1s*theta_0 + P_59*cos_theta_1s + (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1s + P_92*cos_theta_0*lambda_s - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t2 + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t3 - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t2 + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t3 - P_71*t5*theta_1c - (1.0/4.0)*P_71*t6*theta_1c - (3.0/4.0)*P_71*t7*theta_1c;  // C[q_phi][q_v] part 1s
-  out[16] = -P_21*cos_theta_0*sin_theta_0*theta_1c - (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1s - (3.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1c - P_21*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1s + P_47*sin_theta_0*theta_1s + P_47*sin_theta_1s*theta_0 + P_48*sin_theta_0*theta_0 + (1.0/4.0)*P_48*sin_theta_1c*theta_1c + (3.0/4.0)*P_48*sin_theta_1s*theta_1s + 2.0*P_6*sin_theta_0*sin_theta_1s + P_61*sin_theta_1s + P_81*lambda_s*sin_theta_0 + P_94*cos_theta_1s + P_95*cos_theta_0 - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t2 + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t3 - P_21*t5*theta_0*theta_1c - (1.0/4.0)*P_21*t6*theta_0*theta_1c - (3.0/4.0)*P_21*t7*theta_0*theta_1c;  // C[q_phi][q_w] part 1s
-  out[17] = P_24*cos_theta_0*sin_theta_0*theta_1s + P_24*cos_theta_0*sin_theta_1s*theta_0 + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1c + P_24*cos_theta_1s*sin_theta_0*theta_0 + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1c + (3.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1s + 2.0*P_73*sin_theta_0*sin_theta_1s;  // C[q_phi][q_phi] part 1s
-  out[18] = 2.0*J_5*cos_theta_0*sin_theta_1s + 2.0*J_5*cos_theta_1s*sin_theta_0 - P_2*sin_theta_0*theta_1c + 2.0*P_66*sin_theta_0*sin_theta_1s + P_84*theta_1s;  // K[q_v][q_v] part 1s
-  out[19] = 4.0*t8 + 2.0*J_89*cos_theta_0*theta_1c + (1.0/4.0)*P_105*theta_1c + P_40*cos_theta_0*theta_1s + P_40*cos_theta_1s*theta_0 + t9 + t10 + P_77*sin_theta_1s;  // K[q_v][q_w] part 1s
-  out[20] = J_28*cos_theta_0*theta_1s - (1.0/2.0)*J_28*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1s - P_16*cos_theta_0*theta_1c - P_58*sin_theta_0*theta_1c - P_60*theta_1c + t11 - P_70*sin_theta_0*theta_0*theta_1c - (1.0/2.0)*P_70*sin_theta_1s*theta_1c*theta_1s + P_93*lambda_s + (3.0/4.0)*J_28*sin_theta_1s*t2 + (1.0/4.0)*J_28*sin_theta_1s*t3 - P_1*t5*theta_1c - (1.0/4.0)*P_1*t6*theta_1c - (3.0/4.0)*P_1*t7*theta_1c - (1.0/4.0)*P_70*sin_theta_1c*t2 + (1.0/4.0)*P_70*sin_theta_1c*t3;  // K[q_v][q_phi] part 1s
-  out[21] = 4.0*t8 + (1.0/4.0)*P_27*theta_1c + t9 + t10;  // K[q_w][q_v] part 1s
-  out[22] = 2.0*J_16*sin_theta_0*theta_1c - 2.0*J_6*cos_theta_0*sin_theta_1s - 2.0*J_6*cos_theta_1s*sin_theta_0 + 2.0*P_10*sin_theta_0*sin_theta_1s + P_14*cos_theta_1s + P_41*sin_theta_0*theta_1s + P_41*sin_theta_1s*theta_0 + P_79*theta_1s;  // K[q_w][q_w] part 1s
-  out[23] = P_34 + (1.0/2.0)*J_42*cos_theta_1c*theta_1c*theta_1s + J_42*sin_theta_0*theta_1s - P_19*sin_theta_0*theta_1c - P_46*cos_theta_0*theta_0*theta_1c - (1.0/2.0)*P_46*cos_theta_1s*theta_1c*theta_1s - P_5*cos_theta_0*theta_1c - P_57*cos_theta_0*sin_theta_0*theta_1c - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s - (3.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c + t12 - (3.0/4.0)*J_42*cos_theta_1s*t2 - (1.0/4.0)*J_42*cos_theta_1s*t3 - (1.0/4.0)*P_46*cos_theta_1c*t2 + (1.0/4.0)*P_46*cos_theta_1c*t3;  // K[q_w][q_phi] part 1s
-  out[24] = -J_11*sin_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_32*cos_theta_1c*theta_1s + (1.0/4.0)*P_32*cos_theta_1s*theta_1c + (1.0/4.0)*P_33*cos_theta_0*theta_1c + (1.0/4.0)*P_33*cos_theta_1c*theta_0 + P_42*sin_theta_0*theta_1s + P_42*sin_theta_1s*theta_0 + t11 + P_91*cos_theta_1s + 2.0*J_11*t5*theta_1c + (1.0/2.0)*J_11*t6*theta_1c + (3.0/2.0)*J_11*t7*theta_1c;  // K[q_phi][q_v] part 1s
-  out[25] = -2.0*J_12*cos_theta_0*sin_theta_0*theta_1c - (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1s - (3.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1c + P_22*cos_theta_0*sin_theta_0*theta_1s + P_22*cos_theta_0*sin_theta_1s*theta_0 + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1c + P_22*cos_theta_1s*sin_theta_0*theta_0 + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1c + (3.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1s + (1.0/4.0)*P_50*sin_theta_1c*theta_1s + (1.0/4.0)*P_50*sin_theta_1s*theta_1c + (1.0/4.0)*P_51*sin_theta_0*theta_1c + (1.0/4.0)*P_51*sin_theta_1c*theta_0 + 2.0*P_72*sin_theta_0*sin_theta_1s + P_80*cos_theta_0*theta_1s + P_80*cos_theta_1s*theta_0 + t12 + (1.0/4.0)*P_97*cos_theta_1c;  // K[q_phi][q_w] part 1s
-  out[26] = 2.0*J_13*sin_theta_0*theta_1c + P_100*sin_theta_0*theta_1s + P_100*sin_theta_1s*theta_0 + P_12*sin_theta_1s - P_24*theta_0*theta_1c + P_35*cos_theta_0 + P_36*lambda_s*sin_theta_0 + P_52*cos_theta_0*theta_1s + P_52*cos_theta_1s*theta_0 + (3.0/4.0)*P_53*cos_theta_1s + P_54*cos_theta_0*lambda_s*theta_0 + (1.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1s + (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1c + (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1c + (3.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1s + P_55*cos_theta_1s + 2.0*P_63*sin_theta_0*sin_theta_1s - P_73*cos_theta_0*sin_theta_0*theta_1c - (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1s - (3.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1c + P_82*sin_theta_0*theta_0 + (1.0/4.0)*P_82*sin_theta_1c*theta_1c + (3.0/4.0)*P_82*sin_theta_1s*theta_1s - P_98*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1s + (3.0/4.0)*P_99*sin_theta_0*theta_1s + (3.0/4.0)*P_99*sin_theta_1s*theta_0 - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t2 + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t3 - P_98*t5*theta_0*theta_1c - (1.0/4.0)*P_98*t6*theta_0*theta_1c - (3.0/4.0)*P_98*t7*theta_0*theta_1c;  // K[q_phi][q_phi] part 1s
+  out[14] =  // C[q_w][q_phi] part 1s
+      2.0*J_42*sin_theta_0*theta_1c
+      + P_20*cos_theta_1s
+      + P_46*sin_theta_0*theta_1s
+      + P_46*sin_theta_1s*theta_0
+      + P_5*sin_theta_1s
+      + 2.0*P_62*sin_theta_0*sin_theta_1s;
+  out[15] =  // C[q_phi][q_v] part 1s
+      -P_17*cos_theta_0*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1c
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_1c*theta_1s
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1s
+      - (3.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1c
+      - P_18*theta_1c
+      + P_29*sin_theta_1s
+      + P_30*cos_theta_0*theta_1s
+      + P_30*cos_theta_1s*theta_0
+      + P_31*cos_theta_0*theta_0
+      + (1.0/4.0)*P_31*cos_theta_1c*theta_1c
+      + (3.0/4.0)*P_31*cos_theta_1s*theta_1s
+      + P_4*cos_theta_0*sin_theta_1s
+      + P_4*cos_theta_1s*sin_theta_0
+      + (1.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1c
+      + P_43*lambda_s*sin_theta_0*theta_0
+      + (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1s
+      + P_44*sin_theta_0*theta_1s
+      + P_44*sin_theta_1s*theta_0
+      + P_59*cos_theta_1s
+      + (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1s
+      + P_92*cos_theta_0*lambda_s
+      - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t_b22fac
+      - P_71*t_30bdc4*theta_1c
+      - (1.0/4.0)*P_71*t_f9e47c*theta_1c
+      - (3.0/4.0)*P_71*t_728cba*theta_1c;
+  out[16] =  // C[q_phi][q_w] part 1s
+      -P_21*cos_theta_0*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1s
+      - (3.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1c
+      - P_21*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + P_47*sin_theta_0*theta_1s
+      + P_47*sin_theta_1s*theta_0
+      + P_48*sin_theta_0*theta_0
+      + (1.0/4.0)*P_48*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_48*sin_theta_1s*theta_1s
+      + 2.0*P_6*sin_theta_0*sin_theta_1s
+      + P_61*sin_theta_1s
+      + P_81*lambda_s*sin_theta_0
+      + P_94*cos_theta_1s
+      + P_95*cos_theta_0
+      - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t_b22fac
+      - P_21*t_30bdc4*theta_0*theta_1c
+      - (1.0/4.0)*P_21*t_f9e47c*theta_0*theta_1c
+      - (3.0/4.0)*P_21*t_728cba*theta_0*theta_1c;
+  out[17] =  // C[q_phi][q_phi] part 1s
+      P_24*cos_theta_0*sin_theta_0*theta_1s
+      + P_24*cos_theta_0*sin_theta_1s*theta_0
+      + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1c
+      + P_24*cos_theta_1s*sin_theta_0*theta_0
+      + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1s
+      + 2.0*P_73*sin_theta_0*sin_theta_1s;
+  out[18] =  // K[q_v][q_v] part 1s
+      2.0*J_5*cos_theta_0*sin_theta_1s
+      + 2.0*J_5*cos_theta_1s*sin_theta_0
+      - P_2*sin_theta_0*theta_1c
+      + 2.0*P_66*sin_theta_0*sin_theta_1s
+      + P_84*theta_1s;
+  out[19] =  // K[q_v][q_w] part 1s
+      4.0*t_4316ab
+      + 2.0*J_89*cos_theta_0*theta_1c
+      + (1.0/4.0)*P_105*theta_1c
+      + P_40*cos_theta_0*theta_1s
+      + P_40*cos_theta_1s*theta_0
+      + t_b7aef1
+      + t_2db483
+      + P_77*sin_theta_1s;
+  out[20] =  // K[q_v][q_phi] part 1s
+      J_28*cos_theta_0*theta_1s
+      - (1.0/2.0)*J_28*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1s
+      - P_16*cos_theta_0*theta_1c
+      - P_58*sin_theta_0*theta_1c
+      - P_60*theta_1c
+      + t_01ca27
+      - P_70*sin_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_70*sin_theta_1s*theta_1c*theta_1s
+      + P_93*lambda_s
+      + (3.0/4.0)*J_28*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*J_28*sin_theta_1s*t_b22fac
+      - P_1*t_30bdc4*theta_1c
+      - (1.0/4.0)*P_1*t_f9e47c*theta_1c
+      - (3.0/4.0)*P_1*t_728cba*theta_1c
+      - (1.0/4.0)*P_70*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_70*sin_theta_1c*t_b22fac;
+  out[21] = 4.0*t_4316ab + (1.0/4.0)*P_27*theta_1c + t_b7aef1 + t_2db483;  // K[q_w][q_v] part 1s
+  out[22] =  // K[q_w][q_w] part 1s
+      2.0*J_16*sin_theta_0*theta_1c
+      - 2.0*J_6*cos_theta_0*sin_theta_1s
+      - 2.0*J_6*cos_theta_1s*sin_theta_0
+      + 2.0*P_10*sin_theta_0*sin_theta_1s
+      + P_14*cos_theta_1s
+      + P_41*sin_theta_0*theta_1s
+      + P_41*sin_theta_1s*theta_0
+      + P_79*theta_1s;
+  out[23] =  // K[q_w][q_phi] part 1s
+      P_34
+      + (1.0/2.0)*J_42*cos_theta_1c*theta_1c*theta_1s
+      + J_42*sin_theta_0*theta_1s
+      - P_19*sin_theta_0*theta_1c
+      - P_46*cos_theta_0*theta_0*theta_1c
+      - (1.0/2.0)*P_46*cos_theta_1s*theta_1c*theta_1s
+      - P_5*cos_theta_0*theta_1c
+      - P_57*cos_theta_0*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s
+      - (3.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c
+      + t_6420dc
+      - (3.0/4.0)*J_42*cos_theta_1s*t_25abd9
+      - (1.0/4.0)*J_42*cos_theta_1s*t_b22fac
+      - (1.0/4.0)*P_46*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_46*cos_theta_1c*t_b22fac;
+  out[24] =  // K[q_phi][q_v] part 1s
+      -J_11*sin_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_32*cos_theta_1c*theta_1s
+      + (1.0/4.0)*P_32*cos_theta_1s*theta_1c
+      + (1.0/4.0)*P_33*cos_theta_0*theta_1c
+      + (1.0/4.0)*P_33*cos_theta_1c*theta_0
+      + P_42*sin_theta_0*theta_1s
+      + P_42*sin_theta_1s*theta_0
+      + t_01ca27
+      + P_91*cos_theta_1s
+      + 2.0*J_11*t_30bdc4*theta_1c
+      + (1.0/2.0)*J_11*t_f9e47c*theta_1c
+      + (3.0/2.0)*J_11*t_728cba*theta_1c;
+  out[25] =  // K[q_phi][q_w] part 1s
+      -2.0*J_12*cos_theta_0*sin_theta_0*theta_1c
+      - (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1s
+      - (3.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1c
+      + P_22*cos_theta_0*sin_theta_0*theta_1s
+      + P_22*cos_theta_0*sin_theta_1s*theta_0
+      + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1c
+      + P_22*cos_theta_1s*sin_theta_0*theta_0
+      + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_50*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_50*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_51*sin_theta_0*theta_1c
+      + (1.0/4.0)*P_51*sin_theta_1c*theta_0
+      + 2.0*P_72*sin_theta_0*sin_theta_1s
+      + P_80*cos_theta_0*theta_1s
+      + P_80*cos_theta_1s*theta_0
+      + t_6420dc
+      + (1.0/4.0)*P_97*cos_theta_1c;
+  out[26] =  // K[q_phi][q_phi] part 1s
+      2.0*J_13*sin_theta_0*theta_1c
+      + P_100*sin_theta_0*theta_1s
+      + P_100*sin_theta_1s*theta_0
+      + P_12*sin_theta_1s
+      - P_24*theta_0*theta_1c
+      + P_35*cos_theta_0
+      + P_36*lambda_s*sin_theta_0
+      + P_52*cos_theta_0*theta_1s
+      + P_52*cos_theta_1s*theta_0
+      + (3.0/4.0)*P_53*cos_theta_1s
+      + P_54*cos_theta_0*lambda_s*theta_0
+      + (1.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1s
+      + (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1c
+      + (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1c
+      + (3.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1s
+      + P_55*cos_theta_1s
+      + 2.0*P_63*sin_theta_0*sin_theta_1s
+      - P_73*cos_theta_0*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1s
+      - (3.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1c
+      + P_82*sin_theta_0*theta_0
+      + (1.0/4.0)*P_82*sin_theta_1c*theta_1c
+      + (3.0/4.0)*P_82*sin_theta_1s*theta_1s
+      - P_98*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + (3.0/4.0)*P_99*sin_theta_0*theta_1s
+      + (3.0/4.0)*P_99*sin_theta_1s*theta_0
+      - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t_b22fac
+      - P_98*t_30bdc4*theta_0*theta_1c
+      - (1.0/4.0)*P_98*t_f9e47c*theta_0*theta_1c
+      - (3.0/4.0)*P_98*t_728cba*theta_0*theta_1c;
 }
 
 /// Rotating-frame part 2c of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4565,15 +6773,15 @@ void elastic_rotating_part_2c(const ElasticArgs& a, const double* p, double* out
   const double P_103 = p[102];
   const double P_106 = p[105];
   // common subexpressions
-  const double t0 = sin_theta_1c*sin_theta_1c;
-  const double t1 = sin_theta_1s*sin_theta_1s;
-  const double t2 = sin_theta_0*sin_theta_0;
-  const double t3 = P_7*cos_theta_1c*sin_theta_1c;
-  const double t4 = P_7*cos_theta_1s*sin_theta_1s;
-  const double t5 = J_4*t0;
-  const double t6 = J_4*t1;
-  const double t7 = theta_1c*theta_1c;
-  const double t8 = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_8ea7ea = P_7*cos_theta_1c*sin_theta_1c;
+  const double t_f90bee = P_7*cos_theta_1s*sin_theta_1s;
+  const double t_14daec = J_4*t_f9e47c;
+  const double t_bcdbe3 = J_4*t_728cba;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 2c
   out[1] = 0.0;  // M[q_v][q_w] part 2c
@@ -4584,24 +6792,211 @@ void elastic_rotating_part_2c(const ElasticArgs& a, const double* p, double* out
   out[6] = 0.0;  // M[q_phi][q_v] part 2c
   out[7] = 0.0;  // M[q_phi][q_w] part 2c
   out[8] = 0.0;  // M[q_phi][q_phi] part 2c
-  out[9] = P_13*cos_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_13*cos_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_13*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_75*sin_theta_1c*theta_1s + (1.0/2.0)*P_75*sin_theta_1s*theta_1c + (1.0/2.0)*P_85*lambda_c*theta_1c - (1.0/2.0)*P_85*lambda_s*theta_1s;  // C[q_v][q_v] part 2c
-  out[10] = (-1.0/2.0)*P_102*theta_1s + (1.0/2.0)*P_103*cos_theta_1c*theta_1s + (1.0/2.0)*P_103*cos_theta_1s*theta_1c + P_74*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_74*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_74*sin_theta_1s*theta_0*theta_1c;  // C[q_v][q_w] part 2c
-  out[11] = -J_28*cos_theta_1c*theta_1s - J_28*cos_theta_1s*theta_1c + (1.0/2.0)*P_15*cos_theta_1c*theta_1c - (1.0/2.0)*P_15*cos_theta_1s*theta_1s + (1.0/2.0)*P_60*cos_theta_1c*sin_theta_1c - (1.0/2.0)*P_60*cos_theta_1s*sin_theta_1s;  // C[q_v][q_phi] part 2c
-  out[12] = (1.0/2.0)*P_26*cos_theta_1c*theta_1s + (1.0/2.0)*P_26*cos_theta_1s*theta_1c - (1.0/2.0)*P_38*theta_1s + P_56*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_56*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_56*sin_theta_1s*theta_0*theta_1c;  // C[q_w][q_v] part 2c
-  out[13] = (1.0/2.0)*P_69*sin_theta_1c*theta_1s + (1.0/2.0)*P_69*sin_theta_1s*theta_1c;  // C[q_w][q_w] part 2c
-  out[14] = -J_42*sin_theta_1c*theta_1s - J_42*sin_theta_1s*theta_1c + (1.0/2.0)*P_46*sin_theta_1c*theta_1c - (1.0/2.0)*P_46*sin_theta_1s*theta_1s + (1.0/2.0)*P_62*t0 - (1.0/2.0)*P_62*t1;  // C[q_w][q_phi] part 2c
-  out[15] = P_17*cos_theta_0*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_0*theta_1c + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_30*cos_theta_1c*theta_1c - (1.0/2.0)*P_30*cos_theta_1s*theta_1s - (1.0/2.0)*P_31*cos_theta_0*theta_1s - (1.0/2.0)*P_31*cos_theta_1s*theta_0 + (1.0/2.0)*P_4*cos_theta_1c*sin_theta_1c - (1.0/2.0)*P_4*cos_theta_1s*sin_theta_1s + (1.0/2.0)*P_43*lambda_c*sin_theta_0*theta_1c + (1.0/2.0)*P_43*lambda_c*sin_theta_1c*theta_0 - (1.0/2.0)*P_43*lambda_s*sin_theta_0*theta_1s - (1.0/2.0)*P_43*lambda_s*sin_theta_1s*theta_0 + (1.0/2.0)*P_44*sin_theta_1c*theta_1c - (1.0/2.0)*P_44*sin_theta_1s*theta_1s + P_71*sin_theta_0*sin_theta_1c*theta_1s + P_71*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_92*cos_theta_1c*lambda_c - (1.0/2.0)*P_92*cos_theta_1s*lambda_s;  // C[q_phi][q_v] part 2c
-  out[16] = (1.0/2.0)*P_21*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_21*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_21*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_21*cos_theta_1s*sin_theta_0*theta_1c + P_21*sin_theta_0*sin_theta_1c*theta_0*theta_1s + P_21*sin_theta_0*sin_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_47*sin_theta_1c*theta_1c - (1.0/2.0)*P_47*sin_theta_1s*theta_1s - (1.0/2.0)*P_48*sin_theta_0*theta_1s - (1.0/2.0)*P_48*sin_theta_1s*theta_0 + (1.0/2.0)*P_81*lambda_c*sin_theta_1c - (1.0/2.0)*P_81*lambda_s*sin_theta_1s - (1.0/2.0)*P_95*cos_theta_1s + P_21*t2*theta_1c*theta_1s + (1.0/2.0)*P_21*t0*theta_1c*theta_1s + (1.0/2.0)*P_21*t1*theta_1c*theta_1s + (1.0/2.0)*P_6*t0 - (1.0/2.0)*P_6*t1;  // C[q_phi][q_w] part 2c
-  out[17] = (1.0/2.0)*P_24*cos_theta_0*sin_theta_1c*theta_1c - (1.0/2.0)*P_24*cos_theta_0*sin_theta_1s*theta_1s + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_1c*theta_0 - (1.0/2.0)*P_24*cos_theta_1s*sin_theta_0*theta_1s - (1.0/2.0)*P_24*cos_theta_1s*sin_theta_1s*theta_0 + (1.0/2.0)*P_73*t0 - (1.0/2.0)*P_73*t1;  // C[q_phi][q_phi] part 2c
-  out[18] = J_5*cos_theta_1c*sin_theta_1c - J_5*cos_theta_1s*sin_theta_1s + (1.0/2.0)*P_2*sin_theta_1c*theta_1s + (1.0/2.0)*P_2*sin_theta_1s*theta_1c + (1.0/2.0)*P_66*t0 - (1.0/2.0)*P_66*t1;  // K[q_v][q_v] part 2c
-  out[19] = -J_89*cos_theta_1c*theta_1s - J_89*cos_theta_1s*theta_1c + (1.0/2.0)*P_106*theta_1c + (1.0/2.0)*P_40*cos_theta_1c*theta_1c - (1.0/2.0)*P_40*cos_theta_1s*theta_1s + (1.0/2.0)*t3 - (1.0/2.0)*t4 + t5 - t6;  // K[q_v][q_w] part 2c
-  out[20] = (1.0/2.0)*J_28*cos_theta_1c*theta_1c - (1.0/2.0)*J_28*cos_theta_1s*theta_1s + P_1*sin_theta_0*sin_theta_1c*theta_1s + P_1*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_16*cos_theta_1c*theta_1s + (1.0/2.0)*P_16*cos_theta_1s*theta_1c + (1.0/2.0)*P_58*sin_theta_1c*theta_1s + (1.0/2.0)*P_58*sin_theta_1s*theta_1c + P_70*sin_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_70*sin_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_70*sin_theta_1s*theta_0*theta_1c - (1.0/2.0)*J_28*sin_theta_0*t7 + (1.0/2.0)*J_28*sin_theta_0*t8;  // K[q_v][q_phi] part 2c
-  out[21] = (1.0/2.0)*P_28*theta_1c + (1.0/2.0)*t3 - (1.0/2.0)*t4 + t5 - t6;  // K[q_w][q_v] part 2c
-  out[22] = -J_16*sin_theta_1c*theta_1s - J_16*sin_theta_1s*theta_1c - J_6*cos_theta_1c*sin_theta_1c + J_6*cos_theta_1s*sin_theta_1s + (1.0/2.0)*P_41*sin_theta_1c*theta_1c - (1.0/2.0)*P_41*sin_theta_1s*theta_1s + (1.0/2.0)*P_10*t0 - (1.0/2.0)*P_10*t1;  // K[q_w][q_w] part 2c
-  out[23] = (-1.0/2.0)*P_45 + (1.0/2.0)*J_42*sin_theta_1c*theta_1c - (1.0/2.0)*J_42*sin_theta_1s*theta_1s + (1.0/2.0)*P_19*sin_theta_1c*theta_1s + (1.0/2.0)*P_19*sin_theta_1s*theta_1c + P_46*cos_theta_0*theta_1c*theta_1s + (1.0/2.0)*P_46*cos_theta_1c*theta_0*theta_1s + (1.0/2.0)*P_46*cos_theta_1s*theta_0*theta_1c + (1.0/2.0)*P_5*cos_theta_1c*theta_1s + (1.0/2.0)*P_5*cos_theta_1s*theta_1c + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c + (1.0/2.0)*J_42*cos_theta_0*t7 - (1.0/2.0)*J_42*cos_theta_0*t8;  // K[q_w][q_phi] part 2c
-  out[24] = -2.0*J_11*sin_theta_0*sin_theta_1c*theta_1s - 2.0*J_11*sin_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_32*cos_theta_0*theta_1c + (1.0/2.0)*P_32*cos_theta_1c*theta_0 + (1.0/2.0)*P_42*sin_theta_1c*theta_1c - (1.0/2.0)*P_42*sin_theta_1s*theta_1s;  // K[q_phi][q_v] part 2c
-  out[25] = J_12*cos_theta_0*sin_theta_1c*theta_1s + J_12*cos_theta_0*sin_theta_1s*theta_1c + J_12*cos_theta_1c*sin_theta_0*theta_1s + J_12*cos_theta_1s*sin_theta_0*theta_1c + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1c*theta_1c - (1.0/2.0)*P_22*cos_theta_0*sin_theta_1s*theta_1s + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_1c*theta_0 - (1.0/2.0)*P_22*cos_theta_1s*sin_theta_0*theta_1s - (1.0/2.0)*P_22*cos_theta_1s*sin_theta_1s*theta_0 + (1.0/2.0)*P_50*sin_theta_0*theta_1c + (1.0/2.0)*P_50*sin_theta_1c*theta_0 + (1.0/2.0)*P_80*cos_theta_1c*theta_1c - (1.0/2.0)*P_80*cos_theta_1s*theta_1s + (1.0/2.0)*P_96*cos_theta_1c + (1.0/2.0)*P_72*t0 - (1.0/2.0)*P_72*t1;  // K[q_phi][q_w] part 2c
-  out[26] = -J_13*sin_theta_1c*theta_1s - J_13*sin_theta_1s*theta_1c + (1.0/2.0)*P_100*sin_theta_1c*theta_1c - (1.0/2.0)*P_100*sin_theta_1s*theta_1s + P_24*theta_1c*theta_1s - (1.0/2.0)*P_35*cos_theta_1s + (1.0/2.0)*P_36*lambda_c*sin_theta_1c - (1.0/2.0)*P_36*lambda_s*sin_theta_1s + (1.0/2.0)*P_52*cos_theta_1c*theta_1c - (1.0/2.0)*P_52*cos_theta_1s*theta_1s - (1.0/2.0)*P_53*cos_theta_0 + (1.0/2.0)*P_54*cos_theta_0*lambda_c*theta_1c - (1.0/2.0)*P_54*cos_theta_0*lambda_s*theta_1s + (1.0/2.0)*P_54*cos_theta_1c*lambda_c*theta_0 - (1.0/2.0)*P_54*cos_theta_1s*lambda_s*theta_0 + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_73*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_73*cos_theta_1s*sin_theta_0*theta_1c - (1.0/2.0)*P_82*sin_theta_0*theta_1s - (1.0/2.0)*P_82*sin_theta_1s*theta_0 + P_98*sin_theta_0*sin_theta_1c*theta_0*theta_1s + P_98*sin_theta_0*sin_theta_1s*theta_0*theta_1c - (1.0/2.0)*P_99*sin_theta_0*theta_0 - (1.0/2.0)*P_99*sin_theta_1s*theta_1s + (1.0/2.0)*P_63*t0 - (1.0/2.0)*P_63*t1 + P_98*t2*theta_1c*theta_1s + (1.0/2.0)*P_98*t0*theta_1c*theta_1s + (1.0/2.0)*P_98*t1*theta_1c*theta_1s;  // K[q_phi][q_phi] part 2c
+  out[9] =  // C[q_v][q_v] part 2c
+      P_13*cos_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_13*cos_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_13*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_75*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_75*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_85*lambda_c*theta_1c
+      - (1.0/2.0)*P_85*lambda_s*theta_1s;
+  out[10] =  // C[q_v][q_w] part 2c
+      (-1.0/2.0)*P_102*theta_1s
+      + (1.0/2.0)*P_103*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_103*cos_theta_1s*theta_1c
+      + P_74*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_74*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_74*sin_theta_1s*theta_0*theta_1c;
+  out[11] =  // C[q_v][q_phi] part 2c
+      -J_28*cos_theta_1c*theta_1s
+      - J_28*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_15*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_15*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_60*cos_theta_1c*sin_theta_1c
+      - (1.0/2.0)*P_60*cos_theta_1s*sin_theta_1s;
+  out[12] =  // C[q_w][q_v] part 2c
+      (1.0/2.0)*P_26*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_26*cos_theta_1s*theta_1c
+      - (1.0/2.0)*P_38*theta_1s
+      + P_56*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_56*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_56*sin_theta_1s*theta_0*theta_1c;
+  out[13] =  // C[q_w][q_w] part 2c
+      (1.0/2.0)*P_69*sin_theta_1c*theta_1s + (1.0/2.0)*P_69*sin_theta_1s*theta_1c;
+  out[14] =  // C[q_w][q_phi] part 2c
+      -J_42*sin_theta_1c*theta_1s
+      - J_42*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_46*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_46*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_62*t_f9e47c
+      - (1.0/2.0)*P_62*t_728cba;
+  out[15] =  // C[q_phi][q_v] part 2c
+      P_17*cos_theta_0*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_0*theta_1c
+      + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_30*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_30*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_31*cos_theta_0*theta_1s
+      - (1.0/2.0)*P_31*cos_theta_1s*theta_0
+      + (1.0/2.0)*P_4*cos_theta_1c*sin_theta_1c
+      - (1.0/2.0)*P_4*cos_theta_1s*sin_theta_1s
+      + (1.0/2.0)*P_43*lambda_c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_43*lambda_c*sin_theta_1c*theta_0
+      - (1.0/2.0)*P_43*lambda_s*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_43*lambda_s*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_44*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_44*sin_theta_1s*theta_1s
+      + P_71*sin_theta_0*sin_theta_1c*theta_1s
+      + P_71*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_92*cos_theta_1c*lambda_c
+      - (1.0/2.0)*P_92*cos_theta_1s*lambda_s;
+  out[16] =  // C[q_phi][q_w] part 2c
+      (1.0/2.0)*P_21*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_21*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_21*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_21*cos_theta_1s*sin_theta_0*theta_1c
+      + P_21*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      + P_21*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_47*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_47*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_48*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_48*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_81*lambda_c*sin_theta_1c
+      - (1.0/2.0)*P_81*lambda_s*sin_theta_1s
+      - (1.0/2.0)*P_95*cos_theta_1s
+      + P_21*t_30bdc4*theta_1c*theta_1s
+      + (1.0/2.0)*P_21*t_f9e47c*theta_1c*theta_1s
+      + (1.0/2.0)*P_21*t_728cba*theta_1c*theta_1s
+      + (1.0/2.0)*P_6*t_f9e47c
+      - (1.0/2.0)*P_6*t_728cba;
+  out[17] =  // C[q_phi][q_phi] part 2c
+      (1.0/2.0)*P_24*cos_theta_0*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_24*cos_theta_0*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_1c*theta_0
+      - (1.0/2.0)*P_24*cos_theta_1s*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_24*cos_theta_1s*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_73*t_f9e47c
+      - (1.0/2.0)*P_73*t_728cba;
+  out[18] =  // K[q_v][q_v] part 2c
+      J_5*cos_theta_1c*sin_theta_1c
+      - J_5*cos_theta_1s*sin_theta_1s
+      + (1.0/2.0)*P_2*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_2*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_66*t_f9e47c
+      - (1.0/2.0)*P_66*t_728cba;
+  out[19] =  // K[q_v][q_w] part 2c
+      -J_89*cos_theta_1c*theta_1s
+      - J_89*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_106*theta_1c
+      + (1.0/2.0)*P_40*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_40*cos_theta_1s*theta_1s
+      + (1.0/2.0)*t_8ea7ea
+      - (1.0/2.0)*t_f90bee
+      + t_14daec
+      - t_bcdbe3;
+  out[20] =  // K[q_v][q_phi] part 2c
+      (1.0/2.0)*J_28*cos_theta_1c*theta_1c
+      - (1.0/2.0)*J_28*cos_theta_1s*theta_1s
+      + P_1*sin_theta_0*sin_theta_1c*theta_1s
+      + P_1*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_16*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_16*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_58*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_58*sin_theta_1s*theta_1c
+      + P_70*sin_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_70*sin_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_70*sin_theta_1s*theta_0*theta_1c
+      - (1.0/2.0)*J_28*sin_theta_0*t_25abd9
+      + (1.0/2.0)*J_28*sin_theta_0*t_b22fac;
+  out[21] =  // K[q_w][q_v] part 2c
+      (1.0/2.0)*P_28*theta_1c + (1.0/2.0)*t_8ea7ea - (1.0/2.0)*t_f90bee + t_14daec - t_bcdbe3;
+  out[22] =  // K[q_w][q_w] part 2c
+      -J_16*sin_theta_1c*theta_1s
+      - J_16*sin_theta_1s*theta_1c
+      - J_6*cos_theta_1c*sin_theta_1c
+      + J_6*cos_theta_1s*sin_theta_1s
+      + (1.0/2.0)*P_41*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_41*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_10*t_f9e47c
+      - (1.0/2.0)*P_10*t_728cba;
+  out[23] =  // K[q_w][q_phi] part 2c
+      (-1.0/2.0)*P_45
+      + (1.0/2.0)*J_42*sin_theta_1c*theta_1c
+      - (1.0/2.0)*J_42*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_19*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_19*sin_theta_1s*theta_1c
+      + P_46*cos_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*P_46*cos_theta_1c*theta_0*theta_1s
+      + (1.0/2.0)*P_46*cos_theta_1s*theta_0*theta_1c
+      + (1.0/2.0)*P_5*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_5*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1c
+      + (1.0/2.0)*J_42*cos_theta_0*t_25abd9
+      - (1.0/2.0)*J_42*cos_theta_0*t_b22fac;
+  out[24] =  // K[q_phi][q_v] part 2c
+      -2.0*J_11*sin_theta_0*sin_theta_1c*theta_1s
+      - 2.0*J_11*sin_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_32*cos_theta_0*theta_1c
+      + (1.0/2.0)*P_32*cos_theta_1c*theta_0
+      + (1.0/2.0)*P_42*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_42*sin_theta_1s*theta_1s;
+  out[25] =  // K[q_phi][q_w] part 2c
+      J_12*cos_theta_0*sin_theta_1c*theta_1s
+      + J_12*cos_theta_0*sin_theta_1s*theta_1c
+      + J_12*cos_theta_1c*sin_theta_0*theta_1s
+      + J_12*cos_theta_1s*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_22*cos_theta_0*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_1c*theta_0
+      - (1.0/2.0)*P_22*cos_theta_1s*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_22*cos_theta_1s*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_50*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_50*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_80*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_80*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_96*cos_theta_1c
+      + (1.0/2.0)*P_72*t_f9e47c
+      - (1.0/2.0)*P_72*t_728cba;
+  out[26] =  // K[q_phi][q_phi] part 2c
+      -J_13*sin_theta_1c*theta_1s
+      - J_13*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_100*sin_theta_1c*theta_1c
+      - (1.0/2.0)*P_100*sin_theta_1s*theta_1s
+      + P_24*theta_1c*theta_1s
+      - (1.0/2.0)*P_35*cos_theta_1s
+      + (1.0/2.0)*P_36*lambda_c*sin_theta_1c
+      - (1.0/2.0)*P_36*lambda_s*sin_theta_1s
+      + (1.0/2.0)*P_52*cos_theta_1c*theta_1c
+      - (1.0/2.0)*P_52*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_53*cos_theta_0
+      + (1.0/2.0)*P_54*cos_theta_0*lambda_c*theta_1c
+      - (1.0/2.0)*P_54*cos_theta_0*lambda_s*theta_1s
+      + (1.0/2.0)*P_54*cos_theta_1c*lambda_c*theta_0
+      - (1.0/2.0)*P_54*cos_theta_1s*lambda_s*theta_0
+      + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_73*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_73*cos_theta_1s*sin_theta_0*theta_1c
+      - (1.0/2.0)*P_82*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_82*sin_theta_1s*theta_0
+      + P_98*sin_theta_0*sin_theta_1c*theta_0*theta_1s
+      + P_98*sin_theta_0*sin_theta_1s*theta_0*theta_1c
+      - (1.0/2.0)*P_99*sin_theta_0*theta_0
+      - (1.0/2.0)*P_99*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_63*t_f9e47c
+      - (1.0/2.0)*P_63*t_728cba
+      + P_98*t_30bdc4*theta_1c*theta_1s
+      + (1.0/2.0)*P_98*t_f9e47c*theta_1c*theta_1s
+      + (1.0/2.0)*P_98*t_728cba*theta_1c*theta_1s;
 }
 
 /// Rotating-frame part 2s of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4697,14 +7092,14 @@ void elastic_rotating_part_2s(const ElasticArgs& a, const double* p, double* out
   const double P_105 = p[104];
   const double P_106 = p[105];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_0*sin_theta_0;
-  const double t3 = sin_theta_1c*sin_theta_1c;
-  const double t4 = sin_theta_1s*sin_theta_1s;
-  const double t5 = J_4*sin_theta_1c*sin_theta_1s;
-  const double t6 = P_7*cos_theta_1c*sin_theta_1s;
-  const double t7 = P_7*cos_theta_1s*sin_theta_1c;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_30bdc4 = sin_theta_0*sin_theta_0;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
+  const double t_0a71a7 = J_4*sin_theta_1c*sin_theta_1s;
+  const double t_d7c1ac = P_7*cos_theta_1c*sin_theta_1s;
+  const double t_aec4f5 = P_7*cos_theta_1s*sin_theta_1c;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 2s
   out[1] = 0.0;  // M[q_v][q_w] part 2s
@@ -4715,24 +7110,227 @@ void elastic_rotating_part_2s(const ElasticArgs& a, const double* p, double* out
   out[6] = 0.0;  // M[q_phi][q_v] part 2s
   out[7] = 0.0;  // M[q_phi][q_w] part 2s
   out[8] = 0.0;  // M[q_phi][q_phi] part 2s
-  out[9] = (-1.0/2.0)*P_13*cos_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_13*cos_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_75*sin_theta_1c*theta_1c + (1.0/2.0)*P_75*sin_theta_1s*theta_1s + (1.0/2.0)*P_85*lambda_c*theta_1s + (1.0/2.0)*P_85*lambda_s*theta_1c - (1.0/2.0)*P_13*cos_theta_0*t0 + (1.0/2.0)*P_13*cos_theta_0*t1;  // C[q_v][q_v] part 2s
-  out[10] = (1.0/2.0)*P_102*theta_1c - (1.0/2.0)*P_103*cos_theta_1c*theta_1c + (1.0/2.0)*P_103*cos_theta_1s*theta_1s - (1.0/2.0)*P_74*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_74*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_74*sin_theta_0*t0 + (1.0/2.0)*P_74*sin_theta_0*t1;  // C[q_v][q_w] part 2s
-  out[11] = J_28*cos_theta_1c*theta_1c - J_28*cos_theta_1s*theta_1s + (1.0/2.0)*P_15*cos_theta_1c*theta_1s + (1.0/2.0)*P_15*cos_theta_1s*theta_1c + (1.0/2.0)*P_60*cos_theta_1c*sin_theta_1s + (1.0/2.0)*P_60*cos_theta_1s*sin_theta_1c;  // C[q_v][q_phi] part 2s
-  out[12] = (-1.0/2.0)*P_26*cos_theta_1c*theta_1c + (1.0/2.0)*P_26*cos_theta_1s*theta_1s + (1.0/2.0)*P_38*theta_1c - (1.0/2.0)*P_56*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_56*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_56*sin_theta_0*t0 + (1.0/2.0)*P_56*sin_theta_0*t1;  // C[q_w][q_v] part 2s
-  out[13] = (-1.0/2.0)*P_69*sin_theta_1c*theta_1c + (1.0/2.0)*P_69*sin_theta_1s*theta_1s;  // C[q_w][q_w] part 2s
-  out[14] = J_42*sin_theta_1c*theta_1c - J_42*sin_theta_1s*theta_1s + (1.0/2.0)*P_46*sin_theta_1c*theta_1s + (1.0/2.0)*P_46*sin_theta_1s*theta_1c + P_62*sin_theta_1c*sin_theta_1s;  // C[q_w][q_phi] part 2s
-  out[15] = (-1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_0*theta_1c + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_0*theta_1s + (1.0/2.0)*P_30*cos_theta_1c*theta_1s + (1.0/2.0)*P_30*cos_theta_1s*theta_1c + (1.0/2.0)*P_31*cos_theta_0*theta_1c + (1.0/2.0)*P_31*cos_theta_1c*theta_0 + (1.0/2.0)*P_4*cos_theta_1c*sin_theta_1s + (1.0/2.0)*P_4*cos_theta_1s*sin_theta_1c + (1.0/2.0)*P_43*lambda_c*sin_theta_0*theta_1s + (1.0/2.0)*P_43*lambda_c*sin_theta_1s*theta_0 + (1.0/2.0)*P_43*lambda_s*sin_theta_0*theta_1c + (1.0/2.0)*P_43*lambda_s*sin_theta_1c*theta_0 + (1.0/2.0)*P_44*sin_theta_1c*theta_1s + (1.0/2.0)*P_44*sin_theta_1s*theta_1c - P_71*sin_theta_0*sin_theta_1c*theta_1c + P_71*sin_theta_0*sin_theta_1s*theta_1s + (1.0/2.0)*P_92*cos_theta_1c*lambda_s + (1.0/2.0)*P_92*cos_theta_1s*lambda_c - (1.0/2.0)*P_17*cos_theta_0*sin_theta_0*t0 + (1.0/2.0)*P_17*cos_theta_0*sin_theta_0*t1 - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*t0 + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*t1 - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*t0 + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*t1;  // C[q_phi][q_v] part 2s
-  out[16] = (-1.0/2.0)*P_21*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_21*cos_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_21*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_21*cos_theta_1s*sin_theta_0*theta_1s - P_21*sin_theta_0*sin_theta_1c*theta_0*theta_1c + P_21*sin_theta_0*sin_theta_1s*theta_0*theta_1s + (1.0/2.0)*P_47*sin_theta_1c*theta_1s + (1.0/2.0)*P_47*sin_theta_1s*theta_1c + (1.0/2.0)*P_48*sin_theta_0*theta_1c + (1.0/2.0)*P_48*sin_theta_1c*theta_0 + P_6*sin_theta_1c*sin_theta_1s + (1.0/2.0)*P_81*lambda_c*sin_theta_1s + (1.0/2.0)*P_81*lambda_s*sin_theta_1c + (1.0/2.0)*P_95*cos_theta_1c - (1.0/2.0)*P_21*t2*t0 + (1.0/2.0)*P_21*t2*t1 - (1.0/4.0)*P_21*t3*t0 + (1.0/4.0)*P_21*t3*t1 - (1.0/4.0)*P_21*t4*t0 + (1.0/4.0)*P_21*t4*t1;  // C[q_phi][q_w] part 2s
-  out[17] = (1.0/2.0)*P_24*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_24*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_1s*theta_0 + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_0*theta_1c + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_1c*theta_0 + P_73*sin_theta_1c*sin_theta_1s;  // C[q_phi][q_phi] part 2s
-  out[18] = J_5*cos_theta_1c*sin_theta_1s + J_5*cos_theta_1s*sin_theta_1c - (1.0/2.0)*P_2*sin_theta_1c*theta_1c + (1.0/2.0)*P_2*sin_theta_1s*theta_1s + P_66*sin_theta_1c*sin_theta_1s;  // K[q_v][q_v] part 2s
-  out[19] = 2.0*t5 + J_89*cos_theta_1c*theta_1c - J_89*cos_theta_1s*theta_1s + (1.0/2.0)*P_105*theta_0 + (1.0/2.0)*P_106*theta_1s + (1.0/2.0)*P_40*cos_theta_1c*theta_1s + (1.0/2.0)*P_40*cos_theta_1s*theta_1c + (1.0/2.0)*t6 + (1.0/2.0)*t7;  // K[q_v][q_w] part 2s
-  out[20] = (1.0/2.0)*J_28*cos_theta_1c*theta_1s + (1.0/2.0)*J_28*cos_theta_1s*theta_1c - J_28*sin_theta_0*theta_1c*theta_1s - P_1*sin_theta_0*sin_theta_1c*theta_1c + P_1*sin_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_16*cos_theta_1c*theta_1c + (1.0/2.0)*P_16*cos_theta_1s*theta_1s - (1.0/2.0)*P_58*sin_theta_1c*theta_1c + (1.0/2.0)*P_58*sin_theta_1s*theta_1s - (1.0/2.0)*P_70*sin_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_70*sin_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_70*sin_theta_0*t0 + (1.0/2.0)*P_70*sin_theta_0*t1;  // K[q_v][q_phi] part 2s
-  out[21] = 2.0*t5 + (1.0/2.0)*P_27*theta_0 + (1.0/2.0)*P_28*theta_1s + (1.0/2.0)*t6 + (1.0/2.0)*t7;  // K[q_w][q_v] part 2s
-  out[22] = (1.0/2.0)*P_86 + J_16*sin_theta_1c*theta_1c - J_16*sin_theta_1s*theta_1s - J_6*cos_theta_1c*sin_theta_1s - J_6*cos_theta_1s*sin_theta_1c + P_10*sin_theta_1c*sin_theta_1s + (1.0/2.0)*P_41*sin_theta_1c*theta_1s + (1.0/2.0)*P_41*sin_theta_1s*theta_1c;  // K[q_w][q_w] part 2s
-  out[23] = J_42*cos_theta_0*theta_1c*theta_1s + (1.0/2.0)*J_42*sin_theta_1c*theta_1s + (1.0/2.0)*J_42*sin_theta_1s*theta_1c - (1.0/2.0)*P_19*sin_theta_1c*theta_1c + (1.0/2.0)*P_19*sin_theta_1s*theta_1s - (1.0/2.0)*P_46*cos_theta_1c*theta_0*theta_1c + (1.0/2.0)*P_46*cos_theta_1s*theta_0*theta_1s - (1.0/2.0)*P_5*cos_theta_1c*theta_1c + (1.0/2.0)*P_5*cos_theta_1s*theta_1s - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1s - (1.0/2.0)*P_46*cos_theta_0*t0 + (1.0/2.0)*P_46*cos_theta_0*t1;  // K[q_w][q_phi] part 2s
-  out[24] = 2.0*J_11*sin_theta_0*sin_theta_1c*theta_1c - 2.0*J_11*sin_theta_0*sin_theta_1s*theta_1s + (1.0/2.0)*P_32*cos_theta_0*theta_1s + (1.0/2.0)*P_32*cos_theta_1s*theta_0 + (1.0/2.0)*P_33*cos_theta_0*theta_0 + (1.0/4.0)*P_33*cos_theta_1c*theta_1c + (1.0/4.0)*P_33*cos_theta_1s*theta_1s + (1.0/2.0)*P_42*sin_theta_1c*theta_1s + (1.0/2.0)*P_42*sin_theta_1s*theta_1c;  // K[q_phi][q_v] part 2s
-  out[25] = -J_12*cos_theta_0*sin_theta_1c*theta_1c + J_12*cos_theta_0*sin_theta_1s*theta_1s - J_12*cos_theta_1c*sin_theta_0*theta_1c + J_12*cos_theta_1s*sin_theta_0*theta_1s + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1c*theta_1s + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1s*theta_1c + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_0*theta_1s + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_1s*theta_0 + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_0*theta_1c + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_1c*theta_0 + (1.0/2.0)*P_50*sin_theta_0*theta_1s + (1.0/2.0)*P_50*sin_theta_1s*theta_0 + (1.0/2.0)*P_51*sin_theta_0*theta_0 + (1.0/4.0)*P_51*sin_theta_1c*theta_1c + (1.0/4.0)*P_51*sin_theta_1s*theta_1s + P_72*sin_theta_1c*sin_theta_1s + (1.0/2.0)*P_80*cos_theta_1c*theta_1s + (1.0/2.0)*P_80*cos_theta_1s*theta_1c + (1.0/2.0)*P_96*cos_theta_1s + (1.0/2.0)*P_97*cos_theta_0;  // K[q_phi][q_w] part 2s
-  out[26] = J_13*sin_theta_1c*theta_1c - J_13*sin_theta_1s*theta_1s + (1.0/2.0)*P_100*sin_theta_1c*theta_1s + (1.0/2.0)*P_100*sin_theta_1s*theta_1c + (1.0/2.0)*P_35*cos_theta_1c + (1.0/2.0)*P_36*lambda_c*sin_theta_1s + (1.0/2.0)*P_36*lambda_s*sin_theta_1c + (1.0/2.0)*P_52*cos_theta_1c*theta_1s + (1.0/2.0)*P_52*cos_theta_1s*theta_1c + (1.0/2.0)*P_54*cos_theta_0*lambda_c*theta_1s + (1.0/2.0)*P_54*cos_theta_0*lambda_s*theta_1c + (1.0/2.0)*P_54*cos_theta_1c*lambda_s*theta_0 + (1.0/2.0)*P_54*cos_theta_1s*lambda_c*theta_0 + P_63*sin_theta_1c*sin_theta_1s - (1.0/2.0)*P_73*cos_theta_0*sin_theta_1c*theta_1c + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1s*theta_1s - (1.0/2.0)*P_73*cos_theta_1c*sin_theta_0*theta_1c + (1.0/2.0)*P_73*cos_theta_1s*sin_theta_0*theta_1s + (1.0/2.0)*P_82*sin_theta_0*theta_1c + (1.0/2.0)*P_82*sin_theta_1c*theta_0 - P_98*sin_theta_0*sin_theta_1c*theta_0*theta_1c + P_98*sin_theta_0*sin_theta_1s*theta_0*theta_1s + (1.0/4.0)*P_99*sin_theta_1c*theta_1s + (1.0/4.0)*P_99*sin_theta_1s*theta_1c - (1.0/2.0)*P_24*t0 + (1.0/2.0)*P_24*t1 - (1.0/2.0)*P_98*t2*t0 + (1.0/2.0)*P_98*t2*t1 - (1.0/4.0)*P_98*t3*t0 + (1.0/4.0)*P_98*t3*t1 - (1.0/4.0)*P_98*t4*t0 + (1.0/4.0)*P_98*t4*t1;  // K[q_phi][q_phi] part 2s
+  out[9] =  // C[q_v][q_v] part 2s
+      (-1.0/2.0)*P_13*cos_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_13*cos_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_75*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_75*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_85*lambda_c*theta_1s
+      + (1.0/2.0)*P_85*lambda_s*theta_1c
+      - (1.0/2.0)*P_13*cos_theta_0*t_25abd9
+      + (1.0/2.0)*P_13*cos_theta_0*t_b22fac;
+  out[10] =  // C[q_v][q_w] part 2s
+      (1.0/2.0)*P_102*theta_1c
+      - (1.0/2.0)*P_103*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_103*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_74*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_74*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_74*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_74*sin_theta_0*t_b22fac;
+  out[11] =  // C[q_v][q_phi] part 2s
+      J_28*cos_theta_1c*theta_1c
+      - J_28*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_15*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_15*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_60*cos_theta_1c*sin_theta_1s
+      + (1.0/2.0)*P_60*cos_theta_1s*sin_theta_1c;
+  out[12] =  // C[q_w][q_v] part 2s
+      (-1.0/2.0)*P_26*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_26*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_38*theta_1c
+      - (1.0/2.0)*P_56*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_56*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_56*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_56*sin_theta_0*t_b22fac;
+  out[13] =  // C[q_w][q_w] part 2s
+      (-1.0/2.0)*P_69*sin_theta_1c*theta_1c + (1.0/2.0)*P_69*sin_theta_1s*theta_1s;
+  out[14] =  // C[q_w][q_phi] part 2s
+      J_42*sin_theta_1c*theta_1c
+      - J_42*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_46*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_46*sin_theta_1s*theta_1c
+      + P_62*sin_theta_1c*sin_theta_1s;
+  out[15] =  // C[q_phi][q_v] part 2s
+      (-1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_0*theta_1c
+      + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_0*theta_1s
+      + (1.0/2.0)*P_30*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_30*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_31*cos_theta_0*theta_1c
+      + (1.0/2.0)*P_31*cos_theta_1c*theta_0
+      + (1.0/2.0)*P_4*cos_theta_1c*sin_theta_1s
+      + (1.0/2.0)*P_4*cos_theta_1s*sin_theta_1c
+      + (1.0/2.0)*P_43*lambda_c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_43*lambda_c*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_43*lambda_s*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_43*lambda_s*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_44*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_44*sin_theta_1s*theta_1c
+      - P_71*sin_theta_0*sin_theta_1c*theta_1c
+      + P_71*sin_theta_0*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_92*cos_theta_1c*lambda_s
+      + (1.0/2.0)*P_92*cos_theta_1s*lambda_c
+      - (1.0/2.0)*P_17*cos_theta_0*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_17*cos_theta_0*sin_theta_0*t_b22fac
+      - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*t_b22fac;
+  out[16] =  // C[q_phi][q_w] part 2s
+      (-1.0/2.0)*P_21*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_21*cos_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_21*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_21*cos_theta_1s*sin_theta_0*theta_1s
+      - P_21*sin_theta_0*sin_theta_1c*theta_0*theta_1c
+      + P_21*sin_theta_0*sin_theta_1s*theta_0*theta_1s
+      + (1.0/2.0)*P_47*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_47*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_48*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_48*sin_theta_1c*theta_0
+      + P_6*sin_theta_1c*sin_theta_1s
+      + (1.0/2.0)*P_81*lambda_c*sin_theta_1s
+      + (1.0/2.0)*P_81*lambda_s*sin_theta_1c
+      + (1.0/2.0)*P_95*cos_theta_1c
+      - (1.0/2.0)*P_21*t_30bdc4*t_25abd9
+      + (1.0/2.0)*P_21*t_30bdc4*t_b22fac
+      - (1.0/4.0)*P_21*t_f9e47c*t_25abd9
+      + (1.0/4.0)*P_21*t_f9e47c*t_b22fac
+      - (1.0/4.0)*P_21*t_728cba*t_25abd9
+      + (1.0/4.0)*P_21*t_728cba*t_b22fac;
+  out[17] =  // C[q_phi][q_phi] part 2s
+      (1.0/2.0)*P_24*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_24*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_24*cos_theta_1c*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_24*cos_theta_1s*sin_theta_1c*theta_0
+      + P_73*sin_theta_1c*sin_theta_1s;
+  out[18] =  // K[q_v][q_v] part 2s
+      J_5*cos_theta_1c*sin_theta_1s
+      + J_5*cos_theta_1s*sin_theta_1c
+      - (1.0/2.0)*P_2*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_2*sin_theta_1s*theta_1s
+      + P_66*sin_theta_1c*sin_theta_1s;
+  out[19] =  // K[q_v][q_w] part 2s
+      2.0*t_0a71a7
+      + J_89*cos_theta_1c*theta_1c
+      - J_89*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_105*theta_0
+      + (1.0/2.0)*P_106*theta_1s
+      + (1.0/2.0)*P_40*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_40*cos_theta_1s*theta_1c
+      + (1.0/2.0)*t_d7c1ac
+      + (1.0/2.0)*t_aec4f5;
+  out[20] =  // K[q_v][q_phi] part 2s
+      (1.0/2.0)*J_28*cos_theta_1c*theta_1s
+      + (1.0/2.0)*J_28*cos_theta_1s*theta_1c
+      - J_28*sin_theta_0*theta_1c*theta_1s
+      - P_1*sin_theta_0*sin_theta_1c*theta_1c
+      + P_1*sin_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_16*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_16*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_58*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_58*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_70*sin_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_70*sin_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_70*sin_theta_0*t_25abd9
+      + (1.0/2.0)*P_70*sin_theta_0*t_b22fac;
+  out[21] =  // K[q_w][q_v] part 2s
+      2.0*t_0a71a7
+      + (1.0/2.0)*P_27*theta_0
+      + (1.0/2.0)*P_28*theta_1s
+      + (1.0/2.0)*t_d7c1ac
+      + (1.0/2.0)*t_aec4f5;
+  out[22] =  // K[q_w][q_w] part 2s
+      (1.0/2.0)*P_86
+      + J_16*sin_theta_1c*theta_1c
+      - J_16*sin_theta_1s*theta_1s
+      - J_6*cos_theta_1c*sin_theta_1s
+      - J_6*cos_theta_1s*sin_theta_1c
+      + P_10*sin_theta_1c*sin_theta_1s
+      + (1.0/2.0)*P_41*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_41*sin_theta_1s*theta_1c;
+  out[23] =  // K[q_w][q_phi] part 2s
+      J_42*cos_theta_0*theta_1c*theta_1s
+      + (1.0/2.0)*J_42*sin_theta_1c*theta_1s
+      + (1.0/2.0)*J_42*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_19*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_19*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_46*cos_theta_1c*theta_0*theta_1c
+      + (1.0/2.0)*P_46*cos_theta_1s*theta_0*theta_1s
+      - (1.0/2.0)*P_5*cos_theta_1c*theta_1c
+      + (1.0/2.0)*P_5*cos_theta_1s*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_57*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_57*cos_theta_1s*sin_theta_0*theta_1s
+      - (1.0/2.0)*P_46*cos_theta_0*t_25abd9
+      + (1.0/2.0)*P_46*cos_theta_0*t_b22fac;
+  out[24] =  // K[q_phi][q_v] part 2s
+      2.0*J_11*sin_theta_0*sin_theta_1c*theta_1c
+      - 2.0*J_11*sin_theta_0*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_32*cos_theta_0*theta_1s
+      + (1.0/2.0)*P_32*cos_theta_1s*theta_0
+      + (1.0/2.0)*P_33*cos_theta_0*theta_0
+      + (1.0/4.0)*P_33*cos_theta_1c*theta_1c
+      + (1.0/4.0)*P_33*cos_theta_1s*theta_1s
+      + (1.0/2.0)*P_42*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_42*sin_theta_1s*theta_1c;
+  out[25] =  // K[q_phi][q_w] part 2s
+      -J_12*cos_theta_0*sin_theta_1c*theta_1c
+      + J_12*cos_theta_0*sin_theta_1s*theta_1s
+      - J_12*cos_theta_1c*sin_theta_0*theta_1c
+      + J_12*cos_theta_1s*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_22*cos_theta_0*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_22*cos_theta_1c*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_22*cos_theta_1s*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_50*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_50*sin_theta_1s*theta_0
+      + (1.0/2.0)*P_51*sin_theta_0*theta_0
+      + (1.0/4.0)*P_51*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_51*sin_theta_1s*theta_1s
+      + P_72*sin_theta_1c*sin_theta_1s
+      + (1.0/2.0)*P_80*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_80*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_96*cos_theta_1s
+      + (1.0/2.0)*P_97*cos_theta_0;
+  out[26] =  // K[q_phi][q_phi] part 2s
+      J_13*sin_theta_1c*theta_1c
+      - J_13*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_100*sin_theta_1c*theta_1s
+      + (1.0/2.0)*P_100*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_35*cos_theta_1c
+      + (1.0/2.0)*P_36*lambda_c*sin_theta_1s
+      + (1.0/2.0)*P_36*lambda_s*sin_theta_1c
+      + (1.0/2.0)*P_52*cos_theta_1c*theta_1s
+      + (1.0/2.0)*P_52*cos_theta_1s*theta_1c
+      + (1.0/2.0)*P_54*cos_theta_0*lambda_c*theta_1s
+      + (1.0/2.0)*P_54*cos_theta_0*lambda_s*theta_1c
+      + (1.0/2.0)*P_54*cos_theta_1c*lambda_s*theta_0
+      + (1.0/2.0)*P_54*cos_theta_1s*lambda_c*theta_0
+      + P_63*sin_theta_1c*sin_theta_1s
+      - (1.0/2.0)*P_73*cos_theta_0*sin_theta_1c*theta_1c
+      + (1.0/2.0)*P_73*cos_theta_0*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_73*cos_theta_1c*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_73*cos_theta_1s*sin_theta_0*theta_1s
+      + (1.0/2.0)*P_82*sin_theta_0*theta_1c
+      + (1.0/2.0)*P_82*sin_theta_1c*theta_0
+      - P_98*sin_theta_0*sin_theta_1c*theta_0*theta_1c
+      + P_98*sin_theta_0*sin_theta_1s*theta_0*theta_1s
+      + (1.0/4.0)*P_99*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_99*sin_theta_1s*theta_1c
+      - (1.0/2.0)*P_24*t_25abd9
+      + (1.0/2.0)*P_24*t_b22fac
+      - (1.0/2.0)*P_98*t_30bdc4*t_25abd9
+      + (1.0/2.0)*P_98*t_30bdc4*t_b22fac
+      - (1.0/4.0)*P_98*t_f9e47c*t_25abd9
+      + (1.0/4.0)*P_98*t_f9e47c*t_b22fac
+      - (1.0/4.0)*P_98*t_728cba*t_25abd9
+      + (1.0/4.0)*P_98*t_728cba*t_b22fac;
 }
 
 /// Rotating-frame part 3c of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4783,10 +7381,10 @@ void elastic_rotating_part_3c(const ElasticArgs& a, const double* p, double* out
   const double P_99 = p[98];
   const double P_105 = p[104];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 3c
   out[1] = 0.0;  // M[q_v][q_w] part 3c
@@ -4797,24 +7395,126 @@ void elastic_rotating_part_3c(const ElasticArgs& a, const double* p, double* out
   out[6] = 0.0;  // M[q_phi][q_v] part 3c
   out[7] = 0.0;  // M[q_phi][q_w] part 3c
   out[8] = 0.0;  // M[q_phi][q_phi] part 3c
-  out[9] = (1.0/2.0)*P_13*cos_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_13*cos_theta_1s*t0 - (1.0/4.0)*P_13*cos_theta_1s*t1;  // C[q_v][q_v] part 3c
-  out[10] = (1.0/2.0)*P_74*sin_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_74*sin_theta_1s*t0 - (1.0/4.0)*P_74*sin_theta_1s*t1;  // C[q_v][q_w] part 3c
+  out[9] =  // C[q_v][q_v] part 3c
+      (1.0/2.0)*P_13*cos_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_13*cos_theta_1s*t_25abd9
+      - (1.0/4.0)*P_13*cos_theta_1s*t_b22fac;
+  out[10] =  // C[q_v][q_w] part 3c
+      (1.0/2.0)*P_74*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_74*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_74*sin_theta_1s*t_b22fac;
   out[11] = 0.0;  // C[q_v][q_phi] part 3c
-  out[12] = (1.0/2.0)*P_56*sin_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_56*sin_theta_1s*t0 - (1.0/4.0)*P_56*sin_theta_1s*t1;  // C[q_w][q_v] part 3c
+  out[12] =  // C[q_w][q_v] part 3c
+      (1.0/2.0)*P_56*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_56*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_56*sin_theta_1s*t_b22fac;
   out[13] = 0.0;  // C[q_w][q_w] part 3c
   out[14] = 0.0;  // C[q_w][q_phi] part 3c
-  out[15] = (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_1c*theta_1s + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1s + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1c + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1c - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1s - (1.0/4.0)*P_31*cos_theta_1c*theta_1s - (1.0/4.0)*P_31*cos_theta_1s*theta_1c + (1.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1c - (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1s - (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1s - (1.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1c + (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t0 - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t1 + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t0 - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t1 + (1.0/4.0)*P_71*t2*theta_1s - (1.0/4.0)*P_71*t3*theta_1s;  // C[q_phi][q_v] part 3c
-  out[16] = (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1s + P_21*sin_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1c - (1.0/4.0)*P_48*sin_theta_1c*theta_1s - (1.0/4.0)*P_48*sin_theta_1s*theta_1c + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t0 - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t1 + (1.0/4.0)*P_21*t2*theta_0*theta_1s - (1.0/4.0)*P_21*t3*theta_0*theta_1s;  // C[q_phi][q_w] part 3c
-  out[17] = (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1c - (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1s - (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1s - (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1c;  // C[q_phi][q_phi] part 3c
+  out[15] =  // C[q_phi][q_v] part 3c
+      (1.0/2.0)*P_17*cos_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_1c*sin_theta_0*theta_1c*theta_1s
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1s
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1c
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1c
+      - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1s
+      - (1.0/4.0)*P_31*cos_theta_1c*theta_1s
+      - (1.0/4.0)*P_31*cos_theta_1s*theta_1c
+      + (1.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t_25abd9
+      - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_0*t_b22fac
+      + (1.0/4.0)*P_71*t_f9e47c*theta_1s
+      - (1.0/4.0)*P_71*t_728cba*theta_1s;
+  out[16] =  // C[q_phi][q_w] part 3c
+      (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1s
+      + P_21*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      - (1.0/4.0)*P_48*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_48*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t_25abd9
+      - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_21*t_f9e47c*theta_0*theta_1s
+      - (1.0/4.0)*P_21*t_728cba*theta_0*theta_1s;
+  out[17] =  // C[q_phi][q_phi] part 3c
+      (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1c;
   out[18] = 0.0;  // K[q_v][q_v] part 3c
   out[19] = (-1.0/4.0)*P_105*theta_1s;  // K[q_v][q_w] part 3c
-  out[20] = (1.0/2.0)*J_28*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1c + (1.0/2.0)*P_70*sin_theta_1c*theta_1c*theta_1s - (1.0/4.0)*J_28*sin_theta_1c*t0 + (1.0/4.0)*J_28*sin_theta_1c*t1 + (1.0/4.0)*P_1*t2*theta_1s - (1.0/4.0)*P_1*t3*theta_1s + (1.0/4.0)*P_70*sin_theta_1s*t0 - (1.0/4.0)*P_70*sin_theta_1s*t1;  // K[q_v][q_phi] part 3c
+  out[20] =  // K[q_v][q_phi] part 3c
+      (1.0/2.0)*J_28*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/2.0)*P_70*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/4.0)*J_28*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*J_28*sin_theta_1c*t_b22fac
+      + (1.0/4.0)*P_1*t_f9e47c*theta_1s
+      - (1.0/4.0)*P_1*t_728cba*theta_1s
+      + (1.0/4.0)*P_70*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_70*sin_theta_1s*t_b22fac;
   out[21] = (-1.0/4.0)*P_27*theta_1s;  // K[q_w][q_v] part 3c
   out[22] = 0.0;  // K[q_w][q_w] part 3c
-  out[23] = (-1.0/2.0)*J_42*cos_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_46*cos_theta_1c*theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s + (1.0/4.0)*J_42*cos_theta_1c*t0 - (1.0/4.0)*J_42*cos_theta_1c*t1 + (1.0/4.0)*P_46*cos_theta_1s*t0 - (1.0/4.0)*P_46*cos_theta_1s*t1;  // K[q_w][q_phi] part 3c
-  out[24] = -J_11*sin_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_32*cos_theta_1c*theta_1c - (1.0/4.0)*P_32*cos_theta_1s*theta_1s - (1.0/4.0)*P_33*cos_theta_0*theta_1s - (1.0/4.0)*P_33*cos_theta_1s*theta_0 - (1.0/2.0)*J_11*t2*theta_1s + (1.0/2.0)*J_11*t3*theta_1s;  // K[q_phi][q_v] part 3c
-  out[25] = (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1s + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1c - (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1s - (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1s - (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1c + (1.0/4.0)*P_50*sin_theta_1c*theta_1c - (1.0/4.0)*P_50*sin_theta_1s*theta_1s - (1.0/4.0)*P_51*sin_theta_0*theta_1s - (1.0/4.0)*P_51*sin_theta_1s*theta_0 - (1.0/4.0)*P_97*cos_theta_1s;  // K[q_phi][q_w] part 3c
-  out[26] = (-1.0/4.0)*P_53*cos_theta_1c + (1.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1c - (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1s - (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1s - (1.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1c + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1s - (1.0/4.0)*P_82*sin_theta_1c*theta_1s - (1.0/4.0)*P_82*sin_theta_1s*theta_1c + P_98*sin_theta_0*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1c - (1.0/4.0)*P_99*sin_theta_0*theta_1c - (1.0/4.0)*P_99*sin_theta_1c*theta_0 + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t0 - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t1 + (1.0/4.0)*P_98*t2*theta_0*theta_1s - (1.0/4.0)*P_98*t3*theta_0*theta_1s;  // K[q_phi][q_phi] part 3c
+  out[23] =  // K[q_w][q_phi] part 3c
+      (-1.0/2.0)*J_42*cos_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_46*cos_theta_1c*theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1s
+      + (1.0/4.0)*J_42*cos_theta_1c*t_25abd9
+      - (1.0/4.0)*J_42*cos_theta_1c*t_b22fac
+      + (1.0/4.0)*P_46*cos_theta_1s*t_25abd9
+      - (1.0/4.0)*P_46*cos_theta_1s*t_b22fac;
+  out[24] =  // K[q_phi][q_v] part 3c
+      -J_11*sin_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_32*cos_theta_1c*theta_1c
+      - (1.0/4.0)*P_32*cos_theta_1s*theta_1s
+      - (1.0/4.0)*P_33*cos_theta_0*theta_1s
+      - (1.0/4.0)*P_33*cos_theta_1s*theta_0
+      - (1.0/2.0)*J_11*t_f9e47c*theta_1s
+      + (1.0/2.0)*J_11*t_728cba*theta_1s;
+  out[25] =  // K[q_phi][q_w] part 3c
+      (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_50*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_50*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_51*sin_theta_0*theta_1s
+      - (1.0/4.0)*P_51*sin_theta_1s*theta_0
+      - (1.0/4.0)*P_97*cos_theta_1s;
+  out[26] =  // K[q_phi][q_phi] part 3c
+      (-1.0/4.0)*P_53*cos_theta_1c
+      + (1.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1c
+      - (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1s
+      - (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1s
+      - (1.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1c
+      + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_82*sin_theta_1c*theta_1s
+      - (1.0/4.0)*P_82*sin_theta_1s*theta_1c
+      + P_98*sin_theta_0*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1c
+      - (1.0/4.0)*P_99*sin_theta_0*theta_1c
+      - (1.0/4.0)*P_99*sin_theta_1c*theta_0
+      + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t_25abd9
+      - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_98*t_f9e47c*theta_0*theta_1s
+      - (1.0/4.0)*P_98*t_728cba*theta_0*theta_1s;
 }
 
 /// Rotating-frame part 3s of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4865,10 +7565,10 @@ void elastic_rotating_part_3s(const ElasticArgs& a, const double* p, double* out
   const double P_99 = p[98];
   const double P_105 = p[104];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 3s
   out[1] = 0.0;  // M[q_v][q_w] part 3s
@@ -4879,24 +7579,126 @@ void elastic_rotating_part_3s(const ElasticArgs& a, const double* p, double* out
   out[6] = 0.0;  // M[q_phi][q_v] part 3s
   out[7] = 0.0;  // M[q_phi][q_w] part 3s
   out[8] = 0.0;  // M[q_phi][q_phi] part 3s
-  out[9] = (1.0/2.0)*P_13*cos_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_13*cos_theta_1c*t0 + (1.0/4.0)*P_13*cos_theta_1c*t1;  // C[q_v][q_v] part 3s
-  out[10] = (1.0/2.0)*P_74*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_74*sin_theta_1c*t0 + (1.0/4.0)*P_74*sin_theta_1c*t1;  // C[q_v][q_w] part 3s
+  out[9] =  // C[q_v][q_v] part 3s
+      (1.0/2.0)*P_13*cos_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_13*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_13*cos_theta_1c*t_b22fac;
+  out[10] =  // C[q_v][q_w] part 3s
+      (1.0/2.0)*P_74*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_74*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_74*sin_theta_1c*t_b22fac;
   out[11] = 0.0;  // C[q_v][q_phi] part 3s
-  out[12] = (1.0/2.0)*P_56*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_56*sin_theta_1c*t0 + (1.0/4.0)*P_56*sin_theta_1c*t1;  // C[q_w][q_v] part 3s
+  out[12] =  // C[q_w][q_v] part 3s
+      (1.0/2.0)*P_56*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_56*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_56*sin_theta_1c*t_b22fac;
   out[13] = 0.0;  // C[q_w][q_w] part 3s
   out[14] = 0.0;  // C[q_w][q_phi] part 3s
-  out[15] = (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1c + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1s + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_1c*theta_1s + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1s + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1c + (1.0/4.0)*P_31*cos_theta_1c*theta_1c - (1.0/4.0)*P_31*cos_theta_1s*theta_1s + (1.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1s + (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1c + (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1c - (1.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1s + (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1s - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t0 + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t1 - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t0 + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t1 - (1.0/4.0)*P_71*t2*theta_1c + (1.0/4.0)*P_71*t3*theta_1c;  // C[q_phi][q_v] part 3s
-  out[16] = (-1.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1c + P_21*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1s + (1.0/4.0)*P_48*sin_theta_1c*theta_1c - (1.0/4.0)*P_48*sin_theta_1s*theta_1s - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t0 + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t1 - (1.0/4.0)*P_21*t2*theta_0*theta_1c + (1.0/4.0)*P_21*t3*theta_0*theta_1c;  // C[q_phi][q_w] part 3s
-  out[17] = (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1s;  // C[q_phi][q_phi] part 3s
+  out[15] =  // C[q_phi][q_v] part 3s
+      (1.0/2.0)*P_17*cos_theta_0*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_0*theta_1c
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + (1.0/2.0)*P_17*cos_theta_1s*sin_theta_0*theta_1c*theta_1s
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_0*theta_1s
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_0*theta_1c
+      + (1.0/4.0)*P_31*cos_theta_1c*theta_1c
+      - (1.0/4.0)*P_31*cos_theta_1s*theta_1s
+      + (1.0/4.0)*P_43*lambda_c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_43*lambda_c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_43*lambda_s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_43*lambda_s*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_71*sin_theta_1c*sin_theta_1s*theta_1s
+      - (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t_25abd9
+      + (1.0/4.0)*P_17*cos_theta_1c*sin_theta_0*t_b22fac
+      - (1.0/4.0)*P_71*t_f9e47c*theta_1c
+      + (1.0/4.0)*P_71*t_728cba*theta_1c;
+  out[16] =  // C[q_phi][q_w] part 3s
+      (-1.0/4.0)*P_21*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_21*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_21*cos_theta_1s*sin_theta_1s*theta_1c
+      + P_21*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      + (1.0/4.0)*P_48*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_48*sin_theta_1s*theta_1s
+      - (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_21*sin_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_21*t_f9e47c*theta_0*theta_1c
+      + (1.0/4.0)*P_21*t_728cba*theta_0*theta_1c;
+  out[17] =  // C[q_phi][q_phi] part 3s
+      (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_24*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_24*cos_theta_1s*sin_theta_1s*theta_1s;
   out[18] = 0.0;  // K[q_v][q_v] part 3s
   out[19] = (1.0/4.0)*P_105*theta_1c;  // K[q_v][q_w] part 3s
-  out[20] = (-1.0/2.0)*J_28*sin_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1s + (1.0/2.0)*P_70*sin_theta_1s*theta_1c*theta_1s - (1.0/4.0)*J_28*sin_theta_1s*t0 + (1.0/4.0)*J_28*sin_theta_1s*t1 - (1.0/4.0)*P_1*t2*theta_1c + (1.0/4.0)*P_1*t3*theta_1c - (1.0/4.0)*P_70*sin_theta_1c*t0 + (1.0/4.0)*P_70*sin_theta_1c*t1;  // K[q_v][q_phi] part 3s
+  out[20] =  // K[q_v][q_phi] part 3s
+      (-1.0/2.0)*J_28*sin_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_1*sin_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/2.0)*P_70*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*J_28*sin_theta_1s*t_25abd9
+      + (1.0/4.0)*J_28*sin_theta_1s*t_b22fac
+      - (1.0/4.0)*P_1*t_f9e47c*theta_1c
+      + (1.0/4.0)*P_1*t_728cba*theta_1c
+      - (1.0/4.0)*P_70*sin_theta_1c*t_25abd9
+      + (1.0/4.0)*P_70*sin_theta_1c*t_b22fac;
   out[21] = (1.0/4.0)*P_27*theta_1c;  // K[q_w][q_v] part 3s
   out[22] = 0.0;  // K[q_w][q_w] part 3s
-  out[23] = (1.0/2.0)*J_42*cos_theta_1c*theta_1c*theta_1s + (1.0/2.0)*P_46*cos_theta_1s*theta_1c*theta_1s - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c + (1.0/4.0)*J_42*cos_theta_1s*t0 - (1.0/4.0)*J_42*cos_theta_1s*t1 - (1.0/4.0)*P_46*cos_theta_1c*t0 + (1.0/4.0)*P_46*cos_theta_1c*t1;  // K[q_w][q_phi] part 3s
-  out[24] = -J_11*sin_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_32*cos_theta_1c*theta_1s + (1.0/4.0)*P_32*cos_theta_1s*theta_1c + (1.0/4.0)*P_33*cos_theta_0*theta_1c + (1.0/4.0)*P_33*cos_theta_1c*theta_0 + (1.0/2.0)*J_11*t2*theta_1c - (1.0/2.0)*J_11*t3*theta_1c;  // K[q_phi][q_v] part 3s
-  out[25] = (-1.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1c + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1s + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1c + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1c - (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1s + (1.0/4.0)*P_50*sin_theta_1c*theta_1s + (1.0/4.0)*P_50*sin_theta_1s*theta_1c + (1.0/4.0)*P_51*sin_theta_0*theta_1c + (1.0/4.0)*P_51*sin_theta_1c*theta_0 + (1.0/4.0)*P_97*cos_theta_1c;  // K[q_phi][q_w] part 3s
-  out[26] = (-1.0/4.0)*P_53*cos_theta_1s + (1.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1s + (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1c + (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1c - (1.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1s - (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1c + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1s + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1s + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1c + (1.0/4.0)*P_82*sin_theta_1c*theta_1c - (1.0/4.0)*P_82*sin_theta_1s*theta_1s + P_98*sin_theta_0*sin_theta_1s*theta_1c*theta_1s + (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1s - (1.0/4.0)*P_99*sin_theta_0*theta_1s - (1.0/4.0)*P_99*sin_theta_1s*theta_0 - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t0 + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t1 - (1.0/4.0)*P_98*t2*theta_0*theta_1c + (1.0/4.0)*P_98*t3*theta_0*theta_1c;  // K[q_phi][q_phi] part 3s
+  out[23] =  // K[q_w][q_phi] part 3s
+      (1.0/2.0)*J_42*cos_theta_1c*theta_1c*theta_1s
+      + (1.0/2.0)*P_46*cos_theta_1s*theta_1c*theta_1s
+      - (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_57*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_57*cos_theta_1s*sin_theta_1s*theta_1c
+      + (1.0/4.0)*J_42*cos_theta_1s*t_25abd9
+      - (1.0/4.0)*J_42*cos_theta_1s*t_b22fac
+      - (1.0/4.0)*P_46*cos_theta_1c*t_25abd9
+      + (1.0/4.0)*P_46*cos_theta_1c*t_b22fac;
+  out[24] =  // K[q_phi][q_v] part 3s
+      -J_11*sin_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_32*cos_theta_1c*theta_1s
+      + (1.0/4.0)*P_32*cos_theta_1s*theta_1c
+      + (1.0/4.0)*P_33*cos_theta_0*theta_1c
+      + (1.0/4.0)*P_33*cos_theta_1c*theta_0
+      + (1.0/2.0)*J_11*t_f9e47c*theta_1c
+      - (1.0/2.0)*J_11*t_728cba*theta_1c;
+  out[25] =  // K[q_phi][q_w] part 3s
+      (-1.0/2.0)*J_12*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/2.0)*J_12*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/2.0)*J_12*cos_theta_1s*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_22*cos_theta_1c*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_22*cos_theta_1s*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_50*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_50*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_51*sin_theta_0*theta_1c
+      + (1.0/4.0)*P_51*sin_theta_1c*theta_0
+      + (1.0/4.0)*P_97*cos_theta_1c;
+  out[26] =  // K[q_phi][q_phi] part 3s
+      (-1.0/4.0)*P_53*cos_theta_1s
+      + (1.0/4.0)*P_54*cos_theta_1c*lambda_c*theta_1s
+      + (1.0/4.0)*P_54*cos_theta_1c*lambda_s*theta_1c
+      + (1.0/4.0)*P_54*cos_theta_1s*lambda_c*theta_1c
+      - (1.0/4.0)*P_54*cos_theta_1s*lambda_s*theta_1s
+      - (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1c*theta_1c
+      + (1.0/4.0)*P_73*cos_theta_1c*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1c*theta_1s
+      + (1.0/4.0)*P_73*cos_theta_1s*sin_theta_1s*theta_1c
+      + (1.0/4.0)*P_82*sin_theta_1c*theta_1c
+      - (1.0/4.0)*P_82*sin_theta_1s*theta_1s
+      + P_98*sin_theta_0*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_0*theta_1s
+      - (1.0/4.0)*P_99*sin_theta_0*theta_1s
+      - (1.0/4.0)*P_99*sin_theta_1s*theta_0
+      - (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t_25abd9
+      + (1.0/2.0)*P_98*sin_theta_0*sin_theta_1c*t_b22fac
+      - (1.0/4.0)*P_98*t_f9e47c*theta_0*theta_1c
+      + (1.0/4.0)*P_98*t_728cba*theta_0*theta_1c;
 }
 
 /// Rotating-frame part 4c of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4916,10 +7718,10 @@ void elastic_rotating_part_4c(const ElasticArgs& a, const double* p, double* out
   const double P_98 = p[97];
   const double P_99 = p[98];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 4c
   out[1] = 0.0;  // M[q_v][q_w] part 4c
@@ -4936,8 +7738,18 @@ void elastic_rotating_part_4c(const ElasticArgs& a, const double* p, double* out
   out[12] = 0.0;  // C[q_w][q_v] part 4c
   out[13] = 0.0;  // C[q_w][q_w] part 4c
   out[14] = 0.0;  // C[q_w][q_phi] part 4c
-  out[15] = (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s + (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t0 - (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t1 + (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t0 - (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t1;  // C[q_phi][q_v] part 4c
-  out[16] = (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t0 - (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t1 + (1.0/4.0)*P_21*t2*theta_1c*theta_1s - (1.0/4.0)*P_21*t3*theta_1c*theta_1s;  // C[q_phi][q_w] part 4c
+  out[15] =  // C[q_phi][q_v] part 4c
+      (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t_25abd9
+      - (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t_25abd9
+      - (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1c*t_b22fac;
+  out[16] =  // C[q_phi][q_w] part 4c
+      (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_21*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_21*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_21*t_728cba*theta_1c*theta_1s;
   out[17] = 0.0;  // C[q_phi][q_phi] part 4c
   out[18] = 0.0;  // K[q_v][q_v] part 4c
   out[19] = 0.0;  // K[q_v][q_w] part 4c
@@ -4945,9 +7757,17 @@ void elastic_rotating_part_4c(const ElasticArgs& a, const double* p, double* out
   out[21] = 0.0;  // K[q_w][q_v] part 4c
   out[22] = 0.0;  // K[q_w][q_w] part 4c
   out[23] = 0.0;  // K[q_w][q_phi] part 4c
-  out[24] = (-1.0/8.0)*P_33*cos_theta_1c*theta_1s - (1.0/8.0)*P_33*cos_theta_1s*theta_1c;  // K[q_phi][q_v] part 4c
-  out[25] = (-1.0/8.0)*P_51*sin_theta_1c*theta_1s - (1.0/8.0)*P_51*sin_theta_1s*theta_1c;  // K[q_phi][q_w] part 4c
-  out[26] = (-1.0/8.0)*P_99*sin_theta_1c*theta_1c + (1.0/8.0)*P_99*sin_theta_1s*theta_1s + (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t0 - (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t1 + (1.0/4.0)*P_98*t2*theta_1c*theta_1s - (1.0/4.0)*P_98*t3*theta_1c*theta_1s;  // K[q_phi][q_phi] part 4c
+  out[24] =  // K[q_phi][q_v] part 4c
+      (-1.0/8.0)*P_33*cos_theta_1c*theta_1s - (1.0/8.0)*P_33*cos_theta_1s*theta_1c;
+  out[25] =  // K[q_phi][q_w] part 4c
+      (-1.0/8.0)*P_51*sin_theta_1c*theta_1s - (1.0/8.0)*P_51*sin_theta_1s*theta_1c;
+  out[26] =  // K[q_phi][q_phi] part 4c
+      (-1.0/8.0)*P_99*sin_theta_1c*theta_1c
+      + (1.0/8.0)*P_99*sin_theta_1s*theta_1s
+      + (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t_25abd9
+      - (1.0/4.0)*P_98*sin_theta_1c*sin_theta_1s*t_b22fac
+      + (1.0/4.0)*P_98*t_f9e47c*theta_1c*theta_1s
+      - (1.0/4.0)*P_98*t_728cba*theta_1c*theta_1s;
 }
 
 /// Rotating-frame part 4s of M, C, K from the inputs and the coefficients p of elastic_coefficients: out[x*9 + i*3 + j], x = 0 M, 1 C, 2 K; row i = equation, column j = coordinate.
@@ -4967,10 +7787,10 @@ void elastic_rotating_part_4s(const ElasticArgs& a, const double* p, double* out
   const double P_98 = p[97];
   const double P_99 = p[98];
   // common subexpressions
-  const double t0 = theta_1c*theta_1c;
-  const double t1 = theta_1s*theta_1s;
-  const double t2 = sin_theta_1c*sin_theta_1c;
-  const double t3 = sin_theta_1s*sin_theta_1s;
+  const double t_25abd9 = theta_1c*theta_1c;
+  const double t_b22fac = theta_1s*theta_1s;
+  const double t_f9e47c = sin_theta_1c*sin_theta_1c;
+  const double t_728cba = sin_theta_1s*sin_theta_1s;
   // outputs
   out[0] = 0.0;  // M[q_v][q_v] part 4s
   out[1] = 0.0;  // M[q_v][q_w] part 4s
@@ -4987,8 +7807,19 @@ void elastic_rotating_part_4s(const ElasticArgs& a, const double* p, double* out
   out[12] = 0.0;  // C[q_w][q_v] part 4s
   out[13] = 0.0;  // C[q_w][q_w] part 4s
   out[14] = 0.0;  // C[q_w][q_phi] part 4s
-  out[15] = (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_1c*theta_1s + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_1c*theta_1s - (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1c*t0 + (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1c*t1 + (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1s*t0 - (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1s*t1;  // C[q_phi][q_v] part 4s
-  out[16] = (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s - (1.0/8.0)*P_21*t2*t0 + (1.0/8.0)*P_21*t2*t1 + (1.0/8.0)*P_21*t3*t0 - (1.0/8.0)*P_21*t3*t1;  // C[q_phi][q_w] part 4s
+  out[15] =  // C[q_phi][q_v] part 4s
+      (1.0/4.0)*P_17*cos_theta_1c*sin_theta_1s*theta_1c*theta_1s
+      + (1.0/4.0)*P_17*cos_theta_1s*sin_theta_1c*theta_1c*theta_1s
+      - (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1c*t_25abd9
+      + (1.0/8.0)*P_17*cos_theta_1c*sin_theta_1c*t_b22fac
+      + (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1s*t_25abd9
+      - (1.0/8.0)*P_17*cos_theta_1s*sin_theta_1s*t_b22fac;
+  out[16] =  // C[q_phi][q_w] part 4s
+      (1.0/2.0)*P_21*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/8.0)*P_21*t_f9e47c*t_25abd9
+      + (1.0/8.0)*P_21*t_f9e47c*t_b22fac
+      + (1.0/8.0)*P_21*t_728cba*t_25abd9
+      - (1.0/8.0)*P_21*t_728cba*t_b22fac;
   out[17] = 0.0;  // C[q_phi][q_phi] part 4s
   out[18] = 0.0;  // K[q_v][q_v] part 4s
   out[19] = 0.0;  // K[q_v][q_w] part 4s
@@ -4996,9 +7827,18 @@ void elastic_rotating_part_4s(const ElasticArgs& a, const double* p, double* out
   out[21] = 0.0;  // K[q_w][q_v] part 4s
   out[22] = 0.0;  // K[q_w][q_w] part 4s
   out[23] = 0.0;  // K[q_w][q_phi] part 4s
-  out[24] = (1.0/8.0)*P_33*cos_theta_1c*theta_1c - (1.0/8.0)*P_33*cos_theta_1s*theta_1s;  // K[q_phi][q_v] part 4s
-  out[25] = (1.0/8.0)*P_51*sin_theta_1c*theta_1c - (1.0/8.0)*P_51*sin_theta_1s*theta_1s;  // K[q_phi][q_w] part 4s
-  out[26] = (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s - (1.0/8.0)*P_99*sin_theta_1c*theta_1s - (1.0/8.0)*P_99*sin_theta_1s*theta_1c - (1.0/8.0)*P_98*t2*t0 + (1.0/8.0)*P_98*t2*t1 + (1.0/8.0)*P_98*t3*t0 - (1.0/8.0)*P_98*t3*t1;  // K[q_phi][q_phi] part 4s
+  out[24] =  // K[q_phi][q_v] part 4s
+      (1.0/8.0)*P_33*cos_theta_1c*theta_1c - (1.0/8.0)*P_33*cos_theta_1s*theta_1s;
+  out[25] =  // K[q_phi][q_w] part 4s
+      (1.0/8.0)*P_51*sin_theta_1c*theta_1c - (1.0/8.0)*P_51*sin_theta_1s*theta_1s;
+  out[26] =  // K[q_phi][q_phi] part 4s
+      (1.0/2.0)*P_98*sin_theta_1c*sin_theta_1s*theta_1c*theta_1s
+      - (1.0/8.0)*P_99*sin_theta_1c*theta_1s
+      - (1.0/8.0)*P_99*sin_theta_1s*theta_1c
+      - (1.0/8.0)*P_98*t_f9e47c*t_25abd9
+      + (1.0/8.0)*P_98*t_f9e47c*t_b22fac
+      + (1.0/8.0)*P_98*t_728cba*t_25abd9
+      - (1.0/8.0)*P_98*t_728cba*t_b22fac;
 }
 
 void elastic_rotating(const ElasticArgs& a, double* out) noexcept {
@@ -5331,18 +8171,25 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[423] = h[159];  // K_F[0 q_phi][0 q_v] part 3c
   out[424] = h[160];  // K_F[0 q_phi][0 q_w] part 3c
   out[425] = h[161];  // K_F[0 q_phi][0 q_phi] part 3c
-  out[426] = (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[0 q_phi][1c q_v] part 3c
-  out[427] = (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[0 q_phi][1c q_w] part 3c
-  out[428] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[0 q_phi][1c q_phi] part 3c
-  out[429] = (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[0 q_phi][1s q_v] part 3c
-  out[430] = (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[0 q_phi][1s q_w] part 3c
-  out[431] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[0 q_phi][1s q_phi] part 3c
+  out[426] =  // K_F[0 q_phi][1c q_v] part 3c
+      (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[427] =  // K_F[0 q_phi][1c q_w] part 3c
+      (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[428] =  // K_F[0 q_phi][1c q_phi] part 3c
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
+  out[429] =  // K_F[0 q_phi][1s q_v] part 3c
+      (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[430] =  // K_F[0 q_phi][1s q_w] part 3c
+      (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[431] =  // K_F[0 q_phi][1s q_phi] part 3c
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
   out[432] = h[99];  // K_F[1c q_v][0 q_v] part 3c
   out[433] = h[100];  // K_F[1c q_v][0 q_w] part 3c
   out[434] = h[101];  // K_F[1c q_v][0 q_phi] part 3c
   out[435] = (1.0/2.0)*h[63] + (1.0/2.0)*h[45];  // K_F[1c q_v][1c q_v] part 3c
   out[436] = (1.0/2.0)*h[64] + (1.0/2.0)*h[46] + h[154];  // K_F[1c q_v][1c q_w] part 3c
-  out[437] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + h[155] - (1.0/2.0)*h[29];  // K_F[1c q_v][1c q_phi] part 3c
+  out[437] =  // K_F[1c q_v][1c q_phi] part 3c
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + h[155] - (1.0/2.0)*h[29];
   out[438] = (1.0/2.0)*h[36] + h[144] - (1.0/2.0)*h[72];  // K_F[1c q_v][1s q_v] part 3c
   out[439] = (1.0/2.0)*h[37] + h[145] - (1.0/2.0)*h[73];  // K_F[1c q_v][1s q_w] part 3c
   out[440] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[56];  // K_F[1c q_v][1s q_phi] part 3c
@@ -5351,18 +8198,23 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[443] = h[104];  // K_F[1c q_w][0 q_phi] part 3c
   out[444] = (1.0/2.0)*h[66] + (1.0/2.0)*h[48] + h[156];  // K_F[1c q_w][1c q_v] part 3c
   out[445] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[1c q_w][1c q_w] part 3c
-  out[446] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + h[158] - (1.0/2.0)*h[32];  // K_F[1c q_w][1c q_phi] part 3c
+  out[446] =  // K_F[1c q_w][1c q_phi] part 3c
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + h[158] - (1.0/2.0)*h[32];
   out[447] = (1.0/2.0)*h[39] + h[147] - (1.0/2.0)*h[75];  // K_F[1c q_w][1s q_v] part 3c
   out[448] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[1c q_w][1s q_w] part 3c
   out[449] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[59];  // K_F[1c q_w][1s q_phi] part 3c
   out[450] = h[105] + h[213];  // K_F[1c q_phi][0 q_v] part 3c
   out[451] = h[106] + h[214];  // K_F[1c q_phi][0 q_w] part 3c
   out[452] = h[107] + h[215];  // K_F[1c q_phi][0 q_phi] part 3c
-  out[453] = (1.0/2.0)*h[69] + (1.0/2.0)*h[51] + h[159] - (1.0/2.0)*h[33];  // K_F[1c q_phi][1c q_v] part 3c
-  out[454] = (1.0/2.0)*h[70] + (1.0/2.0)*h[52] + h[160] - (1.0/2.0)*h[34];  // K_F[1c q_phi][1c q_w] part 3c
+  out[453] =  // K_F[1c q_phi][1c q_v] part 3c
+      (1.0/2.0)*h[69] + (1.0/2.0)*h[51] + h[159] - (1.0/2.0)*h[33];
+  out[454] =  // K_F[1c q_phi][1c q_w] part 3c
+      (1.0/2.0)*h[70] + (1.0/2.0)*h[52] + h[160] - (1.0/2.0)*h[34];
   out[455] = (1.0/2.0)*h[71] + (1.0/2.0)*h[53] + h[161];  // K_F[1c q_phi][1c q_phi] part 3c
-  out[456] = (1.0/2.0)*h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];  // K_F[1c q_phi][1s q_v] part 3c
-  out[457] = (1.0/2.0)*h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];  // K_F[1c q_phi][1s q_w] part 3c
+  out[456] =  // K_F[1c q_phi][1s q_v] part 3c
+      (1.0/2.0)*h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];
+  out[457] =  // K_F[1c q_phi][1s q_w] part 3c
+      (1.0/2.0)*h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];
   out[458] = (1.0/2.0)*h[44] + h[152] - (1.0/2.0)*h[80];  // K_F[1c q_phi][1s q_phi] part 3c
   out[459] = -h[126];  // K_F[1s q_v][0 q_v] part 3c
   out[460] = -h[127];  // K_F[1s q_v][0 q_w] part 3c
@@ -5372,7 +8224,8 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[464] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[56];  // K_F[1s q_v][1c q_phi] part 3c
   out[465] = (-1.0/2.0)*h[63] - (1.0/2.0)*h[45];  // K_F[1s q_v][1s q_v] part 3c
   out[466] = (-1.0/2.0)*h[64] - (1.0/2.0)*h[46] + h[154];  // K_F[1s q_v][1s q_w] part 3c
-  out[467] = (-1.0/2.0)*h[65] - (1.0/2.0)*h[47] + h[155] + (1.0/2.0)*h[29];  // K_F[1s q_v][1s q_phi] part 3c
+  out[467] =  // K_F[1s q_v][1s q_phi] part 3c
+      (-1.0/2.0)*h[65] - (1.0/2.0)*h[47] + h[155] + (1.0/2.0)*h[29];
   out[468] = -h[129];  // K_F[1s q_w][0 q_v] part 3c
   out[469] = -h[130];  // K_F[1s q_w][0 q_w] part 3c
   out[470] = -h[131];  // K_F[1s q_w][0 q_phi] part 3c
@@ -5381,15 +8234,20 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[473] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[59];  // K_F[1s q_w][1c q_phi] part 3c
   out[474] = (-1.0/2.0)*h[66] - (1.0/2.0)*h[48] + h[156];  // K_F[1s q_w][1s q_v] part 3c
   out[475] = (-1.0/2.0)*h[67] - (1.0/2.0)*h[49];  // K_F[1s q_w][1s q_w] part 3c
-  out[476] = (-1.0/2.0)*h[68] - (1.0/2.0)*h[50] + h[158] + (1.0/2.0)*h[32];  // K_F[1s q_w][1s q_phi] part 3c
+  out[476] =  // K_F[1s q_w][1s q_phi] part 3c
+      (-1.0/2.0)*h[68] - (1.0/2.0)*h[50] + h[158] + (1.0/2.0)*h[32];
   out[477] = -h[132] + h[240];  // K_F[1s q_phi][0 q_v] part 3c
   out[478] = -h[133] + h[241];  // K_F[1s q_phi][0 q_w] part 3c
   out[479] = -h[134] + h[242];  // K_F[1s q_phi][0 q_phi] part 3c
-  out[480] = (1.0/2.0)*h[42] - h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];  // K_F[1s q_phi][1c q_v] part 3c
-  out[481] = (1.0/2.0)*h[43] - h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];  // K_F[1s q_phi][1c q_w] part 3c
+  out[480] =  // K_F[1s q_phi][1c q_v] part 3c
+      (1.0/2.0)*h[42] - h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[60];
+  out[481] =  // K_F[1s q_phi][1c q_w] part 3c
+      (1.0/2.0)*h[43] - h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[61];
   out[482] = (1.0/2.0)*h[44] - h[152] - (1.0/2.0)*h[80];  // K_F[1s q_phi][1c q_phi] part 3c
-  out[483] = (-1.0/2.0)*h[69] - (1.0/2.0)*h[51] + h[159] + (1.0/2.0)*h[33];  // K_F[1s q_phi][1s q_v] part 3c
-  out[484] = (-1.0/2.0)*h[70] - (1.0/2.0)*h[52] + h[160] + (1.0/2.0)*h[34];  // K_F[1s q_phi][1s q_w] part 3c
+  out[483] =  // K_F[1s q_phi][1s q_v] part 3c
+      (-1.0/2.0)*h[69] - (1.0/2.0)*h[51] + h[159] + (1.0/2.0)*h[33];
+  out[484] =  // K_F[1s q_phi][1s q_w] part 3c
+      (-1.0/2.0)*h[70] - (1.0/2.0)*h[52] + h[160] + (1.0/2.0)*h[34];
   out[485] = (-1.0/2.0)*h[71] - (1.0/2.0)*h[53] + h[161];  // K_F[1s q_phi][1s q_phi] part 3c
   out[518] = (1.0/2.0)*h[56];  // M_F[1c q_v][1c q_phi] part 3s
   out[521] = (1.0/2.0)*h[29];  // M_F[1c q_v][1s q_phi] part 3s
@@ -5504,18 +8362,25 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[666] = h[186];  // K_F[0 q_phi][0 q_v] part 3s
   out[667] = h[187];  // K_F[0 q_phi][0 q_w] part 3s
   out[668] = h[188];  // K_F[0 q_phi][0 q_phi] part 3s
-  out[669] = (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[0 q_phi][1c q_v] part 3s
-  out[670] = (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[0 q_phi][1c q_w] part 3s
-  out[671] = (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[0 q_phi][1c q_phi] part 3s
-  out[672] = (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];  // K_F[0 q_phi][1s q_v] part 3s
-  out[673] = (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];  // K_F[0 q_phi][1s q_w] part 3s
-  out[674] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];  // K_F[0 q_phi][1s q_phi] part 3s
+  out[669] =  // K_F[0 q_phi][1c q_v] part 3s
+      (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[670] =  // K_F[0 q_phi][1c q_w] part 3s
+      (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[671] =  // K_F[0 q_phi][1c q_phi] part 3s
+      (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
+  out[672] =  // K_F[0 q_phi][1s q_v] part 3s
+      (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];
+  out[673] =  // K_F[0 q_phi][1s q_w] part 3s
+      (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];
+  out[674] =  // K_F[0 q_phi][1s q_phi] part 3s
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];
   out[675] = h[126];  // K_F[1c q_v][0 q_v] part 3s
   out[676] = h[127];  // K_F[1c q_v][0 q_w] part 3s
   out[677] = h[128];  // K_F[1c q_v][0 q_phi] part 3s
   out[678] = (-1.0/2.0)*h[36] + (1.0/2.0)*h[72];  // K_F[1c q_v][1c q_v] part 3s
   out[679] = (-1.0/2.0)*h[37] + (1.0/2.0)*h[73] + h[181];  // K_F[1c q_v][1c q_w] part 3s
-  out[680] = (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + h[182] - (1.0/2.0)*h[56];  // K_F[1c q_v][1c q_phi] part 3s
+  out[680] =  // K_F[1c q_v][1c q_phi] part 3s
+      (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + h[182] - (1.0/2.0)*h[56];
   out[681] = (1.0/2.0)*h[63] + h[171] + (1.0/2.0)*h[45];  // K_F[1c q_v][1s q_v] part 3s
   out[682] = (1.0/2.0)*h[64] + h[172] + (1.0/2.0)*h[46];  // K_F[1c q_v][1s q_w] part 3s
   out[683] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[29];  // K_F[1c q_v][1s q_phi] part 3s
@@ -5524,18 +8389,23 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[686] = h[131];  // K_F[1c q_w][0 q_phi] part 3s
   out[687] = (-1.0/2.0)*h[39] + (1.0/2.0)*h[75] + h[183];  // K_F[1c q_w][1c q_v] part 3s
   out[688] = (-1.0/2.0)*h[40] + (1.0/2.0)*h[76];  // K_F[1c q_w][1c q_w] part 3s
-  out[689] = (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + h[185] - (1.0/2.0)*h[59];  // K_F[1c q_w][1c q_phi] part 3s
+  out[689] =  // K_F[1c q_w][1c q_phi] part 3s
+      (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + h[185] - (1.0/2.0)*h[59];
   out[690] = (1.0/2.0)*h[66] + h[174] + (1.0/2.0)*h[48];  // K_F[1c q_w][1s q_v] part 3s
   out[691] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[1c q_w][1s q_w] part 3s
   out[692] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[32];  // K_F[1c q_w][1s q_phi] part 3s
   out[693] = h[132] + h[240];  // K_F[1c q_phi][0 q_v] part 3s
   out[694] = h[133] + h[241];  // K_F[1c q_phi][0 q_w] part 3s
   out[695] = h[134] + h[242];  // K_F[1c q_phi][0 q_phi] part 3s
-  out[696] = (-1.0/2.0)*h[42] + (1.0/2.0)*h[78] + h[186] - (1.0/2.0)*h[60];  // K_F[1c q_phi][1c q_v] part 3s
-  out[697] = (-1.0/2.0)*h[43] + (1.0/2.0)*h[79] + h[187] - (1.0/2.0)*h[61];  // K_F[1c q_phi][1c q_w] part 3s
+  out[696] =  // K_F[1c q_phi][1c q_v] part 3s
+      (-1.0/2.0)*h[42] + (1.0/2.0)*h[78] + h[186] - (1.0/2.0)*h[60];
+  out[697] =  // K_F[1c q_phi][1c q_w] part 3s
+      (-1.0/2.0)*h[43] + (1.0/2.0)*h[79] + h[187] - (1.0/2.0)*h[61];
   out[698] = (-1.0/2.0)*h[44] + (1.0/2.0)*h[80] + h[188];  // K_F[1c q_phi][1c q_phi] part 3s
-  out[699] = (1.0/2.0)*h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];  // K_F[1c q_phi][1s q_v] part 3s
-  out[700] = (1.0/2.0)*h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];  // K_F[1c q_phi][1s q_w] part 3s
+  out[699] =  // K_F[1c q_phi][1s q_v] part 3s
+      (1.0/2.0)*h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];
+  out[700] =  // K_F[1c q_phi][1s q_w] part 3s
+      (1.0/2.0)*h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];
   out[701] = (1.0/2.0)*h[71] + h[179] + (1.0/2.0)*h[53];  // K_F[1c q_phi][1s q_phi] part 3s
   out[702] = h[99];  // K_F[1s q_v][0 q_v] part 3s
   out[703] = h[100];  // K_F[1s q_v][0 q_w] part 3s
@@ -5545,7 +8415,8 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[707] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[29];  // K_F[1s q_v][1c q_phi] part 3s
   out[708] = (1.0/2.0)*h[36] - (1.0/2.0)*h[72];  // K_F[1s q_v][1s q_v] part 3s
   out[709] = (1.0/2.0)*h[37] - (1.0/2.0)*h[73] + h[181];  // K_F[1s q_v][1s q_w] part 3s
-  out[710] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + h[182] + (1.0/2.0)*h[56];  // K_F[1s q_v][1s q_phi] part 3s
+  out[710] =  // K_F[1s q_v][1s q_phi] part 3s
+      (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + h[182] + (1.0/2.0)*h[56];
   out[711] = h[102];  // K_F[1s q_w][0 q_v] part 3s
   out[712] = h[103];  // K_F[1s q_w][0 q_w] part 3s
   out[713] = h[104];  // K_F[1s q_w][0 q_phi] part 3s
@@ -5554,15 +8425,20 @@ void elastic_fixed_b3_from_rotating(const double* h, double* out) noexcept {
   out[716] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[32];  // K_F[1s q_w][1c q_phi] part 3s
   out[717] = (1.0/2.0)*h[39] - (1.0/2.0)*h[75] + h[183];  // K_F[1s q_w][1s q_v] part 3s
   out[718] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[1s q_w][1s q_w] part 3s
-  out[719] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + h[185] + (1.0/2.0)*h[59];  // K_F[1s q_w][1s q_phi] part 3s
+  out[719] =  // K_F[1s q_w][1s q_phi] part 3s
+      (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + h[185] + (1.0/2.0)*h[59];
   out[720] = h[105] - h[213];  // K_F[1s q_phi][0 q_v] part 3s
   out[721] = h[106] - h[214];  // K_F[1s q_phi][0 q_w] part 3s
   out[722] = h[107] - h[215];  // K_F[1s q_phi][0 q_phi] part 3s
-  out[723] = (1.0/2.0)*h[69] - h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];  // K_F[1s q_phi][1c q_v] part 3s
-  out[724] = (1.0/2.0)*h[70] - h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];  // K_F[1s q_phi][1c q_w] part 3s
+  out[723] =  // K_F[1s q_phi][1c q_v] part 3s
+      (1.0/2.0)*h[69] - h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[33];
+  out[724] =  // K_F[1s q_phi][1c q_w] part 3s
+      (1.0/2.0)*h[70] - h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[34];
   out[725] = (1.0/2.0)*h[71] - h[179] + (1.0/2.0)*h[53];  // K_F[1s q_phi][1c q_phi] part 3s
-  out[726] = (1.0/2.0)*h[42] - (1.0/2.0)*h[78] + h[186] + (1.0/2.0)*h[60];  // K_F[1s q_phi][1s q_v] part 3s
-  out[727] = (1.0/2.0)*h[43] - (1.0/2.0)*h[79] + h[187] + (1.0/2.0)*h[61];  // K_F[1s q_phi][1s q_w] part 3s
+  out[726] =  // K_F[1s q_phi][1s q_v] part 3s
+      (1.0/2.0)*h[42] - (1.0/2.0)*h[78] + h[186] + (1.0/2.0)*h[60];
+  out[727] =  // K_F[1s q_phi][1s q_w] part 3s
+      (1.0/2.0)*h[43] - (1.0/2.0)*h[79] + h[187] + (1.0/2.0)*h[61];
   out[728] = (1.0/2.0)*h[44] - (1.0/2.0)*h[80] + h[188];  // K_F[1s q_phi][1s q_phi] part 3s
   out[858] = (1.0/2.0)*h[204];  // C_F[1c q_phi][1c q_v] part 6c
   out[859] = (1.0/2.0)*h[205];  // C_F[1c q_phi][1c q_w] part 6c
@@ -5941,29 +8817,43 @@ void elastic_fixed_b4_from_rotating(const double* h, double* out) noexcept {
   out[829] = h[100];  // K_F[d q_v][0 q_w] part 2c
   out[830] = h[101];  // K_F[d q_v][0 q_phi] part 2c
   out[831] = (1.0/2.0)*h[63] - (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[d q_v][1c q_v] part 2c
-  out[832] = (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];  // K_F[d q_v][1c q_w] part 2c
-  out[833] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[d q_v][1c q_phi] part 2c
+  out[832] =  // K_F[d q_v][1c q_w] part 2c
+      (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];
+  out[833] =  // K_F[d q_v][1c q_phi] part 2c
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[834] = (1.0/2.0)*h[36] + (1.0/2.0)*h[144] - (1.0/2.0)*h[72];  // K_F[d q_v][1s q_v] part 2c
-  out[835] = (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[d q_v][1s q_w] part 2c
-  out[836] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];  // K_F[d q_v][1s q_phi] part 2c
+  out[835] =  // K_F[d q_v][1s q_w] part 2c
+      (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[836] =  // K_F[d q_v][1s q_phi] part 2c
+      (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];
   out[840] = h[102];  // K_F[d q_w][0 q_v] part 2c
   out[841] = h[103];  // K_F[d q_w][0 q_w] part 2c
   out[842] = h[104];  // K_F[d q_w][0 q_phi] part 2c
-  out[843] = (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];  // K_F[d q_w][1c q_v] part 2c
+  out[843] =  // K_F[d q_w][1c q_v] part 2c
+      (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];
   out[844] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[d q_w][1c q_w] part 2c
-  out[845] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[d q_w][1c q_phi] part 2c
-  out[846] = (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[d q_w][1s q_v] part 2c
+  out[845] =  // K_F[d q_w][1c q_phi] part 2c
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
+  out[846] =  // K_F[d q_w][1s q_v] part 2c
+      (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[847] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[d q_w][1s q_w] part 2c
-  out[848] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];  // K_F[d q_w][1s q_phi] part 2c
+  out[848] =  // K_F[d q_w][1s q_phi] part 2c
+      (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];
   out[852] = h[105];  // K_F[d q_phi][0 q_v] part 2c
   out[853] = h[106];  // K_F[d q_phi][0 q_w] part 2c
   out[854] = h[107];  // K_F[d q_phi][0 q_phi] part 2c
-  out[855] = (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[d q_phi][1c q_v] part 2c
-  out[856] = (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[d q_phi][1c q_w] part 2c
-  out[857] = (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];  // K_F[d q_phi][1c q_phi] part 2c
-  out[858] = (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];  // K_F[d q_phi][1s q_v] part 2c
-  out[859] = (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];  // K_F[d q_phi][1s q_w] part 2c
-  out[860] = (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[d q_phi][1s q_phi] part 2c
+  out[855] =  // K_F[d q_phi][1c q_v] part 2c
+      (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[856] =  // K_F[d q_phi][1c q_w] part 2c
+      (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[857] =  // K_F[d q_phi][1c q_phi] part 2c
+      (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];
+  out[858] =  // K_F[d q_phi][1s q_v] part 2c
+      (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];
+  out[859] =  // K_F[d q_phi][1s q_w] part 2c
+      (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];
+  out[860] =  // K_F[d q_phi][1s q_phi] part 2c
+      (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
   out[911] = h[56];  // M_F[1c q_v][d q_phi] part 2s
   out[923] = h[59];  // M_F[1c q_w][d q_phi] part 2s
   out[933] = h[60];  // M_F[1c q_phi][d q_v] part 2s
@@ -6065,29 +8955,43 @@ void elastic_fixed_b4_from_rotating(const double* h, double* out) noexcept {
   out[1261] = h[127];  // K_F[d q_v][0 q_w] part 2s
   out[1262] = h[128];  // K_F[d q_v][0 q_phi] part 2s
   out[1263] = (-1.0/2.0)*h[36] + (1.0/2.0)*h[144] + (1.0/2.0)*h[72];  // K_F[d q_v][1c q_v] part 2s
-  out[1264] = (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[d q_v][1c q_w] part 2s
-  out[1265] = (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];  // K_F[d q_v][1c q_phi] part 2s
+  out[1264] =  // K_F[d q_v][1c q_w] part 2s
+      (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[1265] =  // K_F[d q_v][1c q_phi] part 2s
+      (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];
   out[1266] = (1.0/2.0)*h[63] + (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[d q_v][1s q_v] part 2s
-  out[1267] = (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];  // K_F[d q_v][1s q_w] part 2s
-  out[1268] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[d q_v][1s q_phi] part 2s
+  out[1267] =  // K_F[d q_v][1s q_w] part 2s
+      (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];
+  out[1268] =  // K_F[d q_v][1s q_phi] part 2s
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[1272] = h[129];  // K_F[d q_w][0 q_v] part 2s
   out[1273] = h[130];  // K_F[d q_w][0 q_w] part 2s
   out[1274] = h[131];  // K_F[d q_w][0 q_phi] part 2s
-  out[1275] = (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[d q_w][1c q_v] part 2s
+  out[1275] =  // K_F[d q_w][1c q_v] part 2s
+      (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[1276] = (-1.0/2.0)*h[40] + (1.0/2.0)*h[76];  // K_F[d q_w][1c q_w] part 2s
-  out[1277] = (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];  // K_F[d q_w][1c q_phi] part 2s
-  out[1278] = (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];  // K_F[d q_w][1s q_v] part 2s
+  out[1277] =  // K_F[d q_w][1c q_phi] part 2s
+      (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];
+  out[1278] =  // K_F[d q_w][1s q_v] part 2s
+      (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];
   out[1279] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[d q_w][1s q_w] part 2s
-  out[1280] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[d q_w][1s q_phi] part 2s
+  out[1280] =  // K_F[d q_w][1s q_phi] part 2s
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
   out[1284] = h[132];  // K_F[d q_phi][0 q_v] part 2s
   out[1285] = h[133];  // K_F[d q_phi][0 q_w] part 2s
   out[1286] = h[134];  // K_F[d q_phi][0 q_phi] part 2s
-  out[1287] = (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];  // K_F[d q_phi][1c q_v] part 2s
-  out[1288] = (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];  // K_F[d q_phi][1c q_w] part 2s
-  out[1289] = (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[d q_phi][1c q_phi] part 2s
-  out[1290] = (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[d q_phi][1s q_v] part 2s
-  out[1291] = (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[d q_phi][1s q_w] part 2s
-  out[1292] = (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];  // K_F[d q_phi][1s q_phi] part 2s
+  out[1287] =  // K_F[d q_phi][1c q_v] part 2s
+      (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];
+  out[1288] =  // K_F[d q_phi][1c q_w] part 2s
+      (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];
+  out[1289] =  // K_F[d q_phi][1c q_phi] part 2s
+      (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
+  out[1290] =  // K_F[d q_phi][1s q_v] part 2s
+      (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[1291] =  // K_F[d q_phi][1s q_w] part 2s
+      (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[1292] =  // K_F[d q_phi][1s q_phi] part 2s
+      (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];
   out[1443] = (1.0/2.0)*h[144];  // C_F[0 q_v][1c q_v] part 4c
   out[1444] = (1.0/2.0)*h[145];  // C_F[0 q_v][1c q_w] part 4c
   out[1446] = (-1.0/2.0)*h[171];  // C_F[0 q_v][1s q_v] part 4c
@@ -6732,10 +9636,12 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[503] = h[11] + (1.0/2.0)*h[92] + (1.0/2.0)*h[128];  // K_F[1c q_v][1s q_phi] part 0
   out[504] = -h[63] - h[171] + (1.0/2.0)*h[45];  // K_F[1c q_v][2c q_v] part 0
   out[505] = -h[64] - h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];  // K_F[1c q_v][2c q_w] part 0
-  out[506] = -h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - 2.0*h[29];  // K_F[1c q_v][2c q_phi] part 0
+  out[506] =  // K_F[1c q_v][2c q_phi] part 0
+      -h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - 2.0*h[29];
   out[507] = h[36] + h[144] + (1.0/2.0)*h[72];  // K_F[1c q_v][2s q_v] part 0
   out[508] = h[37] + h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[1c q_v][2s q_w] part 0
-  out[509] = h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - 2.0*h[56];  // K_F[1c q_v][2s q_phi] part 0
+  out[509] =  // K_F[1c q_v][2s q_phi] part 0
+      h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - 2.0*h[56];
   out[510] = h[48];  // K_F[1c q_w][0 q_v] part 0
   out[511] = h[49];  // K_F[1c q_w][0 q_w] part 0
   out[512] = h[50];  // K_F[1c q_w][0 q_phi] part 0
@@ -6747,10 +9653,12 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[518] = h[14] + (1.0/2.0)*h[95] + (1.0/2.0)*h[131];  // K_F[1c q_w][1s q_phi] part 0
   out[519] = -h[66] - h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];  // K_F[1c q_w][2c q_v] part 0
   out[520] = -h[67] + (1.0/2.0)*h[49];  // K_F[1c q_w][2c q_w] part 0
-  out[521] = -h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - 2.0*h[32];  // K_F[1c q_w][2c q_phi] part 0
+  out[521] =  // K_F[1c q_w][2c q_phi] part 0
+      -h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - 2.0*h[32];
   out[522] = h[39] + h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[1c q_w][2s q_v] part 0
   out[523] = h[40] + (1.0/2.0)*h[76];  // K_F[1c q_w][2s q_w] part 0
-  out[524] = h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - 2.0*h[59];  // K_F[1c q_w][2s q_phi] part 0
+  out[524] =  // K_F[1c q_w][2s q_phi] part 0
+      h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - 2.0*h[59];
   out[525] = h[51];  // K_F[1c q_phi][0 q_v] part 0
   out[526] = h[52];  // K_F[1c q_phi][0 q_w] part 0
   out[527] = h[53];  // K_F[1c q_phi][0 q_phi] part 0
@@ -6760,11 +9668,16 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[531] = h[15] + (1.0/2.0)*h[96] + (1.0/2.0)*h[132];  // K_F[1c q_phi][1s q_v] part 0
   out[532] = h[16] + (1.0/2.0)*h[97] + (1.0/2.0)*h[133];  // K_F[1c q_phi][1s q_w] part 0
   out[533] = h[17] + (1.0/2.0)*h[98] + (1.0/2.0)*h[134];  // K_F[1c q_phi][1s q_phi] part 0
-  out[534] = -h[69] - h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - 2.0*h[33];  // K_F[1c q_phi][2c q_v] part 0
-  out[535] = -h[70] - h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - 2.0*h[34];  // K_F[1c q_phi][2c q_w] part 0
-  out[536] = -h[71] - h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];  // K_F[1c q_phi][2c q_phi] part 0
-  out[537] = h[42] + h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - 2.0*h[60];  // K_F[1c q_phi][2s q_v] part 0
-  out[538] = h[43] + h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - 2.0*h[61];  // K_F[1c q_phi][2s q_w] part 0
+  out[534] =  // K_F[1c q_phi][2c q_v] part 0
+      -h[69] - h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - 2.0*h[33];
+  out[535] =  // K_F[1c q_phi][2c q_w] part 0
+      -h[70] - h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - 2.0*h[34];
+  out[536] =  // K_F[1c q_phi][2c q_phi] part 0
+      -h[71] - h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];
+  out[537] =  // K_F[1c q_phi][2s q_v] part 0
+      h[42] + h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - 2.0*h[60];
+  out[538] =  // K_F[1c q_phi][2s q_w] part 0
+      h[43] + h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - 2.0*h[61];
   out[539] = h[44] + h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[1c q_phi][2s q_phi] part 0
   out[540] = h[72];  // K_F[1s q_v][0 q_v] part 0
   out[541] = h[73];  // K_F[1s q_v][0 q_w] part 0
@@ -6777,10 +9690,12 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[548] = (1.0/2.0)*h[119] + h[20] - (1.0/2.0)*h[101] - h[2];  // K_F[1s q_v][1s q_phi] part 0
   out[549] = -h[36] + h[144] - (1.0/2.0)*h[72];  // K_F[1s q_v][2c q_v] part 0
   out[550] = -h[37] + h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[1s q_v][2c q_w] part 0
-  out[551] = -h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + 2.0*h[56];  // K_F[1s q_v][2c q_phi] part 0
+  out[551] =  // K_F[1s q_v][2c q_phi] part 0
+      -h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + 2.0*h[56];
   out[552] = -h[63] + h[171] + (1.0/2.0)*h[45];  // K_F[1s q_v][2s q_v] part 0
   out[553] = -h[64] + h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];  // K_F[1s q_v][2s q_w] part 0
-  out[554] = -h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - 2.0*h[29];  // K_F[1s q_v][2s q_phi] part 0
+  out[554] =  // K_F[1s q_v][2s q_phi] part 0
+      -h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - 2.0*h[29];
   out[555] = h[75];  // K_F[1s q_w][0 q_v] part 0
   out[556] = h[76];  // K_F[1s q_w][0 q_w] part 0
   out[557] = h[77];  // K_F[1s q_w][0 q_phi] part 0
@@ -6792,10 +9707,12 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[563] = (1.0/2.0)*h[122] + h[23] - (1.0/2.0)*h[104] - h[5];  // K_F[1s q_w][1s q_phi] part 0
   out[564] = -h[39] + h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[1s q_w][2c q_v] part 0
   out[565] = -h[40] - (1.0/2.0)*h[76];  // K_F[1s q_w][2c q_w] part 0
-  out[566] = -h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + 2.0*h[59];  // K_F[1s q_w][2c q_phi] part 0
+  out[566] =  // K_F[1s q_w][2c q_phi] part 0
+      -h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + 2.0*h[59];
   out[567] = -h[66] + h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];  // K_F[1s q_w][2s q_v] part 0
   out[568] = -h[67] + (1.0/2.0)*h[49];  // K_F[1s q_w][2s q_w] part 0
-  out[569] = -h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - 2.0*h[32];  // K_F[1s q_w][2s q_phi] part 0
+  out[569] =  // K_F[1s q_w][2s q_phi] part 0
+      -h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - 2.0*h[32];
   out[570] = h[78];  // K_F[1s q_phi][0 q_v] part 0
   out[571] = h[79];  // K_F[1s q_phi][0 q_w] part 0
   out[572] = h[80];  // K_F[1s q_phi][0 q_phi] part 0
@@ -6805,21 +9722,31 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[576] = (1.0/2.0)*h[123] + h[24] - (1.0/2.0)*h[105] - h[6];  // K_F[1s q_phi][1s q_v] part 0
   out[577] = (1.0/2.0)*h[124] + h[25] - (1.0/2.0)*h[106] - h[7];  // K_F[1s q_phi][1s q_w] part 0
   out[578] = (1.0/2.0)*h[125] + h[26] - (1.0/2.0)*h[107] - h[8];  // K_F[1s q_phi][1s q_phi] part 0
-  out[579] = -h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + 2.0*h[60];  // K_F[1s q_phi][2c q_v] part 0
-  out[580] = -h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + 2.0*h[61];  // K_F[1s q_phi][2c q_w] part 0
-  out[581] = -h[44] + h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[1s q_phi][2c q_phi] part 0
-  out[582] = -h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - 2.0*h[33];  // K_F[1s q_phi][2s q_v] part 0
-  out[583] = -h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - 2.0*h[34];  // K_F[1s q_phi][2s q_w] part 0
-  out[584] = -h[71] + h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];  // K_F[1s q_phi][2s q_phi] part 0
+  out[579] =  // K_F[1s q_phi][2c q_v] part 0
+      -h[42] + h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + 2.0*h[60];
+  out[580] =  // K_F[1s q_phi][2c q_w] part 0
+      -h[43] + h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + 2.0*h[61];
+  out[581] =  // K_F[1s q_phi][2c q_phi] part 0
+      -h[44] + h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
+  out[582] =  // K_F[1s q_phi][2s q_v] part 0
+      -h[69] + h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - 2.0*h[33];
+  out[583] =  // K_F[1s q_phi][2s q_w] part 0
+      -h[70] + h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - 2.0*h[34];
+  out[584] =  // K_F[1s q_phi][2s q_phi] part 0
+      -h[71] + h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];
   out[585] = h[99];  // K_F[2c q_v][0 q_v] part 0
   out[586] = h[100];  // K_F[2c q_v][0 q_w] part 0
   out[587] = h[101];  // K_F[2c q_v][0 q_phi] part 0
   out[588] = (1.0/2.0)*h[63] - (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[2c q_v][1c q_v] part 0
-  out[589] = (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];  // K_F[2c q_v][1c q_w] part 0
-  out[590] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[2c q_v][1c q_phi] part 0
+  out[589] =  // K_F[2c q_v][1c q_w] part 0
+      (1.0/2.0)*h[64] - (1.0/2.0)*h[172] + (1.0/2.0)*h[46] + (1.0/2.0)*h[154];
+  out[590] =  // K_F[2c q_v][1c q_phi] part 0
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] + (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[591] = (1.0/2.0)*h[36] + (1.0/2.0)*h[144] - (1.0/2.0)*h[72];  // K_F[2c q_v][1s q_v] part 0
-  out[592] = (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[2c q_v][1s q_w] part 0
-  out[593] = (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];  // K_F[2c q_v][1s q_phi] part 0
+  out[592] =  // K_F[2c q_v][1s q_w] part 0
+      (1.0/2.0)*h[37] + (1.0/2.0)*h[145] - (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[593] =  // K_F[2c q_v][1s q_phi] part 0
+      (1.0/2.0)*h[38] - (1.0/2.0)*h[74] + (1.0/2.0)*h[182] + (1.0/2.0)*h[56];
   out[594] = h[18] - 4.0*h[0];  // K_F[2c q_v][2c q_v] part 0
   out[595] = h[19];  // K_F[2c q_v][2c q_w] part 0
   out[596] = h[20] - 4.0*h[2];  // K_F[2c q_v][2c q_phi] part 0
@@ -6829,12 +9756,16 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[600] = h[102];  // K_F[2c q_w][0 q_v] part 0
   out[601] = h[103];  // K_F[2c q_w][0 q_w] part 0
   out[602] = h[104];  // K_F[2c q_w][0 q_phi] part 0
-  out[603] = (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];  // K_F[2c q_w][1c q_v] part 0
+  out[603] =  // K_F[2c q_w][1c q_v] part 0
+      (1.0/2.0)*h[66] - (1.0/2.0)*h[174] + (1.0/2.0)*h[48] + (1.0/2.0)*h[156];
   out[604] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[2c q_w][1c q_w] part 0
-  out[605] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[2c q_w][1c q_phi] part 0
-  out[606] = (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[2c q_w][1s q_v] part 0
+  out[605] =  // K_F[2c q_w][1c q_phi] part 0
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] + (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
+  out[606] =  // K_F[2c q_w][1s q_v] part 0
+      (1.0/2.0)*h[39] + (1.0/2.0)*h[147] - (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[607] = (1.0/2.0)*h[40] - (1.0/2.0)*h[76];  // K_F[2c q_w][1s q_w] part 0
-  out[608] = (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];  // K_F[2c q_w][1s q_phi] part 0
+  out[608] =  // K_F[2c q_w][1s q_phi] part 0
+      (1.0/2.0)*h[41] - (1.0/2.0)*h[77] + (1.0/2.0)*h[185] + (1.0/2.0)*h[59];
   out[609] = h[21];  // K_F[2c q_w][2c q_v] part 0
   out[610] = h[22] - 4.0*h[4];  // K_F[2c q_w][2c q_w] part 0
   out[611] = h[23] - 4.0*h[5];  // K_F[2c q_w][2c q_phi] part 0
@@ -6844,12 +9775,18 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[615] = h[105];  // K_F[2c q_phi][0 q_v] part 0
   out[616] = h[106];  // K_F[2c q_phi][0 q_w] part 0
   out[617] = h[107];  // K_F[2c q_phi][0 q_phi] part 0
-  out[618] = (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[2c q_phi][1c q_v] part 0
-  out[619] = (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[2c q_phi][1c q_w] part 0
-  out[620] = (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];  // K_F[2c q_phi][1c q_phi] part 0
-  out[621] = (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];  // K_F[2c q_phi][1s q_v] part 0
-  out[622] = (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];  // K_F[2c q_phi][1s q_w] part 0
-  out[623] = (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[2c q_phi][1s q_phi] part 0
+  out[618] =  // K_F[2c q_phi][1c q_v] part 0
+      (1.0/2.0)*h[69] - (1.0/2.0)*h[177] + (1.0/2.0)*h[51] + (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[619] =  // K_F[2c q_phi][1c q_w] part 0
+      (1.0/2.0)*h[70] - (1.0/2.0)*h[178] + (1.0/2.0)*h[52] + (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[620] =  // K_F[2c q_phi][1c q_phi] part 0
+      (1.0/2.0)*h[71] - (1.0/2.0)*h[179] + (1.0/2.0)*h[53] + (1.0/2.0)*h[161];
+  out[621] =  // K_F[2c q_phi][1s q_v] part 0
+      (1.0/2.0)*h[42] + (1.0/2.0)*h[150] - (1.0/2.0)*h[78] + (1.0/2.0)*h[186] + (1.0/2.0)*h[60];
+  out[622] =  // K_F[2c q_phi][1s q_w] part 0
+      (1.0/2.0)*h[43] + (1.0/2.0)*h[151] - (1.0/2.0)*h[79] + (1.0/2.0)*h[187] + (1.0/2.0)*h[61];
+  out[623] =  // K_F[2c q_phi][1s q_phi] part 0
+      (1.0/2.0)*h[44] + (1.0/2.0)*h[152] - (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
   out[624] = -h[231] + h[24] + (1.0/2.0)*h[213] - 4.0*h[6];  // K_F[2c q_phi][2c q_v] part 0
   out[625] = -h[232] + h[25] + (1.0/2.0)*h[214] - 4.0*h[7];  // K_F[2c q_phi][2c q_w] part 0
   out[626] = h[26] + (1.0/2.0)*h[215] - 4.0*h[8];  // K_F[2c q_phi][2c q_phi] part 0
@@ -6860,11 +9797,15 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[631] = h[127];  // K_F[2s q_v][0 q_w] part 0
   out[632] = h[128];  // K_F[2s q_v][0 q_phi] part 0
   out[633] = (-1.0/2.0)*h[36] + (1.0/2.0)*h[144] + (1.0/2.0)*h[72];  // K_F[2s q_v][1c q_v] part 0
-  out[634] = (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];  // K_F[2s q_v][1c q_w] part 0
-  out[635] = (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];  // K_F[2s q_v][1c q_phi] part 0
+  out[634] =  // K_F[2s q_v][1c q_w] part 0
+      (-1.0/2.0)*h[37] + (1.0/2.0)*h[145] + (1.0/2.0)*h[73] + (1.0/2.0)*h[181];
+  out[635] =  // K_F[2s q_v][1c q_phi] part 0
+      (-1.0/2.0)*h[38] + (1.0/2.0)*h[74] + (1.0/2.0)*h[182] - (1.0/2.0)*h[56];
   out[636] = (1.0/2.0)*h[63] + (1.0/2.0)*h[171] + (1.0/2.0)*h[45];  // K_F[2s q_v][1s q_v] part 0
-  out[637] = (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];  // K_F[2s q_v][1s q_w] part 0
-  out[638] = (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];  // K_F[2s q_v][1s q_phi] part 0
+  out[637] =  // K_F[2s q_v][1s q_w] part 0
+      (1.0/2.0)*h[64] + (1.0/2.0)*h[172] + (1.0/2.0)*h[46] - (1.0/2.0)*h[154];
+  out[638] =  // K_F[2s q_v][1s q_phi] part 0
+      (1.0/2.0)*h[65] + (1.0/2.0)*h[47] - (1.0/2.0)*h[155] - (1.0/2.0)*h[29];
   out[639] = -2.0*h[9];  // K_F[2s q_v][2c q_v] part 0
   out[640] = -2.0*h[10];  // K_F[2s q_v][2c q_w] part 0
   out[641] = -2.0*h[11];  // K_F[2s q_v][2c q_phi] part 0
@@ -6874,12 +9815,16 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[645] = h[129];  // K_F[2s q_w][0 q_v] part 0
   out[646] = h[130];  // K_F[2s q_w][0 q_w] part 0
   out[647] = h[131];  // K_F[2s q_w][0 q_phi] part 0
-  out[648] = (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];  // K_F[2s q_w][1c q_v] part 0
+  out[648] =  // K_F[2s q_w][1c q_v] part 0
+      (-1.0/2.0)*h[39] + (1.0/2.0)*h[147] + (1.0/2.0)*h[75] + (1.0/2.0)*h[183];
   out[649] = (-1.0/2.0)*h[40] + (1.0/2.0)*h[76];  // K_F[2s q_w][1c q_w] part 0
-  out[650] = (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];  // K_F[2s q_w][1c q_phi] part 0
-  out[651] = (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];  // K_F[2s q_w][1s q_v] part 0
+  out[650] =  // K_F[2s q_w][1c q_phi] part 0
+      (-1.0/2.0)*h[41] + (1.0/2.0)*h[77] + (1.0/2.0)*h[185] - (1.0/2.0)*h[59];
+  out[651] =  // K_F[2s q_w][1s q_v] part 0
+      (1.0/2.0)*h[66] + (1.0/2.0)*h[174] + (1.0/2.0)*h[48] - (1.0/2.0)*h[156];
   out[652] = (1.0/2.0)*h[67] + (1.0/2.0)*h[49];  // K_F[2s q_w][1s q_w] part 0
-  out[653] = (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];  // K_F[2s q_w][1s q_phi] part 0
+  out[653] =  // K_F[2s q_w][1s q_phi] part 0
+      (1.0/2.0)*h[68] + (1.0/2.0)*h[50] - (1.0/2.0)*h[158] - (1.0/2.0)*h[32];
   out[654] = -2.0*h[12];  // K_F[2s q_w][2c q_v] part 0
   out[655] = -2.0*h[13];  // K_F[2s q_w][2c q_w] part 0
   out[656] = -2.0*h[14];  // K_F[2s q_w][2c q_phi] part 0
@@ -6889,12 +9834,18 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[660] = h[132];  // K_F[2s q_phi][0 q_v] part 0
   out[661] = h[133];  // K_F[2s q_phi][0 q_w] part 0
   out[662] = h[134];  // K_F[2s q_phi][0 q_phi] part 0
-  out[663] = (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];  // K_F[2s q_phi][1c q_v] part 0
-  out[664] = (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];  // K_F[2s q_phi][1c q_w] part 0
-  out[665] = (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];  // K_F[2s q_phi][1c q_phi] part 0
-  out[666] = (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];  // K_F[2s q_phi][1s q_v] part 0
-  out[667] = (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];  // K_F[2s q_phi][1s q_w] part 0
-  out[668] = (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];  // K_F[2s q_phi][1s q_phi] part 0
+  out[663] =  // K_F[2s q_phi][1c q_v] part 0
+      (-1.0/2.0)*h[42] + (1.0/2.0)*h[150] + (1.0/2.0)*h[78] + (1.0/2.0)*h[186] - (1.0/2.0)*h[60];
+  out[664] =  // K_F[2s q_phi][1c q_w] part 0
+      (-1.0/2.0)*h[43] + (1.0/2.0)*h[151] + (1.0/2.0)*h[79] + (1.0/2.0)*h[187] - (1.0/2.0)*h[61];
+  out[665] =  // K_F[2s q_phi][1c q_phi] part 0
+      (-1.0/2.0)*h[44] + (1.0/2.0)*h[152] + (1.0/2.0)*h[80] + (1.0/2.0)*h[188];
+  out[666] =  // K_F[2s q_phi][1s q_v] part 0
+      (1.0/2.0)*h[69] + (1.0/2.0)*h[177] + (1.0/2.0)*h[51] - (1.0/2.0)*h[159] - (1.0/2.0)*h[33];
+  out[667] =  // K_F[2s q_phi][1s q_w] part 0
+      (1.0/2.0)*h[70] + (1.0/2.0)*h[178] + (1.0/2.0)*h[52] - (1.0/2.0)*h[160] - (1.0/2.0)*h[34];
+  out[668] =  // K_F[2s q_phi][1s q_phi] part 0
+      (1.0/2.0)*h[71] + (1.0/2.0)*h[179] + (1.0/2.0)*h[53] - (1.0/2.0)*h[161];
   out[669] = -2.0*h[15] + h[204] + (1.0/2.0)*h[240];  // K_F[2s q_phi][2c q_v] part 0
   out[670] = -2.0*h[16] + h[205] + (1.0/2.0)*h[241];  // K_F[2s q_phi][2c q_w] part 0
   out[671] = -2.0*h[17] + (1.0/2.0)*h[242];  // K_F[2s q_phi][2c q_phi] part 0
@@ -7134,11 +10085,15 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1206] = (1.0/2.0)*h[150] - (1.0/2.0)*h[186];  // K_F[1c q_phi][1s q_v] part 5c
   out[1207] = (1.0/2.0)*h[151] - (1.0/2.0)*h[187];  // K_F[1c q_phi][1s q_w] part 5c
   out[1208] = (1.0/2.0)*h[152] - (1.0/2.0)*h[188];  // K_F[1c q_phi][1s q_phi] part 5c
-  out[1209] = h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[1c q_phi][2c q_v] part 5c
-  out[1210] = h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[1c q_phi][2c q_w] part 5c
+  out[1209] =  // K_F[1c q_phi][2c q_v] part 5c
+      h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1210] =  // K_F[1c q_phi][2c q_w] part 5c
+      h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
   out[1211] = h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[1c q_phi][2c q_phi] part 5c
-  out[1212] = h[96] + h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];  // K_F[1c q_phi][2s q_v] part 5c
-  out[1213] = h[97] + h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];  // K_F[1c q_phi][2s q_w] part 5c
+  out[1212] =  // K_F[1c q_phi][2s q_v] part 5c
+      h[96] + h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];
+  out[1213] =  // K_F[1c q_phi][2s q_w] part 5c
+      h[97] + h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];
   out[1214] = h[98] - (1.0/2.0)*h[134] - (1.0/2.0)*h[242];  // K_F[1c q_phi][2s q_phi] part 5c
   out[1218] = (1.0/2.0)*h[144];  // K_F[1s q_v][1c q_v] part 5c
   out[1219] = (1.0/2.0)*h[145] - (1.0/2.0)*h[181];  // K_F[1s q_v][1c q_w] part 5c
@@ -7171,11 +10126,15 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1251] = (-1.0/2.0)*h[177] - (1.0/2.0)*h[159];  // K_F[1s q_phi][1s q_v] part 5c
   out[1252] = (-1.0/2.0)*h[178] - (1.0/2.0)*h[160];  // K_F[1s q_phi][1s q_w] part 5c
   out[1253] = (-1.0/2.0)*h[179] - (1.0/2.0)*h[161];  // K_F[1s q_phi][1s q_phi] part 5c
-  out[1254] = h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[1s q_phi][2c q_v] part 5c
-  out[1255] = h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[1s q_phi][2c q_w] part 5c
+  out[1254] =  // K_F[1s q_phi][2c q_v] part 5c
+      h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1255] =  // K_F[1s q_phi][2c q_w] part 5c
+      h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
   out[1256] = h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[1s q_phi][2c q_phi] part 5c
-  out[1257] = -h[123] + h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[1s q_phi][2s q_v] part 5c
-  out[1258] = -h[124] + h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[1s q_phi][2s q_w] part 5c
+  out[1257] =  // K_F[1s q_phi][2s q_v] part 5c
+      -h[123] + h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1258] =  // K_F[1s q_phi][2s q_w] part 5c
+      -h[124] + h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
   out[1259] = -h[125] - (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[1s q_phi][2s q_phi] part 5c
   out[1261] = h[154];  // K_F[2c q_v][0 q_w] part 5c
   out[1262] = h[155];  // K_F[2c q_v][0 q_phi] part 5c
@@ -7208,12 +10167,18 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1290] = h[159];  // K_F[2c q_phi][0 q_v] part 5c
   out[1291] = h[160];  // K_F[2c q_phi][0 q_w] part 5c
   out[1292] = h[161];  // K_F[2c q_phi][0 q_phi] part 5c
-  out[1293] = (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[2c q_phi][1c q_v] part 5c
-  out[1294] = (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[2c q_phi][1c q_w] part 5c
-  out[1295] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[2c q_phi][1c q_phi] part 5c
-  out[1296] = (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[2c q_phi][1s q_v] part 5c
-  out[1297] = (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[2c q_phi][1s q_w] part 5c
-  out[1298] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[2c q_phi][1s q_phi] part 5c
+  out[1293] =  // K_F[2c q_phi][1c q_v] part 5c
+      (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1294] =  // K_F[2c q_phi][1c q_w] part 5c
+      (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[1295] =  // K_F[2c q_phi][1c q_phi] part 5c
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
+  out[1296] =  // K_F[2c q_phi][1s q_v] part 5c
+      (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1297] =  // K_F[2c q_phi][1s q_w] part 5c
+      (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[1298] =  // K_F[2c q_phi][1s q_phi] part 5c
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
   out[1299] = h[69] + (1.0/2.0)*h[51] - 2.0*h[33];  // K_F[2c q_phi][2c q_v] part 5c
   out[1300] = h[70] + (1.0/2.0)*h[52] - 2.0*h[34];  // K_F[2c q_phi][2c q_w] part 5c
   out[1301] = h[71] + (1.0/2.0)*h[53];  // K_F[2c q_phi][2c q_phi] part 5c
@@ -7251,12 +10216,18 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1335] = -h[186];  // K_F[2s q_phi][0 q_v] part 5c
   out[1336] = -h[187];  // K_F[2s q_phi][0 q_w] part 5c
   out[1337] = -h[188];  // K_F[2s q_phi][0 q_phi] part 5c
-  out[1338] = (1.0/2.0)*h[96] - (1.0/2.0)*h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];  // K_F[2s q_phi][1c q_v] part 5c
-  out[1339] = (1.0/2.0)*h[97] - (1.0/2.0)*h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];  // K_F[2s q_phi][1c q_w] part 5c
-  out[1340] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] - (1.0/2.0)*h[242];  // K_F[2s q_phi][1c q_phi] part 5c
-  out[1341] = (-1.0/2.0)*h[123] - (1.0/2.0)*h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[2s q_phi][1s q_v] part 5c
-  out[1342] = (-1.0/2.0)*h[124] - (1.0/2.0)*h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[2s q_phi][1s q_w] part 5c
-  out[1343] = (-1.0/2.0)*h[125] - (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[2s q_phi][1s q_phi] part 5c
+  out[1338] =  // K_F[2s q_phi][1c q_v] part 5c
+      (1.0/2.0)*h[96] - (1.0/2.0)*h[204] - (1.0/2.0)*h[132] - (1.0/2.0)*h[240];
+  out[1339] =  // K_F[2s q_phi][1c q_w] part 5c
+      (1.0/2.0)*h[97] - (1.0/2.0)*h[205] - (1.0/2.0)*h[133] - (1.0/2.0)*h[241];
+  out[1340] =  // K_F[2s q_phi][1c q_phi] part 5c
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] - (1.0/2.0)*h[242];
+  out[1341] =  // K_F[2s q_phi][1s q_v] part 5c
+      (-1.0/2.0)*h[123] - (1.0/2.0)*h[231] - (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1342] =  // K_F[2s q_phi][1s q_w] part 5c
+      (-1.0/2.0)*h[124] - (1.0/2.0)*h[232] - (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[1343] =  // K_F[2s q_phi][1s q_phi] part 5c
+      (-1.0/2.0)*h[125] - (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
   out[1344] = h[42] - (1.0/2.0)*h[78] + 2.0*h[60];  // K_F[2s q_phi][2c q_v] part 5c
   out[1345] = h[43] - (1.0/2.0)*h[79] + 2.0*h[61];  // K_F[2s q_phi][2c q_w] part 5c
   out[1346] = h[44] - (1.0/2.0)*h[80];  // K_F[2s q_phi][2c q_phi] part 5c
@@ -7496,11 +10467,15 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1881] = (1.0/2.0)*h[177] + (1.0/2.0)*h[159];  // K_F[1c q_phi][1s q_v] part 5s
   out[1882] = (1.0/2.0)*h[178] + (1.0/2.0)*h[160];  // K_F[1c q_phi][1s q_w] part 5s
   out[1883] = (1.0/2.0)*h[179] + (1.0/2.0)*h[161];  // K_F[1c q_phi][1s q_phi] part 5s
-  out[1884] = -h[96] - h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[1c q_phi][2c q_v] part 5s
-  out[1885] = -h[97] - h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[1c q_phi][2c q_w] part 5s
+  out[1884] =  // K_F[1c q_phi][2c q_v] part 5s
+      -h[96] - h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1885] =  // K_F[1c q_phi][2c q_w] part 5s
+      -h[97] - h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
   out[1886] = -h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[1c q_phi][2c q_phi] part 5s
-  out[1887] = h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[1c q_phi][2s q_v] part 5s
-  out[1888] = h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[1c q_phi][2s q_w] part 5s
+  out[1887] =  // K_F[1c q_phi][2s q_v] part 5s
+      h[123] + h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[1888] =  // K_F[1c q_phi][2s q_w] part 5s
+      h[124] + h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
   out[1889] = h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[1c q_phi][2s q_phi] part 5s
   out[1893] = (1.0/2.0)*h[171];  // K_F[1s q_v][1c q_v] part 5s
   out[1894] = (1.0/2.0)*h[172] + (1.0/2.0)*h[154];  // K_F[1s q_v][1c q_w] part 5s
@@ -7533,11 +10508,15 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1926] = (1.0/2.0)*h[150] - (1.0/2.0)*h[186];  // K_F[1s q_phi][1s q_v] part 5s
   out[1927] = (1.0/2.0)*h[151] - (1.0/2.0)*h[187];  // K_F[1s q_phi][1s q_w] part 5s
   out[1928] = (1.0/2.0)*h[152] - (1.0/2.0)*h[188];  // K_F[1s q_phi][1s q_phi] part 5s
-  out[1929] = h[123] - h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];  // K_F[1s q_phi][2c q_v] part 5s
-  out[1930] = h[124] - h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];  // K_F[1s q_phi][2c q_w] part 5s
+  out[1929] =  // K_F[1s q_phi][2c q_v] part 5s
+      h[123] - h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];
+  out[1930] =  // K_F[1s q_phi][2c q_w] part 5s
+      h[124] - h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];
   out[1931] = h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];  // K_F[1s q_phi][2c q_phi] part 5s
-  out[1932] = h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[1s q_phi][2s q_v] part 5s
-  out[1933] = h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[1s q_phi][2s q_w] part 5s
+  out[1932] =  // K_F[1s q_phi][2s q_v] part 5s
+      h[96] - h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1933] =  // K_F[1s q_phi][2s q_w] part 5s
+      h[97] - h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
   out[1934] = h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[1s q_phi][2s q_phi] part 5s
   out[1936] = h[181];  // K_F[2c q_v][0 q_w] part 5s
   out[1937] = h[182];  // K_F[2c q_v][0 q_phi] part 5s
@@ -7570,12 +10549,18 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[1965] = h[186];  // K_F[2c q_phi][0 q_v] part 5s
   out[1966] = h[187];  // K_F[2c q_phi][0 q_w] part 5s
   out[1967] = h[188];  // K_F[2c q_phi][0 q_phi] part 5s
-  out[1968] = (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[2c q_phi][1c q_v] part 5s
-  out[1969] = (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[2c q_phi][1c q_w] part 5s
-  out[1970] = (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[2c q_phi][1c q_phi] part 5s
-  out[1971] = (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];  // K_F[2c q_phi][1s q_v] part 5s
-  out[1972] = (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];  // K_F[2c q_phi][1s q_w] part 5s
-  out[1973] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];  // K_F[2c q_phi][1s q_phi] part 5s
+  out[1968] =  // K_F[2c q_phi][1c q_v] part 5s
+      (-1.0/2.0)*h[96] + (1.0/2.0)*h[204] + (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[1969] =  // K_F[2c q_phi][1c q_w] part 5s
+      (-1.0/2.0)*h[97] + (1.0/2.0)*h[205] + (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[1970] =  // K_F[2c q_phi][1c q_phi] part 5s
+      (-1.0/2.0)*h[98] + (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
+  out[1971] =  // K_F[2c q_phi][1s q_v] part 5s
+      (1.0/2.0)*h[123] + (1.0/2.0)*h[231] + (1.0/2.0)*h[105] - (1.0/2.0)*h[213];
+  out[1972] =  // K_F[2c q_phi][1s q_w] part 5s
+      (1.0/2.0)*h[124] + (1.0/2.0)*h[232] + (1.0/2.0)*h[106] - (1.0/2.0)*h[214];
+  out[1973] =  // K_F[2c q_phi][1s q_phi] part 5s
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] - (1.0/2.0)*h[215];
   out[1974] = -h[42] + (1.0/2.0)*h[78] - 2.0*h[60];  // K_F[2c q_phi][2c q_v] part 5s
   out[1975] = -h[43] + (1.0/2.0)*h[79] - 2.0*h[61];  // K_F[2c q_phi][2c q_w] part 5s
   out[1976] = -h[44] + (1.0/2.0)*h[80];  // K_F[2c q_phi][2c q_phi] part 5s
@@ -7613,12 +10598,18 @@ void elastic_fixed_b5_from_rotating(const double* h, double* out) noexcept {
   out[2010] = h[159];  // K_F[2s q_phi][0 q_v] part 5s
   out[2011] = h[160];  // K_F[2s q_phi][0 q_w] part 5s
   out[2012] = h[161];  // K_F[2s q_phi][0 q_phi] part 5s
-  out[2013] = (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];  // K_F[2s q_phi][1c q_v] part 5s
-  out[2014] = (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];  // K_F[2s q_phi][1c q_w] part 5s
-  out[2015] = (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];  // K_F[2s q_phi][1c q_phi] part 5s
-  out[2016] = (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];  // K_F[2s q_phi][1s q_v] part 5s
-  out[2017] = (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];  // K_F[2s q_phi][1s q_w] part 5s
-  out[2018] = (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];  // K_F[2s q_phi][1s q_phi] part 5s
+  out[2013] =  // K_F[2s q_phi][1c q_v] part 5s
+      (1.0/2.0)*h[123] - (1.0/2.0)*h[231] + (1.0/2.0)*h[105] + (1.0/2.0)*h[213];
+  out[2014] =  // K_F[2s q_phi][1c q_w] part 5s
+      (1.0/2.0)*h[124] - (1.0/2.0)*h[232] + (1.0/2.0)*h[106] + (1.0/2.0)*h[214];
+  out[2015] =  // K_F[2s q_phi][1c q_phi] part 5s
+      (1.0/2.0)*h[125] + (1.0/2.0)*h[107] + (1.0/2.0)*h[215];
+  out[2016] =  // K_F[2s q_phi][1s q_v] part 5s
+      (1.0/2.0)*h[96] + (1.0/2.0)*h[204] - (1.0/2.0)*h[132] + (1.0/2.0)*h[240];
+  out[2017] =  // K_F[2s q_phi][1s q_w] part 5s
+      (1.0/2.0)*h[97] + (1.0/2.0)*h[205] - (1.0/2.0)*h[133] + (1.0/2.0)*h[241];
+  out[2018] =  // K_F[2s q_phi][1s q_phi] part 5s
+      (1.0/2.0)*h[98] - (1.0/2.0)*h[134] + (1.0/2.0)*h[242];
   out[2019] = h[69] + (1.0/2.0)*h[51] - 2.0*h[33];  // K_F[2s q_phi][2c q_v] part 5s
   out[2020] = h[70] + (1.0/2.0)*h[52] - 2.0*h[34];  // K_F[2s q_phi][2c q_w] part 5s
   out[2021] = h[71] + (1.0/2.0)*h[53];  // K_F[2s q_phi][2c q_phi] part 5s

@@ -51,7 +51,11 @@ struct RigidArgs {
   double lambda_0 = 0.0;  // uniform inflow, by Omega R
 };
 /// The members of RigidArgs in order (28 doubles).
-inline constexpr const char* kRigidInputNames[] = {"theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s", "cos_theta_0", "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "m", "e_g", "k_m1", "k_m2", "precone", "lock", "lift_slope", "cd0", "chord", "x_A", "mu", "e", "K_zeta", "K_beta", "K_phi", "lambda_0"};
+inline constexpr const char* kRigidInputNames[] = {
+    "theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s", "cos_theta_0",
+    "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "m", "e_g", "k_m1", "k_m2",
+    "precone", "lock", "lift_slope", "cd0", "chord", "x_A", "mu", "e", "K_zeta", "K_beta", "K_phi",
+    "lambda_0"};
 
 inline constexpr std::size_t kRigidDofs = 3;  // lag, flap, torsion
 /// Parts of the rotating-frame M(psi), C(psi), K(psi): constant, then cos/sin of each harmonic.
@@ -224,7 +228,17 @@ struct ElasticArgs {
   double J_136 = 0.0;  // named integral (multiblade_equations.md)
 };
 /// The members of ElasticArgs in order (106 doubles).
-inline constexpr const char* kElasticInputNames[] = {"theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s", "cos_theta_0", "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "precone", "lock", "lift_slope", "cd0", "mu", "lambda_0", "J_1", "J_2", "J_3", "J_4", "J_5", "J_6", "J_7", "J_8", "J_9", "J_10", "J_11", "J_12", "J_13", "J_14", "J_16", "J_18", "J_19", "J_20", "J_21", "J_23", "J_25", "J_26", "J_27", "J_28", "J_29", "J_30", "J_31", "J_32", "J_33", "J_34", "J_35", "J_36", "J_37", "J_38", "J_39", "J_40", "J_41", "J_42", "J_43", "J_44", "J_45", "J_46", "J_47", "J_48", "J_49", "J_50", "J_51", "J_52", "J_53", "J_54", "J_55", "J_71", "J_72", "J_73", "J_74", "J_75", "J_76", "J_77", "J_78", "J_79", "J_81", "J_82", "J_83", "J_84", "J_85", "J_86", "J_87", "J_88", "J_89", "J_90", "J_91", "J_102", "J_103", "J_104", "J_108", "J_109", "J_110", "J_111", "J_112", "J_114", "J_115", "J_116", "J_117", "J_132", "J_133", "J_134", "J_135", "J_136"};
+inline constexpr const char* kElasticInputNames[] = {
+    "theta_0", "theta_1c", "theta_1s", "sin_theta_0", "sin_theta_1c", "sin_theta_1s", "cos_theta_0",
+    "cos_theta_1c", "cos_theta_1s", "lambda_c", "lambda_s", "rev", "precone", "lock", "lift_slope",
+    "cd0", "mu", "lambda_0", "J_1", "J_2", "J_3", "J_4", "J_5", "J_6", "J_7", "J_8", "J_9", "J_10",
+    "J_11", "J_12", "J_13", "J_14", "J_16", "J_18", "J_19", "J_20", "J_21", "J_23", "J_25", "J_26",
+    "J_27", "J_28", "J_29", "J_30", "J_31", "J_32", "J_33", "J_34", "J_35", "J_36", "J_37", "J_38",
+    "J_39", "J_40", "J_41", "J_42", "J_43", "J_44", "J_45", "J_46", "J_47", "J_48", "J_49", "J_50",
+    "J_51", "J_52", "J_53", "J_54", "J_55", "J_71", "J_72", "J_73", "J_74", "J_75", "J_76", "J_77",
+    "J_78", "J_79", "J_81", "J_82", "J_83", "J_84", "J_85", "J_86", "J_87", "J_88", "J_89", "J_90",
+    "J_91", "J_102", "J_103", "J_104", "J_108", "J_109", "J_110", "J_111", "J_112", "J_114",
+    "J_115", "J_116", "J_117", "J_132", "J_133", "J_134", "J_135", "J_136"};
 
 inline constexpr std::size_t kElasticDofs = 3;  // lag, flap, torsion
 /// Parts of the rotating-frame M(psi), C(psi), K(psi): constant, then cos/sin of each harmonic.

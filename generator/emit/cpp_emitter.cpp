@@ -44,9 +44,13 @@ bool is_identifier(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [&](char c) { return alpha(c) || digit(c); });
 }
 
+// t_ followed by hex digits: the names of temporaries; t followed by digits: their former names, reserved so
+// that an input named t3 is still rejected.
 bool is_temporary_name(const std::string& s) {
-  return s.size() >= 2 && s[0] == 't' &&
-         std::all_of(s.begin() + 1, s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  auto hex = [&digit](char c) { return digit(c) || (c >= 'a' && c <= 'f'); };
+  if (s.size() >= 2 && s[0] == 't' && std::all_of(s.begin() + 1, s.end(), digit)) return true;
+  return s.size() >= 3 && s[0] == 't' && s[1] == '_' && std::all_of(s.begin() + 2, s.end(), hex);
 }
 
 // Identifiers occurring in a piece of C++ text (no attempt to skip string literals: none are expected).
@@ -68,66 +72,6 @@ std::set<std::string> identifiers_in(const std::string& text) {
     }
   }
   return ids;
-}
-
-// Names of the parameters in a parameter-list text such as
-// "const Args& a, const std::array<double, 3>& q, double (&out)[4], int = 0".
-std::vector<std::string> parameter_names(const std::string& args) {
-  static const std::set<std::string> kNotNames = {
-      "const", "volatile", "double", "float", "int", "long", "short", "unsigned", "signed", "char",
-      "bool", "void", "auto", "std", "size_t", "restrict", "__restrict", "__restrict__"};
-  std::vector<std::string> params;
-  std::string cur;
-  int depth = 0;
-  for (char c : args) {
-    if (c == '<' || c == '(' || c == '[' || c == '{') ++depth;
-    if (c == '>' || c == ')' || c == ']' || c == '}') --depth;
-    if (c == ',' && depth == 0) {
-      params.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  params.push_back(cur);
-  std::vector<std::string> names;
-  for (std::string p : params) {
-    // Drop a default argument and any array bounds, then take the last identifier.
-    int d = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      char c = p[i];
-      if (c == '<' || c == '(' || c == '[' || c == '{') ++d;
-      if (c == '>' || c == ')' || c == ']' || c == '}') --d;
-      if (c == '=' && d == 0) {
-        p.resize(i);
-        break;
-      }
-    }
-    std::string last;
-    std::size_t i = 0;
-    int bracket = 0;
-    while (i < p.size()) {
-      char c = p[i];
-      if (c == '[') ++bracket;
-      if (c == ']') --bracket;
-      bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
-      if (alpha) {
-        std::size_t j = i;
-        while (j < p.size() && ((p[j] >= 'a' && p[j] <= 'z') || (p[j] >= 'A' && p[j] <= 'Z') || p[j] == '_' ||
-                                (p[j] >= '0' && p[j] <= '9')))
-          ++j;
-        bool qualified = (i >= 2 && p[i - 1] == ':' && p[i - 2] == ':') ||
-                         (j + 1 < p.size() && p[j] == ':' && p[j + 1] == ':');
-        std::string id = p.substr(i, j - i);
-        if (bracket == 0 && !qualified && !kNotNames.count(id)) last = id;
-        i = j;
-      } else {
-        ++i;
-      }
-    }
-    if (!last.empty()) names.push_back(last);
-  }
-  return names;
 }
 
 // ---- exponents ------------------------------------------------------------------------------------------
@@ -195,9 +139,25 @@ class CppPrinter {
 
   void plan(int root) { visit(root); }
 
+  // After plan(): name every temporary from its content hash (6 hex digits; 16 for the rare pairs that share
+  // 6 within this function), so that names do not depend on the other temporaries of the function.
+  void name_temporaries() {
+    std::map<std::uint64_t, int> short_uses;
+    for (std::size_t n = 0; n < g_.size(); ++n)
+      if (is_temp(static_cast<int>(n))) ++short_uses[g_[static_cast<int>(n)].hash >> 40];
+    names_of_.assign(g_.size(), std::string());
+    std::set<std::uint64_t> full;
+    for (std::size_t n = 0; n < g_.size(); ++n) {
+      if (!is_temp(static_cast<int>(n))) continue;
+      const std::uint64_t h = g_[static_cast<int>(n)].hash;
+      names_of_[n] = short_uses[h >> 40] > 1 ? fmt::format("t_{:016x}", h) : fmt::format("t_{:06x}", h >> 40);
+      if (!full.insert(h).second) fail("two temporaries share the 64-bit content hash " + names_of_[n]);
+    }
+  }
+
   std::string expr(int n) { return is_temp(n) ? temp_name(n) : raw(n); }
 
-  std::vector<std::string> definitions;  // text after "const double tK = "
+  std::vector<std::pair<std::string, std::string>> definitions;  // (name, text after "const double NAME = ")
   std::set<std::string> used_symbols;
   std::size_t adds = 0, muls = 0, divs = 0, calls = 0;
 
@@ -225,9 +185,9 @@ class CppPrinter {
     if (tnum_[idx(n)] < 0) {
       std::string def = raw(n);
       tnum_[idx(n)] = static_cast<int>(definitions.size());
-      definitions.push_back(std::move(def));
+      definitions.emplace_back(names_of_[idx(n)], std::move(def));
     }
-    return fmt::format("t{}", tnum_[idx(n)]);
+    return names_of_[idx(n)];
   }
 
   std::string symbol(const std::string& name) {
@@ -260,6 +220,7 @@ class CppPrinter {
   }
 
   static std::string constant(const detail::Node& x) {
+    if (x.obj.is_equal(GiNaC::Pi)) return kPiName;
     ex v = x.obj.evalf();
     if (!GiNaC::is_a<numeric>(v)) fail("constant '" + x.text + "' has no numeric value");
     return cpp_number(GiNaC::ex_to<numeric>(v));
@@ -421,6 +382,7 @@ class CppPrinter {
   std::vector<int> count_;
   std::vector<bool> forced_;
   std::vector<int> tnum_;
+  std::vector<std::string> names_of_;
 };
 
 }  // namespace
@@ -790,7 +752,7 @@ void Graph::finalize() {
     std::sort(ids.begin(), ids.end(), [this](int a, int b) { return less(a, b); });
     for (int id : ids) nodes_[static_cast<std::size_t>(id)].rank = next++;
   }
-  // Printing order.
+  // Printing order, then the content hashes (operands always have smaller ids than the nodes using them).
   for (Node& n : nodes_) {
     if (n.tag == Tag::Mul) {
       // Factors by base first, so that x*x*y reads as it would be written by hand.
@@ -809,9 +771,101 @@ void Graph::finalize() {
       });
     }
   }
+  for (Node& n : nodes_) {
+    std::uint64_t h = 14695981039346656037ULL;  // FNV-1a, 64 bit
+    auto mix = [&h](unsigned char c) {
+      h ^= c;
+      h *= 1099511628211ULL;
+    };
+    auto mix_text = [&mix](const std::string& t) {
+      for (char c : t) mix(static_cast<unsigned char>(c));
+      mix(0);
+    };
+    mix(static_cast<unsigned char>(n.tag));
+    mix_text(n.text);
+    for (int k : n.kids) {
+      const std::uint64_t kh = nodes_[static_cast<std::size_t>(k)].hash;
+      for (int byte = 0; byte < 8; ++byte) mix(static_cast<unsigned char>(kh >> (8 * byte)));
+    }
+    n.hash = h;
+  }
 }
 
 }  // namespace detail
+
+// ---- statement layout -----------------------------------------------------------------------------------
+
+namespace {
+
+// Split C++ expression text at its top-level binary '+'/'-' (printed with a space on each side; unary minus
+// never is): {"a*b", "+ c", "- 2.0*d"}.
+std::vector<std::string> top_level_terms(const std::string& e) {
+  std::vector<std::string> terms;
+  int depth = 0;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const char c = e[i];
+    if (c == '(' || c == '[') ++depth;
+    if (c == ')' || c == ']') --depth;
+    if (depth == 0 && c == ' ' && i + 2 < e.size() && (e[i + 1] == '+' || e[i + 1] == '-') && e[i + 2] == ' ') {
+      terms.push_back(e.substr(start, i - start));
+      start = i + 1;
+      i += 2;
+    }
+  }
+  terms.push_back(e.substr(start));
+  return terms;
+}
+
+// Lines of `text` (no trailing newline) starting at column `col` with continuation lines at `indent`.
+void layout(const std::string& text, std::size_t col, const std::string& indent, std::string& out) {
+  if (col + text.size() <= kStatementColumns) {
+    out += text;
+    return;
+  }
+  const std::vector<std::string> terms = top_level_terms(text);
+  if (terms.size() > 1) {
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      if (i) out += "\n" + indent;
+      layout(terms[i], i ? indent.size() : col, indent, out);
+    }
+    return;
+  }
+  // One term: break inside its longest top-level parenthesised operand, if any.
+  std::size_t best_open = std::string::npos, best_len = 0;
+  int depth = 0;
+  std::size_t open = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '(') {
+      if (depth++ == 0) open = i;
+    } else if (text[i] == ')' && --depth == 0 && i - open > best_len) {
+      best_len = i - open;
+      best_open = open;
+    }
+  }
+  if (best_open == std::string::npos || best_len < 40) {
+    out += text;  // indivisible
+    return;
+  }
+  const std::string inner_indent = indent + "    ";
+  out += text.substr(0, best_open + 1) + "\n" + inner_indent;
+  layout(text.substr(best_open + 1, best_len - 1), inner_indent.size(), inner_indent, out);
+  out += "\n" + indent + ")";
+  layout(text.substr(best_open + best_len + 1), indent.size() + 1, indent, out);
+}
+
+}  // namespace
+
+std::string format_assignment(const std::string& indent, const std::string& lhs, const std::string& rhs,
+                              const std::string& comment) {
+  const std::string note = comment.empty() ? "" : "  // " + comment;
+  const std::string line = indent + lhs + " = " + rhs + ";" + note;
+  if (line.size() <= kStatementColumns) return line + "\n";
+  const std::string cont = indent + "    ";
+  std::string body;
+  layout(rhs, cont.size(), cont, body);
+  return indent + lhs + " =" + note + "\n" + cont + body + ";\n";
+}
 
 // ---- public API -----------------------------------------------------------------------------------------
 
@@ -833,10 +887,17 @@ std::string doc_lines(const std::string& doc) {
   return s;
 }
 
+std::string parameter_list(const FunctionSpec& spec) {
+  std::string s;
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i)
+    s += (i ? ", " : "") + spec.parameters[i].declaration;
+  return s;
+}
+
 }  // namespace
 
 std::string emit_declaration(const FunctionSpec& spec) {
-  return doc_lines(spec.doc) + "void " + spec.name + "(" + spec.signature_args + ") noexcept;";
+  return doc_lines(spec.doc) + "void " + spec.name + "(" + parameter_list(spec) + ") noexcept;";
 }
 
 std::string emit_function(const FunctionSpec& spec) { return emit_function(spec, nullptr); }
@@ -846,7 +907,12 @@ std::string emit_function(const FunctionSpec& spec, EmitStats* stats) {
   if (!is_identifier(spec.name)) fail(where + ": the name is not a C++ identifier");
   if (!is_identifier(spec.out_name))
     fail(where + ": output array name '" + spec.out_name + "' is not an identifier");
-  const std::vector<std::string> params = parameter_names(spec.signature_args);
+  std::vector<std::string> params;
+  for (const Parameter& prm : spec.parameters) {
+    if (!is_identifier(prm.name) || !identifiers_in(prm.declaration).count(prm.name))
+      fail(where + ": parameter name '" + prm.name + "' is not an identifier of '" + prm.declaration + "'");
+    params.push_back(prm.name);
+  }
   const std::set<std::string> param_set(params.begin(), params.end());
 
   // Inputs: names must be usable as local variables.
@@ -875,6 +941,7 @@ std::string emit_function(const FunctionSpec& spec, EmitStats* stats) {
 
   CppPrinter p(g, true, nullptr);
   for (int r : roots) p.plan(r);
+  p.name_temporaries();
   std::vector<std::string> rhs;
   for (std::size_t i = 0; i < roots.size(); ++i) {
     try {
@@ -895,7 +962,7 @@ std::string emit_function(const FunctionSpec& spec, EmitStats* stats) {
 
   const std::size_t ops = p.adds + p.muls + p.divs + p.calls;
   std::string s = doc_lines(spec.doc);
-  s += "void " + spec.name + "(" + spec.signature_args + ") noexcept {\n";
+  s += "void " + spec.name + "(" + parameter_list(spec) + ") noexcept {\n";
   s += fmt::format("  // operations: {} (adds {}, muls {}, divs {}, calls {})\n", ops, p.adds, p.muls, p.divs,
                    p.calls);
   s += "  // inputs\n";
@@ -904,14 +971,10 @@ std::string emit_function(const FunctionSpec& spec, EmitStats* stats) {
   for (const auto& [sym, text] : spec.inputs)
     if (p.used_symbols.count(sym.get_name())) s += "  const double " + sym.get_name() + " = " + text + ";\n";
   s += "  // common subexpressions\n";
-  for (std::size_t i = 0; i < p.definitions.size(); ++i)
-    s += fmt::format("  const double t{} = {};\n", i, p.definitions[i]);
+  for (const auto& [name, def] : p.definitions) s += format_assignment("  ", "const double " + name, def);
   s += "  // outputs\n";
-  for (std::size_t i = 0; i < rhs.size(); ++i) {
-    s += fmt::format("  {}[{}] = {};", spec.out_name, i, rhs[i]);
-    if (!spec.outputs[i].name.empty()) s += "  // " + spec.outputs[i].name;
-    s += "\n";
-  }
+  for (std::size_t i = 0; i < rhs.size(); ++i)
+    s += format_assignment("  ", fmt::format("{}[{}]", spec.out_name, i), rhs[i], spec.outputs[i].name);
   s += "}\n";
 
   if (stats) {

@@ -21,6 +21,7 @@
 #include <ginac/ginac.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <tuple>
@@ -36,11 +37,19 @@ struct Output {
   GiNaC::ex value;
 };
 
+/// One parameter of an emitted function: its C++ declaration and the name it declares, e.g.
+/// {"const StationArgs& a", "a"} or {"double (&res)[1]", "res"}. The name is data, never parsed back out of
+/// the declaration (emit_function only checks that the declaration contains it).
+struct Parameter {
+  std::string declaration;
+  std::string name;
+};
+
 /// Everything needed to emit one `void NAME(ARGS) noexcept` function.
 struct FunctionSpec {
-  std::string name;            ///< C++ function name, e.g. "flap_density"
-  std::string doc;             ///< one line, emitted as a /// comment above the function
-  std::string signature_args;  ///< parameter list text, e.g. "const StationArgs& a, double* out"
+  std::string name;                   ///< C++ function name, e.g. "flap_density"
+  std::string doc;                    ///< one line, emitted as a /// comment above the function
+  std::vector<Parameter> parameters;  ///< e.g. {{"const StationArgs& a", "a"}, {"double* out", "out"}}
   /// symbol -> C++ expression that reads it, e.g. {v_x, "a.v_x"}. Only inputs actually used are emitted.
   std::vector<std::pair<GiNaC::symbol, std::string>> inputs;
   std::string out_name = "out";  ///< outputs are written as out[i] = ...;
@@ -71,23 +80,43 @@ struct EmitStats {
 ///   }
 /// Common subexpressions are shared across all outputs: every sum, product (without its numeric
 /// coefficient), power or function occurring at least twice, every function call, and every compound base
-/// of an unrolled power gets a temporary t0, t1, ... numbered in first-use order of the printing traversal
-/// (outputs in order, operands in canonical order, a temporary's own operands before it). Parameters of
-/// `signature_args` that the body does not read are marked `static_cast<void>(p);` so that generated code
-/// builds with -Wall -Wextra -Werror.
+/// of an unrolled power gets a temporary. Its name is `t_` and the first 6 hex digits of a 64-bit FNV-1a hash
+/// of the subexpression's canonical form (Graph::content_hash()), so that it does not depend on which other
+/// subexpressions the function has: a local change to the equations renames only the temporaries whose
+/// content changed. Two temporaries of one function sharing 6 digits both get 16. The definitions are listed
+/// in first-use order of the printing traversal (outputs in order, operands in canonical order, a
+/// temporary's own operands before it), which also only changes locally. A statement longer than
+/// kStatementColumns is written one term per line (format_assignment()). Parameters that the body does not
+/// read are marked `static_cast<void>(p);` so that generated code builds with -Wall -Wextra -Werror.
 /// Throws std::invalid_argument for: unsupported functions/objects, floating or symbolic exponents,
 /// complex numbers, symbols that are not inputs, input names that are not identifiers or clash with
-/// t<N>, the output array or a parameter, and distinct symbols sharing a name.
+/// t<N> (the former temporary names, still reserved) or t_<hex>, the output array or a
+/// parameter, parameter names that are not identifiers of their declaration, and distinct symbols sharing a name.
 std::string emit_function(const FunctionSpec& spec);
 std::string emit_function(const FunctionSpec& spec, EmitStats* stats);
 
 /// "/// doc\nvoid NAME(ARGS) noexcept;"
 std::string emit_declaration(const FunctionSpec& spec);
 
+/// Statements of generated code that fit in this many columns stay on one line; longer ones are broken at
+/// term boundaries (one term per line), so that a diff shows which terms changed.
+inline constexpr std::size_t kStatementColumns = 100;
+
+/// `INDENT LHS = RHS;  // COMMENT`, broken one top-level term per line (`+ term`/`- term`, indented 4 more)
+/// when longer than kStatementColumns; a single term longer than that is broken inside its largest
+/// parenthesised operand, recursively. Only whitespace is added: the expression and its evaluation order are
+/// unchanged. The comment (if any) goes on the first line.
+std::string format_assignment(const std::string& indent, const std::string& lhs, const std::string& rhs,
+                              const std::string& comment = "");
+
 /// A single C++ expression without common-subexpression elimination (tests, reports). `names` maps a
 /// symbol name to the C++ text that reads it (a primary expression such as `a.v_x`); symbols not in the
 /// map print as their name. Same printing rules and errors as emit_function.
 std::string cpp_expr(const GiNaC::ex& e, const std::map<std::string, std::string>& names = {});
+
+/// pi prints as this named constant (the same double as the literal 3.1415926535897931); files that use
+/// it include <numbers>.
+inline constexpr const char* kPiName = "std::numbers::pi";
 
 /// A real number as a C++ double literal: `3.0`, `-3.0`, `(1.0/3.0)`, `(-2.0/3.0)`, `0.10000000000000001`.
 std::string cpp_number(const GiNaC::numeric& x);
@@ -105,6 +134,7 @@ struct Node {
   std::vector<int> kids;   // Pow: {base, exponent}; Mul: factors; Scaled: {core}; Add: terms; Func: args
   int height = 0;
   int rank = 0;            // canonical position, valid after Graph::finalize()
+  std::uint64_t hash = 0;  // content hash, valid after Graph::finalize() (Graph::content_hash)
 };
 
 /// Interned graph of expressions. add() every root, then finalize() once: that assigns canonical ranks
@@ -121,6 +151,10 @@ class Graph {
   std::size_t size() const { return nodes_.size(); }
   /// For Scaled nodes: (coefficient, core); for anything else (1, id).
   std::pair<GiNaC::numeric, int> split_coefficient(int id) const;
+  /// 64-bit FNV-1a hash of the node's canonical form: kind, text (symbol/function name, exact number) and the
+  /// hashes of its operands in canonical order. Depends only on the subexpression, never on node ids,
+  /// GiNaC's hashes or what else the graph holds, so it is the same in every process and every function.
+  std::uint64_t content_hash(int id) const { return (*this)[id].hash; }
   /// Canonical three-way comparison (valid before finalize()).
   int compare(int a, int b) const;
 

@@ -69,7 +69,7 @@ TEST(emit, fractional_powers) {
 
 TEST(emit, compound_power_base_gets_a_temporary) {
   symbol x("x"), y("y");
-  FunctionSpec spec{"sq", "Square of a sum.", "const A& a, double* out", {{x, "a.x"}, {y, "a.y"}}, "out",
+  FunctionSpec spec{"sq", "Square of a sum.", {{"const A& a", "a"}, {"double* out", "out"}}, {{x, "a.x"}, {y, "a.y"}}, "out",
                     {{"s", pow(x + y, 3)}, {"r", pow(x - y, numeric(3, 2))}}};
   EXPECT_EQ(emit_function(spec),
             "/// Square of a sum.\n"
@@ -131,7 +131,7 @@ TEST(emit, cse_numbering_in_first_use_order) {
   FunctionSpec spec;
   spec.name = "cse_demo";
   spec.doc = "Test block.";
-  spec.signature_args = "const Args& a, double* out";
+  spec.parameters = {{"const Args& a", "a"}, {"double* out", "out"}};
   spec.inputs = {{z, "a.z"}, {w, "a.w"}, {y, "a.y"}, {x, "a.x"}};
   spec.outputs = {{"sc", sin(x) * cos(x)}, {"e", exp(x * y + z) + 3 * x * y}, {"sq", pow(x * y + z, 2)}};
   EmitStats st;
@@ -164,7 +164,7 @@ TEST(emit, cse_numbering_in_first_use_order) {
 
 TEST(emit, shared_product_and_repeated_output) {
   symbol x("x"), y("y"), z("z");
-  FunctionSpec spec{"rep", "", "const A& a, double* res", {{x, "a[0]"}, {y, "a[1]"}, {z, "a[2]"}}, "res",
+  FunctionSpec spec{"rep", "", {{"const A& a", "a"}, {"double* res", "res"}}, {{x, "a[0]"}, {y, "a[1]"}, {z, "a[2]"}}, "res",
                     {{"p", 2 * x * y * z + 1}, {"m", -x * y * z}, {"q", y / pow(x, 2)}, {"q2", y / pow(x, 2)}}};
   EmitStats st;
   EXPECT_EQ(emit_function(spec, &st),
@@ -204,7 +204,7 @@ TEST(emit, deterministic_under_symbol_creation_order) {
     FunctionSpec spec;
     spec.name = "det";
     spec.doc = "Determinism probe.";
-    spec.signature_args = "const Args& p, double* out";
+    spec.parameters = {{"const Args& p", "p"}, {"double* out", "out"}};
     spec.inputs = {{*a, "p.a"}, {*b, "p.b"}, {*c, "p.c"}};
     ex A = *a, B = *b, C = *c;
     spec.outputs = {{"d0", C * A + B * C + A * B - 2 * A * B * C},
@@ -252,7 +252,7 @@ TEST(emit, sign_normalisation) {
 
 TEST(emit, zero_outputs_are_written) {
   symbol x("x");
-  FunctionSpec spec{"zeros", "All zero.", "const Args& a, double* out", {{x, "a.x"}}, "out",
+  FunctionSpec spec{"zeros", "All zero.", {{"const Args& a", "a"}, {"double* out", "out"}}, {{x, "a.x"}}, "out",
                     {{"f0", ex(0)}, {"f1", x - x}}};
   EXPECT_EQ(emit_function(spec),
             "/// All zero.\n"
@@ -282,7 +282,8 @@ TEST(emit, zero_outputs_are_written) {
 
 TEST(emit, unused_parameters_are_voided) {
   symbol x("x");
-  FunctionSpec spec{"k", "Constant.", "const std::array<double, 3>& q, const Args& a, double (&res)[1]",
+  FunctionSpec spec{"k", "Constant.",
+                    {{"const std::array<double, 3>& q", "q"}, {"const Args& a", "a"}, {"double (&res)[1]", "res"}},
                     {{x, "a.x"}}, "res", {{"c", ex(numeric(1, 3))}}};
   EXPECT_EQ(emit_function(spec),
             "/// Constant.\n"
@@ -298,7 +299,8 @@ TEST(emit, unused_parameters_are_voided) {
 }
 
 TEST(emit, declaration) {
-  FunctionSpec spec{"flap_density", "Flap weak-form density.", "const StationArgs& a, double* out", {}, "out", {}};
+  FunctionSpec spec{"flap_density", "Flap weak-form density.", {{"const StationArgs& a", "a"}, {"double* out", "out"}},
+                    {}, "out", {}};
   EXPECT_EQ(emit_declaration(spec),
             "/// Flap weak-form density.\nvoid flap_density(const StationArgs& a, double* out) noexcept;");
 }
@@ -311,7 +313,7 @@ TEST(emit, errors) {
   EXPECT_NE(error_of([&] { cpp_expr(atan(x)); }).find("'atan'"), std::string::npos);
   EXPECT_THROW(cpp_expr(GiNaC::I * x), std::invalid_argument);
 
-  FunctionSpec spec{"f", "", "const A& a, double* out", {{x, "a.x"}}, "out", {{"bad", sinh(x)}}};
+  FunctionSpec spec{"f", "", {{"const A& a", "a"}, {"double* out", "out"}}, {{x, "a.x"}}, "out", {{"bad", sinh(x)}}};
   const std::string msg = error_of([&] { emit_function(spec); });
   EXPECT_NE(msg.find("'sinh'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("output 'bad'"), std::string::npos) << msg;
