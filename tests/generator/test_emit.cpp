@@ -4,6 +4,7 @@
 
 #include <ginac/ginac.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +21,9 @@ using rotorgen::emit::cpp_number;
 using rotorgen::emit::EmitStats;
 using rotorgen::emit::emit_declaration;
 using rotorgen::emit::emit_function;
+using rotorgen::emit::format_assignment;
 using rotorgen::emit::FunctionSpec;
+using rotorgen::emit::kStatementColumns;
 using rotorgen::emit::latex;
 
 template <class F>
@@ -79,11 +82,11 @@ TEST(emit, compound_power_base_gets_a_temporary) {
             "  const double x = a.x;\n"
             "  const double y = a.y;\n"
             "  // common subexpressions\n"
-            "  const double t0 = x + y;\n"
-            "  const double t1 = x - y;\n"
+            "  const double t_25741a = x + y;\n"
+            "  const double t_670b6d = x - y;\n"
             "  // outputs\n"
-            "  out[0] = t0*t0*t0;  // s\n"
-            "  out[1] = t1*std::sqrt(t1);  // r\n"
+            "  out[0] = t_25741a*t_25741a*t_25741a;  // s\n"
+            "  out[1] = t_670b6d*std::sqrt(t_670b6d);  // r\n"
             "}\n");
 }
 
@@ -113,7 +116,7 @@ TEST(emit, floats_with_17_digits) {
   EXPECT_EQ(cpp_number(numeric(-0.25)), "-0.25");
   EXPECT_EQ(cpp_expr(numeric(0.5) * x), "0.5*x");
   EXPECT_EQ(cpp_expr(x - numeric(0.25)), "x - 0.25");
-  EXPECT_EQ(cpp_expr(GiNaC::Pi), "3.1415926535897931");
+  EXPECT_EQ(cpp_expr(GiNaC::Pi), "std::numbers::pi");  // the same double, named (kPiName)
 }
 
 TEST(emit, functions) {
@@ -125,7 +128,8 @@ TEST(emit, functions) {
 }
 
 // Temporaries: each function call, the shared product x*y (with and without coefficient), and the sum that
-// is both an argument and a squared base. Numbered as first needed while printing out[0], out[1], ...
+// is both an argument and a squared base. Defined as first needed while printing out[0], out[1], ...; named
+// by content (t_ + 6 hex digits of Graph::content_hash).
 TEST(emit, cse_numbering_in_first_use_order) {
   symbol x("x"), y("y"), z("z"), w("w");
   FunctionSpec spec;
@@ -144,15 +148,15 @@ TEST(emit, cse_numbering_in_first_use_order) {
             "  const double y = a.y;\n"
             "  const double x = a.x;\n"
             "  // common subexpressions\n"
-            "  const double t0 = std::cos(x);\n"
-            "  const double t1 = std::sin(x);\n"
-            "  const double t2 = x*y;\n"
-            "  const double t3 = z + t2;\n"
-            "  const double t4 = std::exp(t3);\n"
+            "  const double t_39aa38 = std::cos(x);\n"
+            "  const double t_55cfb9 = std::sin(x);\n"
+            "  const double t_449c4f = x*y;\n"
+            "  const double t_fade2f = z + t_449c4f;\n"
+            "  const double t_187bb5 = std::exp(t_fade2f);\n"
             "  // outputs\n"
-            "  out[0] = t0*t1;  // sc\n"
-            "  out[1] = 3.0*t2 + t4;  // e\n"
-            "  out[2] = t3*t3;  // sq\n"
+            "  out[0] = t_39aa38*t_55cfb9;  // sc\n"
+            "  out[1] = 3.0*t_449c4f + t_187bb5;  // e\n"
+            "  out[2] = t_fade2f*t_fade2f;  // sq\n"
             "}\n");
   EXPECT_EQ(st.temporaries, 5u);
   EXPECT_EQ(st.operations, 9u);
@@ -175,13 +179,13 @@ TEST(emit, shared_product_and_repeated_output) {
             "  const double y = a[1];\n"
             "  const double z = a[2];\n"
             "  // common subexpressions\n"
-            "  const double t0 = x*y*z;\n"
-            "  const double t1 = y/(x*x);\n"
+            "  const double t_8a383d = x*y*z;\n"
+            "  const double t_21d069 = y/(x*x);\n"
             "  // outputs\n"
-            "  res[0] = 2.0*t0 + 1.0;  // p\n"
-            "  res[1] = -t0;  // m\n"
-            "  res[2] = t1;  // q\n"
-            "  res[3] = t1;  // q2\n"
+            "  res[0] = 2.0*t_8a383d + 1.0;  // p\n"
+            "  res[1] = -t_8a383d;  // m\n"
+            "  res[2] = t_21d069;  // q\n"
+            "  res[3] = t_21d069;  // q2\n"
             "}\n");
   EXPECT_EQ(st.temporaries, 2u);
 }
@@ -222,14 +226,14 @@ TEST(emit, deterministic_under_symbol_creation_order) {
       "  const double b = p.b;\n"
       "  const double c = p.c;\n"
       "  // common subexpressions\n"
-      "  const double t0 = a - c;\n"
-      "  const double t1 = std::cos(b);\n"
-      "  const double t2 = std::sin(t0);\n"
-      "  const double t3 = std::cos(t0);\n"
+      "  const double t_c1ee20 = a - c;\n"
+      "  const double t_7d39f2 = std::cos(b);\n"
+      "  const double t_b23199 = std::sin(t_c1ee20);\n"
+      "  const double t_95262d = std::cos(t_c1ee20);\n"
       "  // outputs\n"
       "  out[0] = a*b - 2.0*a*b*c + a*c + b*c;  // d0\n"
-      "  out[1] = t0*t0 + t1*t2;  // d1\n"
-      "  out[2] = 1.0/t0 + t3 - b*t0*t0*t0;  // d2\n"
+      "  out[1] = t_c1ee20*t_c1ee20 + t_7d39f2*t_b23199;  // d1\n"
+      "  out[2] = 1.0/t_c1ee20 + t_95262d - b*t_c1ee20*t_c1ee20*t_c1ee20;  // d2\n"
       "}\n";
   EXPECT_EQ(build(false), expected);
   EXPECT_EQ(build(true), expected);
@@ -278,6 +282,82 @@ TEST(emit, zero_outputs_are_written) {
             "  out[1] = 0.0;  // f1\n"
             "  out[2] = 2.0*x;  // f2\n"
             "}\n");
+}
+
+// A temporary's name depends only on its own subexpression: dropping another output (and with it other
+// temporaries) leaves every remaining line as it was, which is what keeps a diff of the generated code local.
+TEST(emit, temporary_names_do_not_depend_on_other_outputs) {
+  symbol x("x"), y("y"), z("z");
+  auto body = [&](bool with_first) {
+    FunctionSpec spec{"loc", "", {{"const A& a", "a"}, {"double* out", "out"}}, {{x, "a.x"}, {y, "a.y"}, {z, "a.z"}},
+                      "out", {}};
+    if (with_first) spec.outputs.push_back({"first", sin(x) * cos(x) + pow(x + z, 2)});
+    spec.outputs.push_back({"second", exp(y * z) + 3 * y * z + pow(x + y, 3)});
+    return emit_function(spec);
+  };
+  const std::string both = body(true), one = body(false);
+  for (const std::string line : {"  const double t_96ed54 = y*z;\n", "  const double t_25741a = x + y;\n",
+                                 "t_25741a*t_25741a*t_25741a"}) {
+    EXPECT_NE(both.find(line), std::string::npos) << line << "\n" << both;
+    EXPECT_NE(one.find(line), std::string::npos) << line << "\n" << one;
+  }
+  EXPECT_NE(both.find("std::sin(x)"), std::string::npos);
+  EXPECT_EQ(one.find("std::sin(x)"), std::string::npos);
+}
+
+// Statements longer than kStatementColumns: one top-level term per line, the comment on the first line; a
+// single long term breaks inside its parentheses. Only whitespace is added.
+TEST(emit, long_statements_break_at_terms) {
+  EXPECT_EQ(format_assignment("  ", "out[0]", "a + b", "x"), "  out[0] = a + b;  // x\n");
+  std::string rhs;
+  for (int i = 0; i < 12; ++i) rhs += (i ? (i % 3 ? " + " : " - ") : "") + std::string("coefficient_") + std::to_string(i);
+  std::string expected = "  out[1] =  // long\n      coefficient_0\n";
+  for (int i = 1; i < 12; ++i) expected += std::string("      ") + (i % 3 ? "+ " : "- ") + "coefficient_" + std::to_string(i) + "\n";
+  expected.back() = ';';
+  expected += "\n";
+  EXPECT_EQ(format_assignment("  ", "out[1]", rhs, "long"), expected);
+  const std::string product = "2.0*x*(" + rhs + ")";
+  const std::string broken = format_assignment("  ", "const double t_000001", product);
+  EXPECT_EQ(broken.rfind("  const double t_000001 =\n      2.0*x*(\n          coefficient_0\n          + coefficient_1\n", 0),
+            0u)
+      << broken;
+  EXPECT_NE(broken.find("\n          - coefficient_9\n"), std::string::npos) << broken;
+  EXPECT_EQ(broken.substr(broken.size() - 10), "\n      );\n") << broken;
+  std::string squeezed;
+  for (char c : broken)
+    if (c != ' ' && c != '\n') squeezed += c;
+  std::string plain;
+  for (char c : "const double t_000001 = " + product + ";")
+    if (c != ' ') plain += c;
+  EXPECT_EQ(squeezed, plain);
+  for (std::size_t a = 0, b = broken.find('\n'); b != std::string::npos; a = b + 1, b = broken.find('\n', a))
+    EXPECT_LE(b - a, kStatementColumns) << broken.substr(a, b - a);
+}
+
+TEST(emit, long_equations_become_aligned) {
+  EXPECT_EQ(rotorgen::emit::display_body("a + b"), "a + b");
+  std::string s;
+  for (int i = 0; i < 30; ++i) s += (i ? " + " : "") + std::string("x_{") + std::to_string(i) + "}";
+  const std::string b = rotorgen::emit::display_body(s);
+  EXPECT_EQ(b.rfind("\\begin{aligned}\n&x_{0} + x_{1}", 0), 0u) << b;
+  EXPECT_NE(b.find(" \\\\\n&+ x_{"), std::string::npos) << b;
+  EXPECT_EQ(b.substr(b.size() - 13), "\\end{aligned}");
+  // A long parenthesised factor continues over rows in \bigl( ... \bigr).
+  const std::string f = rotorgen::emit::display_body("y + U_{1}\\,\\left(" + s + "\\right)");
+  EXPECT_NE(f.find("\n&+ U_{1}\\,\\bigl( \\\\\n&\\quad x_{0} + x_{1}"), std::string::npos) << f;
+  EXPECT_NE(f.find("\\bigr)\n\\end{aligned}"), std::string::npos) << f;
+}
+
+TEST(emit, prose_wraps_outside_math) {
+  const std::string para = "Words and $a + b + c + d$ more words, " + std::string(80, 'x') + " and `code span here` end.\n";
+  const std::string w = rotorgen::emit::wrap_prose(para);
+  EXPECT_NE(w, para);
+  EXPECT_EQ(w.find("$a +\n"), std::string::npos);
+  std::string joined = w;
+  std::replace(joined.begin(), joined.end(), '\n', ' ');
+  EXPECT_EQ(joined.substr(0, joined.size() - 1), para.substr(0, para.size() - 1));
+  const std::string table = "| " + std::string(150, 'y') + " |\n";
+  EXPECT_EQ(rotorgen::emit::wrap_prose(table), table);
 }
 
 TEST(emit, unused_parameters_are_voided) {
