@@ -921,7 +921,7 @@ std::string emit_function(const FunctionSpec& spec, EmitStats* stats) {
     const std::string name = spec.inputs[i].first.get_name();
     if (!is_identifier(name)) fail(where + ": input symbol '" + name + "' is not a C++ identifier");
     if (is_temporary_name(name))
-      fail(where + ": input symbol '" + name + "' clashes with the temporaries t<N>");
+      fail(where + ": input symbol '" + name + "' clashes with the temporaries (t<N>, t_<hex>)");
     if (name == spec.out_name) fail(where + ": input symbol '" + name + "' clashes with the output array");
     if (param_set.count(name)) fail(where + ": input symbol '" + name + "' clashes with a parameter");
     if (!input_index.emplace(name, i).second) fail(where + ": two inputs named '" + name + "'");
