@@ -1,5 +1,5 @@
 # libFuzzer targets for the three input parsers (-DROTOR_FUZZ=ON, clang only; scripts/fuzz builds build-fuzz/
-# and runs them). Only the parser sources are compiled: the model loader (runtime/src/model/model.cpp) with a table of
+# and runs them). Only the parser sources are compiled: the model loader (runtime/src/model/*.cpp) with a table of
 # the compiled scheme names in place of the generated equations, and the scheme loader (generator/scheme.cpp)
 # with the symbol table it is checked against (generator/symbols.cpp, which needs GiNaC).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -42,7 +42,8 @@ ${_fuzz_names}  };
 }  // namespace rotor::gen
 ")
 
-add_library(fuzz_model_parser STATIC ${PROJECT_SOURCE_DIR}/runtime/src/model/model.cpp ${_fuzz_registry})
+file(GLOB _fuzz_model_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/src/model/*.cpp)
+add_library(fuzz_model_parser STATIC ${_fuzz_model_sources} ${_fuzz_registry})
 target_include_directories(fuzz_model_parser PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(fuzz_model_parser PUBLIC yaml-cpp)
 target_compile_options(fuzz_model_parser PRIVATE ${_fuzz_lib_flags} ${ROTOR_WARNINGS})

@@ -23,6 +23,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
     get_filename_component(name ${scheme} NAME_WE)
     list(APPEND _regen_cmds COMMAND rotorgen --scheme models/orderings/${name}.yaml --out generated/${name})
   endforeach()
+  # The interface header and docs/symbols_table.md, from the symbol registry (generator/interface.hpp).
+  list(APPEND _regen_cmds COMMAND rotorgen --interface . --scheme models/orderings/hodges_dowell.yaml)
   add_custom_target(regenerate ${_regen_cmds}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DEPENDS rotorgen

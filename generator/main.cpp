@@ -1,6 +1,8 @@
 // rotorgen: derive the ordered blade equations for one ordering scheme and write generated/<scheme>/.
 //   rotorgen --scheme models/orderings/NAME.yaml --out generated/NAME [--summary]
 //   rotorgen --check --scheme models/orderings/NAME.yaml --out generated/NAME
+//   rotorgen [--check] --interface . --scheme models/orderings/hodges_dowell.yaml   (interface.hpp: the runtime's
+//     generated_interface.hpp and docs/symbols_table.md, from the symbol registry; the scheme gives the table's orders)
 // Exit codes: 0 ok, 1 generated files differ (--check), 2 usage, 3 scheme error, 4 I/O.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -14,6 +16,7 @@
 
 #include "consistency.hpp"
 #include "derive.hpp"
+#include "interface.hpp"
 #include "report.hpp"
 #include "scheme.hpp"
 #include "symbols.hpp"
@@ -61,10 +64,13 @@ void print_difference(const std::string& name, const std::string& expected, cons
 
 int main(int argc, char** argv) {
   CLI::App app{"rotorgen: derive the ordered nonlinear flap-lag-torsion equations of an elastic rotor blade"};
-  std::string scheme_path, out_dir;
+  std::string scheme_path, out_dir, interface_root;
   bool check = false, summary = false, quiet = false;
   app.add_option("--scheme", scheme_path, "ordering scheme file (models/orderings/NAME.yaml)")->required();
-  app.add_option("--out", out_dir, "output folder (generated/NAME)")->required();
+  auto* out_option = app.add_option("--out", out_dir, "output folder (generated/NAME)");
+  app.add_option("--interface", interface_root,
+                 "repository root: write the interface header and docs/symbols_table.md from the symbol registry")
+      ->excludes(out_option);
   app.add_flag("--check", check, "regenerate into memory and compare with --out; exit 1 on any difference");
   app.add_flag("--summary", summary, "print the equation summary and the consistency report");
   app.add_flag("--quiet", quiet, "print nothing but errors");
@@ -73,6 +79,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
+  }
+  if (out_dir.empty() && interface_root.empty()) {
+    std::fprintf(stderr, "rotorgen: give --out (a scheme's folder) or --interface (the repository root)\n");
+    return 2;
+  }
+  if (!interface_root.empty()) {
+    try {
+      const Symbols& S = Symbols::get();
+      return write_interface_files(interface_root, load_scheme(scheme_path, S.orderable(), S.argument_names()), check,
+                                   quiet);
+    } catch (const SchemeError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 3;
+    }
   }
 
   Scheme scheme;

@@ -441,7 +441,7 @@ std::string describe_input(const FourierModel& f, const GiNaC::symbol& s) {
   if (nm.rfind("cos_theta_", 0) == 0) return "Fourier harmonic of cos theta(psi)";
   if (nm == "lambda_c" || nm == "lambda_s") return "inflow gradient harmonic, lambda_1 = lambda_c cos psi + lambda_s sin psi";
   for (const auto& d : Symbols::get().all())
-    if (d.name == nm) return d.meaning;
+    if (d.name == nm) return d.described();
   if (nm == "e") return "hinge offset, by R";
   if (nm == "K_zeta" || nm == "K_beta" || nm == "K_phi") return "root spring, by m0 Omega^2 R^3";
   if (nm == "lambda_0") return "uniform inflow, by Omega R";

@@ -6,18 +6,17 @@
 #include "scheme.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <numeric>
 #include <set>
 #include <sstream>
 #include <string_view>
 #include <utility>
 
+#include "rotor/text.hpp"
 #include "rotor/yaml_documents.hpp"
 #include <yaml-cpp/yaml.h>
 
@@ -112,58 +111,6 @@ const char* to_string(Source s) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Near matches for "did you mean" hints.
-
-namespace {
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::size_t levenshtein(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  std::iota(row.begin(), row.end(), std::size_t{0});
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-bool starts_with(const std::string& s, const std::string& prefix) {
-  return s.size() >= prefix.size() && s.compare(0, prefix.size(), prefix) == 0;
-}
-
-}  // namespace
-
-std::string near_match(const std::string& word, const std::vector<std::string>& candidates) {
-  if (word.empty()) return "";
-  const std::string w = lower(word);
-  std::string best;
-  std::size_t best_distance = 0;
-  bool found = false;
-  for (const std::string& candidate : candidates) {
-    if (candidate.empty()) continue;
-    const std::string c = lower(candidate);
-    const std::size_t d = levenshtein(w, c);
-    if (d > 2 && !starts_with(c, w) && !starts_with(w, c)) continue;
-    if (!found || d < best_distance || (d == best_distance && candidate < best)) {
-      best = candidate;
-      best_distance = d;
-      found = true;
-    }
-  }
-  return best;
-}
-
-// ---------------------------------------------------------------------------------------------------------
 // Loading.
 
 namespace {
@@ -195,26 +142,9 @@ std::vector<std::string> source_names() {
   return out;
 }
 
-std::string join(const std::vector<std::string>& items, const char* sep) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += sep;
-    out += items[i];
-  }
-  return out;
-}
-
-std::string trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
-  const auto last = s.find_last_not_of(" \t\r\n");
-  return s.substr(first, last - first + 1);
-}
-
-std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
-  const std::string m = near_match(word, candidates);
-  return m.empty() ? std::string() : " (did you mean '" + m + "'?)";
-}
+using rotor::text::did_you_mean;
+using rotor::text::join;
+using rotor::text::trim;
 
 // Builds and throws the one-line messages; knows the file being read.
 class Reader {
@@ -222,14 +152,7 @@ class Reader {
   explicit Reader(std::string path) : path_(std::move(path)) {}
 
   [[noreturn]] void fail(int line, const std::string& key, const std::string& message) const {
-    std::string text = path_ + ":" + std::to_string(line) + ": key '" + key + "': " + message;
-    // The contract is one printable line, whatever the file or yaml-cpp says: every control character (newline,
-    // carriage return, NUL, which would cut what() short, terminal escapes) becomes a space.
-    for (char& c : text) {
-      const unsigned char u = static_cast<unsigned char>(c);
-      if (u < 0x20 || u == 0x7f) c = ' ';
-    }
-    throw SchemeError(text);
+    throw SchemeError(rotor::text::one_line(path_ + ":" + std::to_string(line) + ": key '" + key + "': " + message));
   }
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& message) const {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "rotor/text.hpp"
+
 namespace rotorgen {
 
 /// A rational power of epsilon, always normalised (den > 0, gcd(num, den) = 1).
@@ -94,7 +96,8 @@ Scheme load_scheme(const std::string& path, const std::vector<std::string>& orde
 Scheme parse_scheme(const std::string& bytes, const std::string& path, const std::vector<std::string>& orderable,
                     const std::vector<std::string>& arguments);
 
-/// The closest name in `candidates` to `word` (edit distance <= 2 or a shared prefix), or "".
-std::string near_match(const std::string& word, const std::vector<std::string>& candidates);
+/// The closest name in `candidates` to `word`, or "": common/rotor/text.hpp states the rule (shared with the
+/// model loader).
+using rotor::text::near_match;
 
 }  // namespace rotorgen

@@ -1,5 +1,6 @@
 // The generator's symbol table: every quantity the derivation uses, with its C++ name, LaTeX symbol,
-// meaning and the ordering symbol that fixes its order of magnitude. docs/symbols.md is the same table.
+// meaning, nondimensionalisation, ordering symbol and StationArgs default. rotorgen --interface prints the
+// runtime's interface header and docs/symbols_table.md from it (interface.hpp).
 //
 // Nondimensionalisation (docs/symbols.md): lengths by R, time by 1/Omega (psi = Omega t), mass per length by
 // the reference m0, forces by m0 Omega^2 R, moments and energies per length by m0 Omega^2 R^2, stiffnesses EI,
@@ -28,10 +29,18 @@ struct SymbolInfo {
   GiNaC::symbol sym;
   std::string name;     // C++ / scheme name
   std::string latex;    // LaTeX form for equations.md
-  std::string meaning;  // one line, with its nondimensionalisation
+  std::string meaning;  // one line (docs/symbols_table.md, the comment of its StationArgs member)
   SymbolKind kind;
+  std::string scale;     // nondimensionalisation: "by R", "rad", ... ("" = a pure number)
   std::string order_of;  // name of the orderable symbol whose epsilon order it carries ("" = order 0)
+  double default_value;  // StationArgs member initialiser
+
+  /// The meaning with its nondimensionalisation, "mass per unit length (by m0)": an emitted argument's comment.
+  std::string described() const { return scale.empty() ? meaning : meaning + " (" + scale + ")"; }
 };
+
+/// The name of a kind as docs/symbols.md writes it ("field", "rate", ...).
+const char* to_string(SymbolKind k);
 
 /// The global, immutable symbol table. Symbols are created once, in a fixed order, so that GiNaC's serial
 /// numbers (and with them its internal term order) are the same in every run.

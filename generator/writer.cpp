@@ -4,6 +4,7 @@
 #include <openssl/evp.h>
 
 #include "emit/cpp_emitter.hpp"
+#include "interface.hpp"
 #include "modal.hpp"
 #include "multiblade.hpp"
 #include "report.hpp"
@@ -94,7 +95,8 @@ GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const C
                                        to_string(scheme.truncation.at(Equation::axial)),
                                        to_string(scheme.truncation.at(Equation::hub))));
   cpp += "#include \"" + scheme.name + "/blade_equations.hpp\"\n\n#include <cmath>\n\n";
-  cpp += "static_assert(rotor::gen::kInterfaceVersion == 2, \"generated code is stale: regenerate\");\n\n";
+  cpp += "static_assert(rotor::gen::kInterfaceVersion == " + interface_version_literal() +
+         ", \"generated code is stale: regenerate\");\n\n";
   cpp += "namespace " + ns + " {\n\n";
 
   const std::vector<std::string> groups = tangent_group_names();

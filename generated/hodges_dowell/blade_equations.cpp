@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-static_assert(rotor::gen::kInterfaceVersion == 2, "generated code is stale: regenerate");
+static_assert(rotor::gen::kInterfaceVersion == 0x4277df453913a9faULL, "generated code is stale: regenerate");
 
 namespace rotor::gen::hodges_dowell {
 

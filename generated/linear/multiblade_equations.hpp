@@ -32,18 +32,18 @@ struct RigidArgs {
   double cos_theta_1s = 0.0;  // Fourier harmonic of cos theta(psi)
   double lambda_c = 0.0;  // inflow gradient harmonic, lambda_1 = lambda_c cos psi + lambda_s sin psi
   double lambda_s = 0.0;  // inflow gradient harmonic, lambda_1 = lambda_c cos psi + lambda_s sin psi
-  double rev = 0.0;  // sign of U_T (reversed flow: -1), 1 when reversed flow is neglected
-  double m = 0.0;  // mass per length, by m0
-  double e_g = 0.0;  // center-of-mass offset ahead of the elastic axis, by R
-  double k_m1 = 0.0;  // mass radius of gyration about the chord line (flapwise), by R
-  double k_m2 = 0.0;  // mass radius of gyration about the normal to the chord (chordwise), by R
-  double precone = 0.0;  // precone angle, rad
-  double lock = 0.0;  // Lock number 3 rho a c R / m0 (reference blade)
-  double lift_slope = 0.0;  // lift-curve slope, per rad
+  double rev = 0.0;  // sign of U_T: −1 in reversed flow, 1 when reversed flow is neglected
+  double m = 0.0;  // mass per unit length (by m0)
+  double e_g = 0.0;  // center-of-mass offset ahead of the elastic axis (along the chord) (by R)
+  double k_m1 = 0.0;  // mass radius of gyration about the chord line (flapwise): $\int\rho\zeta^2\,dA = m k_{m1}^2$ (by R)
+  double k_m2 = 0.0;  // mass radius of gyration about the normal to the chord (chordwise): $\int\rho\eta^2\,dA = m k_{m2}^2$ (by R)
+  double precone = 0.0;  // precone angle (rad)
+  double lock = 0.0;  // Lock number $3\rho a c R/m_0$ (reference blade)
+  double lift_slope = 0.0;  // lift-curve slope (per rad)
   double cd0 = 0.0;  // profile drag coefficient
-  double chord = 0.0;  // chord, by R
-  double x_A = 0.0;  // aerodynamic-center offset ahead of the elastic axis, by R
-  double mu = 0.0;  // advance ratio (inplane free stream by Omega R)
+  double chord = 0.0;  // chord (by R)
+  double x_A = 0.0;  // aerodynamic-center offset ahead of the elastic axis (by R)
+  double mu = 0.0;  // advance ratio: the inplane free stream (by ΩR)
   double e = 0.0;  // hinge offset, by R
   double K_zeta = 0.0;  // root spring, by m0 Omega^2 R^3
   double K_beta = 0.0;  // root spring, by m0 Omega^2 R^3
@@ -127,12 +127,12 @@ struct ElasticArgs {
   double cos_theta_1s = 0.0;  // Fourier harmonic of cos theta(psi)
   double lambda_c = 0.0;  // inflow gradient harmonic, lambda_1 = lambda_c cos psi + lambda_s sin psi
   double lambda_s = 0.0;  // inflow gradient harmonic, lambda_1 = lambda_c cos psi + lambda_s sin psi
-  double rev = 0.0;  // sign of U_T (reversed flow: -1), 1 when reversed flow is neglected
-  double precone = 0.0;  // precone angle, rad
-  double lock = 0.0;  // Lock number 3 rho a c R / m0 (reference blade)
-  double lift_slope = 0.0;  // lift-curve slope, per rad
+  double rev = 0.0;  // sign of U_T: −1 in reversed flow, 1 when reversed flow is neglected
+  double precone = 0.0;  // precone angle (rad)
+  double lock = 0.0;  // Lock number $3\rho a c R/m_0$ (reference blade)
+  double lift_slope = 0.0;  // lift-curve slope (per rad)
   double cd0 = 0.0;  // profile drag coefficient
-  double mu = 0.0;  // advance ratio (inplane free stream by Omega R)
+  double mu = 0.0;  // advance ratio: the inplane free stream (by ΩR)
   double lambda_0 = 0.0;  // uniform inflow, by Omega R
   double J_1 = 0.0;  // named integral (multiblade_equations.md)
   double J_2 = 0.0;  // named integral (multiblade_equations.md)

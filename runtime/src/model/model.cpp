@@ -6,6 +6,7 @@
 // conversion failure can name its line and key.
 #include "rotor/model/model.hpp"
 
+#include "rotor/text.hpp"
 #include "rotor/yaml_documents.hpp"
 #include <yaml-cpp/yaml.h>
 
@@ -35,87 +36,18 @@ constexpr double kHalfPi = 0.5 * kPi;
 constexpr double kStationTolerance = 1e-12;
 
 // ---------------------------------------------------------------------------------------------------------
-// Text helpers.
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos) return "";
-  const auto last = s.find_last_not_of(" \t\r\n");
-  return std::string(s.substr(first, last - first + 1));
-}
-
-std::string join(const std::vector<std::string>& items, const char* sep) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += sep;
-    out += items[i];
-  }
-  return out;
-}
-
-std::string format_number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-std::size_t levenshtein(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  std::iota(row.begin(), row.end(), std::size_t{0});
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// The closest candidate within edit distance 2 (or sharing a prefix), or "" if none is close.
-std::string near_match(const std::string& word, const std::vector<std::string>& candidates) {
-  if (word.empty()) return "";
-  const std::string w = lower(word);
-  std::string best;
-  std::size_t best_distance = 0;
-  bool found = false;
-  for (const std::string& candidate : candidates) {
-    const std::string c = lower(candidate);
-    const std::size_t d = levenshtein(w, c);
-    const bool prefix = (c.size() >= w.size() && c.compare(0, w.size(), w) == 0 && w.size() >= 3) ||
-                        (w.size() >= c.size() && w.compare(0, c.size(), c) == 0 && c.size() >= 3);
-    if (d > 2 && !prefix) continue;
-    if (!found || d < best_distance || (d == best_distance && candidate < best)) {
-      best = candidate;
-      best_distance = d;
-      found = true;
-    }
-  }
-  return best;
-}
+// Text helpers: common/rotor/text.hpp (shared with the scheme loader, generator/scheme.cpp).
+using rotor::text::format_number;
+using rotor::text::join;
+using rotor::text::lower;
+using rotor::text::near_match;
+using rotor::text::one_line;
+using rotor::text::trim;
 
 // True when `key` is `path` or lies below it ("a.b" covers "a.b", "a.b.c" and "a.b[0]").
 bool covers(const std::string& path, const std::string& key) {
   if (key.size() < path.size() || key.compare(0, path.size(), path) != 0) return false;
   return key.size() == path.size() || key[path.size()] == '.' || key[path.size()] == '[';
-}
-
-// The contract is one printable line, whatever the input or yaml-cpp says: every control character (newline,
-// carriage return, NUL, which would cut what() short, terminal escapes) becomes a space.
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) c = ' ';
-  }
-  return text;
 }
 
 // ---------------------------------------------------------------------------------------------------------
