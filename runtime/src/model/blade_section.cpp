@@ -1,0 +1,307 @@
+// The `blade` section of a model file (docs/model_format.md; the machinery is in reader.hpp).
+#include "reader.hpp"
+
+namespace rotor::model_io {
+
+const std::vector<std::string> kBladeCommonKeys = {
+    "structure", "chord",          "mass_radius_of_gyration", "inertia_ratio", "tension_torsion",
+    "twist",     "flap_frequency", "lag_frequency",           "modes",         "coupling"};
+const std::vector<std::string> kBladeElasticKeys = {"flap_stiffness",
+                                                    "lag_stiffness",
+                                                    "torsion_stiffness",
+                                                    "torsion_frequency",
+                                                    "nonrotating_flap_frequency",
+                                                    "nonrotating_lag_frequency",
+                                                    "nonrotating_torsion_frequency",
+                                                    "sections",
+                                                    "root_torsion_stiffness"};
+const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion"};
+const std::vector<std::string> kModesKeys = {"flap", "lag", "torsion"};
+const std::vector<std::string> kSectionKeys = {
+    "x", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass_radius_of_gyration"};
+
+namespace {
+
+// The stiffness of one elastic field: exactly one of its four ways. `column` is true if blade.sections
+// carries the <field>_stiffness column.
+void read_stiffness(const Reader& in, const Mapping& s, const std::string& field, int modes, const Entry* column,
+                    std::optional<double>& stiffness, std::optional<double>& rotating,
+                    std::optional<double>& nonrotating, StiffnessSource& source) {
+  struct Way {
+    std::string name;
+    StiffnessSource source;
+  };
+  const std::vector<Way> ways = {{field + "_stiffness", StiffnessSource::stiffness},
+                                 {field + "_frequency", StiffnessSource::rotating_frequency},
+                                 {"nonrotating_" + field + "_frequency", StiffnessSource::nonrotating_frequency}};
+  // Given ways in file order (the sections column counts at the line of blade.sections).
+  std::vector<std::pair<const Entry*, StiffnessSource>> given;
+  for (const Entry& e : s.entries()) {
+    for (const Way& w : ways)
+      if (e.name == w.name) given.emplace_back(&e, w.source);
+    if (column != nullptr && &e == column) given.emplace_back(&e, StiffnessSource::table);
+  }
+  const auto key_of = [&](const std::pair<const Entry*, StiffnessSource>& g) {
+    return g.second == StiffnessSource::table ? s.dotted("sections[]." + field + "_stiffness") : g.first->key;
+  };
+  if (given.size() > 1) {
+    in.fail(given[1].first->key_line, key_of(given[1]),
+            "conflicts with '" + key_of(given[0]) + "' (give the " + field + " stiffness one way only)");
+  }
+  if (given.empty()) {
+    if (modes > 0) {
+      in.fail(s.line(), s.dotted(field + "_stiffness"),
+              "missing required key; expected one of " + s.dotted(ways[0].name) + ", " + s.dotted(ways[1].name) + ", " +
+                  s.dotted(ways[2].name) + " or " + s.dotted("sections[]." + field + "_stiffness") + " (blade.modes." +
+                  field + " is " + std::to_string(modes) + ")");
+    }
+    source = StiffnessSource::none;
+    return;
+  }
+  const Entry& e = *given[0].first;
+  source = given[0].second;
+  switch (source) {
+    case StiffnessSource::stiffness: stiffness = number_in(in, e, kPositive); break;
+    case StiffnessSource::rotating_frequency: rotating = number_in(in, e, kPositive); break;
+    case StiffnessSource::nonrotating_frequency: nonrotating = number_in(in, e, kPositive); break;
+    default: break;
+  }
+}
+
+std::vector<Mapping> read_sections_list(const Reader& in, const Entry& e) {
+  if (!e.value.IsSequence()) {
+    in.fail(e.line, e.key, "expected a list of stations {x: ..., mass: ..., ...}, got " + Reader::describe(e.value));
+  }
+  std::vector<Mapping> out;
+  for (std::size_t i = 0; i < e.value.size(); ++i) {
+    const YAML::Node item = e.value[i];
+    const std::string key = e.key + "[" + std::to_string(i) + "]";
+    if (!item.IsMap())
+      in.fail(Reader::line_of(item), key, "expected a mapping {x: ..., ...}, got " + Reader::describe(item));
+    out.emplace_back(in, item, key, Reader::line_of(item));
+  }
+  return out;
+}
+
+// blade.sections: stations from e to 1, columns given at every station or none.
+std::vector<rotor::Section> read_sections(const Reader& in, const Entry& e, double root) {
+  const std::vector<Mapping> stations = read_sections_list(in, e);
+  if (stations.size() < 2) in.fail(e.line, e.key, "expected at least two stations (root and tip)");
+  const std::vector<std::string> columns(kSectionKeys.begin() + 1, kSectionKeys.end());
+  std::vector<rotor::Section> out;
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    const Mapping& st = stations[i];
+    st.check_keys(kSectionKeys);
+    rotor::Section sec;
+    const Entry& x = st.require("x", "the station x/R");
+    sec.x = number_in(in, x, kClosedUnit);
+    if (i == 0 && std::abs(sec.x - root) > kStationTolerance) {
+      in.fail(x.line, x.key,
+              "expected the first station at the blade root x = " + format_number(root) + ", got '" +
+                  trim(x.value.Scalar()) + "'");
+    }
+    if (i > 0) {
+      const double prev = out.back().x;
+      if (sec.x < prev) {
+        in.fail(x.line, x.key,
+                "expected stations in increasing x, got '" + trim(x.value.Scalar()) + "' after " + format_number(prev));
+      }
+      if (i > 1 && sec.x == prev && out[i - 2].x == prev) {
+        in.fail(x.line, x.key,
+                "expected at most two stations at one x (a jump), got a third at " + format_number(prev));
+      }
+    }
+    if (i + 1 == stations.size() && std::abs(sec.x - 1.0) > kStationTolerance) {
+      in.fail(x.line, x.key, "expected the last station at the tip x = 1, got '" + trim(x.value.Scalar()) + "'");
+    }
+    for (const std::string& c : columns) {
+      const Entry* v = st.find(c);
+      const bool in_first = stations[0].find(c) != nullptr;
+      if (v == nullptr && in_first) {
+        in.fail(st.line(), st.dotted(c),
+                "missing required key; expected a value at every station, since station 0 gives this column");
+      }
+      if (v != nullptr && !in_first) {
+        in.fail(v->key_line, v->key,
+                "unexpected column; station 0 does not give it (a column is given at every station or at none)");
+      }
+      if (v == nullptr) continue;
+      const Range& range = c == "mass_radius_of_gyration" ? kNonNegative : kPositive;
+      const double value = number_in(in, *v, range);
+      if (c == "mass") sec.mass = value;
+      if (c == "flap_stiffness") sec.flap_stiffness = value;
+      if (c == "lag_stiffness") sec.lag_stiffness = value;
+      if (c == "torsion_stiffness") sec.torsion_stiffness = value;
+      if (c == "mass_radius_of_gyration") sec.mass_radius_of_gyration = value;
+    }
+    out.push_back(sec);
+  }
+  return out;
+}
+
+void read_elastic_blade(const Reader& in, const Mapping& s, double root, Blade& b) {
+  // Modes first: they decide which stiffnesses are required.
+  const Mapping modes = subsection(in, s.require("modes", "a mapping {flap: N, lag: N, torsion: N}"),
+                                   "a mapping {flap: N, lag: N, torsion: N}");
+  modes.check_keys(kModesKeys);
+  constexpr int kMaxModes = 1000;
+  b.modes.flap = integer(in, modes.require("flap", "the number of flap modes, an integer >= 0"), 0, kMaxModes);
+  b.modes.lag = integer(in, modes.require("lag", "the number of lag modes, an integer >= 0"), 0, kMaxModes);
+  b.modes.torsion = integer(in, modes.require("torsion", "the number of torsion modes, an integer >= 0"), 0, kMaxModes);
+  if (b.modes.flap + b.modes.lag + b.modes.torsion == 0) {
+    in.fail(modes.line(), modes.path(), "expected at least one field with modes > 0, got all zero");
+  }
+
+  const Entry* sections = s.find("sections");
+  if (sections != nullptr) b.sections = read_sections(in, *sections, root);
+  const auto column = [&](auto member) -> const Entry* {
+    if (sections == nullptr || !(b.sections.front().*member)) return nullptr;
+    return sections;
+  };
+  read_stiffness(in, s, "flap", b.modes.flap, column(&rotor::Section::flap_stiffness), b.flap_stiffness,
+                 b.flap_frequency, b.nonrotating_flap_frequency, b.flap_source);
+  read_stiffness(in, s, "lag", b.modes.lag, column(&rotor::Section::lag_stiffness), b.lag_stiffness, b.lag_frequency,
+                 b.nonrotating_lag_frequency, b.lag_source);
+  read_stiffness(in, s, "torsion", b.modes.torsion, column(&rotor::Section::torsion_stiffness), b.torsion_stiffness,
+                 b.torsion_frequency, b.nonrotating_torsion_frequency, b.torsion_source);
+
+  // Mass radius of gyration: uniform or a sections column, not both.
+  const Entry* km = s.find("mass_radius_of_gyration");
+  const bool km_column = column(&rotor::Section::mass_radius_of_gyration) != nullptr;
+  if (km != nullptr && km_column) {
+    const bool km_first = km->index < sections->index;
+    const std::string other = s.dotted("sections[].mass_radius_of_gyration");
+    if (km_first) in.fail(sections->key_line, other, "conflicts with '" + km->key + "' (give k_m one way only)");
+    in.fail(km->key_line, km->key, "conflicts with '" + other + "' (give k_m one way only)");
+  }
+  if (km != nullptr) {
+    b.mass_radius_of_gyration = number_in(in, *km, b.modes.torsion > 0 ? kPositive : kNonNegative);
+  } else if (!km_column) {
+    s.require("mass_radius_of_gyration", "the mass radius of gyration k_m/R");
+  } else if (b.modes.torsion > 0) {
+    for (std::size_t i = 0; i < b.sections.size(); ++i) {
+      if (*b.sections[i].mass_radius_of_gyration <= 0.0) {
+        in.fail(sections->line, s.dotted("sections[" + std::to_string(i) + "].mass_radius_of_gyration"),
+                "expected a number > 0 (the blade has torsion modes)");
+      }
+    }
+  }
+  b.inertia_ratio = number_in(in, s.require("inertia_ratio", "the inertia ratio k_m1/k_m2 >= 0"), kNonNegative);
+  if (b.modes.torsion > 0) {
+    b.tension_torsion =
+        number_in(in, s.require("tension_torsion", "the tension-torsion parameter (k_A/k_m)^2 >= 0"), kNonNegative);
+  } else {
+    b.tension_torsion = optional_number(in, s, "tension_torsion", kNonNegative);
+  }
+  b.root_torsion_stiffness = optional_number(in, s, "root_torsion_stiffness", kNonNegative);
+}
+
+void read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
+  b.hinge_offset = number_in(in, s.require("hinge_offset", "the hinge offset e/R, >= 0 and < 1"), kUnit);
+  const Entry& torsion = s.require("torsion", "rigid, or the root-torsion frequency per rev");
+  if (torsion.value.IsScalar() && trim(torsion.value.Scalar()) == "rigid") {
+    b.rigid_torsion_frequency.reset();
+  } else {
+    const std::string text = scalar_text(in, torsion, "rigid or a root-torsion frequency > 0");
+    double v = 0.0;
+    if (!parse_number(text, v) || !(v > 0.0)) {
+      const std::string m = near_match(text, {"rigid"});
+      in.fail(torsion.line, torsion.key,
+              "expected rigid or a root-torsion frequency > 0, got '" + text + "'" +
+                  (m.empty() ? "" : " (did you mean 'rigid'?)"));
+    }
+    b.rigid_torsion_frequency = v;
+  }
+
+  // Modes: at most one per field, defaults flap 1, lag 1, torsion 1 iff a torsion frequency is given.
+  b.modes = Modes{1, 1, b.rigid_torsion_frequency ? 1 : 0};
+  if (const Entry* m = s.find("modes")) {
+    const Mapping modes = subsection(in, *m, "a mapping {flap: 0|1, lag: 0|1, torsion: 0|1}");
+    modes.check_keys(kModesKeys);
+    if (const Entry* e = modes.find("flap")) b.modes.flap = integer(in, *e, 0, 1);
+    if (const Entry* e = modes.find("lag")) b.modes.lag = integer(in, *e, 0, 1);
+    if (const Entry* e = modes.find("torsion")) {
+      b.modes.torsion = integer(in, *e, 0, 1);
+      if (b.modes.torsion == 1 && !b.rigid_torsion_frequency) {
+        in.fail(e->line, e->key, "expected 0: blade.torsion is rigid, so there is no torsion degree of freedom");
+      }
+    }
+    if (b.modes.flap + b.modes.lag + b.modes.torsion == 0) {
+      in.fail(modes.line(), modes.path(), "expected at least one field with modes > 0, got all zero");
+    }
+  }
+
+  // nu_beta^2 = 1 + (3/2) e/(1-e) + K_beta/(I_beta Omega^2), nu_zeta^2 = (3/2) e/(1-e) + K_zeta/(...), uniform
+  // mass: a non-negative spring bounds each frequency from below.
+  const double e = *b.hinge_offset;
+  const double offset_term = 1.5 * e / (1.0 - e);
+  const auto frequency = [&](const char* name, int modes, double floor_sq, const char* formula) {
+    std::optional<double> out;
+    const Entry* f = s.find(name);
+    if (modes > 0 && f == nullptr) {
+      s.require(name, "the rotating frequency per rev from hinge offset and root spring");
+    }
+    if (f == nullptr) return out;
+    const double v = number_in(in, *f, kNonNegative);
+    const double floor = std::sqrt(floor_sq);
+    if (v < floor * (1.0 - 1e-12)) {
+      in.fail(f->line, f->key,
+              "expected a number >= " + format_number(floor) + " (the zero-spring value " + formula +
+                  " for hinge offset e = " + format_number(e) + "), got '" + trim(f->value.Scalar()) + "'");
+    }
+    out = v;
+    return out;
+  };
+  b.flap_frequency = frequency("flap_frequency", b.modes.flap, 1.0 + offset_term, "sqrt(1 + 1.5 e/(1 - e))");
+  b.lag_frequency = frequency("lag_frequency", b.modes.lag, offset_term, "sqrt(1.5 e/(1 - e))");
+
+  if (b.rigid_torsion_frequency) {
+    b.mass_radius_of_gyration =
+        number_in(in,
+                  s.require("mass_radius_of_gyration",
+                            "the mass radius of gyration k_m/R > 0, since blade.torsion is a frequency"),
+                  kPositive);
+    b.inertia_ratio = number_in(in, s.require("inertia_ratio", "the inertia ratio k_m1/k_m2 >= 0"), kNonNegative);
+  } else {
+    b.mass_radius_of_gyration = optional_number(in, s, "mass_radius_of_gyration", kNonNegative);
+    b.inertia_ratio = optional_number(in, s, "inertia_ratio", kNonNegative);
+  }
+  b.tension_torsion = optional_number(in, s, "tension_torsion", kNonNegative);
+}
+
+}  // namespace
+
+void read_blade(const Reader& in, const Mapping& s, std::optional<double> hub_radius, Blade& b) {
+  if (b.structure == Structure::elastic) {
+    s.check_keys(
+        [] {
+          std::vector<std::string> k = kBladeCommonKeys;
+          k.insert(k.end(), kBladeElasticKeys.begin(), kBladeElasticKeys.end());
+          return k;
+        }(),
+        kBladeRigidKeys, "only for a rigid blade (blade.structure is elastic)");
+  } else {
+    s.check_keys(
+        [] {
+          std::vector<std::string> k = kBladeCommonKeys;
+          k.insert(k.end(), kBladeRigidKeys.begin(), kBladeRigidKeys.end());
+          return k;
+        }(),
+        kBladeElasticKeys, "only for an elastic blade (blade.structure is rigid)");
+  }
+  b.chord = number_in(in, s.require("chord", "the chord c/R > 0"), kPositive);
+  b.twist = angle(in, s.require("twist", "the linear pretwist theta_tw, rad (0 for an untwisted blade)"), kPi);
+  if (b.structure == Structure::elastic) {
+    read_elastic_blade(in, s, hub_radius.value_or(0.0), b);
+  } else {
+    read_rigid_blade(in, s, b);
+  }
+  // The coupling parameter matters whenever flap and lag bend together.
+  if (b.modes.flap > 0 && b.modes.lag > 0) {
+    b.coupling = number_in(in, s.require("coupling", "the elastic coupling parameter R, >= 0 and <= 1"), kClosedUnit);
+  } else {
+    b.coupling = optional_number(in, s, "coupling", kClosedUnit);
+  }
+}
+
+}  // namespace rotor::model_io
