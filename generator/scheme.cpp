@@ -159,19 +159,8 @@ class Reader {
     fail(line_of(at), key, message);
   }
 
-  static int line_of(const YAML::Node& node) {
-    const YAML::Mark mark = node.Mark();
-    return mark.is_null() ? 1 : mark.line + 1;
-  }
-
-  static std::string describe(const YAML::Node& node) {
-    switch (node.Type()) {
-      case YAML::NodeType::Null: return "nothing";
-      case YAML::NodeType::Sequence: return "a list";
-      case YAML::NodeType::Map: return "a mapping";
-      default: return "'" + node.Scalar() + "'";
-    }
-  }
+  static int line_of(const YAML::Node& node) { return rotor::yaml::line_of(node); }
+  static std::string describe(const YAML::Node& node) { return rotor::yaml::describe(node); }
 
   // Name of a mapping key; keys must be plain scalars.
   std::string key_name(const YAML::Node& key, const std::string& parent) const {
@@ -253,12 +242,8 @@ class Reader {
   int integer(const YAML::Node& value, int line, const std::string& key, int minimum,
               const std::string& expected) const {
     const std::string text = trim(scalar(value, line, key, expected));
-    std::string_view digits(text);
-    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
     int out = 0;
-    const char* end = digits.data() + digits.size();
-    const auto [ptr, ec] = std::from_chars(digits.data(), end, out);
-    if (digits.empty() || digits.front() == '+' || ec != std::errc() || ptr != end || out < minimum) {
+    if (!rotor::text::parse_integer(text, out) || out < minimum) {
       fail(line, key, "expected " + expected + ", got '" + text + "'");
     }
     return out;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstddef>
 #include <cstdio>
 #include <numeric>
@@ -47,6 +48,16 @@ inline std::string format_number(double v, int significant = 6) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", significant, v);
   return buffer;
+}
+
+/// Strict decimal integer: the whole text (an optional leading '+', then digits with an optional '-'), in range of
+/// int. Returns false if it is not one; the caller checks bounds and words the message.
+inline bool parse_integer(std::string_view text, int& out) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (text.empty() || text.front() == '+') return false;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, out);
+  return ec == std::errc() && ptr == end;
 }
 
 /// Edit distance (insertions, deletions, substitutions), byte-wise.

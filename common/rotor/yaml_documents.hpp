@@ -1,5 +1,6 @@
-// The YAML documents of a text, read without yaml-cpp 0.7's endless loop: shared by the ordering-scheme loader
-// (generator/scheme.cpp) and the model loader (runtime/src/model/model.cpp); header-only, yaml-cpp only.
+// The YAML documents of a text, read without yaml-cpp 0.7's endless loop, and how a node is named in messages:
+// shared by the ordering-scheme loader (generator/scheme.cpp) and the model loader (runtime/src/model/);
+// header-only, yaml-cpp only.
 //
 // yaml-cpp 0.7 (Debian 12) never returns from YAML::LoadAll on a stray ',' at the top level (the file ",", or
 // "- a\n,"): its parser hands out the same empty document forever, allocating a node each time
@@ -68,6 +69,22 @@ inline Documents read_documents(const std::string& text) {
   if (out.count > 1 && marks.roots.size() > 1) out.second_root = marks.roots[1];
   if (out.count > 0) out.first = YAML::Load(text);
   return out;
+}
+
+/// The 1-based line of a node for a message (1 when yaml-cpp has no mark for it, e.g. a node an override made).
+inline int line_of(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? 1 : mark.line + 1;
+}
+
+/// What a node is, for "expected X, got Y": nothing, a list, a mapping, or the scalar in quotes.
+inline std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "'" + node.Scalar() + "'";
+  }
 }
 
 }  // namespace rotor::yaml

@@ -51,3 +51,15 @@ TEST(text, format_number) {
   EXPECT_EQ(format_number(1.5707963267948966), "1.5708");
   EXPECT_EQ(format_number(1.0 / 3.0, 9), "0.333333333");
 }
+
+TEST(text, parse_integer) {
+  int v = 0;
+  EXPECT_TRUE(parse_integer("12", v));
+  EXPECT_EQ(v, 12);
+  EXPECT_TRUE(parse_integer("+3", v));
+  EXPECT_EQ(v, 3);
+  EXPECT_TRUE(parse_integer("-4", v));
+  EXPECT_EQ(v, -4);
+  for (const char* bad : {"", "+", "++3", "3.0", "3 ", " 3", "0x10", "99999999999", "three"})
+    EXPECT_FALSE(parse_integer(bad, v)) << bad;
+}

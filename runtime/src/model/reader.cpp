@@ -85,12 +85,8 @@ int integer(const Reader& in, const Entry& e, int minimum, int maximum) {
   const std::string expected = maximum == minimum + 1 ? std::to_string(minimum) + " or " + std::to_string(maximum)
                                                       : "an integer >= " + std::to_string(minimum);
   const std::string text = scalar_text(in, e, expected);
-  std::string_view digits(text);
-  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
   int out = 0;
-  const char* end = digits.data() + digits.size();
-  const auto [ptr, ec] = std::from_chars(digits.data(), end, out);
-  if (digits.empty() || digits.front() == '+' || ec != std::errc() || ptr != end || out < minimum || out > maximum) {
+  if (!rotor::text::parse_integer(text, out) || out < minimum || out > maximum) {
     in.fail(e.line, e.key, "expected " + expected + ", got '" + text + "'");
   }
   return out;
@@ -109,9 +105,7 @@ std::string choice(const Reader& in, const Entry& e, const std::vector<std::stri
   const std::string expected = options.size() == 2 ? options[0] + " or " + options[1] : "one of " + join(quoted, ", ");
   const std::string text = scalar_text(in, e, expected);
   if (std::find(options.begin(), options.end(), text) != options.end()) return text;
-  const std::string m = near_match(text, options);
-  in.fail(e.line, e.key,
-          "expected " + expected + ", got '" + text + "'" + (m.empty() ? "" : " (did you mean '" + m + "'?)"));
+  in.fail(e.line, e.key, "expected " + expected + ", got '" + text + "'" + did_you_mean(text, options));
 }
 
 Mapping subsection(const Reader& in, const Entry& e, const std::string& what) {

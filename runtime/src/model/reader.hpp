@@ -23,6 +23,7 @@
 
 #include "rotor/model/model.hpp"
 #include "rotor/text.hpp"
+#include "rotor/yaml_documents.hpp"
 
 namespace rotor::model_io {
 
@@ -32,6 +33,7 @@ inline constexpr double kHalfPi = 0.5 * kPi;
 inline constexpr double kStationTolerance = 1e-12;
 
 // Text helpers: common/rotor/text.hpp (shared with the scheme loader, generator/scheme.cpp).
+using rotor::text::did_you_mean;
 using rotor::text::format_number;
 using rotor::text::join;
 using rotor::text::lower;
@@ -93,19 +95,8 @@ class Reader {
     throw ModelError(one_line(where + ": key '" + key + "': " + message));
   }
 
-  static int line_of(const YAML::Node& node) {
-    const YAML::Mark mark = node.Mark();
-    return mark.is_null() ? 1 : mark.line + 1;
-  }
-
-  static std::string describe(const YAML::Node& node) {
-    switch (node.Type()) {
-      case YAML::NodeType::Null: return "nothing";
-      case YAML::NodeType::Sequence: return "a list";
-      case YAML::NodeType::Map: return "a mapping";
-      default: return "'" + node.Scalar() + "'";
-    }
-  }
+  static int line_of(const YAML::Node& node) { return rotor::yaml::line_of(node); }
+  static std::string describe(const YAML::Node& node) { return rotor::yaml::describe(node); }
 
  private:
   std::string file_;
