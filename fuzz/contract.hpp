@@ -1,5 +1,5 @@
 // What every fuzz target checks of a refused input: the error is one line that starts with where the input came
-// from (STYLE.md, Errors). A violation aborts, which libFuzzer reports as a crash and saves the input.
+// from (docs/architecture.md §4, Errors). A violation aborts, which libFuzzer reports as a crash and saves the input.
 #pragma once
 
 #include <cstdio>

@@ -26,7 +26,7 @@ std::string canonical_scheme_path(const Scheme& s);
 /// How a banner is commented: `// ` (C++), `<!-- ... -->` (markdown), `# ` (manifest.txt).
 enum class BannerStyle { cpp, markdown, text };
 
-/// The four-line banner of every generated file (STYLE.md "Generated files", docs/generated_code.md): generator
+/// The four-line banner of every generated file (docs/architecture.md §4, docs/generated_code.md): generator
 /// version, source scheme, input hash, what the file holds (`block`), how to regenerate. The one place banners
 /// are written, so that every file carries the version and the input hash.
 std::string generated_banner(const Scheme& s, const std::string& hash, const std::string& block,

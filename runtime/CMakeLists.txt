@@ -29,7 +29,7 @@ ${_reg_entries}  };
 }  // namespace rotor::gen
 ")
 
-# The generated equations: warnings are errors, never -ffast-math (STYLE.md).
+# The generated equations: warnings are errors, never -ffast-math (docs/architecture.md §4).
 add_library(rotor_generated INTERFACE)
 if(ROTOR_GENERATED_SOURCES)
   add_library(rotor_generated_code STATIC ${ROTOR_GENERATED_SOURCES} ${ROTOR_REGISTRY_CPP})

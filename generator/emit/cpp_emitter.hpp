@@ -2,7 +2,7 @@
 //
 // The emitted text never depends on GiNaC's internal (hash/serial based) term order: every expression is
 // first converted to an interned graph whose nodes are ranked by a canonical order (see detail::Graph), and
-// sums and products are printed in that order. Rules (docs/generated_code.md, STYLE.md "Generated files"):
+// sums and products are printed in that order. Rules (docs/generated_code.md, docs/architecture.md §4):
 //   - integer powers 2..4 as products of a symbol or temporary (`x*x*x`), negative integer powers as
 //     division (`1.0/(x*x)`, `y/x`), other integer powers `std::pow(x, 7)`; exponent 1/2 -> `std::sqrt(x)`,
 //     -1/2 -> `1.0/std::sqrt(x)`, other half-integers `x*std::sqrt(x)`; other rationals

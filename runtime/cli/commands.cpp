@@ -1,5 +1,5 @@
 // The subcommands of `rotor`: modes, hover, trim, floquet, sweep (sweep.cpp, plots in plot.cpp), info. Each only
-// wires runtime calls (DESIGN.md §3): the preconditions of the analyses are the library's (hover_model_error,
+// wires runtime calls (docs/architecture.md §1): the preconditions of the analyses are the library's (hover_model_error,
 // stability_model_error), and so are the analyses.
 #include "commands.hpp"
 

@@ -9,7 +9,7 @@
 
 namespace rotor::cli {
 
-/// Exit codes (STYLE.md).
+/// Exit codes (docs/architecture.md §4).
 inline constexpr int kOk = 0, kNoConvergence = 1, kUsage = 2, kModelError = 3, kIoError = 4;
 
 /// Everything any subcommand may read from its command line.

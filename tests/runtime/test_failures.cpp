@@ -1,4 +1,4 @@
-// failures.*: the numerical guards (STYLE.md, Errors). Each failure mode of the solvers is forced through a real
+// failures.*: the numerical guards (docs/architecture.md §4, Errors). Each failure mode of the solvers is forced through a real
 // input, and every command that runs a solver (`rotor hover`, `rotor trim`, `rotor floquet`, `rotor sweep`) must
 // exit 1, name the failure status and the residual on stderr, print nothing on stdout (no result numbers), and
 // leave no file behind but the sweep's own record (whose failed points carry their status and no numbers).

@@ -1,4 +1,4 @@
-// The outcome of every numerical solve (STYLE.md: numerical failure is a status, not an exception).
+// The outcome of every numerical solve (docs/architecture.md §3: numerical failure is a status, not an exception).
 #pragma once
 
 #include <string>
