@@ -53,12 +53,14 @@ ForwardOptions forward_options(const Options& o) {
 }
 
 json equilibrium_json(const HoverEquilibrium& eq) {
-  return {{"inflow", eq.inflow},
-          {"thrust_coefficient", eq.thrust_coefficient},
-          {"collective", eq.collective},
-          {"tip", {{"flap", eq.tip[1]}, {"lag", eq.tip[0]}, {"torsion", eq.tip[2]}}},
-          {"iterations", eq.iterations},
-          {"residual", eq.residual}};
+  json j = {{"inflow", eq.inflow},
+            {"thrust_coefficient", eq.thrust_coefficient},
+            {"collective", eq.collective},
+            {"tip", {{"flap", eq.tip[1]}, {"lag", eq.tip[0]}, {"torsion", eq.tip[2]}}},
+            {"iterations", eq.iterations},
+            {"residual", eq.residual}};
+  if (eq.thrust_target) j["thrust_target"] = *eq.thrust_target;  // the collective is trimmed to it
+  return j;
 }
 
 json modes_json(const std::vector<HoverMode>& modes) {
@@ -230,7 +232,9 @@ int run_hover(const Options& o) {
     return kOk;
   }
   fmt::print("# hover equilibrium, {}\n", model->source);
-  fmt::print("collective          {} rad\n", num(eq.collective));
+  fmt::print("collective          {} rad{}\n", num(eq.collective),
+             eq.thrust_target ? " (trimmed to the thrust target)" : "");
+  if (eq.thrust_target) fmt::print("thrust_target       {}\n", num(*eq.thrust_target));
   fmt::print("inflow              {}\n", num(eq.inflow));
   fmt::print("thrust_coefficient  {}\n", num(eq.thrust_coefficient));
   fmt::print("tip flap            {} R\n", num(eq.tip[1]));

@@ -8,19 +8,34 @@
 
 namespace rotor::cli {
 
-/// One mode at one sweep value: the curve it belongs to (its label) and its exponent (per rev).
+/// One mode at one sweep point: the point (its index in the sweep), the curve it belongs to (its label) and its
+/// exponent (per rev).
 struct PlotPoint {
+  int point = 0;
   double value = 0;
   std::string label;
   std::complex<double> exponent;
 };
 
+/// The sweep behind the curves: the key's value at every point, in sweep order (the x range of the plots
+/// against the key), and which points failed (no numbers).
+struct PlotSweep {
+  std::vector<double> values;
+  std::vector<bool> failed;
+};
+
 /// Writes DIR/modes.dat (one gnuplot data block per mode label, in the order the labels first appear) and
 /// DIR/plot.gp, then pipes the script to gnuplot: damping.png, frequency.png, root_locus.png in DIR, or (with
 /// `damping_only`) only the damping versus the key in that file (.png or .svg; data and script beside it as
-/// FILE.dat, FILE.gp). Returns false (after a warning on stderr) when gnuplot is missing or fails; the data files
-/// stay. Throws std::runtime_error when a file cannot be written.
+/// FILE.dat, FILE.gp). Every file goes through a temporary beside it and a rename (files.hpp). A failed point
+/// is a gap in every curve and a dashed vertical line in the plots against the key, and every plot's caption
+/// lists the failed values (as does the data file's header). Returns false (after a warning on stderr) when
+/// gnuplot is missing or fails, or no point has a mode to plot; the data files stay. Throws std::runtime_error
+/// when a file cannot be written.
 bool plot(const std::filesystem::path& dir, const std::string& key, const std::vector<PlotPoint>& points,
-          const std::filesystem::path& damping_only);
+          const std::filesystem::path& damping_only, const PlotSweep& sweep);
+
+/// "KEY = V1, V2, ..." of the failed points (at most 10 values, then "and N more"); empty if none failed.
+std::string failed_list(const std::string& key, const PlotSweep& sweep);
 
 }  // namespace rotor::cli

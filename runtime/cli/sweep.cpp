@@ -6,11 +6,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -18,8 +19,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include "files.hpp"
 #include "plot.hpp"
 #include "shared.hpp"
 #include "rotor/analysis/forward.hpp"
@@ -150,28 +153,33 @@ class Progress {
   std::mutex mutex_;
 };
 
-// Writes `text` to `path` through a temporary file and a rename: a reader never sees a partial file.
-void write_file(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error("cannot write " + path.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + path.string());
-  }
-}
-
 // The modes of every point, in order, as the plot's curves.
 std::vector<PlotPoint> plot_points(const std::vector<SweepPoint>& points) {
   std::vector<PlotPoint> out;
-  for (const SweepPoint& p : points)
-    for (const HoverMode& m : p.modes) out.push_back({p.value, m.label, m.exponent});
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (const HoverMode& m : points[i].modes)
+      out.push_back({static_cast<int>(i), points[i].value, m.label, m.exponent});
   return out;
+}
+
+// Every output the command line asks for, checked before any point is computed (a sweep must not spend its
+// work and then find it cannot write): empty if all can be written, else the one-line reason.
+std::string outputs_writable(const Options& o, bool bundle) {
+  if (bundle) {
+    const fs::path dir(o.out.empty() ? "rotor-sweep" : o.out);
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) return "--out: cannot write in " + dir.string() + ": not a folder";
+    if (std::string why = folder_writable(dir); !why.empty()) return "--out: " + why;
+  }
+  if (!o.csv.empty())
+    if (std::string why = file_writable(o.csv); !why.empty()) return "--csv: " + why;
+  if (!o.plot.empty())
+    if (std::string why = file_writable(o.plot); !why.empty()) return "--plot: " + why;
+  if (o.json) {
+    const int flags = ::fcntl(STDOUT_FILENO, F_GETFL);
+    if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY) return "--json: standard output is not open for writing";
+  }
+  return {};
 }
 
 }  // namespace
@@ -209,6 +217,13 @@ int run_sweep(const Options& o) {
     const auto model = load(o.model, first, code);
     if (!model) return code;
     forward = forward || model->flight.advance_ratio > 0.0;
+    // A key the trim solves for would give the same point at every value: refuse it, naming the trim.
+    const SolvedKeys solved = forward ? forward_solved_keys(*model) : hover_solved_keys(*model);
+    if (solved.contains(key)) {
+      std::fprintf(stderr, "rotor sweep: --over '%s': %s is solved by the trim (%s), not read, so every point would "
+                   "be the same; sweep the trim's target instead\n", o.over.c_str(), key.c_str(), solved.trim.c_str());
+      return kUsage;
+    }
     if (!changes_structure(key)) {
       try {
         calibrated = std::make_unique<BladeSystem>(*model);
@@ -216,6 +231,11 @@ int run_sweep(const Options& o) {
         calibration_error = e.what();
       }
     }
+  }
+  const bool bundle = !o.out.empty() || (o.csv.empty() && o.plot.empty() && !o.json);
+  if (const std::string why = outputs_writable(o, bundle); !why.empty()) {
+    std::fprintf(stderr, "rotor sweep: %s\n", why.c_str());
+    return kIoError;
   }
   const int total = static_cast<int>(values.size());
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -245,6 +265,11 @@ int run_sweep(const Options& o) {
       std::fprintf(stderr, "%s\n", errors[i].c_str());
       return kModelError;
     }
+  PlotSweep plotted;
+  for (const SweepPoint& p : points) {
+    plotted.values.push_back(p.value);
+    plotted.failed.push_back(!p.converged());
+  }
   bool all_converged = true;
   for (int i = 0; i < total; ++i)
     if (!points[i].converged()) {
@@ -290,7 +315,6 @@ int run_sweep(const Options& o) {
     jp.push_back(e);
   }
   const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"points", jp}};
-  const bool bundle = !o.out.empty() || (o.csv.empty() && o.plot.empty() && !o.json);
   try {
     if (bundle) {
       const fs::path dir(o.out.empty() ? "rotor-sweep" : o.out);
@@ -299,20 +323,38 @@ int run_sweep(const Options& o) {
       if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create directory " + dir.string());
       write_file(dir / "sweep.csv", csv.str());
       write_file(dir / "sweep.json", doc.dump(2) + "\n");
-      if (!o.no_plot) plot(dir, key, plot_points(points), {});
+      if (!o.no_plot) plot(dir, key, plot_points(points), {}, plotted);
       std::fprintf(stderr, "rotor sweep: results in %s\n", dir.c_str());
     }
     if (!o.csv.empty()) write_file(o.csv, csv.str());
     if (!o.plot.empty()) {
       const fs::path target(o.plot);
       const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-      plot(dir, key, plot_points(points), target);
+      plot(dir, key, plot_points(points), target, plotted);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rotor sweep: %s\n", e.what());
     return kIoError;
   }
-  if (o.json) fmt::print("{}\n", doc.dump(2));
+  if (o.json) {
+    bool written = true;
+    try {
+      fmt::print("{}\n", doc.dump(2));  // throws when fwrite fails
+    } catch (const std::exception&) {
+      written = false;
+    }
+    if (!written || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "rotor sweep: --json: cannot write standard output: %s\n", std::strerror(errno));
+      return kIoError;
+    }
+  }
+  if (!all_converged) {
+    // The summary: which points have no numbers (their rows carry the status, the plots mark them).
+    const int failed = static_cast<int>(std::count(plotted.failed.begin(), plotted.failed.end(), true));
+    const bool plots = (bundle && !o.no_plot) || !o.plot.empty();
+    std::fprintf(stderr, "rotor sweep: %d of %d points did not converge (%s): no numbers for them in the files%s\n",
+                 failed, total, failed_list(key, plotted).c_str(), plots ? ", dashed lines in the plots" : "");
+  }
   return all_converged ? kOk : kNoConvergence;
 }
 

@@ -468,6 +468,21 @@ ForwardSolution solve_response(const BladeSystem& blade, const TrimState& contro
   return continued(blade, options, &controls);
 }
 
+SolvedKeys forward_solved_keys(const Model& m) {
+  // The trim unknowns of solve() (Problem::free) other than the inflow, which no model key sets when it is solved.
+  switch (m.flight.trim) {
+    case Trim::propulsive:
+      return {{"flight.collective", "flight.theta_1c", "flight.theta_1s", "flight.shaft_angle"},
+              "flight.trim: propulsive"};
+    case Trim::wind_tunnel:
+      return {{"flight.collective", "flight.theta_1c", "flight.theta_1s"}, "flight.trim: wind_tunnel"};
+    case Trim::none:
+      if (m.flight.thrust_coefficient) return {{"flight.collective"}, "the trim to flight.thrust_coefficient"};
+      return {};
+  }
+  return {};
+}
+
 ForwardSolution solve_trimmed(const BladeSystem& blade, const ForwardOptions& options, ForwardSolution* trim_solution) {
   const Model& m = blade.model();
   if (m.flight.trim_fields == TrimFields::all || m.flight.trim == Trim::none) return solve_forward(blade, options);

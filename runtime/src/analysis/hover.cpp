@@ -162,31 +162,55 @@ std::string hover_model_error(const Model& m) {
   return {};
 }
 
+std::optional<double> hover_thrust_target(const Model& m) {
+  if (m.flight.thrust_coefficient) return m.flight.thrust_coefficient;
+  // The propulsive trim's vertical balance C_T cos a + C_H sin a = C_W with its horizontal one
+  // C_T sin a - C_H cos a = (1/2) mu^2 f / cos^2 a: at mu = 0 (and C_H = 0 in hover) a = 0 and C_T = C_W.
+  if (m.flight.trim == Trim::propulsive && m.flight.weight_coefficient)
+    return *m.flight.weight_coefficient * m.rotor.solidity;
+  return std::nullopt;
+}
+
+bool SolvedKeys::contains(const std::string& key) const {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+SolvedKeys hover_solved_keys(const Model& m) {
+  if (!hover_thrust_target(m)) return {};
+  if (m.flight.thrust_coefficient)
+    return {{"flight.collective"}, "flight.thrust_coefficient, in hover"};
+  return {{"flight.collective"}, "flight.trim: propulsive to the weight flight.weight_coefficient, in hover"};
+}
+
 HoverEquilibrium solve_hover(const BladeSystem& blade, const HoverOptions& options) {
   HoverEquilibrium out;
   const Model& m = blade.model();
+  const std::optional<double> thrust_target = hover_thrust_target(m);
+  out.thrust_target = thrust_target;
   const double sigma_a = m.rotor.solidity * m.rotor.lift_slope;
   Solver solver{blade, options, out, sigma_a, initial_operating_point(m)};
   Eigen::VectorXd q = Eigen::VectorXd::Zero(blade.size());
   double lambda = 0, ct = 0;
   SolveStatus s = solver.inflow(q, lambda, ct);  // theta_0 = 0 (C_T from the twist alone)
 
-  if (s == SolveStatus::converged && !m.flight.thrust_coefficient) {
+  if (s == SolveStatus::converged && !thrust_target) {
     s = solver.continuation(0.0, m.flight.collective.value_or(0.0), q, lambda, ct);
   } else if (s == SolveStatus::converged) {
-    // Given thrust: continuation to the rigid-blade estimate theta_.75 = 6 C_T/(sigma a) + 3/2 lambda, then a
-    // secant iteration on the collective.
-    const double target = *m.flight.thrust_coefficient;
+    // Thrust target: continuation to the rigid-blade estimate theta_.75 = 6 C_T/(sigma a) + 3/2 lambda (or to the
+    // model's collective, which then only starts the iteration, as in the forward-flight trim), then a secant
+    // iteration on the collective.
+    const double target = *thrust_target;
     const double lt = std::copysign(std::sqrt(std::abs(target) / 2.0), target);
-    double th0 = 6.0 * target / sigma_a + 1.5 * lt - 0.75 * m.blade.twist;
+    double th0 = m.flight.collective ? *m.flight.collective : 6.0 * target / sigma_a + 1.5 * lt - 0.75 * m.blade.twist;
     th0 = std::clamp(th0, -1.2, 1.2);
     s = solver.continuation(0.0, th0, q, lambda, ct);
     double f0 = ct - target;
     double th1 = th0 - f0 * (1.0 + sigma_a / (16.0 * std::max(std::abs(lambda), 1e-3))) / (sigma_a / 6.0);
-    int it = 0;
+    int it = 0, steps = 0;
     for (; s == SolveStatus::converged && it < options.max_outer; ++it) {
       if (std::abs(f0) <= 1e-14 * std::max(1e-3, std::abs(target))) break;
       s = solver.continuation(th0, th1, q, lambda, ct);
+      ++steps;
       if (s != SolveStatus::converged) break;
       const double f1 = ct - target;
       const double th2 = f1 == f0 ? th1 : th1 - f1 * (th1 - th0) / (f1 - f0);
@@ -195,13 +219,18 @@ HoverEquilibrium solve_hover(const BladeSystem& blade, const HoverOptions& optio
         break;
       }
     }
-    if (s == SolveStatus::converged && it == options.max_outer) {
-      s = SolveStatus::max_iterations;
-      out.message = "collective iteration for the thrust did not converge";
-    }
-    if (s == SolveStatus::converged) {
+    if (s == SolveStatus::converged && it < options.max_outer) {
       // make sure q, lambda belong to exactly the reported collective
       s = solver.continuation(solver.op.collective, th0, q, lambda, ct);
+    }
+    // Out of iterations, or a secant that stalled (its step vanished, e.g. a thrust that does not follow the
+    // collective) away from the target: never a converged result at another thrust.
+    const bool on_target = std::abs(ct - target) <= options.thrust_tolerance;
+    if (s == SolveStatus::converged && (it == options.max_outer || !on_target)) {
+      s = SolveStatus::max_iterations;
+      out.message = fmt::format("collective iteration for the thrust target did not converge: C_T {} instead of {} "
+                                "(off by {:.3e}) at collective {} rad after {} secant iterations", ct, target,
+                                ct - target, solver.op.collective, steps);
     }
   }
 

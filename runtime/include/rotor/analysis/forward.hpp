@@ -62,6 +62,12 @@ struct ForwardSolution : SolveOutcome {
   Eigen::VectorXd q(double psi, int derivative = 0) const;
 };
 
+/// What the forward-flight trim of the model solves for (solve_forward, solve_trimmed; the values in the model
+/// only start the Newton iteration): flight.collective, flight.theta_1c, flight.theta_1s and flight.shaft_angle
+/// for flight.trim: propulsive; the first three for wind_tunnel; flight.collective for none with a
+/// flight.thrust_coefficient; nothing otherwise (fixed controls).
+SolvedKeys forward_solved_keys(const Model& model);
+
 /// Solves the periodic response and the trim of the model's flight.trim (propulsive, wind_tunnel or fixed
 /// controls) with aero.inflow uniform (momentum) or prescribed, at the model's flight.advance_ratio. The blade is
 /// not changed (the solution carries its operating point).

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,16 +24,20 @@ struct HoverOptions {
   double tolerance = 1e-10;
   /// Newton iterations per continuation step and inflow update.
   int max_newton = 30;
-  /// Secant iterations on the inflow (and on the collective for a given thrust).
+  /// Secant iterations on the inflow (and on the collective for a thrust target).
   int max_outer = 40;
+  /// Thrust target: converged when also |C_T - target| <= thrust_tolerance (C_T units).
+  double thrust_tolerance = 1e-10;
   /// Largest collective step of the continuation from 0, rad.
   double max_collective_step = 0.05;
 };
 
 /// The hover equilibrium: q' = q'' = 0, Q(q) = 0, lambda = sign(C_T) sqrt(|C_T|/2).
 struct HoverEquilibrium : SolveOutcome {
-  /// Collective theta_0, rad (given, or found for flight.thrust_coefficient).
+  /// Collective theta_0, rad (given, or trimmed to the thrust target).
   double collective = 0;
+  /// The thrust target C_T the collective was trimmed to (hover_thrust_target), if the model has one.
+  std::optional<double> thrust_target;
   /// Uniform inflow lambda, by Omega*R.
   double inflow = 0;
   /// The operating point of the equilibrium (collective, inflow, the model's advance ratio): the one to
@@ -57,9 +62,29 @@ struct HoverEquilibrium : SolveOutcome {
 /// uniform).
 std::string hover_model_error(const Model& model);
 
-/// Solves the hover equilibrium of `blade` at the model's flight.collective or flight.thrust_coefficient by
-/// Newton with the exact stiffness tangent, continuation in collective from 0, and a secant iteration that
-/// makes the inflow the momentum value. The blade is not changed (its operating point is the result's).
+/// The thrust coefficient C_T the hover analyses trim the collective to, if the model asks for one (the same
+/// targets and meanings as the forward-flight trim, docs/forward_flight.md §3): flight.thrust_coefficient (C_T
+/// itself, any flight.trim), or with flight.trim: propulsive the weight C_W = (C_W/sigma)*sigma
+/// (flight.weight_coefficient times rotor.solidity; at mu = 0 there is no drag to balance, so the shaft stays
+/// upright and C_T = C_W). Without a target the collective is the model's flight.collective (0 if absent).
+std::optional<double> hover_thrust_target(const Model& model);
+
+/// The model keys an analysis solves for instead of reading (a value in the model only starts the iteration),
+/// and the trim that solves them, as a user reads it ("flight.trim: propulsive").
+struct SolvedKeys {
+  std::vector<std::string> keys;
+  std::string trim;
+  bool contains(const std::string& key) const;
+};
+
+/// What the hover analyses solve for: flight.collective when the model has a thrust target
+/// (hover_thrust_target), nothing otherwise.
+SolvedKeys hover_solved_keys(const Model& model);
+
+/// Solves the hover equilibrium of `blade` at the model's flight.collective, or with the collective trimmed to
+/// hover_thrust_target, by Newton with the exact stiffness tangent, continuation in collective from 0, and a
+/// secant iteration that makes the inflow the momentum value (and one on the collective that makes C_T the
+/// target). The blade is not changed (its operating point is the result's).
 HoverEquilibrium solve_hover(const BladeSystem& blade, const HoverOptions& options = {});
 
 /// One eigenvalue s of M q'' + C q' + K q = 0 (per rev), with Im s >= 0 (the conjugate is implied).

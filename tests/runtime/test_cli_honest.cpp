@@ -1,0 +1,300 @@
+// cli.* (and hover.*) for issue #11, "Nothing silently wrong", through the `rotor` executable where the item is
+// about the command line:
+//   - a thrust target in hover (flight.thrust_coefficient, or the weight of a propulsive trim) trims the
+//     collective to it; a secant that stalls away from it is a failure status, never a converged result;
+//   - a sweep over a key the trim solves for (every point the same) is a usage error naming the trim;
+//   - sweep outputs: unique temporaries, every file through temporary + rename, every output checked before
+//     any point is computed;
+//   - failed sweep points are marked in the plots and listed in the summary line.
+// The executable is found as in test_cli.cpp (BUILD/runtime/rotor or ROTOR_EXE).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+#include "rotor/analysis/hover.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/model/model.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kSrc = ROTOR_SOURCE_DIR;
+const std::string kSoft = "models/blades/seed001_soft_inplane.yaml";  // propulsive trim, C_W/sigma 0.07, sigma 0.1
+const std::string kRigid = "models/blades/rigid_flap_lag.yaml";
+// The propulsive model in hover: its thrust target is the weight C_W = (C_W/sigma) sigma.
+const std::string kSoftHover = kSoft + " --set flight.advance_ratio=0";
+const double kWeight = 0.07 * 0.1;
+
+std::string rotor_exe() {
+  if (const char* e = std::getenv("ROTOR_EXE")) return e;
+  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "runtime" / "rotor").string();
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+// A fresh folder per call (ctest runs the tests of this file in parallel processes).
+fs::path fresh_dir(const std::string& tag) {
+  static int calls = 0;
+  const fs::path dir = fs::path(testing::TempDir()) /
+                       ("rotor_honest_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Runs `rotor ARGS` from the source folder; `redirect_out` is the shell redirection of stdout.
+RunResult rotor_to(const std::string& args, const std::string& redirect_out) {
+  const fs::path dir = fresh_dir("run");
+  const std::string err = (dir / "err.txt").string();
+  const std::string cmd = "cd '" + kSrc + "' && '" + rotor_exe() + "' " + args + " " + redirect_out + " 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err);
+  fs::remove_all(dir);
+  return r;
+}
+
+RunResult rotor(const std::string& args) {
+  const fs::path dir = fresh_dir("out");
+  const fs::path out = dir / "out.txt";
+  RunResult r = rotor_to(args, ">'" + out.string() + "'");
+  r.out = slurp(out);
+  fs::remove_all(dir);
+  return r;
+}
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+}  // namespace
+
+// ---- Item 2: a thrust target in hover trims the collective -------------------------------------------------------
+
+// The seed-001 propulsive model at mu = 0 used to fly at collective 0 (C_T -0.0024); its weight is the target.
+TEST(cli, hover_trims_the_collective_to_the_propulsive_weight) {
+  const RunResult r = rotor("hover " + kSoftHover + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json e = json::parse(r.out).at("equilibrium");
+  EXPECT_EQ(e.at("thrust_target").get<double>(), kWeight);
+  EXPECT_NEAR(e.at("thrust_coefficient").get<double>(), kWeight, 1e-10);  // HoverOptions::thrust_tolerance
+  EXPECT_GT(e.at("collective").get<double>(), 0.05);                     // not the untrimmed 0
+  EXPECT_LT(e.at("collective").get<double>(), 0.3);
+  EXPECT_NEAR(2 * std::pow(e.at("inflow").get<double>(), 2), kWeight, 1e-10);  // momentum inflow at that thrust
+
+  const RunResult text = rotor("hover " + kSoftHover);
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("collective          " + e.at("collective").dump() + " rad (trimmed to the thrust target)\n"),
+            std::string::npos)
+      << text.out;
+}
+
+// The trimmed equilibrium is the hover equilibrium at the collective it returns (fixed controls, no target).
+TEST(hover, weight_target_equals_hover_at_its_collective) {
+  rotor::Model m = rotor::load_model(kSrc + "/" + kSoft, {"flight.advance_ratio=0"});
+  const rotor::BladeSystem trimmed_blade(m);
+  const rotor::HoverEquilibrium trimmed = rotor::solve_hover(trimmed_blade);
+  ASSERT_EQ(trimmed.status, rotor::SolveStatus::converged) << trimmed.message;
+  ASSERT_TRUE(trimmed.thrust_target);
+  EXPECT_NEAR(trimmed.thrust_coefficient, kWeight, 1e-10);
+
+  m.flight.trim = rotor::Trim::none;
+  m.flight.weight_coefficient.reset();
+  m.flight.flat_plate_area.reset();
+  m.flight.collective = trimmed.collective;
+  const rotor::BladeSystem fixed_blade(m);
+  const rotor::HoverEquilibrium fixed = rotor::solve_hover(fixed_blade);
+  ASSERT_EQ(fixed.status, rotor::SolveStatus::converged) << fixed.message;
+  EXPECT_FALSE(fixed.thrust_target);
+  EXPECT_EQ(fixed.collective, trimmed.collective);
+  EXPECT_NEAR(fixed.thrust_coefficient, trimmed.thrust_coefficient, 1e-10);
+  EXPECT_NEAR(fixed.inflow, trimmed.inflow, 1e-9);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(fixed.tip[i], trimmed.tip[i], 1e-8) << i;
+}
+
+// A thrust that does not follow the collective (no air) stalls the secant away from the target: a failure status
+// with the thrust residual in its message, never "converged" at another thrust.
+TEST(hover, stalled_thrust_trim_is_a_failure) {
+  rotor::Model m = rotor::load_model(kSrc + "/" + kRigid);
+  m.flight.collective.reset();
+  m.flight.thrust_coefficient = 0.005;
+  m.rotor.lock_number = 0.0;  // no airloads: C_T = 0 at every collective
+  const rotor::BladeSystem blade(m);
+  const rotor::HoverEquilibrium eq = rotor::solve_hover(blade);
+  EXPECT_EQ(eq.status, rotor::SolveStatus::max_iterations);
+  EXPECT_EQ(eq.message.rfind("collective iteration for the thrust target did not converge: C_T 0 instead of 0.005 "
+                             "(off by -5.000e-03) at collective ", 0),
+            0u)
+      << eq.message;
+}
+
+// ---- Item 3: a sweep over a key the trim solves for --------------------------------------------------------------
+
+TEST(cli, sweep_over_a_trimmed_key_is_a_usage_error) {
+  struct Case {
+    std::string model, over, trim;
+  };
+  const Case cases[] = {
+      {kSoft, "flight.collective=0.1:0.2:0.1", "flight.trim: propulsive"},
+      {kSoft, "flight.theta_1s=0:0.1:0.1", "flight.trim: propulsive"},
+      {kSoft, "flight.shaft_angle=0:0.1:0.1", "flight.trim: propulsive"},
+      {kSoftHover, "flight.collective=0.1:0.2:0.1",
+       "flight.trim: propulsive to the weight flight.weight_coefficient, in hover"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = rotor("sweep " + c.model + " --over " + c.over + " --json");
+    EXPECT_EQ(r.code, 2) << c.over << ": " << r.err;
+    const std::string key = c.over.substr(0, c.over.find('='));
+    EXPECT_EQ(r.err, "rotor sweep: --over '" + c.over + "': " + key + " is solved by the trim (" + c.trim +
+                         "), not read, so every point would be the same; sweep the trim's target instead\n");
+    EXPECT_TRUE(r.out.empty());
+  }
+}
+
+// The target itself is an input: a hover sweep over the weight trims a different collective at every point.
+TEST(cli, hover_sweep_over_the_weight_trims_each_point) {
+  const RunResult r = rotor("sweep " + kSoftHover + " --over flight.weight_coefficient=0.05:0.07:0.02 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json points = json::parse(r.out).at("points");
+  ASSERT_EQ(points.size(), 2u);
+  for (const json& p : points)
+    EXPECT_NEAR(p["equilibrium"]["thrust_coefficient"].get<double>(), p["value"].get<double>() * 0.1, 1e-10);
+  EXPECT_LT(points[0]["equilibrium"]["collective"].get<double>(), points[1]["equilibrium"]["collective"].get<double>());
+}
+
+// ---- Item 14: sweep output files ---------------------------------------------------------------------------------
+
+// A leftover of another sweep at the old shared temporary name (sweep.csv.tmp) does not get in the way: every
+// process and file has its own temporary, and none is left behind.
+TEST(cli, sweep_temporaries_are_unique_and_removed) {
+  const fs::path dir = fresh_dir("tmpnames");
+  for (const char* t : {"sweep.csv.tmp", "sweep.json.tmp"}) fs::create_directories(dir / t);
+  const RunResult r = rotor("sweep " + kRigid + " --over flight.collective=0:0.1:0.1 --no-plot --out '" +
+                            dir.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"sweep.csv", "sweep.csv.tmp", "sweep.json", "sweep.json.tmp"}));
+  EXPECT_GT(fs::file_size(dir / "sweep.csv"), 100u);
+  fs::remove_all(dir);
+}
+
+// modes.dat, plot.gp (and the plots) are replaced by a rename, never written in place: a symbolic link at their
+// name is replaced, and the file it points to is left alone.
+TEST(cli, sweep_plot_files_are_replaced_not_written_in_place) {
+  const fs::path dir = fresh_dir("inplace");
+  const fs::path outside = fresh_dir("outside");
+  const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  std::vector<std::string> names = {"modes.dat", "plot.gp"};
+  if (gnuplot) names.insert(names.end(), {"damping.png", "frequency.png", "root_locus.png"});
+  for (const std::string& n : names) {
+    std::ofstream(outside / n) << "keep\n";
+    fs::create_symlink(outside / n, dir / n);
+  }
+  const RunResult r = rotor("sweep " + kRigid + " --over flight.collective=0:0.1:0.1 --out '" + dir.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const std::string& n : names) {
+    EXPECT_EQ(slurp(outside / n), "keep\n") << n << " written through the link";
+    EXPECT_FALSE(fs::is_symlink(dir / n)) << n;
+    EXPECT_GT(fs::file_size(dir / n), 20u) << n;
+  }
+  std::set<std::string> expected = {"sweep.csv", "sweep.json"};
+  expected.insert(names.begin(), names.end());
+  EXPECT_EQ(listing(dir), expected);
+  fs::remove_all(dir);
+  fs::remove_all(outside);
+}
+
+// An output that cannot be written is exit 4 with one line at once, before any point is computed (no progress
+// line), and nothing is left behind.
+TEST(cli, sweep_checks_its_outputs_before_computing) {
+  const fs::path dir = fresh_dir("check");
+  const std::string sweep = "sweep " + kRigid + " --over flight.collective=0:0.1:0.1 ";
+  struct Case {
+    std::string args, start;
+  };
+  const Case cases[] = {
+      {"--out /proc/rotor_cannot_write_here", "rotor sweep: --out: cannot write in /proc/rotor_cannot_write_here: "},
+      {"--csv /proc/rotor_cannot_write_here.csv", "rotor sweep: --csv: cannot write /proc/rotor_cannot_write_here.csv: "},
+      {"--plot /proc/rotor_cannot_write_here.png", "rotor sweep: --plot: cannot write /proc/rotor_cannot_write_here.png: "},
+      {"--csv '" + dir.string() + "'", "rotor sweep: --csv: cannot write " + dir.string() + ": it is a folder"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = rotor(sweep + c.args);
+    EXPECT_EQ(r.code, 4) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(c.start, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // no "sweep 1/2" progress
+  }
+  EXPECT_TRUE(listing(dir).empty());
+  // --json on a closed standard output: at once; on a full one: when it is written (exit 4, not 0)
+  const RunResult closed = rotor_to(sweep + "--json", ">&-");
+  EXPECT_EQ(closed.code, 4) << closed.err;
+  EXPECT_EQ(closed.err, "rotor sweep: --json: standard output is not open for writing\n");
+  const RunResult full = rotor_to(sweep + "--json", ">/dev/full");
+  EXPECT_EQ(full.code, 4) << full.err;
+  EXPECT_NE(full.err.find("rotor sweep: --json: cannot write standard output: No space left on device\n"),
+            std::string::npos)
+      << full.err;
+  fs::remove_all(dir);
+}
+
+// ---- Item 8: failed points in the plots and the summary ---------------------------------------------------------
+
+// The first of three points is singular (no lag stiffness): the summary line names it, the data file lists it,
+// and every plot marks it (a dashed line at its value in the plots against the key) and lists it in its caption.
+TEST(cli, sweep_marks_failed_points_in_plots_and_summary) {
+  const fs::path dir = fresh_dir("failed");
+  const RunResult r = rotor("sweep " + kRigid + " --over blade.lag_frequency=0:3:1.5 --out '" + dir.string() + "'");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("rotor sweep: 1 of 3 points did not converge (blade.lag_frequency = 0): no numbers for them "
+                       "in the files, dashed lines in the plots\n"),
+            std::string::npos)
+      << r.err;
+  const std::string dat = slurp(dir / "modes.dat");
+  EXPECT_NE(dat.find("# not converged (no numbers; a blank line breaks the curves there): blade.lag_frequency = 0\n"),
+            std::string::npos)
+      << dat;
+  const std::string gp = slurp(dir / "plot.gp");
+  EXPECT_NE(gp.find("set xrange [0:3]\n"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set label 1 'not converged (dashed lines, no numbers): blade.lag_frequency = 0' at screen"),
+            std::string::npos)
+      << gp;
+  EXPECT_NE(gp.find("set arrow 1 from first 0, graph 0 to first 0, graph 1 nohead dashtype 2"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set label 1 'not converged (no numbers): blade.lag_frequency = 0' at screen"), std::string::npos)
+      << gp;  // the root locus
+  EXPECT_EQ(gp.find("set arrow 2 "), std::string::npos) << gp;
+  // without plots the summary does not promise them
+  const RunResult csv_only = rotor("sweep " + kRigid + " --over blade.lag_frequency=0:3:1.5 --csv '" +
+                                   (dir / "only.csv").string() + "'");
+  EXPECT_EQ(csv_only.code, 1) << csv_only.err;
+  EXPECT_NE(csv_only.err.find("rotor sweep: 1 of 3 points did not converge (blade.lag_frequency = 0): no numbers for "
+                              "them in the files\n"),
+            std::string::npos)
+      << csv_only.err;
+  fs::remove_all(dir);
+}
