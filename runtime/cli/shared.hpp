@@ -25,7 +25,8 @@ ForwardOptions forward_options(const Options& o);
 /// "no convergence (STATUS): residual R after N Newton iterations; MESSAGE".
 std::string failure_line(const HoverEquilibrium& eq);
 std::string failure_line(const ForwardSolution& s);
-/// The JSON objects of `rotor hover` ("equilibrium", "modes") and `rotor trim` ("trim").
+/// The JSON objects of `rotor hover` ("equilibrium", with "thrust_target" when the collective is trimmed to
+/// one; "modes") and `rotor trim` ("trim").
 nlohmann::json equilibrium_json(const HoverEquilibrium& eq);
 nlohmann::json modes_json(const std::vector<HoverMode>& modes);
 nlohmann::json trim_json(const ForwardSolution& s);
