@@ -79,7 +79,7 @@ RunResult rotor_to(const std::string& args, const std::string& redirect_out) {
   return r;
 }
 
-RunResult rotor(const std::string& args) {
+RunResult run_cli(const std::string& args) {
   const fs::path dir = fresh_dir("out");
   const fs::path out = dir / "out.txt";
   RunResult r = rotor_to(args, ">'" + out.string() + "'");
@@ -100,7 +100,7 @@ std::set<std::string> listing(const fs::path& dir) {
 
 // The seed-001 propulsive model at mu = 0 used to fly at collective 0 (C_T -0.0024); its weight is the target.
 TEST(cli, hover_trims_the_collective_to_the_propulsive_weight) {
-  const RunResult r = rotor("hover " + kSoftHover + " --json");
+  const RunResult r = run_cli("hover " + kSoftHover + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json e = json::parse(r.out).at("equilibrium");
   EXPECT_EQ(e.at("thrust_target").get<double>(), kWeight);
@@ -109,7 +109,7 @@ TEST(cli, hover_trims_the_collective_to_the_propulsive_weight) {
   EXPECT_LT(e.at("collective").get<double>(), 0.3);
   EXPECT_NEAR(2 * std::pow(e.at("inflow").get<double>(), 2), kWeight, 1e-10);  // momentum inflow at that thrust
 
-  const RunResult text = rotor("hover " + kSoftHover);
+  const RunResult text = run_cli("hover " + kSoftHover);
   ASSERT_EQ(text.code, 0) << text.err;
   EXPECT_NE(text.out.find("collective          " + e.at("collective").dump() + " rad (trimmed to the thrust target)\n"),
             std::string::npos)
@@ -169,7 +169,7 @@ TEST(cli, sweep_over_a_trimmed_key_is_a_usage_error) {
        "flight.trim: propulsive to the weight flight.weight_coefficient, in hover"},
   };
   for (const Case& c : cases) {
-    const RunResult r = rotor("sweep " + c.model + " --over " + c.over + " --json");
+    const RunResult r = run_cli("sweep " + c.model + " --over " + c.over + " --json");
     EXPECT_EQ(r.code, 2) << c.over << ": " << r.err;
     const std::string key = c.over.substr(0, c.over.find('='));
     EXPECT_EQ(r.err, "rotor sweep: --over '" + c.over + "': " + key + " is solved by the trim (" + c.trim +
@@ -180,7 +180,7 @@ TEST(cli, sweep_over_a_trimmed_key_is_a_usage_error) {
 
 // The target itself is an input: a hover sweep over the weight trims a different collective at every point.
 TEST(cli, hover_sweep_over_the_weight_trims_each_point) {
-  const RunResult r = rotor("sweep " + kSoftHover + " --over flight.weight_coefficient=0.05:0.07:0.02 --json");
+  const RunResult r = run_cli("sweep " + kSoftHover + " --over flight.weight_coefficient=0.05:0.07:0.02 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json points = json::parse(r.out).at("points");
   ASSERT_EQ(points.size(), 2u);
@@ -196,7 +196,7 @@ TEST(cli, hover_sweep_over_the_weight_trims_each_point) {
 TEST(cli, sweep_temporaries_are_unique_and_removed) {
   const fs::path dir = fresh_dir("tmpnames");
   for (const char* t : {"sweep.csv.tmp", "sweep.json.tmp"}) fs::create_directories(dir / t);
-  const RunResult r = rotor("sweep " + kRigid + " --over flight.collective=0:0.1:0.1 --no-plot --out '" +
+  const RunResult r = run_cli("sweep " + kRigid + " --over flight.collective=0:0.1:0.1 --no-plot --out '" +
                             dir.string() + "'");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(listing(dir), (std::set<std::string>{"sweep.csv", "sweep.csv.tmp", "sweep.json", "sweep.json.tmp"}));
@@ -216,7 +216,7 @@ TEST(cli, sweep_plot_files_are_replaced_not_written_in_place) {
     std::ofstream(outside / n) << "keep\n";
     fs::create_symlink(outside / n, dir / n);
   }
-  const RunResult r = rotor("sweep " + kRigid + " --over flight.collective=0:0.1:0.1 --out '" + dir.string() + "'");
+  const RunResult r = run_cli("sweep " + kRigid + " --over flight.collective=0:0.1:0.1 --out '" + dir.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const std::string& n : names) {
     EXPECT_EQ(slurp(outside / n), "keep\n") << n << " written through the link";
@@ -245,7 +245,7 @@ TEST(cli, sweep_checks_its_outputs_before_computing) {
       {"--csv '" + dir.string() + "'", "rotor sweep: --csv: cannot write " + dir.string() + ": it is a folder"},
   };
   for (const Case& c : cases) {
-    const RunResult r = rotor(sweep + c.args);
+    const RunResult r = run_cli(sweep + c.args);
     EXPECT_EQ(r.code, 4) << c.args << ": " << r.err;
     EXPECT_EQ(r.err.rfind(c.start, 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // no "sweep 1/2" progress
@@ -269,7 +269,7 @@ TEST(cli, sweep_checks_its_outputs_before_computing) {
 // and every plot marks it (a dashed line at its value in the plots against the key) and lists it in its caption.
 TEST(cli, sweep_marks_failed_points_in_plots_and_summary) {
   const fs::path dir = fresh_dir("failed");
-  const RunResult r = rotor("sweep " + kRigid + " --over blade.lag_frequency=0:3:1.5 --out '" + dir.string() + "'");
+  const RunResult r = run_cli("sweep " + kRigid + " --over blade.lag_frequency=0:3:1.5 --out '" + dir.string() + "'");
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("rotor sweep: 1 of 3 points did not converge (blade.lag_frequency = 0): no numbers for them "
                        "in the files, dashed lines in the plots\n"),
@@ -289,7 +289,7 @@ TEST(cli, sweep_marks_failed_points_in_plots_and_summary) {
       << gp;  // the root locus
   EXPECT_EQ(gp.find("set arrow 2 "), std::string::npos) << gp;
   // without plots the summary does not promise them
-  const RunResult csv_only = rotor("sweep " + kRigid + " --over blade.lag_frequency=0:3:1.5 --csv '" +
+  const RunResult csv_only = run_cli("sweep " + kRigid + " --over blade.lag_frequency=0:3:1.5 --csv '" +
                                    (dir / "only.csv").string() + "'");
   EXPECT_EQ(csv_only.code, 1) << csv_only.err;
   EXPECT_NE(csv_only.err.find("rotor sweep: 1 of 3 points did not converge (blade.lag_frequency = 0): no numbers for "
