@@ -78,13 +78,15 @@ std::map<ex, GiNaC::numeric, GiNaC::ex_is_less> monomials(const ex& e) {
 std::string text(const ex& e) { return emit::cpp_expr(e); }
 
 // Which terms of density `d` produce `mono` in d(d)/d(col) at the state: kept ones and dropped ones.
+// `rule_line`, if 0, is set to the line of the first rule that decided one of these terms.
 std::string attribute(const Density& d, const GiNaC::symbol& col, const GiNaC::exmap& state, const ex& mono,
-                      bool want_kept) {
+                      bool want_kept, int* rule_line) {
   std::string out;
   for (const TermFate& f : d.fates) {
     if (f.source == Source::aero || f.kept != want_kept) continue;
     const auto m = monomials(entry(f.term, col, state));
     if (!m.count(mono)) continue;
+    if (*rule_line == 0) *rule_line = f.rule_line;
     if (!out.empty()) out += "; ";
     out += fmt::format("{} term `{}` of {} (order {}, {} source: {})", want_kept ? "kept" : "dropped", text(f.term),
                        d.name, to_string(f.order), to_string(f.source), f.reason);
@@ -147,10 +149,13 @@ ConsistencyReport check_consistency(const Derivation& d) {
             b.in_ji = mji.count(mono) ? ex(mji.at(mono)) : ex(0);
             // The entry with the larger share keeps the term; look for the partner among the other's drops.
             std::string expl;
-            const std::string kept_i = attribute(Ri, S(cj), state, mono, true);
-            const std::string kept_j = attribute(Rj, S(ci), state, mono, true);
-            const std::string drop_i = attribute(Ri, S(cj), state, mono, false);
-            const std::string drop_j = attribute(Rj, S(ci), state, mono, false);
+            // The rule that dropped a partner is the likelier cause than one that kept a term: looked up first.
+            int drop_line = 0, keep_line = 0;
+            const std::string drop_i = attribute(Ri, S(cj), state, mono, false, &drop_line);
+            const std::string drop_j = attribute(Rj, S(ci), state, mono, false, &drop_line);
+            const std::string kept_i = attribute(Ri, S(cj), state, mono, true, &keep_line);
+            const std::string kept_j = attribute(Rj, S(ci), state, mono, true, &keep_line);
+            b.rule_line = drop_line != 0 ? drop_line : keep_line;
             for (const std::string* s : {&kept_i, &kept_j, &drop_i, &drop_j}) {
               if (s->empty()) continue;
               if (!expl.empty()) expl += "; ";
@@ -183,6 +188,41 @@ ConsistencyReport check_consistency(const Derivation& d) {
                                       d.foreshortening_mismatch.size(), list));
   }
   return rep;
+}
+
+std::string consistency_error(const Scheme& s, const Derivation& d, const ConsistencyReport& r) {
+  const bool consistent = r.linear_consistent && r.nonlinear_consistent;
+  const auto at = [&](int line, const std::string& key, const std::string& message) {
+    return rotor::text::one_line(s.path + ":" + std::to_string(line) + ": key '" + key + "': " + message);
+  };
+  if (consistent) {
+    if (!s.accept_inconsistency) return "";
+    return at(s.accept_inconsistency_line, "accept_inconsistency",
+              "the scheme is consistent (remove the key, so that a future inconsistency is an error)");
+  }
+  if (s.accept_inconsistency) return "";
+  int line = s.truncation_line;
+  std::string key = "truncation", what;
+  if (!r.violations.empty()) {
+    const Violation& v = r.violations.front();
+    what = fmt::format("the {} {} matrix is not {}symmetric, first at the pair ({}, {})", v.state, v.matrix,
+                       v.matrix == "gyroscopic" ? "skew-" : "", v.arg_i, v.arg_j);
+    if (!v.breakers.empty()) {
+      const Breaker& b = v.breakers.front();
+      what += ": " + b.explanation;
+      for (std::size_t k = 0; k < s.rules.size(); ++k) {
+        if (b.rule_line == 0 || s.rules[k].line != b.rule_line) continue;
+        line = b.rule_line;
+        key = "rules[" + std::to_string(k) + "]";
+        break;
+      }
+    } else {
+      what += ": " + text(v.difference);
+    }
+  } else if (!d.foreshortening_mismatch.empty()) {
+    what = "the foreshortening is not consistent, first at " + d.foreshortening_mismatch.front();
+  }
+  return at(line, key, what + " (fix the scheme, or set accept_inconsistency: true to generate it anyway)");
 }
 
 }  // namespace rotorgen

@@ -16,6 +16,7 @@ struct Breaker {
   GiNaC::ex monomial;       // without numeric coefficient
   GiNaC::ex in_ij, in_ji;   // coefficient of the monomial in entry (i,j) and (j,i)
   std::string explanation;  // which rule of the scheme kept or dropped the terms involved
+  int rule_line = 0;        // line of the rule that dropped (else kept) one of the terms involved; 0: truncation
 };
 
 /// A violated pair (i, j) of one matrix.
@@ -39,5 +40,11 @@ struct ConsistencyReport {
 /// Check the conservative part (inertial, elastic, tension sources; aerodynamics excluded) of a derivation,
 /// pointwise in the station densities, with all rates and the pitch rate set to zero (hover, static state).
 ConsistencyReport check_consistency(const Derivation& d);
+
+/// The error for a scheme whose consistency report does not match what it declares, or "" (docs/ordering.md,
+/// "Consistency of the conservative equations"): an inconsistent scheme without `accept_inconsistency: true`
+/// (the first offending pair named, at the line of the rule that decided it, else of `truncation:`), or a
+/// consistent one with it. One line, "FILE:LINE: key 'KEY': ...", like every scheme error.
+std::string consistency_error(const Scheme& s, const Derivation& d, const ConsistencyReport& r);
 
 }  // namespace rotorgen

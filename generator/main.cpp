@@ -108,6 +108,11 @@ int main(int argc, char** argv) {
     t_derive = std::chrono::steady_clock::now();
     report = check_consistency(d);
     t_check = std::chrono::steady_clock::now();
+    // An inconsistent scheme is an error unless the scheme says it accepts it (docs/ordering.md).
+    if (const std::string error = consistency_error(scheme, d, report); !error.empty()) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return 3;
+    }
     files = generate_files(scheme, d, report);
   } catch (const SchemeError& e) {
     std::fprintf(stderr, "%s\n", e.what());
@@ -150,17 +155,10 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  // Write atomically: every file to a temporary name first, then rename, so a failure leaves the old folder.
+  // Replace the whole folder at once (writer.hpp: write_folder), so that an interruption leaves the old or the new
+  // folder, never a mix.
   try {
-    fs::create_directories(out);
-    for (const auto& [name, text] : files.files) {
-      const fs::path tmp = out / (name + ".tmp");
-      std::ofstream o(tmp, std::ios::binary);
-      o << text;
-      o.close();
-      if (!o) throw std::runtime_error("cannot write " + tmp.string());
-    }
-    for (const auto& [name, text] : files.files) fs::rename(out / (name + ".tmp"), out / name);
+    write_folder(out, files.files);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", out_dir.c_str(), e.what());
     return 4;
@@ -174,9 +172,11 @@ int main(int argc, char** argv) {
   } else if (!quiet) {
     std::printf("%s: %zu files written to %s in %.3f s; consistency: %s\n", scheme.name.c_str(), files.files.size(),
                 out_dir.c_str(), seconds,
-                report.linear_consistent && report.nonlinear_consistent ? "ok"
-                : report.linear_consistent                              ? "nonlinear terms asymmetric (see equations.md)"
-                                                                        : "LINEAR terms asymmetric (see equations.md)");
+                report.linear_consistent && report.nonlinear_consistent
+                    ? "ok"
+                : report.linear_consistent
+                    ? "nonlinear terms asymmetric, accepted by the scheme (see equations.md)"
+                    : "LINEAR terms asymmetric, accepted by the scheme (see equations.md)");
   }
   return 0;
 }

@@ -116,7 +116,8 @@ const char* to_string(Source s) {
 namespace {
 
 constexpr const char* kTopKeys[] = {
-    "name", "description", "orders", "truncation", "max_field_degree", "modal_harmonics", "multiblade", "rules"};
+    "name", "description", "orders", "truncation", "max_field_degree", "modal_harmonics", "multiblade", "rules",
+    "accept_inconsistency"};
 constexpr const char* kMultibladeKeys[] = {"harmonics", "blades"};
 // Blade counts the symbolic multiblade step accepts: the Coleman transformation needs b >= 2; the upper bound
 // only keeps generation time and file sizes bounded.
@@ -483,6 +484,7 @@ Scheme parse_scheme(const std::string& bytes, const std::string& path, const std
         if (o < Order{}) in.fail(item.line, k, "must be >= 0, got '" + to_string(o) + "'");
         scheme.truncation[equation_from(item.name)] = o;
       }
+      scheme.truncation_line = Reader::line_of(entry.key);
       for (Equation e : kAllEquations) {
         if (!scheme.truncation.count(e)) {
           in.fail(entry.key, key, std::string("missing truncation for equation '") + to_string(e) + "'");
@@ -531,6 +533,11 @@ Scheme parse_scheme(const std::string& bytes, const std::string& path, const std
           in.unknown_key(item.key, k, item.name, names(kMultibladeKeys));
         }
       }
+    } else if (key == "accept_inconsistency") {
+      const std::string text = trim(in.scalar(value, line, key, "true or false"));
+      if (text != "true" && text != "false") in.fail(line, key, "expected true or false, got '" + text + "'");
+      scheme.accept_inconsistency = text == "true";
+      scheme.accept_inconsistency_line = line;
     } else if (key == "rules") {
       if (value.IsNull()) continue;  // `rules:` with nothing under it means no rules
       if (!value.IsSequence()) in.fail(line, key, "expected a list of rules, got " + Reader::describe(value));

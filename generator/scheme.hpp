@@ -66,6 +66,7 @@ struct Scheme {
   std::string bytes;        // raw file contents, for the input hash
   std::map<std::string, Order> orders;      // every orderable symbol, exactly once
   std::map<Equation, Order> truncation;     // every Equation, highest epsilon power kept (>= 0)
+  int truncation_line = 0;                  // 1-based line of `truncation:` (for the inconsistency error)
   std::optional<int> max_field_degree;      // drop terms of higher polynomial degree in the fields
   int modal_harmonics = 1;                  // harmonics of the trim state kept in the symbolic modal/multiblade output
   /// `multiblade:` the symbolic multiblade equations (generated/<scheme>/multiblade_equations.*). `none` turns
@@ -76,6 +77,10 @@ struct Scheme {
     std::vector<int> blades{3, 4, 5};
   } multiblade;
   std::vector<Rule> rules;
+  /// `accept_inconsistency: true`: generate although the conservative equations are not symmetric (docs/ordering.md,
+  /// "Consistency"); without it an inconsistent scheme is an error, and with it a consistent one is.
+  bool accept_inconsistency = false;
+  int accept_inconsistency_line = 0;  // 1-based line of the key, 0 if absent
 };
 
 /// Thrown for any bad scheme file. what() is one line: "FILE:LINE: key 'KEY': MESSAGE".

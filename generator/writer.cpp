@@ -2,6 +2,15 @@
 
 #include <fmt/format.h>
 #include <openssl/evp.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
 
 #include "emit/cpp_emitter.hpp"
 #include "emit/latex.hpp"
@@ -170,6 +179,134 @@ GeneratedFiles generate_files(const Scheme& scheme, const Derivation& d, const C
   for (const auto& [name, text] : out.files) manifest += fmt::format("{} {}\n", name, sha256_hex(text));
   out.files["manifest.txt"] = manifest;
   return out;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Writing a folder (docs/generated_code.md, "Writing a folder").
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// `out` without a trailing separator, so that its filename is the folder's name.
+fs::path folder_path(const fs::path& out) {
+  fs::path p = out.lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  if (p.empty() || p.filename() == "." || p.filename() == "..")
+    throw std::runtime_error("cannot replace the folder '" + out.string() + "' (give a folder name)");
+  return p;
+}
+
+// NAME.staging-PID or NAME.old-PID: the kind ("staging", "old") and the process id, or nothing for any other name.
+struct WorkEntry {
+  std::string kind;
+  long pid = 0;
+};
+
+std::optional<WorkEntry> parse_work_entry(const std::string& entry, const std::string& name) {
+  for (const char* kind : {"staging", "old"}) {
+    const std::string prefix = name + "." + kind + "-";
+    if (entry.size() <= prefix.size() || entry.compare(0, prefix.size(), prefix) != 0) continue;
+    long pid = 0;
+    const char* first = entry.data() + prefix.size();
+    const char* last = entry.data() + entry.size();
+    const auto [ptr, ec] = std::from_chars(first, last, pid);
+    if (ec != std::errc() || ptr != last || pid <= 0) return std::nullopt;
+    return WorkEntry{kind, pid};
+  }
+  return std::nullopt;
+}
+
+// A copy belongs to a run that can no longer finish when its process is gone, or is this process (whose earlier
+// call was interrupted by an exception).
+bool stale(long pid) {
+  if (pid == static_cast<long>(::getpid())) return true;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+void remove_if_empty(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::is_directory(dir, ec) && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+}
+
+}  // namespace
+
+fs::path work_folder(const fs::path& out) {
+  const fs::path p = folder_path(out);
+  const fs::path parent = p.parent_path();
+  return (parent.empty() ? fs::path(".") : parent) / ".rotorgen";
+}
+
+void recover_folder(const fs::path& out) {
+  const fs::path dir = folder_path(out);
+  const fs::path work = work_folder(out);
+  const std::string name = dir.filename().string();
+  if (!fs::is_directory(work)) return;
+  std::vector<std::pair<fs::path, WorkEntry>> mine;  // sorted, so that recovery does not depend on directory order
+  for (const auto& e : fs::directory_iterator(work)) {
+    const auto w = parse_work_entry(e.path().filename().string(), name);
+    if (w && stale(w->pid)) mine.emplace_back(e.path(), *w);
+  }
+  std::sort(mine.begin(), mine.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Interrupted between setting the old folder aside and moving the new one in: the old copy is complete (it was
+  // renamed whole), the staged one may not be.
+  if (!fs::exists(dir)) {
+    for (const auto& [path, w] : mine) {
+      if (w.kind != "old") continue;
+      fs::rename(path, dir);
+      break;
+    }
+  }
+  for (const auto& [path, w] : mine)
+    if (fs::exists(path)) fs::remove_all(path);
+  remove_if_empty(work);
+}
+
+void write_folder(const fs::path& out, const std::map<std::string, std::string>& files,
+                  const std::function<void(const std::string& step)>& after_step) {
+  const auto step = [&](const std::string& what) {
+    if (after_step) after_step(what);
+  };
+  const fs::path dir = folder_path(out);
+  recover_folder(dir);
+  const fs::path work = work_folder(dir);
+  const std::string pid = std::to_string(::getpid());
+  const fs::path staging = work / (dir.filename().string() + ".staging-" + pid);
+  const fs::path old = work / (dir.filename().string() + ".old-" + pid);
+  bool set_aside = false;
+  try {
+    fs::create_directories(staging);
+    step("created " + staging.string());
+    for (const auto& [name, text] : files) {
+      const fs::path p = staging / name;
+      std::ofstream o(p, std::ios::binary);
+      o << text;
+      o.close();
+      if (!o) throw std::runtime_error("cannot write " + p.string());
+      step("wrote " + p.string());
+    }
+    // The folder itself is replaced, so that no instant mixes files of the two versions; between these two renames
+    // `dir` is missing, and recover_folder (the next run) renames the old copy back.
+    if (fs::exists(dir)) {
+      fs::rename(dir, old);
+      set_aside = true;
+      step("set aside " + dir.string() + " as " + old.string());
+    }
+    fs::rename(staging, dir);
+    set_aside = false;
+    step("renamed " + staging.string() + " to " + dir.string());
+    fs::remove_all(old);
+    step("removed " + old.string());
+    remove_if_empty(work);
+  } catch (const std::exception&) {
+    // An I/O failure (not an interruption): put the previous folder back and leave nothing behind.
+    std::error_code ec;
+    if (set_aside && !fs::exists(dir, ec)) fs::rename(old, dir, ec);
+    fs::remove_all(staging, ec);
+    if (fs::exists(dir, ec)) fs::remove_all(old, ec);
+    remove_if_empty(work);
+    throw;
+  }
 }
 
 }  // namespace rotorgen

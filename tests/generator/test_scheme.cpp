@@ -97,6 +97,7 @@ rules:
     why: "lag damping from aerodynamic rate products"
   - action: drop
     sources: [tension]
+accept_inconsistency: true
 )";
 
 }  // namespace
@@ -185,6 +186,9 @@ TEST(scheme, loads_valid) {
   EXPECT_EQ(drop.sources, (std::vector<Source>{Source::tension}));
   EXPECT_FALSE(drop.min_degree || drop.max_degree || drop.from || drop.through);
   EXPECT_EQ(drop.line, 30);
+  EXPECT_EQ(s.truncation_line, 11);
+  EXPECT_TRUE(s.accept_inconsistency);
+  EXPECT_EQ(s.accept_inconsistency_line, 32);
 }
 
 TEST(scheme, loads_minimal_with_defaults) {
@@ -202,6 +206,7 @@ truncation: {flap: 2, lag: 2, torsion: 3, axial: 1, hub: 2}
   EXPECT_EQ(s.multiblade.harmonics, 1);
   EXPECT_EQ(s.multiblade.blades, (std::vector<int>{3, 4, 5}));
   EXPECT_TRUE(s.rules.empty());
+  EXPECT_FALSE(s.accept_inconsistency);
 }
 
 TEST(scheme, multiblade_key) {
@@ -304,7 +309,13 @@ TEST(scheme, bad_values) {
        "7: key 'rules[0].action': duplicate key 'action' (first given on line 6)"},
       {head + trunc + "chord: 1\n",
        "5: key 'chord': unknown key 'chord' (expected one of name, description, orders, truncation, "
-       "max_field_degree, modal_harmonics, multiblade, rules)"},
+       "max_field_degree, modal_harmonics, multiblade, rules, accept_inconsistency)"},
+      {head + trunc + "accept_inconsistency: yes\n",
+       "5: key 'accept_inconsistency': expected true or false, got 'yes'"},
+      {head + trunc + "accept_inconsistency: [true]\n",
+       "5: key 'accept_inconsistency': expected true or false, got a list"},
+      {head + trunc + "accept_inconsistency:\n",
+       "5: key 'accept_inconsistency': expected true or false, got nothing"},
       {head + trunc + "multiblade: {harmonics: 0}\n",
        "5: key 'multiblade.harmonics': expected an integer >= 1, got '0'"},
       {head + trunc + "multiblade: {harmonics: 5}\n", "5: key 'multiblade.harmonics': at most 4 harmonics, got '5'"},

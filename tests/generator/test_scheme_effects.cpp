@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -49,6 +50,14 @@ struct RunResult {
   int code;
   std::string err;
 };
+
+// What rotorgen says about tests/schemes/inconsistent_coriolis.yaml, after "PATH".
+const char* const kInconsistentCoriolisError =
+    ":54: key 'rules[2]': the linear gyroscopic matrix is not skew-symmetric, first at the pair (v, w): kept term "
+    "`-2.0*m*precone*w_t` of R_v (order 2, inertial source: order 2 <= truncation 2); dropped term "
+    "`2.0*m*precone*v_t` of R_w (order 2, inertial source: dropped by the rule at line 54 (drops the flap partner of "
+    "the lag Coriolis term 2 m beta_pc w_t)) (fix the scheme, or set accept_inconsistency: true to generate it "
+    "anyway)";
 
 RunResult run(const std::string& args) {
   const std::string errfile = (fs::temp_directory_path() / "rotorgen_test_stderr.txt").string();
@@ -124,11 +133,26 @@ TEST(scheme_effects, linear_is_the_degree_one_part) {
 // Every shipped scheme is consistent; the deliberately inconsistent one is reported with its terms named.
 TEST(scheme_effects, consistency_report) {
   for (const char* s : {"hodges_dowell", "reddy_warmbrodt", "linear", "cubic"}) {
-    const ConsistencyReport r = check_consistency(derive(load_path(std::string("models/orderings/") + s + ".yaml")));
+    Scheme scheme = load_path(std::string("models/orderings/") + s + ".yaml");
+    const Derivation d = derive(scheme);
+    const ConsistencyReport r = check_consistency(d);
     EXPECT_TRUE(r.linear_consistent) << s;
     EXPECT_TRUE(r.nonlinear_consistent) << s;
+    EXPECT_EQ(consistency_error(scheme, d, r), "") << s;
+    // accepting an inconsistency the scheme does not have is an error too (a stale key would hide a future one)
+    scheme.accept_inconsistency = true;
+    scheme.accept_inconsistency_line = 7;
+    EXPECT_EQ(consistency_error(scheme, d, r),
+              scheme.path + ":7: key 'accept_inconsistency': the scheme is consistent (remove the key, so that a "
+                            "future inconsistency is an error)");
   }
-  const ConsistencyReport r = check_consistency(derive(load_path("tests/schemes/inconsistent_coriolis.yaml")));
+  Scheme scheme = load_path("tests/schemes/inconsistent_coriolis.yaml");
+  const Derivation d = derive(scheme);
+  const ConsistencyReport r = check_consistency(d);
+  // refused, naming the first offending pair and the rule that dropped its partner
+  EXPECT_EQ(consistency_error(scheme, d, r), scheme.path + kInconsistentCoriolisError);
+  scheme.accept_inconsistency = true;
+  EXPECT_EQ(consistency_error(scheme, d, r), "");
   EXPECT_FALSE(r.linear_consistent);
   bool found = false;
   for (const auto& v : r.violations) {
@@ -142,6 +166,21 @@ TEST(scheme_effects, consistency_report) {
     EXPECT_NE(e.find("precone"), std::string::npos) << e;
   }
   EXPECT_TRUE(found) << "the (v, w) gyroscopic pair was not reported";
+}
+
+// An inconsistent scheme that does not accept its inconsistency: exit 3 with the one-line error, also under --quiet,
+// and nothing written.
+TEST(scheme_effects, inconsistent_scheme_is_refused_through_the_cli) {
+  const fs::path base = fs::temp_directory_path() / ("rotorgen_inconsistent_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const fs::path out = base / "out";
+  const std::string path = std::string(ROTOR_SOURCE_DIR) + "/tests/schemes/inconsistent_coriolis.yaml";
+  const RunResult r = run("--quiet --scheme " + path + " --out " + out.string());
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, path + kInconsistentCoriolisError + "\n");
+  EXPECT_TRUE(fs::is_empty(base));  // neither the folder nor a staging folder
+  fs::remove_all(base);
 }
 
 // Bad scheme files: one-line error naming file, line and key, exit code 3, and the output folder untouched.

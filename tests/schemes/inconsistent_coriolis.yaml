@@ -1,4 +1,4 @@
-# DELIBERATELY INCONSISTENT (a test input): Hodges-Dowell, but the precone Coriolis term of the flap equation is dropped
+# DELIBERATELY INCONSISTENT (a test input; without accept_inconsistency, so rotorgen refuses it): Hodges-Dowell, but the precone Coriolis term of the flap equation is dropped
 # nonuniform rotor blades", NASA TN D-7818 (1974): bending slopes, elastic twist, precone, offsets and
 # radii of gyration are small, O(eps); terms of O(eps^2) relative to the leading terms of each equation are
 # dropped. Forward-flight quantities follow seed 001: advance ratio O(eps^(1/2)) so that mu^2 terms of the
