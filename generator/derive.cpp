@@ -209,7 +209,10 @@ Physics build_physics(const Builder& B) {
   const Series sbeta = wx;
   const Series inv_cbeta = inverse_one_plus(cbeta - one);
   const Series szeta = vx * inv_cbeta;
-  const Series czeta = sqrt_one_plus(-(vx * vx) - wx * wx) * inv_cbeta;
+  // t1 = (sqrt(1 - v'^2 - w'^2), v', w'), the unit tangent of the inextensional axis (D.1d); its e1 component also
+  // gives the foreshortening g (D.3c).
+  const Series tangent_e1 = sqrt_one_plus(-(vx * vx) - wx * wx);
+  const Series czeta = tangent_e1 * inv_cbeta;
   const Mat3 Rz{Vec3{czeta, szeta, zero}, Vec3{-szeta, czeta, zero}, Vec3{zero, zero, one}};
   const Mat3 Ry{Vec3{cbeta, zero, sbeta}, Vec3{zero, one, zero}, Vec3{-sbeta, zero, cbeta}};
   const Mat3 T0 = mul(Ry, Rz);  // unpitched deformed frame (t1, t2^0, t3^0), rows in e components
@@ -244,9 +247,11 @@ Physics build_physics(const Builder& B) {
   P.elastic = half * B.sym("EI_y") * K2 * K2 + half * B.sym("EI_z") * K3 * K3 + B.sym("EI_yz") * K2 * K3 +
               half * B.sym("GJ") * kap1 * kap1;
 
-  // (D.3c) the axial force N: foreshortening g = (v'^2 + w'^2)/2, tension-torsion (fibre strain
+  // (D.3c) the axial force N: foreshortening g = 1 - sqrt(1 - v'^2 - w'^2) = (v'^2 + w'^2)/2 + (v'^2 + w'^2)^2/8 + ...
+  // (the shortening per length of an inextensional axis with tangent t1, to the degree carried: not only its
+  // quadratic part, which cubic's truncation would cut short), tension-torsion (fibre strain
   // (eta^2 + zeta^2)(kappa1^2 - theta'^2)/2 weighted by the tension) and the tension-center offset.
-  const Series g = half * (vx * vx + wx * wx);
+  const Series g = one - tangent_e1;
   const Series kA = B.sym("k_A");
   P.foreshortening = g + kA * kA * (B.sym("theta_x") * kap1 + half * kap1 * kap1) - B.sym("e_A") * K3;
   P.tension = B.sym("N") * P.foreshortening;

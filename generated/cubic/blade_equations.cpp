@@ -13,7 +13,7 @@ namespace rotor::gen::cubic {
 
 /// weak-form residual densities: coefficients of dv, dv', dv'', dw, dw', dw'', dphi, dphi' (8 values: R_v, R_v_x, R_v_xx, R_w, R_w_x, R_w_xx, R_phi, R_phi_x).
 void residual(const StationArgs& a, double* out) noexcept {
-  // operations: 13804 (adds 1878, muls 11923, divs 1, calls 2)
+  // operations: 13822 (adds 1882, muls 11937, divs 1, calls 2)
   // inputs
   const double x = a.x;
   const double v = a.v;
@@ -510,6 +510,8 @@ void residual(const StationArgs& a, double* out) noexcept {
       + N*e_A*phi*w_x*w_xx*t_431fd9
       - N*e_A*v_x*v_xx*t_2960cf
       - N*e_A*w_x*w_xx*t_2960cf
+      + (1.0/2.0)*N*v_x*t_8c2e66
+      + (1.0/2.0)*N*v_x*v_x*v_x
       - (1.0/12.0)*cd0*chord*t_903434*lock*rev*x*x_A
       + (1.0/6.0)*cd0*cos_psi*t_903434*lock*mu*rev*x*x_A*t_2960cf
       + (1.0/6.0)*cd0*cos_psi*t_903434*lock*t_515ce0*rev*sin_psi*x_A*t_2960cf
@@ -1105,6 +1107,8 @@ void residual(const StationArgs& a, double* out) noexcept {
       - N*e_A*w_x*w_xx*t_431fd9
       + N*t_b4316d*phi_x*v_xx
       + N*t_b4316d*theta_x*v_xx
+      + (1.0/2.0)*N*t_6a09cc*w_x
+      + (1.0/2.0)*N*w_x*w_x*w_x
       - (1.0/12.0)*cd0*chord*t_903434*lock*rev*x*x_A*t_2960cf*t_431fd9
       + (1.0/6.0)*cd0*cos_psi*t_903434*lock*mu*rev*x*x_A*t_431fd9
       + (1.0/6.0)*cd0*cos_psi*t_903434*lock*t_515ce0*rev*sin_psi*x_A*t_431fd9
@@ -2905,7 +2909,7 @@ void residual_damping(const StationArgs& a, double* out) noexcept {
 
 /// d(residual)/d(stiffness): 8x8 row-major.
 void residual_stiffness(const StationArgs& a, double* out) noexcept {
-  // operations: 9462 (adds 1648, muls 7811, divs 1, calls 2)
+  // operations: 9476 (adds 1654, muls 7819, divs 1, calls 2)
   // inputs
   const double x = a.x;
   const double v = a.v;
@@ -3062,6 +3066,9 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
   const double t_7a1dca = EI_z*t_8de224;
   const double t_ba1cf3 = N*e_A*phi*v_xx*t_431fd9;
   const double t_ab04ab = N*e_A*v_xx*t_2960cf;
+  const double t_e9f414 = N*t_6a09cc;
+  const double t_8c2e66 = w_x*w_x;
+  const double t_a881f4 = N*t_8c2e66;
   const double t_a0b3ea = cd0*t_903434*lock*rev*t_93ba85*x_A*t_2960cf;
   const double t_c78d05 = e_g*m*phi*v*t_431fd9;
   const double t_2d8106 = e_g*m*phi*v_tt*t_431fd9;
@@ -3133,6 +3140,7 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
   const double t_51e4be = e_g*m*precone*t_2960cf;
   const double t_93c874 = EI_yz*phi*v_xx*w_xx;
   const double t_190e6e = EI_z*v_xx*w_xx;
+  const double t_15d6e1 = N*v_x*w_x;
   const double t_a81cb0 = EI_y*phi*v_xx*w_xx*t_2960cf*t_431fd9;
   const double t_4d8c0d = w_xx*w_xx;
   const double t_d374df = EI_y*phi*t_4d8c0d;
@@ -3229,7 +3237,6 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
   const double t_61f0f5 = e_g*m*t_c6cec5*x*t_431fd9;
   const double t_fe982b = precone*precone;
   const double t_528e67 = e_g*m*t_fe982b*x*t_431fd9;
-  const double t_8c2e66 = w_x*w_x;
   const double t_00d297 = e_g*m*t_8c2e66*x*t_431fd9;
   const double t_3c2a7d = e_g*m*x*t_431fd9;
   const double t_1fe570 = lock*rev*theta*w_x*t_93ba85*x_A*t_431fd9;
@@ -3864,6 +3871,8 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
       + t_7a1dca
       + t_ba1cf3
       - t_ab04ab
+      + (3.0/2.0)*t_e9f414
+      + (1.0/2.0)*t_a881f4
       - (1.0/6.0)*t_a0b3ea
       - t_c78d05
       + t_2d8106
@@ -3882,6 +3891,7 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
   out[12] =  // d R_v_x / d w_x
       2.0*t_93c874
       + t_190e6e
+      + t_15d6e1
       - (1.0/12.0)*chord*lock*rev*theta_t*x*x_A
       - (1.0/12.0)*std::numbers::pi*chord*t_903434*lock*rev*theta_t*x*x_A
       + (1.0/24.0)*std::numbers::pi*t_7e1e08*t_903434*lock*rev*theta_t*x
@@ -4294,6 +4304,7 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
   out[33] =  // d R_w_x / d v_x
       2.0*t_93c874
       + t_190e6e
+      + t_15d6e1
       + 2.0*t_a81cb0
       - t_d374df
       - t_035341
@@ -4337,6 +4348,8 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
       + t_3c4b4a
       - t_2494a2
       - t_09c530
+      + (1.0/2.0)*t_e9f414
+      + (3.0/2.0)*t_a881f4
       - t_8b2e56
       - t_221f9a
       - t_d66e0a
@@ -5020,7 +5033,7 @@ void residual_stiffness(const StationArgs& a, double* out) noexcept {
 
 /// d(residual)/d(nonlocal): 8x4 row-major.
 void residual_nonlocal(const StationArgs& a, double* out) noexcept {
-  // operations: 452 (adds 81, muls 368, divs 1, calls 2)
+  // operations: 466 (adds 85, muls 378, divs 1, calls 2)
   // inputs
   const double x = a.x;
   const double v_x = a.v_x;
@@ -5054,13 +5067,13 @@ void residual_nonlocal(const StationArgs& a, double* out) noexcept {
   const double t_2960cf = std::cos(theta);
   const double t_ce4bba = e_g*m*phi*t_431fd9;
   const double t_0a93b0 = e_g*m*t_2960cf;
+  const double t_8c2e66 = w_x*w_x;
   const double t_6a09cc = v_x*v_x;
   const double t_c6cec5 = phi*phi;
   const double t_3aa657 = phi*phi*phi;
   const double t_b4316d = k_A*k_A;
   const double t_c100fb = e_g*m*phi*t_2960cf;
   const double t_8613dc = e_g*m*t_431fd9;
-  const double t_8c2e66 = w_x*w_x;
   const double t_20cb36 = e_g*m*v_x*t_431fd9;
   const double t_c7b258 = e_g*m*w_x*t_2960cf;
   const double t_5e8da5 = x_A*x_A;
@@ -5081,10 +5094,12 @@ void residual_nonlocal(const StationArgs& a, double* out) noexcept {
   out[6] = -t_ce4bba + t_0a93b0;  // d R_v_x / d uF_tt
   out[7] =  // d R_v_x / d N
       v_x
+      + (1.0/2.0)*v_x*v_x*v_x
       + e_A*phi*v_x*v_xx*t_431fd9
       + e_A*phi*w_x*w_xx*t_431fd9
       - e_A*v_x*v_xx*t_2960cf
-      - e_A*w_x*w_xx*t_2960cf;
+      - e_A*w_x*w_xx*t_2960cf
+      + (1.0/2.0)*v_x*t_8c2e66;
   out[8] = 0.0;  // d R_v_xx / d u_F
   out[9] = 0.0;  // d R_v_xx / d uF_t
   out[10] = 0.0;  // d R_v_xx / d uF_tt
@@ -5118,12 +5133,14 @@ void residual_nonlocal(const StationArgs& a, double* out) noexcept {
   out[18] = t_c100fb + t_8613dc;  // d R_w_x / d uF_tt
   out[19] =  // d R_w_x / d N
       w_x
+      + (1.0/2.0)*w_x*w_x*w_x
       + e_A*phi*v_x*w_xx*t_431fd9
       - e_A*phi*w_x*w_xx*t_2960cf
       - e_A*v_x*w_xx*t_2960cf
       - e_A*w_x*w_xx*t_431fd9
       + t_b4316d*phi_x*v_xx
-      + t_b4316d*theta_x*v_xx;
+      + t_b4316d*theta_x*v_xx
+      + (1.0/2.0)*t_6a09cc*w_x;
   out[20] = 0.0;  // d R_w_xx / d u_F
   out[21] = 0.0;  // d R_w_xx / d uF_t
   out[22] = 0.0;  // d R_w_xx / d uF_tt
@@ -8317,7 +8334,7 @@ void axial_inputs(const StationArgs& a, double* out) noexcept {
 
 /// foreshortening integrand u_F' and its rates (the runtime integrates u_F(x) = int_e^x u_F', likewise uF_t, uF_tt) (3 values: uF_x, uF_xt, uF_xtt).
 void foreshortening(const StationArgs& a, double* out) noexcept {
-  // operations: 1118 (adds 208, muls 908, divs 0, calls 2)
+  // operations: 1180 (adds 224, muls 954, divs 0, calls 2)
   // inputs
   const double v_x = a.v_x;
   const double v_xx = a.v_xx;
@@ -8351,6 +8368,8 @@ void foreshortening(const StationArgs& a, double* out) noexcept {
   const double t_c6cec5 = phi*phi;
   const double t_3aa657 = phi*phi*phi;
   const double t_b4316d = k_A*k_A;
+  const double t_d255c8 = v_x*v_x*v_x;
+  const double t_5458cb = w_x*w_x*w_x;
   const double t_b457b7 = v_xt*v_xt;
   const double t_908c8e = w_xt*w_xt;
   const double t_d927c1 = theta_t*theta_t;
@@ -8358,7 +8377,9 @@ void foreshortening(const StationArgs& a, double* out) noexcept {
   // outputs
   out[0] =  // uF_x
       (1.0/2.0)*t_6a09cc
+      + (1.0/8.0)*v_x*v_x*v_x*v_x
       + (1.0/2.0)*t_8c2e66
+      + (1.0/8.0)*w_x*w_x*w_x*w_x
       + e_A*phi*v_x*w_x*w_xx*t_431fd9
       + (1.0/2.0)*e_A*phi*t_6a09cc*v_xx*t_431fd9
       + e_A*phi*v_xx*t_431fd9
@@ -8376,7 +8397,8 @@ void foreshortening(const StationArgs& a, double* out) noexcept {
       + t_b4316d*phi_x*theta_x
       + t_b4316d*phi_x*v_xx*w_x
       + t_b4316d*theta_x*v_xx*w_x
-      + (1.0/2.0)*t_b4316d*phi_x*phi_x;
+      + (1.0/2.0)*t_b4316d*phi_x*phi_x
+      + (1.0/4.0)*t_6a09cc*t_8c2e66;
   out[1] =  // uF_xt
       v_x*v_xt
       + w_x*w_xt
@@ -8431,10 +8453,15 @@ void foreshortening(const StationArgs& a, double* out) noexcept {
       + t_b4316d*phi_xt*theta_x
       + t_b4316d*phi_xt*v_xx*w_x
       + t_b4316d*theta_x*v_xx*w_xt
-      + t_b4316d*theta_x*v_xxt*w_x;
+      + t_b4316d*theta_x*v_xxt*w_x
+      + (1.0/2.0)*v_x*v_xt*t_8c2e66
+      + (1.0/2.0)*t_d255c8*v_xt
+      + (1.0/2.0)*t_6a09cc*w_x*w_xt
+      + (1.0/2.0)*t_5458cb*w_xt;
   out[2] =  // uF_xtt
       t_b457b7
       + t_908c8e
+      + 2.0*v_x*v_xt*w_x*w_xt
       + v_x*v_xtt
       + w_x*w_xtt
       - 2.0*e_A*phi*phi_t*theta_t*v_xx*t_431fd9
@@ -8569,12 +8596,20 @@ void foreshortening(const StationArgs& a, double* out) noexcept {
       + t_b4316d*theta_x*v_xx*w_xtt
       + 2.0*t_b4316d*theta_x*v_xxt*w_xt
       + t_b4316d*theta_x*v_xxtt*w_x
-      + t_b4316d*phi_xt*phi_xt;
+      + (1.0/2.0)*v_x*v_xtt*t_8c2e66
+      + (1.0/2.0)*t_d255c8*v_xtt
+      + (1.0/2.0)*t_6a09cc*w_x*w_xtt
+      + (1.0/2.0)*t_5458cb*w_xtt
+      + t_b4316d*phi_xt*phi_xt
+      + (3.0/2.0)*t_6a09cc*t_b457b7
+      + (1.0/2.0)*t_6a09cc*t_908c8e
+      + (1.0/2.0)*t_b457b7*t_8c2e66
+      + (3.0/2.0)*t_8c2e66*t_908c8e;
 }
 
 /// d(foreshortening)/d(mass): 3x8 row-major.
 void foreshortening_mass(const StationArgs& a, double* out) noexcept {
-  // operations: 151 (adds 34, muls 115, divs 0, calls 2)
+  // operations: 165 (adds 38, muls 125, divs 0, calls 2)
   // inputs
   const double v_x = a.v_x;
   const double v_xx = a.v_xx;
@@ -8589,11 +8624,11 @@ void foreshortening_mass(const StationArgs& a, double* out) noexcept {
   // common subexpressions
   const double t_431fd9 = std::sin(theta);
   const double t_2960cf = std::cos(theta);
+  const double t_8c2e66 = w_x*w_x;
   const double t_6a09cc = v_x*v_x;
   const double t_c6cec5 = phi*phi;
   const double t_3aa657 = phi*phi*phi;
   const double t_b4316d = k_A*k_A;
-  const double t_8c2e66 = w_x*w_x;
   // outputs
   out[0] = 0.0;  // d uF_x / d v_tt
   out[1] = 0.0;  // d uF_x / d v_xtt
@@ -8614,10 +8649,12 @@ void foreshortening_mass(const StationArgs& a, double* out) noexcept {
   out[16] = 0.0;  // d uF_xtt / d v_tt
   out[17] =  // d uF_xtt / d v_xtt
       v_x
+      + (1.0/2.0)*v_x*v_x*v_x
       + e_A*phi*v_x*v_xx*t_431fd9
       + e_A*phi*w_x*w_xx*t_431fd9
       - e_A*v_x*v_xx*t_2960cf
-      - e_A*w_x*w_xx*t_2960cf;
+      - e_A*w_x*w_xx*t_2960cf
+      + (1.0/2.0)*v_x*t_8c2e66;
   out[18] =  // d uF_xtt / d v_xxtt
       (1.0/2.0)*e_A*phi*t_6a09cc*t_431fd9
       + e_A*phi*t_431fd9
@@ -8630,12 +8667,14 @@ void foreshortening_mass(const StationArgs& a, double* out) noexcept {
   out[19] = 0.0;  // d uF_xtt / d w_tt
   out[20] =  // d uF_xtt / d w_xtt
       w_x
+      + (1.0/2.0)*w_x*w_x*w_x
       + e_A*phi*v_x*w_xx*t_431fd9
       - e_A*phi*w_x*w_xx*t_2960cf
       - e_A*v_x*w_xx*t_2960cf
       - e_A*w_x*w_xx*t_431fd9
       + t_b4316d*phi_x*v_xx
-      + t_b4316d*theta_x*v_xx;
+      + t_b4316d*theta_x*v_xx
+      + (1.0/2.0)*t_6a09cc*w_x;
   out[21] =  // d uF_xtt / d w_xxtt
       e_A*phi*v_x*w_x*t_431fd9
       - (1.0/2.0)*e_A*phi*t_8c2e66*t_2960cf
@@ -8660,7 +8699,7 @@ void foreshortening_mass(const StationArgs& a, double* out) noexcept {
 
 /// d(foreshortening)/d(damping): 3x8 row-major.
 void foreshortening_damping(const StationArgs& a, double* out) noexcept {
-  // operations: 634 (adds 124, muls 508, divs 0, calls 2)
+  // operations: 666 (adds 134, muls 530, divs 0, calls 2)
   // inputs
   const double v_x = a.v_x;
   const double v_xx = a.v_xx;
@@ -8682,11 +8721,11 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
   // common subexpressions
   const double t_431fd9 = std::sin(theta);
   const double t_2960cf = std::cos(theta);
+  const double t_8c2e66 = w_x*w_x;
   const double t_6a09cc = v_x*v_x;
   const double t_c6cec5 = phi*phi;
   const double t_3aa657 = phi*phi*phi;
   const double t_b4316d = k_A*k_A;
-  const double t_8c2e66 = w_x*w_x;
   // outputs
   out[0] = 0.0;  // d uF_x / d v_t
   out[1] = 0.0;  // d uF_x / d v_xt
@@ -8699,10 +8738,12 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
   out[8] = 0.0;  // d uF_xt / d v_t
   out[9] =  // d uF_xt / d v_xt
       v_x
+      + (1.0/2.0)*v_x*v_x*v_x
       + e_A*phi*v_x*v_xx*t_431fd9
       + e_A*phi*w_x*w_xx*t_431fd9
       - e_A*v_x*v_xx*t_2960cf
-      - e_A*w_x*w_xx*t_2960cf;
+      - e_A*w_x*w_xx*t_2960cf
+      + (1.0/2.0)*v_x*t_8c2e66;
   out[10] =  // d uF_xt / d v_xxt
       (1.0/2.0)*e_A*phi*t_6a09cc*t_431fd9
       + e_A*phi*t_431fd9
@@ -8715,12 +8756,14 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
   out[11] = 0.0;  // d uF_xt / d w_t
   out[12] =  // d uF_xt / d w_xt
       w_x
+      + (1.0/2.0)*w_x*w_x*w_x
       + e_A*phi*v_x*w_xx*t_431fd9
       - e_A*phi*w_x*w_xx*t_2960cf
       - e_A*v_x*w_xx*t_2960cf
       - e_A*w_x*w_xx*t_431fd9
       + t_b4316d*phi_x*v_xx
-      + t_b4316d*theta_x*v_xx;
+      + t_b4316d*theta_x*v_xx
+      + (1.0/2.0)*t_6a09cc*w_x;
   out[13] =  // d uF_xt / d w_xxt
       e_A*phi*v_x*w_x*t_431fd9
       - (1.0/2.0)*e_A*phi*t_8c2e66*t_2960cf
@@ -8744,6 +8787,7 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
   out[16] = 0.0;  // d uF_xtt / d v_t
   out[17] =  // d uF_xtt / d v_xt
       2.0*v_xt
+      + 2.0*v_x*w_x*w_xt
       + 2.0*e_A*phi*theta_t*v_x*v_xx*t_2960cf
       + 2.0*e_A*phi*theta_t*w_x*w_xx*t_2960cf
       + 2.0*e_A*phi*v_x*v_xxt*t_431fd9
@@ -8757,7 +8801,9 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
       - 2.0*e_A*v_x*v_xxt*t_2960cf
       - 2.0*e_A*v_xt*v_xx*t_2960cf
       - 2.0*e_A*w_x*w_xxt*t_2960cf
-      - 2.0*e_A*w_xt*w_xx*t_2960cf;
+      - 2.0*e_A*w_xt*w_xx*t_2960cf
+      + 3.0*t_6a09cc*v_xt
+      + v_xt*t_8c2e66;
   out[18] =  // d uF_xtt / d v_xxt
       2.0*e_A*phi*phi_t*t_2960cf
       + e_A*phi*theta_t*t_6a09cc*t_2960cf
@@ -8777,6 +8823,7 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
   out[19] = 0.0;  // d uF_xtt / d w_t
   out[20] =  // d uF_xtt / d w_xt
       2.0*w_xt
+      + 2.0*v_x*v_xt*w_x
       + 2.0*e_A*phi*theta_t*v_x*w_xx*t_2960cf
       + 2.0*e_A*phi*theta_t*w_x*w_xx*t_431fd9
       + 2.0*e_A*phi*v_x*w_xxt*t_431fd9
@@ -8793,7 +8840,9 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
       - 2.0*e_A*w_xt*w_xx*t_431fd9
       + 2.0*t_b4316d*phi_x*v_xxt
       + 2.0*t_b4316d*phi_xt*v_xx
-      + 2.0*t_b4316d*theta_x*v_xxt;
+      + 2.0*t_b4316d*theta_x*v_xxt
+      + t_6a09cc*w_xt
+      + 3.0*t_8c2e66*w_xt;
   out[21] =  // d uF_xtt / d w_xxt
       2.0*e_A*phi*phi_t*t_431fd9
       + 2.0*e_A*phi*theta_t*v_x*w_x*t_2960cf
@@ -8847,7 +8896,7 @@ void foreshortening_damping(const StationArgs& a, double* out) noexcept {
 
 /// d(foreshortening)/d(stiffness): 3x8 row-major.
 void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
-  // operations: 1735 (adds 345, muls 1388, divs 0, calls 2)
+  // operations: 1803 (adds 367, muls 1434, divs 0, calls 2)
   // inputs
   const double v_x = a.v_x;
   const double v_xx = a.v_xx;
@@ -8876,23 +8925,25 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
   // common subexpressions
   const double t_431fd9 = std::sin(theta);
   const double t_2960cf = std::cos(theta);
+  const double t_8c2e66 = w_x*w_x;
   const double t_6a09cc = v_x*v_x;
   const double t_c6cec5 = phi*phi;
   const double t_3aa657 = phi*phi*phi;
   const double t_b4316d = k_A*k_A;
-  const double t_8c2e66 = w_x*w_x;
   const double t_d927c1 = theta_t*theta_t;
-  const double t_2495ba = phi_t*phi_t;
   const double t_b457b7 = v_xt*v_xt;
   const double t_908c8e = w_xt*w_xt;
+  const double t_2495ba = phi_t*phi_t;
   // outputs
   out[0] = 0.0;  // d uF_x / d v
   out[1] =  // d uF_x / d v_x
       v_x
+      + (1.0/2.0)*v_x*v_x*v_x
       + e_A*phi*v_x*v_xx*t_431fd9
       + e_A*phi*w_x*w_xx*t_431fd9
       - e_A*v_x*v_xx*t_2960cf
-      - e_A*w_x*w_xx*t_2960cf;
+      - e_A*w_x*w_xx*t_2960cf
+      + (1.0/2.0)*v_x*t_8c2e66;
   out[2] =  // d uF_x / d v_xx
       (1.0/2.0)*e_A*phi*t_6a09cc*t_431fd9
       + e_A*phi*t_431fd9
@@ -8905,12 +8956,14 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
   out[3] = 0.0;  // d uF_x / d w
   out[4] =  // d uF_x / d w_x
       w_x
+      + (1.0/2.0)*w_x*w_x*w_x
       + e_A*phi*v_x*w_xx*t_431fd9
       - e_A*phi*w_x*w_xx*t_2960cf
       - e_A*v_x*w_xx*t_2960cf
       - e_A*w_x*w_xx*t_431fd9
       + t_b4316d*phi_x*v_xx
-      + t_b4316d*theta_x*v_xx;
+      + t_b4316d*theta_x*v_xx
+      + (1.0/2.0)*t_6a09cc*w_x;
   out[5] =  // d uF_x / d w_xx
       e_A*phi*v_x*w_x*t_431fd9
       - (1.0/2.0)*e_A*phi*t_8c2e66*t_2960cf
@@ -8934,6 +8987,7 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
   out[8] = 0.0;  // d uF_xt / d v
   out[9] =  // d uF_xt / d v_x
       v_xt
+      + v_x*w_x*w_xt
       + e_A*phi*theta_t*v_x*v_xx*t_2960cf
       + e_A*phi*theta_t*w_x*w_xx*t_2960cf
       + e_A*phi*v_x*v_xxt*t_431fd9
@@ -8947,7 +9001,9 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
       - e_A*v_x*v_xxt*t_2960cf
       - e_A*v_xt*v_xx*t_2960cf
       - e_A*w_x*w_xxt*t_2960cf
-      - e_A*w_xt*w_xx*t_2960cf;
+      - e_A*w_xt*w_xx*t_2960cf
+      + (3.0/2.0)*t_6a09cc*v_xt
+      + (1.0/2.0)*v_xt*t_8c2e66;
   out[10] =  // d uF_xt / d v_xx
       e_A*phi*phi_t*t_2960cf
       + (1.0/2.0)*e_A*phi*theta_t*t_6a09cc*t_2960cf
@@ -8967,6 +9023,7 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
   out[11] = 0.0;  // d uF_xt / d w
   out[12] =  // d uF_xt / d w_x
       w_xt
+      + v_x*v_xt*w_x
       + e_A*phi*theta_t*v_x*w_xx*t_2960cf
       + e_A*phi*theta_t*w_x*w_xx*t_431fd9
       + e_A*phi*v_x*w_xxt*t_431fd9
@@ -8983,7 +9040,9 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
       - e_A*w_xt*w_xx*t_431fd9
       + t_b4316d*phi_x*v_xxt
       + t_b4316d*phi_xt*v_xx
-      + t_b4316d*theta_x*v_xxt;
+      + t_b4316d*theta_x*v_xxt
+      + (1.0/2.0)*t_6a09cc*w_xt
+      + (3.0/2.0)*t_8c2e66*w_xt;
   out[13] =  // d uF_xt / d w_xx
       e_A*phi*phi_t*t_431fd9
       + e_A*phi*theta_t*v_x*w_x*t_2960cf
@@ -9035,6 +9094,8 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
   out[16] = 0.0;  // d uF_xtt / d v
   out[17] =  // d uF_xtt / d v_x
       v_xtt
+      + v_x*w_x*w_xtt
+      + 2.0*v_xt*w_x*w_xt
       + 2.0*e_A*phi*theta_t*v_x*v_xxt*t_2960cf
       + 2.0*e_A*phi*theta_t*v_xt*v_xx*t_2960cf
       + 2.0*e_A*phi*theta_t*w_x*w_xxt*t_2960cf
@@ -9070,7 +9131,11 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
       + e_A*t_d927c1*w_x*w_xx*t_2960cf
       - e_A*w_x*w_xxtt*t_2960cf
       - 2.0*e_A*w_xt*w_xxt*t_2960cf
-      - e_A*w_xtt*w_xx*t_2960cf;
+      - e_A*w_xtt*w_xx*t_2960cf
+      + 3.0*v_x*t_b457b7
+      + v_x*t_908c8e
+      + (3.0/2.0)*t_6a09cc*v_xtt
+      + (1.0/2.0)*v_xtt*t_8c2e66;
   out[18] =  // d uF_xtt / d v_xx
       -2.0*e_A*phi*phi_t*theta_t*t_431fd9
       + e_A*phi*phi_tt*t_2960cf
@@ -9108,6 +9173,8 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
   out[19] = 0.0;  // d uF_xtt / d w
   out[20] =  // d uF_xtt / d w_x
       w_xtt
+      + 2.0*v_x*v_xt*w_xt
+      + v_x*v_xtt*w_x
       + 2.0*e_A*phi*theta_t*v_x*w_xxt*t_2960cf
       + 2.0*e_A*phi*theta_t*v_xt*w_xx*t_2960cf
       + 2.0*e_A*phi*theta_t*w_x*w_xxt*t_431fd9
@@ -9147,7 +9214,11 @@ void foreshortening_stiffness(const StationArgs& a, double* out) noexcept {
       + t_b4316d*phi_x*v_xxtt
       + 2.0*t_b4316d*phi_xt*v_xxt
       + t_b4316d*phi_xtt*v_xx
-      + t_b4316d*theta_x*v_xxtt;
+      + t_b4316d*theta_x*v_xxtt
+      + t_b457b7*w_x
+      + 3.0*w_x*t_908c8e
+      + (1.0/2.0)*t_6a09cc*w_xtt
+      + (3.0/2.0)*t_8c2e66*w_xtt;
   out[21] =  // d uF_xtt / d w_xx
       2.0*e_A*phi*phi_t*theta_t*t_2960cf
       + e_A*phi*phi_tt*t_431fd9

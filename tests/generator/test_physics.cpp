@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "derive.hpp"
@@ -200,5 +201,36 @@ TEST(physics, rigid_flap_equation) {
                         gam / 8 * (th * (1 + GiNaC::numeric(8, 3) * mu * s + 2 * mu * mu * s * s) -
                                    lam * (GiNaC::numeric(4, 3) + 2 * mu * s));
     EXPECT_TRUE(GiNaC::expand(lin - expected).is_zero()) << scheme << ": " << GiNaC::expand(lin - expected);
+  }
+}
+
+// The foreshortening of the inextensional axis, derived from its unit tangent t1 = (sqrt(1 - v'^2 - w'^2), v', w')
+// (|t1| = 1) rather than from the quadratic formula: g = 1 - t1.e1, expanded in the slopes (slopes scaled by eps).
+// A scheme keeps every order of g whose tension variations its truncation reaches: cubic (flap, lag truncation 3)
+// the quartic (v'^2 + w'^2)^2/8 too, with N v'(v'^2 + w'^2)/2 in R_v' and N w'(v'^2 + w'^2)/2 in R_w'; hodges_dowell
+// (truncation 2) only the quadratic part. docs/derivation.md (D.3c).
+TEST(physics, foreshortening_from_the_unit_tangent) {
+  const ex vx = S()("v_x"), wx = S()("w_x"), vxt = S()("v_xt"), wxt = S()("w_xt"), N = S()("N");
+  const GiNaC::symbol eps("eps");
+  const ex t1_e1 = GiNaC::sqrt(1 - GiNaC::pow(eps * vx, 2) - GiNaC::pow(eps * wx, 2));
+  const ex g = GiNaC::series_to_poly((1 - t1_e1).series(eps, 8));
+  ASSERT_TRUE(same(g.coeff(eps, 2), (vx * vx + wx * wx) / 2));
+  ASSERT_TRUE(same(g.coeff(eps, 4), GiNaC::pow(vx * vx + wx * wx, 2) / 8));
+  for (const auto& [scheme, through] : {std::pair{"hodges_dowell", 2}, std::pair{"cubic", 4}}) {
+    ex expected = 0;
+    for (int k = 2; k <= through; k += 2) expected += g.coeff(eps, k);
+    const Derivation d = derive(load_named(scheme));
+    const GiNaC::exmap m = plain_beam();  // k_A = e_A = 0: G is g alone
+    ASSERT_EQ(d.foreshortening.size(), 3u);
+    EXPECT_TRUE(same(d.foreshortening[0].value.subs(m), expected))
+        << scheme << ": u_F' - g = " << trig_normal(d.foreshortening[0].value.subs(m) - expected);
+    const ex g_t = expected.diff(vx) * vxt + expected.diff(wx) * wxt;  // d/dpsi of v', w' are v_xt, w_xt
+    EXPECT_TRUE(same(d.foreshortening[1].value.subs(m), g_t)) << scheme;
+    EXPECT_TRUE(same(d.foreshortening[2].value.subs(m), g_t.diff(vx) * vxt + g_t.diff(wx) * wxt +
+                                                            g_t.diff(vxt) * S()("v_xtt") +
+                                                            g_t.diff(wxt) * S()("w_xtt")))
+        << scheme;
+    EXPECT_TRUE(same(trig_normal(residual(d, "v_x").subs(m)).coeff(N, 1), expected.diff(vx))) << scheme;
+    EXPECT_TRUE(same(trig_normal(residual(d, "w_x").subs(m)).coeff(N, 1), expected.diff(wx))) << scheme;
   }
 }
