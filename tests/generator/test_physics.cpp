@@ -210,7 +210,7 @@ TEST(physics, rigid_flap_equation) {
 // the quartic (v'^2 + w'^2)^2/8 too, with N v'(v'^2 + w'^2)/2 in R_v' and N w'(v'^2 + w'^2)/2 in R_w'; hodges_dowell
 // (truncation 2) only the quadratic part. docs/derivation.md (D.3c).
 TEST(physics, foreshortening_from_the_unit_tangent) {
-  const ex vx = S()("v_x"), wx = S()("w_x"), vxt = S()("v_xt"), wxt = S()("w_xt"), N = S()("N");
+  const GiNaC::symbol vx = S()("v_x"), wx = S()("w_x"), vxt = S()("v_xt"), wxt = S()("w_xt"), N = S()("N");
   const GiNaC::symbol eps("eps");
   const ex t1_e1 = GiNaC::sqrt(1 - GiNaC::pow(eps * vx, 2) - GiNaC::pow(eps * wx, 2));
   const ex g = GiNaC::series_to_poly((1 - t1_e1).series(eps, 8));
