@@ -227,7 +227,13 @@ TEST(model, bad_files) {
       {"rigid_key_in_elastic", "17: key 'blade.hinge_offset': only for a rigid blade (blade.structure is elastic)"},
       {"rigid_flap_below_spring_free",
        "12: key 'blade.flap_frequency': expected a number >= 1.08012 (the zero-spring value sqrt(1 + 1.5 e/(1 - "
-       "e)) for hinge offset e = 0.1), got '1.0'"},
+       "e)) for hinge offset e = 0.1; for a free hinge give blade.flap_spring: 0), got '1.0'"},
+      {"rigid_spring_and_frequency",
+       "14: key 'blade.flap_spring': conflicts with 'blade.flap_frequency' (give the flap root spring one way only)"},
+      {"negative_spring", "13: key 'blade.lag_spring': expected a number >= 0, got '-0.01'"},
+      {"too_many_modes",
+       "21: key 'blade.modes.flap': expected at most 32 modes per field (the Galerkin assembly integrates with 32 "
+       "Gauss points, so more modes of one field make its mass matrix singular), got '80'"},
       {"sections_not_at_root",
        "14: key 'blade.sections[0].x': expected the first station at the blade root x = 0.05, got '0.0'"},
       {"sections_missing_column",
@@ -555,7 +561,7 @@ flight:
 
   EXPECT_EQ(parse_error(replaced(rigid, "lag_frequency: 0.3", "lag_frequency: 0.2")),
             "m.yaml:12: key 'blade.lag_frequency': expected a number >= 0.280976 (the zero-spring value sqrt(1.5 "
-            "e/(1 - e)) for hinge offset e = 0.05), got '0.2'");
+            "e/(1 - e)) for hinge offset e = 0.05; for a free hinge give blade.lag_spring: 0), got '0.2'");
   EXPECT_EQ(parse_error(replaced(rigid, "torsion: 3.0", "torsion: rigd")),
             "m.yaml:13: key 'blade.torsion': expected rigid or a root-torsion frequency > 0, got 'rigd' (did you "
             "mean 'rigid'?)");
@@ -580,6 +586,63 @@ flight:
   EXPECT_EQ(flap.blade.modes.lag, 0);
   EXPECT_FALSE(flap.blade.lag_frequency);
   EXPECT_FALSE(flap.blade.rigid_torsion_frequency);
+}
+
+// A rigid blade's root springs given directly (blade.flap_spring, blade.lag_spring), instead of by frequency.
+TEST(model, rigid_blade_root_springs) {
+  const std::string rigid = R"(rotor:
+  blades: 3
+  lock_number: 8.0
+  solidity: 0.08
+  lift_slope: 5.7
+  profile_drag: 0.01
+  precone: 0.0
+blade:
+  structure: rigid
+  hinge_offset: 0.04
+  flap_spring: 0.0
+  lag_spring: 0.0
+  torsion: rigid
+  chord: 0.06
+  twist: 0.0
+flight:
+  collective: 0.2
+  advance_ratio: 0.0
+)";
+  // Two free hinges: nothing for blade.coupling to turn, so it is not asked for.
+  const Model m = rotor::parse_model(rigid, "r");
+  EXPECT_EQ(*m.blade.flap_spring, 0.0);
+  EXPECT_EQ(*m.blade.lag_spring, 0.0);
+  EXPECT_FALSE(m.blade.flap_frequency || m.blade.lag_frequency || m.blade.coupling);
+  // A frequency at the zero-spring value is a free hinge too.
+  const Model f = rotor::parse_model(replaced(rigid, "flap_spring: 0.0", "flap_frequency: 1.0307764064044151"), "r");
+  EXPECT_DOUBLE_EQ(*f.blade.flap_frequency, std::sqrt(1.0625));
+  EXPECT_FALSE(f.blade.coupling);
+  // A spring to turn: the coupling is required again.
+  EXPECT_EQ(parse_error(replaced(rigid, "lag_spring: 0.0", "lag_spring: 0.3")),
+            "m.yaml:8: key 'blade.coupling': missing required key; expected the elastic coupling parameter R, >= 0 "
+            "and <= 1");
+  EXPECT_EQ(parse_error(replaced(rigid, "flap_spring: 0.0", "flap_frequency: 1.1")),
+            "m.yaml:8: key 'blade.coupling': missing required key; expected the elastic coupling parameter R, >= 0 "
+            "and <= 1");
+  EXPECT_DOUBLE_EQ(*rotor::parse_model(replaced(rigid, "lag_spring: 0.0", "lag_spring: 0.3\n  coupling: 0.5"), "r")
+                        .blade.lag_spring,
+                   0.3);
+  EXPECT_EQ(parse_error(replaced(rigid, "lag_spring: 0.0", "lag_spring: 0.0\n  lag_frequency: 0.3")),
+            "m.yaml:13: key 'blade.lag_frequency': conflicts with 'blade.lag_spring' (give the lag root spring one "
+            "way only)");
+  EXPECT_EQ(parse_error(replaced(rigid, "flap_spring: 0.0", "flap_spring: -1e-3")),
+            "m.yaml:11: key 'blade.flap_spring': expected a number >= 0, got '-1e-3'");
+  EXPECT_EQ(parse_error(replaced(rigid, "flap_spring: 0.0", "flap_spring: stiff")),
+            "m.yaml:11: key 'blade.flap_spring': expected a number, got 'stiff'");
+  EXPECT_EQ(parse_error(replaced(rigid, "  flap_spring: 0.0\n", "")),
+            "m.yaml:8: key 'blade.flap_frequency': missing required key; expected blade.flap_frequency (the rotating "
+            "frequency per rev) or blade.flap_spring (the root spring by m0 Omega^2 R^3, 0 for a free hinge)");
+  // A switched-off hinge needs neither.
+  EXPECT_EQ(rotor::parse_model(replaced(rigid, "  flap_spring: 0.0\n", "  modes: {flap: 0}\n"), "r").blade.modes.flap,
+            0);
+  EXPECT_EQ(parse_error(replaced(kBase, "  coupling: 1.0\n", "  coupling: 1.0\n  flap_spring: 0.1\n")),
+            "m.yaml:15: key 'blade.flap_spring': only for a rigid blade (blade.structure is elastic)");
 }
 
 // ---------------------------------------------------------------------------------------------------------

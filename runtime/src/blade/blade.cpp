@@ -7,13 +7,15 @@
 #include <string>
 
 #include "rotor/scheme_registry.hpp"
+#include "rotor/text.hpp"
 
 namespace rotor {
 
 namespace {
 
-[[noreturn]] void model_error(const Model& m, const std::string& key, const std::string& message) {
-  throw ModelError(m.source + ": key '" + key + "': " + message);
+// A model the analyses cannot use, located at the key's line (Model::locations).
+[[noreturn]] void fail_model(const Model& m, const std::string& key, const std::string& message) {
+  throw model_error(m, key, message);
 }
 
 std::string key_of(Field f, StiffnessSource s) {
@@ -150,7 +152,7 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   c.options = options;
   const Blade& b = model_.blade;
   c.eq = gen::find_scheme(model_.analysis.scheme.c_str());
-  if (!c.eq) model_error(model_, "analysis.scheme", "scheme '" + model_.analysis.scheme + "' is not compiled in");
+  if (!c.eq) fail_model(model_, "analysis.scheme", "scheme '" + model_.analysis.scheme + "' is not compiled in");
   const gen::SchemeEquations* eq_ = c.eq;
   const BladeOptions& options_ = c.options;
   BeamProperties& beam_ = c.beam;
@@ -237,7 +239,13 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
           }
         }
       } catch (const std::invalid_argument& e) {
-        model_error(model_, key, e.what());
+        // The reachable frequencies depend on the root station too (a blade starting near the tip flaps far
+        // above 1/rev even without stiffness): name it, with where it was given, when it is not the axis.
+        std::string why = e.what();
+        if (why.find("zero-stiffness") != std::string::npos && beam_.root > 0.0)
+          why += " for the root station rotor.hub_radius = " + text::format_number(beam_.root) + " (" +
+                 location_of(model_, "rotor.hub_radius") + ")";
+        fail_model(model_, key, why);
       }
     }
     if (f_spring) roots_.torsion_spring = *f_spring * beam_.torsion_stiffness(beam_.root);
@@ -245,11 +253,18 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     for (Field f : {Field::lag, Field::flap, Field::torsion}) {
       const int n = counts[static_cast<int>(f)];
       if (n == 0) continue;
+      const std::string key = "blade.modes." + std::string(to_string(f));
+      // The loader allows kMaxModesPerField (the default quadrature); fewer nodes allow fewer modes.
+      if (n > options_.nodes)
+        fail_model(model_, key,
+                   "expected at most " + std::to_string(options_.nodes) + " modes per field (the Galerkin assembly "
+                   "integrates with " + std::to_string(options_.nodes) + " Gauss points, so more modes of one field "
+                   "make its mass matrix singular), got " + std::to_string(n));
       try {
         std::vector<ModeShape> list = field_modes(beam_, roots_, f, n, options_.elements);
         (f == Field::lag ? modes_.lag : f == Field::flap ? modes_.flap : modes_.torsion) = std::move(list);
       } catch (const std::invalid_argument& e) {
-        model_error(model_, "blade.modes." + std::string(to_string(f)), e.what());
+        fail_model(model_, key, e.what());
       }
     }
     basis_ = std::make_unique<ModeBasis>(modes_, counts);
@@ -267,7 +282,8 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     return;
   }
 
-  // Rigid blade: hinge rotations with root springs from the given rotating frequencies (cases.md §4).
+  // Rigid blade: hinge rotations with root springs, given (blade.flap_spring, blade.lag_spring) or from the given
+  // rotating frequencies (cases.md §4).
   const double e = beam_.root;
   basis_ = std::make_unique<RigidBasis>(counts, e);
   assembler_ = std::make_unique<Assembler>(*eq_, *basis_, e, station, nodes, kInputCount, inputs);
@@ -278,12 +294,13 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   for (std::size_t k = 0; k < rule.x.size(); ++k) I_hinge += rule.w[k] * beam_.mass(rule.x[k]) * std::pow(rule.x[k] - e, 2);
   const double offset_term = 1.5 * e / (1.0 - e);
   if (count(Field::flap) > 0) {
-    const double nu = b.flap_frequency.value();
-    springs_(offset(Field::flap), offset(Field::flap)) = (nu * nu - 1.0 - offset_term) * I_hinge;
+    const double nu = b.flap_frequency.value_or(0.0);
+    springs_(offset(Field::flap), offset(Field::flap)) =
+        b.flap_spring ? *b.flap_spring : (nu * nu - 1.0 - offset_term) * I_hinge;
   }
   if (count(Field::lag) > 0) {
-    const double nu = b.lag_frequency.value();
-    springs_(offset(Field::lag), offset(Field::lag)) = (nu * nu - offset_term) * I_hinge;
+    const double nu = b.lag_frequency.value_or(0.0);
+    springs_(offset(Field::lag), offset(Field::lag)) = b.lag_spring ? *b.lag_spring : (nu * nu - offset_term) * I_hinge;
   }
   if (count(Field::torsion) > 0) {
     // K_phi = nu_phi^2 I_phi - (propeller and tension stiffness) of the assembled conservative system at zero pitch.

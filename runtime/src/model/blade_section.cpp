@@ -1,6 +1,8 @@
 // The `blade` section of a model file (docs/model_format.md; the machinery is in reader.hpp).
 #include "reader.hpp"
 
+#include <limits>
+
 namespace rotor::model_io {
 
 const std::vector<std::string> kBladeCommonKeys = {
@@ -15,7 +17,7 @@ const std::vector<std::string> kBladeElasticKeys = {"flap_stiffness",
                                                     "nonrotating_torsion_frequency",
                                                     "sections",
                                                     "root_torsion_stiffness"};
-const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion"};
+const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion", "flap_spring", "lag_spring"};
 const std::vector<std::string> kModesKeys = {"flap", "lag", "torsion"};
 const std::vector<std::string> kSectionKeys = {
     "x", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass_radius_of_gyration"};
@@ -144,10 +146,23 @@ void read_elastic_blade(const Reader& in, const Mapping& s, double root, Blade& 
   const Mapping modes = subsection(in, s.require("modes", "a mapping {flap: N, lag: N, torsion: N}"),
                                    "a mapping {flap: N, lag: N, torsion: N}");
   modes.check_keys(kModesKeys);
-  constexpr int kMaxModes = 1000;
-  b.modes.flap = integer(in, modes.require("flap", "the number of flap modes, an integer >= 0"), 0, kMaxModes);
-  b.modes.lag = integer(in, modes.require("lag", "the number of lag modes, an integer >= 0"), 0, kMaxModes);
-  b.modes.torsion = integer(in, modes.require("torsion", "the number of torsion modes, an integer >= 0"), 0, kMaxModes);
+  // The assembly's quadrature bounds the modes a field can resolve (kMaxModesPerField, model.hpp); the bound
+  // is checked here, with its reason, instead of surfacing as a singular matrix in a solver.
+  const auto count = [&](const char* field) {
+    const Entry& e = modes.require(field, std::string("the number of ") + field + " modes, an integer >= 0");
+    const int n = integer(in, e, 0, std::numeric_limits<int>::max());
+    if (n > kMaxModesPerField) {
+      in.fail(e.line, e.key,
+              "expected at most " + std::to_string(kMaxModesPerField) +
+                  " modes per field (the Galerkin assembly integrates with " + std::to_string(kMaxModesPerField) +
+                  " Gauss points, so more modes of one field make its mass matrix singular), got '" +
+                  trim(e.value.Scalar()) + "'");
+    }
+    return n;
+  };
+  b.modes.flap = count("flap");
+  b.modes.lag = count("lag");
+  b.modes.torsion = count("torsion");
   if (b.modes.flap + b.modes.lag + b.modes.torsion == 0) {
     in.fail(modes.line(), modes.path(), "expected at least one field with modes > 0, got all zero");
   }
@@ -196,7 +211,8 @@ void read_elastic_blade(const Reader& in, const Mapping& s, double root, Blade& 
   b.root_torsion_stiffness = optional_number(in, s, "root_torsion_stiffness", kNonNegative);
 }
 
-void read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
+// Returns whether an active hinge has a nonzero root spring (the springs blade.coupling would turn).
+bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
   b.hinge_offset = number_in(in, s.require("hinge_offset", "the hinge offset e/R, >= 0 and < 1"), kUnit);
   const Entry& torsion = s.require("torsion", "rigid, or the root-torsion frequency per rev");
   if (torsion.value.IsScalar() && trim(torsion.value.Scalar()) == "rigid") {
@@ -231,29 +247,47 @@ void read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
     }
   }
 
-  // nu_beta^2 = 1 + (3/2) e/(1-e) + K_beta/(I_beta Omega^2), nu_zeta^2 = (3/2) e/(1-e) + K_zeta/(...), uniform
-  // mass: a non-negative spring bounds each frequency from below.
+  // Each hinge is restrained by a root spring given one of two ways: directly (blade.<field>_spring, K by
+  // m0 Omega^2 R^3; 0 = a free hinge), or by the rotating frequency it produces, nu_beta^2 = 1 + (3/2) e/(1-e) +
+  // K_beta/I and nu_zeta^2 = (3/2) e/(1-e) + K_zeta/I (uniform mass, I = (1-e)^3/3): a non-negative spring bounds
+  // the frequency from below.
   const double e = *b.hinge_offset;
   const double offset_term = 1.5 * e / (1.0 - e);
-  const auto frequency = [&](const char* name, int modes, double floor_sq, const char* formula) {
-    std::optional<double> out;
-    const Entry* f = s.find(name);
-    if (modes > 0 && f == nullptr) {
-      s.require(name, "the rotating frequency per rev from hinge offset and root spring");
+  bool springs = false;
+  const auto restraint = [&](const std::string& field, int modes, double floor_sq, const char* formula,
+                             std::optional<double>& frequency, std::optional<double>& spring) {
+    const Entry* f = s.find(field + "_frequency");
+    const Entry* k = s.find(field + "_spring");
+    if (f != nullptr && k != nullptr) {
+      const bool f_first = f->index < k->index;
+      const Entry& second = f_first ? *k : *f;
+      const Entry& first = f_first ? *f : *k;
+      in.fail(second.key_line, second.key,
+              "conflicts with '" + first.key + "' (give the " + field + " root spring one way only)");
     }
-    if (f == nullptr) return out;
+    if (modes > 0 && f == nullptr && k == nullptr) {
+      in.fail(s.line(), s.dotted(field + "_frequency"),
+              "missing required key; expected " + s.dotted(field + "_frequency") + " (the rotating frequency per rev) or " +
+                  s.dotted(field + "_spring") + " (the root spring by m0 Omega^2 R^3, 0 for a free hinge)");
+    }
+    if (k != nullptr) {
+      spring = number_in(in, *k, kNonNegative);
+      springs = springs || (modes > 0 && *spring > 0.0);
+    }
+    if (f == nullptr) return;
     const double v = number_in(in, *f, kNonNegative);
     const double floor = std::sqrt(floor_sq);
     if (v < floor * (1.0 - 1e-12)) {
       in.fail(f->line, f->key,
               "expected a number >= " + format_number(floor) + " (the zero-spring value " + formula +
-                  " for hinge offset e = " + format_number(e) + "), got '" + trim(f->value.Scalar()) + "'");
+                  " for hinge offset e = " + format_number(e) + "; for a free hinge give " +
+                  s.dotted(field + "_spring") + ": 0), got '" + trim(f->value.Scalar()) + "'");
     }
-    out = v;
-    return out;
+    frequency = v;
+    springs = springs || (modes > 0 && v > floor * (1.0 + 1e-12));
   };
-  b.flap_frequency = frequency("flap_frequency", b.modes.flap, 1.0 + offset_term, "sqrt(1 + 1.5 e/(1 - e))");
-  b.lag_frequency = frequency("lag_frequency", b.modes.lag, offset_term, "sqrt(1.5 e/(1 - e))");
+  restraint("flap", b.modes.flap, 1.0 + offset_term, "sqrt(1 + 1.5 e/(1 - e))", b.flap_frequency, b.flap_spring);
+  restraint("lag", b.modes.lag, offset_term, "sqrt(1.5 e/(1 - e))", b.lag_frequency, b.lag_spring);
 
   if (b.rigid_torsion_frequency) {
     b.mass_radius_of_gyration =
@@ -267,6 +301,7 @@ void read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
     b.inertia_ratio = optional_number(in, s, "inertia_ratio", kNonNegative);
   }
   b.tension_torsion = optional_number(in, s, "tension_torsion", kNonNegative);
+  return springs;
 }
 
 }  // namespace
@@ -291,13 +326,15 @@ void read_blade(const Reader& in, const Mapping& s, std::optional<double> hub_ra
   }
   b.chord = number_in(in, s.require("chord", "the chord c/R > 0"), kPositive);
   b.twist = angle(in, s.require("twist", "the linear pretwist theta_tw, rad (0 for an untwisted blade)"), kPi);
+  // The coupling parameter is asked for whenever flap and lag bend together: elastic fields, or the root springs
+  // of a rigid blade (two free hinges have nothing to turn).
+  bool turns = true;
   if (b.structure == Structure::elastic) {
     read_elastic_blade(in, s, hub_radius.value_or(0.0), b);
   } else {
-    read_rigid_blade(in, s, b);
+    turns = read_rigid_blade(in, s, b);
   }
-  // The coupling parameter matters whenever flap and lag bend together.
-  if (b.modes.flap > 0 && b.modes.lag > 0) {
+  if (b.modes.flap > 0 && b.modes.lag > 0 && turns) {
     b.coupling = number_in(in, s.require("coupling", "the elastic coupling parameter R, >= 0 and <= 1"), kClosedUnit);
   } else {
     b.coupling = optional_number(in, s, "coupling", kClosedUnit);

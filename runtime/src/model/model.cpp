@@ -55,6 +55,9 @@ Model validate(const Reader& in, const YAML::Node& root_node, const std::string&
     read_analysis(in, analysis, m.analysis);
     check_analysis(in, analysis, m);
   }
+  // Where each key was given, for the errors found after loading (calibration: rotor/blade/blade.cpp). The
+  // first reading of a key wins (a key is read once; the mappings record themselves as their parent's entry).
+  for (const auto& [key, line] : in.seen()) m.locations.emplace(key, in.where(line, key, false));
   return m;
 }
 
@@ -62,6 +65,26 @@ Model validate(const Reader& in, const YAML::Node& root_node, const std::string&
 
 // ---------------------------------------------------------------------------------------------------------
 // Public interface.
+
+std::string location_of(const Model& model, const std::string& key) {
+  for (std::string k = key; !k.empty();) {
+    if (const auto it = model.locations.find(k); it != model.locations.end()) return it->second;
+    const auto cut = k.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    k.resize(cut);
+  }
+  return model.source;
+}
+
+ModelError model_error(const Model& model, const std::string& key, const std::string& message) {
+  return ModelError(one_line(location_of(model, key) + ": key '" + key + "': " + message));
+}
+
+std::vector<std::string> model_keys() {
+  std::vector<std::string> out = all_dotted_keys();
+  for (const std::string& column : kSectionKeys) out.push_back("blade.sections[]." + column);
+  return out;
+}
 
 double root_station(const Model& model) {
   if (model.blade.structure == Structure::rigid) return model.blade.hinge_offset.value_or(0.0);

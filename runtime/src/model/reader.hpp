@@ -81,19 +81,26 @@ class Reader {
   void add_origin(Origin origin) { origins_.push_back(std::move(origin)); }
 
   [[noreturn]] void fail(int line, const std::string& key, const std::string& message) const {
-    // Blame the latest override that set this key or a mapping above it; failing that, one that set something
-    // inside it (e.g. blade.modes all zero after --set blade.modes.lag=0).
-    std::string where = file_ + ":" + std::to_string(line);
+    throw ModelError(one_line(where(line, key, true) + ": key '" + key + "': " + message));
+  }
+
+  // "FILE:LINE", or "--set TEXT" of the latest override that set `key` or a mapping above it; with `inside`,
+  // failing that, one that set something inside it (e.g. blade.modes all zero after --set blade.modes.lag=0).
+  std::string where(int line, const std::string& key, bool inside) const {
     const Origin* blamed = nullptr;
     for (auto it = origins_.rbegin(); it != origins_.rend() && blamed == nullptr && !key.empty(); ++it) {
       if (covers(it->path, key)) blamed = &*it;
     }
-    for (auto it = origins_.rbegin(); it != origins_.rend() && blamed == nullptr && !key.empty(); ++it) {
+    for (auto it = origins_.rbegin(); it != origins_.rend() && inside && blamed == nullptr && !key.empty(); ++it) {
       if (covers(key, it->path)) blamed = &*it;
     }
-    if (blamed != nullptr) where = "--set " + blamed->text;
-    throw ModelError(one_line(where + ": key '" + key + "': " + message));
+    if (blamed != nullptr) return "--set " + blamed->text;
+    return file_ + ":" + std::to_string(line);
   }
+
+  // Records that `key` was read at `line` (Model::locations; the mappings call it for every entry).
+  void saw(const std::string& key, int line) const { seen_.emplace_back(key, line); }
+  const std::vector<std::pair<std::string, int>>& seen() const { return seen_; }
 
   static int line_of(const YAML::Node& node) { return rotor::yaml::line_of(node); }
   static std::string describe(const YAML::Node& node) { return rotor::yaml::describe(node); }
@@ -101,6 +108,8 @@ class Reader {
  private:
   std::string file_;
   std::vector<Origin> origins_;
+  // Every key read, with its line, in reading order (a Reader belongs to one parse; the Mappings are const).
+  mutable std::vector<std::pair<std::string, int>> seen_;
 };
 
 // One key: value pair of a mapping, located. `line` is the value's line, or the key's when the value is
@@ -137,6 +146,7 @@ class Mapping {
         in.fail(key_line, e.key,
                 "duplicate key '" + e.name + "' (first given on line " + std::to_string(where->second) + ")");
       }
+      in.saw(e.key, e.line);
       entries_.push_back(std::move(e));
     }
   }

@@ -7,6 +7,7 @@
 // springs by m0*Omega^2*R^3, angles in radians (the file may say "5 deg"; the struct always holds radians).
 #pragma once
 
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -74,8 +75,15 @@ struct Section {
   std::optional<double> mass_radius_of_gyration;
 };
 
+/// The most Galerkin modes one field of an elastic blade may have (`blade.modes.*`). The assembly integrates over
+/// the span with BladeOptions::nodes = 32 Gauss points (rotor/blade/blade.hpp), so the mass matrix of one field,
+/// sum_k w_k m(x_k) f_i(x_k) f_j(x_k), has rank at most 32: a 33rd mode of a field makes it singular (and the
+/// stiffness, a sum of two such terms, is singular beyond 64: the "singular_jacobian" of 80 flap modes).
+inline constexpr int kMaxModesPerField = 32;
+
 /// Number of Galerkin modes per field (`blade.modes.*`); 0 switches a field off. At least one is positive.
-/// Rigid blade: at most 1 each (the hinge rotations and the root-torsion rotation).
+/// Elastic blade: at most kMaxModesPerField each. Rigid blade: at most 1 each (the hinge rotations and the
+/// root-torsion rotation).
 struct Modes {
   int flap = 0;
   int lag = 0;
@@ -95,7 +103,7 @@ struct Blade {
   /// Uniform torsional stiffness GJ, by m0*Omega^2*R^4.
   std::optional<double> torsion_stiffness;
   /// First rotating flap frequency at zero pitch, per rev. Rigid blade: the flap frequency nu_beta produced
-  /// by the hinge offset and the root spring.
+  /// by the hinge offset and the root spring (unset when the spring is given, flap_spring).
   std::optional<double> flap_frequency;
   /// First rotating lag frequency at zero pitch, per rev. Rigid blade: nu_zeta from hinge offset and spring.
   std::optional<double> lag_frequency;
@@ -119,7 +127,8 @@ struct Blade {
   /// Elastic coupling parameter R of Ormiston & Hodges, dimensionless, in [0, 1]: the fraction of the bending
   /// flexibility outboard of the pitch bearing, which turns with the pitch (1 = completely coupled, as a
   /// uniform cantilever; 0 = all flexibility inboard, uncoupled). Set when given; required when both flap and
-  /// lag are active (elastic or rigid).
+  /// lag are active (rigid: and one of them has a nonzero root spring). The rigid blade's springs do not turn
+  /// with the pitch, so there it changes no result (docs/model_format.md).
   std::optional<double> coupling;
   /// Root torsion stiffness ratio f = K_phi*R/GJ (dimensionless, >= 0); absent means built-in (clamped).
   /// Elastic blade only. (K_phi in m0*Omega^2*R^3 is f*GJ.)
@@ -144,6 +153,10 @@ struct Blade {
   /// Root-torsion (pitch) frequency of a rigid blade, per rev; absent: torsionally rigid (`blade.torsion:
   /// rigid`).
   std::optional<double> rigid_torsion_frequency;
+  /// Root springs of a rigid blade, moment per radian, by m0*Omega^2*R^3 (>= 0; 0 = a free hinge): K_beta on the
+  /// flap hinge and K_zeta on the lag hinge, given instead of flap_frequency / lag_frequency (one way per field).
+  std::optional<double> flap_spring;
+  std::optional<double> lag_spring;
 
   /// Galerkin modes per field.
   Modes modes;
@@ -257,7 +270,20 @@ struct Model {
   Flight flight;
   Aero aero;
   Analysis analysis;
+  /// Where each key was given, by dotted key (list items as `sections[i]`, e.g. "blade.sections[2].mass"):
+  /// "FILE:LINE" for a key of the file, "--set TEXT" for one an override set (or a mapping above it). Filled by
+  /// load_model and parse_model, so that an error found later (a calibration) names the key's line; empty for a
+  /// Model built in code.
+  std::map<std::string, std::string> locations;
 };
+
+/// Where `key` of `model` was given, for a message: model.locations[key], else the location of the nearest
+/// mapping above it that has one ("blade.modes.flap" -> "blade.modes" -> "blade"), else model.source.
+std::string location_of(const Model& model, const std::string& key);
+
+/// The ModelError about `key` of `model`: "LOCATION: key 'KEY': MESSAGE" with LOCATION = location_of(model, key),
+/// on one line (control characters as spaces).
+ModelError model_error(const Model& model, const std::string& key, const std::string& message);
 
 /// The blade root station e, by R: rotor.hub_radius (elastic) or blade.hinge_offset (rigid).
 double root_station(const Model& model);
@@ -278,6 +304,11 @@ struct Override {
   std::string key;
   std::string value;
 };
+
+/// Every dotted key of the model format, from the loader's key lists (runtime/src/model/*_section.cpp): the top
+/// level, the sections ("rotor", "blade.chord", "blade.modes", "blade.modes.flap", ...), the rigid-only and
+/// elastic-only blade keys, and the columns of blade.sections as "blade.sections[].x".
+std::vector<std::string> model_keys();
 
 /// Splits and checks the syntax of one override "dotted.key=value" (no check that the key exists; that is
 /// done against the model). Throws ModelError "--set TEXT: key 'KEY': MESSAGE" if malformed.

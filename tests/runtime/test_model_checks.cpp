@@ -1,0 +1,374 @@
+// model_checks.*, rigid_springs.*, model_keys.*: model errors found after loading name the key and its line
+// (Model::locations), the mode limit of the loader (kMaxModesPerField), a rigid blade given by its root springs
+// (blade.flap_spring, blade.lag_spring), and the walk over every key of the model format: perturbing a key in a
+// model where it applies changes a result (uncoupled modes, hover equilibrium and eigenvalues, trim and
+// stability), or the loader refuses the perturbed model (docs/model_format.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "rotor/analysis/forward.hpp"
+#include "rotor/analysis/hover.hpp"
+#include "rotor/blade/blade.hpp"
+#include "rotor/model/model.hpp"
+#include "rotor/rotor/stability.hpp"
+
+using namespace rotor;
+
+namespace {
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ModelError thrown";
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// An elastic hover blade (the base of tests/runtime/test_model.cpp).
+const std::string kElastic = R"(rotor:
+  blades: 4
+  lock_number: 5.0
+  solidity: 0.1
+  lift_slope: 6.2832
+  profile_drag: 0.01
+  precone: 0.0
+  hub_radius: 0.0
+blade:
+  structure: elastic
+  lag_frequency: 0.7
+  flap_frequency: 1.15
+  torsion_frequency: 5.0
+  coupling: 1.0
+  chord: 0.0785
+  mass_radius_of_gyration: 0.025
+  inertia_ratio: 0.0
+  tension_torsion: 1.5
+  twist: 0.0
+  modes: {flap: 2, lag: 2, torsion: 1}
+flight:
+  collective: 0.1
+  advance_ratio: 0.0
+)";
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+// Errors of the calibration name the key and its line.
+
+TEST(model_checks, calibration_error_names_key_line_and_root) {
+  const std::string text = replaced(kElastic, "hub_radius: 0.0", "hub_radius: 0.99");
+  const std::string in_file = error_of([&] { BladeSystem b(parse_model(text, "m.yaml")); });
+  EXPECT_EQ(in_file,
+            "m.yaml:11: key 'blade.lag_frequency': structure: lag target 0.7 per rev is below the zero-stiffness value "
+            "X per rev for the root station rotor.hub_radius = 0.99 (m.yaml:8)");
+  const std::string by_set = error_of([&] { BladeSystem b(parse_model(kElastic, "m.yaml", {"rotor.hub_radius=0.99"})); });
+  EXPECT_EQ(by_set,
+            "m.yaml:11: key 'blade.lag_frequency': structure: lag target 0.7 per rev is below the zero-stiffness value "
+            "X per rev for the root station rotor.hub_radius = 0.99 (--set rotor.hub_radius=0.99)");
+  // A calibrated key set by an override is located at the override.
+  EXPECT_EQ(error_of([&] { BladeSystem b(parse_model(kElastic, "m.yaml", {"blade.flap_frequency=0.5"})); }),
+            "--set blade.flap_frequency=0.5: key 'blade.flap_frequency': structure: flap target 0.5 per rev is below "
+            "the zero-stiffness value 1 per rev");
+}
+
+TEST(model_checks, locations_of_keys) {
+  const Model m = parse_model(kElastic, "m.yaml", {"flight.collective=0.2"});
+  EXPECT_EQ(location_of(m, "rotor.hub_radius"), "m.yaml:8");
+  EXPECT_EQ(location_of(m, "blade.modes.torsion"), "m.yaml:20");
+  EXPECT_EQ(location_of(m, "flight.collective"), "--set flight.collective=0.2");
+  EXPECT_EQ(location_of(m, "blade.sections[1].mass"), "m.yaml");  // not given: the file
+  EXPECT_EQ(std::string(model_error(m, "blade.chord", "a\nb").what()), "m.yaml:15: key 'blade.chord': a b");
+}
+
+TEST(model_checks, modes_beyond_the_discretisation) {
+  // The loader's limit is the default quadrature; fewer Gauss points or elements allow fewer modes, with the key's
+  // line.
+  const Model m = parse_model(replaced(kElastic, "{flap: 2,", "{flap: 10,"), "m.yaml");
+  EXPECT_EQ(error_of([&] { BladeSystem b(m, BladeOptions{.elements = 60, .nodes = 8}); }),
+            "m.yaml:20: key 'blade.modes.flap': expected at most 8 modes per field (the Galerkin assembly integrates "
+            "with 8 Gauss points, so more modes of one field make its mass matrix singular), got 10");
+  EXPECT_EQ(error_of([&] { BladeSystem b(m, BladeOptions{.elements = 2, .nodes = 32}); }),
+            "m.yaml:20: key 'blade.modes.flap': structure: flap: 10 modes requested but the mesh has only X");
+  EXPECT_EQ(error_of([&] { parse_model(replaced(kElastic, "torsion: 1}", "torsion: 33}"), "m.yaml"); }),
+            "m.yaml:20: key 'blade.modes.torsion': expected at most 32 modes per field (the Galerkin assembly "
+            "integrates with 32 Gauss points, so more modes of one field make its mass matrix singular), got '33'");
+  EXPECT_EQ(parse_model(replaced(kElastic, "torsion: 1}", "torsion: 32}"), "m.yaml").blade.modes.torsion, 32);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Rigid blades by root springs.
+
+namespace {
+
+const std::string kRigid = R"(rotor:
+  blades: 4
+  lock_number: 5.0
+  solidity: 0.1
+  lift_slope: 6.283185307179586
+  profile_drag: 0.01
+  precone: 0.0
+blade:
+  structure: rigid
+  hinge_offset: 0.04
+  RESTRAINTS
+  torsion: rigid
+  chord: 0.07853981633974483
+  twist: 0.0
+flight:
+  collective: 0.2
+  advance_ratio: 0.0
+)";
+
+std::string rigid(const std::string& restraints) { return replaced(kRigid, "RESTRAINTS", restraints); }
+
+}  // namespace
+
+// nu^2 = 3e/(2(1 - e)) + K/I (+1 for flap), I = (1 - e)^3/3 (cases.md §4, generated modal_equations.md §1): the
+// spring-given blade is its frequency-given twin.
+TEST(rigid_springs, equal_the_frequency_twin) {
+  const double e = 0.04, k_beta = 0.05, k_zeta = 0.2;
+  const double inertia = std::pow(1.0 - e, 3) / 3.0, offset = 1.5 * e / (1.0 - e);
+  const double nu_beta = std::sqrt(1.0 + offset + k_beta / inertia), nu_zeta = std::sqrt(offset + k_zeta / inertia);
+  const BladeSystem by_spring(parse_model(
+      rigid("flap_spring: " + num(k_beta) + "\n  lag_spring: " + num(k_zeta) + "\n  coupling: 1.0"), "s.yaml"));
+  const BladeSystem by_frequency(parse_model(
+      rigid("flap_frequency: " + num(nu_beta) + "\n  lag_frequency: " + num(nu_zeta) + "\n  coupling: 1.0"), "f.yaml"));
+  EXPECT_EQ(by_spring.spring_stiffness()(by_spring.offset(Field::flap), by_spring.offset(Field::flap)), k_beta);
+  EXPECT_EQ(by_spring.spring_stiffness()(by_spring.offset(Field::lag), by_spring.offset(Field::lag)), k_zeta);
+  const HoverEquilibrium a = solve_hover(by_spring), b = solve_hover(by_frequency);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_NEAR(a.thrust_coefficient, b.thrust_coefficient, 1e-14);
+  const std::vector<HoverMode> ma = hover_modes(by_spring, a), mb = hover_modes(by_frequency, b);
+  ASSERT_EQ(ma.size(), 2u);
+  ASSERT_EQ(mb.size(), 2u);
+  for (std::size_t i = 0; i < ma.size(); ++i) EXPECT_LT(std::abs(ma[i].exponent - mb[i].exponent), 1e-12) << i;
+  const std::vector<UncoupledMode> u = uncoupled_modes(by_spring);
+  EXPECT_NEAR(u[0].frequency, nu_zeta, 1e-12);
+  EXPECT_NEAR(u[1].frequency, nu_beta, 1e-12);
+}
+
+// Spring 0: a free hinge, at the zero-spring frequencies sqrt(1 + 1.5e/(1 - e)) and sqrt(1.5e/(1 - e)), without
+// blade.coupling.
+TEST(rigid_springs, free_hinges) {
+  const BladeSystem b(parse_model(rigid("flap_spring: 0\n  lag_spring: 0"), "r.yaml"));
+  EXPECT_EQ(b.spring_stiffness().norm(), 0.0);
+  const std::vector<UncoupledMode> u = uncoupled_modes(b);
+  ASSERT_EQ(u.size(), 2u);
+  EXPECT_NEAR(u[0].frequency, 0.25, 1e-12);                   // lag: 1.5 * 0.04/0.96 = 0.0625
+  EXPECT_NEAR(u[1].frequency, std::sqrt(1.0625), 1e-12);      // flap
+  const HoverEquilibrium eq = solve_hover(b);
+  EXPECT_TRUE(eq.ok()) << eq.message;
+  EXPECT_EQ(hover_modes(b, eq).size(), 2u);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Every key changes a result or is refused.
+
+namespace {
+
+// Small discretisation: the walk calibrates about a hundred blades.
+const BladeOptions kSmall{.elements = 12, .nodes = 12};
+
+// The results a user reads, as numbers: the uncoupled modes; in hover the equilibrium and its eigenvalues; in
+// forward flight the trim, the hub loads and the stability exponents. A failed solve contributes its status.
+std::vector<double> results(const Model& m) {
+  const BladeSystem b(m, kSmall);
+  std::vector<double> out;
+  for (const UncoupledMode& u : uncoupled_modes(b)) out.insert(out.end(), {u.frequency, u.generalized_mass});
+  if (m.flight.advance_ratio == 0.0 && m.aero.inflow == Inflow::uniform && !m.flight.theta_1c &&
+      !m.flight.theta_1s && m.flight.trim == Trim::none && m.analysis.frame == Frame::single_blade) {
+    const HoverEquilibrium eq = solve_hover(b);
+    out.push_back(static_cast<double>(eq.status));
+    if (!eq.ok()) return out;
+    out.insert(out.end(), {eq.collective, eq.inflow, eq.thrust_coefficient, eq.tip[0], eq.tip[1], eq.tip[2]});
+    for (const HoverMode& h : hover_modes(b, eq)) out.insert(out.end(), {h.exponent.real(), h.exponent.imag()});
+    return out;
+  }
+  ForwardOptions options;
+  options.floquet.steps = 32;
+  options.floquet.check_refinement = false;
+  options.floquet_samples = 16;
+  const ForwardSolution s = solve_trimmed(b, options);
+  out.push_back(static_cast<double>(s.status));
+  if (!s.ok()) return out;
+  out.insert(out.end(), {s.trim.theta_0, s.trim.theta_1c, s.trim.theta_1s, s.trim.shaft_angle, s.trim.inflow,
+                         s.thrust_coefficient, s.h_force, s.side_force, s.roll_moment, s.pitch_moment});
+  const StabilityResult r = stability(b, s, options);
+  out.push_back(static_cast<double>(r.status));
+  for (const StabilityMode& mode : r.modes) out.insert(out.end(), {mode.exponent.real(), mode.exponent.imag()});
+  return out;
+}
+
+bool differ(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return true;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > 1e-9 * (1.0 + std::abs(a[i]))) return true;
+  return false;
+}
+
+// Bases in which the keys apply. Forward flight: fixed controls at mu = 0.2.
+const std::string kForward = replaced(replaced(kElastic, "advance_ratio: 0.0", "advance_ratio: 0.2\n  shaft_angle: -0.05"),
+                                      "modes: {flap: 2, lag: 2, torsion: 1}", "modes: {flap: 1, lag: 1, torsion: 1}") +
+                             "analysis:\n  harmonics: 2\n";
+const std::string kRigidTorsion =
+    replaced(rigid("flap_frequency: 1.1\n  lag_frequency: 0.7\n  coupling: 0.5"), "torsion: rigid",
+             "torsion: 4.0\n  mass_radius_of_gyration: 0.03\n  inertia_ratio: 0.2\n  tension_torsion: 1.2");
+// Elastic with the other ways of giving the stiffnesses, and a spanwise table.
+const std::string kElasticOtherWays =
+    replaced(replaced(replaced(kElastic, "lag_frequency: 0.7", "lag_stiffness: 0.03"), "flap_frequency: 1.15",
+                      "nonrotating_flap_frequency: 0.43"),
+             "torsion_frequency: 5.0", "torsion_stiffness: 0.005\n  root_torsion_stiffness: 5");
+const std::string kElasticNonrotating =
+    replaced(replaced(kElastic, "lag_frequency: 0.7", "nonrotating_lag_frequency: 0.58"), "torsion_frequency: 5.0",
+             "nonrotating_torsion_frequency: 4.7");
+const std::string kTable = replaced(replaced(replaced(kElastic, "  flap_frequency: 1.15\n", R"(  sections:
+    - {x: 0.0, mass: 1.2, flap_stiffness: 0.012, lag_stiffness: 0.03, torsion_stiffness: 0.004, mass_radius_of_gyration: 0.03}
+    - {x: 0.5, mass: 1.0, flap_stiffness: 0.010, lag_stiffness: 0.02, torsion_stiffness: 0.003, mass_radius_of_gyration: 0.025}
+    - {x: 1.0, mass: 0.8, flap_stiffness: 0.006, lag_stiffness: 0.01, torsion_stiffness: 0.002, mass_radius_of_gyration: 0.02}
+)"), "  lag_frequency: 0.7\n", ""), "  torsion_frequency: 5.0\n", "");
+
+struct Row {
+  std::string key;        // the dotted key (list columns as sections[].name)
+  std::string base;       // a model where it applies
+  std::string perturbed;  // the override that perturbs it
+};
+
+std::string without(const std::string& text, const std::string& line) { return replaced(text, line, ""); }
+
+}  // namespace
+
+TEST(model_keys, every_key_changes_a_result_or_is_refused) {
+  const std::string table = replaced(kTable, "  mass_radius_of_gyration: 0.025\n", "");
+  const std::string thrust = replaced(kElastic, "collective: 0.1", "thrust_coefficient: 0.005");
+  const std::string wind = replaced(replaced(kForward, "collective: 0.1", "thrust_coefficient: 0.005"),
+                                    "advance_ratio: 0.2", "advance_ratio: 0.2\n  trim: wind_tunnel");
+  const std::string propulsive =
+      replaced(kForward, "advance_ratio: 0.2",
+               "advance_ratio: 0.2\n  trim: propulsive\n  weight_coefficient: 0.07\n  flat_plate_area: 0.01");
+  const std::string multiblade = kForward + "  frame: multiblade\n";
+  const std::vector<Row> rows = {
+      {"description", kElastic, "description=another"},
+      {"rotor.blades", multiblade, "rotor.blades=3"},
+      {"rotor.lock_number", kElastic, "rotor.lock_number=6"},
+      {"rotor.solidity", kElastic, "rotor.solidity=0.08"},
+      {"rotor.lift_slope", kElastic, "rotor.lift_slope=5.7"},
+      {"rotor.profile_drag", kElastic, "rotor.profile_drag=0.02"},
+      {"rotor.precone", kElastic, "rotor.precone=0.05"},
+      {"rotor.hub_radius", kElastic, "rotor.hub_radius=0.1"},
+      {"blade.structure", kElastic, "blade.structure=rigid"},
+      {"blade.chord", kElastic, "blade.chord=0.06"},
+      {"blade.mass_radius_of_gyration", kElastic, "blade.mass_radius_of_gyration=0.03"},
+      {"blade.inertia_ratio", kElastic, "blade.inertia_ratio=0.3"},
+      {"blade.tension_torsion", kElastic, "blade.tension_torsion=1.0"},
+      {"blade.twist", kElastic, "blade.twist=-0.1"},
+      {"blade.flap_frequency", kElastic, "blade.flap_frequency=1.12"},
+      {"blade.lag_frequency", kElastic, "blade.lag_frequency=0.8"},
+      {"blade.modes", kElastic, "blade.modes={flap: 1, lag: 2, torsion: 1}"},
+      {"blade.coupling", kElastic, "blade.coupling=0.5"},
+      {"blade.flap_stiffness", replaced(kElastic, "flap_frequency: 1.15", "flap_stiffness: 0.012"),
+       "blade.flap_stiffness=0.014"},
+      {"blade.lag_stiffness", kElasticOtherWays, "blade.lag_stiffness=0.04"},
+      {"blade.torsion_stiffness", kElasticOtherWays, "blade.torsion_stiffness=0.006"},
+      {"blade.torsion_frequency", kElastic, "blade.torsion_frequency=4.5"},
+      {"blade.nonrotating_flap_frequency", kElasticOtherWays, "blade.nonrotating_flap_frequency=0.45"},
+      {"blade.nonrotating_lag_frequency", kElasticNonrotating, "blade.nonrotating_lag_frequency=0.6"},
+      {"blade.nonrotating_torsion_frequency", kElasticNonrotating, "blade.nonrotating_torsion_frequency=4.5"},
+      {"blade.sections", table, "blade.sections[1].x=0.6"},
+      {"blade.root_torsion_stiffness", kElasticOtherWays, "blade.root_torsion_stiffness=2"},
+      {"blade.hinge_offset", kRigidTorsion, "blade.hinge_offset=0.05"},
+      {"blade.torsion", kRigidTorsion, "blade.torsion=4.5"},
+      {"blade.flap_spring", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.flap_spring=0.06"},
+      {"blade.lag_spring", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.lag_spring=0.3"},
+      {"blade.modes.flap", kElastic, "blade.modes.flap=1"},
+      {"blade.modes.lag", kElastic, "blade.modes.lag=1"},
+      {"blade.modes.torsion", kElastic, "blade.modes.torsion=2"},
+      {"blade.sections[].x", table, "blade.sections[1].x=0.4"},
+      {"blade.sections[].mass", table, "blade.sections[1].mass=1.1"},
+      {"blade.sections[].flap_stiffness", table, "blade.sections[1].flap_stiffness=0.011"},
+      {"blade.sections[].lag_stiffness", table, "blade.sections[1].lag_stiffness=0.025"},
+      {"blade.sections[].torsion_stiffness", table, "blade.sections[1].torsion_stiffness=0.0035"},
+      {"blade.sections[].mass_radius_of_gyration", table, "blade.sections[1].mass_radius_of_gyration=0.028"},
+      {"flight.collective", kElastic, "flight.collective=0.12"},
+      {"flight.thrust_coefficient", thrust, "flight.thrust_coefficient=0.006"},
+      {"flight.advance_ratio", kForward, "flight.advance_ratio=0.25"},
+      {"flight.shaft_angle", kForward, "flight.shaft_angle=-0.08"},
+      {"flight.trim", thrust + "  shaft_angle: 0.0\n", "flight.trim=wind_tunnel"},
+      {"flight.weight_coefficient", propulsive, "flight.weight_coefficient=0.08"},
+      {"flight.flat_plate_area", propulsive, "flight.flat_plate_area=0.02"},
+      {"flight.theta_1c", kForward, "flight.theta_1c=0.02"},
+      {"flight.theta_1s", kForward, "flight.theta_1s=-0.03"},
+      {"flight.moment_target", wind, "flight.moment_target=zero_flapping"},
+      {"flight.trim_fields", wind, "flight.trim_fields=flap"},
+      {"aero.inflow", kForward, "aero.inflow=none"},
+      {"aero.inflow_ratio", kForward + "aero:\n  inflow: prescribed\n  inflow_ratio: 0.02\n", "aero.inflow_ratio=0.03"},
+      {"analysis.scheme", kElastic, "analysis.scheme=linear"},
+      {"analysis.harmonics", kForward, "analysis.harmonics=3"},
+      {"analysis.frame", kForward, "analysis.frame=multiblade"},
+      {"analysis.floquet_method", multiblade, "analysis.floquet_method=constant_coefficient"},
+  };
+  // Keys that neither change a result nor are refused (the findings of issue #11 item 4, left to their own items):
+  // each row is checked to change nothing, so that fixing one fails here and moves it to the table above.
+  const std::vector<Row> findings = {
+      // Item 1 implements the reversed-flow region; today the key is read and stored only.
+      {"aero.reversed_flow", kForward, "aero.reversed_flow=true"},
+      // The rigid blade's root springs do not turn with the pitch (the springs are a constant diagonal on the
+      // hinge rotations, BladeSystem), so its coupling parameter changes nothing.
+      {"blade.coupling (rigid)", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.coupling=1.0"},
+  };
+
+  std::set<std::string> walked;
+  for (const Row& r : rows) {
+    SCOPED_TRACE(r.key + ": --set " + r.perturbed);
+    walked.insert(r.key);
+    const Model base = parse_model(r.base, "base.yaml");
+    if (r.key == "description") {
+      EXPECT_NE(parse_model(r.base, "base.yaml", {r.perturbed}).description, base.description);
+      continue;
+    }
+    std::vector<double> perturbed;
+    try {
+      perturbed = results(parse_model(r.base, "base.yaml", {r.perturbed}));
+    } catch (const ModelError& e) {
+      // Refused, as one located line.
+      const std::string what = e.what();
+      EXPECT_EQ(what.find('\n'), std::string::npos);
+      EXPECT_NE(what.find(": key '"), std::string::npos) << what;
+      continue;
+    }
+    EXPECT_TRUE(differ(results(base), perturbed)) << "no result changed";
+  }
+  for (const Row& r : findings) {
+    SCOPED_TRACE(r.key + ": --set " + r.perturbed);
+    EXPECT_FALSE(differ(results(parse_model(r.base, "base.yaml")),
+                        results(parse_model(r.base, "base.yaml", {r.perturbed}))));
+  }
+  // Every key of the format is walked (model_keys(): the loader's key lists), except the section headings.
+  for (const std::string& key : model_keys()) {
+    if (key == "rotor" || key == "blade" || key == "flight" || key == "aero" || key == "analysis") continue;
+    EXPECT_TRUE(walked.count(key) || key == "aero.reversed_flow") << key << " is not walked";
+  }
+  EXPECT_EQ(walked.size() + 1 + 5, model_keys().size());
+}
