@@ -641,6 +641,23 @@ flight:
   // A switched-off hinge needs neither.
   EXPECT_EQ(rotor::parse_model(replaced(rigid, "  flap_spring: 0.0\n", "  modes: {flap: 0}\n"), "r").blade.modes.flap,
             0);
+  // The pitch degree of freedom by its spring, instead of blade.torsion.
+  const std::string pitch = replaced(rigid, "torsion: rigid", "torsion_spring: 0.01\n  mass_radius_of_gyration: 0.02");
+  const Model p = rotor::parse_model(pitch, "r");
+  EXPECT_DOUBLE_EQ(*p.blade.rigid_torsion_spring, 0.01);
+  EXPECT_FALSE(p.blade.rigid_torsion_frequency);
+  EXPECT_EQ(p.blade.modes.torsion, 1);
+  EXPECT_EQ(parse_error(replaced(pitch, "  mass_radius_of_gyration: 0.02\n", "  torsion: 3.0\n")),
+            "m.yaml:14: key 'blade.torsion': conflicts with 'blade.torsion_spring' (give the torsion root spring one "
+            "way only; blade.torsion_spring alone makes a pitch degree of freedom)");
+  EXPECT_EQ(parse_error(replaced(pitch, "  mass_radius_of_gyration: 0.02\n", "")),
+            "m.yaml:8: key 'blade.mass_radius_of_gyration': missing required key; expected the mass radius of "
+            "gyration k_m/R > 0, since blade.torsion_spring is given");
+  EXPECT_EQ(parse_error(replaced(pitch, "torsion_spring: 0.01", "torsion_spring: -0.01")),
+            "m.yaml:13: key 'blade.torsion_spring': expected a number >= 0, got '-0.01'");
+  EXPECT_EQ(parse_error(replaced(rigid, "  torsion: rigid\n", "")),
+            "m.yaml:8: key 'blade.torsion': missing required key; expected rigid, the root-torsion frequency per rev, "
+            "or blade.torsion_spring");
   EXPECT_EQ(parse_error(replaced(kBase, "  coupling: 1.0\n", "  coupling: 1.0\n  flap_spring: 0.1\n")),
             "m.yaml:15: key 'blade.flap_spring': only for a rigid blade (blade.structure is elastic)");
 }

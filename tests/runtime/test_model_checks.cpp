@@ -170,6 +170,33 @@ TEST(rigid_springs, equal_the_frequency_twin) {
   EXPECT_NEAR(u[1].frequency, nu_beta, 1e-12);
 }
 
+// The pitch degree of freedom by its root spring (blade.torsion_spring) equals the blade given by the frequency
+// that spring produces.
+TEST(rigid_springs, torsion_spring_equals_the_frequency_twin) {
+  const std::string inertia = "\n  mass_radius_of_gyration: 0.03\n  inertia_ratio: 0.2\n  tension_torsion: 1.2";
+  const std::string bending = "flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 1.0";
+  const BladeSystem by_spring(
+      parse_model(replaced(rigid(bending), "torsion: rigid", "torsion_spring: 0.002" + inertia), "s.yaml"));
+  ASSERT_EQ(by_spring.count(Field::torsion), 1);
+  const int i = by_spring.offset(Field::torsion);
+  EXPECT_EQ(by_spring.spring_stiffness()(i, i), 0.002);
+  const double nu_phi = uncoupled_modes(by_spring).back().frequency;
+  const BladeSystem by_frequency(
+      parse_model(replaced(rigid(bending), "torsion: rigid", "torsion: " + num(nu_phi) + inertia), "f.yaml"));
+  EXPECT_NEAR(by_frequency.spring_stiffness()(i, i), 0.002, 1e-15);
+  const HoverEquilibrium a = solve_hover(by_spring), b = solve_hover(by_frequency);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const std::vector<HoverMode> ma = hover_modes(by_spring, a), mb = hover_modes(by_frequency, b);
+  ASSERT_EQ(ma.size(), 3u);
+  ASSERT_EQ(mb.size(), 3u);
+  for (std::size_t k = 0; k < ma.size(); ++k) EXPECT_LT(std::abs(ma[k].exponent - mb[k].exponent), 1e-12) << k;
+  // A free pitch rotation (spring 0) keeps the propeller-moment stiffness only.
+  const BladeSystem free(
+      parse_model(replaced(rigid(bending), "torsion: rigid", "torsion_spring: 0" + inertia), "z.yaml"));
+  EXPECT_EQ(free.spring_stiffness()(i, i), 0.0);
+  EXPECT_LT(uncoupled_modes(free).back().frequency, nu_phi);
+}
+
 // Spring 0: a free hinge, at the zero-spring frequencies sqrt(1 + 1.5e/(1 - e)) and sqrt(1.5e/(1 - e)), without
 // blade.coupling.
 TEST(rigid_springs, free_hinges) {
@@ -302,6 +329,8 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"blade.torsion", kRigidTorsion, "blade.torsion=4.5"},
       {"blade.flap_spring", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.flap_spring=0.06"},
       {"blade.lag_spring", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.lag_spring=0.3"},
+      {"blade.torsion_spring",
+       replaced(kRigidTorsion, "torsion: 4.0", "torsion_spring: 0.002"), "blade.torsion_spring=0.003"},
       {"blade.modes.flap", kElastic, "blade.modes.flap=1"},
       {"blade.modes.lag", kElastic, "blade.modes.lag=1"},
       {"blade.modes.torsion", kElastic, "blade.modes.torsion=2"},

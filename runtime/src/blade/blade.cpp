@@ -303,11 +303,16 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     springs_(offset(Field::lag), offset(Field::lag)) = b.lag_spring ? *b.lag_spring : (nu * nu - offset_term) * I_hinge;
   }
   if (count(Field::torsion) > 0) {
-    // K_phi = nu_phi^2 I_phi - (propeller and tension stiffness) of the assembled conservative system at zero pitch.
-    const double nu = b.rigid_torsion_frequency.value();
-    const Tangents t = conservative_tangents();  // springs still zero here
+    // Given (blade.torsion_spring), or K_phi = nu_phi^2 I_phi - (propeller and tension stiffness) of the assembled
+    // conservative system at zero pitch.
     const int i = offset(Field::torsion);
-    springs_(i, i) = nu * nu * t.mass(i, i) - t.stiffness(i, i);
+    if (b.rigid_torsion_spring) {
+      springs_(i, i) = *b.rigid_torsion_spring;
+    } else {
+      const double nu = b.rigid_torsion_frequency.value();
+      const Tangents t = conservative_tangents();  // springs still zero here
+      springs_(i, i) = nu * nu * t.mass(i, i) - t.stiffness(i, i);
+    }
   }
 }
 

@@ -17,7 +17,8 @@ const std::vector<std::string> kBladeElasticKeys = {"flap_stiffness",
                                                     "nonrotating_torsion_frequency",
                                                     "sections",
                                                     "root_torsion_stiffness"};
-const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion", "flap_spring", "lag_spring"};
+const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion", "flap_spring", "lag_spring",
+                                                  "torsion_spring"};
 const std::vector<std::string> kModesKeys = {"flap", "lag", "torsion"};
 const std::vector<std::string> kSectionKeys = {
     "x", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass_radius_of_gyration"};
@@ -214,8 +215,22 @@ void read_elastic_blade(const Reader& in, const Mapping& s, double root, Blade& 
 // Returns whether an active hinge has a nonzero root spring (the springs blade.coupling would turn).
 bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
   b.hinge_offset = number_in(in, s.require("hinge_offset", "the hinge offset e/R, >= 0 and < 1"), kUnit);
-  const Entry& torsion = s.require("torsion", "rigid, or the root-torsion frequency per rev");
-  if (torsion.value.IsScalar() && trim(torsion.value.Scalar()) == "rigid") {
+  // The pitch degree of freedom: blade.torsion (rigid, or its frequency) or its root spring blade.torsion_spring.
+  const Entry* torsion_spring = s.find("torsion_spring");
+  const Entry* torsion_entry = s.find("torsion");
+  if (torsion_spring != nullptr && torsion_entry != nullptr) {
+    const bool spring_first = torsion_spring->index < torsion_entry->index;
+    const Entry& second = spring_first ? *torsion_entry : *torsion_spring;
+    const Entry& first = spring_first ? *torsion_spring : *torsion_entry;
+    in.fail(second.key_line, second.key,
+            "conflicts with '" + first.key + "' (give the torsion root spring one way only; blade.torsion_spring " +
+                "alone makes a pitch degree of freedom)");
+  }
+  if (torsion_spring != nullptr) {
+    b.rigid_torsion_spring = number_in(in, *torsion_spring, kNonNegative);
+  } else if (const Entry& torsion =
+                 s.require("torsion", "rigid, the root-torsion frequency per rev, or blade.torsion_spring");
+             torsion.value.IsScalar() && trim(torsion.value.Scalar()) == "rigid") {
     b.rigid_torsion_frequency.reset();
   } else {
     const std::string text = scalar_text(in, torsion, "rigid or a root-torsion frequency > 0");
@@ -229,8 +244,9 @@ bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
     b.rigid_torsion_frequency = v;
   }
 
-  // Modes: at most one per field, defaults flap 1, lag 1, torsion 1 iff a torsion frequency is given.
-  b.modes = Modes{1, 1, b.rigid_torsion_frequency ? 1 : 0};
+  // Modes: at most one per field, defaults flap 1, lag 1, torsion 1 iff a torsion frequency or spring is given.
+  const bool pitch = b.rigid_torsion_frequency || b.rigid_torsion_spring;
+  b.modes = Modes{1, 1, pitch ? 1 : 0};
   if (const Entry* m = s.find("modes")) {
     const Mapping modes = subsection(in, *m, "a mapping {flap: 0|1, lag: 0|1, torsion: 0|1}");
     modes.check_keys(kModesKeys);
@@ -238,7 +254,7 @@ bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
     if (const Entry* e = modes.find("lag")) b.modes.lag = integer(in, *e, 0, 1);
     if (const Entry* e = modes.find("torsion")) {
       b.modes.torsion = integer(in, *e, 0, 1);
-      if (b.modes.torsion == 1 && !b.rigid_torsion_frequency) {
+      if (b.modes.torsion == 1 && !pitch) {
         in.fail(e->line, e->key, "expected 0: blade.torsion is rigid, so there is no torsion degree of freedom");
       }
     }
@@ -289,11 +305,13 @@ bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
   restraint("flap", b.modes.flap, 1.0 + offset_term, "sqrt(1 + 1.5 e/(1 - e))", b.flap_frequency, b.flap_spring);
   restraint("lag", b.modes.lag, offset_term, "sqrt(1.5 e/(1 - e))", b.lag_frequency, b.lag_spring);
 
-  if (b.rigid_torsion_frequency) {
+  if (pitch) {
     b.mass_radius_of_gyration =
         number_in(in,
                   s.require("mass_radius_of_gyration",
-                            "the mass radius of gyration k_m/R > 0, since blade.torsion is a frequency"),
+                            b.rigid_torsion_spring
+                                ? "the mass radius of gyration k_m/R > 0, since blade.torsion_spring is given"
+                                : "the mass radius of gyration k_m/R > 0, since blade.torsion is a frequency"),
                   kPositive);
     b.inertia_ratio = number_in(in, s.require("inertia_ratio", "the inertia ratio k_m1/k_m2 >= 0"), kNonNegative);
   } else {

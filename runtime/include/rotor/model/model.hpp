@@ -157,6 +157,9 @@ struct Blade {
   /// flap hinge and K_zeta on the lag hinge, given instead of flap_frequency / lag_frequency (one way per field).
   std::optional<double> flap_spring;
   std::optional<double> lag_spring;
+  /// Root-torsion (pitch) spring K_phi of a rigid blade, by m0*Omega^2*R^3 (>= 0; 0 = a free pitch rotation),
+  /// given instead of blade.torsion (rigid_torsion_frequency): a pitch degree of freedom restrained by K_phi.
+  std::optional<double> rigid_torsion_spring;
 
   /// Galerkin modes per field.
   Modes modes;
