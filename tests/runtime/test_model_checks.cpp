@@ -99,7 +99,8 @@ TEST(model_checks, locations_of_keys) {
   EXPECT_EQ(location_of(m, "rotor.hub_radius"), "m.yaml:8");
   EXPECT_EQ(location_of(m, "blade.modes.torsion"), "m.yaml:20");
   EXPECT_EQ(location_of(m, "flight.collective"), "--set flight.collective=0.2");
-  EXPECT_EQ(location_of(m, "blade.sections[1].mass"), "m.yaml");  // not given: the file
+  EXPECT_EQ(location_of(m, "blade.sections[1].mass"), "m.yaml:9");  // not given: its nearest given mapping
+  EXPECT_EQ(location_of(m, "nowhere"), "m.yaml");                     // nor that: the file
   EXPECT_EQ(std::string(model_error(m, "blade.chord", "a\nb").what()), "m.yaml:15: key 'blade.chord': a b");
 }
 
@@ -111,7 +112,8 @@ TEST(model_checks, modes_beyond_the_discretisation) {
             "m.yaml:20: key 'blade.modes.flap': expected at most 8 modes per field (the Galerkin assembly integrates "
             "with 8 Gauss points, so more modes of one field make its mass matrix singular), got 10");
   EXPECT_EQ(error_of([&] { BladeSystem b(m, BladeOptions{.elements = 2, .nodes = 32}); }),
-            "m.yaml:20: key 'blade.modes.flap': structure: flap: 10 modes requested but the mesh has only X");
+            "m.yaml:20: key 'blade.modes.flap': structure: flap: 10 modes requested but the mesh has only 4 degrees of "
+            "freedom");
   EXPECT_EQ(error_of([&] { parse_model(replaced(kElastic, "torsion: 1}", "torsion: 33}"), "m.yaml"); }),
             "m.yaml:20: key 'blade.modes.torsion': expected at most 32 modes per field (the Galerkin assembly "
             "integrates with 32 Gauss points, so more modes of one field make its mass matrix singular), got '33'");
