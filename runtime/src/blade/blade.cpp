@@ -293,14 +293,14 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   double I_hinge = 0;  // int m (x - e)^2 dx, by m0*R^3
   for (std::size_t k = 0; k < rule.x.size(); ++k) I_hinge += rule.w[k] * beam_.mass(rule.x[k]) * std::pow(rule.x[k] - e, 2);
   const double offset_term = 1.5 * e / (1.0 - e);
+  const auto squared = [](std::optional<double> nu) { return nu.value() * nu.value(); };
   if (count(Field::flap) > 0) {
-    const double nu = b.flap_frequency.value_or(0.0);
     springs_(offset(Field::flap), offset(Field::flap)) =
-        b.flap_spring ? *b.flap_spring : (nu * nu - 1.0 - offset_term) * I_hinge;
+        b.flap_spring ? *b.flap_spring : (squared(b.flap_frequency) - 1.0 - offset_term) * I_hinge;
   }
   if (count(Field::lag) > 0) {
-    const double nu = b.lag_frequency.value_or(0.0);
-    springs_(offset(Field::lag), offset(Field::lag)) = b.lag_spring ? *b.lag_spring : (nu * nu - offset_term) * I_hinge;
+    springs_(offset(Field::lag), offset(Field::lag)) =
+        b.lag_spring ? *b.lag_spring : (squared(b.lag_frequency) - offset_term) * I_hinge;
   }
   if (count(Field::torsion) > 0) {
     // Given (blade.torsion_spring), or K_phi = nu_phi^2 I_phi - (propeller and tension stiffness) of the assembled
