@@ -642,7 +642,8 @@ flight:
   EXPECT_EQ(rotor::parse_model(replaced(rigid, "  flap_spring: 0.0\n", "  modes: {flap: 0}\n"), "r").blade.modes.flap,
             0);
   // The pitch degree of freedom by its spring, instead of blade.torsion.
-  const std::string pitch = replaced(rigid, "torsion: rigid", "torsion_spring: 0.01\n  mass_radius_of_gyration: 0.02");
+  const std::string pitch = replaced(rigid, "torsion: rigid",
+                                    "torsion_spring: 0.01\n  mass_radius_of_gyration: 0.02\n  inertia_ratio: 0.0");
   const Model p = rotor::parse_model(pitch, "r");
   EXPECT_DOUBLE_EQ(*p.blade.rigid_torsion_spring, 0.01);
   EXPECT_FALSE(p.blade.rigid_torsion_frequency);

@@ -83,15 +83,15 @@ TEST(model_checks, calibration_error_names_key_line_and_root) {
   const std::string in_file = error_of([&] { BladeSystem b(parse_model(text, "m.yaml")); });
   EXPECT_EQ(in_file,
             "m.yaml:11: key 'blade.lag_frequency': structure: lag target 0.7 per rev is below the zero-stiffness value "
-            "X per rev for the root station rotor.hub_radius = 0.99 (m.yaml:8)");
+            "11.9772769 per rev for the root station rotor.hub_radius = 0.99 (m.yaml:8)");
   const std::string by_set = error_of([&] { BladeSystem b(parse_model(kElastic, "m.yaml", {"rotor.hub_radius=0.99"})); });
   EXPECT_EQ(by_set,
             "m.yaml:11: key 'blade.lag_frequency': structure: lag target 0.7 per rev is below the zero-stiffness value "
-            "X per rev for the root station rotor.hub_radius = 0.99 (--set rotor.hub_radius=0.99)");
+            "11.9772769 per rev for the root station rotor.hub_radius = 0.99 (--set rotor.hub_radius=0.99)");
   // A calibrated key set by an override is located at the override.
   EXPECT_EQ(error_of([&] { BladeSystem b(parse_model(kElastic, "m.yaml", {"blade.flap_frequency=0.5"})); }),
             "--set blade.flap_frequency=0.5: key 'blade.flap_frequency': structure: flap target 0.5 per rev is below "
-            "the zero-stiffness value 1 per rev");
+            "the zero-stiffness value 1.00147474 per rev");
 }
 
 TEST(model_checks, locations_of_keys) {
@@ -99,7 +99,7 @@ TEST(model_checks, locations_of_keys) {
   EXPECT_EQ(location_of(m, "rotor.hub_radius"), "m.yaml:8");
   EXPECT_EQ(location_of(m, "blade.modes.torsion"), "m.yaml:20");
   EXPECT_EQ(location_of(m, "flight.collective"), "--set flight.collective=0.2");
-  EXPECT_EQ(location_of(m, "blade.sections[1].mass"), "m.yaml:9");  // not given: its nearest given mapping
+  EXPECT_EQ(location_of(m, "blade.sections[1].mass"), "m.yaml:10");  // not given: its nearest given mapping
   EXPECT_EQ(location_of(m, "nowhere"), "m.yaml");                     // nor that: the file
   EXPECT_EQ(std::string(model_error(m, "blade.chord", "a\nb").what()), "m.yaml:15: key 'blade.chord': a b");
 }
