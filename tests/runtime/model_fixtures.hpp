@@ -1,0 +1,34 @@
+// The model files the runtime tests share (header-only, test code).
+#pragma once
+
+#include <string>
+
+namespace rotor::test {
+
+// A complete valid elastic hover model; tests edit one line of it.
+inline const std::string kElasticModel = R"(rotor:
+  blades: 4
+  lock_number: 5.0
+  solidity: 0.1
+  lift_slope: 6.2832
+  profile_drag: 0.01
+  precone: 0.0
+  hub_radius: 0.0
+blade:
+  structure: elastic
+  lag_frequency: 0.7
+  flap_frequency: 1.15
+  torsion_frequency: 5.0
+  coupling: 1.0
+  chord: 0.0785
+  mass_radius_of_gyration: 0.025
+  inertia_ratio: 0.0
+  tension_torsion: 1.5
+  twist: 0.0
+  modes: {flap: 2, lag: 2, torsion: 1}
+flight:
+  collective: 0.1
+  advance_ratio: 0.0
+)";
+
+}  // namespace rotor::test
