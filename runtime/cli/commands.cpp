@@ -438,6 +438,8 @@ const std::vector<Command>& commands() {
          app.add_option("--plot", o.plot, "write the damping versus KEY plot, one curve per mode, to FILE.png or FILE.svg");
          app.add_flag("--json", o.json, "print the sweep JSON on stdout");
          app.add_flag("--no-plot", o.no_plot, "no plots in the --out directory");
+         app.add_flag("--resume", o.resume, "finish an interrupted sweep: the same command again computes only the "
+                                            "points its resume state file does not hold yet");
          solver_options(app, o);
        },
        run_sweep},

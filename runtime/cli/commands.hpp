@@ -9,8 +9,9 @@
 
 namespace rotor::cli {
 
-/// Exit codes (docs/architecture.md §4).
-inline constexpr int kOk = 0, kNoConvergence = 1, kUsage = 2, kModelError = 3, kIoError = 4;
+/// Exit codes (docs/architecture.md §4); 130 (128 + SIGINT, the shell's code for Ctrl-C) is a sweep stopped by
+/// SIGINT or SIGTERM after writing its finished points (docs/analysis.md §5).
+inline constexpr int kOk = 0, kNoConvergence = 1, kUsage = 2, kModelError = 3, kIoError = 4, kInterrupted = 130;
 
 /// Everything any subcommand may read from its command line.
 struct Options {
@@ -26,6 +27,7 @@ struct Options {
   std::string out;   // directory bundle (default rotor-sweep when no other output is asked for)
   std::string csv, plot;
   bool no_plot = false;
+  bool resume = false;  // compute only the points an interrupted sweep (its resume state file) has not
 };
 
 /// One subcommand: `options` registers its flags on the CLI11 subcommand, `run` returns the exit code.

@@ -4,10 +4,14 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include <fcntl.h>
 #include <unistd.h>
+
+#include <openssl/evp.h>
 
 namespace rotor::cli {
 
@@ -86,6 +90,35 @@ std::string folder_writable(const fs::path& dir) {
   if (!fs::is_directory(at, ec)) return "cannot write in " + dir.string() + ": " + at.string() + " is not a folder";
   const std::string why = probe(at / "rotor-sweep-probe");
   return why.empty() ? why : "cannot write in " + dir.string() + ": " + why;
+}
+
+std::optional<std::string> read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) return std::nullopt;
+  return text;
+}
+
+std::string sha256_hex(const std::string& text) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (EVP_Digest(text.data(), text.size(), digest, &length, EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("SHA-256 failed (OpenSSL EVP_Digest)");
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < length; ++i) {
+    out += hex[digest[i] >> 4];
+    out += hex[digest[i] & 15];
+  }
+  return out;
+}
+
+fs::path partial_name(const fs::path& path) {
+  fs::path p = path;
+  const std::string ext = p.extension().string();
+  p.replace_extension();
+  return p.string() + ".partial" + ext;
 }
 
 }  // namespace rotor::cli

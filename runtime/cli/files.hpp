@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace rotor::cli {
@@ -27,5 +28,16 @@ std::string file_writable(const std::filesystem::path& path);
 /// (its nearest existing ancestor is a folder a file can be created in), otherwise "cannot write in DIR: REASON".
 /// Creates nothing that stays.
 std::string folder_writable(const std::filesystem::path& dir);
+
+/// The whole file as text, or nullopt when it does not exist or cannot be read.
+std::optional<std::string> read_text(const std::filesystem::path& path);
+
+/// The SHA-256 of `text` as 64 lower-case hex digits (OpenSSL): the fingerprint of a model file in the resume
+/// state of an interrupted sweep.
+std::string sha256_hex(const std::string& text);
+
+/// PATH with ".partial" before its extension: sweep.csv -> sweep.partial.csv, out -> out.partial. The name of
+/// the finished points of an interrupted sweep, never the complete result's own name.
+std::filesystem::path partial_name(const std::filesystem::path& path);
 
 }  // namespace rotor::cli

@@ -1,12 +1,16 @@
 // gnuplot output of `rotor sweep`: data, script, and the pipe to gnuplot. See plot.hpp.
 #include "plot.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <optional>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -39,6 +43,21 @@ std::string gnuplot_quote(const std::string& s) {
   return out + "'";
 }
 
+// The y range of one panel: its own values (the non-finite ones left out) with 8 % of their span added on both
+// sides, so a panel of lag modes near Re s = -0.003 is not flattened by flap modes near -0.3 on another axis. A
+// single value (or none) gets +-10 % of its size (at least 1e-6).
+std::pair<double, double> panel_range(const std::vector<double>& v) {
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (lo > hi) return {-1, 1};
+  const double span = hi - lo;
+  const double pad = span > 1e-12 * std::max(std::abs(lo), std::abs(hi)) && span > 0
+                         ? 0.08 * span
+                         : std::max(0.1 * std::max(std::abs(lo), std::abs(hi)), 1e-6);
+  return {lo - pad, hi + pad};
+}
+
 }  // namespace
 
 std::string failed_list(const std::string& key, const PlotSweep& sweep) {
@@ -65,6 +84,20 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<PlotPoi
     if (!series.count(p.label)) order.push_back(p.label);
     series[p.label].push_back(&p);
   }
+  // The damping panels: one per field, lag, flap, torsion (then any other), each with the labels (data blocks)
+  // whose modes belong to it (a label's field is that of its first point).
+  std::vector<std::string> fields;
+  std::map<std::string, std::vector<std::size_t>> blocks;  // field -> indices into `order`
+  for (const char* f : {"lag", "flap", "torsion"})
+    for (const std::string& l : order)
+      if (series[l].front()->field == f) {
+        fields.push_back(f);
+        break;
+      }
+  for (const std::string& l : order)
+    if (std::find(fields.begin(), fields.end(), series[l].front()->field) == fields.end())
+      fields.push_back(series[l].front()->field);
+  for (std::size_t i = 0; i < order.size(); ++i) blocks[series[order[i]].front()->field].push_back(i);
   auto failed_between = [&sweep](int a, int b) {  // a failed point strictly between points a < b
     for (int k = a + 1; k < b && k < static_cast<int>(sweep.failed.size()); ++k)
       if (sweep.failed[k]) return true;
@@ -76,15 +109,17 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<PlotPoi
   const fs::path gp_path = single ? fs::path(damping_only.string() + ".gp") : dir / "plot.gp";
   {
     std::ostringstream dat;
-    dat << "# " << key << " real imag, one block per mode label (gnuplot index)\n";
+    dat << "# " << key << " real imag damping_ratio, one block per mode label (gnuplot index), its field in "
+        << "brackets\n";
     if (!failed.empty())
       dat << "# not converged (no numbers; a blank line breaks the curves there): " << failed << "\n";
     for (std::size_t i = 0; i < order.size(); ++i) {
-      dat << "# " << order[i] << "\n";
+      dat << "# " << order[i] << " [" << series[order[i]].front()->field << "]\n";
       int last = -1;
       for (const PlotPoint* p : series[order[i]]) {
         if (last >= 0 && failed_between(last, p->point)) dat << '\n';  // a gap in the line, not a new block
-        dat << num(p->value) << ' ' << num(p->exponent.real()) << ' ' << num(p->exponent.imag()) << '\n';
+        dat << num(p->value) << ' ' << num(p->exponent.real()) << ' ' << num(p->exponent.imag()) << ' '
+            << num(p->damping_ratio) << '\n';
         last = p->point;
       }
       dat << "\n\n";
@@ -110,36 +145,64 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<PlotPoi
     std::ostringstream gp;
     const std::string data = gnuplot_quote(dat_path.string());
     const bool svg = single && damping_only.extension() == ".svg";
-    gp << (svg ? "set terminal svg size 900,600 noenhanced" : "set terminal pngcairo size 900,600 noenhanced")
+    const int rows = static_cast<int>(fields.size());
+    const std::string size = fmt::format("size 1200,{}", 80 + 300 * rows);
+    gp << (svg ? "set terminal svg " + size + " noenhanced" : "set terminal pngcairo " + size + " noenhanced")
        << "\nset grid\nset key outside right\n";
-    auto plot_cmd = [&](const std::string& using_cols) {
+    auto plot_cmd = [&](const std::string& using_cols, const std::vector<std::size_t>& which) {
       gp << "plot ";
-      for (std::size_t i = 0; i < order.size(); ++i)
-        gp << (i ? ", \\\n     " : "") << data << " index " << i << " using " << using_cols
-           << " with linespoints title " << gnuplot_quote(order[i]);
+      for (std::size_t k = 0; k < which.size(); ++k)
+        gp << (k ? ", \\\n     " : "") << data << " index " << which[k] << " using " << using_cols
+           << " with linespoints linecolor " << which[k] + 1 << " title " << gnuplot_quote(order[which[k]]);
       gp << "\n";
     };
-    // Against the key: the sweep's whole range, a dashed red line at every failed point, the list as caption.
+    std::vector<std::size_t> all(order.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    // Against the key: the sweep's whole range, a dashed red line at every failed point (in every panel), the
+    // list as caption.
     auto against_key = [&] {
       if (lo < hi) gp << "set xrange [" << num(lo) << ":" << num(hi) << "]\n";
       if (failed.empty()) return;
-      gp << "set bmargin 6\nset label 1 " << gnuplot_quote("not converged (dashed lines, no numbers): " + failed)
-         << " at screen 0.01, screen 0.03 left textcolor rgb 'red'\n";
+      gp << "set label 1 " << gnuplot_quote("not converged (dashed lines, no numbers): " + failed)
+         << " at screen 0.01, screen 0.015 left textcolor rgb 'red'\n";
       int arrow = 0;
       for (std::size_t i = 0; i < sweep.values.size() && i < sweep.failed.size(); ++i)
         if (sweep.failed[i])
           gp << "set arrow " << ++arrow << " from first " << num(sweep.values[i]) << ", graph 0 to first "
              << num(sweep.values[i]) << ", graph 1 nohead dashtype 2 linecolor rgb 'red'\n";
     };
+    // The damping: one row of panels per field, Re s on the left, the damping ratio on the right, each panel's y
+    // range its own modes' (panel_range). The caption of the failed points is drawn once, under the last row.
     gp << "set output " << gnuplot_quote(out[0].string()) << "\n";
-    gp << "set title 'Damping (real part of the exponent)'\nset xlabel " << gnuplot_quote(key)
-       << "\nset ylabel 'Re s (per rev)'\n";
     against_key();
-    plot_cmd("1:2");
+    gp << "set multiplot layout " << rows << ",2 title " << gnuplot_quote("Damping per field against " + key) << "\n";
+    for (int r = 0; r < rows; ++r) {
+      const std::vector<std::size_t>& which = blocks[fields[r]];
+      gp << (r + 1 == rows && !failed.empty() ? "set bmargin 5\n" : "set bmargin\n");
+      for (int column = 0; column < 2; ++column) {
+        std::vector<double> v;
+        for (std::size_t b : which)
+          for (const PlotPoint* p : series[order[b]]) v.push_back(column == 0 ? p->exponent.real() : p->damping_ratio);
+        const auto [ylo, yhi] = panel_range(v);
+        gp << "# panel " << fields[r] << (column == 0 ? " real" : " damping_ratio") << "\n";
+        gp << "set title " << gnuplot_quote(fields[r] + (column == 0 ? ": damping Re s" : ": damping ratio")) << "\n"
+           << "set xlabel " << gnuplot_quote(key) << "\nset ylabel "
+           << gnuplot_quote(column == 0 ? "Re s (per rev)" : "damping ratio -Re s/|s|") << "\n"
+           << "set yrange [" << num(ylo) << ":" << num(yhi) << "]\n";
+        plot_cmd(column == 0 ? "1:2" : "1:4", which);
+        if (r == 0 && column == 0 && !failed.empty()) gp << "unset label 1\n";  // drawn once (screen position)
+      }
+    }
+    gp << "unset multiplot\nset bmargin\nset autoscale y\n";
     if (!single) {
+      gp << "set terminal pngcairo size 900,600 noenhanced\n";
+      if (!failed.empty()) {
+        gp << "set bmargin 6\nset label 1 " << gnuplot_quote("not converged (dashed lines, no numbers): " + failed)
+           << " at screen 0.01, screen 0.03 left textcolor rgb 'red'\n";
+      }
       gp << "set output " << gnuplot_quote(out[1].string()) << "\n";
-      gp << "set title 'Frequency'\nset ylabel 'Im s (per rev)'\n";
-      plot_cmd("1:3");
+      gp << "set title 'Frequency'\nset xlabel " << gnuplot_quote(key) << "\nset ylabel 'Im s (per rev)'\n";
+      plot_cmd("1:3", all);
       gp << "set output " << gnuplot_quote(out[2].string()) << "\n";
       gp << "set autoscale x\nunset arrow\n";
       if (!failed.empty())
@@ -147,7 +210,7 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<PlotPoi
            << " at screen 0.01, screen 0.03 left textcolor rgb 'red'\n";
       gp << "set title " << gnuplot_quote("Root locus over " + key) << "\nset xlabel 'Re s (per rev)'\n"
          << "set ylabel 'Im s (per rev)'\n";
-      plot_cmd("2:3");
+      plot_cmd("2:3", all);
     }
     gp << "unset output\n";
     return gp.str();

@@ -8,13 +8,15 @@
 
 namespace rotor::cli {
 
-/// One mode at one sweep point: the point (its index in the sweep), the curve it belongs to (its label) and its
-/// exponent (per rev).
+/// One mode at one sweep point: the point (its index in the sweep), the curve it belongs to (its label), its
+/// dominant field ("lag", "flap", "torsion": the damping plots' panel), its exponent (per rev) and damping ratio.
 struct PlotPoint {
   int point = 0;
   double value = 0;
   std::string label;
+  std::string field;
   std::complex<double> exponent;
+  double damping_ratio = 0;
 };
 
 /// The sweep behind the curves: the key's value at every point, in sweep order (the x range of the plots

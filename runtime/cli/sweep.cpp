@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <csignal>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +22,7 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include "files.hpp"
@@ -126,41 +129,52 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
   return p;
 }
 
-// Progress on stderr: a bar redrawn in place on a terminal, one line per finished point otherwise (logs, CI).
+// Progress on stderr: a bar redrawn in place on a terminal, one line per finished point otherwise (logs, CI);
+// both with the points done and the estimated time to the end (the time per point of this run so far, over all
+// threads, times the points left).
 class Progress {
  public:
-  Progress(int total, std::string key) : total_(total), key_(std::move(key)), tty_(isatty(STDERR_FILENO) != 0) {}
-  void done(int index, const SweepPoint& p, const std::string& status) {
-    const std::lock_guard<std::mutex> lock(mutex_);
+  Progress(int total, int already, std::string key)
+      : total_(total), finished_(already), key_(std::move(key)), tty_(isatty(STDERR_FILENO) != 0),
+        start_(std::chrono::steady_clock::now()) {}
+  void done(int index, double value, bool converged, const std::string& status) {
     ++finished_;
+    ++computed_;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int left = total_ - finished_;
+    const std::string eta = left > 0 ? ", ETA " + duration_text(elapsed / computed_ * left)
+                                     : " in " + duration_text(elapsed);
     if (!tty_) {
       // the point's own number (points finish in any order when they run in parallel)
-      std::fprintf(stderr, "sweep %d/%d %s=%s: %s\n", index + 1, total_, key_.c_str(), num(p.value).c_str(),
-                   status.c_str());
+      std::fprintf(stderr, "sweep %d/%d %s=%s: %s [%d/%d done%s]\n", index + 1, total_, key_.c_str(),
+                   num(value).c_str(), status.c_str(), finished_, total_, eta.c_str());
       return;
     }
     const int width = 30, filled = width * finished_ / total_;
-    std::fprintf(stderr, "\rsweep [%s%s] %d/%d (point %d: %s=%s %s)\033[K", std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), finished_, total_, index + 1, key_.c_str(),
-                 num(p.value).c_str(), p.converged() ? "ok" : "FAILED");
+    std::fprintf(stderr, "\rsweep [%s%s] %d/%d done%s (point %d: %s=%s %s)\033[K", std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), finished_, total_, eta.c_str(), index + 1, key_.c_str(),
+                 num(value).c_str(), converged ? "ok" : "FAILED");
     if (finished_ == total_) std::fprintf(stderr, "\n");
+  }
+  // Ends the bar's line on a terminal before another message (an interrupted sweep).
+  void close_line() const {
+    if (tty_ && finished_ < total_ && computed_ > 0) std::fprintf(stderr, "\n");
+  }
+
+  // 42s, 3m05s, 2h07m
+  static std::string duration_text(double seconds) {
+    const long s = std::lround(std::max(0.0, seconds));
+    if (s < 60) return fmt::format("{}s", s);
+    if (s < 3600) return fmt::format("{}m{:02}s", s / 60, s % 60);
+    return fmt::format("{}h{:02}m", s / 3600, (s % 3600) / 60);
   }
 
  private:
-  int total_, finished_ = 0;
+  int total_, finished_, computed_ = 0;
   std::string key_;
   bool tty_;
-  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_;
 };
-
-// The modes of every point, in order, as the plot's curves.
-std::vector<PlotPoint> plot_points(const std::vector<SweepPoint>& points) {
-  std::vector<PlotPoint> out;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    for (const HoverMode& m : points[i].modes)
-      out.push_back({static_cast<int>(i), points[i].value, m.label, m.exponent});
-  return out;
-}
 
 // Every output the command line asks for, checked before any point is computed (a sweep must not spend its
 // work and then find it cannot write): empty if all can be written, else the one-line reason.
@@ -179,6 +193,188 @@ std::string outputs_writable(const Options& o, bool bundle) {
     const int flags = ::fcntl(STDOUT_FILENO, F_GETFL);
     if (flags < 0 || (flags & O_ACCMODE) == O_RDONLY) return "--json: standard output is not open for writing";
   }
+  return {};
+}
+
+// ---- Finished points as records ---------------------------------------------------------------------------------
+//
+// Every output of the sweep (CSV, JSON, plots, the failure lines and the summary) is assembled from one record per
+// finished point, and the resume state file holds exactly these records. A resumed sweep therefore writes the same
+// bytes as an uninterrupted one: the records of this run go through the same JSON text as the saved ones (the
+// doubles of the plots as round-trip text, num()).
+//
+// `state` is the per-point state hook: a JSON blob that a point may produce for its successors (a starting guess,
+// the mode shapes that tracking along the sweep compares, ...). It is saved with the record after every point and
+// handed back, exactly, on --resume; whatever uses the sweep's points in order must read it from the records, never
+// from memory of this run only. Points are independent today (sweep_point), so it is null.
+struct PointRecord {
+  double value = 0;
+  bool converged = false;
+  std::string progress;  // the status of the progress line
+  std::string failure;   // the failure line, when not converged
+  std::string csv;       // its CSV rows
+  json entry;            // its element of the JSON "points"
+  std::vector<PlotPoint> plot;
+  json state;            // the per-point state hook (see above)
+};
+
+std::string csv_header(const std::string& key, bool forward) {
+  if (forward)
+    return key + ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
+                 "damping_ratio\n";
+  return key + ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,"
+               "damping_ratio\n";
+}
+
+// The record of a computed point: its CSV rows (an unconverged point is one row with its status and no numbers),
+// its JSON entry and its plot points.
+PointRecord make_record(const SweepPoint& p, const std::string& progress) {
+  PointRecord r;
+  r.value = p.value;
+  r.converged = p.converged();
+  r.progress = progress;
+  const std::string status = to_string(p.forward ? p.fs.status : p.eq.status);
+  r.entry = {{"value", p.value}, {"status", status}};
+  if (!r.converged) {
+    r.failure = p.forward ? failure_line(p.fs) : failure_line(p.eq);
+    r.csv = num(p.value) + ',' + status + ",,,,,,,,,,\n";
+    r.entry["message"] = r.failure;
+    return r;
+  }
+  std::string head;
+  if (p.forward) {
+    head = fmt::format("{},{},{},{},{},{},{}", status, num(p.fs.trim.theta_0), num(p.fs.trim.theta_1c),
+                       num(p.fs.trim.theta_1s), num(p.fs.trim.shaft_angle), num(p.fs.trim.inflow),
+                       num(p.fs.thrust_coefficient));
+    r.entry["trim"] = trim_json(p.fs);
+    r.entry["exponents"] = modes_json(p.modes);
+  } else {
+    head = fmt::format("{},{},{},{},{},{},{}", status, num(p.eq.collective), num(p.eq.inflow),
+                       num(p.eq.thrust_coefficient), num(p.eq.tip[1]), num(p.eq.tip[0]), num(p.eq.tip[2]));
+    r.entry["equilibrium"] = equilibrium_json(p.eq);
+    r.entry["modes"] = modes_json(p.modes);
+  }
+  for (const HoverMode& m : p.modes) {
+    r.csv += num(p.value) + ',' + head + ',' + m.label + ',' + num(m.exponent.real()) + ',' +
+             num(m.exponent.imag()) + ',' + num(m.damping_ratio) + '\n';
+    PlotPoint pp;
+    pp.value = p.value, pp.label = m.label, pp.field = to_string(m.field), pp.exponent = m.exponent;
+    pp.damping_ratio = m.damping_ratio;
+    r.plot.push_back(pp);
+  }
+  return r;
+}
+
+// A number written by num() (including nan, inf) back to exactly that double; throws on anything else.
+double exact_number(const json& j) {
+  const std::string& s = j.get_ref<const std::string&>();
+  char* end = nullptr;
+  const double d = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size()) throw std::runtime_error("not a number: '" + s + "'");
+  return d;
+}
+
+json record_json(int index, const PointRecord& r) {
+  json plot = json::array();
+  for (const PlotPoint& p : r.plot)
+    plot.push_back({p.label, p.field, num(p.exponent.real()), num(p.exponent.imag()), num(p.damping_ratio)});
+  return {{"index", index}, {"value", num(r.value)}, {"converged", r.converged}, {"progress", r.progress},
+          {"failure", r.failure}, {"csv", r.csv}, {"entry", r.entry}, {"plot", plot}, {"state", r.state}};
+}
+
+// Throws (nlohmann::json::exception, std::runtime_error) on a record that is not one record_json wrote.
+PointRecord record_from_json(const json& j) {
+  PointRecord r;
+  r.value = exact_number(j.at("value"));
+  r.converged = j.at("converged").get<bool>();
+  r.progress = j.at("progress").get<std::string>();
+  r.failure = j.at("failure").get<std::string>();
+  r.csv = j.at("csv").get<std::string>();
+  r.entry = j.at("entry");
+  for (const json& m : j.at("plot")) {
+    PlotPoint p;
+    p.label = m.at(0).get<std::string>();
+    p.field = m.at(1).get<std::string>();
+    p.exponent = {exact_number(m.at(2)), exact_number(m.at(3))};
+    p.damping_ratio = exact_number(m.at(4));
+    p.value = r.value;
+    r.plot.push_back(p);
+  }
+  r.state = j.at("state");
+  return r;
+}
+
+// ---- Interruption -----------------------------------------------------------------------------------------------
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void note_stop_signal(int signal) { g_stop_signal = signal; }
+
+// SIGINT and SIGTERM only set g_stop_signal while a sweep runs: the workers stop at the next point boundary and the
+// finished points are written. SA_RESETHAND: a second Ctrl-C stops at once (every file on disk is whole, each being
+// written through a temporary and a rename).
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = note_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// Test hook (docs/analysis.md §5): ROTOR_SWEEP_TEST_INTERRUPT_AFTER=K raises SIGINT in the process itself once K
+// points of this run have finished, so that a test interrupts a sweep at a known point; 0 or unset: never.
+int interrupt_after() {
+  const char* e = std::getenv("ROTOR_SWEEP_TEST_INTERRUPT_AFTER");
+  if (!e || !*e) return 0;
+  char* end = nullptr;
+  const long k = std::strtol(e, &end, 10);
+  return end != e && *end == '\0' && k > 0 && k < 1000000 ? static_cast<int>(k) : 0;
+}
+
+// What a resumed sweep must share with the saved one: the model text, the grid, and every option that changes a
+// result or where it goes (not --threads: the results do not depend on it).
+json fingerprint(const Options& o, const std::string& model_text, const std::string& key,
+                 const std::vector<double>& values) {
+  json grid = json::array();
+  for (double v : values) grid.push_back(num(v));
+  return {{"model_sha256", sha256_hex(model_text)},
+          {"over", {{"key", key}, {"values", grid}}},
+          {"options",
+           {{"MODEL", o.model}, {"--set", o.overrides}, {"--max-newton", o.max_newton},
+            {"--tolerance", num(o.tolerance)}, {"--out", o.out}, {"--csv", o.csv}, {"--plot", o.plot},
+            {"--json", o.json}, {"--no-plot", o.no_plot}}}};
+}
+
+// Why the saved fingerprint `saved` does not allow resuming `now` (empty: it does).
+std::string fingerprint_mismatch(const json& saved, const json& now, const Options& o) {
+  if (saved.value("model_sha256", "") != now["model_sha256"])
+    return o.model + " has changed since the sweep was saved (SHA-256 of its text)";
+  if (!saved.contains("over") || saved["over"] != now["over"]) {
+    std::string was = "?";
+    if (saved.contains("over") && saved["over"].contains("key") && saved["over"]["values"].is_array())
+      was = fmt::format("{} at {} points", saved["over"]["key"].dump(), saved["over"]["values"].size());
+    return "--over '" + o.over + "' is not the grid of the saved sweep (" + was + ")";
+  }
+  std::string differ;
+  const json& opts = now["options"];
+  for (auto it = opts.begin(); it != opts.end(); ++it)
+    if (!saved.contains("options") || !saved["options"].contains(it.key()) || saved["options"][it.key()] != *it)
+      differ += (differ.empty() ? "" : ", ") + it.key();
+  if (!differ.empty()) return "the saved sweep was run with other " + differ;
   return {};
 }
 
@@ -233,27 +429,155 @@ int run_sweep(const Options& o) {
     }
   }
   const bool bundle = !o.out.empty() || (o.csv.empty() && o.plot.empty() && !o.json);
+  const fs::path dir(o.out.empty() ? "rotor-sweep" : o.out);
+  // Where an interrupted sweep keeps its finished points: the resume state beside the first file output, and the
+  // partial CSV/JSON under names that are never the complete result's (sweep.partial.csv, FILE.partial.csv).
+  const fs::path state_path = bundle           ? dir / "sweep.resume.json"
+                              : !o.csv.empty() ? fs::path(o.csv + ".resume.json")
+                              : !o.plot.empty() ? fs::path(o.plot + ".resume.json")
+                                                : fs::path();
+  std::vector<fs::path> partial_csvs;
+  fs::path partial_json;
+  if (bundle) partial_csvs.push_back(dir / "sweep.partial.csv"), partial_json = dir / "sweep.partial.json";
+  if (!o.csv.empty()) partial_csvs.push_back(partial_name(o.csv));
+  if (o.resume && state_path.empty()) {
+    std::fprintf(stderr, "rotor sweep: --resume: a sweep printing only --json keeps no resume state; give --out, "
+                 "--csv or --plot (the state file goes beside them)\n");
+    return kUsage;
+  }
   if (const std::string why = outputs_writable(o, bundle); !why.empty()) {
     std::fprintf(stderr, "rotor sweep: %s\n", why.c_str());
     return kIoError;
   }
+  const auto model_text = read_text(o.model);
+  if (!model_text) {
+    std::fprintf(stderr, "rotor sweep: cannot read %s: %s\n", o.model.c_str(), std::strerror(errno));
+    return kIoError;
+  }
+  const json fingerprint_now = fingerprint(o, *model_text, key, values);
   const int total = static_cast<int>(values.size());
+  std::vector<std::optional<PointRecord>> records(values.size());
+  std::error_code ec;
+  if (o.resume) {
+    const auto text = read_text(state_path);
+    if (!text) {
+      std::fprintf(stderr, "rotor sweep: --resume: no interrupted sweep to resume (no %s); run the command without "
+                   "--resume\n", state_path.c_str());
+      return kUsage;
+    }
+    try {
+      const json saved = json::parse(*text);
+      if (saved.value("rotor_sweep_state", 0) != 1) throw std::runtime_error("no \"rotor_sweep_state\": 1");
+      if (const std::string why = fingerprint_mismatch(saved.at("fingerprint"), fingerprint_now, o); !why.empty()) {
+        std::fprintf(stderr, "rotor sweep: --resume: %s; cannot resume %s (run without --resume to start again)\n",
+                     why.c_str(), state_path.c_str());
+        return kUsage;
+      }
+      for (const json& r : saved.at("points")) {
+        const int i = r.at("index").get<int>();
+        if (i < 0 || i >= total || records[i]) throw std::runtime_error("point index " + std::to_string(i));
+        records[i] = record_from_json(r);
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rotor sweep: --resume: %s is not a sweep resume state (%s); run without --resume to "
+                   "start again\n", state_path.c_str(), e.what());
+      return kUsage;
+    }
+  } else if (!state_path.empty() && fs::exists(state_path, ec)) {
+    std::fprintf(stderr, "rotor sweep: note: starting again; this sweep replaces the resume state %s of an "
+                 "interrupted one (--resume would have continued it)\n", state_path.c_str());
+  }
+  std::vector<int> todo;
+  for (int i = 0; i < total; ++i)
+    if (!records[i]) todo.push_back(i);
+
+  // The files of the finished points: the resume state (all records) and the partial CSV and JSON.
+  const bool dir_existed = fs::exists(dir, ec);
+  auto partial_doc = [&] {
+    json jp = json::array(), missing = json::array();
+    int done = 0;
+    for (int i = 0; i < total; ++i) {
+      if (records[i]) {
+        jp.push_back(records[i]->entry);
+        ++done;
+      } else {
+        missing.push_back(values[i]);
+      }
+    }
+    return json{{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"partial", true},
+                {"points_done", done}, {"points_total", total}, {"missing", missing}, {"points", jp}};
+  };
+  auto save_progress = [&] {
+    if (state_path.empty()) return;
+    if (bundle) {
+      fs::create_directories(dir, ec);
+      if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create directory " + dir.string());
+    }
+    json points = json::array();
+    std::string csv = csv_header(key, forward);
+    for (int i = 0; i < total; ++i)
+      if (records[i]) {
+        points.push_back(record_json(i, *records[i]));
+        csv += records[i]->csv;
+      }
+    write_file(state_path, json{{"rotor_sweep_state", 1}, {"fingerprint", fingerprint_now}, {"points_total", total},
+                                {"points", points}}.dump() + "\n");
+    for (const fs::path& p : partial_csvs) write_file(p, csv);
+    if (!partial_json.empty()) write_file(partial_json, partial_doc().dump(2) + "\n");
+  };
+  auto remove_progress = [&] {
+    std::error_code ignored;
+    if (!state_path.empty()) fs::remove(state_path, ignored);
+    for (const fs::path& p : partial_csvs) fs::remove(p, ignored);
+    if (!partial_json.empty()) fs::remove(partial_json, ignored);
+  };
+
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::clamp(o.threads > 0 ? o.threads : hw, 1, total);
-  std::vector<SweepPoint> points(values.size());
+  const int threads = std::clamp(o.threads > 0 ? o.threads : hw, 1, std::max(1, static_cast<int>(todo.size())));
   std::vector<std::string> errors(values.size());
-  std::atomic<int> next{0};
-  Progress progress(total, key);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;  // records, errors, progress, the saves
+  Progress progress(total, total - static_cast<int>(todo.size()), key);
+  const int stop_after = interrupt_after();
+  int computed = 0;
+  // During the run the finished points are saved every few seconds (a sweep killed without a signal loses at
+  // most that much); an interrupted sweep saves them all before it exits.
+  auto last_save = std::chrono::steady_clock::now();
+  bool save_warned = false;
+  const StopSignals stop_signals;
   auto worker = [&] {
-    for (int i = next++; i < total; i = next++) {
-      points[i] = sweep_point(o, key, values[i], forward, calibrated.get(), calibration_error, errors[i]);
-      const SweepPoint& p = points[i];
+    for (;;) {
+      if (g_stop_signal != 0) return;
+      const std::size_t t = next++;
+      if (t >= todo.size()) return;
+      const int i = todo[t];
+      std::string error;
+      const SweepPoint p = sweep_point(o, key, values[i], forward, calibrated.get(), calibration_error, error);
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!error.empty()) {
+        errors[i] = error;
+        progress.done(i, p.value, false, "model error");
+        continue;
+      }
       const std::string status =
-          !errors[i].empty() ? "model error"
-          : p.converged()    ? fmt::format("{} ({} iterations)", forward ? "trimmed" : "converged",
-                                           forward ? p.fs.iterations : p.eq.iterations)
-                             : (forward ? failure_line(p.fs) : failure_line(p.eq));
-      progress.done(i, p, status);
+          p.converged() ? fmt::format("{} ({} iterations)", forward ? "trimmed" : "converged",
+                                      forward ? p.fs.iterations : p.eq.iterations)
+                        : (forward ? failure_line(p.fs) : failure_line(p.eq));
+      // through the record's JSON text, as a resumed sweep reads it
+      records[i] = record_from_json(json::parse(record_json(i, make_record(p, status)).dump()));
+      progress.done(i, p.value, p.converged(), status);
+      ++computed;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_save > std::chrono::seconds(2) && computed < static_cast<int>(todo.size())) {
+        try {
+          save_progress();
+        } catch (const std::exception& e) {
+          if (!save_warned) std::fprintf(stderr, "rotor sweep: warning: %s (finished points not saved)\n", e.what());
+          save_warned = true;
+        }
+        last_save = now;
+      }
+      if (stop_after > 0 && computed == stop_after) std::raise(SIGINT);
     }
   };
   std::vector<std::thread> pool;
@@ -262,80 +586,86 @@ int run_sweep(const Options& o) {
   for (std::thread& t : pool) t.join();
   for (int i = 0; i < total; ++i)
     if (!errors[i].empty()) {
+      // A model error stands at every run of this sweep: nothing of it stays (not even a resume state).
+      progress.close_line();
       std::fprintf(stderr, "%s\n", errors[i].c_str());
+      remove_progress();
+      if (bundle && !dir_existed) fs::remove(dir, ec);  // only if empty
       return kModelError;
     }
-  PlotSweep plotted;
-  for (const SweepPoint& p : points) {
-    plotted.values.push_back(p.value);
-    plotted.failed.push_back(!p.converged());
-  }
-  bool all_converged = true;
-  for (int i = 0; i < total; ++i)
-    if (!points[i].converged()) {
-      all_converged = false;
-      std::fprintf(stderr, "rotor sweep: point %d (%s=%s): %s\n", i + 1, key.c_str(), num(points[i].value).c_str(),
-                   points[i].forward ? failure_line(points[i].fs).c_str() : failure_line(points[i].eq).c_str());
+  const int done = static_cast<int>(std::count_if(records.begin(), records.end(), [](const auto& r) { return r.has_value(); }));
+  if (done < total) {
+    // Interrupted (g_stop_signal): the finished points, marked partial, and how to go on.
+    progress.close_line();
+    const char* signal = g_stop_signal == SIGTERM ? "SIGTERM" : "SIGINT";
+    try {
+      save_progress();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rotor sweep: interrupted (%s) after %d of %d points, and %s\n", signal, done, total,
+                   e.what());
+      return kIoError;
     }
+    if (o.json) {
+      fmt::print("{}\n", partial_doc().dump(2));
+      std::fflush(stdout);
+    }
+    std::string where;
+    for (const fs::path& p : partial_csvs) where += (where.empty() ? "" : ", ") + p.string();
+    if (!partial_json.empty()) where += ", " + partial_json.string();
+    if (o.json) where += std::string(where.empty() ? "" : ", ") + "stdout (\"partial\": true)";
+    if (state_path.empty())
+      std::fprintf(stderr, "rotor sweep: interrupted (%s) after %d of %d points: finished points on %s; no file "
+                   "output, so no --resume (give --out or --csv)\n", signal, done, total, where.c_str());
+    else
+      std::fprintf(stderr, "rotor sweep: interrupted (%s) after %d of %d points: finished points in %s; the same "
+                   "command with --resume computes the other %d (state in %s)\n", signal, done, total,
+                   where.empty() ? state_path.c_str() : where.c_str(), total - done, state_path.c_str());
+    return kInterrupted;
+  }
 
-  // CSV: one row per (point, mode); an unconverged point is one row with its status and no numbers.
-  std::ostringstream csv;
-  if (forward)
-    csv << key << ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
-        << "damping_ratio\n";
-  else
-    csv << key << ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,"
-        << "damping_ratio\n";
+  // Complete: every output from the records, in sweep order.
+  PlotSweep plotted;
+  std::vector<PlotPoint> plot_points;
+  std::string csv = csv_header(key, forward);
   json jp = json::array();
-  for (const SweepPoint& p : points) {
-    const std::string status = to_string(p.forward ? p.fs.status : p.eq.status);
-    json e = {{"value", p.value}, {"status", status}};
-    if (!p.converged()) {
-      csv << num(p.value) << ',' << status << ",,,,,,,,,,\n";
-      e["message"] = p.forward ? failure_line(p.fs) : failure_line(p.eq);
-      jp.push_back(e);
-      continue;
+  bool all_converged = true;
+  for (int i = 0; i < total; ++i) {
+    const PointRecord& r = *records[i];
+    plotted.values.push_back(r.value);
+    plotted.failed.push_back(!r.converged);
+    for (PlotPoint p : r.plot) {
+      p.point = i;
+      plot_points.push_back(p);
     }
-    std::string head;
-    if (p.forward) {
-      head = fmt::format("{},{},{},{},{},{},{}", status, num(p.fs.trim.theta_0), num(p.fs.trim.theta_1c),
-                         num(p.fs.trim.theta_1s), num(p.fs.trim.shaft_angle), num(p.fs.trim.inflow),
-                         num(p.fs.thrust_coefficient));
-      e["trim"] = trim_json(p.fs);
-      e["exponents"] = modes_json(p.modes);
-    } else {
-      head = fmt::format("{},{},{},{},{},{},{}", status, num(p.eq.collective), num(p.eq.inflow),
-                         num(p.eq.thrust_coefficient), num(p.eq.tip[1]), num(p.eq.tip[0]), num(p.eq.tip[2]));
-      e["equilibrium"] = equilibrium_json(p.eq);
-      e["modes"] = modes_json(p.modes);
+    csv += r.csv;
+    jp.push_back(r.entry);
+    if (!r.converged) {
+      all_converged = false;
+      std::fprintf(stderr, "rotor sweep: point %d (%s=%s): %s\n", i + 1, key.c_str(), num(r.value).c_str(),
+                   r.failure.c_str());
     }
-    for (const HoverMode& m : p.modes)
-      csv << num(p.value) << ',' << head << ',' << m.label << ',' << num(m.exponent.real()) << ','
-          << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << '\n';
-    jp.push_back(e);
   }
-  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"points", jp}};
+  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"partial", false}, {"points", jp}};
   try {
     if (bundle) {
-      const fs::path dir(o.out.empty() ? "rotor-sweep" : o.out);
-      std::error_code ec;
       fs::create_directories(dir, ec);
       if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create directory " + dir.string());
-      write_file(dir / "sweep.csv", csv.str());
+      write_file(dir / "sweep.csv", csv);
       write_file(dir / "sweep.json", doc.dump(2) + "\n");
-      if (!o.no_plot) plot(dir, key, plot_points(points), {}, plotted);
-      std::fprintf(stderr, "rotor sweep: results in %s\n", dir.c_str());
+      if (!o.no_plot) plot(dir, key, plot_points, {}, plotted);
     }
-    if (!o.csv.empty()) write_file(o.csv, csv.str());
+    if (!o.csv.empty()) write_file(o.csv, csv);
     if (!o.plot.empty()) {
       const fs::path target(o.plot);
-      const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-      plot(dir, key, plot_points(points), target, plotted);
+      const fs::path plot_dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+      plot(plot_dir, key, plot_points, target, plotted);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rotor sweep: %s\n", e.what());
     return kIoError;
   }
+  remove_progress();  // the complete files stand; nothing to resume
+  if (bundle) std::fprintf(stderr, "rotor sweep: results in %s\n", dir.c_str());
   if (o.json) {
     bool written = true;
     try {

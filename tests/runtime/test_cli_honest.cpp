@@ -5,7 +5,10 @@
 //   - a sweep over a key the trim solves for (every point the same) is a usage error naming the trim;
 //   - sweep outputs: unique temporaries, every file through temporary + rename, every output checked before
 //     any point is computed;
-//   - failed sweep points are marked in the plots and listed in the summary line.
+//   - failed sweep points are marked in the plots and listed in the summary line;
+//   - an interrupted sweep writes its finished points (marked partial), exits 130, and --resume finishes it with
+//     the files of an uninterrupted run; the progress shows an ETA (item 13);
+//   - the damping plots have one panel per field, each on its own y range (item 10).
 // The executable is found as in test_cli.cpp (BUILD/runtime/rotor or ROTOR_EXE).
 #include <gtest/gtest.h>
 
@@ -14,11 +17,15 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <regex>
+#include <sstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -66,11 +73,13 @@ fs::path fresh_dir(const std::string& tag) {
   return dir;
 }
 
-// Runs `rotor ARGS` from the source folder; `redirect_out` is the shell redirection of stdout.
-RunResult rotor_to(const std::string& args, const std::string& redirect_out) {
+// Runs `rotor ARGS` from the source folder; `redirect_out` is the shell redirection of stdout, `env` variable
+// assignments for it (VAR=VALUE ...).
+RunResult rotor_to(const std::string& args, const std::string& redirect_out, const std::string& env = "") {
   const fs::path dir = fresh_dir("run");
   const std::string err = (dir / "err.txt").string();
-  const std::string cmd = "cd '" + kSrc + "' && '" + rotor_exe() + "' " + args + " " + redirect_out + " 2>'" + err + "'";
+  const std::string cmd =
+      "cd '" + kSrc + "' && " + env + " '" + rotor_exe() + "' " + args + " " + redirect_out + " 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -79,10 +88,10 @@ RunResult rotor_to(const std::string& args, const std::string& redirect_out) {
   return r;
 }
 
-RunResult run_cli(const std::string& args) {
+RunResult run_cli(const std::string& args, const std::string& env = "") {
   const fs::path dir = fresh_dir("out");
   const fs::path out = dir / "out.txt";
-  RunResult r = rotor_to(args, ">'" + out.string() + "'");
+  RunResult r = rotor_to(args, ">'" + out.string() + "'", env);
   r.out = slurp(out);
   fs::remove_all(dir);
   return r;
@@ -296,5 +305,230 @@ TEST(cli, sweep_marks_failed_points_in_plots_and_summary) {
                               "them in the files\n"),
             std::string::npos)
       << csv_only.err;
+  fs::remove_all(dir);
+}
+
+// ---- Item 13: interruption, --resume, ETA ------------------------------------------------------------------------
+
+namespace {
+
+const std::string kInterrupt2 = "ROTOR_SWEEP_TEST_INTERRUPT_AFTER=2";  // the test hook: SIGINT after 2 points
+
+// The lines of `text` whose first CSV field is one of `values` (and the header).
+std::string csv_rows_of(const std::string& text, const std::set<std::string>& values) {
+  std::istringstream in(text);
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  while (std::getline(in, line))
+    if (values.count(line.substr(0, line.find(',')))) out += line + "\n";
+  return out;
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+// Five hover points on one thread, SIGINT (the test hook raises it in the process) after the second: exit 130,
+// the partial CSV/JSON hold exactly the two finished points (the same rows and entries as the uninterrupted run)
+// and say so, no complete file pretends to be there; the same command with --resume computes only the three
+// missing points, and the files are those of the uninterrupted run byte for byte.
+TEST(cli, sweep_interrupted_then_resumed_equals_uninterrupted) {
+  const fs::path whole = fresh_dir("whole"), cut = fresh_dir("cut");
+  const std::string sweep = "sweep " + kRigid + " --over flight.collective=0:0.4:0.1 --threads 1 --out ";
+  const RunResult a = run_cli(sweep + "'" + whole.string() + "'");
+  ASSERT_EQ(a.code, 0) << a.err;
+  // the progress lines carry the points done and an ETA, the last the time taken
+  EXPECT_TRUE(std::regex_search(a.err, std::regex("sweep 1/5 flight\\.collective=0: converged \\([0-9]+ iterations\\) "
+                                                  "\\[1/5 done, ETA [0-9]+s\\]\n")))
+      << a.err;
+  EXPECT_TRUE(std::regex_search(a.err, std::regex("sweep 5/5 [^\n]* \\[5/5 done in [0-9]+s\\]\n"))) << a.err;
+
+  const RunResult b = run_cli(sweep + "'" + cut.string() + "'", kInterrupt2);
+  EXPECT_EQ(b.code, 130) << b.err;
+  const std::string c = cut.string();
+  EXPECT_NE(b.err.find("\nrotor sweep: interrupted (SIGINT) after 2 of 5 points: finished points in " + c +
+                       "/sweep.partial.csv, " + c + "/sweep.partial.json; the same command with --resume computes "
+                       "the other 3 (state in " + c + "/sweep.resume.json)\n"),
+            std::string::npos)
+      << b.err;
+  EXPECT_EQ(b.err.find("sweep 3/5"), std::string::npos) << b.err;  // stopped at the point boundary
+  EXPECT_EQ(listing(cut), (std::set<std::string>{"sweep.partial.csv", "sweep.partial.json", "sweep.resume.json"}));
+  const std::string whole_csv = slurp(whole / "sweep.csv");
+  EXPECT_EQ(slurp(cut / "sweep.partial.csv"), csv_rows_of(whole_csv, {"0", "0.1"}));
+  const json partial = json::parse(slurp(cut / "sweep.partial.json"));
+  const json complete = json::parse(slurp(whole / "sweep.json"));
+  EXPECT_EQ(partial.at("partial"), true);
+  EXPECT_EQ(complete.at("partial"), false);
+  EXPECT_EQ(partial.at("points_done"), 2);
+  EXPECT_EQ(partial.at("points_total"), 5);
+  EXPECT_EQ(partial.at("missing"), json::parse("[0.2, 0.3, 0.4]"));
+  ASSERT_EQ(partial.at("points").size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(partial["points"][i], complete["points"][i]) << i;
+
+  const RunResult r = run_cli(sweep + "'" + c + "' --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("sweep 1/5"), std::string::npos) << r.err;  // the saved points are not computed again
+  EXPECT_EQ(r.err.find("sweep 2/5"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("sweep 3/5 [^\n]* \\[3/5 done, ETA [0-9]+s\\]\n"))) << r.err;
+  EXPECT_EQ(listing(cut), listing(whole));  // the partial files and the state are gone
+  for (const char* f : {"sweep.csv", "sweep.json", "modes.dat"}) EXPECT_EQ(slurp(cut / f), slurp(whole / f)) << f;
+  // the script names its own folder's plots
+  EXPECT_EQ(slurp(cut / "plot.gp"), replace_all(slurp(whole / "plot.gp"), whole.string(), c));
+  fs::remove_all(whole);
+  fs::remove_all(cut);
+}
+
+// --resume refuses (exit 2, one line, the state kept) a sweep whose model text, grid or options changed since it
+// was interrupted, and one with nothing to resume; a --csv sweep keeps its state beside the CSV. --json on stdout
+// prints the partial document.
+TEST(cli, sweep_resume_refuses_a_changed_sweep) {
+  const fs::path dir = fresh_dir("refuse");
+  const fs::path model = dir / "model.yaml";
+  const std::string text = slurp(kSrc + "/" + kRigid);
+  std::ofstream(model) << text;
+  const fs::path csv = dir / "out.csv";
+  const std::string m = model.string(), state = csv.string() + ".resume.json";
+  auto sweep = [&](const std::string& over, const std::string& extra) {
+    return "sweep '" + m + "' --over flight.collective=" + over + " --threads 1 --csv '" + csv.string() + "' " + extra;
+  };
+  const RunResult cut = run_cli(sweep("0:0.3:0.1", "--json"), kInterrupt2);
+  ASSERT_EQ(cut.code, 130) << cut.err;
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"model.yaml", "out.partial.csv", "out.csv.resume.json"}));
+  const json printed = json::parse(cut.out);
+  EXPECT_EQ(printed.at("partial"), true);
+  EXPECT_EQ(printed.at("points").size(), 2u);
+  const std::string saved = slurp(state);
+
+  std::ofstream(model) << text << "# a comment changes the text\n";
+  const RunResult changed = run_cli(sweep("0:0.3:0.1", "--json --resume"));
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_EQ(changed.err, "rotor sweep: --resume: " + m + " has changed since the sweep was saved (SHA-256 of its "
+                         "text); cannot resume " + state + " (run without --resume to start again)\n");
+  std::ofstream(model) << text;
+  const RunResult grid = run_cli(sweep("0:0.4:0.1", "--json --resume"));
+  EXPECT_EQ(grid.code, 2);
+  EXPECT_EQ(grid.err, "rotor sweep: --resume: --over 'flight.collective=0:0.4:0.1' is not the grid of the saved "
+                      "sweep (\"flight.collective\" at 4 points); cannot resume " + state +
+                      " (run without --resume to start again)\n");
+  const RunResult options = run_cli(sweep("0:0.3:0.1", "--json --resume --set rotor.lock_number=6"));
+  EXPECT_EQ(options.code, 2);
+  EXPECT_EQ(options.err, "rotor sweep: --resume: the saved sweep was run with other --set; cannot resume " + state +
+                         " (run without --resume to start again)\n");
+  EXPECT_EQ(slurp(state), saved);  // a refusal leaves the state alone
+  const RunResult nothing = run_cli("sweep '" + m + "' --over flight.collective=0:0.3:0.1 --resume --out '" +
+                                    (dir / "none").string() + "'");
+  EXPECT_EQ(nothing.code, 2);
+  EXPECT_EQ(nothing.err, "rotor sweep: --resume: no interrupted sweep to resume (no " + (dir / "none").string() +
+                         "/sweep.resume.json); run the command without --resume\n");
+  EXPECT_FALSE(fs::exists(dir / "none"));
+
+  const RunResult resumed = run_cli(sweep("0:0.3:0.1", "--json --resume"));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"model.yaml", "out.csv"}));
+  const RunResult once = run_cli(sweep("0:0.3:0.1", "--json"));
+  ASSERT_EQ(once.code, 0) << once.err;
+  EXPECT_EQ(resumed.out, once.out);
+  fs::remove_all(dir);
+}
+
+// ---- Item 10: damping per field ----------------------------------------------------------------------------------
+
+namespace {
+
+struct Panel {
+  std::string field, column;  // "lag", "real" | "damping_ratio"
+  double lo = 0, hi = 0;
+  std::vector<int> blocks;
+};
+
+}  // namespace
+
+// The rigid flap-lag blade: flap Re s near -0.3, lag near -0.01. The damping plot is a multiplot with one row per
+// field (lag, flap), Re s and the damping ratio side by side; each panel plots exactly its field's data blocks and
+// its y range covers its own values and is not wider than 1.2 times their span (so the lag panel does not reach the
+// flap values). With gnuplot installed, the script renders without error.
+TEST(cli, sweep_plots_damping_per_field) {
+  const fs::path dir = fresh_dir("panels");
+  const RunResult r = run_cli("sweep " + kRigid + " --over flight.collective=0:0.3:0.1 --out '" + dir.string() +
+                              "' --plot '" + (dir / "alone.svg").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  // modes.dat: one block per label, its field in brackets; columns key, real, imag, damping ratio
+  std::map<int, std::string> field_of;
+  std::map<int, std::vector<std::array<double, 4>>> rows;
+  {
+    std::istringstream in(slurp(dir / "modes.dat"));
+    std::string line;
+    int block = -1;
+    const std::regex head("^# (.+) \\[(lag|flap|torsion)\\]$");
+    while (std::getline(in, line)) {
+      std::smatch m;
+      if (std::regex_match(line, m, head)) {
+        field_of[++block] = m[2];
+      } else if (!line.empty() && line[0] != '#') {
+        std::array<double, 4> v{};
+        std::istringstream ls(line);
+        for (double& x : v) ls >> x;
+        ASSERT_TRUE(ls) << line;
+        rows[block].push_back(v);
+      }
+    }
+  }
+  ASSERT_GE(field_of.size(), 2u);
+  for (const char* file : {"plot.gp", "alone.svg.gp"}) {
+    SCOPED_TRACE(file);
+    const std::string gp = slurp(dir / file);
+    EXPECT_NE(gp.find("set multiplot layout 2,2 "), std::string::npos) << gp;
+    std::vector<Panel> panels;
+    std::istringstream in(gp);
+    std::string line;
+    const std::regex panel("^# panel (\\w+) (\\w+)$"), range("^set yrange \\[([^:]+):([^\\]]+)\\]$"),
+        index("index ([0-9]+) using");
+    while (std::getline(in, line)) {
+      std::smatch m;
+      if (std::regex_match(line, m, panel)) {
+        panels.push_back({m[1], m[2]});
+      } else if (!panels.empty() && std::regex_match(line, m, range)) {
+        panels.back().lo = std::stod(m[1]);
+        panels.back().hi = std::stod(m[2]);
+      } else if (line.rfind("unset multiplot", 0) == 0) {
+        break;
+      } else if (!panels.empty()) {
+        for (std::sregex_iterator it(line.begin(), line.end(), index), end; it != end; ++it)
+          panels.back().blocks.push_back(std::stoi((*it)[1]));
+      }
+    }
+    ASSERT_EQ(panels.size(), 4u) << gp;
+    EXPECT_EQ(panels[0].field, "lag");
+    EXPECT_EQ(panels[2].field, "flap");
+    double flap_real_min = HUGE_VAL, lag_real_max = -HUGE_VAL;
+    for (const Panel& p : panels) {
+      SCOPED_TRACE(p.field + " " + p.column);
+      std::vector<int> expected;
+      for (const auto& [b, f] : field_of)
+        if (f == p.field) expected.push_back(b);
+      EXPECT_EQ(p.blocks, expected);
+      const int col = p.column == "real" ? 1 : 3;
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (int b : p.blocks)
+        for (const auto& v : rows[b]) lo = std::min(lo, v[col]), hi = std::max(hi, v[col]);
+      EXPECT_LE(p.lo, lo);
+      EXPECT_GE(p.hi, hi);
+      EXPECT_LE(p.hi - p.lo, 1.2 * (hi - lo)) << lo << " " << hi;
+      if (p.field == "flap" && col == 1) flap_real_min = lo;
+      if (p.field == "lag" && col == 1) lag_real_max = hi;
+    }
+    EXPECT_LT(flap_real_min, -0.1);  // the flap modes are well damped ...
+    EXPECT_GT(lag_real_max, -0.1);   // ... the lag modes barely, and each has its own axis
+    EXPECT_LT(panels[2].lo, panels[0].lo);
+  }
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_GT(fs::file_size(dir / "damping.png"), 1000u);
+    EXPECT_NE(slurp(dir / "alone.svg").find("<svg"), std::string::npos);
+  }
   fs::remove_all(dir);
 }
