@@ -175,7 +175,8 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<PlotPoi
     // range its own modes' (panel_range). The caption of the failed points is drawn once, under the last row.
     gp << "set output " << gnuplot_quote(out[0].string()) << "\n";
     against_key();
-    gp << "set multiplot layout " << rows << ",2 title " << gnuplot_quote("Damping per field against " + key) << "\n";
+    gp << "set multiplot layout " << rows << ",2 title " << gnuplot_quote("Damping per field against " + key) << "\n"
+       << "set lmargin 14\nset rmargin 17\n";  // the same plot width in every panel, whatever its tics and key
     for (int r = 0; r < rows; ++r) {
       const std::vector<std::size_t>& which = blocks[fields[r]];
       gp << (r + 1 == rows && !failed.empty() ? "set bmargin 5\n" : "set bmargin\n");
@@ -193,7 +194,7 @@ bool plot(const fs::path& dir, const std::string& key, const std::vector<PlotPoi
         if (r == 0 && column == 0 && !failed.empty()) gp << "unset label 1\n";  // drawn once (screen position)
       }
     }
-    gp << "unset multiplot\nset bmargin\nset autoscale y\n";
+    gp << "unset multiplot\nset lmargin\nset rmargin\nset bmargin\nset autoscale y\n";
     if (!single) {
       gp << "set terminal pngcairo size 900,600 noenhanced\n";
       if (!failed.empty()) {
