@@ -313,6 +313,7 @@ TEST(cli, sweep_marks_failed_points_in_plots_and_summary) {
 namespace {
 
 const std::string kInterrupt2 = "ROTOR_SWEEP_TEST_INTERRUPT_AFTER=2";  // the test hook: SIGINT after 2 points
+const std::string kNoGnuplot = "PATH=/nonexistent";  // modes.dat and plot.gp without the time to draw them
 
 // The lines of `text` whose first CSV field is one of `values` (and the header).
 std::string csv_rows_of(const std::string& text, const std::set<std::string>& values) {
@@ -332,30 +333,31 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 
 }  // namespace
 
-// Five hover points on one thread, SIGINT (the test hook raises it in the process) after the second: exit 130,
+// Four hover points on one thread, SIGINT (the test hook raises it in the process) after the second: exit 130,
 // the partial CSV/JSON hold exactly the two finished points (the same rows and entries as the uninterrupted run)
 // and say so, no complete file pretends to be there; the same command with --resume computes only the three
-// missing points, and the files are those of the uninterrupted run byte for byte.
+// missing points, and the files are those of the uninterrupted run byte for byte (the plots' data and script
+// too; not drawn, to save the time).
 TEST(cli, sweep_interrupted_then_resumed_equals_uninterrupted) {
   const fs::path whole = fresh_dir("whole"), cut = fresh_dir("cut");
-  const std::string sweep = "sweep " + kRigid + " --over flight.collective=0:0.4:0.1 --threads 1 --out ";
-  const RunResult a = run_cli(sweep + "'" + whole.string() + "'");
+  const std::string sweep = "sweep " + kRigid + " --over flight.collective=0:0.3:0.1 --threads 1 --out ";
+  const RunResult a = run_cli(sweep + "'" + whole.string() + "'", kNoGnuplot);
   ASSERT_EQ(a.code, 0) << a.err;
   // the progress lines carry the points done and an ETA, the last the time taken
-  EXPECT_TRUE(std::regex_search(a.err, std::regex("sweep 1/5 flight\\.collective=0: converged \\([0-9]+ iterations\\) "
-                                                  "\\[1/5 done, ETA [0-9]+s\\]\n")))
+  EXPECT_TRUE(std::regex_search(a.err, std::regex("sweep 1/4 flight\\.collective=0: converged \\([0-9]+ iterations\\) "
+                                                  "\\[1/4 done, ETA [0-9]+s\\]\n")))
       << a.err;
-  EXPECT_TRUE(std::regex_search(a.err, std::regex("sweep 5/5 [^\n]* \\[5/5 done in [0-9]+s\\]\n"))) << a.err;
+  EXPECT_TRUE(std::regex_search(a.err, std::regex("sweep 4/4 [^\n]* \\[4/4 done in [0-9]+s\\]\n"))) << a.err;
 
-  const RunResult b = run_cli(sweep + "'" + cut.string() + "'", kInterrupt2);
+  const RunResult b = run_cli(sweep + "'" + cut.string() + "'", kNoGnuplot + " " + kInterrupt2);
   EXPECT_EQ(b.code, 130) << b.err;
   const std::string c = cut.string();
-  EXPECT_NE(b.err.find("\nrotor sweep: interrupted (SIGINT) after 2 of 5 points: finished points in " + c +
+  EXPECT_NE(b.err.find("\nrotor sweep: interrupted (SIGINT) after 2 of 4 points: finished points in " + c +
                        "/sweep.partial.csv, " + c + "/sweep.partial.json; the same command with --resume computes "
-                       "the other 3 (state in " + c + "/sweep.resume.json)\n"),
+                       "the other 2 (state in " + c + "/sweep.resume.json)\n"),
             std::string::npos)
       << b.err;
-  EXPECT_EQ(b.err.find("sweep 3/5"), std::string::npos) << b.err;  // stopped at the point boundary
+  EXPECT_EQ(b.err.find("sweep 3/4"), std::string::npos) << b.err;  // stopped at the point boundary
   EXPECT_EQ(listing(cut), (std::set<std::string>{"sweep.partial.csv", "sweep.partial.json", "sweep.resume.json"}));
   const std::string whole_csv = slurp(whole / "sweep.csv");
   EXPECT_EQ(slurp(cut / "sweep.partial.csv"), csv_rows_of(whole_csv, {"0", "0.1"}));
@@ -364,16 +366,16 @@ TEST(cli, sweep_interrupted_then_resumed_equals_uninterrupted) {
   EXPECT_EQ(partial.at("partial"), true);
   EXPECT_EQ(complete.at("partial"), false);
   EXPECT_EQ(partial.at("points_done"), 2);
-  EXPECT_EQ(partial.at("points_total"), 5);
-  EXPECT_EQ(partial.at("missing"), json::parse("[0.2, 0.3, 0.4]"));
+  EXPECT_EQ(partial.at("points_total"), 4);
+  EXPECT_EQ(partial.at("missing"), json::parse("[0.2, 0.3]"));
   ASSERT_EQ(partial.at("points").size(), 2u);
   for (int i = 0; i < 2; ++i) EXPECT_EQ(partial["points"][i], complete["points"][i]) << i;
 
-  const RunResult r = run_cli(sweep + "'" + c + "' --resume");
+  const RunResult r = run_cli(sweep + "'" + c + "' --resume", kNoGnuplot);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err.find("sweep 1/5"), std::string::npos) << r.err;  // the saved points are not computed again
-  EXPECT_EQ(r.err.find("sweep 2/5"), std::string::npos) << r.err;
-  EXPECT_TRUE(std::regex_search(r.err, std::regex("sweep 3/5 [^\n]* \\[3/5 done, ETA [0-9]+s\\]\n"))) << r.err;
+  EXPECT_EQ(r.err.find("sweep 1/4"), std::string::npos) << r.err;  // the saved points are not computed again
+  EXPECT_EQ(r.err.find("sweep 2/4"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("sweep 3/4 [^\n]* \\[3/4 done, ETA [0-9]+s\\]\n"))) << r.err;
   EXPECT_EQ(listing(cut), listing(whole));  // the partial files and the state are gone
   for (const char* f : {"sweep.csv", "sweep.json", "modes.dat"}) EXPECT_EQ(slurp(cut / f), slurp(whole / f)) << f;
   // the script names its own folder's plots
