@@ -306,9 +306,11 @@ PointRecord record_from_json(const json& j) {
 
 // ---- Interruption -----------------------------------------------------------------------------------------------
 
-volatile std::sig_atomic_t g_stop_signal = 0;
+// Set by the handler, read by the worker threads: a lock-free atomic (safe in a signal handler and across threads).
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
-void note_stop_signal(int signal) { g_stop_signal = signal; }
+void note_stop_signal(int signal) { g_stop_signal.store(signal, std::memory_order_relaxed); }
 
 // SIGINT and SIGTERM only set g_stop_signal while a sweep runs: the workers stop at the next point boundary and the
 // finished points are written. SA_RESETHAND: a second Ctrl-C stops at once (every file on disk is whole, each being
@@ -316,7 +318,7 @@ void note_stop_signal(int signal) { g_stop_signal = signal; }
 class StopSignals {
  public:
   StopSignals() {
-    g_stop_signal = 0;
+    g_stop_signal.store(0);
     struct sigaction sa {};
     sa.sa_handler = note_stop_signal;
     sigemptyset(&sa.sa_mask);
@@ -335,14 +337,27 @@ class StopSignals {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
-// Test hook (docs/analysis.md §5): ROTOR_SWEEP_TEST_INTERRUPT_AFTER=K raises SIGINT in the process itself once K
-// points of this run have finished, so that a test interrupts a sweep at a known point; 0 or unset: never.
-int interrupt_after() {
+// Test hook (docs/analysis.md §5): ROTOR_SWEEP_TEST_INTERRUPT_AFTER=K (or K:TERM) raises SIGINT (SIGTERM) in the
+// process itself once K points of this run have finished, so that a test interrupts a sweep at a known point;
+// unset or anything else: never.
+struct InterruptHook {
+  int after = 0;
+  int signal = SIGINT;
+};
+
+InterruptHook interrupt_hook() {
+  InterruptHook h;
   const char* e = std::getenv("ROTOR_SWEEP_TEST_INTERRUPT_AFTER");
-  if (!e || !*e) return 0;
+  if (!e || !*e) return h;
   char* end = nullptr;
   const long k = std::strtol(e, &end, 10);
-  return end != e && *end == '\0' && k > 0 && k < 1000000 ? static_cast<int>(k) : 0;
+  if (end == e || k <= 0 || k >= 1000000) return h;
+  if (std::strcmp(end, ":TERM") == 0)
+    h.signal = SIGTERM;
+  else if (*end != '\0')
+    return h;
+  h.after = static_cast<int>(k);
+  return h;
 }
 
 // What a resumed sweep must share with the saved one: the model text, the grid, and every option that changes a
@@ -538,7 +553,7 @@ int run_sweep(const Options& o) {
   std::atomic<std::size_t> next{0};
   std::mutex mutex;  // records, errors, progress, the saves
   Progress progress(total, total - static_cast<int>(todo.size()), key);
-  const int stop_after = interrupt_after();
+  const InterruptHook hook = interrupt_hook();
   int computed = 0;
   // During the run the finished points are saved every few seconds (a sweep killed without a signal loses at
   // most that much); an interrupted sweep saves them all before it exits.
@@ -547,7 +562,7 @@ int run_sweep(const Options& o) {
   const StopSignals stop_signals;
   auto worker = [&] {
     for (;;) {
-      if (g_stop_signal != 0) return;
+      if (g_stop_signal.load(std::memory_order_relaxed) != 0) return;
       const std::size_t t = next++;
       if (t >= todo.size()) return;
       const int i = todo[t];
@@ -577,7 +592,7 @@ int run_sweep(const Options& o) {
         }
         last_save = now;
       }
-      if (stop_after > 0 && computed == stop_after) std::raise(SIGINT);
+      if (hook.after > 0 && computed == hook.after) std::raise(hook.signal);
     }
   };
   std::vector<std::thread> pool;
@@ -597,7 +612,7 @@ int run_sweep(const Options& o) {
   if (done < total) {
     // Interrupted (g_stop_signal): the finished points, marked partial, and how to go on.
     progress.close_line();
-    const char* signal = g_stop_signal == SIGTERM ? "SIGTERM" : "SIGINT";
+    const char* signal = g_stop_signal.load() == SIGTERM ? "SIGTERM" : "SIGINT";
     try {
       save_progress();
     } catch (const std::exception& e) {

@@ -385,8 +385,8 @@ TEST(cli, sweep_interrupted_then_resumed_equals_uninterrupted) {
 }
 
 // --resume refuses (exit 2, one line, the state kept) a sweep whose model text, grid or options changed since it
-// was interrupted, and one with nothing to resume; a --csv sweep keeps its state beside the CSV. --json on stdout
-// prints the partial document.
+// was interrupted, and one with nothing to resume; a --csv sweep keeps its state beside the CSV. SIGTERM (the
+// test hook's K:TERM) stops it as SIGINT does, and --json on stdout prints the partial document.
 TEST(cli, sweep_resume_refuses_a_changed_sweep) {
   const fs::path dir = fresh_dir("refuse");
   const fs::path model = dir / "model.yaml";
@@ -397,8 +397,13 @@ TEST(cli, sweep_resume_refuses_a_changed_sweep) {
   auto sweep = [&](const std::string& over, const std::string& extra) {
     return "sweep '" + m + "' --over flight.collective=" + over + " --threads 1 --csv '" + csv.string() + "' " + extra;
   };
-  const RunResult cut = run_cli(sweep("0:0.3:0.1", "--json"), kInterrupt2);
+  const RunResult cut = run_cli(sweep("0:0.3:0.1", "--json"), "ROTOR_SWEEP_TEST_INTERRUPT_AFTER=2:TERM");
   ASSERT_EQ(cut.code, 130) << cut.err;
+  EXPECT_NE(cut.err.find("\nrotor sweep: interrupted (SIGTERM) after 2 of 4 points: finished points in " +
+                         (dir / "out.partial.csv").string() + ", stdout (\"partial\": true); the same command with "
+                         "--resume computes the other 2 (state in " + state + ")\n"),
+            std::string::npos)
+      << cut.err;
   EXPECT_EQ(listing(dir), (std::set<std::string>{"model.yaml", "out.partial.csv", "out.csv.resume.json"}));
   const json printed = json::parse(cut.out);
   EXPECT_EQ(printed.at("partial"), true);
