@@ -210,7 +210,6 @@ std::string outputs_writable(const Options& o, bool bundle) {
 struct PointRecord {
   double value = 0;
   bool converged = false;
-  std::string progress;  // the status of the progress line
   std::string failure;   // the failure line, when not converged
   std::string csv;       // its CSV rows
   json entry;            // its element of the JSON "points"
@@ -228,11 +227,10 @@ std::string csv_header(const std::string& key, bool forward) {
 
 // The record of a computed point: its CSV rows (an unconverged point is one row with its status and no numbers),
 // its JSON entry and its plot points.
-PointRecord make_record(const SweepPoint& p, const std::string& progress) {
+PointRecord make_record(const SweepPoint& p) {
   PointRecord r;
   r.value = p.value;
   r.converged = p.converged();
-  r.progress = progress;
   const std::string status = to_string(p.forward ? p.fs.status : p.eq.status);
   r.entry = {{"value", p.value}, {"status", status}};
   if (!r.converged) {
@@ -278,7 +276,7 @@ json record_json(int index, const PointRecord& r) {
   json plot = json::array();
   for (const PlotPoint& p : r.plot)
     plot.push_back({p.label, p.field, num(p.exponent.real()), num(p.exponent.imag()), num(p.damping_ratio)});
-  return {{"index", index}, {"value", num(r.value)}, {"converged", r.converged}, {"progress", r.progress},
+  return {{"index", index}, {"value", num(r.value)}, {"converged", r.converged},
           {"failure", r.failure}, {"csv", r.csv}, {"entry", r.entry}, {"plot", plot}, {"state", r.state}};
 }
 
@@ -287,7 +285,6 @@ PointRecord record_from_json(const json& j) {
   PointRecord r;
   r.value = exact_number(j.at("value"));
   r.converged = j.at("converged").get<bool>();
-  r.progress = j.at("progress").get<std::string>();
   r.failure = j.at("failure").get<std::string>();
   r.csv = j.at("csv").get<std::string>();
   r.entry = j.at("entry");
@@ -579,7 +576,7 @@ int run_sweep(const Options& o) {
                                       forward ? p.fs.iterations : p.eq.iterations)
                         : (forward ? failure_line(p.fs) : failure_line(p.eq));
       // through the record's JSON text, as a resumed sweep reads it
-      records[i] = record_from_json(json::parse(record_json(i, make_record(p, status)).dump()));
+      records[i] = record_from_json(json::parse(record_json(i, make_record(p)).dump()));
       progress.done(i, p.value, p.converged(), status);
       ++computed;
       const auto now = std::chrono::steady_clock::now();
