@@ -1,6 +1,7 @@
 // Floquet analysis (rotor/analysis/floquet.hpp, docs/forward_flight.md §4): the rigid centrally hinged flapping blade in
-// forward flight against an independent Boost.Odeint integration of reference/cases.md §5, Liouville's formula,
-// and a constant-coefficient system against its matrix eigenvalues.
+// forward flight against an independent Boost.Odeint integration of reference/cases.md §5 (and with the
+// reversed-flow region at mu >= 1, issue #11 item 1), Liouville's formula, and a constant-coefficient system
+// against its matrix eigenvalues.
 #include <gtest/gtest.h>
 
 #include <boost/numeric/odeint.hpp>
@@ -12,9 +13,11 @@
 #include <complex>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "rotor/blade/blade.hpp"
 #include "rotor/analysis/floquet.hpp"
+#include "rotor/analysis/forward.hpp"
 #include "rotor/model/model.hpp"
 
 namespace {
@@ -121,6 +124,104 @@ TEST(floquet, frequency_ambiguity_resolved_for_flap) {
   EXPECT_NEAR(r.modes[0].exponent.imag(), hover, 0.02);
   EXPECT_EQ(r.modes[0].harmonic_shift, 1);
   EXPECT_EQ(r.modes[0].label, "flap 1");
+}
+
+// int_0^1 |x + a| x^n dx in closed form: the integrand changes sign at x_b = -a.
+double abs_moment(double a, int n) {
+  const double plain = 1.0 / (n + 2) + a / (n + 1);
+  const double b = -a;
+  if (b <= 0) return plain;
+  if (b >= 1) return -plain;
+  return plain + 2 * std::pow(b, n + 2) / ((n + 1.0) * (n + 2.0));
+}
+
+// The monodromy of beta'' + C(psi) beta' + K(psi) beta = 0 with the reversed-flow region (issue #11 item 1):
+// C = (g/2) int_0^1 |x + mu sin psi| x^2 dx, K = nu^2 + (g/2) mu cos psi int_0^1 |x + mu sin psi| x dx, the span
+// integrals in closed form, Dormand-Prince 5(4) at 1e-13 between the azimuths where the boundary -mu sin psi
+// crosses the root (psi = pi) or the tip (sin psi = -1/mu), where C and K are only once differentiable.
+Eigen::Matrix2d reversed_flow_monodromy(double g, double nu, double mu) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::array<double, 2>;
+  auto rhs = [&](const State& y, State& dy, double psi) {
+    const double a = mu * std::sin(psi);
+    const double c = g / 2 * abs_moment(a, 2);
+    const double k = nu * nu + g / 2 * mu * std::cos(psi) * abs_moment(a, 1);
+    dy[0] = y[1];
+    dy[1] = -c * y[1] - k * y[0];
+  };
+  std::vector<double> breaks{0.0, std::numbers::pi};
+  if (mu > 1) {
+    const double t = std::asin(1.0 / mu);
+    breaks.push_back(std::numbers::pi + t);
+    breaks.push_back(kTwoPi - t);
+  }
+  breaks.push_back(kTwoPi);
+  Eigen::Matrix2d Phi;
+  for (int j = 0; j < 2; ++j) {
+    State y{j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0};
+    for (std::size_t i = 0; i + 1 < breaks.size(); ++i)
+      odeint::integrate_adaptive(odeint::make_controlled(1e-13, 1e-13, odeint::runge_kutta_dopri5<State>()), rhs, y,
+                                 breaks[i], breaks[i + 1], 1e-3);
+    Phi(0, j) = y[0];
+    Phi(1, j) = y[1];
+  }
+  return Phi;
+}
+
+// Largest distance of the runtime's multipliers exp(2 pi s) from the reference monodromy's eigenvalues, as an
+// exponent error |d Lambda| / (2 pi |Lambda|).
+double multiplier_error(const std::vector<std::complex<double>>& exponents, const Eigen::Matrix2d& reference) {
+  const Eigen::Vector2cd lr = Eigen::EigenSolver<Eigen::Matrix2d>(reference).eigenvalues();
+  double worst = 0;
+  for (const auto& s : exponents) {
+    const std::complex<double> lam = std::exp(kTwoPi * s);
+    worst = std::max(worst, std::min(std::abs(lam - lr[0]), std::abs(lam - lr[1])) / (kTwoPi * std::abs(lam)));
+  }
+  // and each reference multiplier is matched (a conjugate pair is reported once)
+  for (int i = 0; i < 2; ++i) {
+    double best = HUGE_VAL;
+    for (const auto& s : exponents)
+      for (const std::complex<double> lam : {std::exp(kTwoPi * s), std::conj(std::exp(kTwoPi * s))})
+        best = std::min(best, std::abs(lam - lr[i]) / (kTwoPi * std::abs(lr[i])));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+// Issue #11 item 1: with aero.reversed_flow the lift is |U_T| U_T theta - |U_T| U_P; for the rigid centrally
+// hinged blade at zero pitch and inflow the exponents are those of the closed-form reference above, both with
+// the tangents evaluated at the integrator's azimuths (the span split at the boundary) and on the command's path
+// (harmonic balance about the orbit, then forward_floquet). Without the key the blade neglects the region and
+// misses the reference by far more.
+TEST(floquet, reversed_flow_rigid_flap_matches_independent_integration) {
+  for (const Case& c : {Case{8, 1.0, 1.0}, Case{8, 1.15, 1.5}, Case{8, 1.0, 2.0}}) {
+    SCOPED_TRACE("gamma " + std::to_string(c.gamma) + " nu " + std::to_string(c.nu) + " mu " + std::to_string(c.mu));
+    const Eigen::Matrix2d ref = reversed_flow_monodromy(c.gamma, c.nu, c.mu);
+    const std::string yaml = rigid_flap_yaml(c.gamma, c.nu, c.mu) + "analysis: {scheme: linear}\n";
+    const BladeSystem blade(rotor::parse_model(yaml + "aero: {reversed_flow: true}\n", "flap.yaml"));
+    ASSERT_EQ(blade.size(), 1);
+    const rotor::FloquetResult r = rotor::floquet(blade_coefficients(blade), rotor::layout_of(blade));
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_LT(r.refinement_change, 1e-6);
+    const double direct = multiplier_error(r.exponents, ref);
+    EXPECT_LT(direct, 1e-5);
+
+    const rotor::ForwardSolution sol = rotor::solve_forward(blade);
+    ASSERT_TRUE(sol.ok()) << sol.message;
+    EXPECT_LT(sol.coefficients.cwiseAbs().maxCoeff(), 1e-12);  // zero pitch and inflow: the orbit is beta = 0
+    const rotor::FloquetResult f = rotor::forward_floquet(blade, sol);
+    ASSERT_TRUE(f.ok()) << f.message;
+    const double command = multiplier_error(f.exponents, ref);
+    EXPECT_LT(command, 1e-5);
+
+    const BladeSystem neglected(rotor::parse_model(yaml + "aero: {reversed_flow: false}\n", "flap.yaml"));
+    const double without =
+        multiplier_error(rotor::floquet(blade_coefficients(neglected), rotor::layout_of(neglected)).exponents, ref);
+    EXPECT_GT(without, 1e-3);
+    std::printf("reversed flow, gamma %.0f nu %.2f mu %.1f: exponent error %.2e (tangents), %.2e (forward_floquet), "
+                "%.2e with the region neglected\n",
+                c.gamma, c.nu, c.mu, direct, command, without);
+  }
 }
 
 TEST(floquet, constant_coefficients_equal_matrix_eigenvalues) {

@@ -337,12 +337,11 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"analysis.harmonics", kForward, "analysis.harmonics=3"},
       {"analysis.frame", kForward, "analysis.frame=multiblade"},
       {"analysis.floquet_method", multiblade, "analysis.floquet_method=constant_coefficient"},
+      {"aero.reversed_flow", kForward, "aero.reversed_flow=true"},
   };
   // Keys that neither change a result nor are refused (the findings of issue #11 item 4, left to their own items):
   // each row is checked to change nothing, so that fixing one fails here and moves it to the table above.
   const std::vector<Row> findings = {
-      // Item 1 implements the reversed-flow region; today the key is read and stored only.
-      {"aero.reversed_flow", kForward, "aero.reversed_flow=true"},
       // The rigid blade's root springs do not turn with the pitch (the springs are a constant diagonal on the
       // hinge rotations, BladeSystem), so its coupling parameter changes nothing.
       {"blade.coupling (rigid)", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.coupling=1.0"},
@@ -377,7 +376,7 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
   // Every key of the format is walked (model_keys(): the loader's key lists), except the section headings.
   for (const std::string& key : model_keys()) {
     if (key == "rotor" || key == "blade" || key == "flight" || key == "aero" || key == "analysis") continue;
-    EXPECT_TRUE(walked.count(key) || key == "aero.reversed_flow") << key << " is not walked";
+    EXPECT_TRUE(walked.count(key)) << key << " is not walked";
   }
-  EXPECT_EQ(walked.size() + 1 + 5, model_keys().size());
+  EXPECT_EQ(walked.size() + 5, model_keys().size());
 }

@@ -502,6 +502,16 @@ ForwardSolution solve_trimmed(const BladeSystem& blade, const ForwardOptions& op
 }
 
 FloquetResult forward_floquet(const BladeSystem& blade, const ForwardSolution& sol, const ForwardOptions& options) {
+  if (blade.model().aero.reversed_flow) {
+    // With the reversed-flow region the tangents are only once continuously differentiable in psi (where its
+    // boundary enters or leaves the span), so a trigonometric interpolant of samples would converge slowly:
+    // the integrator gets the tangents about the periodic solution at each of its azimuths.
+    const PeriodicCoefficients sys = [&](double psi, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K) {
+      Tangents t = blade.tangents(sol.operating_point, psi, sol.q(psi, 0), sol.q(psi, 1), sol.q(psi, 2));
+      M = std::move(t.mass), C = std::move(t.damping), K = std::move(t.stiffness);
+    };
+    return floquet(sys, layout_of(blade), options.floquet);
+  }
   const int P = std::max(options.floquet_samples, 4 * sol.harmonics + 6);
   std::vector<Eigen::MatrixXd> Ms, Cs, Ks;
   for (int j = 0; j < P; ++j) {

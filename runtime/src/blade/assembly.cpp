@@ -1,7 +1,9 @@
 // Galerkin assembly of the generated densities; see rotor/blade/assembly.hpp and docs/assembly.md.
 #include "rotor/blade/assembly.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -81,7 +83,46 @@ QuadratureRule gauss_legendre(int n, double a, double b) {
   return r;
 }
 
+namespace {
+
+// Integration matrix of the Lagrange interpolant through the nodes of `rule` on [a, b]: S(k, j) = int_a^{x_k} l_j,
+// exact by a Gauss rule of the same size on [a, x_k] (l_j has degree m - 1): the reference rule on [-1, 1]
+// mapped to each interval, the l_j in barycentric form (O(m) per point for all j).
+Eigen::MatrixXd integration_matrix(const QuadratureRule& rule, double a) {
+  const int m = static_cast<int>(rule.x.size());
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, m);
+  std::vector<double> bw(m, 1.0);  // barycentric weights 1 / prod_{i != j} (x_j - x_i)
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i)
+      if (i != j) bw[j] /= rule.x[j] - rule.x[i];
+  const QuadratureRule ref = gauss_legendre(m, -1.0, 1.0);
+  std::vector<double> l(m);
+  for (int k = 0; k < m; ++k) {
+    const double half = 0.5 * (rule.x[k] - a), mid = 0.5 * (rule.x[k] + a);
+    for (int i = 0; i < m; ++i) {
+      const double x = mid + half * ref.x[i];
+      double sum = 0;
+      int exact = -1;
+      for (int j = 0; j < m; ++j) {
+        const double d = x - rule.x[j];
+        if (d == 0) exact = j;
+        l[j] = exact == j ? 0 : bw[j] / d;
+        sum += l[j];
+      }
+      for (int j = 0; j < m; ++j) {
+        const double lj = exact >= 0 ? (j == exact ? 1.0 : 0.0) : l[j] / sum;
+        S(k, j) += half * ref.w[i] * lj;
+      }
+    }
+  }
+  return S;
+}
+
+}  // namespace
+
 struct Assembler::Evaluation {
+  const Rule* rule = nullptr;  // rule_ or `split`
+  Rule split;                  // the rule of a span split at the reversed-flow boundary
   std::vector<gen::StationArgs> args;
   std::vector<double> g, gt, gtt;          // foreshortening integrand u_F' and its rates at the nodes
   Eigen::VectorXd p_u;                     // axial density at the nodes
@@ -125,51 +166,19 @@ Assembler::Assembler(const gen::SchemeEquations& equations, const Basis& basis, 
   }
   if (n_ == 0) throw std::invalid_argument("Assembler: the basis has no shape functions");
 
+  basis_ = &basis;
+  nodes_count_ = nodes;
   const QuadratureRule rule = gauss_legendre(nodes, root, 1.0);
-  nodes_.resize(nodes);
-  for (int k = 0; k < nodes; ++k) {
-    Node& nd = nodes_[k];
-    nd.x = rule.x[k];
-    nd.w = rule.w[k];
-    nd.B = Eigen::Matrix<double, 8, Eigen::Dynamic>::Zero(8, n_);
-    for (int i = 0; i < count_[0]; ++i)
-      for (int d = 0; d < 3; ++d) nd.B(0 + d, offset_[0] + i) = basis.shape(Field::lag, i, nd.x, d);
-    for (int i = 0; i < count_[1]; ++i)
-      for (int d = 0; d < 3; ++d) nd.B(3 + d, offset_[1] + i) = basis.shape(Field::flap, i, nd.x, d);
-    for (int i = 0; i < count_[2]; ++i)
-      for (int d = 0; d < 2; ++d) nd.B(6 + d, offset_[2] + i) = basis.shape(Field::torsion, i, nd.x, d);
-  }
-
-  // Integration matrices of the Lagrange interpolant through the nodes: S(k, j) = int_e^{x_k} l_j, exact by a
-  // Gauss rule of the same size on [e, x_k] (l_j has degree nodes - 1): the reference rule on [-1, 1] mapped to
-  // each interval, the l_j in barycentric form (O(nodes) per point for all j).
-  S_.resize(nodes, nodes);
-  T_.resize(nodes, nodes);
-  std::vector<double> bw(nodes, 1.0);  // barycentric weights 1 / prod_{m != j} (x_j - x_m)
-  for (int j = 0; j < nodes; ++j)
-    for (int m = 0; m < nodes; ++m)
-      if (m != j) bw[j] /= rule.x[j] - rule.x[m];
-  const QuadratureRule ref = gauss_legendre(nodes, -1.0, 1.0);
-  std::vector<double> l(nodes);
-  for (int k = 0; k < nodes; ++k) {
-    const double half = 0.5 * (rule.x[k] - root), mid = 0.5 * (rule.x[k] + root);
-    for (int j = 0; j < nodes; ++j) S_(k, j) = 0;
-    for (int m = 0; m < nodes; ++m) {
-      const double x = mid + half * ref.x[m];
-      double sum = 0;
-      int exact = -1;
-      for (int j = 0; j < nodes; ++j) {
-        const double d = x - rule.x[j];
-        if (d == 0) exact = j;
-        l[j] = exact == j ? 0 : bw[j] / d;
-        sum += l[j];
-      }
-      for (int j = 0; j < nodes; ++j) {
-        const double lj = exact >= 0 ? (j == exact ? 1.0 : 0.0) : l[j] / sum;
-        S_(k, j) += half * ref.w[m] * lj;
-      }
-    }
-    for (int j = 0; j < nodes; ++j) T_(k, j) = rule.w[j] - S_(k, j);
+  for (int k = 0; k < nodes; ++k) rule_.nodes.push_back(node(rule.x[k], rule.w[k]));
+  rule_.S = integration_matrix(rule, root);
+  rule_.T.resize(nodes, nodes);
+  for (int k = 0; k < nodes; ++k)
+    for (int j = 0; j < nodes; ++j) rule_.T(k, j) = rule.w[j] - rule_.S(k, j);
+  unit_rule_.resize(nodes + 1);
+  unit_S_.resize(nodes + 1);
+  for (int m = std::min(kMinSplitNodes, nodes); m <= nodes; ++m) {
+    unit_rule_[m] = gauss_legendre(m, 0.0, 1.0);
+    unit_S_[m] = integration_matrix(unit_rule_[m], 0.0);
   }
 
   // The tension must be explicit: p_u may not depend on N.
@@ -181,18 +190,91 @@ Assembler::Assembler(const gen::SchemeEquations& equations, const Basis& basis, 
                                               " depends on N");
 }
 
+Assembler::Node Assembler::node(double x, double w) const {
+  Node nd;
+  nd.x = x;
+  nd.w = w;
+  nd.B = Eigen::Matrix<double, 8, Eigen::Dynamic>::Zero(8, n_);
+  for (int i = 0; i < count_[0]; ++i)
+    for (int d = 0; d < 3; ++d) nd.B(0 + d, offset_[0] + i) = basis_->shape(Field::lag, i, x, d);
+  for (int i = 0; i < count_[1]; ++i)
+    for (int d = 0; d < 3; ++d) nd.B(3 + d, offset_[1] + i) = basis_->shape(Field::flap, i, x, d);
+  for (int i = 0; i < count_[2]; ++i)
+    for (int d = 0; d < 2; ++d) nd.B(6 + d, offset_[2] + i) = basis_->shape(Field::torsion, i, x, d);
+  return nd;
+}
+
+double Assembler::flow_boundary(const StationSetup& setup, double psi) const {
+  gen::StationArgs a;
+  auto rev_at = [&](double x) {
+    setup(x, psi, a);
+    return a.rev;
+  };
+  double lo = root_, hi = 1.0;
+  const double r_lo = rev_at(lo), r_hi = rev_at(hi);
+  if (r_lo == r_hi) return std::numeric_limits<double>::quiet_NaN();
+  // The setup's own boundary when it has the rigid U_T = x + mu sin psi (BladeSystem): confirmed on both sides
+  // within 1e-13, else found by bisection (rev changes once along the span).
+  const double guess = -a.mu * a.sin_psi;
+  if (guess > lo && guess < hi && rev_at(std::max(lo, guess - 1e-13)) == r_lo &&
+      rev_at(std::min(hi, guess + 1e-13)) == r_hi)
+    return guess;
+  while (hi - lo > 4e-16) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (rev_at(mid) == r_lo ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void Assembler::split_rule(double x_b, Rule& out) const {
+  const double len[2] = {x_b - root_, 1.0 - x_b}, start[2] = {root_, x_b};
+  const int floor = std::min(kMinSplitNodes, nodes_count_);
+  int m[2];
+  for (int s = 0; s < 2; ++s)
+    m[s] = std::clamp(static_cast<int>(std::ceil(nodes_count_ * len[s] / (1.0 - root_))), floor, nodes_count_);
+  const int K = m[0] + m[1];
+  out.nodes.clear();
+  out.nodes.reserve(K);
+  out.S.setZero(K, K);
+  out.T.resize(K, K);
+  Eigen::RowVectorXd w(K);
+  for (int s = 0, first = 0; s < 2; first += m[s], ++s) {
+    const QuadratureRule& u = unit_rule_[m[s]];
+    for (int k = 0; k < m[s]; ++k) {
+      out.nodes.push_back(node(start[s] + len[s] * u.x[k], len[s] * u.w[k]));
+      w[first + k] = out.nodes.back().w;
+    }
+    out.S.block(first, first, m[s], m[s]) = len[s] * unit_S_[m[s]];
+    // Outboard of x_b the whole inboard side is below every node.
+    if (s == 1) out.S.block(first, 0, m[1], m[0]) = w.head(m[0]).replicate(m[1], 1);
+  }
+  for (int k = 0; k < K; ++k) out.T.row(k) = w - out.S.row(k);
+}
+
 void Assembler::evaluate(const StationSetup& setup, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                          const Eigen::VectorXd& qdd, Evaluation& e, bool with_tangents) const {
   if (!setup) throw std::invalid_argument("Assembler: no station setup");
   if (q.size() != n_ || qd.size() != n_ || qdd.size() != n_)
     throw std::invalid_argument("Assembler: state vectors must have " + std::to_string(n_) + " entries");
-  const int K = static_cast<int>(nodes_.size());
+  // Split the span where the flow reverses; sides shorter than 1e-12 are not worth a rule of their own.
+  const double x_b = flow_boundary(setup, psi);
+  if (std::isnan(x_b) || x_b - root_ < 1e-12 || 1.0 - x_b < 1e-12) {
+    e.rule = &rule_;
+  } else {
+    split_rule(x_b, e.split);
+    e.rule = &e.split;
+  }
+  const std::vector<Node>& span = e.rule->nodes;
+  const Eigen::MatrixXd& S = e.rule->S;
+  const Eigen::MatrixXd& T = e.rule->T;
+  const int K = static_cast<int>(span.size());
   e.args.assign(K, gen::StationArgs{});
   e.g.assign(K, 0);
   e.gt.assign(K, 0);
   e.gtt.assign(K, 0);
   for (int k = 0; k < K; ++k) {
-    const Node& nd = nodes_[k];
+    const Node& nd = span[k];
     gen::StationArgs& a = e.args[k];
     setup(nd.x, psi, a);
     a.x = nd.x;
@@ -212,16 +294,16 @@ void Assembler::evaluate(const StationSetup& setup, double psi, const Eigen::Vec
   for (int k = 0; k < K; ++k) {
     double uf = 0, uft = 0, uftt = 0;
     for (int j = 0; j < K; ++j) {
-      uf += S_(k, j) * e.g[j];
-      uft += S_(k, j) * e.gt[j];
-      uftt += S_(k, j) * e.gtt[j];
+      uf += S(k, j) * e.g[j];
+      uft += S(k, j) * e.gt[j];
+      uftt += S(k, j) * e.gtt[j];
     }
     e.args[k].u_F = uf, e.args[k].uF_t = uft, e.args[k].uF_tt = uftt;
     e.args[k].N = 0;
   }
   e.p_u.resize(K);
   for (int k = 0; k < K; ++k) eq_.axial.value(e.args[k], &e.p_u[k]);
-  const Eigen::VectorXd N = T_ * e.p_u;
+  const Eigen::VectorXd N = T * e.p_u;
   e.R.resize(K);
   if (e.hub) e.H.resize(K);
   for (int k = 0; k < K; ++k) {
@@ -269,27 +351,30 @@ void Assembler::evaluate(const StationSetup& setup, double psi, const Eigen::Vec
 }
 
 void Assembler::chain(const Evaluation& e, const Local& L, Eigen::MatrixXd& dQ, Eigen::MatrixXd* dH) const {
-  const int K = static_cast<int>(nodes_.size());
+  const std::vector<Node>& span = e.rule->nodes;
+  const Eigen::MatrixXd& S = e.rule->S;
+  const Eigen::MatrixXd& T = e.rule->T;
+  const int K = static_cast<int>(span.size());
   const Eigen::Index c = L.pu.cols();
   // u_F and its rates at the nodes, then p_u and N
   std::vector<Eigen::MatrixXd> duf(K, Eigen::MatrixXd::Zero(3, c));
   for (int k = 0; k < K; ++k)
-    for (int j = 0; j < K; ++j) duf[k].noalias() += S_(k, j) * L.g[j];
+    for (int j = 0; j < K; ++j) duf[k].noalias() += S(k, j) * L.g[j];
   Eigen::MatrixXd dpu = L.pu;
   for (int k = 0; k < K; ++k) dpu.row(k).noalias() += e.An[k].head<3>() * duf[k];
-  const Eigen::MatrixXd dN = T_ * dpu;
+  const Eigen::MatrixXd dN = T * dpu;
   dQ.setZero(n_, c);
   if (dH) dH->setZero(6, c);
   for (int k = 0; k < K; ++k) {
     Eigen::MatrixXd dR = L.R[k];
     dR.noalias() += e.Rn[k].leftCols<3>() * duf[k];
     dR.noalias() += e.Rn[k].col(3) * dN.row(k);
-    dQ.noalias() += nodes_[k].w * (nodes_[k].B.transpose() * dR);
+    dQ.noalias() += span[k].w * (span[k].B.transpose() * dR);
     if (dH) {
       Eigen::MatrixXd dh = L.h[k];
       dh.noalias() += e.Hn[k].leftCols<3>() * duf[k];
       dh.noalias() += e.Hn[k].col(3) * dN.row(k);
-      dH->noalias() += nodes_[k].w * dh;
+      dH->noalias() += span[k].w * dh;
     }
   }
 }
@@ -298,8 +383,9 @@ Eigen::VectorXd Assembler::residual(const StationSetup& setup, double psi, const
                                     const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   Evaluation e;
   evaluate(setup, psi, q, qd, qdd, e, false);
+  const std::vector<Node>& span = e.rule->nodes;
   Eigen::VectorXd Q = Eigen::VectorXd::Zero(n_);
-  for (std::size_t k = 0; k < nodes_.size(); ++k) Q.noalias() += nodes_[k].w * (nodes_[k].B.transpose() * e.R[k]);
+  for (std::size_t k = 0; k < span.size(); ++k) Q.noalias() += span[k].w * (span[k].B.transpose() * e.R[k]);
   return Q;
 }
 
@@ -307,9 +393,10 @@ SpanState Assembler::span_state(const StationSetup& setup, double psi, const Eig
                                 const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   Evaluation e;
   evaluate(setup, psi, q, qd, qdd, e, false);
+  const std::vector<Node>& span = e.rule->nodes;
   SpanState s;
-  for (std::size_t k = 0; k < nodes_.size(); ++k) {
-    s.x.push_back(nodes_[k].x);
+  for (std::size_t k = 0; k < span.size(); ++k) {
+    s.x.push_back(span[k].x);
     s.u_F.push_back(e.args[k].u_F);
     s.N.push_back(e.args[k].N);
   }
@@ -331,12 +418,13 @@ Linearization Assembler::linearize(const StationSetup& setup, const InputSetup& 
   e.inputs = request.inputs && inputs_ > 0;
   if (e.inputs && !input_setup) throw std::invalid_argument("Assembler: input derivatives need an input setup");
   evaluate(setup, psi, q, qd, qdd, e, request.tangents || request.hub_tangents);
-  const int K = static_cast<int>(nodes_.size());
+  const std::vector<Node>& span = e.rule->nodes;
+  const int K = static_cast<int>(span.size());
   Linearization out;
   out.residual = Eigen::VectorXd::Zero(n_);
   for (int k = 0; k < K; ++k) {
-    out.residual.noalias() += nodes_[k].w * (nodes_[k].B.transpose() * e.R[k]);
-    if (e.hub) out.hub += nodes_[k].w * e.H[k];
+    out.residual.noalias() += span[k].w * (span[k].B.transpose() * e.R[k]);
+    if (e.hub) out.hub += span[k].w * e.H[k];
   }
   Local L;
   L.g.resize(K), L.R.resize(K);
@@ -345,7 +433,7 @@ Linearization Assembler::linearize(const StationSetup& setup, const InputSetup& 
     for (int which = 0; which < 3; ++which) {
       L.pu.resize(K, n_);
       for (int k = 0; k < K; ++k) {
-        const Eigen::MatrixXd& B = nodes_[k].B;
+        const Eigen::MatrixXd& B = span[k].B;
         L.g[k] = e.Fx[which][k] * B;
         L.pu.row(k) = e.Ax[which][k] * B;
         L.R[k] = e.Rx[which][k] * B;
@@ -364,7 +452,7 @@ Linearization Assembler::linearize(const StationSetup& setup, const InputSetup& 
     std::vector<InputDirection> dir(m);
     L.pu.setZero(K, m);
     for (int k = 0; k < K; ++k) {
-      input_setup(nodes_[k].x, psi, dir.data());
+      input_setup(span[k].x, psi, dir.data());
       Eigen::Matrix<double, 4, Eigen::Dynamic> D(4, m);
       for (int j = 0; j < m; ++j) D.col(j) << dir[j].theta, dir[j].theta_t, dir[j].theta_tt, dir[j].lambda;
       L.g[k] = e.Fi[k] * D;

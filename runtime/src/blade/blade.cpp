@@ -134,9 +134,11 @@ struct BladeSystem::Calibration {
 
   // Station arguments at operating point op (nullptr: the conservative blade at rest), input directions at op,
   // and both bound to op for one Assembler call (op must outlive the call).
-  void setup(const OperatingPoint* op, double x, double psi, gen::StationArgs& a) const;
+  // reversed_flow: the model's aero.reversed_flow (of the BladeSystem's model: the aero keys do not change the
+  // calibration, so a shared calibration serves models that differ in it).
+  void setup(const OperatingPoint* op, bool reversed_flow, double x, double psi, gen::StationArgs& a) const;
   void input_directions(const OperatingPoint& op, double x, double psi, InputDirection* d) const;
-  StationSetup station(const OperatingPoint& op) const;
+  StationSetup station(const OperatingPoint& op, bool reversed_flow) const;
   InputSetup inputs(const OperatingPoint& op) const;
 };
 
@@ -189,10 +191,9 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   // The assemblers' own setups (the construction check, direct Assembler calls): the model's initial operating
   // point, and the blade at rest. BladeSystem's evaluations pass their OperatingPoint instead.
   const Calibration* cp = &c;
-  auto station = [cp, op = initial_operating_point(model_)](double x, double psi, gen::StationArgs& a) {
-    cp->setup(&op, x, psi, a);
-  };
-  auto at_rest = [cp](double x, double psi, gen::StationArgs& a) { cp->setup(nullptr, x, psi, a); };
+  auto station = [cp, op = initial_operating_point(model_), rev = model_.aero.reversed_flow](
+                     double x, double psi, gen::StationArgs& a) { cp->setup(&op, rev, x, psi, a); };
+  auto at_rest = [cp](double x, double psi, gen::StationArgs& a) { cp->setup(nullptr, false, x, psi, a); };
   auto inputs = [cp, op = initial_operating_point(model_)](double x, double psi, InputDirection* d) {
     cp->input_directions(op, x, psi, d);
   };
@@ -324,7 +325,8 @@ Tangents BladeSystem::conservative_tangents() const {
 }
 
 // op == nullptr: the conservative blade at rest (zero pitch, inflow and mu, no airloads).
-void BladeSystem::Calibration::setup(const OperatingPoint* op, double x, double psi, gen::StationArgs& a) const {
+void BladeSystem::Calibration::setup(const OperatingPoint* op, bool reversed_flow, double x, double psi,
+                                     gen::StationArgs& a) const {
   const Blade& b = model.blade;
   const bool conservative = op == nullptr;
   a = gen::StationArgs{};
@@ -339,7 +341,10 @@ void BladeSystem::Calibration::setup(const OperatingPoint* op, double x, double 
   a.lambda = conservative ? 0.0 : op->inflow + x * (op->inflow_c * c + op->inflow_s * s_psi);
   a.cos_psi = c;
   a.sin_psi = s_psi;
-  a.rev = 1;
+  // The sign of U_T (docs/forward_flight.md, reversed flow): of its rigid part x + mu sin psi, so that the
+  // boundary x_b = -mu sin psi of the reversed region is known before the deflections (the Assembler splits the
+  // span quadrature there) and the residual stays smooth in q. aero.reversed_flow false neglects the region.
+  a.rev = !conservative && reversed_flow && x + op->advance_ratio * s_psi < 0 ? -1 : 1;
   a.m = beam.mass(x);
   a.e_g = 0;
   a.k_m1 = beam.k_m1(x);
@@ -398,11 +403,13 @@ const Assembler& BladeSystem::assembler() const { return *cal_->assembler; }
 const Eigen::MatrixXd& BladeSystem::spring_stiffness() const { return cal_->springs; }
 
 void BladeSystem::setup(const OperatingPoint& op, double x, double psi, gen::StationArgs& a) const {
-  cal_->setup(&op, x, psi, a);
+  cal_->setup(&op, model_.aero.reversed_flow, x, psi, a);
 }
 
-StationSetup BladeSystem::Calibration::station(const OperatingPoint& op) const {
-  return [this, &op](double x, double psi, gen::StationArgs& a) { setup(&op, x, psi, a); };
+StationSetup BladeSystem::Calibration::station(const OperatingPoint& op, bool reversed_flow) const {
+  return [this, &op, reversed_flow](double x, double psi, gen::StationArgs& a) {
+    setup(&op, reversed_flow, x, psi, a);
+  };
 }
 
 InputSetup BladeSystem::Calibration::inputs(const OperatingPoint& op) const {
@@ -411,14 +418,14 @@ InputSetup BladeSystem::Calibration::inputs(const OperatingPoint& op) const {
 
 Eigen::VectorXd BladeSystem::residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                       const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
-  Eigen::VectorXd r = cal_->assembler->residual(cal_->station(op), psi, q, qd, qdd);
+  Eigen::VectorXd r = cal_->assembler->residual(cal_->station(op, model_.aero.reversed_flow), psi, q, qd, qdd);
   r.noalias() += cal_->springs * q;
   return r;
 }
 
 Tangents BladeSystem::tangents(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
-  Tangents t = cal_->assembler->tangents(cal_->station(op), psi, q, qd, qdd);
+  Tangents t = cal_->assembler->tangents(cal_->station(op, model_.aero.reversed_flow), psi, q, qd, qdd);
   t.stiffness += cal_->springs;
   return t;
 }
@@ -426,7 +433,7 @@ Tangents BladeSystem::tangents(const OperatingPoint& op, double psi, const Eigen
 double BladeSystem::thrust(const OperatingPoint& op, const Eigen::VectorXd& q) const {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
   return cal_->assembler
-      ->linearize(cal_->station(op), nullptr, 0.0, q, z, z,
+      ->linearize(cal_->station(op, model_.aero.reversed_flow), nullptr, 0.0, q, z, z,
                   {.tangents = false, .hub = true, .hub_tangents = false, .inputs = false})
       .hub[2];
 }
@@ -448,7 +455,7 @@ BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double ps
                                              const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                              bool with_tangents) const {
   Linearization l = cal_->assembler->linearize(
-      cal_->station(op), nullptr, psi, q, qd, qdd,
+      cal_->station(op, model_.aero.reversed_flow), nullptr, psi, q, qd, qdd,
       {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false});
   HubLoads out;
   out.value = l.hub;
@@ -463,7 +470,7 @@ BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double ps
 Linearization BladeSystem::linearize(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                      const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                      const LinearizeRequest& request) const {
-  Linearization l = cal_->assembler->linearize(cal_->station(op), cal_->inputs(op), psi, q, qd, qdd, request);
+  Linearization l = cal_->assembler->linearize(cal_->station(op, model_.aero.reversed_flow), cal_->inputs(op), psi, q, qd, qdd, request);
   l.residual.noalias() += cal_->springs * q;
   if (request.tangents) l.tangents.stiffness += cal_->springs;
   return l;

@@ -43,7 +43,9 @@ class PowerBasis final : public Basis {
 };
 
 /// Fills everything of StationArgs that is not a field or nonlocal quantity (x, pitch and inflow inputs, the
-/// azimuth cos/sin and rev flag, the section properties) for station x at azimuth psi.
+/// azimuth cos/sin and rev flag, the section properties) for station x at azimuth psi. `rev` (the sign of U_T)
+/// may change along the span at most once at each azimuth (the reversed-flow boundary); the Assembler splits
+/// its span quadrature there.
 using StationSetup = std::function<void(double x, double psi, gen::StationArgs& a)>;
 
 /// Gauss-Legendre rule with n points on [a, b].
@@ -91,11 +93,18 @@ struct SpanState {
 
 /// Assembles Q_i = int_e^1 sum_a R_a(x) dPhi_a,i(x) dx with Gauss-Legendre quadrature on [e, 1]; u_F and N are
 /// integrated with the quadrature's own integration matrix (exact for polynomial integrands of degree below
-/// the node count).
+/// the node count). Where the station setup's `rev` differs between the root and the tip at an azimuth (a
+/// reversed-flow region), the span is split at the station x_b where it changes and each side gets its own
+/// Gauss-Legendre rule (the nodes in proportion to the length, at least kMinSplitNodes per side) and its own
+/// integration matrices, so that the densities, discontinuous at x_b, are integrated as accurately as smooth
+/// ones (docs/assembly.md).
 class Assembler {
  public:
+  /// Fewest Gauss points on one side of a split span.
+  static constexpr int kMinSplitNodes = 6;
   /// Throws std::invalid_argument if root is outside [0, 1), nodes < 2, the basis is empty, or the scheme's
-  /// axial density depends on N (the tension would be implicit).
+  /// axial density depends on N (the tension would be implicit). The basis must outlive the Assembler (a split
+  /// span evaluates the shapes at the split rule's nodes).
   Assembler(const gen::SchemeEquations& equations, const Basis& basis, double root, StationSetup setup,
             int nodes = 24);
   /// The same, with `inputs` input parameters whose directions `input_setup` gives (for
@@ -151,6 +160,18 @@ class Assembler {
     double x = 0, w = 0;
     Eigen::Matrix<double, 8, Eigen::Dynamic> B;  // rows: v, v', v'', w, w', w'', phi, phi' per coordinate
   };
+  // A span rule: nodes with the basis at them, and the integration matrices of its piecewise interpolant.
+  struct Rule {
+    std::vector<Node> nodes;
+    Eigen::MatrixXd S;  // S(k, j) = int_e^{x_k} l_j: u_F(x_k) = sum_j S(k, j) g(x_j)
+    Eigen::MatrixXd T;  // T(k, j) = int_{x_k}^1 l_j: N(x_k) = sum_j T(k, j) p_u(x_j)
+  };
+  // The node of rule x, w with the basis at it.
+  Node node(double x, double w) const;
+  // The station where the setup's rev changes at psi, or NaN when it does not change along (e, 1).
+  double flow_boundary(const StationSetup& setup, double psi) const;
+  // The rule split at x_b: Gauss-Legendre on [e, x_b] and on [x_b, 1].
+  void split_rule(double x_b, Rule& out) const;
   struct Evaluation;  // per-node station arguments and densities
   void evaluate(const StationSetup& setup, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                 const Eigen::VectorXd& qdd, Evaluation& out, bool with_tangents) const;
@@ -166,9 +187,13 @@ class Assembler {
   double root_;
   int n_ = 0;
   int offset_[3] = {0, 0, 0}, count_[3] = {0, 0, 0};
-  std::vector<Node> nodes_;
-  Eigen::MatrixXd S_;  // S(k, j) = int_e^{x_k} l_j: u_F(x_k) = sum_j S(k, j) g(x_j)
-  Eigen::MatrixXd T_;  // T(k, j) = int_{x_k}^1 l_j: N(x_k) = sum_j T(k, j) p_u(x_j)
+  const Basis* basis_;
+  int nodes_count_ = 0;
+  Rule rule_;  // the whole span, when no split is needed
+  // Gauss-Legendre rules on [0, 1] with m points and their S matrices (index m; sizes up to the node count),
+  // scaled to the sides of a split span.
+  std::vector<QuadratureRule> unit_rule_;
+  std::vector<Eigen::MatrixXd> unit_S_;
 };
 
 }  // namespace rotor
