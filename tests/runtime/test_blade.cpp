@@ -203,11 +203,17 @@ TEST(blade, rigid_torsion_frequency) {
 // the seed-001 blade with elastic coupling R = 0.4 (stiffness axes turning with the applied pitch), cyclic pitch,
 // linear inflow and mu = 0.3, at a deformed, moving state. Tolerance 1e-6 of each block's norm (central
 // differences with h = 1e-6 carry about 1e-9 relative truncation and rounding).
+// With aero.reversed_flow (linear and hodges_dowell again) at psi = 4.4, where the reversed region covers x < 0.29
+// and the span quadrature is split there: the tangents stay those of the residual (d(|U_T| U_T)/dq = 2|U_T|dU_T/dq
+// is continuous; the boundary does not move with q).
 TEST(blade, linearization_matches_finite_differences) {
-  for (const char* scheme : {"linear", "hodges_dowell", "reddy_warmbrodt", "cubic"}) {
+  for (const auto& [scheme, reversed] : {std::pair<const char*, bool>{"linear", false}, {"hodges_dowell", false},
+                                         {"reddy_warmbrodt", false}, {"cubic", false}, {"linear", true},
+                                         {"hodges_dowell", true}}) {
     const Model model = load_model(kDir + "seed001_soft_inplane.yaml",
                                    {std::string("analysis.scheme=") + scheme, "blade.coupling=0.4",
-                                    "blade.twist=-0.1", "rotor.precone=0.03"});
+                                    "blade.twist=-0.1", "rotor.precone=0.03",
+                                    std::string("aero.reversed_flow=") + (reversed ? "true" : "false")});
     BladeSystem blade(model, {.elements = 30, .nodes = 16});
     double in[BladeSystem::kInputCount] = {0.15, 0.04, -0.06, 0.03, 0.01, -0.02};
     OperatingPoint op;
@@ -226,8 +232,14 @@ TEST(blade, linearization_matches_finite_differences) {
       qd[i] = 0.03 * std::cos(2.0 + i);
       qdd[i] = 0.05 * std::sin(3.0 + 2 * i);
     }
-    const double psi = 2.1, h = 1e-6;
+    const double psi = reversed ? 4.4 : 2.1, h = 1e-6;
     const Linearization l = blade.linearize(op, psi, q, qd, qdd);
+    if (reversed) {  // the key acts here
+      const BladeSystem forward_only(blade, load_model(kDir + "seed001_soft_inplane.yaml",
+                                                       {std::string("analysis.scheme=") + scheme, "blade.coupling=0.4",
+                                                        "blade.twist=-0.1", "rotor.precone=0.03"}));
+      EXPECT_GT((l.residual - forward_only.residual(op, psi, q, qd, qdd)).norm(), 1e-3 * l.residual.norm());
+    }
     ASSERT_EQ(l.residual_inputs.cols(), BladeSystem::kInputCount);
     EXPECT_LT((l.residual - blade.residual(op, psi, q, qd, qdd)).norm(), 1e-14 * l.residual.norm()) << scheme;
     EXPECT_LT((l.hub - blade.hub_loads(op, psi, q, qd, qdd, false).value).norm(), 1e-14 * l.hub.norm()) << scheme;

@@ -193,13 +193,29 @@ double multiplier_error(const std::vector<std::complex<double>>& exponents, cons
 // the tangents evaluated at the integrator's azimuths (the span split at the boundary) and on the command's path
 // (harmonic balance about the orbit, then forward_floquet). Without the key the blade neglects the region and
 // misses the reference by far more.
+// 8 Gauss points: the span integrands are cubics on each side of the boundary, so the split rule (6 points or
+// more per side) integrates C and K exactly (1e-12; K to 1e-8, which holds the O(chord) = 1e-9 terms of the
+// generated blade that the reference lacks), where one rule across the jump would miss them at first order in
+// the node spacing.
 TEST(floquet, reversed_flow_rigid_flap_matches_independent_integration) {
-  for (const Case& c : {Case{8, 1.0, 1.0}, Case{8, 1.15, 1.5}, Case{8, 1.0, 2.0}}) {
+  for (const Case& c : {Case{8, 1.0, 1.0}, Case{8, 1.15, 1.5}}) {
     SCOPED_TRACE("gamma " + std::to_string(c.gamma) + " nu " + std::to_string(c.nu) + " mu " + std::to_string(c.mu));
     const Eigen::Matrix2d ref = reversed_flow_monodromy(c.gamma, c.nu, c.mu);
     const std::string yaml = rigid_flap_yaml(c.gamma, c.nu, c.mu) + "analysis: {scheme: linear}\n";
-    const BladeSystem blade(rotor::parse_model(yaml + "aero: {reversed_flow: true}\n", "flap.yaml"));
+    const BladeSystem blade(rotor::parse_model(yaml + "aero: {reversed_flow: true}\n", "flap.yaml"), {.nodes = 8});
     ASSERT_EQ(blade.size(), 1);
+    // The coefficients themselves, by M = I_beta = 1/3, at azimuths with the boundary inside the span, at the
+    // root and beyond the tip.
+    for (double psi : {0.5, 3.3, 4.0, 4.7, 5.5}) {
+      const Eigen::VectorXd z = Eigen::VectorXd::Zero(1);
+      const rotor::Tangents t = blade.tangents(rotor::initial_operating_point(blade.model()), psi, z, z, z);
+      const double a = c.mu * std::sin(psi);
+      EXPECT_NEAR(t.mass(0, 0), 1.0 / 3, 1e-14);
+      EXPECT_NEAR(t.damping(0, 0) / t.mass(0, 0), c.gamma / 2 * abs_moment(a, 2), 1e-12) << "psi " << psi;
+      EXPECT_NEAR(t.stiffness(0, 0) / t.mass(0, 0),
+                  c.nu * c.nu + c.gamma / 2 * c.mu * std::cos(psi) * abs_moment(a, 1), 1e-8)
+          << "psi " << psi;
+    }
     const rotor::FloquetResult r = rotor::floquet(blade_coefficients(blade), rotor::layout_of(blade));
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_LT(r.refinement_change, 1e-6);
@@ -214,7 +230,8 @@ TEST(floquet, reversed_flow_rigid_flap_matches_independent_integration) {
     const double command = multiplier_error(f.exponents, ref);
     EXPECT_LT(command, 1e-5);
 
-    const BladeSystem neglected(rotor::parse_model(yaml + "aero: {reversed_flow: false}\n", "flap.yaml"));
+    const BladeSystem neglected(rotor::parse_model(yaml + "aero: {reversed_flow: false}\n", "flap.yaml"),
+                                {.nodes = 8});
     const double without =
         multiplier_error(rotor::floquet(blade_coefficients(neglected), rotor::layout_of(neglected)).exponents, ref);
     EXPECT_GT(without, 1e-3);

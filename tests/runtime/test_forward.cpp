@@ -225,6 +225,48 @@ TEST(forward, floquet_about_the_trimmed_orbit) {
   EXPECT_TRUE(lag);
 }
 
+// aero.reversed_flow changes the answer (issue #11 item 1): an articulated flap-lag blade (hinges at 4 %, no flap
+// spring, a soft lag spring) at mu = 0.45, where the reversed region reaches x = 0.45 on the retreating side,
+// trimmed to C_T = 0.006 with zero 1/rev flapping. Both trims converge; the region (negative lift inboard on the
+// retreating side) asks for more collective, and the Floquet exponents differ.
+TEST(forward, reversed_flow_changes_trim_and_exponents) {
+  const std::string articulated =
+      "rotor: {blades: 4, lock_number: 8.0, solidity: 0.08, lift_slope: 5.7, profile_drag: 0.01, precone: 0.0}\n"
+      "blade: {structure: rigid, hinge_offset: 0.04, flap_spring: 0.0, lag_spring: 0.02, coupling: 1.0, "
+      "torsion: rigid, chord: 0.06, twist: -0.14}\n"
+      "flight: {advance_ratio: 0.45, trim: wind_tunnel, thrust_coefficient: 0.006, shaft_angle: -0.05, "
+      "moment_target: zero_flapping}\n"
+      "analysis: {scheme: hodges_dowell, harmonics: 3}\n";
+  std::vector<rotor::ForwardSolution> trims;
+  std::vector<rotor::FloquetResult> floquets;
+  for (const char* rev : {"false", "true"}) {
+    SCOPED_TRACE(std::string("reversed_flow ") + rev);
+    BladeSystem blade(rotor::parse_model(articulated + "aero: {reversed_flow: " + rev + "}\n", "articulated.yaml"),
+                      {.nodes = 16});
+    trims.push_back(rotor::solve_forward(blade));
+    ASSERT_EQ(trims.back().status, rotor::SolveStatus::converged) << trims.back().message;
+    EXPECT_LT(trims.back().residual, 1e-9);
+    EXPECT_NEAR(trims.back().thrust_coefficient, 0.006, 1e-12);
+    floquets.push_back(rotor::forward_floquet(blade, trims.back()));
+    ASSERT_TRUE(floquets.back().ok()) << floquets.back().message;
+    EXPECT_LT(floquets.back().refinement_change, 1e-6);
+  }
+  const double dtheta = trims[1].trim.theta_0 - trims[0].trim.theta_0;
+  std::printf("articulated mu 0.45: theta0 %.6f (false) %.6f (true); theta1s %.6f %.6f\n", trims[0].trim.theta_0,
+              trims[1].trim.theta_0, trims[0].trim.theta_1s, trims[1].trim.theta_1s);
+  EXPECT_GT(dtheta, 1e-4);
+  ASSERT_EQ(floquets[0].exponents.size(), floquets[1].exponents.size());
+  double change = 0;
+  for (std::size_t i = 0; i < floquets[0].exponents.size(); ++i) {
+    double best = HUGE_VAL;  // the nearest exponent of the other run
+    for (const auto& s : floquets[1].exponents) best = std::min(best, std::abs(s - floquets[0].exponents[i]));
+    change = std::max(change, best);
+    std::printf("  %+.6f %+.6fi  (false)\n", floquets[0].exponents[i].real(), floquets[0].exponents[i].imag());
+  }
+  for (const auto& s : floquets[1].exponents) std::printf("  %+.6f %+.6fi  (true)\n", s.real(), s.imag());
+  EXPECT_GT(change, 1e-4);
+}
+
 TEST(forward, model_keys) {
   const std::string base = source_path("models/blades/rigid_flap_lag.yaml");
   const rotor::Model m =
