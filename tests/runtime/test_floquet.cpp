@@ -195,8 +195,8 @@ double multiplier_error(const std::vector<std::complex<double>>& exponents, cons
 // misses the reference by far more.
 // 8 Gauss points: the span integrands are cubics on each side of the boundary, so the split rule (6 points or
 // more per side) integrates C and K exactly (1e-12; K to 1e-8, which holds the O(chord) = 1e-9 terms of the
-// generated blade that the reference lacks), where one rule across the jump would miss them at first order in
-// the node spacing.
+// generated blade that the reference lacks); one 8-point rule across the jump misses them by up to 8e-3 (and
+// the exponents by 8e-6).
 TEST(floquet, reversed_flow_rigid_flap_matches_independent_integration) {
   for (const Case& c : {Case{8, 1.0, 1.0}, Case{8, 1.15, 1.5}}) {
     SCOPED_TRACE("gamma " + std::to_string(c.gamma) + " nu " + std::to_string(c.nu) + " mu " + std::to_string(c.mu));
