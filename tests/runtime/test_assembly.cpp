@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "rotor/blade/assembly.hpp"
@@ -84,6 +85,48 @@ TEST(assembly, nonlocal_quantities_match_closed_forms) {
     EXPECT_NEAR(s.u_F[k], 2.0 / 3.0 * (0.03 * 0.03 + 0.05 * 0.05) * std::pow(s.x[k], 3), 1e-15);
 }
 
+// Where the setup's rev changes along the span (the reversed-flow boundary), the rule is split there: Gauss-Legendre
+// on each side (6 points each for 8 nodes and two equal sides), found from the setup's -mu sin psi or, when
+// that is not where rev changes, by bisection; u_F and N stay exact on the split rule (the closed forms above;
+// the pure structure does not see rev).
+TEST(assembly, span_is_split_where_rev_changes) {
+  const gen::SchemeEquations* eq = gen::find_scheme("hodges_dowell");
+  ASSERT_NE(eq, nullptr);
+  const PowerBasis basis(2, 2, 1, 0.1);
+  const double x_b = 0.55;
+  // rev of -mu sin psi (mu = 0.55 at psi = 3 pi / 2), and a setup whose mu says nothing about it
+  const StationSetup by_mu = [](double x, double psi, gen::StationArgs& a) {
+    uniform_beam(x, psi, a);
+    a.mu = 0.55;
+    a.rev = x + a.mu * a.sin_psi < 0 ? -1 : 1;
+  };
+  const StationSetup other = [x_b](double x, double psi, gen::StationArgs& a) {
+    uniform_beam(x, psi, a);
+    a.rev = x < x_b ? -1 : 1;
+  };
+  const QuadratureRule in = gauss_legendre(6, 0.1, x_b), out = gauss_legendre(6, x_b, 1.0);
+  for (const StationSetup* setup : {&by_mu, &other}) {
+    const Assembler as(*eq, basis, 0.1, *setup, 8);
+    VectorXd q = VectorXd::Zero(as.size());
+    const VectorXd z = q;
+    q[as.offset(Field::lag)] = 0.03;
+    q[as.offset(Field::flap)] = 0.05;
+    const SpanState s = as.span_state(1.5 * std::numbers::pi, q, z, z);
+    ASSERT_EQ(s.x.size(), 12u);
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_NEAR(s.x[k], in.x[k], 1e-14);
+      EXPECT_NEAR(s.x[6 + k], out.x[k], 1e-14);
+    }
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      EXPECT_NEAR(s.N[k], 0.5 * (1 - s.x[k] * s.x[k]), 1e-14);
+      // u_F = int_e^x (0.03^2 + 0.05^2)/2 (2 (t - e))^2 dt for v = 0.03 (x - e)^2, w = 0.05 (x - e)^2
+      EXPECT_NEAR(s.u_F[k], 2.0 / 3.0 * (0.03 * 0.03 + 0.05 * 0.05) * std::pow(s.x[k] - 0.1, 3), 1e-15);
+    }
+    // rev the same along the span: the plain 8-point rule
+    EXPECT_EQ(as.span_state(0.5 * std::numbers::pi, q, z, z).x.size(), setup == &by_mu ? 8u : 12u);
+  }
+}
+
 // The exact tangents equal central finite differences of the assembled residual (every scheme, a deformed
 // moving state with airloads; step 1e-6, tolerance 1e-6 relative to the matrix scale).
 TEST(assembly, tangents_match_finite_differences) {
@@ -120,6 +163,7 @@ TEST(assembly, rejects_bad_arguments) {
   EXPECT_THROW(Assembler(*eq, PowerBasis(0, 0, 0), 0.0, uniform_beam), std::invalid_argument);
   EXPECT_THROW(Assembler(*eq, PowerBasis(1, 1, 1), 1.0, uniform_beam), std::invalid_argument);
   EXPECT_THROW(Assembler(*eq, PowerBasis(1, 1, 1), 0.0, uniform_beam, 1), std::invalid_argument);
-  const Assembler as(*eq, PowerBasis(1, 1, 1), 0.0, uniform_beam);
+  const PowerBasis basis(1, 1, 1);  // outlives the assembler
+  const Assembler as(*eq, basis, 0.0, uniform_beam);
   EXPECT_THROW(as.residual(0, VectorXd::Zero(2), VectorXd::Zero(3), VectorXd::Zero(3)), std::invalid_argument);
 }
