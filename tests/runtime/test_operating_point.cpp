@@ -54,6 +54,18 @@ TEST(operating_point, shared_calibration_gives_identical_results) {
   EXPECT_EQ(&shared.assembler(), &calibrated.assembler());
   EXPECT_EQ(shared.model().flight.advance_ratio, 0.3);
   EXPECT_EQ(forward_numbers(shared), forward_numbers(own));
+  // aero.reversed_flow is not structural: the shared blade reads it from its own model (the residual and tangents
+  // at psi = 4.4, where the region covers x < 0.29, bit for bit those of the blade calibrated with it).
+  const Model rev =
+      load_model(kDir + "seed001_soft_inplane.yaml", {"flight.advance_ratio=0.3", "aero.reversed_flow=true"});
+  const BladeSystem own_rev(rev), shared_rev(calibrated, rev);
+  const OperatingPoint op = initial_operating_point(rev);
+  Eigen::VectorXd q(own_rev.size());
+  for (int i = 0; i < q.size(); ++i) q[i] = 0.01 * std::cos(1.0 + i);
+  const Eigen::VectorXd z = Eigen::VectorXd::Zero(q.size());
+  EXPECT_EQ(shared_rev.residual(op, 4.4, q, z, z), own_rev.residual(op, 4.4, q, z, z));
+  EXPECT_EQ(shared_rev.tangents(op, 4.4, q, z, z).damping, own_rev.tangents(op, 4.4, q, z, z).damping);
+  EXPECT_NE(shared_rev.residual(op, 4.4, q, z, z), shared.residual(op, 4.4, q, z, z));
 }
 
 // The analyses leave the blade as it was: solving again gives the same numbers, and the hover modes are those of
