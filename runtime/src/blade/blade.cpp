@@ -470,7 +470,8 @@ BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double ps
 Linearization BladeSystem::linearize(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                      const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                      const LinearizeRequest& request) const {
-  Linearization l = cal_->assembler->linearize(cal_->station(op, model_.aero.reversed_flow), cal_->inputs(op), psi, q, qd, qdd, request);
+  Linearization l = cal_->assembler->linearize(cal_->station(op, model_.aero.reversed_flow), cal_->inputs(op), psi,
+                                               q, qd, qdd, request);
   l.residual.noalias() += cal_->springs * q;
   if (request.tangents) l.tangents.stiffness += cal_->springs;
   return l;
