@@ -65,12 +65,18 @@ json equilibrium_json(const HoverEquilibrium& eq) {
 
 json modes_json(const std::vector<HoverMode>& modes) {
   json a = json::array();
-  for (const HoverMode& m : modes)
-    a.push_back({{"label", m.label},
-                 {"real", m.exponent.real()},
-                 {"imag", m.exponent.imag()},
-                 {"damping_ratio", m.damping_ratio},
-                 {"energy", {{"lag", m.energy_share[0]}, {"flap", m.energy_share[1]}, {"torsion", m.energy_share[2]}}}});
+  for (const HoverMode& m : modes) {
+    json e = {{"label", m.label},
+              {"real", m.exponent.real()},
+              {"imag", m.exponent.imag()},
+              {"damping_ratio", m.damping_ratio},
+              {"frame", "rotating"},
+              {"real_root", m.real_root},
+              {"mixed", m.mixed},
+              {"energy", {{"lag", m.energy_share[0]}, {"flap", m.energy_share[1]}, {"torsion", m.energy_share[2]}}}};
+    if (m.partner >= 0) e["real_pair"] = modes[m.partner].label;  // the other root of the pair
+    a.push_back(std::move(e));
+  }
   return a;
 }
 
@@ -169,22 +175,33 @@ json response_json(const BladeSystem& blade, const ForwardSolution& s) {
 json exponents_json(const StabilityResult& r) {
   json a = json::array();
   for (const StabilityMode& m : r.modes) {
+    json e;
     if (r.frame == Frame::multiblade)
-      a.push_back({{"label", m.label},
-                   {"group", m.group},
-                   {"real", m.exponent.real()},
-                   {"imag", m.exponent.imag()},
-                   {"damping_ratio", m.damping_ratio},
-                   {"real_multiplier", m.real_multiplier},
-                   {"participation",
-                    {{"lag", m.share[0]}, {"flap", m.share[1]}, {"torsion", m.share[2]}, {"inflow", m.share[3]}}}});
+      e = {{"label", m.label},
+           {"group", m.group},
+           {"real", m.exponent.real()},
+           {"imag", m.exponent.imag()},
+           {"damping_ratio", m.damping_ratio},
+           {"real_multiplier", m.real_multiplier},
+           {"participation",
+            {{"lag", m.share[0]}, {"flap", m.share[1]}, {"torsion", m.share[2]}, {"inflow", m.share[3]}}}};
     else
-      a.push_back({{"label", m.label},
-                   {"real", m.exponent.real()},
-                   {"imag", m.exponent.imag()},
-                   {"damping_ratio", m.damping_ratio},
-                   {"real_multiplier", m.real_multiplier},
-                   {"energy", {{"lag", m.share[0]}, {"flap", m.share[1]}, {"torsion", m.share[2]}}}});
+      e = {{"label", m.label},
+           {"real", m.exponent.real()},
+           {"imag", m.exponent.imag()},
+           {"damping_ratio", m.damping_ratio},
+           {"real_multiplier", m.real_multiplier},
+           {"mixed", m.mixed},
+           {"energy", {{"lag", m.share[0]}, {"flap", m.share[1]}, {"torsion", m.share[2]}}}};
+    // the frame of imag and damping_ratio, and the rotating-frame equivalent (docs/analysis.md §3)
+    e["frame"] = frame_name(r.frame);
+    if (m.real_multiplier) e["multiplier_sign"] = m.multiplier.real() < 0 ? -1 : 1;
+    if (m.partner >= 0) e["real_pair"] = r.modes[m.partner].label;
+    if (m.has_rotating) {
+      e["frequency_rotating"] = m.rotating_frequency;
+      e["damping_ratio_rotating"] = m.rotating_damping_ratio;
+    }
+    a.push_back(std::move(e));
   }
   return a;
 }
@@ -241,11 +258,12 @@ int run_hover(const Options& o) {
   fmt::print("tip lag             {} R\n", num(eq.tip[0]));
   fmt::print("tip torsion         {} rad\n", num(eq.tip[2]));
   fmt::print("iterations          {}\nresidual            {:.3e}\n\n", eq.iterations, eq.residual);
-  fmt::print("# eigenvalues per rev (s = real +- i imag)\n");
-  fmt::print("{:<10} {:>24} {:>24} {:>24}\n", "mode", "real", "imag", "damping_ratio");
+  fmt::print("# eigenvalues per rev (s = real +- i imag), rotating frame; a real pair is two real roots of one mode\n");
+  fmt::print("{:<16} {:>24} {:>24} {:>24}  {}\n", "mode", "real", "imag", "damping_ratio", "note");
   for (const HoverMode& m : modes)
-    fmt::print("{:<10} {:>24} {:>24} {:>24}\n", m.label, num(m.exponent.real()), num(m.exponent.imag()),
-               num(m.damping_ratio));
+    fmt::print("{:<16} {:>24} {:>24} {:>24}  {}\n", m.label, num(m.exponent.real()), num(m.exponent.imag()),
+               num(m.damping_ratio), m.partner >= 0 ? "real pair with " + modes[m.partner].label
+                                     : m.mixed ? std::string("mixed") : std::string());
   return kOk;
 }
 
@@ -304,10 +322,23 @@ int run_forward(const Options& o, bool with_floquet) {
     fmt::print("\n# {} exponents per rev (s = real +- i imag), {}, {} states, {} steps, refinement change {:.2e}\n",
                multiblade ? to_string(model->analysis.floquet_method) : "floquet",
                multiblade ? "multiblade" : "single blade", st.states, st.steps, st.refinement_change);
-    fmt::print("{:<24} {:>24} {:>24} {:>24}\n", "mode", "real", "imag", "damping_ratio");
-    for (const StabilityMode& m : st.modes)
-      fmt::print("{:<24} {:>24} {:>24} {:>24}\n", m.label, num(m.exponent.real()), num(m.exponent.imag()),
+    fmt::print("# frame of imag and damping_ratio: {}{}\n", frame_name(st.frame),
+               multiblade ? "; frequency_rotating, damping_ratio_rotating: the rotating-frame equivalent" : "");
+    fmt::print("{:<24} {:>24} {:>24} {:>24}", "mode", "real", "imag", "damping_ratio");
+    if (multiblade) fmt::print(" {:>24} {:>24}", "frequency_rotating", "damping_ratio_rotating");
+    fmt::print("  note\n");
+    for (const StabilityMode& m : st.modes) {
+      fmt::print("{:<24} {:>24} {:>24} {:>24}", m.label, num(m.exponent.real()), num(m.exponent.imag()),
                  num(m.damping_ratio));
+      if (multiblade)
+        fmt::print(" {:>24} {:>24}", m.has_rotating ? num(m.rotating_frequency) : "-",
+                   m.has_rotating ? num(m.rotating_damping_ratio) : "-");
+      std::string note;
+      if (m.real_multiplier) note = m.multiplier.real() < 0 ? "real multiplier < 0" : "real multiplier > 0";
+      if (m.partner >= 0) note += ", real pair with " + st.modes[m.partner].label;
+      if (m.mixed) note += note.empty() ? "mixed" : ", mixed";
+      fmt::print("  {}\n", note);
+    }
   }
   return kOk;
 }

@@ -27,6 +27,7 @@
 #include "shared.hpp"
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/hover.hpp"
+#include "rotor/analysis/tracking.hpp"
 #include "rotor/blade/blade.hpp"
 #include "rotor/model/model.hpp"
 #include "rotor/rotor/stability.hpp"
@@ -46,6 +47,18 @@ struct SweepPoint {
   bool forward = false;
   ForwardSolution fs;
   bool converged() const { return forward ? fs.status == SolveStatus::converged : eq.status == SolveStatus::converged; }
+  // Mode identification (docs/analysis.md §3), per mode of `modes`: the tracking candidates, the frame data
+  // (a real root / multiplier and its sign, the rotating-frame equivalent) and, after track_sweep, the result.
+  std::vector<TrackCandidate> candidates;
+  struct ModeFrame {
+    bool real = false;
+    int sign = 0;  // of a real Floquet multiplier; 0 otherwise
+    bool has_rotating = false;
+    double frequency = 0, damping_ratio = 0;  // rotating frame
+  };
+  std::vector<ModeFrame> frames;
+  std::string frame = "rotating";
+  std::vector<TrackedMode> tracked;
 };
 
 // --over KEY=FROM:TO:STEP -> the key and its values (FROM, FROM+STEP, ..., up to TO within 1e-9 STEP).
@@ -114,12 +127,21 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
           hm.label = fm.label, hm.field = fm.field, hm.index = fm.index, hm.exponent = fm.exponent;
           hm.damping_ratio = fm.damping_ratio, hm.energy_share = {fm.share[0], fm.share[1], fm.share[2]};
           p.modes.push_back(hm);
+          p.frames.push_back({fm.real_multiplier, fm.real_multiplier ? (fm.multiplier.real() < 0 ? -1 : 1) : 0,
+                              fm.has_rotating, fm.rotating_frequency, fm.rotating_damping_ratio});
         }
+        p.candidates = track_candidates(f);
+        p.frame = frame_name(f.frame);
       }
       return p;
     }
     p.eq = solve_hover(blade, hover_options(o));
-    if (p.eq.status == SolveStatus::converged) p.modes = hover_modes(blade, p.eq);
+    if (p.eq.status == SolveStatus::converged) {
+      p.modes = hover_modes(blade, p.eq);
+      p.candidates = track_candidates(p.modes);
+      for (const HoverMode& m : p.modes)
+        p.frames.push_back({m.real_root, 0, true, m.exponent.imag(), m.damping_ratio});
+    }
   } catch (const ModelError& e) {
     error = e.what();
   }
@@ -160,6 +182,64 @@ std::vector<PlotPoint> plot_points(const std::vector<SweepPoint>& points) {
     for (const HoverMode& m : points[i].modes)
       out.push_back({static_cast<int>(i), points[i].value, m.label, m.exponent});
   return out;
+}
+
+// Mode tracking along the sweep (docs/analysis.md §3): point to point in sweep order, after all points are
+// computed (so the result does not depend on the thread count); a failed point hands the state on unchanged.
+// Returns the final state (what a resumed sweep would continue from).
+TrackingState track_sweep(std::vector<SweepPoint>& points, TrackingState state) {
+  for (SweepPoint& p : points) {
+    if (!p.converged()) continue;
+    const TrackResult t = track_modes(state, p.candidates);
+    state = t.state;
+    p.tracked = t.modes;
+    for (std::size_t i = 0; i < p.modes.size(); ++i) {
+      HoverMode& m = p.modes[i];
+      SweepPoint::ModeFrame& fr = p.frames[i];
+      const double shift = t.modes[i].exponent.imag() - m.exponent.imag();
+      m.label = t.modes[i].label;
+      m.exponent = t.modes[i].exponent;
+      const double a = std::abs(m.exponent);
+      m.damping_ratio = a > 0 ? -m.exponent.real() / a : 0.0;
+      if (fr.has_rotating && shift != 0.0) {  // the rotating-frame frequency moves with the branch
+        fr.frequency = std::abs(fr.frequency + shift);
+        const double ar = std::abs(std::complex<double>(m.exponent.real(), fr.frequency));
+        fr.damping_ratio = ar > 0 ? -m.exponent.real() / ar : 0.0;
+      }
+    }
+  }
+  return state;
+}
+
+// The identification columns of one mode: frame, real_pair (a/b: the member of a real pair, by its label),
+// multiplier_sign, frequency_rotating, damping_ratio_rotating, overlap, ambiguous.
+std::string identification_csv(const SweepPoint& p, std::size_t i) {
+  const SweepPoint::ModeFrame& fr = p.frames[i];
+  const TrackedMode& t = p.tracked[i];
+  const std::string& l = t.label;
+  const std::string member = l.size() > 7 && l.compare(l.size() - 7, 6, " real ") == 0 ? l.substr(l.size() - 1) : "";
+  return fmt::format("{},{},{},{},{},{},{}", p.frame, member, fr.sign > 0 ? "+" : fr.sign < 0 ? "-" : "",
+                     fr.has_rotating ? num(fr.frequency) : "", fr.has_rotating ? num(fr.damping_ratio) : "",
+                     t.overlap >= 0 ? num(t.overlap) : "", t.ambiguous ? 1 : 0);
+}
+
+// The same in the JSON mode objects.
+void add_identification_json(const SweepPoint& p, json& modes) {
+  for (std::size_t i = 0; i < p.modes.size() && i < modes.size(); ++i) {
+    const SweepPoint::ModeFrame& fr = p.frames[i];
+    const TrackedMode& t = p.tracked[i];
+    json& m = modes[i];
+    m["frame"] = p.frame;
+    m["real_root"] = fr.real;
+    if (fr.sign != 0) m["multiplier_sign"] = fr.sign;
+    if (fr.has_rotating) {
+      m["frequency_rotating"] = fr.frequency;
+      m["damping_ratio_rotating"] = fr.damping_ratio;
+    }
+    if (t.overlap >= 0) m["overlap"] = t.overlap;
+    m["ambiguous"] = t.ambiguous;
+    if (t.ambiguous) m["ambiguity"] = t.reason;
+  }
 }
 
 // Every output the command line asks for, checked before any point is computed (a sweep must not spend its
@@ -265,6 +345,13 @@ int run_sweep(const Options& o) {
       std::fprintf(stderr, "%s\n", errors[i].c_str());
       return kModelError;
     }
+  // Labels and frequency branches continued from point to point (a resumed sweep passes its saved state here).
+  track_sweep(points, TrackingState{});
+  for (int i = 0; i < total; ++i)
+    for (const TrackedMode& t : points[i].tracked)
+      if (t.ambiguous)
+        std::fprintf(stderr, "rotor sweep: point %d (%s=%s): mode identification ambiguous: %s: %s\n", i + 1,
+                     key.c_str(), num(points[i].value).c_str(), t.label.c_str(), t.reason.c_str());
   PlotSweep plotted;
   for (const SweepPoint& p : points) {
     plotted.values.push_back(p.value);
@@ -280,18 +367,20 @@ int run_sweep(const Options& o) {
 
   // CSV: one row per (point, mode); an unconverged point is one row with its status and no numbers.
   std::ostringstream csv;
+  const char* identification = ",frame,real_pair,multiplier_sign,frequency_rotating,damping_ratio_rotating,overlap,"
+                               "ambiguous";
   if (forward)
     csv << key << ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
-        << "damping_ratio\n";
+        << "damping_ratio" << identification << "\n";
   else
     csv << key << ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,"
-        << "damping_ratio\n";
+        << "damping_ratio" << identification << "\n";
   json jp = json::array();
   for (const SweepPoint& p : points) {
     const std::string status = to_string(p.forward ? p.fs.status : p.eq.status);
     json e = {{"value", p.value}, {"status", status}};
     if (!p.converged()) {
-      csv << num(p.value) << ',' << status << ",,,,,,,,,,\n";
+      csv << num(p.value) << ',' << status << ",,,,,,,,,,,,,,,,,\n";
       e["message"] = p.forward ? failure_line(p.fs) : failure_line(p.eq);
       jp.push_back(e);
       continue;
@@ -303,15 +392,20 @@ int run_sweep(const Options& o) {
                          num(p.fs.thrust_coefficient));
       e["trim"] = trim_json(p.fs);
       e["exponents"] = modes_json(p.modes);
+      add_identification_json(p, e["exponents"]);
     } else {
       head = fmt::format("{},{},{},{},{},{},{}", status, num(p.eq.collective), num(p.eq.inflow),
                          num(p.eq.thrust_coefficient), num(p.eq.tip[1]), num(p.eq.tip[0]), num(p.eq.tip[2]));
       e["equilibrium"] = equilibrium_json(p.eq);
       e["modes"] = modes_json(p.modes);
+      add_identification_json(p, e["modes"]);
     }
-    for (const HoverMode& m : p.modes)
+    e["ambiguous"] = std::any_of(p.tracked.begin(), p.tracked.end(), [](const TrackedMode& t) { return t.ambiguous; });
+    for (std::size_t i = 0; i < p.modes.size(); ++i) {
+      const HoverMode& m = p.modes[i];
       csv << num(p.value) << ',' << head << ',' << m.label << ',' << num(m.exponent.real()) << ','
-          << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << '\n';
+          << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << ',' << identification_csv(p, i) << '\n';
+    }
     jp.push_back(e);
   }
   const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"points", jp}};

@@ -15,7 +15,9 @@
 #include <fstream>
 #include <iterator>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -282,4 +284,73 @@ TEST(cli, info_lists_schemes_and_model) {
   EXPECT_EQ(j.at("model").at("scheme"), "hodges_dowell");
   EXPECT_NEAR(j["model"]["blade"]["stiffness"]["flap"]["root_value"].get<double>(), 0.0146108794, 1e-9);
   EXPECT_EQ(rotor("info").code, 0);
+}
+
+// Issue 11, items 5-7 in the sweep files: every row says its frame (rotating for the single blade, fixed for the
+// multiblade rotor) and gives the rotating-frame frequency and damping ratio, the two real roots of the overdamped
+// Lock-20 flap are one real pair (real_pair a and b, labels "flap 1 real a/b", not "flap 1" and "flap 2"), and the
+// tracking columns (overlap with the previous point, ambiguous) are there, in the JSON too. The rotating-frame
+// values of a multiblade mode reproduce its fixed-frame Re s (the same exponent, another frequency).
+TEST(cli, sweep_marks_frames_real_pairs_and_tracking) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("rotor_sweep_frames_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto rows_of = [](const fs::path& file) {
+    std::ifstream f(file);
+    std::vector<std::vector<std::string>> rows;
+    for (std::string line; std::getline(f, line);) {
+      std::vector<std::string> cells;
+      std::string cell;
+      std::stringstream ss(line);
+      while (std::getline(ss, cell, ',')) cells.push_back(cell);
+      if (!line.empty() && line.back() == ',') cells.push_back("");
+      rows.push_back(cells);
+    }
+    return rows;
+  };
+  const std::vector<std::string> tail = {"frame", "real_pair", "multiplier_sign", "frequency_rotating",
+                                         "damping_ratio_rotating", "overlap", "ambiguous"};
+  const RunResult h = rotor("sweep models/blades/rigid_flap_lag.yaml --set rotor.lock_number=20 --set "
+                            "blade.flap_frequency=1.0 --over flight.collective=0:0.05:0.05 --json --csv '" +
+                            (dir / "hover.csv").string() + "'");
+  ASSERT_EQ(h.code, 0) << h.err;
+  auto rows = rows_of(dir / "hover.csv");
+  ASSERT_EQ(rows.size(), 7u);  // header, 2 points x (lag 1, flap 1 real a, flap 1 real b)
+  ASSERT_EQ(rows[0].size(), 19u);
+  EXPECT_EQ(std::vector<std::string>(rows[0].end() - 7, rows[0].end()), tail);
+  std::set<std::string> labels, members;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    ASSERT_EQ(rows[r].size(), 19u) << r;
+    EXPECT_EQ(rows[r][12], "rotating");
+    EXPECT_EQ(rows[r][15], rows[r][10]);  // rotating frame: the same frequency and damping ratio
+    EXPECT_EQ(rows[r][16], rows[r][11]);
+    EXPECT_EQ(rows[r][18], "0");
+    EXPECT_EQ(rows[r][17].empty(), r <= 3) << r;  // an overlap from the second point on
+    labels.insert(rows[r][8]);
+    if (!rows[r][13].empty()) members.insert(rows[r][13]);
+  }
+  EXPECT_EQ(labels, (std::set<std::string>{"lag 1", "flap 1 real a", "flap 1 real b"}));
+  EXPECT_EQ(members, (std::set<std::string>{"a", "b"}));
+  const json j = json::parse(h.out);
+  EXPECT_EQ(j["points"][1]["ambiguous"], false);
+  EXPECT_EQ(j["points"][1]["modes"][0]["frame"], "rotating");
+  EXPECT_TRUE(j["points"][1]["modes"][0].contains("overlap"));
+
+  const RunResult m = rotor("sweep models/blades/rigid_flap_lag.yaml --set analysis.frame=multiblade --over "
+                            "flight.advance_ratio=0.1:0.15:0.05 --csv '" + (dir / "mb.csv").string() + "'");
+  ASSERT_EQ(m.code, 0) << m.err;
+  rows = rows_of(dir / "mb.csv");
+  ASSERT_GT(rows.size(), 2u);
+  bool regressing = false;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    ASSERT_EQ(rows[r].size(), 19u) << r;
+    EXPECT_EQ(rows[r][12], "fixed");
+    const double re = std::stod(rows[r][9]), wr = std::stod(rows[r][15]), zr = std::stod(rows[r][16]);
+    EXPECT_NEAR(zr, -re / std::hypot(re, wr), 1e-12) << rows[r][8];
+    if (rows[r][8] == "lag 1 regressing") {
+      regressing = true;
+      EXPECT_NEAR(wr, 1 - std::stod(rows[r][10]), 1e-12);  // below 1/rev: omega_R = 1 - omega_F
+    }
+  }
+  EXPECT_TRUE(regressing);
 }

@@ -43,6 +43,30 @@ TEST(hover, rigid_flap_exponents) {
   }
 }
 
+// Issue 11: the overdamped flap of a Lock-20 hover (gamma/16 = 1.25 > nu = 1) has two real roots
+// -gamma/16 +- sqrt((gamma/16)^2 - nu^2) = -0.5, -2.0 (closed form as above); they are one real pair of the one
+// flap coordinate, "flap 1 real a" (the larger Re s) and "flap 1 real b", each naming the other, not "flap 1" and
+// "flap 2" (a flap mode the one-mode basis does not have); the lag mode keeps "lag 1".
+TEST(hover, overdamped_flap_is_one_real_pair) {
+  BladeSystem b(load_model(kDir + "rigid_flap_lag.yaml", {"rotor.lock_number=20", "rotor.profile_drag=0",
+                                                          "blade.chord=1e-12", "blade.flap_frequency=1.0"}));
+  const HoverEquilibrium eq = solve_hover(b);
+  ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+  const auto modes = hover_modes(b, eq);
+  ASSERT_EQ(modes.size(), 3u);
+  const HoverMode& a = find(modes, "flap 1 real a");
+  const HoverMode& c = find(modes, "flap 1 real b");
+  EXPECT_NEAR(a.exponent.real(), -0.5, 1e-10);
+  EXPECT_NEAR(c.exponent.real(), -2.0, 1e-10);
+  EXPECT_EQ(a.exponent.imag(), 0.0);
+  EXPECT_TRUE(a.real_root && c.real_root);
+  EXPECT_EQ(modes[a.partner].label, "flap 1 real b");
+  EXPECT_EQ(modes[c.partner].label, "flap 1 real a");
+  const HoverMode& lag = find(modes, "lag 1");
+  EXPECT_EQ(lag.partner, -1);
+  EXPECT_FALSE(lag.real_root);
+}
+
 // Rigid lag alone, e = 0: c_zeta = (gamma/8)[2 Cd0/a + (4/3) theta lambda], exponents -c/2 +- i sqrt(nu^2 - c^2/4)
 // with the equilibrium's momentum inflow, which itself must be the rigid-blade value: blade-element thrust with
 // the drag component along the shaft, C_T = (sigma a/2)[theta/3 - (lambda/2)(1 + Cd0/a)], and lambda^2 = C_T/2.

@@ -129,6 +129,47 @@ TEST(multiblade, exponents_equal_single_blade_modulo_shifts) {
   }
 }
 
+// Issue 11, item 7: the multiblade exponents and damping ratios are fixed-frame values (regressing lag zeta = 3.9 %
+// against 1.7 % rotating in the issue's trial). In hover with uniform inflow the isotropic rotor's blades are
+// uncoupled and the rotor has constant coefficients, so every fixed-frame blade mode is a single-blade exponent
+// with the frequency shifted by the harmonic of its multiblade coordinate: the rotating-frame equivalent given with
+// each mode (same Re s at omega_R, zeta_R = -Re s/|Re s + i omega_R|) must be the single-blade exponent and damping
+// ratio exactly (1e-9), for the collective, cyclic (regressing and progressing) and differential modes.
+TEST(multiblade, rotating_frame_equivalent_equals_single_blade_in_hover) {
+  for (int b : {3, 4}) {
+    SCOPED_TRACE("b " + std::to_string(b));
+    BladeSystem blade(rotor::parse_model(rigid_flap_lag(b, 0.0, "uniform", false), "flap_lag.yaml"));
+    rotor::ForwardOptions opt;
+    opt.floquet.steps = 128;
+    const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+    ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+    const rotor::FloquetResult single = rotor::forward_floquet(blade, s, opt);
+    ASSERT_TRUE(single.ok()) << single.message;
+    const rotor::MultibladeSystem sys(blade, s, opt);
+    const rotor::MultibladeResult multi =
+        rotor::multiblade_stability(sys, rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
+    ASSERT_TRUE(multi.ok()) << multi.message;
+    int regressing_lag = 0;
+    for (const rotor::MultibladeMode& m : multi.modes) {
+      ASSERT_TRUE(m.has_rotating) << m.label;
+      double best = HUGE_VAL, zeta = 0;
+      for (const rotor::FloquetMode& f : single.modes) {
+        const double d = std::hypot(f.exponent.real() - m.exponent.real(), f.exponent.imag() - m.rotating_frequency);
+        if (d < best) best = d, zeta = f.damping_ratio;
+      }
+      EXPECT_LT(best, 1e-9) << m.label << " fixed " << m.exponent << " rotating " << m.rotating_frequency;
+      EXPECT_NEAR(m.rotating_damping_ratio, zeta, 1e-9) << m.label;
+      if (m.label == "lag 1 regressing") {
+        ++regressing_lag;
+        // fixed frame 1 - 0.7 rev, the damping ratio larger than the rotating one by the frequency ratio
+        EXPECT_NEAR(m.rotating_frequency, 1 - m.exponent.imag(), 1e-12);
+        EXPECT_GT(m.damping_ratio, 1.5 * m.rotating_damping_ratio);
+      }
+    }
+    EXPECT_EQ(regressing_lag, 1);
+  }
+}
+
 // Inflow alone in hover (mu = 0, chi = 0): -M^-1 L^-1 has the closed-form roots. Pitt-Peters (cases.md §7, mean flow
 // V_T = lambda): -75 pi lambda/64 (tau_0 = 64/(75 pi V_T)); the seed-001 model (mass-flow parameter V = 2 lambda
 // throughout, the linearised momentum balance dC_T = 4 lambda dlambda): -75 pi lambda/32; both cyclic roots

@@ -241,6 +241,7 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
   res.exponents.resize(m);
   std::vector<int> shift(m, 0);
   std::vector<Eigen::VectorXd> share(m);
+  std::vector<ModeSignature> signature(m);
   for (int e = 0; e < m; ++e) {
     const std::complex<double> s0 = std::log(lambda[e]) / T;
     const Eigen::VectorXcd v = V.col(e);
@@ -260,13 +261,18 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     // Power of harmonic j of p over the displacements: one FFT per coordinate (Eigen's kissfft, forward
     // transform sum_k p_k exp(-2 pi i j k / N), harmonic j in bin j mod N).
     const int hmax = N / 2 - 1;
+    const int H = std::min(hmax, static_cast<int>(std::ceil(kSignatureBandwidth / w0)));
     Eigen::FFT<double> fft;
     std::vector<double> power(N, 0.0);
     std::vector<std::complex<double>> series(N), spectrum;
+    ModeSignature& sig = signature[e];
+    sig.base = s0.imag(), sig.step = w0;
+    sig.spectrum.resize(n, 2 * H + 1);
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < N; ++k) series[k] = p[k][i];
       fft.fwd(spectrum, series);
       for (int k = 0; k < N; ++k) power[k] += std::norm(spectrum[k]);
+      for (int h = -H; h <= H; ++h) sig.spectrum(i, h + H) = spectrum[(h % N + N) % N] / static_cast<double>(N);
     }
     const int jbest = dominant_harmonic(hmax, s0.imag(), w0, [&](int j) { return power[(j % N + N) % N]; });
     shift[e] = jbest;
@@ -291,7 +297,13 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     mode.multiplier = lambda[e];
     mode.real_multiplier = lambda[e].imag() == 0.0;
     std::complex<double> s = res.exponents[e];
-    if (s.imag() < 0) s = std::conj(s);  // the pair's frequency, reported as omega >= 0
+    mode.signature = signature[e];
+    if (s.imag() < 0) {  // the pair's frequency, reported as omega >= 0: the conjugate solution
+      s = std::conj(s);
+      ModeSignature& g = mode.signature;
+      g.base = -g.base;
+      g.spectrum = g.spectrum.rowwise().reverse().conjugate().eval();
+    }
     mode.exponent = s;
     mode.harmonic_shift = shift[e];
     const double a = std::abs(s);
@@ -300,38 +312,30 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     res.modes.push_back(mode);
     shares.push_back(share[e]);
   }
-  // Labels: each mode takes the coordinate it shares the most energy with, each coordinate once, largest shares
-  // first (hover.cpp's rule); modes beyond the coordinates take their dominant field and the next index.
+  // Labels (docs/analysis.md §3): real multipliers of the same shape form one real pair; each complex mode and
+  // each real pair takes the coordinate it shares the most energy with, each coordinate once, largest shares first.
   const int nm = static_cast<int>(res.modes.size());
-  std::vector<bool> done(nm, false), used(n, false);
-  for (int round = 0; round < std::min(nm, n); ++round) {
-    int bm = -1, bc = -1;
-    double best = -1;
-    for (int k = 0; k < nm; ++k)
-      for (int i = 0; i < n; ++i)
-        if (!done[k] && !used[i] && shares[k][i] > best) best = shares[k][i], bm = k, bc = i;
-    if (bm < 0) break;
-    done[bm] = used[bc] = true;
-    for (int f = 0; f < 3; ++f)
-      if (bc >= layout.offset[f] && bc < layout.offset[f] + layout.count[f]) {
-        res.modes[bm].field = static_cast<Field>(f);
-        res.modes[bm].index = bc - layout.offset[f] + 1;
-      }
-  }
-  int extra[3] = {0, 0, 0};
+  std::vector<bool> real(nm);
+  std::vector<std::complex<double>> ex(nm);
+  for (int k = 0; k < nm; ++k) real[k] = res.modes[k].real_multiplier, ex[k] = res.modes[k].exponent;
+  const std::vector<ModeIdentity> ids = identify_modes(shares, real, ex, layout);
+  std::vector<int> partner(nm, -1);
   for (int k = 0; k < nm; ++k) {
-    if (done[k]) continue;
-    int best = 0;
-    for (int f = 1; f < 3; ++f)
-      if (res.modes[k].energy_share[f] > res.modes[k].energy_share[best]) best = f;
-    res.modes[k].field = static_cast<Field>(best);
-    res.modes[k].index = layout.count[best] + ++extra[best];
+    FloquetMode& md = res.modes[k];
+    md.label = ids[k].label, md.field = ids[k].field, md.index = ids[k].index, md.mixed = ids[k].mixed;
+    partner[k] = ids[k].partner;
+    md.partner = k;  // own index before sorting, resolved below
   }
-  for (FloquetMode& md : res.modes) md.label = std::string(to_string(md.field)) + " " + std::to_string(md.index);
   std::sort(res.modes.begin(), res.modes.end(), [](const FloquetMode& a, const FloquetMode& b) {
     if (a.exponent.imag() != b.exponent.imag()) return a.exponent.imag() < b.exponent.imag();
     return std::abs(a.exponent) < std::abs(b.exponent);
   });
+  std::vector<int> where(nm);
+  for (int k = 0; k < nm; ++k) where[res.modes[k].partner] = k;
+  for (int k = 0; k < nm; ++k) {
+    const int p = partner[res.modes[k].partner];
+    res.modes[k].partner = p >= 0 ? where[p] : -1;
+  }
   res.status = SolveStatus::converged;
   return res;
 }
@@ -399,6 +403,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
   res.exponents.resize(m);
   res.shift.assign(m, 0);
   res.shapes.resize(m, m);
+  res.signatures.resize(m);
   for (int e = 0; e < m; ++e) {
     const std::complex<double> s0 = std::log(res.multipliers[e]) / T;
     Eigen::MatrixXcd P(m, N);
@@ -419,6 +424,10 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
     res.shift[e] = jbest;
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
     res.shapes.col(e) = c.col(jbest + hmax);
+    const int H = std::min(hmax, static_cast<int>(std::ceil(kSignatureBandwidth / w0)));
+    ModeSignature& sig = res.signatures[e];
+    sig.base = s0.imag(), sig.step = w0;
+    sig.spectrum = c.middleCols(hmax - H, 2 * H + 1);
   }
   res.status = SolveStatus::converged;
   return res;

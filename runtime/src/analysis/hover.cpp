@@ -2,6 +2,8 @@
 // docs/analysis.md.
 #include "rotor/analysis/hover.hpp"
 
+#include "rotor/analysis/floquet.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <fmt/core.h>
 
@@ -290,45 +292,52 @@ std::vector<HoverMode> linear_modes(const BladeSystem& blade, const Tangents& t)
     modes.push_back(std::move(mode));
     share.push_back(e);
   }
-  // Labels: each mode takes the uncoupled basis mode (coordinate) with which it shares the most energy, each
-  // coordinate used once, largest shares first; "flap 2" is the mode that grows out of uncoupled flap mode 2.
+  // Labels (docs/analysis.md §3): real roots of the same shape form one real pair; each complex mode and each real
+  // pair takes the uncoupled basis mode (coordinate) with which it shares the most energy, each coordinate once,
+  // largest shares first: "flap 2" is the mode that grows out of uncoupled flap mode 2.
   const int nm = static_cast<int>(modes.size());
-  std::vector<bool> mode_done(nm, false), coord_used(n, false);
-  for (int round = 0; round < std::min(nm, n); ++round) {
-    int bm = -1, bc = -1;
-    double best = -1;
-    for (int k = 0; k < nm; ++k)
-      for (int i = 0; i < n; ++i)
-        if (!mode_done[k] && !coord_used[i] && share[k][i] > best) best = share[k][i], bm = k, bc = i;
-    if (bm < 0) break;
-    mode_done[bm] = true, coord_used[bc] = true;
-    for (Field f : {Field::lag, Field::flap, Field::torsion})
-      if (bc >= blade.offset(f) && bc < blade.offset(f) + blade.count(f)) {
-        modes[bm].field = f;
-        modes[bm].index = bc - blade.offset(f) + 1;
-      }
+  std::vector<bool> real(nm);
+  std::vector<std::complex<double>> ex(nm);
+  for (int k = 0; k < nm; ++k) real[k] = modes[k].exponent.imag() == 0.0, ex[k] = modes[k].exponent;
+  CoordinateLayout layout;
+  for (Field f : {Field::lag, Field::flap, Field::torsion}) {
+    layout.offset[static_cast<int>(f)] = blade.offset(f);
+    layout.count[static_cast<int>(f)] = blade.count(f);
   }
-  int extra[3] = {0, 0, 0};  // more modes than coordinates (overdamped pairs): dominant field, numbered on
+  const std::vector<ModeIdentity> ids = identify_modes(share, real, ex, layout);
+  std::vector<int> partner(nm, -1);
   for (int k = 0; k < nm; ++k) {
-    if (mode_done[k]) continue;
-    int best = 0;
-    for (int f = 1; f < 3; ++f)
-      if (modes[k].energy_share[f] > modes[k].energy_share[best]) best = f;
-    modes[k].field = static_cast<Field>(best);
-    modes[k].index = blade.count(modes[k].field) + ++extra[best];
+    modes[k].label = ids[k].label, modes[k].field = ids[k].field, modes[k].index = ids[k].index;
+    modes[k].mixed = ids[k].mixed, modes[k].real_root = real[k];
+    partner[k] = ids[k].partner;
+    modes[k].signature.step = 0;
+    modes[k].signature.base = modes[k].exponent.imag();
+    modes[k].signature.spectrum = modes[k].shape;
+    modes[k].partner = k;  // the mode's own index before sorting, resolved below
   }
-  for (HoverMode& m : modes) m.label = std::string(to_string(m.field)) + " " + std::to_string(m.index);
   auto order = [](const HoverMode& a, const HoverMode& b) {
     if (a.exponent.imag() != b.exponent.imag()) return a.exponent.imag() < b.exponent.imag();
     return std::abs(a.exponent) < std::abs(b.exponent);
   };
   std::sort(modes.begin(), modes.end(), order);
+  std::vector<int> where(nm);
+  for (int k = 0; k < nm; ++k) where[modes[k].partner] = k;
+  for (int k = 0; k < nm; ++k) {
+    const int p = partner[modes[k].partner];
+    modes[k].partner = p >= 0 ? where[p] : -1;
+  }
   return modes;
 }
 
 std::vector<HoverMode> hover_modes(const BladeSystem& blade, const HoverEquilibrium& eq) {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(blade.size());
   return linear_modes(blade, blade.tangents(eq.operating_point, 0.0, eq.q, z, z));
+}
+
+std::vector<TrackCandidate> track_candidates(const std::vector<HoverMode>& modes) {
+  std::vector<TrackCandidate> out;
+  for (const HoverMode& m : modes) out.push_back({m.exponent, m.label, m.partner, m.signature});
+  return out;
 }
 
 }  // namespace rotor

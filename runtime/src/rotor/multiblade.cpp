@@ -235,7 +235,7 @@ namespace {
 // frequency below j.
 void label(const MultibladeSystem& sys, const CoordinateLayout& layout, const std::vector<std::complex<double>>& s,
            const Eigen::VectorXcd& multipliers, const Eigen::MatrixXcd& left, const Eigen::MatrixXcd& right,
-           const Eigen::MatrixXcd& shapes, MultibladeResult& res) {
+           const Eigen::MatrixXcd& shapes, const std::vector<ModeSignature>& signatures, MultibladeResult& res) {
   const Coleman& cm = sys.coleman();
   const int b = sys.blades(), n = sys.coordinates(), N = b * n, ni = sys.inflow_states(), m = sys.states();
   struct Slot {
@@ -298,6 +298,11 @@ void label(const MultibladeSystem& sys, const CoordinateLayout& layout, const st
     mode.damping_ratio = a > 0 ? -mode.exponent.real() / a : 0.0;
     for (int i = 0; i < N; ++i) mode.share[field_of(i % n)] += p[i] + p[N + i];
     for (int r = 0; r < ni; ++r) mode.share[3] += p[2 * N + r];
+    mode.signature = signatures[e];
+    if (z.imag() < 0) {  // reported as the conjugate solution
+      mode.signature.base = -mode.signature.base;
+      mode.signature.spectrum = mode.signature.spectrum.rowwise().reverse().conjugate().eval();
+    }
     res.modes.push_back(mode);
   }
   std::vector<int> assigned(nm, -1), used(slots.size(), 0);
@@ -345,6 +350,9 @@ void label(const MultibladeSystem& sys, const CoordinateLayout& layout, const st
     md.field = static_cast<Field>(f);
     md.index = sl.coordinate - layout.offset[f] + 1;
     std::string kind;
+    const double wf = md.exponent.imag();
+    md.has_rotating = true;
+    md.rotating_frequency = wf;
     if (sl.harmonic == 0) {
       kind = "collective", md.group = "collective";
     } else if (cm.differential() && sl.harmonic == b / 2) {
@@ -358,10 +366,13 @@ void label(const MultibladeSystem& sys, const CoordinateLayout& layout, const st
       const double forward = std::abs(qc + I * qs), backward = std::abs(qc - I * qs);
       const bool progressing = forward >= backward && md.exponent.imag() >= j;
       kind = progressing ? "progressing" : "regressing";
+      md.rotating_frequency = forward < backward ? wf + j : progressing ? wf - j : j - wf;
       if (j > 1) kind += " " + std::to_string(j);
       md.group = std::to_string(j) + "c";
     }
     md.label = std::string(to_string(md.field)) + " " + std::to_string(md.index) + " " + kind;
+    const double ar = std::abs(std::complex<double>(md.exponent.real(), md.rotating_frequency));
+    md.rotating_damping_ratio = ar > 0 ? -md.exponent.real() / ar : 0.0;
   }
   std::sort(res.modes.begin(), res.modes.end(), [](const MultibladeMode& x, const MultibladeMode& y) {
     if (x.exponent.imag() != y.exponent.imag()) return x.exponent.imag() < y.exponent.imag();
@@ -394,8 +405,10 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
     const Eigen::VectorXcd lambda = es.eigenvalues();
     res.exponents.assign(lambda.data(), lambda.data() + m);
     res.steps = samples;
+    std::vector<ModeSignature> sigs(m);
+    for (int e = 0; e < m; ++e) sigs[e].base = lambda[e].imag(), sigs[e].spectrum = V.col(e);
     // eigenvalues play the multipliers' part in picking one member of each conjugate pair
-    label(sys, layout, res.exponents, lambda, W, V, V, res);
+    label(sys, layout, res.exponents, lambda, W, V, V, sigs, res);
     res.status = SolveStatus::converged;
     return res;
   }
@@ -413,7 +426,7 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
   res.steps = f.steps;
   res.refinement_change = f.refinement_change;
   res.exponents = f.exponents;
-  label(sys, layout, f.exponents, f.multipliers, f.left, f.right, f.shapes, res);
+  label(sys, layout, f.exponents, f.multipliers, f.left, f.right, f.shapes, f.signatures, res);
   res.status = SolveStatus::converged;
   return res;
 }

@@ -26,19 +26,38 @@ StabilityResult stability(const BladeSystem& blade, const ForwardSolution& s, co
     r.status = mr.status, r.message = mr.message;
     r.method = mr.method, r.blades = mr.blades, r.states = mr.states, r.inflow_states = mr.inflow_states;
     r.period = mr.period, r.steps = mr.steps, r.refinement_change = mr.refinement_change;
-    for (const MultibladeMode& mm : mr.modes)
-      r.modes.push_back({mm.label, mm.field, mm.index, mm.group, mm.exponent, mm.multiplier, mm.real_multiplier,
-                         mm.damping_ratio, mm.share});
+    for (const MultibladeMode& mm : mr.modes) {
+      StabilityMode sm{mm.label, mm.field, mm.index, mm.group, mm.exponent, mm.multiplier, mm.real_multiplier,
+                       mm.damping_ratio, mm.share};
+      sm.has_rotating = mm.has_rotating;
+      sm.rotating_frequency = mm.rotating_frequency, sm.rotating_damping_ratio = mm.rotating_damping_ratio;
+      sm.signature = mm.signature;
+      r.modes.push_back(std::move(sm));
+    }
     return r;
   }
   const FloquetResult f = forward_floquet(blade, s, options);
   r.status = f.status, r.message = f.message;
   r.states = 2 * blade.size();
   r.period = options.floquet.period, r.steps = f.steps, r.refinement_change = f.refinement_change;
-  for (const FloquetMode& fm : f.modes)
-    r.modes.push_back({fm.label, fm.field, fm.index, "", fm.exponent, fm.multiplier, fm.real_multiplier,
-                       fm.damping_ratio, {fm.energy_share[0], fm.energy_share[1], fm.energy_share[2], 0.0}});
+  for (const FloquetMode& fm : f.modes) {
+    StabilityMode sm{fm.label, fm.field, fm.index, "", fm.exponent, fm.multiplier, fm.real_multiplier,
+                     fm.damping_ratio, {fm.energy_share[0], fm.energy_share[1], fm.energy_share[2], 0.0}};
+    sm.partner = fm.partner, sm.mixed = fm.mixed;
+    sm.has_rotating = true;
+    sm.rotating_frequency = fm.exponent.imag(), sm.rotating_damping_ratio = fm.damping_ratio;
+    sm.signature = fm.signature;
+    r.modes.push_back(std::move(sm));
+  }
   return r;
+}
+
+const char* frame_name(Frame frame) { return frame == Frame::multiblade ? "fixed" : "rotating"; }
+
+std::vector<TrackCandidate> track_candidates(const StabilityResult& r) {
+  std::vector<TrackCandidate> out;
+  for (const StabilityMode& m : r.modes) out.push_back({m.exponent, m.label, m.partner, m.signature});
+  return out;
 }
 
 }  // namespace rotor

@@ -16,6 +16,7 @@
 
 #include "rotor/blade/field.hpp"
 #include "rotor/analysis/status.hpp"
+#include "rotor/analysis/tracking.hpp"
 
 namespace rotor {
 
@@ -64,7 +65,18 @@ struct FloquetMode {
   std::array<double, 3> energy_share{0, 0, 0};
   /// The integer added to the principal frequency Im(log Lambda)/(2 pi).
   int harmonic_shift = 0;
+  /// The other member of this mode's real pair (index into FloquetResult::modes), -1 if none; `mixed`: the
+  /// label's field holds less than half of the energy (docs/analysis.md §3).
+  int partner = -1;
+  bool mixed = false;
+  /// The harmonic-resolved shape for tracking along a sweep: the displacement Fourier coefficients of the
+  /// solution at the absolute frequencies base + h, |h| <= kSignatureHarmonics (rotor/analysis/tracking.hpp).
+  ModeSignature signature;
 };
+
+/// Harmonics either side of the principal frequency kept in a Floquet mode's signature (per rev, in steps of the
+/// period's harmonic 2 pi/T).
+inline constexpr double kSignatureBandwidth = 12.0;
 
 /// Outcome of the Floquet analysis. Not ok() when the integration gave non-finite numbers, M was singular, the
 /// eigen-solver failed or an exponent is not finite; then `status` says which (non_finite, singular_jacobian for
@@ -107,6 +119,8 @@ struct FirstOrderFloquet : SolveOutcome {
   /// Column e: the Fourier coefficient of the periodic part p_e(psi) = exp(-s0 psi) Phi(psi) v_e at the chosen
   /// harmonic j_e (the mode shape that oscillates at the resolved frequency), m x m.
   Eigen::MatrixXcd shapes;
+  /// Exponent e's harmonic-resolved signature over all m states (base Im s0, step 2 pi/T of the grid).
+  std::vector<ModeSignature> signatures;
   int steps = 0;
   double period = 0;
   /// As FloquetResult::refinement_change; -1 if not checked.

@@ -15,6 +15,7 @@
 
 #include "rotor/blade/blade.hpp"
 #include "rotor/analysis/status.hpp"
+#include "rotor/analysis/tracking.hpp"
 
 namespace rotor {
 
@@ -101,11 +102,21 @@ struct HoverMode {
   std::array<double, 3> energy_share{0, 0, 0};
   /// The eigenvector in the generalised coordinates (largest entry 1).
   Eigen::VectorXcd shape;
+  /// A real root; `partner` the index (in the returned list) of the other root of its real pair (an overdamped
+  /// mode), -1 if none. `mixed`: the label's field holds less than half of the energy (docs/analysis.md §3).
+  bool real_root = false;
+  int partner = -1;
+  bool mixed = false;
+  /// The shape for tracking along a sweep (rotor/analysis/tracking.hpp): the eigenvector, step 0.
+  ModeSignature signature;
 };
 
 /// Tangents M, C, K at the equilibrium (at eq.operating_point) and their eigenvalues, ascending in Im s (real
 /// roots by |s|).
 std::vector<HoverMode> hover_modes(const BladeSystem& blade, const HoverEquilibrium& eq);
+
+/// The tracking candidates of hover modes (rotor/analysis/tracking.hpp), in their order.
+std::vector<TrackCandidate> track_candidates(const std::vector<HoverMode>& modes);
 
 /// The eigenvalues of M q'' + C q' + K q = 0 labelled as in hover_modes (M must be invertible).
 std::vector<HoverMode> linear_modes(const BladeSystem& blade, const Tangents& t);

@@ -112,6 +112,14 @@ struct MultibladeMode {
   double damping_ratio = 0;
   /// Participation of the lag, flap, torsion and inflow states, summing to 1.
   std::array<double, 4> share{0, 0, 0, 0};
+  /// exponent and damping_ratio are fixed-frame values. The rotating-frame equivalent of a blade mode
+  /// (docs/multiblade.md, "Frames"): the same Re s at the rotating-frame frequency omega_R (collective and
+  /// differential: omega_R = omega; cyclic harmonic j: omega + j for backward whirl, omega - j for the progressing
+  /// mode, j - omega for forward whirl below j), zeta_R = -Re s/|Re s + i omega_R|. False for inflow modes.
+  bool has_rotating = false;
+  double rotating_frequency = 0, rotating_damping_ratio = 0;
+  /// The harmonic-resolved shape for tracking along a sweep (rotor/analysis/tracking.hpp), over all states.
+  ModeSignature signature;
 };
 
 /// Outcome of the multiblade stability analysis (not ok(): the status of the Floquet integration, or

@@ -12,6 +12,7 @@
 
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/status.hpp"
+#include "rotor/analysis/tracking.hpp"
 #include "rotor/blade/blade.hpp"
 #include "rotor/model/model.hpp"
 
@@ -34,7 +35,21 @@ struct StabilityMode {
   /// Shares of the lag, flap, torsion and inflow states, summing to 1: the modal energy of the fields over the rev
   /// in the single-blade frame (inflow 0), the participation factors in the multiblade frame.
   std::array<double, 4> share{0, 0, 0, 0};
+  /// The other member of this mode's real pair (index into StabilityResult::modes; single blade), -1 if none;
+  /// `mixed`: the label's field holds less than half of the energy (single blade, docs/analysis.md §3).
+  int partner = -1;
+  bool mixed = false;
+  /// exponent and damping_ratio are in the result's frame (single blade: rotating; multiblade: fixed). The
+  /// rotating-frame frequency and damping ratio (single blade: the same values; multiblade:
+  /// MultibladeMode::rotating_frequency); has_rotating false for an inflow mode.
+  bool has_rotating = false;
+  double rotating_frequency = 0, rotating_damping_ratio = 0;
+  /// The harmonic-resolved shape for tracking along a sweep (rotor/analysis/tracking.hpp).
+  ModeSignature signature;
 };
+
+/// "rotating" (single blade) or "fixed" (multiblade): the frame of the exponents and damping ratios.
+const char* frame_name(Frame frame);
 
 /// Outcome of the stability analysis (not ok(): the status and message of the Floquet integration or eigen-solver;
 /// then there are no modes).
@@ -51,6 +66,9 @@ struct StabilityResult : SolveOutcome {
   /// Modes, ascending in Im s (then |s|).
   std::vector<StabilityMode> modes;
 };
+
+/// The tracking candidates of a result's modes (rotor/analysis/tracking.hpp), in the order of r.modes.
+std::vector<TrackCandidate> track_candidates(const StabilityResult& r);
 
 /// The stability analysis a model cannot have, as its one-line model error "FILE: key 'K': ..." (empty if none):
 /// dynamic inflow couples the blades through the rotor loads, so it needs analysis.frame: multiblade.
