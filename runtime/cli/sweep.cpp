@@ -126,6 +126,7 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
           HoverMode hm;
           hm.label = fm.label, hm.field = fm.field, hm.index = fm.index, hm.exponent = fm.exponent;
           hm.damping_ratio = fm.damping_ratio, hm.energy_share = {fm.share[0], fm.share[1], fm.share[2]};
+          hm.mixed = fm.mixed;
           p.modes.push_back(hm);
           p.frames.push_back({fm.real_multiplier, fm.real_multiplier ? (fm.multiplier.real() < 0 ? -1 : 1) : 0,
                               fm.has_rotating, fm.rotating_frequency, fm.rotating_damping_ratio});
@@ -212,14 +213,14 @@ TrackingState track_sweep(std::vector<SweepPoint>& points, TrackingState state) 
 }
 
 // The identification columns of one mode: frame, real_pair (a/b: the member of a real pair, by its label),
-// multiplier_sign, frequency_rotating, damping_ratio_rotating, overlap, ambiguous.
+// multiplier_sign, mixed, frequency_rotating, damping_ratio_rotating, overlap, ambiguous.
 std::string identification_csv(const SweepPoint& p, std::size_t i) {
   const SweepPoint::ModeFrame& fr = p.frames[i];
   const TrackedMode& t = p.tracked[i];
   const std::string& l = t.label;
   const std::string member = l.size() > 7 && l.compare(l.size() - 7, 6, " real ") == 0 ? l.substr(l.size() - 1) : "";
-  return fmt::format("{},{},{},{},{},{},{}", p.frame, member, fr.sign > 0 ? "+" : fr.sign < 0 ? "-" : "",
-                     fr.has_rotating ? num(fr.frequency) : "", fr.has_rotating ? num(fr.damping_ratio) : "",
+  return fmt::format("{},{},{},{},{},{},{},{}", p.frame, member, fr.sign > 0 ? "+" : fr.sign < 0 ? "-" : "",
+                     p.modes[i].mixed ? 1 : 0, fr.has_rotating ? num(fr.frequency) : "", fr.has_rotating ? num(fr.damping_ratio) : "",
                      t.overlap >= 0 ? num(t.overlap) : "", t.ambiguous ? 1 : 0);
 }
 
@@ -367,7 +368,7 @@ int run_sweep(const Options& o) {
 
   // CSV: one row per (point, mode); an unconverged point is one row with its status and no numbers.
   std::ostringstream csv;
-  const char* identification = ",frame,real_pair,multiplier_sign,frequency_rotating,damping_ratio_rotating,overlap,"
+  const char* identification = ",frame,real_pair,multiplier_sign,mixed,frequency_rotating,damping_ratio_rotating,overlap,"
                                "ambiguous";
   if (forward)
     csv << key << ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
@@ -380,7 +381,7 @@ int run_sweep(const Options& o) {
     const std::string status = to_string(p.forward ? p.fs.status : p.eq.status);
     json e = {{"value", p.value}, {"status", status}};
     if (!p.converged()) {
-      csv << num(p.value) << ',' << status << ",,,,,,,,,,,,,,,,,\n";
+      csv << num(p.value) << ',' << status << ",,,,,,,,,,,,,,,,,,\n";
       e["message"] = p.forward ? failure_line(p.fs) : failure_line(p.eq);
       jp.push_back(e);
       continue;

@@ -270,7 +270,10 @@ TEST(cli, sweep_with_a_shared_blade_equals_the_points_alone) {
     ASSERT_EQ(alone.code, 0) << alone.err;
     const json j = json::parse(alone.out);
     EXPECT_EQ(p.at("equilibrium"), j.at("equilibrium"));
-    EXPECT_EQ(p.at("modes"), j.at("modes"));
+    // every field of `rotor hover`'s modes, number for number (the sweep adds its tracking fields, analysis.md §3)
+    ASSERT_EQ(p.at("modes").size(), j.at("modes").size());
+    for (std::size_t k = 0; k < j.at("modes").size(); ++k)
+      for (const auto& [name, value] : j.at("modes")[k].items()) EXPECT_EQ(p.at("modes")[k].at(name), value) << name;
   }
 }
 
@@ -308,7 +311,7 @@ TEST(cli, sweep_marks_frames_real_pairs_and_tracking) {
     }
     return rows;
   };
-  const std::vector<std::string> tail = {"frame", "real_pair", "multiplier_sign", "frequency_rotating",
+  const std::vector<std::string> tail = {"frame", "real_pair", "multiplier_sign", "mixed", "frequency_rotating",
                                          "damping_ratio_rotating", "overlap", "ambiguous"};
   const RunResult h = rotor("sweep models/blades/rigid_flap_lag.yaml --set rotor.lock_number=20 --set "
                             "blade.flap_frequency=1.0 --over flight.collective=0:0.05:0.05 --json --csv '" +
@@ -316,16 +319,17 @@ TEST(cli, sweep_marks_frames_real_pairs_and_tracking) {
   ASSERT_EQ(h.code, 0) << h.err;
   auto rows = rows_of(dir / "hover.csv");
   ASSERT_EQ(rows.size(), 7u);  // header, 2 points x (lag 1, flap 1 real a, flap 1 real b)
-  ASSERT_EQ(rows[0].size(), 19u);
-  EXPECT_EQ(std::vector<std::string>(rows[0].end() - 7, rows[0].end()), tail);
+  ASSERT_EQ(rows[0].size(), 20u);
+  EXPECT_EQ(std::vector<std::string>(rows[0].end() - 8, rows[0].end()), tail);
   std::set<std::string> labels, members;
   for (std::size_t r = 1; r < rows.size(); ++r) {
-    ASSERT_EQ(rows[r].size(), 19u) << r;
+    ASSERT_EQ(rows[r].size(), 20u) << r;
     EXPECT_EQ(rows[r][12], "rotating");
-    EXPECT_EQ(rows[r][15], rows[r][10]);  // rotating frame: the same frequency and damping ratio
-    EXPECT_EQ(rows[r][16], rows[r][11]);
-    EXPECT_EQ(rows[r][18], "0");
-    EXPECT_EQ(rows[r][17].empty(), r <= 3) << r;  // an overlap from the second point on
+    EXPECT_EQ(rows[r][16], rows[r][10]);  // rotating frame: the same frequency and damping ratio
+    EXPECT_EQ(rows[r][17], rows[r][11]);
+    EXPECT_EQ(rows[r][19], "0");
+    EXPECT_EQ(rows[r][15], "0");  // not mixed
+    EXPECT_EQ(rows[r][18].empty(), r <= 3) << r;  // an overlap from the second point on
     labels.insert(rows[r][8]);
     if (!rows[r][13].empty()) members.insert(rows[r][13]);
   }
@@ -336,16 +340,17 @@ TEST(cli, sweep_marks_frames_real_pairs_and_tracking) {
   EXPECT_EQ(j["points"][1]["modes"][0]["frame"], "rotating");
   EXPECT_TRUE(j["points"][1]["modes"][0].contains("overlap"));
 
-  const RunResult m = rotor("sweep models/blades/rigid_flap_lag.yaml --set analysis.frame=multiblade --over "
-                            "flight.advance_ratio=0.1:0.15:0.05 --csv '" + (dir / "mb.csv").string() + "'");
+  const RunResult m = rotor("sweep models/blades/rigid_flap_lag.yaml --set analysis.frame=multiblade --set "
+                            "flight.shaft_angle=0 --set blade.lag_frequency=0.7 --over flight.advance_ratio=0.1:0.15:0.05 "
+                            "--csv '" + (dir / "mb.csv").string() + "'");
   ASSERT_EQ(m.code, 0) << m.err;
   rows = rows_of(dir / "mb.csv");
   ASSERT_GT(rows.size(), 2u);
   bool regressing = false;
   for (std::size_t r = 1; r < rows.size(); ++r) {
-    ASSERT_EQ(rows[r].size(), 19u) << r;
+    ASSERT_EQ(rows[r].size(), 20u) << r;
     EXPECT_EQ(rows[r][12], "fixed");
-    const double re = std::stod(rows[r][9]), wr = std::stod(rows[r][15]), zr = std::stod(rows[r][16]);
+    const double re = std::stod(rows[r][9]), wr = std::stod(rows[r][16]), zr = std::stod(rows[r][17]);
     EXPECT_NEAR(zr, -re / std::hypot(re, wr), 1e-12) << rows[r][8];
     if (rows[r][8] == "lag 1 regressing") {
       regressing = true;

@@ -123,11 +123,11 @@ const TrackedMode* tracked_label(const TrackResult& t, const std::string& label)
   return nullptr;
 }
 
-// Tracked: flap 2 stays on its branch (3.649 -> 3.648 -> 3.640/rev), every tracked exponent differs from the
+// Tracked: flap 2 stays on its branch (3.649 -> 3.648 -> 3.645 -> 3.640/rev), every tracked exponent differs from the
 // point's own only by an integer frequency (the same multiplier exp(2 pi s), to 1e-12), the labels are unique and
 // name coordinates that exist, and the real pair at mu = 0.425 is "flap 1 real a" / "flap 1 real b".
 TEST(mode_tracking, stiff_inplane_sweep_keeps_branches_and_labels) {
-  const TrackedSweep sw = track_stiff_inplane({0.35, 0.375, 0.425});
+  const TrackedSweep sw = track_stiff_inplane({0.35, 0.375, 0.4, 0.425});
   const std::set<std::string> coordinates = {"lag 1", "lag 2", "flap 1", "flap 2", "torsion 1", "torsion 2"};
   double previous_flap2 = -1;
   for (std::size_t p = 0; p < sw.tracked.size(); ++p) {
@@ -199,7 +199,10 @@ TEST(mode_tracking, assignment_is_optimal) {
       double got = 0;
       std::set<int> used;
       for (int i = 0; i < rows; ++i)
-        if (a[i] >= 0) got += sc(i, a[i]), EXPECT_TRUE(used.insert(a[i]).second);
+        if (a[i] >= 0) {
+          got += sc(i, a[i]);
+          EXPECT_TRUE(used.insert(a[i]).second);
+        }
       EXPECT_EQ(static_cast<int>(used.size()), std::min(rows, cols));
       std::vector<int> perm(std::max(rows, cols));
       for (std::size_t k = 0; k < perm.size(); ++k) perm[k] = static_cast<int>(k);
