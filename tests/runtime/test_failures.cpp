@@ -168,7 +168,7 @@ TEST(failures, sweep_marks_failed_points_without_numbers) {
   std::string header, row;
   std::getline(csv, header);
   std::getline(csv, row);
-  EXPECT_EQ(row, "0,singular_jacobian,,,,,,,,,,");
+  EXPECT_EQ(row, "0,singular_jacobian" + std::string(18, ','));
   int converged_rows = 0;
   while (std::getline(csv, row)) converged_rows += row.rfind("1.5,converged,", 0) == 0;
   EXPECT_EQ(converged_rows, 2);  // flap 1 and lag 1
@@ -216,7 +216,7 @@ TEST(failures, sweep_reports_max_iterations_and_non_finite) {
     while (std::getline(csv, row)) {
       if (row.find("," + c.status + ",") == std::string::npos) continue;
       ++rows;
-      EXPECT_EQ(row.substr(row.find(c.status) + c.status.size()), ",,,,,,,,,,") << "numbers in a failed row";
+      EXPECT_EQ(row.substr(row.find(c.status) + c.status.size()), std::string(18, ',')) << "numbers in a failed row";
     }
     EXPECT_GE(rows, 1);
     fs::remove_all(dir);

@@ -42,10 +42,10 @@ struct TrackingOptions {
 };
 
 /// Labels of one point's modes from the coordinates that exist (docs/analysis.md §3): the members of each real
-/// pair (two real multipliers, or two real hover roots, of the same shape) are grouped into one unit, and units
-/// (complex modes and real pairs) are assigned to the uncoupled coordinates by an optimal assignment (Hungarian)
-/// maximising the total energy share; with n coordinates there are at most n units, so every label is a
-/// coordinate that exists, used once. `share[k]` is mode k's energy share per coordinate (size n, summing to 1),
+/// pair (two real multipliers, or two real hover roots, of the same shape) are grouped into one unit, and each unit
+/// (complex mode or real pair) takes the uncoupled coordinate it shares the most energy with, each coordinate
+/// once, largest shares first; with n coordinates there are n units, so every label is a coordinate that exists,
+/// used once. `share[k]` is mode k's energy share per coordinate (size n, summing to 1),
 /// `real[k]` whether it is a real root / real multiplier, `exponent[k]` its exponent (orders the pair members).
 struct ModeIdentity {
   /// "flap 2"; "flap 1 real a" / "flap 1 real b" for the members of a real pair (a: the larger Re s).
