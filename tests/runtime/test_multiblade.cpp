@@ -150,6 +150,7 @@ TEST(multiblade, rotating_frame_equivalent_equals_single_blade_in_hover) {
         rotor::multiblade_stability(sys, rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
     ASSERT_TRUE(multi.ok()) << multi.message;
     int regressing_lag = 0;
+    double worst = 0;
     for (const rotor::MultibladeMode& m : multi.modes) {
       ASSERT_TRUE(m.has_rotating) << m.label;
       double best = HUGE_VAL, zeta = 0;
@@ -159,6 +160,7 @@ TEST(multiblade, rotating_frame_equivalent_equals_single_blade_in_hover) {
       }
       EXPECT_LT(best, 1e-9) << m.label << " fixed " << m.exponent << " rotating " << m.rotating_frequency;
       EXPECT_NEAR(m.rotating_damping_ratio, zeta, 1e-9) << m.label;
+      worst = std::max({worst, best, std::abs(m.rotating_damping_ratio - zeta)});
       if (m.label == "lag 1 regressing") {
         ++regressing_lag;
         // fixed frame 1 - 0.7 rev, the damping ratio larger than the rotating one by the frequency ratio
@@ -167,6 +169,8 @@ TEST(multiblade, rotating_frame_equivalent_equals_single_blade_in_hover) {
       }
     }
     EXPECT_EQ(regressing_lag, 1);
+    std::printf("b %d: %zu fixed-frame modes, worst rotating-frame distance to the single blade %.2e\n", b,
+                multi.modes.size(), worst);
   }
 }
 
