@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -172,6 +173,32 @@ TEST(multiblade, rotating_frame_equivalent_equals_single_blade_in_hover) {
     std::printf("b %d: %zu fixed-frame modes, worst rotating-frame distance to the single blade %.2e\n", b,
                 multi.modes.size(), worst);
   }
+  // Issue 11, item 6: the overdamped flap of a Lock-20 rotor (nu = 1.05, gamma/16 = 1.25) gives two real collective
+  // multipliers; they are one real pair with unique labels, not two "flap 1 collective".
+  std::string yaml = rigid_flap_lag(3, 0.0, "uniform", false);
+  yaml.replace(yaml.find("lock_number: 5.0"), 16, "lock_number: 20.0");
+  yaml.replace(yaml.find("flap_frequency: 1.15"), 20, "flap_frequency: 1.05");
+  BladeSystem blade(rotor::parse_model(yaml, "flap_lag_lock20.yaml"));
+  rotor::ForwardOptions opt;
+  opt.floquet.steps = 128;
+  const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+  ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+  const rotor::MultibladeResult multi = rotor::multiblade_stability(
+      rotor::MultibladeSystem(blade, s, opt), rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
+  ASSERT_TRUE(multi.ok()) << multi.message;
+  std::set<std::string> labels;
+  int pair = 0;
+  for (std::size_t k = 0; k < multi.modes.size(); ++k) {
+    const rotor::MultibladeMode& m = multi.modes[k];
+    EXPECT_TRUE(labels.insert(m.label).second) << "duplicate " << m.label;
+    if (m.label == "flap 1 collective real a" || m.label == "flap 1 collective real b") {
+      ++pair;
+      EXPECT_TRUE(m.real_multiplier);
+      ASSERT_GE(m.partner, 0);
+      EXPECT_EQ(multi.modes[m.partner].partner, static_cast<int>(k));
+    }
+  }
+  EXPECT_EQ(pair, 2);
 }
 
 // Inflow alone in hover (mu = 0, chi = 0): -M^-1 L^-1 has the closed-form roots. Pitt-Peters (cases.md §7, mean flow

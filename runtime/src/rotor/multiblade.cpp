@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -378,6 +379,22 @@ void label(const MultibladeSystem& sys, const CoordinateLayout& layout, const st
     if (x.exponent.imag() != y.exponent.imag()) return x.exponent.imag() < y.exponent.imag();
     return std::abs(x.exponent) < std::abs(y.exponent);
   });
+  // Unique labels (docs/multiblade.md §2): two real multipliers in one slot (an overdamped collective mode) are one
+  // real pair, "flap 1 collective real a" (the larger Re s) and "... real b", each naming the other; any other
+  // modes sharing a label are numbered "#2", "#3", ... by descending Re s.
+  std::map<std::string, std::vector<int>> same;
+  for (int k = 0; k < static_cast<int>(res.modes.size()); ++k) same[res.modes[k].label].push_back(k);
+  for (auto& [name, ks] : same) {
+    if (ks.size() < 2) continue;
+    std::stable_sort(ks.begin(), ks.end(),
+                     [&](int x, int y) { return res.modes[x].exponent.real() > res.modes[y].exponent.real(); });
+    if (ks.size() == 2 && res.modes[ks[0]].real_multiplier && res.modes[ks[1]].real_multiplier) {
+      res.modes[ks[0]].label = name + " real a", res.modes[ks[1]].label = name + " real b";
+      res.modes[ks[0]].partner = ks[1], res.modes[ks[1]].partner = ks[0];
+      continue;
+    }
+    for (std::size_t r = 1; r < ks.size(); ++r) res.modes[ks[r]].label = name + " #" + std::to_string(r + 1);
+  }
 }
 
 }  // namespace

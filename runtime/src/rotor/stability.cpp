@@ -29,6 +29,7 @@ StabilityResult stability(const BladeSystem& blade, const ForwardSolution& s, co
     for (const MultibladeMode& mm : mr.modes) {
       StabilityMode sm{mm.label, mm.field, mm.index, mm.group, mm.exponent, mm.multiplier, mm.real_multiplier,
                        mm.damping_ratio, mm.share};
+      sm.partner = mm.partner;
       sm.has_rotating = mm.has_rotating;
       sm.rotating_frequency = mm.rotating_frequency, sm.rotating_damping_ratio = mm.rotating_damping_ratio;
       sm.signature = mm.signature;

@@ -109,6 +109,8 @@ struct MultibladeMode {
   std::string group;
   std::complex<double> exponent, multiplier;
   bool real_multiplier = false;
+  /// The other member of this mode's real pair (index into MultibladeResult::modes), -1 if none.
+  int partner = -1;
   double damping_ratio = 0;
   /// Participation of the lag, flap, torsion and inflow states, summing to 1.
   std::array<double, 4> share{0, 0, 0, 0};

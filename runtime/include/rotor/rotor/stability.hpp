@@ -35,7 +35,7 @@ struct StabilityMode {
   /// Shares of the lag, flap, torsion and inflow states, summing to 1: the modal energy of the fields over the rev
   /// in the single-blade frame (inflow 0), the participation factors in the multiblade frame.
   std::array<double, 4> share{0, 0, 0, 0};
-  /// The other member of this mode's real pair (index into StabilityResult::modes; single blade), -1 if none;
+  /// The other member of this mode's real pair (index into StabilityResult::modes), -1 if none;
   /// `mixed`: the label's field holds less than half of the energy (single blade, docs/analysis.md §3).
   int partner = -1;
   bool mixed = false;
