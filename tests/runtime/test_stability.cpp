@@ -166,16 +166,17 @@ TEST(mode_tracking, stiff_inplane_sweep_keeps_branches_and_labels) {
 // The state one point hands to the next survives JSON (what `rotor sweep --resume` stores): tracking the last
 // point from the parsed state gives the same labels, exponents and overlaps bit for bit.
 TEST(mode_tracking, state_through_json_gives_identical_results) {
-  const TrackedSweep first = track_stiff_inplane({0.35});
-  const nlohmann::json j = first.state;
+  const TrackedSweep sw = track_stiff_inplane({0.35, 0.375});
+  const nlohmann::json j = sw.tracked[0].state;
   const TrackingState parsed = nlohmann::json::parse(j.dump()).get<TrackingState>();
-  const TrackedSweep direct = track_stiff_inplane({0.375}, first.state);
-  const TrackedSweep resumed = track_stiff_inplane({0.375}, parsed);
-  ASSERT_EQ(direct.tracked[0].modes.size(), resumed.tracked[0].modes.size());
-  for (std::size_t i = 0; i < direct.tracked[0].modes.size(); ++i) {
-    EXPECT_EQ(direct.tracked[0].modes[i].label, resumed.tracked[0].modes[i].label);
-    EXPECT_EQ(direct.tracked[0].modes[i].exponent, resumed.tracked[0].modes[i].exponent);
-    EXPECT_EQ(direct.tracked[0].modes[i].overlap, resumed.tracked[0].modes[i].overlap);
+  const TrackResult& direct = sw.tracked[1];
+  const TrackResult resumed = track_modes(parsed, track_candidates(sw.results[1]));
+  ASSERT_EQ(direct.modes.size(), resumed.modes.size());
+  for (std::size_t i = 0; i < direct.modes.size(); ++i) {
+    EXPECT_EQ(direct.modes[i].label, resumed.modes[i].label);
+    EXPECT_EQ(direct.modes[i].exponent, resumed.modes[i].exponent);
+    EXPECT_EQ(direct.modes[i].overlap, resumed.modes[i].overlap);
+    EXPECT_EQ(direct.modes[i].ambiguous, resumed.modes[i].ambiguous);
   }
   EXPECT_EQ(nlohmann::json(direct.state).dump(), nlohmann::json(resumed.state).dump());
   EXPECT_THROW(nlohmann::json::parse(R"({"points": 1, "modes": [{"label": "x", "real": 0, "imag": 0, "base": 0,
