@@ -301,6 +301,30 @@ void from_json(const nlohmann::json& j, TrackingState& s) {
   }
 }
 
+nlohmann::json candidates_to_json(const std::vector<TrackCandidate>& candidates) {
+  TrackingState st;
+  nlohmann::json partners = nlohmann::json::array();
+  for (const TrackCandidate& c : candidates) {
+    st.modes.push_back(state_mode(c.label, c.exponent, c.signature));
+    partners.push_back(c.partner);
+  }
+  return {{"modes", nlohmann::json(st)["modes"]}, {"partners", partners}};
+}
+
+std::vector<TrackCandidate> candidates_from_json(const nlohmann::json& j) {
+  TrackingState st;
+  from_json(nlohmann::json{{"points", 0}, {"modes", j.at("modes")}}, st);
+  const nlohmann::json& partners = j.at("partners");
+  if (partners.size() != st.modes.size())
+    throw nlohmann::json::other_error::create(501, "tracking candidates: partners do not match the modes", &j);
+  std::vector<TrackCandidate> out;
+  for (std::size_t k = 0; k < st.modes.size(); ++k) {
+    const TrackingState::Mode& m = st.modes[k];
+    out.push_back({{m.real, m.imag}, m.label, partners[k].get<int>(), signature_of(m)});
+  }
+  return out;
+}
+
 TrackResult track_modes(const TrackingState& previous, const std::vector<TrackCandidate>& current,
                         const TrackingOptions& options) {
   TrackResult res;

@@ -27,8 +27,10 @@ StabilityResult stability(const BladeSystem& blade, const ForwardSolution& s, co
     r.method = mr.method, r.blades = mr.blades, r.states = mr.states, r.inflow_states = mr.inflow_states;
     r.period = mr.period, r.steps = mr.steps, r.refinement_change = mr.refinement_change;
     for (const MultibladeMode& mm : mr.modes) {
-      StabilityMode sm{mm.label, mm.field, mm.index, mm.group, mm.exponent, mm.multiplier, mm.real_multiplier,
-                       mm.damping_ratio, mm.share};
+      StabilityMode sm;
+      sm.label = mm.label, sm.field = mm.field, sm.index = mm.index, sm.group = mm.group;
+      sm.exponent = mm.exponent, sm.multiplier = mm.multiplier, sm.real_multiplier = mm.real_multiplier;
+      sm.damping_ratio = mm.damping_ratio, sm.share = mm.share;
       sm.partner = mm.partner;
       sm.has_rotating = mm.has_rotating;
       sm.rotating_frequency = mm.rotating_frequency, sm.rotating_damping_ratio = mm.rotating_damping_ratio;
@@ -42,8 +44,10 @@ StabilityResult stability(const BladeSystem& blade, const ForwardSolution& s, co
   r.states = 2 * blade.size();
   r.period = options.floquet.period, r.steps = f.steps, r.refinement_change = f.refinement_change;
   for (const FloquetMode& fm : f.modes) {
-    StabilityMode sm{fm.label, fm.field, fm.index, "", fm.exponent, fm.multiplier, fm.real_multiplier,
-                     fm.damping_ratio, {fm.energy_share[0], fm.energy_share[1], fm.energy_share[2], 0.0}};
+    StabilityMode sm;
+    sm.label = fm.label, sm.field = fm.field, sm.index = fm.index;
+    sm.exponent = fm.exponent, sm.multiplier = fm.multiplier, sm.real_multiplier = fm.real_multiplier;
+    sm.damping_ratio = fm.damping_ratio, sm.share = {fm.energy_share[0], fm.energy_share[1], fm.energy_share[2], 0.0};
     sm.partner = fm.partner, sm.mixed = fm.mixed;
     sm.has_rotating = true;
     sm.rotating_frequency = fm.exponent.imag(), sm.rotating_damping_ratio = fm.damping_ratio;

@@ -99,6 +99,11 @@ void to_json(nlohmann::json& j, const TrackingState& s);
 /// Throws nlohmann::json exceptions on a malformed document.
 void from_json(const nlohmann::json& j, TrackingState& s);
 
+/// Candidates as JSON and back, exactly (doubles round-trip): what a sweep stores per point so that tracking can run
+/// over stored points (a resumed sweep) with identical results. from_json throws nlohmann::json exceptions.
+nlohmann::json candidates_to_json(const std::vector<TrackCandidate>& candidates);
+std::vector<TrackCandidate> candidates_from_json(const nlohmann::json& j);
+
 /// One mode of a point after tracking.
 struct TrackedMode {
   /// The label continued from the previous point (the point's own for a first point or a new mode).
