@@ -30,6 +30,7 @@
 #include "shared.hpp"
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/hover.hpp"
+#include "rotor/analysis/tracking.hpp"
 #include "rotor/blade/blade.hpp"
 #include "rotor/model/model.hpp"
 #include "rotor/rotor/stability.hpp"
@@ -49,6 +50,17 @@ struct SweepPoint {
   bool forward = false;
   ForwardSolution fs;
   bool converged() const { return forward ? fs.status == SolveStatus::converged : eq.status == SolveStatus::converged; }
+  // Mode identification (docs/analysis.md §3), per mode of `modes`: the tracking candidates, the frame data
+  // (a real root / multiplier and its sign, the rotating-frame equivalent); make_record keeps them in the record.
+  std::vector<TrackCandidate> candidates;
+  struct ModeFrame {
+    bool real = false;
+    int sign = 0;  // of a real Floquet multiplier; 0 otherwise
+    bool has_rotating = false;
+    double frequency = 0, damping_ratio = 0;  // rotating frame
+  };
+  std::vector<ModeFrame> frames;
+  std::string frame = "rotating";
 };
 
 // --over KEY=FROM:TO:STEP -> the key and its values (FROM, FROM+STEP, ..., up to TO within 1e-9 STEP).
@@ -116,13 +128,23 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
           HoverMode hm;
           hm.label = fm.label, hm.field = fm.field, hm.index = fm.index, hm.exponent = fm.exponent;
           hm.damping_ratio = fm.damping_ratio, hm.energy_share = {fm.share[0], fm.share[1], fm.share[2]};
+          hm.mixed = fm.mixed;
           p.modes.push_back(hm);
+          p.frames.push_back({fm.real_multiplier, fm.real_multiplier ? (fm.multiplier.real() < 0 ? -1 : 1) : 0,
+                              fm.has_rotating, fm.rotating_frequency, fm.rotating_damping_ratio});
         }
+        p.candidates = track_candidates(f);
+        p.frame = frame_name(f.frame);
       }
       return p;
     }
     p.eq = solve_hover(blade, hover_options(o));
-    if (p.eq.status == SolveStatus::converged) p.modes = hover_modes(blade, p.eq);
+    if (p.eq.status == SolveStatus::converged) {
+      p.modes = hover_modes(blade, p.eq);
+      p.candidates = track_candidates(p.modes);
+      for (const HoverMode& m : p.modes)
+        p.frames.push_back({m.real_root, 0, true, m.exponent.imag(), m.damping_ratio});
+    }
   } catch (const ModelError& e) {
     error = e.what();
   }
@@ -206,7 +228,8 @@ std::string outputs_writable(const Options& o, bool bundle) {
 // `state` is the per-point state hook: a JSON blob that a point may produce for its successors (a starting guess,
 // the mode shapes that tracking along the sweep compares, ...). It is saved with the record after every point and
 // handed back, exactly, on --resume; whatever uses the sweep's points in order must read it from the records, never
-// from memory of this run only. Points are independent today (sweep_point), so it is null.
+// from memory of this run only. It holds what mode tracking needs of the point ({"tracking": ...}, make_record;
+// track_records tracks over the records in sweep order).
 struct PointRecord {
   double value = 0;
   bool converged = false;
@@ -217,12 +240,46 @@ struct PointRecord {
   json state;            // the per-point state hook (see above)
 };
 
+// The CSV columns after damping_ratio: the mode identification (docs/analysis.md §3).
+constexpr const char* kIdentificationColumns =
+    ",frame,real_pair,multiplier_sign,mixed,frequency_rotating,damping_ratio_rotating,overlap,ambiguous";
+
 std::string csv_header(const std::string& key, bool forward) {
   if (forward)
     return key + ",status,theta_0,theta_1c,theta_1s,shaft_angle,inflow,thrust_coefficient,mode,real,imag,"
-                 "damping_ratio\n";
+                 "damping_ratio" + kIdentificationColumns + "\n";
   return key + ",status,collective,inflow,thrust_coefficient,tip_flap,tip_lag,tip_torsion,mode,real,imag,"
-               "damping_ratio\n";
+               "damping_ratio" + kIdentificationColumns + "\n";
+}
+
+// One mode's frame data as the record keeps it: [real root, multiplier sign, has rotating, frequency_rotating,
+// damping_ratio_rotating, mixed].
+json frame_json(const SweepPoint::ModeFrame& f, bool mixed) {
+  return json::array({f.real, f.sign, f.has_rotating, f.frequency, f.damping_ratio, mixed});
+}
+
+// The identification cells of one CSV row (kIdentificationColumns); `overlap` and `ambiguous` are empty until
+// the modes are tracked (a partial file holds each point's own identification).
+std::string identification_csv(const std::string& frame, const std::string& label, const json& f, double rot_frequency,
+                               double rot_damping, const std::string& overlap, const std::string& ambiguous) {
+  const std::string member =
+      label.size() > 7 && label.compare(label.size() - 7, 6, " real ") == 0 ? label.substr(label.size() - 1) : "";
+  const int sign = f.at(1).get<int>();
+  const bool rot = f.at(2).get<bool>();
+  return fmt::format(",{},{},{},{},{},{},{},{}", frame, member, sign > 0 ? "+" : sign < 0 ? "-" : "",
+                     f.at(5).get<bool>() ? 1 : 0, rot ? num(rot_frequency) : "", rot ? num(rot_damping) : "", overlap,
+                     ambiguous);
+}
+
+// The same in a JSON mode object.
+void identification_json(json& m, const std::string& frame, const json& f, double rot_frequency, double rot_damping) {
+  m["frame"] = frame;
+  m["real_root"] = f.at(0).get<bool>();
+  if (f.at(1).get<int>() != 0) m["multiplier_sign"] = f.at(1).get<int>();
+  if (f.at(2).get<bool>()) {
+    m["frequency_rotating"] = rot_frequency;
+    m["damping_ratio_rotating"] = rot_damping;
+  }
 }
 
 // The record of a computed point: its CSV rows (an unconverged point is one row with its status and no numbers),
@@ -235,7 +292,7 @@ PointRecord make_record(const SweepPoint& p) {
   r.entry = {{"value", p.value}, {"status", status}};
   if (!r.converged) {
     r.failure = p.forward ? failure_line(p.fs) : failure_line(p.eq);
-    r.csv = num(p.value) + ',' + status + ",,,,,,,,,,\n";
+    r.csv = num(p.value) + ',' + status + std::string(18, ',') + "\n";
     r.entry["message"] = r.failure;
     return r;
   }
@@ -252,15 +309,73 @@ PointRecord make_record(const SweepPoint& p) {
     r.entry["equilibrium"] = equilibrium_json(p.eq);
     r.entry["modes"] = modes_json(p.modes);
   }
-  for (const HoverMode& m : p.modes) {
+  json& modes = p.forward ? r.entry["exponents"] : r.entry["modes"];
+  json frames = json::array();
+  for (std::size_t k = 0; k < p.modes.size(); ++k) {
+    const HoverMode& m = p.modes[k];
+    const SweepPoint::ModeFrame& fr = p.frames[k];
+    frames.push_back(frame_json(fr, m.mixed));
     r.csv += num(p.value) + ',' + head + ',' + m.label + ',' + num(m.exponent.real()) + ',' +
-             num(m.exponent.imag()) + ',' + num(m.damping_ratio) + '\n';
+             num(m.exponent.imag()) + ',' + num(m.damping_ratio) +
+             identification_csv(p.frame, m.label, frames.back(), fr.frequency, fr.damping_ratio, "", "") + '\n';
+    identification_json(modes[k], p.frame, frames.back(), fr.frequency, fr.damping_ratio);
     PlotPoint pp;
     pp.value = p.value, pp.label = m.label, pp.field = to_string(m.field), pp.exponent = m.exponent;
     pp.damping_ratio = m.damping_ratio;
     r.plot.push_back(pp);
   }
+  // What tracking along the sweep needs of this point (track_records), kept with the record for --resume.
+  r.state = {{"tracking",
+              {{"frame", p.frame}, {"head", head}, {"candidates", candidates_to_json(p.candidates)}, {"frames", frames}}}};
   return r;
+}
+
+// Mode tracking along the sweep (docs/analysis.md §3), from the records alone (so a resumed sweep tracks exactly
+// as an uninterrupted one): point to point in sweep order, a failed point handing the state on unchanged; each
+// converged record's CSV rows, JSON modes and plot points get the tracked labels, frequency branches and damping
+// ratios, the overlap and the ambiguity, and every ambiguous mode one stderr line.
+void track_records(std::vector<std::optional<PointRecord>>& records, const std::string& key, bool report = true) {
+  TrackingState state;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (!records[i] || !records[i]->converged) continue;
+    PointRecord& r = *records[i];
+    const json& tj = r.state.at("tracking");
+    const std::vector<TrackCandidate> cands = candidates_from_json(tj.at("candidates"));
+    const TrackResult t = track_modes(state, cands);
+    state = t.state;
+    const std::string frame = tj.at("frame").get<std::string>(), head = tj.at("head").get<std::string>();
+    json& modes = r.entry.contains("exponents") ? r.entry["exponents"] : r.entry["modes"];
+    r.csv.clear();
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      const TrackedMode& tm = t.modes[k];
+      const json& f = tj.at("frames").at(k);
+      const std::complex<double> s = tm.exponent;
+      const double a = std::abs(s), zeta = a > 0 ? -s.real() / a : 0.0;
+      double rf = f.at(3).get<double>(), rz = f.at(4).get<double>();
+      const double shift = s.imag() - cands[k].exponent.imag();
+      if (f.at(2).get<bool>() && shift != 0.0) {  // the rotating-frame frequency moves with the branch
+        rf = std::abs(rf + shift);
+        const double ar = std::abs(std::complex<double>(s.real(), rf));
+        rz = ar > 0 ? -s.real() / ar : 0.0;
+      }
+      r.csv += num(r.value) + ',' + head + ',' + tm.label + ',' + num(s.real()) + ',' + num(s.imag()) + ',' +
+               num(zeta) +
+               identification_csv(frame, tm.label, f, rf, rz, tm.overlap >= 0 ? num(tm.overlap) : "",
+                                  tm.ambiguous ? "1" : "0") + '\n';
+      json& m = modes.at(k);
+      m["label"] = tm.label, m["imag"] = s.imag(), m["damping_ratio"] = zeta;
+      identification_json(m, frame, f, rf, rz);
+      if (tm.overlap >= 0) m["overlap"] = tm.overlap;
+      m["ambiguous"] = tm.ambiguous;
+      if (tm.ambiguous) m["ambiguity"] = tm.reason;
+      PlotPoint& pp = r.plot.at(k);
+      pp.label = tm.label, pp.exponent = s, pp.damping_ratio = zeta;
+      if (tm.ambiguous && report)
+        std::fprintf(stderr, "rotor sweep: point %zu (%s=%s): mode identification ambiguous: %s: %s\n", i + 1,
+                     key.c_str(), num(r.value).c_str(), tm.label.c_str(), tm.reason.c_str());
+    }
+    r.entry["ambiguous"] = t.ambiguous();
+  }
 }
 
 // A number written by num() (including nan, inf) back to exactly that double; throws on anything else.
@@ -505,12 +620,20 @@ int run_sweep(const Options& o) {
 
   // The files of the finished points: the resume state (all records) and the partial CSV and JSON.
   const bool dir_existed = fs::exists(dir, ec);
+  // The partial files show the finished points tracked among themselves (track_records); the resume state keeps
+  // the records as computed.
+  auto tracked_records = [&] {
+    std::vector<std::optional<PointRecord>> shown = records;
+    track_records(shown, key, false);
+    return shown;
+  };
   auto partial_doc = [&] {
+    const std::vector<std::optional<PointRecord>> shown = tracked_records();
     json jp = json::array(), missing = json::array();
     int done = 0;
     for (int i = 0; i < total; ++i) {
-      if (records[i]) {
-        jp.push_back(records[i]->entry);
+      if (shown[i]) {
+        jp.push_back(shown[i]->entry);
         ++done;
       } else {
         missing.push_back(values[i]);
@@ -527,10 +650,11 @@ int run_sweep(const Options& o) {
     }
     json points = json::array();
     std::string csv = csv_header(key, forward);
+    const std::vector<std::optional<PointRecord>> shown = tracked_records();
     for (int i = 0; i < total; ++i)
       if (records[i]) {
         points.push_back(record_json(i, *records[i]));
-        csv += records[i]->csv;
+        csv += shown[i]->csv;
       }
     write_file(state_path, json{{"rotor_sweep_state", 1}, {"fingerprint", fingerprint_now}, {"points_total", total},
                                 {"points", points}}.dump() + "\n");
@@ -635,7 +759,9 @@ int run_sweep(const Options& o) {
     return kInterrupted;
   }
 
-  // Complete: every output from the records, in sweep order.
+  // Complete: every output from the records, in sweep order, with the modes tracked from point to point
+  // (docs/analysis.md §3) from what the records hold, so a resumed sweep tracks exactly as an uninterrupted one.
+  track_records(records, key);
   PlotSweep plotted;
   std::vector<PlotPoint> plot_points;
   std::string csv = csv_header(key, forward);

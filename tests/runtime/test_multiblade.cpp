@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -127,6 +128,77 @@ TEST(multiblade, exponents_equal_single_blade_modulo_shifts) {
       EXPECT_TRUE(regressing && progressing);
     }
   }
+}
+
+// Issue 11, item 7: the multiblade exponents and damping ratios are fixed-frame values (regressing lag zeta = 3.9 %
+// against 1.7 % rotating in the issue's trial). In hover with uniform inflow the isotropic rotor's blades are
+// uncoupled and the rotor has constant coefficients, so every fixed-frame blade mode is a single-blade exponent
+// with the frequency shifted by the harmonic of its multiblade coordinate: the rotating-frame equivalent given with
+// each mode (same Re s at omega_R, zeta_R = -Re s/|Re s + i omega_R|) must be the single-blade exponent and damping
+// ratio exactly (1e-9), for the collective, cyclic (regressing and progressing) and differential modes.
+TEST(multiblade, rotating_frame_equivalent_equals_single_blade_in_hover) {
+  for (int b : {3, 4}) {
+    SCOPED_TRACE("b " + std::to_string(b));
+    BladeSystem blade(rotor::parse_model(rigid_flap_lag(b, 0.0, "uniform", false), "flap_lag.yaml"));
+    rotor::ForwardOptions opt;
+    opt.floquet.steps = 128;
+    const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+    ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+    const rotor::FloquetResult single = rotor::forward_floquet(blade, s, opt);
+    ASSERT_TRUE(single.ok()) << single.message;
+    const rotor::MultibladeSystem sys(blade, s, opt);
+    const rotor::MultibladeResult multi =
+        rotor::multiblade_stability(sys, rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
+    ASSERT_TRUE(multi.ok()) << multi.message;
+    int regressing_lag = 0;
+    double worst = 0;
+    for (const rotor::MultibladeMode& m : multi.modes) {
+      ASSERT_TRUE(m.has_rotating) << m.label;
+      double best = HUGE_VAL, zeta = 0;
+      for (const rotor::FloquetMode& f : single.modes) {
+        const double d = std::hypot(f.exponent.real() - m.exponent.real(), f.exponent.imag() - m.rotating_frequency);
+        if (d < best) best = d, zeta = f.damping_ratio;
+      }
+      EXPECT_LT(best, 1e-9) << m.label << " fixed " << m.exponent << " rotating " << m.rotating_frequency;
+      EXPECT_NEAR(m.rotating_damping_ratio, zeta, 1e-9) << m.label;
+      worst = std::max({worst, best, std::abs(m.rotating_damping_ratio - zeta)});
+      if (m.label == "lag 1 regressing") {
+        ++regressing_lag;
+        // fixed frame 1 - 0.7 rev, the damping ratio larger than the rotating one by the frequency ratio
+        EXPECT_NEAR(m.rotating_frequency, 1 - m.exponent.imag(), 1e-12);
+        EXPECT_GT(m.damping_ratio, 1.5 * m.rotating_damping_ratio);
+      }
+    }
+    EXPECT_EQ(regressing_lag, 1);
+    std::printf("b %d: %zu fixed-frame modes, worst rotating-frame distance to the single blade %.2e\n", b,
+                multi.modes.size(), worst);
+  }
+  // Issue 11, item 6: the overdamped flap of a Lock-20 rotor (nu = 1.05, gamma/16 = 1.25) gives two real collective
+  // multipliers; they are one real pair with unique labels, not two "flap 1 collective".
+  std::string yaml = rigid_flap_lag(3, 0.0, "uniform", false);
+  yaml.replace(yaml.find("lock_number: 5.0"), 16, "lock_number: 20.0");
+  yaml.replace(yaml.find("flap_frequency: 1.15"), 20, "flap_frequency: 1.05");
+  BladeSystem blade(rotor::parse_model(yaml, "flap_lag_lock20.yaml"));
+  rotor::ForwardOptions opt;
+  opt.floquet.steps = 128;
+  const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+  ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+  const rotor::MultibladeResult multi = rotor::multiblade_stability(
+      rotor::MultibladeSystem(blade, s, opt), rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
+  ASSERT_TRUE(multi.ok()) << multi.message;
+  std::set<std::string> labels;
+  int pair = 0;
+  for (std::size_t k = 0; k < multi.modes.size(); ++k) {
+    const rotor::MultibladeMode& m = multi.modes[k];
+    EXPECT_TRUE(labels.insert(m.label).second) << "duplicate " << m.label;
+    if (m.label == "flap 1 collective real a" || m.label == "flap 1 collective real b") {
+      ++pair;
+      EXPECT_TRUE(m.real_multiplier);
+      ASSERT_GE(m.partner, 0);
+      EXPECT_EQ(multi.modes[m.partner].partner, static_cast<int>(k));
+    }
+  }
+  EXPECT_EQ(pair, 2);
 }
 
 // Inflow alone in hover (mu = 0, chi = 0): -M^-1 L^-1 has the closed-form roots. Pitt-Peters (cases.md §7, mean flow
