@@ -14,6 +14,7 @@
 #include "shared.hpp"
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/hover.hpp"
+#include "rotor/analysis/validity.hpp"
 #include "rotor/blade/blade.hpp"
 #include "rotor/model/model.hpp"
 #include "rotor/rotor/stability.hpp"
@@ -99,7 +100,30 @@ json trim_json(const ForwardSolution& s) {
           {"residual", s.residual}};
 }
 
+json warnings_json(const std::vector<ValidityWarning>& warnings) {
+  json a = json::array();
+  for (const ValidityWarning& w : warnings)
+    a.push_back({{"code", w.code}, {"key", w.key.empty() ? json(nullptr) : json(w.key)}, {"message", w.message}});
+  return a;
+}
+
+json report_warnings(const std::vector<ValidityWarning>& warnings) {
+  for (const ValidityWarning& w : warnings) std::fprintf(stderr, "warning: %s\n", w.message.c_str());
+  return warnings_json(warnings);
+}
+
 namespace {
+
+// The warnings of the model file and of the keys `command` does not use, in this order.
+std::vector<ValidityWarning> model_and_unused(const Model& m, UsingCommand command) {
+  std::vector<ValidityWarning> w = model_warnings(m);
+  for (ValidityWarning& u : unused_key_warnings(m, command)) w.push_back(std::move(u));
+  return w;
+}
+
+void append(std::vector<ValidityWarning>& to, std::vector<ValidityWarning> more) {
+  for (ValidityWarning& w : more) to.push_back(std::move(w));
+}
 
 void model_options(CLI::App& app, Options& o) {
   app.add_option("MODEL", o.model, "model file (docs/model_format.md)")->required();
@@ -196,6 +220,7 @@ int run_modes(const Options& o) {
   const auto blade = build(*model, code);
   if (!blade) return code;
   const std::vector<UncoupledMode> modes = uncoupled_modes(*blade);
+  const json warnings = report_warnings(model_and_unused(*model, UsingCommand::modes));
   if (o.json) {
     json a = json::array();
     for (const UncoupledMode& m : modes)
@@ -203,7 +228,7 @@ int run_modes(const Options& o) {
                    {"index", m.index},
                    {"frequency", m.frequency},
                    {"generalized_mass", m.generalized_mass}});
-    fmt::print("{}\n", json{{"modes", a}}.dump(2));
+    fmt::print("{}\n", json{{"modes", a}, {"warnings", warnings}}.dump(2));
     return kOk;
   }
   fmt::print("# rotating uncoupled modes at zero pitch, {} ({})\n", model->source,
@@ -227,8 +252,12 @@ int run_hover(const Options& o) {
     return kNoConvergence;
   }
   const std::vector<HoverMode> modes = hover_modes(*blade, eq);
+  std::vector<ValidityWarning> w = model_and_unused(*model, UsingCommand::hover);
+  append(w, solution_warnings(*blade, eq));
+  const json warnings = report_warnings(w);
   if (o.json) {
-    fmt::print("{}\n", json{{"equilibrium", equilibrium_json(eq)}, {"modes", modes_json(modes)}}.dump(2));
+    fmt::print("{}\n", json{{"equilibrium", equilibrium_json(eq)}, {"modes", modes_json(modes)}, {"warnings", warnings}}
+                          .dump(2));
     return kOk;
   }
   fmt::print("# hover equilibrium, {}\n", model->source);
@@ -270,6 +299,8 @@ int run_forward(const Options& o, bool with_floquet) {
     std::fprintf(stderr, "%s: %s\n", name, failure_line(s).c_str());
     return kNoConvergence;
   }
+  std::vector<ValidityWarning> w = model_and_unused(*model, with_floquet ? UsingCommand::floquet : UsingCommand::trim);
+  append(w, solution_warnings(*blade, s));
   json out = {{"trim", trim_json(s)}, {"response", response_json(*blade, s)}};
   out["trim"]["trim_fields"] = to_string(model->flight.trim_fields);
   StabilityResult st;
@@ -291,6 +322,8 @@ int run_forward(const Options& o, bool with_floquet) {
       out["floquet"] = {{"frame", "single_blade"}, {"method", "floquet"}, {"period", st.period},
                         {"steps", st.steps}, {"refinement_change", st.refinement_change}};
   }
+  // After the Floquet analysis: a run that fails prints its failure, not warnings about numbers it does not print.
+  out["warnings"] = report_warnings(w);
   if (o.json) {
     fmt::print("{}\n", out.dump(2));
     return kOk;

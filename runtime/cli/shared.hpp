@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/hover.hpp"
+#include "rotor/analysis/validity.hpp"
 #include "rotor/model/model.hpp"
 
 namespace rotor::cli {
@@ -30,6 +31,13 @@ std::string failure_line(const ForwardSolution& s);
 nlohmann::json equilibrium_json(const HoverEquilibrium& eq);
 nlohmann::json modes_json(const std::vector<HoverMode>& modes);
 nlohmann::json trim_json(const ForwardSolution& s);
+
+/// Prints each warning as one stderr line "warning: MESSAGE" and returns them as the JSON list "warnings"
+/// ({code, key, message} objects; key null when the warning is about no one key). Warnings never change the exit
+/// code (docs/analysis.md §6).
+nlohmann::json report_warnings(const std::vector<ValidityWarning>& warnings);
+/// The JSON list of `warnings` without printing them.
+nlohmann::json warnings_json(const std::vector<ValidityWarning>& warnings);
 
 /// `rotor sweep` (sweep.cpp).
 int run_sweep(const Options& o);

@@ -45,6 +45,8 @@ struct SweepPoint {
   // forward-flight points (trim + Floquet): fs and the exponents as modes (label, exponent, damping ratio)
   bool forward = false;
   ForwardSolution fs;
+  // The validity warnings of the point's solution (rotor/analysis/validity.hpp).
+  std::vector<ValidityWarning> warnings;
   bool converged() const { return forward ? fs.status == SolveStatus::converged : eq.status == SolveStatus::converged; }
 };
 
@@ -104,6 +106,7 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
       p.forward = true;
       p.fs = solve_trimmed(blade, forward_options(o));
       if (p.fs.status == SolveStatus::converged) {
+        p.warnings = solution_warnings(blade, p.fs);
         const StabilityResult f = stability(blade, p.fs, forward_options(o));
         if (!f.ok()) {
           p.fs.status = f.status;
@@ -119,7 +122,10 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
       return p;
     }
     p.eq = solve_hover(blade, hover_options(o));
-    if (p.eq.status == SolveStatus::converged) p.modes = hover_modes(blade, p.eq);
+    if (p.eq.status == SolveStatus::converged) {
+      p.modes = hover_modes(blade, p.eq);
+      p.warnings = solution_warnings(blade, p.eq);
+    }
   } catch (const ModelError& e) {
     error = e.what();
   }
@@ -210,6 +216,7 @@ int run_sweep(const Options& o) {
   // by the threads (BladeSystem is immutable); otherwise each point builds its own.
   std::unique_ptr<BladeSystem> calibrated;
   std::string calibration_error;
+  std::vector<ValidityWarning> model_level;  // of the model file and the keys the sweep's analysis does not use
   {
     std::vector<std::string> first = o.overrides;
     first.push_back(key + "=" + num(values.front()));
@@ -224,6 +231,17 @@ int run_sweep(const Options& o) {
                    "be the same; sweep the trim's target instead\n", o.over.c_str(), key.c_str(), solved.trim.c_str());
       return kUsage;
     }
+    // A key the analysis does not use would give the same point at every value too (rotor/analysis/validity.hpp).
+    model_level = model_warnings(*model);
+    for (ValidityWarning& w : unused_key_warnings(*model, forward ? UsingCommand::floquet : UsingCommand::hover)) {
+      if (w.key == key) {
+        const std::string why = w.message.substr(w.message.find("not used by"));
+        std::fprintf(stderr, "rotor sweep: --over '%s': %s is %s, so every point would be the same\n",
+                     o.over.c_str(), key.c_str(), why.c_str());
+        return kUsage;
+      }
+      model_level.push_back(std::move(w));
+    }
     if (!changes_structure(key)) {
       try {
         calibrated = std::make_unique<BladeSystem>(*model);
@@ -237,6 +255,7 @@ int run_sweep(const Options& o) {
     std::fprintf(stderr, "rotor sweep: %s\n", why.c_str());
     return kIoError;
   }
+  const json model_warnings_json = report_warnings(model_level);
   const int total = static_cast<int>(values.size());
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = std::clamp(o.threads > 0 ? o.threads : hw, 1, total);
@@ -309,12 +328,36 @@ int run_sweep(const Options& o) {
       e["equilibrium"] = equilibrium_json(p.eq);
       e["modes"] = modes_json(p.modes);
     }
+    e["warnings"] = warnings_json(p.warnings);
     for (const HoverMode& m : p.modes)
       csv << num(p.value) << ',' << head << ',' << m.label << ',' << num(m.exponent.real()) << ','
           << num(m.exponent.imag()) << ',' << num(m.damping_ratio) << '\n';
     jp.push_back(e);
   }
-  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"points", jp}};
+  // The points' warnings on stderr: one line per condition, with how many points and which.
+  std::vector<std::string> codes;
+  for (const SweepPoint& p : points)
+    for (const ValidityWarning& w : p.warnings)
+      if (std::find(codes.begin(), codes.end(), w.code) == codes.end()) codes.push_back(w.code);
+  for (const std::string& code : codes) {
+    std::string which, first;
+    int count = 0;
+    for (int i = 0; i < total; ++i) {
+      bool hit = false;
+      for (const ValidityWarning& w : points[i].warnings)
+        if (w.code == code && !hit) {
+          hit = true;
+          if (first.empty()) first = w.message;
+        }
+      if (!hit) continue;
+      ++count;
+      which += (which.empty() ? "" : ", ") + key + "=" + num(points[i].value);
+    }
+    std::fprintf(stderr, "warning: rotor sweep: %s at %d of %d points (%s); first: %s\n", code.c_str(), count, total,
+                 which.c_str(), first.c_str());
+  }
+  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"warnings", model_warnings_json},
+                    {"points", jp}};
   try {
     if (bundle) {
       const fs::path dir(o.out.empty() ? "rotor-sweep" : o.out);

@@ -298,3 +298,88 @@ TEST(cli, sweep_marks_failed_points_in_plots_and_summary) {
       << csv_only.err;
   fs::remove_all(dir);
 }
+
+// ---- Items 11 and 4: validity warnings and unused keys, on stderr and in the JSON; never the exit code ---------
+
+// C_T/sigma = 0.3 at theta_0 = 0.6 rad: one stderr line per condition and the same conditions under "warnings".
+TEST(cli, validity_warnings_on_stderr_and_in_json) {
+  const std::string model = "models/blades/hodges_ormiston_comparison.yaml";
+  const RunResult r = run_cli("hover " + model + " --set flight.collective=0.6 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json w = json::parse(r.out).at("warnings");
+  std::set<std::string> codes;
+  for (const json& x : w) {
+    codes.insert(x.at("code").get<std::string>());
+    EXPECT_NE(r.err.find("warning: " + x.at("message").get<std::string>() + "\n"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(codes, (std::set<std::string>{"deflection", "thrust_loading", "stall"}));
+  EXPECT_EQ(static_cast<std::size_t>(std::count(r.err.begin(), r.err.end(), '\n')), w.size()) << r.err;
+  // At the design condition: none, and nothing on stderr.
+  const RunResult design = run_cli("hover " + model + " --json");
+  ASSERT_EQ(design.code, 0);
+  EXPECT_TRUE(json::parse(design.out).at("warnings").empty());
+  EXPECT_EQ(design.err, "");
+  // Forward flight: the retreating blade of the heavier seed-001 rotor stalls; rotor trim and rotor floquet say so.
+  for (const char* command : {"trim", "floquet"}) {
+    const RunResult f = run_cli(std::string(command) + " " + kSoft +
+                                " --set flight.weight_coefficient=0.12 --set 'blade.modes={flap: 1, lag: 1, torsion: 1}'"
+                                " --set analysis.harmonics=2 --json");
+    ASSERT_EQ(f.code, 0) << command << f.err;
+    EXPECT_EQ(json::parse(f.out).at("warnings").at(0).at("code"), "stall") << f.out;
+    EXPECT_NE(f.err.find("warning: " + kSoft + ": section angle of attack"), std::string::npos) << f.err;
+  }
+  // A sweep: the points' conditions on stderr with the points, each point's list in the JSON.
+  const RunResult s = run_cli("sweep " + model + " --over flight.collective=0.1:0.6:0.5 --json --threads 1");
+  ASSERT_EQ(s.code, 0) << s.err;
+  const json doc = json::parse(s.out);
+  EXPECT_TRUE(doc.at("warnings").empty());
+  EXPECT_TRUE(doc.at("points").at(0).at("warnings").empty());
+  EXPECT_EQ(doc.at("points").at(1).at("warnings").size(), 3u);
+  EXPECT_NE(s.err.find("warning: rotor sweep: stall at 1 of 2 points (flight.collective=0.6); first: " + model +
+                       ": section angle of attack"),
+            std::string::npos)
+      << s.err;
+}
+
+// A plain-number angle of 1 rad or more was probably meant in degrees; keys a command does not use are reported at
+// their lines; a sweep over a key its analysis does not use is a usage error.
+TEST(cli, validity_warnings_unused_keys_and_degrees) {
+  const RunResult d = run_cli("hover " + kRigid + " --set flight.collective=1.2 --json");
+  EXPECT_NE(d.err.find("warning: --set flight.collective=1.2: key 'flight.collective': the plain number 1.2 is read in "
+                       "radians (68.8 deg); if degrees were meant, write \"1.2 deg\"\n"),
+            std::string::npos)
+      << d.err;
+  // Hover on the forward-flight model: its forward-flight keys and the blade count are not used (the blade count is
+  // required by the format and so goes without a warning; flat_plate_area too, with the propulsive trim).
+  const RunResult h = run_cli("hover " + kSoftHover + " --set flight.theta_1s=0.01 --set analysis.harmonics=3 --json");
+  ASSERT_EQ(h.code, 0) << h.err;
+  std::set<std::string> keys;
+  for (const json& x : json::parse(h.out).at("warnings")) {
+    EXPECT_EQ(x.at("code"), "unused_key");
+    keys.insert(x.at("key").get<std::string>());
+  }
+  EXPECT_EQ(keys, (std::set<std::string>{"flight.theta_1s", "analysis.harmonics"}));
+  EXPECT_NE(h.err.find("warning: --set flight.theta_1s=0.01: key 'flight.theta_1s': not used by rotor hover (a "
+                       "forward-flight key"),
+            std::string::npos)
+      << h.err;
+  // rotor trim does not use the stability choices; rotor floquet does.
+  const std::string small = " --set 'blade.modes={flap: 1, lag: 1, torsion: 0}' --set analysis.harmonics=2";
+  const RunResult t = run_cli("trim " + kSoft + small + " --set analysis.frame=multiblade --json");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_EQ(json::parse(t.out).at("warnings").at(0).at("key"), "analysis.frame");
+  EXPECT_NE(t.err.find("key 'analysis.frame': not used by rotor trim"), std::string::npos) << t.err;
+  // The modes do not depend on the flight.
+  const RunResult m = run_cli("modes " + kSoft + " --json");
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(m.err.find("models/blades/seed001_soft_inplane.yaml:39: key 'aero.inflow': not used by rotor modes"),
+            std::string::npos)
+      << m.err;
+  // A sweep over an unused key would repeat one point.
+  const RunResult s = run_cli("sweep " + kRigid + " --over flight.theta_1c=0:0.1:0.05 --json");
+  EXPECT_EQ(s.code, 2) << s.err;
+  EXPECT_NE(s.err.find("rotor sweep: --over 'flight.theta_1c=0:0.1:0.05': flight.theta_1c is not used by rotor hover"),
+            std::string::npos)
+      << s.err;
+  EXPECT_EQ(s.out, "");
+}

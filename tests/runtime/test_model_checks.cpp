@@ -9,6 +9,8 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -16,6 +18,7 @@
 #include "model_fixtures.hpp"
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/hover.hpp"
+#include "rotor/analysis/validity.hpp"
 #include "rotor/blade/blade.hpp"
 #include "rotor/model/model.hpp"
 #include "rotor/rotor/stability.hpp"
@@ -295,6 +298,8 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"blade.lag_frequency", kElastic, "blade.lag_frequency=0.8"},
       {"blade.modes", kElastic, "blade.modes={flap: 1, lag: 2, torsion: 1}"},
       {"blade.coupling", kElastic, "blade.coupling=0.5"},
+      // A rigid blade's root springs turn with the pitch by the coupling (rigid_springs.turn_with_the_pitch).
+      {"blade.coupling (rigid)", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.coupling=1.0"},
       {"blade.flap_stiffness", replaced(kElastic, "flap_frequency: 1.15", "flap_stiffness: 0.012"),
        "blade.flap_stiffness=0.014"},
       {"blade.lag_stiffness", kElasticOtherWays, "blade.lag_stiffness=0.04"},
@@ -343,9 +348,6 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
   const std::vector<Row> findings = {
       // Item 1 implements the reversed-flow region; today the key is read and stored only.
       {"aero.reversed_flow", kForward, "aero.reversed_flow=true"},
-      // The rigid blade's root springs do not turn with the pitch (the springs are a constant diagonal on the
-      // hinge rotations, BladeSystem), so its coupling parameter changes nothing.
-      {"blade.coupling (rigid)", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.coupling=1.0"},
   };
 
   std::set<std::string> walked;
@@ -379,5 +381,350 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
     if (key == "rotor" || key == "blade" || key == "flight" || key == "aero" || key == "analysis") continue;
     EXPECT_TRUE(walked.count(key) || key == "aero.reversed_flow") << key << " is not walked";
   }
-  EXPECT_EQ(walked.size() + 1 + 5, model_keys().size());
+  EXPECT_EQ(walked.size() - 1 + 1 + 5, model_keys().size());  // "blade.coupling (rigid)" is no key of its own
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// A rigid blade's root springs turn with the pitch by blade.coupling (rigid_spring_stiffness).
+
+// The spring part of the stiffness at collective theta is the free-hinge blade's subtracted from the sprung one's
+// (the airloads and inertia do not depend on the springs). Closed form: the flap and lag springs, diagonal on the
+// hinge rotations at zero pitch, have their principal axes turned by alpha = R theta, so the flapwise spring acts on
+// beta cos(alpha) - zeta sin(alpha) and the lagwise one on zeta cos(alpha) + beta sin(alpha):
+//   K_bb = K_b c^2 + K_z s^2, K_zz = K_b s^2 + K_z c^2, K_bz = (K_z - K_b) s c.
+TEST(rigid_springs, turn_with_the_pitch) {
+  const double k_beta = 0.05, k_zeta = 0.2, theta = 0.3;
+  for (const double R : {0.0, 0.5, 1.0}) {
+    SCOPED_TRACE("R = " + num(R));
+    const BladeSystem sprung(parse_model(
+        rigid("flap_spring: " + num(k_beta) + "\n  lag_spring: " + num(k_zeta) + "\n  coupling: " + num(R)), "s.yaml"));
+    const BladeSystem free(parse_model(rigid("flap_spring: 0\n  lag_spring: 0"), "f.yaml"));
+    OperatingPoint op;
+    op.collective = theta;
+    op.inflow = 0.03;
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(sprung.size());
+    const Eigen::MatrixXd K = sprung.tangents(op, 0.0, z, z, z).stiffness - free.tangents(op, 0.0, z, z, z).stiffness;
+    const int f = sprung.offset(Field::flap), l = sprung.offset(Field::lag);
+    const double c = std::cos(R * theta), s = std::sin(R * theta);
+    EXPECT_NEAR(K(f, f), k_beta * c * c + k_zeta * s * s, 1e-14);
+    EXPECT_NEAR(K(l, l), k_beta * s * s + k_zeta * c * c, 1e-14);
+    EXPECT_NEAR(K(f, l), (k_zeta - k_beta) * s * c, 1e-14);
+    EXPECT_NEAR(K(l, f), (k_zeta - k_beta) * s * c, 1e-14);
+    // At zero pitch the springs are the given ones, whatever R (the uncoupled frequencies are those of the file).
+    const Eigen::MatrixXd K0 = sprung.conservative_tangents().stiffness - free.conservative_tangents().stiffness;
+    EXPECT_NEAR(K0(f, f), k_beta, 1e-14);
+    EXPECT_NEAR(K0(f, l), 0.0, 1e-14);
+    // The input derivatives (collective, cyclic) include the turning: against central differences of the residual.
+    op.theta_1c = 0.04, op.theta_1s = -0.03;
+    Eigen::VectorXd q(sprung.size());
+    q[f] = 0.06, q[l] = -0.02;
+    const double psi = 0.7, h = 1e-6;
+    const Linearization lin = sprung.linearize(op, psi, q, z, z);
+    double OperatingPoint::*inputs[3] = {&OperatingPoint::collective, &OperatingPoint::theta_1c,
+                                         &OperatingPoint::theta_1s};
+    for (int j = 0; j < 3; ++j) {
+      OperatingPoint up = op, down = op;
+      up.*inputs[j] += h, down.*inputs[j] -= h;
+      const Eigen::VectorXd fd = (sprung.residual(up, psi, q, z, z) - sprung.residual(down, psi, q, z, z)) / (2 * h);
+      EXPECT_LT((lin.residual_inputs.col(j) - fd).norm(), 1e-8) << "input " << j;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Per command: every key present in a model either changes that command's result, or the model is refused, or the
+// command reports it unused (unused_key_warnings); and a key reported unused changes nothing.
+
+namespace {
+
+// The result of each command (UsingCommand) as numbers; refused (a ModelError, or the analysis's own model
+// error) gives nullopt.
+std::optional<std::vector<double>> command_results(const Model& m, UsingCommand command) {
+  try {
+    const BladeSystem b(m, kSmall);
+    std::vector<double> out;
+    if (command == UsingCommand::modes) {
+      for (const UncoupledMode& u : uncoupled_modes(b)) out.insert(out.end(), {u.frequency, u.generalized_mass});
+      return out;
+    }
+    if (command == UsingCommand::hover) {
+      if (!hover_model_error(m).empty()) return std::nullopt;
+      const HoverEquilibrium eq = solve_hover(b);
+      out.push_back(static_cast<double>(eq.status));
+      if (!eq.ok()) return out;
+      out.insert(out.end(), {eq.collective, eq.inflow, eq.thrust_coefficient, eq.tip[0], eq.tip[1], eq.tip[2]});
+      for (const HoverMode& h : hover_modes(b, eq)) out.insert(out.end(), {h.exponent.real(), h.exponent.imag()});
+      return out;
+    }
+    if (command == UsingCommand::floquet && !stability_model_error(m).empty()) return std::nullopt;
+    ForwardOptions options;
+    options.floquet.steps = 32;
+    options.floquet.check_refinement = false;
+    options.floquet_samples = 16;
+    const ForwardSolution s = solve_trimmed(b, options);
+    out.push_back(static_cast<double>(s.status));
+    if (!s.ok()) return out;
+    out.insert(out.end(), {s.trim.theta_0, s.trim.theta_1c, s.trim.theta_1s, s.trim.shaft_angle, s.trim.inflow,
+                           s.thrust_coefficient, s.h_force, s.side_force, s.roll_moment, s.pitch_moment});
+    for (int i = 0; i < s.coefficients.size(); ++i) out.push_back(s.coefficients.data()[i]);
+    if (command == UsingCommand::trim) return out;
+    const StabilityResult r = stability(b, s, options);
+    out.push_back(static_cast<double>(r.status));
+    for (const StabilityMode& mode : r.modes) out.insert(out.end(), {mode.exponent.real(), mode.exponent.imag()});
+    return out;
+  } catch (const ModelError&) {
+    return std::nullopt;
+  }
+}
+
+// Classified as unused (unused_keys; the warnings leave out those silently_unused).
+bool reported_unused(const Model& m, UsingCommand command, const std::string& key) {
+  bool warned = false, unused = false;
+  for (const ValidityWarning& w : unused_key_warnings(m, command)) warned = warned || w.key == key;
+  for (const ValidityWarning& w : unused_keys(m, command)) unused = unused || w.key == key;
+  EXPECT_EQ(warned, unused && !silently_unused(m, key));
+  return unused;
+}
+
+}  // namespace
+
+TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_unused) {
+  // Perturbations per key: the first that changes the result (or is refused) proves the key is used.
+  const std::map<std::string, std::vector<std::string>> perturb = {
+      {"rotor.blades", {"rotor.blades=3"}},
+      {"rotor.lock_number", {"rotor.lock_number=6"}},
+      {"rotor.solidity", {"rotor.solidity=0.08"}},
+      {"rotor.lift_slope", {"rotor.lift_slope=5.7"}},
+      {"rotor.profile_drag", {"rotor.profile_drag=0.02"}},
+      {"rotor.precone", {"rotor.precone=0.05", "rotor.precone=0.3"}},
+      {"rotor.hub_radius", {"rotor.hub_radius=0.1"}},
+      {"blade.structure", {"blade.structure=rigid", "blade.structure=elastic"}},
+      {"blade.chord", {"blade.chord=0.06"}},
+      {"blade.mass_radius_of_gyration", {"blade.mass_radius_of_gyration=0.03"}},
+      {"blade.inertia_ratio", {"blade.inertia_ratio=0.3"}},
+      {"blade.tension_torsion", {"blade.tension_torsion=1.0"}},
+      {"blade.twist", {"blade.twist=-0.1"}},
+      {"blade.flap_frequency", {"blade.flap_frequency=1.12"}},
+      {"blade.lag_frequency", {"blade.lag_frequency=0.8"}},
+      {"blade.coupling", {"blade.coupling=0.3"}},
+      {"blade.torsion_frequency", {"blade.torsion_frequency=4.5"}},
+      {"blade.hinge_offset", {"blade.hinge_offset=0.05"}},
+      {"blade.torsion", {"blade.torsion=4.5"}},
+      {"blade.flap_spring", {"blade.flap_spring=0.06"}},
+      {"blade.lag_spring", {"blade.lag_spring=0.3"}},
+      {"blade.modes.flap", {"blade.modes.flap=1", "blade.modes.flap=2"}},
+      {"blade.modes.lag", {"blade.modes.lag=1", "blade.modes.lag=0"}},
+      {"blade.modes.torsion", {"blade.modes.torsion=2", "blade.modes.torsion=0"}},
+      {"flight.collective", {"flight.collective=0.12"}},
+      {"flight.thrust_coefficient", {"flight.thrust_coefficient=0.006"}},
+      {"flight.advance_ratio", {"flight.advance_ratio=0.25", "flight.advance_ratio=0.1"}},
+      {"flight.shaft_angle", {"flight.shaft_angle=-0.08"}},
+      {"flight.trim", {"flight.trim=propulsive", "flight.trim=none"}},
+      {"flight.weight_coefficient", {"flight.weight_coefficient=0.08"}},
+      {"flight.flat_plate_area", {"flight.flat_plate_area=0.02"}},
+      {"flight.theta_1c", {"flight.theta_1c=0.02"}},
+      {"flight.theta_1s", {"flight.theta_1s=-0.03"}},
+      {"flight.moment_target", {"flight.moment_target=zero_hub_moments", "flight.moment_target=zero_flapping"}},
+      {"flight.trim_fields", {"flight.trim_fields=all", "flight.trim_fields=flap"}},
+      {"aero.inflow", {"aero.inflow=none"}},
+      {"aero.reversed_flow", {"aero.reversed_flow=false", "aero.reversed_flow=true"}},
+      {"aero.inflow_ratio", {"aero.inflow_ratio=0.03"}},
+      {"analysis.scheme", {"analysis.scheme=linear"}},
+      {"analysis.harmonics", {"analysis.harmonics=3"}},
+      {"analysis.frame", {"analysis.frame=multiblade", "analysis.frame=single_blade"}},
+      {"analysis.floquet_method", {"analysis.floquet_method=constant_coefficient", "analysis.floquet_method=floquet"}},
+  };
+  // Keys left to other items: aero.reversed_flow in forward flight (issue #11 item 1).
+  const std::string forward_keys =
+      "  theta_1c: 0.01\n  theta_1s: -0.01\n  moment_target: zero_flapping\n  trim_fields: flap\n"
+      "  weight_coefficient: 0.07\n  flat_plate_area: 0.01\n";
+  const std::string analysis_keys = "analysis:\n  harmonics: 2\n  frame: single_blade\n  floquet_method: floquet\n";
+  const std::string hover_all =
+      replaced(kElastic, "advance_ratio: 0.0", "advance_ratio: 0.0\n  shaft_angle: 0.0\n  trim: none\n" +
+                                                    forward_keys) + "aero:\n  reversed_flow: true\n" + analysis_keys;
+  const std::string hover_thrust =
+      replaced(replaced(hover_all, "collective: 0.1", "thrust_coefficient: 0.005"), "trim: none", "trim: wind_tunnel");
+  const std::string hover_propulsive =
+      replaced(replaced(kElastic, "advance_ratio: 0.0",
+                        "advance_ratio: 0.0\n  trim: propulsive\n  weight_coefficient: 0.05\n  flat_plate_area: 0.01"),
+               "modes: {flap: 2, lag: 2, torsion: 1}", "modes: {flap: 1, lag: 1, torsion: 1}");
+  const std::string forward_none = replaced(kForward, "advance_ratio: 0.2", "advance_ratio: 0.2\n" + forward_keys);
+  const std::string forward_wind =
+      replaced(replaced(forward_none, "collective: 0.1", "thrust_coefficient: 0.005"), "advance_ratio: 0.2",
+               "advance_ratio: 0.2\n  trim: wind_tunnel");
+  const std::string forward_propulsive =
+      replaced(replaced(forward_none, "  weight_coefficient: 0.07\n  flat_plate_area: 0.01\n", ""), "advance_ratio: 0.2",
+               "advance_ratio: 0.2\n  trim: propulsive\n  weight_coefficient: 0.07\n  flat_plate_area: 0.01");
+  const std::string rigid_sprung = rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5");
+  struct Case {
+    UsingCommand command;
+    std::string name, base;
+  };
+  const std::vector<Case> cases = {
+      {UsingCommand::modes, "modes elastic", hover_all},
+      {UsingCommand::modes, "modes rigid", rigid_sprung},
+      {UsingCommand::hover, "hover elastic", hover_all},
+      {UsingCommand::hover, "hover thrust", hover_thrust},
+      {UsingCommand::hover, "hover propulsive", hover_propulsive},
+      {UsingCommand::hover, "hover rigid", rigid_sprung},
+      {UsingCommand::trim, "trim none", forward_none},
+      {UsingCommand::trim, "trim wind tunnel", forward_wind},
+      {UsingCommand::floquet, "floquet none", forward_none},
+      {UsingCommand::floquet, "floquet propulsive", forward_propulsive},
+  };
+  int walked = 0, unused = 0;
+  for (const Case& c : cases) {
+    const Model base = parse_model(c.base, "base.yaml");
+    const std::optional<std::vector<double>> reference = command_results(base, c.command);
+    ASSERT_TRUE(reference) << c.name << ": the base model is refused";
+    for (const std::string& key : model_keys()) {
+      if (!base.locations.count(key) || key == "description" || key.find('.') == std::string::npos ||
+          key == "blade.modes" || key == "blade.sections")
+        continue;
+      SCOPED_TRACE(c.name + ": " + key);
+      if (key == "aero.reversed_flow" && c.command != UsingCommand::hover && c.command != UsingCommand::modes) continue;
+      ASSERT_TRUE(perturb.count(key)) << "no perturbation for " << key;
+      ++walked;
+      const bool reported = reported_unused(base, c.command, key);
+      bool changed = false;
+      for (const std::string& p : perturb.at(key)) {
+        std::optional<std::vector<double>> r;
+        try {
+          r = command_results(parse_model(c.base, "base.yaml", {p}), c.command);
+        } catch (const ModelError&) {
+        }
+        // Refused: the key is read (its value decides whether the command can run).
+        const bool differs = !r || differ(*reference, *r);
+        if (reported) EXPECT_FALSE(differs && r) << "reported unused, but --set " << p << " changes the result";
+        changed = changed || differs;
+        if (changed && !reported) break;
+      }
+      if (reported) ++unused;
+      EXPECT_TRUE(changed || reported) << "neither changes the result nor is reported unused";
+    }
+  }
+  EXPECT_GT(walked, 150);
+  EXPECT_GT(unused, 40);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// validity.*: the warnings of a result outside the equations' domain (rotor/analysis/validity.hpp, docs/analysis.md
+// §6). Each condition triggers on a crafted model and not on the shipped models at their design conditions.
+
+namespace {
+
+std::vector<std::string> codes(const std::vector<ValidityWarning>& warnings) {
+  std::vector<std::string> out;
+  for (const ValidityWarning& w : warnings) out.push_back(w.code);
+  return out;
+}
+
+bool has(const std::vector<ValidityWarning>& warnings, const std::string& code) {
+  const std::vector<std::string> c = codes(warnings);
+  return std::find(c.begin(), c.end(), code) != c.end();
+}
+
+std::vector<ValidityWarning> hover_warnings(const std::string& text, const std::vector<std::string>& overrides) {
+  const BladeSystem b(parse_model(text, "m.yaml", overrides), kSmall);
+  const HoverEquilibrium eq = solve_hover(b);
+  EXPECT_TRUE(eq.ok()) << eq.message;
+  return solution_warnings(b, eq);
+}
+
+}  // namespace
+
+TEST(validity, degrees_heuristic) {
+  const auto warned = [](const std::vector<std::string>& overrides) {
+    return model_warnings(parse_model(kElastic, "m.yaml", overrides));
+  };
+  // A plain number of 1 rad (57 deg) or more was probably meant in degrees; with a suffix it was not.
+  const std::vector<ValidityWarning> w = warned({"flight.collective=1.2"});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].code, "degrees");
+  EXPECT_EQ(w[0].key, "flight.collective");
+  EXPECT_EQ(w[0].message, "--set flight.collective=1.2: key 'flight.collective': the plain number 1.2 is read in "
+                          "radians (68.8 deg); if degrees were meant, write \"1.2 deg\"");
+  EXPECT_EQ(model_warnings(parse_model(replaced(kElastic, "twist: 0.0", "twist: -1"), "m.yaml"))[0].message,
+            "m.yaml:19: key 'blade.twist': the plain number -1 is read in radians (-57.3 deg); if degrees were meant, "
+            "write \"-1 deg\"");
+  EXPECT_TRUE(warned({"flight.collective=1.2 rad"}).empty());
+  EXPECT_TRUE(warned({"flight.collective=5 deg"}).empty());
+  EXPECT_TRUE(warned({"flight.collective=0.99", "rotor.precone=0.1", "blade.twist=-0.7"}).empty());
+  EXPECT_EQ(warned({"rotor.precone=1.5"})[0].key, "rotor.precone");
+  EXPECT_EQ(warned({"flight.theta_1s=-1.1"})[0].key, "flight.theta_1s");
+  EXPECT_EQ(warned({"flight.shaft_angle=1.0"})[0].key, "flight.shaft_angle");
+}
+
+// C_T/sigma = 0.29 at theta_0 = 0.6 rad (issue #11; here 0.35): beyond the 0.15 of linear lift, and stalled sections.
+TEST(validity, thrust_loading_and_stall_in_hover) {
+  const std::vector<ValidityWarning> high = hover_warnings(kElastic, {"flight.collective=0.6"});
+  EXPECT_TRUE(has(high, "thrust_loading")) << ::testing::PrintToString(codes(high));
+  EXPECT_TRUE(has(high, "stall"));
+  for (const ValidityWarning& w : high)
+    if (w.code == "thrust_loading") EXPECT_NE(w.message.find("C_T/sigma = 0.3"), std::string::npos) << w.message;
+  EXPECT_TRUE(hover_warnings(kElastic, {}).empty());
+  // Stall without the blade loading: a strongly twisted blade whose inboard sections stall at moderate thrust.
+  const std::vector<ValidityWarning> twisted = hover_warnings(kElastic, {"flight.collective=0.5", "blade.twist=-0.8"});
+  EXPECT_TRUE(has(twisted, "stall")) << ::testing::PrintToString(codes(twisted));
+  EXPECT_FALSE(has(twisted, "thrust_loading"));
+}
+
+// Slopes beyond the ordering: the rigid blade at a precone of 60 deg flaps far below it (issue #11: 89 deg converged
+// with a tip flap of -0.81 R). The limit depends on the scheme: eps_max = 0.04^(1/p).
+TEST(validity, deflection_beyond_the_ordering) {
+  EXPECT_NEAR(deflection_limit("hodges_dowell"), 0.2, 1e-15);
+  EXPECT_NEAR(deflection_limit("linear"), 0.04, 1e-15);
+  EXPECT_NEAR(deflection_limit("cubic"), std::cbrt(0.04), 1e-15);
+  const std::vector<ValidityWarning> w = hover_warnings(rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"),
+                                                        {"rotor.precone=60 deg"});
+  EXPECT_TRUE(has(w, "deflection")) << ::testing::PrintToString(codes(w));
+  // A state within the Hodges-Dowell limit is beyond the linear one, in the flap slope and the elastic twist.
+  EXPECT_FALSE(has(hover_warnings(kElastic, {"flight.collective=0.2"}), "deflection"));
+  const std::vector<ValidityWarning> linear =
+      hover_warnings(kElastic, {"flight.collective=0.2", "blade.torsion_frequency=2.5", "analysis.scheme=linear"});
+  bool slope = false, twist = false;
+  for (const ValidityWarning& x : linear) {
+    slope = slope || x.message.find("flap slope w'") != std::string::npos;
+    twist = twist || x.message.find("elastic twist phi") != std::string::npos;
+  }
+  EXPECT_TRUE(slope && twist) << ::testing::PrintToString(codes(linear));
+}
+
+// Forward flight: the retreating blade stalls (psi near 270 deg) before the loading reaches 0.15; the shipped models at
+// their design conditions (hover as given, forward flight at mu = 0.3 with their trim) give no warning at all.
+TEST(validity, stall_in_forward_flight_and_shipped_models_inside) {
+  const std::string soft = std::string(ROTOR_SOURCE_DIR) + "/models/blades/seed001_soft_inplane.yaml";
+  const std::vector<std::string> small = {"blade.modes={flap: 1, lag: 1, torsion: 1}", "analysis.harmonics=2"};
+  const auto trim_warnings = [&](const std::string& path, std::vector<std::string> overrides) {
+    const Model m = load_model(path, overrides);
+    const BladeSystem b(m, kSmall);
+    const ForwardSolution s = solve_trimmed(b);
+    EXPECT_TRUE(s.ok()) << s.message;
+    std::vector<ValidityWarning> w = model_warnings(m);
+    for (ValidityWarning& x : solution_warnings(b, s)) w.push_back(std::move(x));
+    return w;
+  };
+  std::vector<std::string> heavy = small;
+  heavy.push_back("flight.weight_coefficient=0.12");
+  const std::vector<ValidityWarning> w = trim_warnings(soft, heavy);
+  ASSERT_TRUE(has(w, "stall")) << ::testing::PrintToString(codes(w));
+  EXPECT_FALSE(has(w, "thrust_loading"));
+  for (const ValidityWarning& x : w)
+    if (x.code == "stall") EXPECT_NE(x.message.find("psi = 2"), std::string::npos) << x.message;  // retreating side
+  for (const char* name : {"seed001_soft_inplane", "seed001_stiff_inplane"}) {
+    SCOPED_TRACE(name);
+    EXPECT_TRUE(trim_warnings(std::string(ROTOR_SOURCE_DIR) + "/models/blades/" + name + ".yaml", small).empty());
+  }
+  for (const char* name : {"hodges_ormiston_comparison", "hodges_ormiston_hover", "hodges_ormiston_hover_precone",
+                           "hodges_ormiston_hover_precone_root_torsion", "hodges_ormiston_hover_root_torsion",
+                           "hodges_ormiston_hover_stiff_torsion", "rigid_flap_lag"}) {
+    SCOPED_TRACE(name);
+    const Model m = load_model(std::string(ROTOR_SOURCE_DIR) + "/models/blades/" + name + ".yaml");
+    const BladeSystem b(m, kSmall);
+    const HoverEquilibrium eq = solve_hover(b);
+    ASSERT_TRUE(eq.ok());
+    EXPECT_TRUE(solution_warnings(b, eq).empty());
+    EXPECT_TRUE(model_warnings(m).empty());
+    EXPECT_TRUE(unused_key_warnings(m, UsingCommand::hover).empty());
+  }
 }

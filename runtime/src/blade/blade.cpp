@@ -111,6 +111,15 @@ double RigidBasis::shape(Field f, int /*i*/, double x, int d) const {
   return d == 0 ? x - root_ : d == 1 ? 1.0 : 0.0;
 }
 
+RigidSprings rigid_spring_stiffness(double K_beta, double K_zeta, double coupling, double theta) {
+  // The principal axes of the springs turn by alpha = R*theta_p about the blade axis: the flapwise spring acts on
+  // the rotation normal to the turned chord, beta cos(alpha) - zeta sin(alpha), the lagwise one on the rotation
+  // along it, zeta cos(alpha) + beta sin(alpha) (the curvatures K_2, K_3 of docs/derivation.md D.3 at R = 1).
+  const double alpha = coupling * theta;
+  const double c = std::cos(alpha), s = std::sin(alpha);
+  return {K_beta * c * c + K_zeta * s * s, K_beta * s * s + K_zeta * c * c, (K_zeta - K_beta) * s * c};
+}
+
 SectionStiffness coupled_stiffness(double EI_y, double EI_z, double coupling, double theta) {
   const double delta = (1.0 - coupling) * theta;
   const double c = std::cos(delta), s = std::sin(delta);
@@ -129,8 +138,15 @@ struct BladeSystem::Calibration {
   std::unique_ptr<Basis> basis;
   std::unique_ptr<Assembler> assembler;
   std::unique_ptr<Assembler> conservative;  // the same basis with the setup at rest
-  Eigen::MatrixXd springs;
+  Eigen::MatrixXd springs;  // at zero pitch
   double k_m1_ratio = 0, k_m2_ratio = 0;  // k_m1/k_m, k_m2/k_m
+  // Rigid blade with flap and lag hinges, unequal springs and a coupling R > 0: the root springs turn with R times
+  // the pitch (rigid_spring_stiffness), so they depend on the operating point and the azimuth.
+  bool turning_springs = false;
+
+  // The root springs at operating point op and azimuth psi (rigid_spring_stiffness), and their derivative with
+  // respect to the pitch angle R*theta_p they turn by.
+  Eigen::MatrixXd springs_at(const OperatingPoint& op, double psi, Eigen::MatrixXd* d_alpha = nullptr) const;
 
   // Station arguments at operating point op (nullptr: the conservative blade at rest), input directions at op,
   // and both bound to op for one Assembler call (op must outlive the call).
@@ -302,6 +318,10 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     springs_(offset(Field::lag), offset(Field::lag)) =
         b.lag_spring ? *b.lag_spring : (squared(b.lag_frequency) - offset_term) * I_hinge;
   }
+  // blade.coupling turns the flap and lag springs with the pitch (rigid_spring_stiffness); equal springs (two
+  // free hinges among them) have no axes to turn.
+  c.turning_springs = count(Field::flap) > 0 && count(Field::lag) > 0 && b.coupling.value_or(0.0) != 0.0 &&
+                      springs_(offset(Field::flap), offset(Field::flap)) != springs_(offset(Field::lag), offset(Field::lag));
   if (count(Field::torsion) > 0) {
     // Given (blade.torsion_spring), or K_phi = nu_phi^2 I_phi - (propeller and tension stiffness) of the assembled
     // conservative system at zero pitch.
@@ -363,6 +383,29 @@ void BladeSystem::Calibration::setup(const OperatingPoint* op, double x, double 
   a.mu = conservative ? 0.0 : op->advance_ratio;
 }
 
+Eigen::MatrixXd BladeSystem::Calibration::springs_at(const OperatingPoint& op, double psi,
+                                                    Eigen::MatrixXd* d_alpha) const {
+  if (!turning_springs) {
+    if (d_alpha) *d_alpha = Eigen::MatrixXd::Zero(springs.rows(), springs.cols());
+    return springs;
+  }
+  const int f = assembler->offset(Field::flap), l = assembler->offset(Field::lag);
+  const double K_beta = springs(f, f), K_zeta = springs(l, l);
+  const double R = model.blade.coupling.value_or(0.0);
+  const double theta_p = op.collective + op.theta_1c * std::cos(psi) + op.theta_1s * std::sin(psi);
+  const RigidSprings k = rigid_spring_stiffness(K_beta, K_zeta, R, theta_p);
+  Eigen::MatrixXd out = springs;
+  out(f, f) = k.K_beta, out(l, l) = k.K_zeta, out(f, l) = out(l, f) = k.K_beta_zeta;
+  if (d_alpha) {
+    const double a = R * theta_p;
+    *d_alpha = Eigen::MatrixXd::Zero(springs.rows(), springs.cols());
+    (*d_alpha)(f, f) = (K_zeta - K_beta) * std::sin(2 * a);
+    (*d_alpha)(l, l) = -(K_zeta - K_beta) * std::sin(2 * a);
+    (*d_alpha)(f, l) = (*d_alpha)(l, f) = (K_zeta - K_beta) * std::cos(2 * a);
+  }
+  return out;
+}
+
 void BladeSystem::Calibration::input_directions(const OperatingPoint& op, double x, double psi,
                                                 InputDirection* d) const {
   const double c = std::cos(psi), s = std::sin(psi);
@@ -412,14 +455,14 @@ InputSetup BladeSystem::Calibration::inputs(const OperatingPoint& op) const {
 Eigen::VectorXd BladeSystem::residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                       const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   Eigen::VectorXd r = cal_->assembler->residual(cal_->station(op), psi, q, qd, qdd);
-  r.noalias() += cal_->springs * q;
+  r.noalias() += cal_->springs_at(op, psi) * q;
   return r;
 }
 
 Tangents BladeSystem::tangents(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
   Tangents t = cal_->assembler->tangents(cal_->station(op), psi, q, qd, qdd);
-  t.stiffness += cal_->springs;
+  t.stiffness += cal_->springs_at(op, psi);
   return t;
 }
 
@@ -464,8 +507,17 @@ Linearization BladeSystem::linearize(const OperatingPoint& op, double psi, const
                                      const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                      const LinearizeRequest& request) const {
   Linearization l = cal_->assembler->linearize(cal_->station(op), cal_->inputs(op), psi, q, qd, qdd, request);
-  l.residual.noalias() += cal_->springs * q;
-  if (request.tangents) l.tangents.stiffness += cal_->springs;
+  Eigen::MatrixXd d_alpha;
+  const Eigen::MatrixXd springs = cal_->springs_at(op, psi, &d_alpha);
+  l.residual.noalias() += springs * q;
+  if (request.tangents) l.tangents.stiffness += springs;
+  if (request.inputs && cal_->turning_springs && l.residual_inputs.cols() >= 3) {
+    // d(K(alpha) q)/d input, alpha = R (theta_0 + theta_1c cos psi + theta_1s sin psi).
+    const double R = cal_->model.blade.coupling.value_or(0.0);
+    const Eigen::VectorXd dq = d_alpha * q;
+    const double weight[3] = {1.0, std::cos(psi), std::sin(psi)};
+    for (int j = 0; j < 3; ++j) l.residual_inputs.col(j) += R * weight[j] * dq;
+  }
   return l;
 }
 

@@ -58,6 +58,7 @@ Model validate(const Reader& in, const YAML::Node& root_node, const std::string&
   // Where each key was given, for the errors found after loading (calibration: rotor/blade/blade.cpp). The
   // first reading of a key wins (a key is read once; the mappings record themselves as their parent's entry).
   for (const auto& [key, line] : in.seen()) m.locations.emplace(key, in.where(line, key, false));
+  for (const auto& [key, value] : in.plain_angles()) m.plain_number_angles[key] = value;
   return m;
 }
 

@@ -64,6 +64,7 @@ double angle(const Reader& in, const Entry& e, double max_abs) {
   const std::string text = scalar_text(in, e, kExpected);
   double v = 0.0;
   bool ok = parse_number(text, v);
+  const bool plain = ok;
   if (!ok) {
     const std::string l = lower(text);
     for (const auto& [suffix, factor] : {std::pair<std::string, double>{"deg", kPi / 180.0}, {"rad", 1.0}}) {
@@ -78,6 +79,7 @@ double angle(const Reader& in, const Entry& e, double max_abs) {
   if (!(std::abs(v) < max_abs)) {
     in.fail(e.line, e.key, "expected an angle of magnitude < " + format_number(max_abs) + " rad, got '" + text + "'");
   }
+  if (plain) in.saw_plain_angle(e.key, v);
   return v;
 }
 

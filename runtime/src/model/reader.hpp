@@ -101,6 +101,9 @@ class Reader {
   // Records that `key` was read at `line` (Model::locations; the mappings call it for every entry).
   void saw(const std::string& key, int line) const { seen_.emplace_back(key, line); }
   const std::vector<std::pair<std::string, int>>& seen() const { return seen_; }
+  // Records an angle given as a plain number (radians), for Model::plain_number_angles.
+  void saw_plain_angle(const std::string& key, double value) const { plain_angles_.emplace_back(key, value); }
+  const std::vector<std::pair<std::string, double>>& plain_angles() const { return plain_angles_; }
 
   static int line_of(const YAML::Node& node) { return rotor::yaml::line_of(node); }
   static std::string describe(const YAML::Node& node) { return rotor::yaml::describe(node); }
@@ -110,6 +113,7 @@ class Reader {
   std::vector<Origin> origins_;
   // Every key read, with its line, in reading order (a Reader belongs to one parse; the Mappings are const).
   mutable std::vector<std::pair<std::string, int>> seen_;
+  mutable std::vector<std::pair<std::string, double>> plain_angles_;
 };
 
 // One key: value pair of a mapping, located. `line` is the value's line, or the key's when the value is

@@ -68,6 +68,18 @@ struct SectionStiffness {
 };
 SectionStiffness coupled_stiffness(double EI_y, double EI_z, double coupling, double theta);
 
+/// The root springs of a rigid blade on the hinge rotations (beta flap, zeta lag, both in the unpitched hub
+/// frame) when their principal axes turn with the pitch: the share R (blade.coupling) of the flexibility lies
+/// outboard of the pitch bearing (Ormiston & Hodges), so the axes turn by alpha = R*theta_p, theta_p the pitch
+/// applied at the bearing (collective and cyclic, not the pretwist), and with c = cos alpha, s = sin alpha
+///   K_bb = K_beta c^2 + K_zeta s^2, K_zz = K_beta s^2 + K_zeta c^2, K_bz = (K_zeta - K_beta) s c,
+/// the same turning as coupled_stiffness gives the sections of an elastic blade (R = 1: the axes turn with the
+/// whole pitch, as EI_y, EI_z of a section do; R = 0: the springs stay on the hinge axes). By m0*Omega^2*R^3.
+struct RigidSprings {
+  double K_beta = 0, K_zeta = 0, K_beta_zeta = 0;
+};
+RigidSprings rigid_spring_stiffness(double K_beta, double K_zeta, double coupling, double theta);
+
 /// The operating state of a blade: everything the station setup reads that is not the calibrated structure
 /// (docs/analysis.md §1). A value: each analysis builds its own and passes it into every evaluation, so one
 /// BladeSystem serves any number of analyses and threads at once (the Model/Data split of Pinocchio). The
@@ -143,8 +155,10 @@ class BladeSystem {
   /// (lock 0), root springs included. Its stiffness over mass gives the uncoupled frequencies at zero pitch.
   Tangents conservative_tangents() const;
 
-  /// Root springs, as a stiffness on the coordinates (by m0*Omega^2*R^3), added to the assembled residual and
-  /// tangents. Rigid blade: K_zeta, K_beta, K_phi on the hinge rotations (diagonal). Elastic blade: zero, except
+  /// Root springs at zero pitch, as a stiffness on the coordinates (by m0*Omega^2*R^3), added to the assembled
+  /// residual and tangents. Rigid blade: K_zeta, K_beta, K_phi on the hinge rotations (diagonal); at a pitch
+  /// theta_p the flap and lag springs turn with it by blade.coupling (rigid_spring_stiffness, in residual,
+  /// tangents and linearize, whose input derivatives include the turning). Elastic blade: zero, except
   /// with a root torsion spring K_phi = f*GJ(e) (blade.root_torsion_stiffness), which gives
   /// K_phi * Phi_i(e) * Phi_j(e) on the torsion coordinates i, j (Phi the torsion modes, e the root); the
   /// bending coordinates get none (clamped).

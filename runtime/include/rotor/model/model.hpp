@@ -278,6 +278,9 @@ struct Model {
   /// load_model and parse_model, so that an error found later (a calibration) names the key's line; empty for a
   /// Model built in code.
   std::map<std::string, std::string> locations;
+  /// The angle keys given as plain numbers (no `deg`/`rad` suffix, so read as radians), with their values in
+  /// rad: the degrees heuristic of the validity warnings (rotor/analysis/validity.hpp) reads them.
+  std::map<std::string, double> plain_number_angles;
 };
 
 /// Where `key` of `model` was given, for a message: model.locations[key], else the location of the nearest
