@@ -354,7 +354,8 @@ TEST(cli, validity_warnings_unused_keys_and_degrees) {
   const RunResult h = run_cli("hover " + kSoftHover + " --set flight.theta_1s=0.01 --set analysis.harmonics=3 --json");
   ASSERT_EQ(h.code, 0) << h.err;
   std::set<std::string> keys;
-  for (const json& x : json::parse(h.out).at("warnings")) {
+  const json hover_doc = json::parse(h.out);
+  for (const json& x : hover_doc.at("warnings")) {
     EXPECT_EQ(x.at("code"), "unused_key");
     keys.insert(x.at("key").get<std::string>());
   }
