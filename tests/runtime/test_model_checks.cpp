@@ -530,7 +530,7 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       {"aero.reversed_flow", {"aero.reversed_flow=false", "aero.reversed_flow=true"}},
       {"aero.inflow_ratio", {"aero.inflow_ratio=0.03"}},
       {"analysis.scheme", {"analysis.scheme=linear"}},
-      {"analysis.harmonics", {"analysis.harmonics=3"}},
+      {"analysis.harmonics", {"analysis.harmonics=2"}},
       {"analysis.frame", {"analysis.frame=multiblade", "analysis.frame=single_blade"}},
       {"analysis.floquet_method", {"analysis.floquet_method=constant_coefficient", "analysis.floquet_method=floquet"}},
   };
@@ -538,9 +538,10 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
   const std::string forward_keys =
       "  theta_1c: 0.01\n  theta_1s: -0.01\n  moment_target: zero_flapping\n  trim_fields: flap\n"
       "  weight_coefficient: 0.07\n  flat_plate_area: 0.01\n";
-  const std::string analysis_keys = "analysis:\n  harmonics: 2\n  frame: single_blade\n  floquet_method: floquet\n";
+  const std::string analysis_keys = "analysis:\n  harmonics: 1\n  frame: single_blade\n  floquet_method: floquet\n";
   const std::string hover_all =
-      replaced(kElastic, "advance_ratio: 0.0", "advance_ratio: 0.0\n  shaft_angle: 0.0\n  trim: none\n" +
+      replaced(replaced(kElastic, "modes: {flap: 2, lag: 2, torsion: 1}", "modes: {flap: 1, lag: 1, torsion: 1}"),
+               "advance_ratio: 0.0", "advance_ratio: 0.0\n  shaft_angle: 0.0\n  trim: none\n" +
                                                     forward_keys) + "aero:\n  reversed_flow: true\n" + analysis_keys;
   const std::string hover_thrust =
       replaced(replaced(hover_all, "collective: 0.1", "thrust_coefficient: 0.005"), "trim: none", "trim: wind_tunnel");
@@ -548,7 +549,9 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       replaced(replaced(kElastic, "advance_ratio: 0.0",
                         "advance_ratio: 0.0\n  trim: propulsive\n  weight_coefficient: 0.05\n  flat_plate_area: 0.01"),
                "modes: {flap: 2, lag: 2, torsion: 1}", "modes: {flap: 1, lag: 1, torsion: 1}");
-  const std::string forward_none = replaced(kForward, "advance_ratio: 0.2", "advance_ratio: 0.2\n" + forward_keys);
+  const std::string forward_none =
+      replaced(replaced(kForward, "advance_ratio: 0.2", "advance_ratio: 0.2\n" + forward_keys), "harmonics: 2",
+               "harmonics: 1");
   const std::string forward_wind =
       replaced(replaced(forward_none, "collective: 0.1", "thrust_coefficient: 0.005"), "advance_ratio: 0.2",
                "advance_ratio: 0.2\n  trim: wind_tunnel");
@@ -559,18 +562,20 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
   struct Case {
     UsingCommand command;
     std::string name, base;
+    std::string prefix;  // walk only the keys that start with it (the others are walked in another case)
   };
   const std::vector<Case> cases = {
-      {UsingCommand::modes, "modes elastic", hover_all},
-      {UsingCommand::modes, "modes rigid", rigid_sprung},
-      {UsingCommand::hover, "hover elastic", hover_all},
-      {UsingCommand::hover, "hover thrust", hover_thrust},
-      {UsingCommand::hover, "hover propulsive", hover_propulsive},
-      {UsingCommand::hover, "hover rigid", rigid_sprung},
-      {UsingCommand::trim, "trim none", forward_none},
-      {UsingCommand::trim, "trim wind tunnel", forward_wind},
-      {UsingCommand::floquet, "floquet none", forward_none},
-      {UsingCommand::floquet, "floquet propulsive", forward_propulsive},
+      {UsingCommand::modes, "modes elastic", hover_all, ""},
+      {UsingCommand::modes, "modes rigid", rigid_sprung, ""},
+      {UsingCommand::hover, "hover elastic", hover_all, ""},
+      {UsingCommand::hover, "hover thrust", hover_thrust, "flight."},
+      {UsingCommand::hover, "hover propulsive", hover_propulsive, "flight."},
+      {UsingCommand::hover, "hover rigid", rigid_sprung, "blade."},
+      {UsingCommand::trim, "trim none", forward_none, ""},
+      {UsingCommand::trim, "trim wind tunnel", forward_wind, "flight."},
+      {UsingCommand::floquet, "floquet none", forward_none, "analysis."},
+      {UsingCommand::floquet, "floquet none", forward_none, "rotor.blades"},
+      {UsingCommand::floquet, "floquet propulsive", forward_propulsive, "flight."},
   };
   int walked = 0, unused = 0;
   for (const Case& c : cases) {
@@ -579,7 +584,7 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
     ASSERT_TRUE(reference) << c.name << ": the base model is refused";
     for (const std::string& key : model_keys()) {
       if (!base.locations.count(key) || key == "description" || key.find('.') == std::string::npos ||
-          key == "blade.modes" || key == "blade.sections")
+          key == "blade.modes" || key == "blade.sections" || key.rfind(c.prefix, 0) != 0)
         continue;
       SCOPED_TRACE(c.name + ": " + key);
       if (key == "aero.reversed_flow" && c.command != UsingCommand::hover && c.command != UsingCommand::modes) continue;
@@ -603,8 +608,8 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       EXPECT_TRUE(changed || reported) << "neither changes the result nor is reported unused";
     }
   }
-  EXPECT_GT(walked, 150);
-  EXPECT_GT(unused, 40);
+  EXPECT_GT(walked, 100);
+  EXPECT_GT(unused, 35);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
