@@ -2,7 +2,10 @@
 // (Model::locations), the mode limit of the loader (kMaxModesPerField), a rigid blade given by its root springs
 // (blade.flap_spring, blade.lag_spring), and the walk over every key of the model format: perturbing a key in a
 // model where it applies changes a result (uncoupled modes, hover equilibrium and eigenvalues, trim and
-// stability), or the loader refuses the perturbed model (docs/model_format.md).
+// stability), or the loader refuses the perturbed model (docs/model_format.md); per command, every key present
+// changes that command's result or is reported unused; the rigid blade's root springs turning with the pitch
+// (rigid_springs.turn_with_the_pitch); and validity.*, the warnings of results outside the equations' domain
+// (rotor/analysis/validity.hpp, docs/analysis.md §6).
 #include <gtest/gtest.h>
 
 #include <algorithm>
