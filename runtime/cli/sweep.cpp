@@ -232,16 +232,17 @@ int run_sweep(const Options& o) {
       return kUsage;
     }
     // A key the analysis does not use would give the same point at every value too (rotor/analysis/validity.hpp).
-    model_level = model_warnings(*model);
-    for (ValidityWarning& w : unused_key_warnings(*model, forward ? UsingCommand::floquet : UsingCommand::hover)) {
-      if (w.key == key) {
-        const std::string why = w.message.substr(w.message.find("not used by"));
-        std::fprintf(stderr, "rotor sweep: --over '%s': %s is %s, so every point would be the same\n",
-                     o.over.c_str(), key.c_str(), why.c_str());
-        return kUsage;
-      }
-      model_level.push_back(std::move(w));
+    // (unused_keys: also the keys every such model has, e.g. rotor.blades in hover.)
+    const UsingCommand analysis = forward ? UsingCommand::floquet : UsingCommand::hover;
+    for (const ValidityWarning& w : unused_keys(*model, analysis)) {
+      if (w.key != key) continue;
+      const std::string why = w.message.substr(w.message.find("not used by"));
+      std::fprintf(stderr, "rotor sweep: --over '%s': %s is %s, so every point would be the same\n", o.over.c_str(),
+                   key.c_str(), why.c_str());
+      return kUsage;
     }
+    model_level = model_warnings(*model);
+    for (ValidityWarning& w : unused_key_warnings(*model, analysis)) model_level.push_back(std::move(w));
     if (!changes_structure(key)) {
       try {
         calibrated = std::make_unique<BladeSystem>(*model);

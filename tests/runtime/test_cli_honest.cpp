@@ -383,4 +383,8 @@ TEST(cli, validity_warnings_unused_keys_and_degrees) {
             std::string::npos)
       << s.err;
   EXPECT_EQ(s.out, "");
+  // Also one the format requires (and so does not warn about): the blade count of a hover model.
+  const RunResult b = run_cli("sweep " + kRigid + " --over rotor.blades=2:4:1 --json");
+  EXPECT_EQ(b.code, 2) << b.err;
+  EXPECT_NE(b.err.find("rotor.blades is not used by rotor hover"), std::string::npos) << b.err;
 }
