@@ -269,7 +269,8 @@ TEST(model, validation_messages) {
       {replaced(kBase, "hub_radius: 0.0", "hub_radius: -0.1"),
        "m.yaml:8: key 'rotor.hub_radius': expected a number >= 0 and < 1, got '-0.1'"},
       {replaced(kBase, "precone: 0.0", "precone: 2.0"),
-       "m.yaml:7: key 'rotor.precone': expected an angle of magnitude < 1.5708 rad, got '2.0'"},
+       "m.yaml:7: key 'rotor.precone': expected an angle of magnitude < 1.5708 rad, got '2.0' (a plain number is read in "
+       "radians; for degrees write \"2.0 deg\")"},
       {replaced(kBase, "coupling: 1.0", "coupling: -0.5"),
        "m.yaml:14: key 'blade.coupling': expected a number >= 0 and <= 1, got '-0.5'"},
       {replaced(kBase, "  coupling: 1.0\n", ""),

@@ -661,6 +661,12 @@ TEST(validity, degrees_heuristic) {
   EXPECT_EQ(warned({"rotor.precone=1.5"})[0].key, "rotor.precone");
   EXPECT_EQ(warned({"flight.theta_1s=-1.1"})[0].key, "flight.theta_1s");
   EXPECT_EQ(warned({"flight.shaft_angle=1.0"})[0].key, "flight.shaft_angle");
+  // Beyond the key's range it is an error, which says so: a precone of 89 (meant in degrees).
+  EXPECT_EQ(error_of([&] { parse_model(kElastic, "m.yaml", {"rotor.precone=89"}); }),
+            "--set rotor.precone=89: key 'rotor.precone': expected an angle of magnitude < 1.5708 rad, got '89' (a "
+            "plain number is read in radians; for degrees write \"89 deg\")");
+  EXPECT_EQ(error_of([&] { parse_model(kElastic, "m.yaml", {"rotor.precone=100"}); }),
+            "--set rotor.precone=100: key 'rotor.precone': expected an angle of magnitude < 1.5708 rad, got '100'");
 }
 
 // C_T/sigma = 0.29 at theta_0 = 0.6 rad (issue #11; here 0.35): beyond the 0.15 of linear lift, and stalled sections.

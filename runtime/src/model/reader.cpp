@@ -77,7 +77,13 @@ double angle(const Reader& in, const Entry& e, double max_abs) {
   }
   if (!ok) in.fail(e.line, e.key, "expected " + kExpected + ", got '" + text + "'");
   if (!(std::abs(v) < max_abs)) {
-    in.fail(e.line, e.key, "expected an angle of magnitude < " + format_number(max_abs) + " rad, got '" + text + "'");
+    // A plain number that would be in range as degrees was probably meant so (the degrees heuristic of the
+    // validity warnings, rotor/analysis/validity.hpp, for the values the range lets through).
+    const std::string hint = plain && std::abs(v) * kPi / 180.0 < max_abs
+                                 ? " (a plain number is read in radians; for degrees write \"" + text + " deg\")"
+                                 : "";
+    in.fail(e.line, e.key,
+            "expected an angle of magnitude < " + format_number(max_abs) + " rad, got '" + text + "'" + hint);
   }
   if (plain) in.saw_plain_angle(e.key, v);
   return v;
