@@ -345,12 +345,12 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"analysis.harmonics", kForward, "analysis.harmonics=3"},
       {"analysis.frame", kForward, "analysis.frame=multiblade"},
       {"analysis.floquet_method", multiblade, "analysis.floquet_method=constant_coefficient"},
+      {"aero.reversed_flow", kForward, "aero.reversed_flow=true"},
   };
   // Keys that neither change a result nor are refused (the findings of issue #11 item 4, left to their own items):
   // each row is checked to change nothing, so that fixing one fails here and moves it to the table above.
   const std::vector<Row> findings = {
-      // Item 1 implements the reversed-flow region; today the key is read and stored only.
-      {"aero.reversed_flow", kForward, "aero.reversed_flow=true"},
+      // None left: aero.reversed_flow (item 1) and blade.coupling on a rigid blade (item 4) act now.
   };
 
   std::set<std::string> walked;
@@ -382,9 +382,9 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
   // Every key of the format is walked (model_keys(): the loader's key lists), except the section headings.
   for (const std::string& key : model_keys()) {
     if (key == "rotor" || key == "blade" || key == "flight" || key == "aero" || key == "analysis") continue;
-    EXPECT_TRUE(walked.count(key) || key == "aero.reversed_flow") << key << " is not walked";
+    EXPECT_TRUE(walked.count(key)) << key << " is not walked";
   }
-  EXPECT_EQ(walked.size() - 1 + 1 + 5, model_keys().size());  // "blade.coupling (rigid)" is no key of its own
+  EXPECT_EQ(walked.size() - 1 + 5, model_keys().size());  // "blade.coupling (rigid)" is no key of its own
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -537,7 +537,6 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       {"analysis.frame", {"analysis.frame=multiblade", "analysis.frame=single_blade"}},
       {"analysis.floquet_method", {"analysis.floquet_method=constant_coefficient", "analysis.floquet_method=floquet"}},
   };
-  // Keys left to other items: aero.reversed_flow in forward flight (issue #11 item 1).
   const std::string forward_keys =
       "  theta_1c: 0.01\n  theta_1s: -0.01\n  moment_target: zero_flapping\n  trim_fields: flap\n"
       "  weight_coefficient: 0.07\n  flat_plate_area: 0.01\n";
@@ -554,7 +553,7 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
                "modes: {flap: 2, lag: 2, torsion: 1}", "modes: {flap: 1, lag: 1, torsion: 1}");
   const std::string forward_none =
       replaced(replaced(kForward, "advance_ratio: 0.2", "advance_ratio: 0.2\n" + forward_keys), "harmonics: 2",
-               "harmonics: 1");
+               "harmonics: 1") + "aero:\n  reversed_flow: true\n";
   const std::string forward_wind =
       replaced(replaced(forward_none, "collective: 0.1", "thrust_coefficient: 0.005"), "advance_ratio: 0.2",
                "advance_ratio: 0.2\n  trim: wind_tunnel");
@@ -590,7 +589,6 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
           key == "blade.modes" || key == "blade.sections" || key.rfind(c.prefix, 0) != 0)
         continue;
       SCOPED_TRACE(c.name + ": " + key);
-      if (key == "aero.reversed_flow" && c.command != UsingCommand::hover && c.command != UsingCommand::modes) continue;
       ASSERT_TRUE(perturb.count(key)) << "no perturbation for " << key;
       ++walked;
       const bool reported = reported_unused(base, c.command, key);

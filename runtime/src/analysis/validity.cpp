@@ -151,7 +151,7 @@ std::vector<ValidityWarning> solution_warnings(const BladeSystem& blade, const F
 }
 
 bool silently_unused(const Model& m, const std::string& key) {
-  // What the command does anyway: no reversed flow (hover has none; forward flight is issue #11 item 1).
+  // What the command does anyway: no reversed flow (where it is unused: hover, modes).
   if (key == "aero.reversed_flow" && !m.aero.reversed_flow) return true;
   for (const char* k : {"rotor.blades", "rotor.lock_number", "rotor.solidity", "rotor.lift_slope", "rotor.profile_drag",
                         "rotor.precone", "rotor.hub_radius", "blade.structure", "blade.chord", "blade.twist",
