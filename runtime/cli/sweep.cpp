@@ -49,6 +49,8 @@ struct SweepPoint {
   // forward-flight points (trim + Floquet): fs and the exponents as modes (label, exponent, damping ratio)
   bool forward = false;
   ForwardSolution fs;
+  // The validity warnings of the point's solution (rotor/analysis/validity.hpp).
+  std::vector<ValidityWarning> warnings;
   bool converged() const { return forward ? fs.status == SolveStatus::converged : eq.status == SolveStatus::converged; }
   // Mode identification (docs/analysis.md §3), per mode of `modes`: the tracking candidates, the frame data
   // (a real root / multiplier and its sign, the rotating-frame equivalent); make_record keeps them in the record.
@@ -119,6 +121,7 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
       p.forward = true;
       p.fs = solve_trimmed(blade, forward_options(o));
       if (p.fs.status == SolveStatus::converged) {
+        p.warnings = solution_warnings(blade, p.fs);
         const StabilityResult f = stability(blade, p.fs, forward_options(o));
         if (!f.ok()) {
           p.fs.status = f.status;
@@ -144,6 +147,7 @@ SweepPoint sweep_point(const Options& o, const std::string& key, double value, b
       p.candidates = track_candidates(p.modes);
       for (const HoverMode& m : p.modes)
         p.frames.push_back({m.real_root, 0, true, m.exponent.imag(), m.damping_ratio});
+      p.warnings = solution_warnings(blade, p.eq);
     }
   } catch (const ModelError& e) {
     error = e.what();
@@ -289,7 +293,7 @@ PointRecord make_record(const SweepPoint& p) {
   r.value = p.value;
   r.converged = p.converged();
   const std::string status = to_string(p.forward ? p.fs.status : p.eq.status);
-  r.entry = {{"value", p.value}, {"status", status}};
+  r.entry = {{"value", p.value}, {"status", status}, {"warnings", warnings_json(p.warnings)}};
   if (!r.converged) {
     r.failure = p.forward ? failure_line(p.fs) : failure_line(p.eq);
     r.csv = num(p.value) + ',' + status + std::string(18, ',') + "\n";
@@ -533,6 +537,7 @@ int run_sweep(const Options& o) {
   // by the threads (BladeSystem is immutable); otherwise each point builds its own.
   std::unique_ptr<BladeSystem> calibrated;
   std::string calibration_error;
+  std::vector<ValidityWarning> model_level;  // of the model file and the keys the sweep's analysis does not use
   {
     std::vector<std::string> first = o.overrides;
     first.push_back(key + "=" + num(values.front()));
@@ -547,6 +552,18 @@ int run_sweep(const Options& o) {
                    "be the same; sweep the trim's target instead\n", o.over.c_str(), key.c_str(), solved.trim.c_str());
       return kUsage;
     }
+    // A key the analysis does not use would give the same point at every value too (rotor/analysis/validity.hpp).
+    // (unused_keys: also the keys every such model has, e.g. rotor.blades in hover.)
+    const UsingCommand analysis = forward ? UsingCommand::floquet : UsingCommand::hover;
+    for (const ValidityWarning& w : unused_keys(*model, analysis)) {
+      if (w.key != key) continue;
+      const std::string why = w.message.substr(w.message.find("not used by"));
+      std::fprintf(stderr, "rotor sweep: --over '%s': %s is %s, so every point would be the same\n", o.over.c_str(),
+                   key.c_str(), why.c_str());
+      return kUsage;
+    }
+    model_level = model_warnings(*model);
+    for (ValidityWarning& w : unused_key_warnings(*model, analysis)) model_level.push_back(std::move(w));
     if (!changes_structure(key)) {
       try {
         calibrated = std::make_unique<BladeSystem>(*model);
@@ -576,6 +593,7 @@ int run_sweep(const Options& o) {
     std::fprintf(stderr, "rotor sweep: %s\n", why.c_str());
     return kIoError;
   }
+  const json model_warnings_json = report_warnings(model_level);
   const auto model_text = read_text(o.model);
   if (!model_text) {
     std::fprintf(stderr, "rotor sweep: cannot read %s: %s\n", o.model.c_str(), std::strerror(errno));
@@ -640,7 +658,7 @@ int run_sweep(const Options& o) {
       }
     }
     return json{{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"partial", true},
-                {"points_done", done}, {"points_total", total}, {"missing", missing}, {"points", jp}};
+                {"warnings", model_warnings_json}, {"points_done", done}, {"points_total", total}, {"missing", missing}, {"points", jp}};
   };
   auto save_progress = [&] {
     if (state_path.empty()) return;
@@ -783,7 +801,32 @@ int run_sweep(const Options& o) {
                    r.failure.c_str());
     }
   }
-  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"partial", false}, {"points", jp}};
+  // The points' warnings on stderr: one line per condition, with how many points and which (from the records, so
+  // a resumed sweep reports its earlier points too).
+  std::vector<std::string> codes;
+  for (const auto& r : records)
+    for (const json& w : r->entry.value("warnings", json::array()))
+      if (std::find(codes.begin(), codes.end(), w.at("code").get<std::string>()) == codes.end())
+        codes.push_back(w.at("code").get<std::string>());
+  for (const std::string& code : codes) {
+    std::string which, first;
+    int count = 0;
+    for (int i = 0; i < total; ++i) {
+      bool hit = false;
+      for (const json& w : records[i]->entry.value("warnings", json::array()))
+        if (w.at("code") == code && !hit) {
+          hit = true;
+          if (first.empty()) first = w.at("message").get<std::string>();
+        }
+      if (!hit) continue;
+      ++count;
+      which += (which.empty() ? "" : ", ") + key + "=" + num(records[i]->value);
+    }
+    std::fprintf(stderr, "warning: rotor sweep: %s at %d of %d points (%s); first: %s\n", code.c_str(), count, total,
+                 which.c_str(), first.c_str());
+  }
+  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"partial", false},
+                    {"warnings", model_warnings_json}, {"points", jp}};
   try {
     if (bundle) {
       fs::create_directories(dir, ec);
