@@ -207,31 +207,44 @@ const BladeOptions kSmall{.elements = 12, .nodes = 12};
 
 // The results a user reads, as numbers: the uncoupled modes; in hover the equilibrium and its eigenvalues; in
 // forward flight the trim, the hub loads and the stability exponents. A failed solve contributes its status.
-std::vector<double> results(const Model& m) {
-  const BladeSystem b(m, kSmall);
-  std::vector<double> out;
-  for (const UncoupledMode& u : uncoupled_modes(b)) out.insert(out.end(), {u.frequency, u.generalized_mass});
-  if (m.flight.advance_ratio == 0.0 && m.aero.inflow == Inflow::uniform && !m.flight.theta_1c &&
-      !m.flight.theta_1s && m.flight.trim == Trim::none && m.analysis.frame == Frame::single_blade) {
-    const HoverEquilibrium eq = solve_hover(b);
-    out.push_back(static_cast<double>(eq.status));
-    if (!eq.ok()) return out;
-    out.insert(out.end(), {eq.collective, eq.inflow, eq.thrust_coefficient, eq.tip[0], eq.tip[1], eq.tip[2]});
-    for (const HoverMode& h : hover_modes(b, eq)) out.insert(out.end(), {h.exponent.real(), h.exponent.imag()});
-    return out;
-  }
+// The numbers of the hover solution (status, equilibrium, eigenvalues), appended to out.
+void append_hover(const BladeSystem& b, std::vector<double>& out) {
+  const HoverEquilibrium eq = solve_hover(b);
+  out.push_back(static_cast<double>(eq.status));
+  if (!eq.ok()) return;
+  out.insert(out.end(), {eq.collective, eq.inflow, eq.thrust_coefficient, eq.tip[0], eq.tip[1], eq.tip[2]});
+  for (const HoverMode& h : hover_modes(b, eq)) out.insert(out.end(), {h.exponent.real(), h.exponent.imag()});
+}
+
+// The numbers of the trim (status, controls, hub loads; the response coefficients when `coefficients`) and, unless
+// `trim_only`, of its stability exponents, appended to out (a coarse Floquet integration: the walk only compares).
+void append_forward(const BladeSystem& b, std::vector<double>& out, bool coefficients, bool trim_only) {
   ForwardOptions options;
   options.floquet.steps = 32;
   options.floquet.check_refinement = false;
   options.floquet_samples = 16;
   const ForwardSolution s = solve_trimmed(b, options);
   out.push_back(static_cast<double>(s.status));
-  if (!s.ok()) return out;
+  if (!s.ok()) return;
   out.insert(out.end(), {s.trim.theta_0, s.trim.theta_1c, s.trim.theta_1s, s.trim.shaft_angle, s.trim.inflow,
                          s.thrust_coefficient, s.h_force, s.side_force, s.roll_moment, s.pitch_moment});
+  if (coefficients)
+    for (int i = 0; i < s.coefficients.size(); ++i) out.push_back(s.coefficients.data()[i]);
+  if (trim_only) return;
   const StabilityResult r = stability(b, s, options);
   out.push_back(static_cast<double>(r.status));
   for (const StabilityMode& mode : r.modes) out.insert(out.end(), {mode.exponent.real(), mode.exponent.imag()});
+}
+
+std::vector<double> results(const Model& m) {
+  const BladeSystem b(m, kSmall);
+  std::vector<double> out;
+  for (const UncoupledMode& u : uncoupled_modes(b)) out.insert(out.end(), {u.frequency, u.generalized_mass});
+  if (m.flight.advance_ratio == 0.0 && m.aero.inflow == Inflow::uniform && !m.flight.theta_1c &&
+      !m.flight.theta_1s && m.flight.trim == Trim::none && m.analysis.frame == Frame::single_blade)
+    append_hover(b, out);
+  else
+    append_forward(b, out, false, false);
   return out;
 }
 
@@ -452,28 +465,11 @@ std::optional<std::vector<double>> command_results(const Model& m, UsingCommand 
     }
     if (command == UsingCommand::hover) {
       if (!hover_model_error(m).empty()) return std::nullopt;
-      const HoverEquilibrium eq = solve_hover(b);
-      out.push_back(static_cast<double>(eq.status));
-      if (!eq.ok()) return out;
-      out.insert(out.end(), {eq.collective, eq.inflow, eq.thrust_coefficient, eq.tip[0], eq.tip[1], eq.tip[2]});
-      for (const HoverMode& h : hover_modes(b, eq)) out.insert(out.end(), {h.exponent.real(), h.exponent.imag()});
+      append_hover(b, out);
       return out;
     }
     if (command == UsingCommand::floquet && !stability_model_error(m).empty()) return std::nullopt;
-    ForwardOptions options;
-    options.floquet.steps = 32;
-    options.floquet.check_refinement = false;
-    options.floquet_samples = 16;
-    const ForwardSolution s = solve_trimmed(b, options);
-    out.push_back(static_cast<double>(s.status));
-    if (!s.ok()) return out;
-    out.insert(out.end(), {s.trim.theta_0, s.trim.theta_1c, s.trim.theta_1s, s.trim.shaft_angle, s.trim.inflow,
-                           s.thrust_coefficient, s.h_force, s.side_force, s.roll_moment, s.pitch_moment});
-    for (int i = 0; i < s.coefficients.size(); ++i) out.push_back(s.coefficients.data()[i]);
-    if (command == UsingCommand::trim) return out;
-    const StabilityResult r = stability(b, s, options);
-    out.push_back(static_cast<double>(r.status));
-    for (const StabilityMode& mode : r.modes) out.insert(out.end(), {mode.exponent.real(), mode.exponent.imag()});
+    append_forward(b, out, true, command == UsingCommand::trim);
     return out;
   } catch (const ModelError&) {
     return std::nullopt;
