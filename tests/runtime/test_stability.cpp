@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rotor/analysis/forward.hpp"
@@ -100,8 +101,8 @@ struct TrackedSweep {
   TrackingState state;
 };
 
-TrackedSweep track_stiff_inplane(const std::vector<double>& mus, TrackingState state = {}) {
-  const std::string model = std::string(ROTOR_SOURCE_DIR) + "/models/blades/seed001_stiff_inplane.yaml";
+TrackedSweep track_sweep(const std::string& name, const std::vector<double>& mus, TrackingState state = {}) {
+  const std::string model = std::string(ROTOR_SOURCE_DIR) + "/models/blades/" + name;
   const BladeSystem calibrated(load_model(model, {"flight.advance_ratio=" + std::to_string(mus.front())}));
   TrackedSweep out;
   for (double mu : mus) {
@@ -115,6 +116,10 @@ TrackedSweep track_stiff_inplane(const std::vector<double>& mus, TrackingState s
   }
   out.state = state;
   return out;
+}
+
+TrackedSweep track_stiff_inplane(const std::vector<double>& mus, TrackingState state = {}) {
+  return track_sweep("seed001_stiff_inplane.yaml", mus, std::move(state));
 }
 
 const TrackedMode* tracked_label(const TrackResult& t, const std::string& label) {
@@ -161,6 +166,21 @@ TEST(mode_tracking, stiff_inplane_sweep_keeps_branches_and_labels) {
   ASSERT_NE(tracked_label(last, "flap 1 real b"), nullptr);
   EXPECT_GT(tracked_label(last, "flap 1 real a")->exponent.real(), tracked_label(last, "flap 1 real b")->exponent.real());
   EXPECT_EQ(last.modes.size(), 7u);  // five complex modes and one real pair
+}
+
+// A mode above the signature bandwidth (12/rev) is tracked by its own harmonics: the signature window is centred
+// on the mode's reported frequency. On the demonstration's soft-inplane rotor, torsion 2 at 14.62/rev from hover
+// (mu = 0, one harmonic) to mu = 0.025 had an overlap of 0.0016 with the window around the principal frequency
+// (flagged ambiguous in scripts/demo); every mode now matches with MAC > 0.99.
+TEST(mode_tracking, modes_above_the_bandwidth_keep_their_overlap) {
+  const TrackedSweep sw = track_sweep("seed001_soft_inplane.yaml", {0.0, 0.025});
+  const TrackedMode* torsion2 = tracked_label(sw.tracked[1], "torsion 2");
+  ASSERT_NE(torsion2, nullptr);
+  EXPECT_GT(torsion2->exponent.imag(), kSignatureBandwidth);
+  for (const TrackedMode& m : sw.tracked[1].modes) {
+    EXPECT_GT(m.overlap, 0.99) << m.label;
+    EXPECT_FALSE(m.ambiguous) << m.label << ": " << m.reason;
+  }
 }
 
 // The state one point hands to the next survives JSON (what `rotor sweep --resume` stores): tracking the last

@@ -156,7 +156,21 @@ Integration integrate_reduced(const SystemMatrix& sys, int m, int np, int steps,
   return out;
 }
 
-// Largest change of the multipliers' exponents between two monodromies, per rev.
+// The signature of a mode (tracking.hpp): the harmonics j of its periodic part within kSignatureBandwidth of the
+// mode's own harmonic jbest (the window is centred on the frequency the mode is reported at, so that a mode above
+// the bandwidth, torsion 2 at 14.6/rev, keeps its content), at the absolute frequencies base + h step, base the
+// centre's; coefficient(i, j) is coordinate i's coefficient of harmonic j, |j| <= hmax.
+template <class Coefficient>
+ModeSignature centred_signature(double principal, double step, int jbest, int hmax, int rows, Coefficient coefficient) {
+  const int H = std::max(0, std::min(static_cast<int>(std::ceil(kSignatureBandwidth / step)), hmax - std::abs(jbest)));
+  ModeSignature sig;
+  sig.base = principal + jbest * step, sig.step = step;
+  sig.spectrum.resize(rows, 2 * H + 1);
+  for (int i = 0; i < rows; ++i)
+    for (int h = -H; h <= H; ++h) sig.spectrum(i, h + H) = coefficient(i, jbest + h);
+  return sig;
+}
+
 // The harmonic j in [-hmax, hmax] of the periodic part with the most power: s = s0 + i j w0. Ties (a real solution
 // has a symmetric spectrum) go to the lower |frequency|.
 template <class Power>
@@ -172,6 +186,7 @@ int dominant_harmonic(int hmax, double s0_imag, double w0, Power&& power) {
   return jbest;
 }
 
+// Largest change of the multipliers' exponents between two monodromies, per rev.
 double refinement(const Eigen::VectorXcd& lambda, const Eigen::MatrixXd& coarse, double T) {
   const Eigen::VectorXcd lc = Eigen::EigenSolver<Eigen::MatrixXd>(coarse, false).eigenvalues();
   double worst = 0;
@@ -261,20 +276,19 @@ FloquetResult floquet(const PeriodicCoefficients& system, const CoordinateLayout
     // Power of harmonic j of p over the displacements: one FFT per coordinate (Eigen's kissfft, forward
     // transform sum_k p_k exp(-2 pi i j k / N), harmonic j in bin j mod N).
     const int hmax = N / 2 - 1;
-    const int H = std::min(hmax, static_cast<int>(std::ceil(kSignatureBandwidth / w0)));
     Eigen::FFT<double> fft;
     std::vector<double> power(N, 0.0);
-    std::vector<std::complex<double>> series(N), spectrum;
-    ModeSignature& sig = signature[e];
-    sig.base = s0.imag(), sig.step = w0;
-    sig.spectrum.resize(n, 2 * H + 1);
+    std::vector<std::complex<double>> series(N);
+    std::vector<std::vector<std::complex<double>>> spectra(n);
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < N; ++k) series[k] = p[k][i];
-      fft.fwd(spectrum, series);
-      for (int k = 0; k < N; ++k) power[k] += std::norm(spectrum[k]);
-      for (int h = -H; h <= H; ++h) sig.spectrum(i, h + H) = spectrum[(h % N + N) % N] / static_cast<double>(N);
+      fft.fwd(spectra[i], series);
+      for (int k = 0; k < N; ++k) power[k] += std::norm(spectra[i][k]);
     }
     const int jbest = dominant_harmonic(hmax, s0.imag(), w0, [&](int j) { return power[(j % N + N) % N]; });
+    signature[e] = centred_signature(s0.imag(), w0, jbest, hmax, n, [&](int i, int h) {
+      return spectra[i][(h % N + N) % N] / static_cast<double>(N);
+    });
     shift[e] = jbest;
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
     if (!std::isfinite(res.exponents[e].real()) || !std::isfinite(res.exponents[e].imag())) {
@@ -424,10 +438,7 @@ FirstOrderFloquet floquet_first_order(const FirstOrderCoefficients& system, int 
     res.shift[e] = jbest;
     res.exponents[e] = s0 + std::complex<double>(0.0, jbest * w0);
     res.shapes.col(e) = c.col(jbest + hmax);
-    const int H = std::min(hmax, static_cast<int>(std::ceil(kSignatureBandwidth / w0)));
-    ModeSignature& sig = res.signatures[e];
-    sig.base = s0.imag(), sig.step = w0;
-    sig.spectrum = c.middleCols(hmax - H, 2 * H + 1);
+    res.signatures[e] = centred_signature(s0.imag(), w0, jbest, hmax, m, [&](int i, int h) { return c(i, h + hmax); });
   }
   res.status = SolveStatus::converged;
   return res;

@@ -70,12 +70,13 @@ struct FloquetMode {
   int partner = -1;
   bool mixed = false;
   /// The harmonic-resolved shape for tracking along a sweep: the displacement Fourier coefficients of the
-  /// solution at the absolute frequencies base + h, |h| <= kSignatureHarmonics (rotor/analysis/tracking.hpp).
+  /// solution at the absolute frequencies base + h step, |h step| <= kSignatureBandwidth, base the frequency the mode
+  /// is reported at (rotor/analysis/tracking.hpp).
   ModeSignature signature;
 };
 
-/// Harmonics either side of the principal frequency kept in a Floquet mode's signature (per rev, in steps of the
-/// period's harmonic 2 pi/T).
+/// Bandwidth (per rev) either side of a mode's own frequency that its signature keeps, in steps of the period's
+/// harmonic 2 pi/T (the window is centred on the mode's dominant harmonic, so a mode at 14.6/rev keeps its content).
 inline constexpr double kSignatureBandwidth = 12.0;
 
 /// Outcome of the Floquet analysis. Not ok() when the integration gave non-finite numbers, M was singular, the
