@@ -286,3 +286,117 @@ TEST(blade, linearization_matches_finite_differences) {
     EXPECT_GT(l.residual_inputs.col(0).norm(), 0.0);
   }
 }
+
+// Issue 12 items 4-5: the root dampers and the kinematic pitch couplings of a rigid blade in BladeSystem::linearize,
+// against central differences of the residual and hub loads (as blade.linearization_matches_finite_differences):
+// flap, lag and pitch degrees of freedom, hinge offset, root springs turning with the pitch (R = 0.5), both
+// dampers, pitch-flap K_Pbeta = 0.4 and pitch-lag K_Pzeta = -0.3 (the pitch, its rate and acceleration depend on
+// q, q', q''), cyclic pitch and mu = 0.3, for the linear and the Hodges-Dowell schemes. The dampers are exactly
+// C q' in the residual (against the same blade without them).
+TEST(blade, rigid_dampers_and_pitch_couplings_linearization_matches_finite_differences) {
+  const std::string yaml = R"(
+rotor: {blades: 4, lock_number: 5.0, solidity: 0.1, lift_slope: 6.283185307179586, profile_drag: 0.01, precone: 0.02}
+blade:
+  structure: rigid
+  hinge_offset: 0.05
+  flap_spring: 0.05
+  lag_spring: 0.2
+  coupling: 0.5
+  torsion: 4.0
+  mass_radius_of_gyration: 0.03
+  inertia_ratio: 0.2
+  tension_torsion: 1.2
+  chord: 0.0785398
+  twist: -0.1
+  flap_damper: 0.01
+  lag_damper: 0.03
+  pitch_flap_coupling: 0.4
+  pitch_lag_coupling: -0.3
+flight: {collective: 0.1, advance_ratio: 0.3, shaft_angle: -0.05}
+)";
+  for (const char* scheme : {"linear", "hodges_dowell"}) {
+    SCOPED_TRACE(scheme);
+    const BladeSystem blade(parse_model(yaml, "coupled.yaml", {std::string("analysis.scheme=") + scheme}));
+    const BladeSystem plain(parse_model(yaml, "plain.yaml",
+                                        {std::string("analysis.scheme=") + scheme, "blade.flap_damper=0",
+                                         "blade.lag_damper=0", "blade.pitch_flap_coupling=0",
+                                         "blade.pitch_lag_coupling=0"}));
+    const int n = blade.size();
+    ASSERT_EQ(n, 3);
+    double in[BladeSystem::kInputCount] = {0.15, 0.04, -0.06, 0.03, 0.01, -0.02};
+    OperatingPoint op;
+    auto set_inputs = [&](const double* p) {
+      op.collective = p[0];
+      op.theta_1c = p[1], op.theta_1s = p[2];
+      op.inflow = p[3];
+      op.inflow_c = p[4], op.inflow_s = p[5];
+    };
+    set_inputs(in);
+    op.advance_ratio = 0.3;
+    Eigen::VectorXd q(n), qd(n), qdd(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = 0.05 * std::sin(1.0 + i);
+      qd[i] = 0.04 * std::cos(2.0 + i);
+      qdd[i] = 0.06 * std::sin(3.0 + 2 * i);
+    }
+    const double psi = 2.1, h = 1e-6;
+    // The dampers alone: the residual of the coupled-free blade with dampers minus without is C q'.
+    const BladeSystem damped(parse_model(yaml, "damped.yaml",
+                                         {std::string("analysis.scheme=") + scheme, "blade.pitch_flap_coupling=0",
+                                          "blade.pitch_lag_coupling=0"}));
+    Eigen::VectorXd cqd = Eigen::VectorXd::Zero(n);
+    cqd[blade.offset(Field::flap)] = 0.01 * qd[blade.offset(Field::flap)];
+    cqd[blade.offset(Field::lag)] = 0.03 * qd[blade.offset(Field::lag)];
+    EXPECT_LT((damped.residual(op, psi, q, qd, qdd) - plain.residual(op, psi, q, qd, qdd) - cqd).norm(), 1e-15);
+    EXPECT_EQ(damped.root_damping()(blade.offset(Field::lag), blade.offset(Field::lag)), 0.03);
+    // The couplings act: the residual differs from the damped blade's by more than rounding.
+    EXPECT_GT((blade.residual(op, psi, q, qd, qdd) - damped.residual(op, psi, q, qd, qdd)).norm(), 1e-4);
+
+    const Linearization l = blade.linearize(op, psi, q, qd, qdd);
+    ASSERT_EQ(l.residual_inputs.cols(), BladeSystem::kInputCount);
+    ASSERT_EQ(l.hub_inputs.cols(), BladeSystem::kInputCount);
+    EXPECT_LT((l.residual - blade.residual(op, psi, q, qd, qdd)).norm(), 1e-14 * l.residual.norm());
+    EXPECT_LT((l.hub - blade.hub_loads(op, psi, q, qd, qdd, false).value).norm(), 1e-14 * l.hub.norm());
+    const Tangents t = blade.tangents(op, psi, q, qd, qdd);
+    EXPECT_LT((t.stiffness - l.tangents.stiffness).norm(), 1e-14 * l.tangents.stiffness.norm());
+    EXPECT_LT((t.damping - l.tangents.damping).norm(), 1e-14 * l.tangents.damping.norm());
+    EXPECT_LT((t.mass - l.tangents.mass).norm(), 1e-14 * l.tangents.mass.norm());
+    auto both = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c) {
+      Eigen::VectorXd r(n + 6);
+      r << blade.residual(op, psi, a, b, c), blade.hub_loads(op, psi, a, b, c, false).value;
+      return r;
+    };
+    const Eigen::MatrixXd* exact[3][2] = {{&l.tangents.mass, &l.hub_tangents.mass},
+                                          {&l.tangents.damping, &l.hub_tangents.damping},
+                                          {&l.tangents.stiffness, &l.hub_tangents.stiffness}};
+    for (int which = 0; which < 3; ++which) {
+      Eigen::MatrixXd fd(n + 6, n);
+      for (int j = 0; j < n; ++j) {
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e[j] = h;
+        fd.col(j) = which == 0   ? (both(q, qd, qdd + e) - both(q, qd, qdd - e)) / (2 * h)
+                    : which == 1 ? (both(q, qd + e, qdd) - both(q, qd - e, qdd)) / (2 * h)
+                                 : (both(q + e, qd, qdd) - both(q - e, qd, qdd)) / (2 * h);
+      }
+      EXPECT_LT((*exact[which][0] - fd.topRows(n)).norm(), 1e-6 * exact[which][0]->norm()) << which;
+      EXPECT_LT((*exact[which][1] - fd.bottomRows(6)).norm(), 1e-6 * exact[which][1]->norm()) << "hub " << which;
+    }
+    // The couplings' chain terms are present (the tangents differ from the damped, uncoupled blade's).
+    const Tangents td = damped.tangents(op, psi, q, qd, qdd);
+    EXPECT_GT((l.tangents.stiffness - td.stiffness).norm(), 1e-3 * td.stiffness.norm());
+    EXPECT_GT((l.tangents.damping - td.damping).norm(), 1e-3 * td.damping.norm());
+    for (int j = 0; j < BladeSystem::kInputCount; ++j) {
+      double p[BladeSystem::kInputCount], m[BladeSystem::kInputCount];
+      std::copy(in, in + BladeSystem::kInputCount, p);
+      std::copy(in, in + BladeSystem::kInputCount, m);
+      p[j] += h, m[j] -= h;
+      set_inputs(p);
+      const Eigen::VectorXd rp = both(q, qd, qdd);
+      set_inputs(m);
+      const Eigen::VectorXd fi = (rp - both(q, qd, qdd)) / (2 * h);
+      set_inputs(in);
+      EXPECT_LT((l.residual_inputs.col(j) - fi.head(n)).norm(), 1e-6 * l.residual_inputs.norm()) << "input " << j;
+      EXPECT_LT((l.hub_inputs.col(j) - fi.tail(6)).norm(), 1e-6 * l.hub_inputs.norm()) << "hub input " << j;
+    }
+  }
+}

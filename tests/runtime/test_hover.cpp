@@ -210,3 +210,87 @@ TEST(hover, torsion_is_aerodynamically_damped) {
   std::printf("[ measured ] torsion 1 real part at theta 0.3: %.6f per rev\n", sigma);
   EXPECT_LT(sigma, -0.2);
 }
+
+// Issue 12 item 4: a linear viscous lag damper C_zeta (blade.lag_damper, by m0 Omega R^3) on the rigid lag hinge,
+// e = 0. Derived here from first principles: the hinge equation, divided by I_zeta Omega^2 with I_zeta = m0 R^3/3
+// (nondimensional 1/3), is zeta'' + c zeta' + nu^2 zeta = 0 with c = c_aero + C_zeta/I_zeta. The aerodynamic part:
+// the in-plane force against the rotation is (rho a c/2)[(Cd0/a) U_T^2 + theta U_T U_P - U_P^2]; a lead rate
+// zeta' raises U_T = x by x zeta' (U_P = lambda unchanged), so the moment about the hinge changes by
+// (rho a c/2) int_0^1 x [2 (Cd0/a) x + theta lambda] x zeta' dx = (rho a c/2)[(Cd0/a)/2 + theta lambda/3] zeta';
+// over I_zeta with gamma = rho a c R^4/I_b it is c_aero = (gamma/8)[2 Cd0/a + (4/3) theta lambda] -- the issue's
+// formula, with the signs and the theta lambda term confirmed (induced drag damps the lead). So Re s = -c/2.
+// The damper alone (Cd0 = 0, theta = 0: no thrust, lambda = 0, c_aero = 0) is exact: Re s = -3 C_zeta/2, Im s =
+// sqrt(nu^2 - Re s^2) to 1e-12. With the airloads (Cd0 = 0.01, theta = 0.2) the equilibrium lag angle adds terms
+// of its square to c_aero (tolerance 1e-5 as hover.rigid_lag_damping); the damper's own share is exact: the
+// exponent with the damper minus the one without is -3 C_zeta/2 in Re s to 1e-12 (one coordinate, constant
+// mass 1/3, the damper changes neither the equilibrium nor the other terms).
+TEST(hover, rigid_lag_damper_closed_form) {
+  const double nu = 1.5, a = 2 * M_PI;
+  for (double damper : {0.005, 0.02, 0.1}) {
+    SCOPED_TRACE("lag_damper " + std::to_string(damper));
+    BladeSystem alone(load_model(kDir + "rigid_flap_lag.yaml", {"blade.modes={flap: 0, lag: 1, torsion: 0}",
+                                                                "rotor.profile_drag=0", "flight.collective=0",
+                                                                "blade.lag_damper=" + std::to_string(damper)}));
+    const HoverEquilibrium e0 = solve_hover(alone);
+    ASSERT_EQ(e0.status, SolveStatus::converged) << e0.message;
+    const auto m0 = hover_modes(alone, e0);
+    ASSERT_EQ(m0.size(), 1u);
+    const double c_damper = 3 * damper;
+    EXPECT_NEAR(m0[0].exponent.real(), -c_damper / 2, 1e-12);
+    EXPECT_NEAR(m0[0].exponent.imag(), std::sqrt(nu * nu - c_damper * c_damper / 4), 1e-12);
+
+    const double theta = 0.2;
+    const std::vector<std::string> aero = {"blade.modes={flap: 0, lag: 1, torsion: 0}",
+                                           "flight.collective=" + std::to_string(theta)};
+    std::vector<std::string> damped = aero;
+    damped.push_back("blade.lag_damper=" + std::to_string(damper));
+    BladeSystem with(load_model(kDir + "rigid_flap_lag.yaml", damped));
+    BladeSystem without(load_model(kDir + "rigid_flap_lag.yaml", aero));
+    const HoverEquilibrium ew = solve_hover(with), eo = solve_hover(without);
+    ASSERT_TRUE(ew.ok() && eo.ok()) << ew.message << eo.message;
+    EXPECT_EQ(ew.inflow, eo.inflow);  // the damper does not act on the equilibrium
+    const auto mw = hover_modes(with, ew), mo = hover_modes(without, eo);
+    ASSERT_EQ(mw.size(), 1u);
+    ASSERT_EQ(mo.size(), 1u);
+    const double c = 5.0 / 8 * (2 * 0.01 / a + 4.0 / 3 * theta * ew.inflow) + c_damper;
+    std::printf("[ measured ] lag damper %.3f, theta %.1f: Re s %.9f, closed form %.9f; damper share %.3e (exact %.3e)\n",
+                damper, theta, mw[0].exponent.real(), -c / 2, mw[0].exponent.real() - mo[0].exponent.real(),
+                -c_damper / 2);
+    EXPECT_NEAR(mw[0].exponent.real(), -c / 2, 1e-5);
+    EXPECT_NEAR(mw[0].exponent.imag(), std::sqrt(nu * nu - c * c / 4), 1e-5);
+    EXPECT_NEAR(mw[0].exponent.real() - mo[0].exponent.real(), -c_damper / 2, 1e-12);
+  }
+}
+
+// Issue 12 item 5: pitch-flap coupling theta = theta_control - K_Pbeta beta on the rigid, centrally hinged flap
+// alone (linear scheme, Cd0 = 0, chord -> 0 as hover.rigid_flap_exponents). From first principles: the flap
+// moment over I_beta Omega^2 is (gamma/2) int_0^1 x (x^2 theta - x (lambda + x beta')) dx = (gamma/8)(theta - (4/3)
+// lambda - beta'), so beta'' + (gamma/8) beta' + nu^2 beta = (gamma/8)(theta_control - K_Pbeta beta - (4/3) lambda):
+// the coupling adds the aerodynamic spring (gamma/8) K_Pbeta and the exponents are -gamma/16 +- i sqrt(nu^2 +
+// (gamma/8) K_Pbeta - (gamma/16)^2) (the issue's formula confirmed; positive delta_3 stiffens the flap). Exact up
+// to rounding at zero collective (beta_0 = 0): 1e-12. At theta_control = 0.1 the coning is the static solution
+// beta_0 = (gamma/8)(theta - (4/3) lambda)/(nu^2 + (gamma/8) K_Pbeta) with the equilibrium's lambda (1e-10, the
+// hover Newton tolerance; the linear scheme has no other term) and the exponents are unchanged (the perturbation
+// equations are linear).
+TEST(hover, rigid_flap_pitch_flap_coupling_closed_form) {
+  const double g8 = 5.0 / 8, g16 = 5.0 / 16, nu = 1.15;
+  for (double k : {-0.3, 0.5, 1.0}) {
+    for (double theta : {0.0, 0.1}) {
+      SCOPED_TRACE("K_Pbeta " + std::to_string(k) + ", theta " + std::to_string(theta));
+      BladeSystem b(load_model(kDir + "rigid_flap_lag.yaml",
+                               {"blade.modes={flap: 1, lag: 0, torsion: 0}", "rotor.profile_drag=0",
+                                "blade.chord=1e-12", "analysis.scheme=linear", "flight.collective=" + std::to_string(theta),
+                                "blade.pitch_flap_coupling=" + std::to_string(k)}));
+      const HoverEquilibrium eq = solve_hover(b);
+      ASSERT_EQ(eq.status, SolveStatus::converged) << eq.message;
+      const double stiffness = nu * nu + g8 * k;
+      EXPECT_NEAR(eq.tip[1], g8 * (theta - 4.0 / 3 * eq.inflow) / stiffness, 1e-10);
+      const auto modes = hover_modes(b, eq);
+      ASSERT_EQ(modes.size(), 1u);
+      std::printf("[ measured ] K_Pbeta %.1f theta %.1f: flap exponent %.12f %+.12fi, closed form %.12f %+.12fi\n", k,
+                  theta, modes[0].exponent.real(), modes[0].exponent.imag(), -g16, std::sqrt(stiffness - g16 * g16));
+      EXPECT_NEAR(modes[0].exponent.real(), -g16, 1e-12);
+      EXPECT_NEAR(modes[0].exponent.imag(), std::sqrt(stiffness - g16 * g16), 1e-12);
+    }
+  }
+}

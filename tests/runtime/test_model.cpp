@@ -209,6 +209,13 @@ TEST(model, bad_files) {
       {"rigid_spring_and_frequency",
        "14: key 'blade.flap_spring': conflicts with 'blade.flap_frequency' (give the flap root spring one way only)"},
       {"negative_spring", "13: key 'blade.lag_spring': expected a number >= 0, got '-0.01'"},
+      {"negative_damper", "14: key 'blade.lag_damper': expected a number >= 0, got '-0.02'"},
+      {"coupling_not_finite", "14: key 'blade.pitch_flap_coupling': expected a finite number K = tan(delta_3) (|delta_3| < 90 deg), "
+                              "got '.inf'"},
+      {"damper_without_hinge",
+       "14: key 'blade.lag_damper': expected no lag term: blade.modes.lag is 0 (there is no lag hinge rotation for it "
+       "to act on)"},
+      {"damper_on_elastic", "17: key 'blade.lag_damper': only for a rigid blade (blade.structure is elastic)"},
       {"too_many_modes",
        "21: key 'blade.modes.flap': expected at most 32 modes per field (the Galerkin assembly integrates with 32 "
        "Gauss points, so more modes of one field make its mass matrix singular), got '80'"},

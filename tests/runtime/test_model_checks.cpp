@@ -249,6 +249,14 @@ const std::string kForward = replaced(replaced(kElastic, "advance_ratio: 0.0", "
 const std::string kRigidTorsion =
     replaced(rigid("flap_frequency: 1.1\n  lag_frequency: 0.7\n  coupling: 0.5"), "torsion: rigid",
              "torsion: 4.0\n  mass_radius_of_gyration: 0.03\n  inertia_ratio: 0.2\n  tension_torsion: 1.2");
+// A rigid blade with turning root springs, both root dampers and both kinematic pitch couplings; in hover and at
+// mu = 0.2 with fixed controls.
+const std::string kRigidDamped =
+    rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5\n  flap_damper: 0.01\n  lag_damper: 0.03\n"
+          "  pitch_flap_coupling: 0.3\n  pitch_lag_coupling: -0.2");
+const std::string kRigidDampedForward =
+    replaced(kRigidDamped, "advance_ratio: 0.0", "advance_ratio: 0.2\n  shaft_angle: -0.05") +
+    "analysis:\n  harmonics: 2\n";
 // Elastic with the other ways of giving the stiffnesses, and a spanwise table.
 const std::string kElasticOtherWays =
     replaced(replaced(replaced(kElastic, "lag_frequency: 0.7", "lag_stiffness: 0.03"), "flap_frequency: 1.15",
@@ -319,6 +327,13 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"blade.lag_spring", rigid("flap_spring: 0.05\n  lag_spring: 0.2\n  coupling: 0.5"), "blade.lag_spring=0.3"},
       {"blade.torsion_spring",
        replaced(kRigidTorsion, "torsion: 4.0", "torsion_spring: 0.002"), "blade.torsion_spring=0.003"},
+      // Issue 12 items 4-5: root dampers and kinematic pitch couplings of a rigid blade (hover and forward flight).
+      {"blade.flap_damper", kRigidDamped, "blade.flap_damper=0.02"},
+      {"blade.lag_damper", kRigidDamped, "blade.lag_damper=0.05"},
+      {"blade.pitch_flap_coupling", kRigidDamped, "blade.pitch_flap_coupling=0.5"},
+      {"blade.pitch_lag_coupling", kRigidDamped, "blade.pitch_lag_coupling=-0.4"},
+      {"blade.lag_damper (forward)", kRigidDampedForward, "blade.lag_damper=0.05"},
+      {"blade.pitch_lag_coupling (forward)", kRigidDampedForward, "blade.pitch_lag_coupling=-0.4"},
       {"blade.modes.flap", kElastic, "blade.modes.flap=1"},
       {"blade.modes.lag", kElastic, "blade.modes.lag=1"},
       {"blade.modes.torsion", kElastic, "blade.modes.torsion=2"},
@@ -384,7 +399,8 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
     if (key == "rotor" || key == "blade" || key == "flight" || key == "aero" || key == "analysis") continue;
     EXPECT_TRUE(walked.count(key)) << key << " is not walked";
   }
-  EXPECT_EQ(walked.size() - 1 + 5, model_keys().size());  // "blade.coupling (rigid)" is no key of its own
+  // "blade.coupling (rigid)" and the two "(forward)" rows are no keys of their own.
+  EXPECT_EQ(walked.size() - 3 + 5, model_keys().size());
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -515,6 +531,10 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       {"blade.torsion", {"blade.torsion=4.5"}},
       {"blade.flap_spring", {"blade.flap_spring=0.06"}},
       {"blade.lag_spring", {"blade.lag_spring=0.3"}},
+      {"blade.flap_damper", {"blade.flap_damper=0.02"}},
+      {"blade.lag_damper", {"blade.lag_damper=0.05"}},
+      {"blade.pitch_flap_coupling", {"blade.pitch_flap_coupling=0.5"}},
+      {"blade.pitch_lag_coupling", {"blade.pitch_lag_coupling=-0.4"}},
       {"blade.modes.flap", {"blade.modes.flap=1", "blade.modes.flap=2"}},
       {"blade.modes.lag", {"blade.modes.lag=1", "blade.modes.lag=0"}},
       {"blade.modes.torsion", {"blade.modes.torsion=2", "blade.modes.torsion=0"}},
@@ -573,6 +593,9 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       {UsingCommand::hover, "hover thrust", hover_thrust, "flight."},
       {UsingCommand::hover, "hover propulsive", hover_propulsive, "flight."},
       {UsingCommand::hover, "hover rigid", rigid_sprung, "blade."},
+      {UsingCommand::modes, "modes rigid damped", kRigidDamped, "blade."},
+      {UsingCommand::hover, "hover rigid damped", kRigidDamped, "blade."},
+      {UsingCommand::floquet, "floquet rigid damped", kRigidDampedForward, "blade."},
       {UsingCommand::trim, "trim none", forward_none, ""},
       {UsingCommand::trim, "trim wind tunnel", forward_wind, "flight."},
       {UsingCommand::floquet, "floquet none", forward_none, "analysis."},

@@ -31,6 +31,8 @@
 #include "rotor/rotor/inflow.hpp"
 #include "rotor/model/model.hpp"
 #include "rotor/rotor/multiblade.hpp"
+#include "rotor/rotor/stability.hpp"
+#include "rotor/analysis/hover.hpp"
 
 namespace {
 
@@ -444,3 +446,82 @@ TEST(multiblade, seed001_state_sizes_and_labels) {
 }
 
 }  // namespace
+
+// Issue 12 item 4: the root dampers in forward flight, in both frames. Liouville's formula: the sum of all
+// characteristic exponents of x' = A(psi) x is the mean of tr A over the period, tr A = -tr(M^-1 C). The linear
+// scheme's tangents do not depend on the state and the rigid blade's mass is I = (1 - e)^3/3 on each hinge (no
+// k_m), so dampers C_beta, C_zeta shift the exponent sum by exactly -(C_beta + C_zeta)/I per blade: in the single-
+// blade frame once, in the multiblade frame (b blades, the Coleman transformation has constant determinant) b
+// times. mu = 0.3, fixed controls with cyclic, no induced inflow (nothing held by a trim). A complex pair is listed
+// once (weight 2), a real multiplier on its own (weight 1). Tolerance 1e-6 (the Floquet integration).
+TEST(multiblade, root_dampers_shift_the_exponent_sum_in_both_frames) {
+  const double e = 0.05, inertia = std::pow(1 - e, 3) / 3, c_beta = 0.02, c_zeta = 0.05;
+  for (const char* frame : {"single_blade", "multiblade"}) {
+    SCOPED_TRACE(frame);
+    const std::string yaml = rigid_flap_lag(3, 0.3, "none");
+    const std::vector<std::string> base = {"analysis.scheme=linear", "analysis.harmonics=2",
+                                           std::string("analysis.frame=") + frame};
+    std::vector<std::string> damped = base;
+    damped.insert(damped.end(), {"blade.flap_damper=" + std::to_string(c_beta), "blade.lag_damper=" + std::to_string(c_zeta)});
+    double sum[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const BladeSystem blade(rotor::parse_model(yaml, "flap_lag.yaml", k == 0 ? base : damped));
+      const rotor::ForwardSolution s = rotor::solve_forward(blade);
+      ASSERT_TRUE(s.ok()) << s.message;
+      const rotor::StabilityResult r = rotor::stability(blade, s);
+      ASSERT_TRUE(r.ok()) << r.message;
+      int states = 0;
+      for (const rotor::StabilityMode& m : r.modes) {
+        sum[k] += (m.real_multiplier ? 1 : 2) * m.exponent.real();
+        states += m.real_multiplier ? 1 : 2;
+      }
+      EXPECT_EQ(states, r.states);
+    }
+    const double expected = -(std::string(frame) == "multiblade" ? 3 : 1) * (c_beta + c_zeta) / inertia;
+    std::printf("[ measured ] %s: exponent sum shift %.10f, Liouville %.10f\n", frame, sum[1] - sum[0], expected);
+    EXPECT_NEAR(sum[1] - sum[0], expected, 1e-6);
+  }
+}
+
+// Issue 12 items 4-5: dampers and both pitch couplings through the forward-flight chain (harmonic balance at mu = 0,
+// Floquet, multiblade) give the hover eigenanalysis's exponents (hover_modes, whose closed forms are
+// hover.rigid_lag_damper_closed_form and hover.rigid_flap_pitch_flap_coupling_closed_form): in hover with uniform
+// inflow the coefficients are constant, so every single-blade Floquet exponent is a hover exponent modulo an
+// integer frequency, and every multiblade mode's rotating-frame equivalent is one too (1e-8).
+TEST(multiblade, dampers_and_pitch_couplings_in_hover_equal_the_hover_eigenvalues) {
+  const std::vector<std::string> extra = {"blade.flap_damper=0.01", "blade.lag_damper=0.04",
+                                          "blade.pitch_flap_coupling=0.4", "blade.pitch_lag_coupling=-0.3"};
+  const BladeSystem blade(rotor::parse_model(rigid_flap_lag(3, 0.0, "uniform", false), "flap_lag.yaml", extra));
+  const rotor::HoverEquilibrium eq = rotor::solve_hover(blade);
+  ASSERT_TRUE(eq.ok()) << eq.message;
+  const std::vector<rotor::HoverMode> hover = rotor::hover_modes(blade, eq);
+  rotor::ForwardOptions opt;
+  opt.floquet.steps = 128;
+  const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+  ASSERT_EQ(s.status, rotor::SolveStatus::converged) << s.message;
+  EXPECT_NEAR(s.trim.inflow, eq.inflow, 1e-10);
+  const rotor::FloquetResult single = rotor::forward_floquet(blade, s, opt);
+  ASSERT_TRUE(single.ok()) << single.message;
+  ASSERT_EQ(single.modes.size(), hover.size());
+  double worst = 0;
+  for (const rotor::FloquetMode& f : single.modes) {
+    double best = HUGE_VAL;
+    for (const rotor::HoverMode& h : hover)
+      best = std::min({best, modulo_shift(f.exponent, h.exponent), modulo_shift(f.exponent, std::conj(h.exponent))});
+    EXPECT_LT(best, 1e-8) << f.label << " " << f.exponent;
+    worst = std::max(worst, best);
+  }
+  const rotor::MultibladeResult multi = rotor::multiblade_stability(
+      rotor::MultibladeSystem(blade, s, opt), rotor::layout_of(blade), rotor::FloquetMethod::floquet, opt);
+  ASSERT_TRUE(multi.ok()) << multi.message;
+  for (const rotor::MultibladeMode& m : multi.modes) {
+    ASSERT_TRUE(m.has_rotating) << m.label;
+    double best = HUGE_VAL;
+    for (const rotor::HoverMode& h : hover)
+      for (const cplx r : {h.exponent, std::conj(h.exponent)})
+        best = std::min(best, modulo_shift(cplx(m.exponent.real(), m.rotating_frequency), r));
+    EXPECT_LT(best, 1e-8) << m.label << " " << m.exponent;
+    worst = std::max(worst, best);
+  }
+  std::printf("[ measured ] worst distance of a forward-flight exponent at mu = 0 to a hover exponent: %.2e\n", worst);
+}

@@ -13,6 +13,10 @@ namespace rotor {
 
 namespace {
 
+// The input directions a kinematic pitch coupling adds after BladeSystem's kInputCount: a uniform theta_t and a
+// uniform theta_tt (the uniform theta is kInputTheta0).
+constexpr int kCouplingInputs = 2;
+
 // A model the analyses cannot use, located at the key's line (Model::locations).
 [[noreturn]] void fail_model(const Model& m, const std::string& key, const std::string& message) {
   throw model_error(m, key, message);
@@ -126,6 +130,11 @@ SectionStiffness coupled_stiffness(double EI_y, double EI_z, double coupling, do
   return {EI_y * c * c + EI_z * s * s, EI_y * s * s + EI_z * c * c, (EI_z - EI_y) * s * c};
 }
 
+// The pitch a kinematic coupling adds to the control pitch at one state, rad (and its psi-derivatives).
+struct PitchShift {
+  double theta = 0, theta_t = 0, theta_tt = 0;
+};
+
 // The calibrated, discretised blade: immutable once the BladeSystem constructor has built it, shared by every
 // BladeSystem over it (the sharing constructor), read by any number of threads (no caches).
 struct BladeSystem::Calibration {
@@ -139,6 +148,11 @@ struct BladeSystem::Calibration {
   std::unique_ptr<Assembler> assembler;
   std::unique_ptr<Assembler> conservative;  // the same basis with the setup at rest
   Eigen::MatrixXd springs;  // at zero pitch
+  Eigen::MatrixXd dampers;  // root dampers (rigid blade: C_beta, C_zeta on the hinge rotations), by m0*Omega*R^3
+  // Kinematic pitch couplings (rigid blade): the pitch at the bearing moves by theta_q . (q, q', q'') with
+  // theta_q = -(K_Pbeta on the flap hinge, K_Pzeta on the lag hinge); pitch_coupled when theta_q is not zero.
+  Eigen::VectorXd theta_q;
+  bool pitch_coupled = false;
   double k_m1_ratio = 0, k_m2_ratio = 0;  // k_m1/k_m, k_m2/k_m
   // Rigid blade with flap and lag hinges, unequal springs and a coupling R > 0: the root springs turn with R times
   // the pitch (rigid_spring_stiffness), so they depend on the operating point and the azimuth.
@@ -146,16 +160,30 @@ struct BladeSystem::Calibration {
 
   // The root springs at operating point op and azimuth psi (rigid_spring_stiffness), and their derivative with
   // respect to the pitch angle R*theta_p they turn by.
-  Eigen::MatrixXd springs_at(const OperatingPoint& op, double psi, Eigen::MatrixXd* d_alpha = nullptr) const;
+  // theta_shift: the coupled pitch (PitchShift::theta) added to the applied pitch they turn with.
+  Eigen::MatrixXd springs_at(const OperatingPoint& op, double psi, Eigen::MatrixXd* d_alpha = nullptr,
+                             double theta_shift = 0.0) const;
 
-  // Station arguments at operating point op (nullptr: the conservative blade at rest), input directions at op,
-  // and both bound to op for one Assembler call (op must outlive the call).
+  // The pitch the kinematic couplings add at the state (q, q', q''): theta, theta_t, theta_tt (zero without them).
+  PitchShift shift(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
+    if (!pitch_coupled) return {};
+    return {theta_q.dot(q), theta_q.dot(qd), theta_q.dot(qdd)};
+  }
+
+  // Station arguments at operating point op (nullptr: the conservative blade at rest) with the coupled pitch
+  // `shift` added to the control pitch, input directions at op, and both bound to op for one Assembler call (op
+  // must outlive the call).
   // reversed_flow: the model's aero.reversed_flow (of the BladeSystem's model: the aero keys do not change the
   // calibration, so a shared calibration serves models that differ in it).
-  void setup(const OperatingPoint* op, bool reversed_flow, double x, double psi, gen::StationArgs& a) const;
+  void setup(const OperatingPoint* op, bool reversed_flow, const PitchShift& shift, double x, double psi,
+             gen::StationArgs& a) const;
   void input_directions(const OperatingPoint& op, double x, double psi, InputDirection* d) const;
-  StationSetup station(const OperatingPoint& op, bool reversed_flow) const;
+  StationSetup station(const OperatingPoint& op, bool reversed_flow, const PitchShift& shift) const;
   InputSetup inputs(const OperatingPoint& op) const;
+  // Every evaluation: the assembled densities at the coupled pitch plus the root springs and dampers, with the
+  // couplings' chain rule in the tangents (BladeSystem::linearize).
+  Linearization linearize(const OperatingPoint& op, bool reversed_flow, double psi, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, const LinearizeRequest& request) const;
 };
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -208,11 +236,15 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   // point, and the blade at rest. BladeSystem's evaluations pass their OperatingPoint instead.
   const Calibration* cp = &c;
   auto station = [cp, op = initial_operating_point(model_), rev = model_.aero.reversed_flow](
-                     double x, double psi, gen::StationArgs& a) { cp->setup(&op, rev, x, psi, a); };
-  auto at_rest = [cp](double x, double psi, gen::StationArgs& a) { cp->setup(nullptr, false, x, psi, a); };
+                     double x, double psi, gen::StationArgs& a) { cp->setup(&op, rev, {}, x, psi, a); };
+  auto at_rest = [cp](double x, double psi, gen::StationArgs& a) { cp->setup(nullptr, false, {}, x, psi, a); };
   auto inputs = [cp, op = initial_operating_point(model_)](double x, double psi, InputDirection* d) {
     cp->input_directions(op, x, psi, d);
   };
+  // Kinematic pitch couplings (rigid blade only: the loader refuses them on an elastic one): two more input
+  // directions, a uniform theta_t and theta_tt, give the chain rule through the coupled pitch rates.
+  c.pitch_coupled = rigid() && (b.pitch_flap_coupling.value_or(0.0) != 0.0 || b.pitch_lag_coupling.value_or(0.0) != 0.0);
+  const int input_count = kInputCount + (c.pitch_coupled ? kCouplingInputs : 0);
 
   if (!rigid()) {
     roots_.flap = roots_.lag = BendingRoot::clamped;
@@ -288,6 +320,8 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes, kInputCount, inputs);
     conservative_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, at_rest, nodes);
     springs_ = Eigen::MatrixXd::Zero(size(), size());
+    c.dampers = Eigen::MatrixXd::Zero(size(), size());
+    c.theta_q = Eigen::VectorXd::Zero(size());
     // Root torsion spring K_phi = f*GJ: the modes are computed with it, but the generated densities have no root
     // terms, so its energy K_phi*phi(e)^2/2 is added here on the torsion coordinates.
     if (roots_.torsion_spring)
@@ -303,9 +337,20 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   // rotating frequencies (cases.md §4).
   const double e = beam_.root;
   basis_ = std::make_unique<RigidBasis>(counts, e);
-  assembler_ = std::make_unique<Assembler>(*eq_, *basis_, e, station, nodes, kInputCount, inputs);
+  assembler_ = std::make_unique<Assembler>(*eq_, *basis_, e, station, nodes, input_count, inputs);
   conservative_ = std::make_unique<Assembler>(*eq_, *basis_, e, at_rest, nodes);
   springs_ = Eigen::MatrixXd::Zero(size(), size());
+  // Root dampers on the hinge rotations (C beta', C zeta'), and the pitch couplings' d theta/dq.
+  c.dampers = Eigen::MatrixXd::Zero(size(), size());
+  c.theta_q = Eigen::VectorXd::Zero(size());
+  if (count(Field::flap) > 0) {
+    c.dampers(offset(Field::flap), offset(Field::flap)) = b.flap_damper.value_or(0.0);
+    c.theta_q[offset(Field::flap)] = -b.pitch_flap_coupling.value_or(0.0);
+  }
+  if (count(Field::lag) > 0) {
+    c.dampers(offset(Field::lag), offset(Field::lag)) = b.lag_damper.value_or(0.0);
+    c.theta_q[offset(Field::lag)] = -b.pitch_lag_coupling.value_or(0.0);
+  }
   const QuadratureRule rule = gauss_legendre(nodes, e, 1.0);
   double I_hinge = 0;  // int m (x - e)^2 dx, by m0*R^3
   for (std::size_t k = 0; k < rule.x.size(); ++k) I_hinge += rule.w[k] * beam_.mass(rule.x[k]) * std::pow(rule.x[k] - e, 2);
@@ -345,19 +390,19 @@ Tangents BladeSystem::conservative_tangents() const {
 }
 
 // op == nullptr: the conservative blade at rest (zero pitch, inflow and mu, no airloads).
-void BladeSystem::Calibration::setup(const OperatingPoint* op, bool reversed_flow, double x, double psi,
-                                     gen::StationArgs& a) const {
+void BladeSystem::Calibration::setup(const OperatingPoint* op, bool reversed_flow, const PitchShift& shift,
+                                     double x, double psi, gen::StationArgs& a) const {
   const Blade& b = model.blade;
   const bool conservative = op == nullptr;
   a = gen::StationArgs{};
   a.x = x;
   const double c = std::cos(psi), s_psi = std::sin(psi);
   const double theta =
-      conservative ? 0.0 : op->collective + b.twist * x + op->theta_1c * c + op->theta_1s * s_psi;
+      conservative ? 0.0 : op->collective + b.twist * x + op->theta_1c * c + op->theta_1s * s_psi + shift.theta;
   a.theta = theta;
   a.theta_x = conservative ? 0.0 : b.twist;
-  a.theta_t = conservative ? 0.0 : -op->theta_1c * s_psi + op->theta_1s * c;
-  a.theta_tt = conservative ? 0.0 : -op->theta_1c * c - op->theta_1s * s_psi;
+  a.theta_t = conservative ? 0.0 : -op->theta_1c * s_psi + op->theta_1s * c + shift.theta_t;
+  a.theta_tt = conservative ? 0.0 : -op->theta_1c * c - op->theta_1s * s_psi + shift.theta_tt;
   a.lambda = conservative ? 0.0 : op->inflow + x * (op->inflow_c * c + op->inflow_s * s_psi);
   a.cos_psi = c;
   a.sin_psi = s_psi;
@@ -388,8 +433,8 @@ void BladeSystem::Calibration::setup(const OperatingPoint* op, bool reversed_flo
   a.mu = conservative ? 0.0 : op->advance_ratio;
 }
 
-Eigen::MatrixXd BladeSystem::Calibration::springs_at(const OperatingPoint& op, double psi,
-                                                    Eigen::MatrixXd* d_alpha) const {
+Eigen::MatrixXd BladeSystem::Calibration::springs_at(const OperatingPoint& op, double psi, Eigen::MatrixXd* d_alpha,
+                                                    double theta_shift) const {
   if (!turning_springs) {
     if (d_alpha) *d_alpha = Eigen::MatrixXd::Zero(springs.rows(), springs.cols());
     return springs;
@@ -397,7 +442,7 @@ Eigen::MatrixXd BladeSystem::Calibration::springs_at(const OperatingPoint& op, d
   const int f = assembler->offset(Field::flap), l = assembler->offset(Field::lag);
   const double K_beta = springs(f, f), K_zeta = springs(l, l);
   const double R = model.blade.coupling.value_or(0.0);
-  const double theta_p = op.collective + op.theta_1c * std::cos(psi) + op.theta_1s * std::sin(psi);
+  const double theta_p = op.collective + op.theta_1c * std::cos(psi) + op.theta_1s * std::sin(psi) + theta_shift;
   const RigidSprings k = rigid_spring_stiffness(K_beta, K_zeta, R, theta_p);
   Eigen::MatrixXd out = springs;
   out(f, f) = k.K_beta, out(l, l) = k.K_zeta, out(f, l) = out(l, f) = k.K_beta_zeta;
@@ -414,7 +459,8 @@ Eigen::MatrixXd BladeSystem::Calibration::springs_at(const OperatingPoint& op, d
 void BladeSystem::Calibration::input_directions(const OperatingPoint& op, double x, double psi,
                                                 InputDirection* d) const {
   const double c = std::cos(psi), s = std::sin(psi);
-  for (int j = 0; j < kInputCount; ++j) d[j] = InputDirection{};
+  for (int j = 0; j < kInputCount + (pitch_coupled ? kCouplingInputs : 0); ++j) d[j] = InputDirection{};
+  if (pitch_coupled) d[kInputCount].theta_t = 1, d[kInputCount + 1].theta_tt = 1;
   d[kInputTheta0].theta = 1;
   d[kInputTheta1c].theta = c, d[kInputTheta1c].theta_t = -s, d[kInputTheta1c].theta_tt = -c;
   d[kInputTheta1s].theta = s, d[kInputTheta1s].theta_t = c, d[kInputTheta1s].theta_tt = -s;
@@ -444,14 +490,16 @@ const ModeSet& BladeSystem::modes() const { return cal_->modes; }
 const Basis& BladeSystem::basis() const { return *cal_->basis; }
 const Assembler& BladeSystem::assembler() const { return *cal_->assembler; }
 const Eigen::MatrixXd& BladeSystem::spring_stiffness() const { return cal_->springs; }
+const Eigen::MatrixXd& BladeSystem::root_damping() const { return cal_->dampers; }
 
 void BladeSystem::setup(const OperatingPoint& op, double x, double psi, gen::StationArgs& a) const {
-  cal_->setup(&op, model_.aero.reversed_flow, x, psi, a);
+  cal_->setup(&op, model_.aero.reversed_flow, {}, x, psi, a);
 }
 
-StationSetup BladeSystem::Calibration::station(const OperatingPoint& op, bool reversed_flow) const {
-  return [this, &op, reversed_flow](double x, double psi, gen::StationArgs& a) {
-    setup(&op, reversed_flow, x, psi, a);
+StationSetup BladeSystem::Calibration::station(const OperatingPoint& op, bool reversed_flow,
+                                               const PitchShift& shift) const {
+  return [this, &op, reversed_flow, shift](double x, double psi, gen::StationArgs& a) {
+    setup(&op, reversed_flow, shift, x, psi, a);
   };
 }
 
@@ -461,22 +509,30 @@ InputSetup BladeSystem::Calibration::inputs(const OperatingPoint& op) const {
 
 Eigen::VectorXd BladeSystem::residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                       const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
-  Eigen::VectorXd r = cal_->assembler->residual(cal_->station(op, model_.aero.reversed_flow), psi, q, qd, qdd);
-  r.noalias() += cal_->springs_at(op, psi) * q;
+  const PitchShift shift = cal_->shift(q, qd, qdd);
+  Eigen::VectorXd r =
+      cal_->assembler->residual(cal_->station(op, model_.aero.reversed_flow, shift), psi, q, qd, qdd);
+  r.noalias() += cal_->springs_at(op, psi, nullptr, shift.theta) * q;
+  r.noalias() += cal_->dampers * qd;
   return r;
 }
 
 Tangents BladeSystem::tangents(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) const {
-  Tangents t = cal_->assembler->tangents(cal_->station(op, model_.aero.reversed_flow), psi, q, qd, qdd);
+  if (cal_->pitch_coupled)  // the chain rule through the coupled pitch needs the input derivatives
+    return cal_->linearize(op, model_.aero.reversed_flow, psi, q, qd, qdd,
+                           {.tangents = true, .hub = false, .hub_tangents = false, .inputs = false})
+        .tangents;
+  Tangents t = cal_->assembler->tangents(cal_->station(op, model_.aero.reversed_flow, {}), psi, q, qd, qdd);
   t.stiffness += cal_->springs_at(op, psi);
+  t.damping += cal_->dampers;
   return t;
 }
 
 double BladeSystem::thrust(const OperatingPoint& op, const Eigen::VectorXd& q) const {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
   return cal_->assembler
-      ->linearize(cal_->station(op, model_.aero.reversed_flow), nullptr, 0.0, q, z, z,
+      ->linearize(cal_->station(op, model_.aero.reversed_flow, cal_->shift(q, z, z)), nullptr, 0.0, q, z, z,
                   {.tangents = false, .hub = true, .hub_tangents = false, .inputs = false})
       .hub[2];
 }
@@ -497,9 +553,8 @@ std::array<double, 3> BladeSystem::tip(const Eigen::VectorXd& q) const {
 BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                              const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                              bool with_tangents) const {
-  Linearization l = cal_->assembler->linearize(
-      cal_->station(op, model_.aero.reversed_flow), nullptr, psi, q, qd, qdd,
-      {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false});
+  Linearization l = cal_->linearize(op, model_.aero.reversed_flow, psi, q, qd, qdd,
+                                    {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false});
   HubLoads out;
   out.value = l.hub;
   if (with_tangents) {
@@ -513,18 +568,50 @@ BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double ps
 Linearization BladeSystem::linearize(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                      const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                      const LinearizeRequest& request) const {
-  Linearization l = cal_->assembler->linearize(cal_->station(op, model_.aero.reversed_flow), cal_->inputs(op), psi,
-                                               q, qd, qdd, request);
+  return cal_->linearize(op, model_.aero.reversed_flow, psi, q, qd, qdd, request);
+}
+
+Linearization BladeSystem::Calibration::linearize(const OperatingPoint& op, bool reversed_flow, double psi,
+                                                  const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                                  const Eigen::VectorXd& qdd, const LinearizeRequest& request) const {
+  const PitchShift sh = shift(q, qd, qdd);
+  // With a kinematic pitch coupling the tangents need the derivatives along the uniform pitch and its rates.
+  LinearizeRequest inner = request;
+  const bool chain = pitch_coupled && (request.tangents || request.hub_tangents);
+  if (chain) inner.inputs = true;
+  Linearization l = assembler->linearize(station(op, reversed_flow, sh), inputs(op), psi, q, qd, qdd, inner);
   Eigen::MatrixXd d_alpha;
-  const Eigen::MatrixXd springs = cal_->springs_at(op, psi, &d_alpha);
-  l.residual.noalias() += springs * q;
-  if (request.tangents) l.tangents.stiffness += springs;
-  if (request.inputs && cal_->turning_springs && l.residual_inputs.cols() >= 3) {
-    // d(K(alpha) q)/d input, alpha = R (theta_0 + theta_1c cos psi + theta_1s sin psi).
-    const double R = cal_->model.blade.coupling.value_or(0.0);
+  const Eigen::MatrixXd K = springs_at(op, psi, &d_alpha, sh.theta);
+  l.residual.noalias() += K * q;
+  l.residual.noalias() += dampers * qd;
+  if (inner.tangents) {
+    l.tangents.stiffness += K;
+    l.tangents.damping += dampers;
+  }
+  if (inner.inputs && turning_springs && l.residual_inputs.cols() >= 3) {
+    // d(K(alpha) q)/d input, alpha = R (theta_0 + theta_1c cos psi + theta_1s sin psi + coupled pitch).
+    const double R = model.blade.coupling.value_or(0.0);
     const Eigen::VectorXd dq = d_alpha * q;
     const double weight[3] = {1.0, std::cos(psi), std::sin(psi)};
     for (int j = 0; j < 3; ++j) l.residual_inputs.col(j) += R * weight[j] * dq;
+  }
+  if (chain) {
+    // theta = theta_control + theta_q.q, theta_t = ... + theta_q.q', theta_tt = ... + theta_q.q'' at every station:
+    // dQ/dq += dQ/dtheta theta_q^T (the turning springs' share is in column kInputTheta0), and likewise the rates.
+    const auto add = [&](Tangents& t, const Eigen::MatrixXd& d) {
+      t.stiffness.noalias() += d.col(kInputTheta0) * theta_q.transpose();
+      t.damping.noalias() += d.col(kInputCount) * theta_q.transpose();
+      t.mass.noalias() += d.col(kInputCount + 1) * theta_q.transpose();
+    };
+    if (request.tangents) add(l.tangents, l.residual_inputs);
+    if (request.hub_tangents) add(l.hub_tangents, l.hub_inputs);
+  }
+  if (!request.inputs) {
+    l.residual_inputs.resize(0, 0);
+    l.hub_inputs.resize(0, 0);
+  } else if (pitch_coupled) {
+    l.residual_inputs = l.residual_inputs.leftCols(kInputCount).eval();
+    if (l.hub_inputs.cols() > 0) l.hub_inputs = l.hub_inputs.leftCols(kInputCount).eval();
   }
   return l;
 }

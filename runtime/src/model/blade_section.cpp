@@ -17,8 +17,9 @@ const std::vector<std::string> kBladeElasticKeys = {"flap_stiffness",
                                                     "nonrotating_torsion_frequency",
                                                     "sections",
                                                     "root_torsion_stiffness"};
-const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion", "flap_spring", "lag_spring",
-                                                  "torsion_spring"};
+const std::vector<std::string> kBladeRigidKeys = {
+    "hinge_offset", "torsion",     "flap_spring",         "lag_spring",        "torsion_spring",
+    "flap_damper",  "lag_damper",  "pitch_flap_coupling", "pitch_lag_coupling"};
 const std::vector<std::string> kModesKeys = {"flap", "lag", "torsion"};
 const std::vector<std::string> kSectionKeys = {
     "x", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass_radius_of_gyration"};
@@ -319,6 +320,29 @@ bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
     b.inertia_ratio = optional_number(in, s, "inertia_ratio", kNonNegative);
   }
   b.tension_torsion = optional_number(in, s, "tension_torsion", kNonNegative);
+
+  // Root dampers and kinematic pitch couplings act on a hinge rotation: refused where that hinge is switched off
+  // (they would change nothing).
+  const auto on_hinge = [&](const std::string& name, const std::string& field, int modes, const Range* range) {
+    const Entry* e = s.find(name);
+    if (e == nullptr) return std::optional<double>{};
+    double v = 0.0;
+    if (range != nullptr) {
+      v = number_in(in, *e, *range);
+    } else if (const std::string text = scalar_text(in, *e, "a number"); !parse_number(text, v)) {
+      // A coupling K = tan(delta_3): finite exactly when |delta_3| < 90 deg.
+      in.fail(e->line, e->key,
+              "expected a finite number K = tan(delta_3) (|delta_3| < 90 deg), got '" + text + "'");
+    }
+    if (modes == 0)
+      in.fail(e->line, e->key, "expected no " + field + " term: blade.modes." + field + " is 0 (there is no " + field +
+                                   " hinge rotation for it to act on)");
+    return std::optional<double>{v};
+  };
+  b.flap_damper = on_hinge("flap_damper", "flap", b.modes.flap, &kNonNegative);
+  b.lag_damper = on_hinge("lag_damper", "lag", b.modes.lag, &kNonNegative);
+  b.pitch_flap_coupling = on_hinge("pitch_flap_coupling", "flap", b.modes.flap, nullptr);
+  b.pitch_lag_coupling = on_hinge("pitch_lag_coupling", "lag", b.modes.lag, nullptr);
   return springs;
 }
 

@@ -163,8 +163,18 @@ class BladeSystem {
   /// K_phi * Phi_i(e) * Phi_j(e) on the torsion coordinates i, j (Phi the torsion modes, e the root); the
   /// bending coordinates get none (clamped).
   const Eigen::MatrixXd& spring_stiffness() const;
+  /// Root dampers as a damping matrix on the coordinates (by m0*Omega*R^3), added as C q' to the residual and C
+  /// to the damping tangent of every evaluation (not to conservative_tangents). Rigid blade: C_beta
+  /// (blade.flap_damper) and C_zeta (blade.lag_damper) on the hinge rotations, diagonal; elastic blade: zero.
+  const Eigen::MatrixXd& root_damping() const;
 
-  /// Generalised residual at azimuth psi, root springs included.
+  /// Kinematic pitch couplings (rigid blade, blade.pitch_flap_coupling K_Pbeta and blade.pitch_lag_coupling
+  /// K_Pzeta): every evaluation at (q, q', q'') feeds the densities the pitch theta_control - K_Pbeta beta -
+  /// K_Pzeta zeta (and its rates with beta', zeta' and beta'', zeta''), the root springs turn with it too, and the
+  /// tangents include the chain rule through it (exact: the generated input tangents along a uniform pitch and
+  /// its rates). setup() is the station at zero coupled pitch.
+
+  /// Generalised residual at azimuth psi, root springs and dampers included.
   Eigen::VectorXd residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                            const Eigen::VectorXd& qdd) const;
   /// Exact tangents at (psi, q, q', q''), root springs included.

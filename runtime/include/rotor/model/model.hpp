@@ -160,6 +160,16 @@ struct Blade {
   /// Root-torsion (pitch) spring K_phi of a rigid blade, by m0*Omega^2*R^3 (>= 0; 0 = a free pitch rotation),
   /// given instead of blade.torsion (rigid_torsion_frequency): a pitch degree of freedom restrained by K_phi.
   std::optional<double> rigid_torsion_spring;
+  /// Linear viscous root dampers of a rigid blade about the flap and lag hinges, moment per unit hinge rate, by
+  /// m0*Omega*R^3 (>= 0; absent = none): C_beta*beta' and C_zeta*zeta' in the hinge equations. They act on the
+  /// hinge rotations in the hub frame (they do not turn with the pitch).
+  std::optional<double> flap_damper;
+  std::optional<double> lag_damper;
+  /// Kinematic pitch couplings of a rigid blade, dimensionless (any finite number; absent = none): the pitch at
+  /// the bearing is theta_control - K_Pbeta*beta - K_Pzeta*zeta (K_Pbeta = tan delta_3: positive gives nose-down
+  /// pitch for flap up; zeta positive lead).
+  std::optional<double> pitch_flap_coupling;
+  std::optional<double> pitch_lag_coupling;
 
   /// Galerkin modes per field.
   Modes modes;
