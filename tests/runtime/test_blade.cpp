@@ -287,13 +287,15 @@ TEST(blade, linearization_matches_finite_differences) {
   }
 }
 
-// Issue 12 items 4-5: the root dampers and the kinematic pitch couplings of a rigid blade in BladeSystem::linearize,
-// against central differences of the residual and hub loads (as blade.linearization_matches_finite_differences):
-// flap, lag and pitch degrees of freedom, hinge offset, root springs turning with the pitch (R = 0.5), both
-// dampers, pitch-flap K_Pbeta = 0.4 and pitch-lag K_Pzeta = -0.3 (the pitch, its rate and acceleration depend on
-// q, q', q''), cyclic pitch and mu = 0.3, for the linear and the Hodges-Dowell schemes. The dampers are exactly
-// C q' in the residual (against the same blade without them).
-TEST(blade, rigid_dampers_and_pitch_couplings_linearization_matches_finite_differences) {
+// Issue 12 items 4-5: the root dampers and the kinematic pitch couplings in BladeSystem::linearize, against central
+// differences of the residual and hub loads (as blade.linearization_matches_finite_differences). Rigid: flap, lag
+// and pitch degrees of freedom, hinge offset, root springs turning with the pitch (R = 0.5), both dampers,
+// pitch-flap K_Pbeta = 0.4 and pitch-lag K_Pzeta = -0.3 (the pitch, its rate and acceleration depend on q, q',
+// q''), cyclic pitch and mu = 0.3, for the linear and the Hodges-Dowell schemes. Elastic: the seed-001 blade with
+// R = 0.4 (the stiffness axes turn with the coupled pitch too), dampers on the slopes at x_d = 0.3 and couplings on
+// the slopes at x_p = 0.25. The dampers are exactly C q' in the residual (against the same blade without them),
+// and the couplings' chain terms are present (the tangents differ from the uncoupled blade's).
+TEST(blade, dampers_and_pitch_couplings_linearization_matches_finite_differences) {
   const std::string yaml = R"(
 rotor: {blades: 4, lock_number: 5.0, solidity: 0.1, lift_slope: 6.283185307179586, profile_drag: 0.01, precone: 0.02}
 blade:
@@ -314,15 +316,29 @@ blade:
   pitch_lag_coupling: -0.3
 flight: {collective: 0.1, advance_ratio: 0.3, shaft_angle: -0.05}
 )";
-  for (const char* scheme : {"linear", "hodges_dowell"}) {
-    SCOPED_TRACE(scheme);
-    const BladeSystem blade(parse_model(yaml, "coupled.yaml", {std::string("analysis.scheme=") + scheme}));
-    const BladeSystem plain(parse_model(yaml, "plain.yaml",
-                                        {std::string("analysis.scheme=") + scheme, "blade.flap_damper=0",
-                                         "blade.lag_damper=0", "blade.pitch_flap_coupling=0",
-                                         "blade.pitch_lag_coupling=0"}));
+  const std::vector<std::string> elastic = {"blade.coupling=0.4", "blade.twist=-0.1", "blade.flap_damper=0.01",
+                                            "blade.lag_damper=0.03", "blade.damper_station=0.3",
+                                            "blade.pitch_flap_coupling=0.4", "blade.pitch_lag_coupling=-0.3",
+                                            "blade.pitch_link_station=0.25"};
+  const std::vector<std::string> uncouple = {"blade.pitch_flap_coupling=0", "blade.pitch_lag_coupling=0"};
+  const std::vector<std::string> undamp = {"blade.flap_damper=0", "blade.lag_damper=0"};
+  const auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  for (const auto& [scheme, rigid] : {std::pair<const char*, bool>{"linear", true}, {"hodges_dowell", true},
+                                      {"hodges_dowell", false}}) {
+    SCOPED_TRACE(std::string(scheme) + (rigid ? " rigid" : " elastic"));
+    const std::vector<std::string> base =
+        rigid ? std::vector<std::string>{std::string("analysis.scheme=") + scheme} : elastic;
+    const auto make = [&](const std::vector<std::string>& o) {
+      return rigid ? parse_model(yaml, "coupled.yaml", o) : load_model(kDir + "seed001_soft_inplane.yaml", o);
+    };
+    const BladeOptions options{.elements = 30, .nodes = 16};
+    const BladeSystem blade(make(base), options);
+    const BladeSystem damped(make(with(base, uncouple)), options);
+    const BladeSystem plain(make(with(with(base, uncouple), undamp)), options);
     const int n = blade.size();
-    ASSERT_EQ(n, 3);
     double in[BladeSystem::kInputCount] = {0.15, 0.04, -0.06, 0.03, 0.01, -0.02};
     OperatingPoint op;
     auto set_inputs = [&](const double* p) {
@@ -335,22 +351,29 @@ flight: {collective: 0.1, advance_ratio: 0.3, shaft_angle: -0.05}
     op.advance_ratio = 0.3;
     Eigen::VectorXd q(n), qd(n), qdd(n);
     for (int i = 0; i < n; ++i) {
-      q[i] = 0.05 * std::sin(1.0 + i);
-      qd[i] = 0.04 * std::cos(2.0 + i);
-      qdd[i] = 0.06 * std::sin(3.0 + 2 * i);
+      q[i] = (rigid ? 0.05 : 0.02) * std::sin(1.0 + i);
+      qd[i] = (rigid ? 0.04 : 0.03) * std::cos(2.0 + i);
+      qdd[i] = 0.05 * std::sin(3.0 + 2 * i);
     }
     const double psi = 2.1, h = 1e-6;
-    // The dampers alone: the residual of the coupled-free blade with dampers minus without is C q'.
-    const BladeSystem damped(parse_model(yaml, "damped.yaml",
-                                         {std::string("analysis.scheme=") + scheme, "blade.pitch_flap_coupling=0",
-                                          "blade.pitch_lag_coupling=0"}));
-    Eigen::VectorXd cqd = Eigen::VectorXd::Zero(n);
-    cqd[blade.offset(Field::flap)] = 0.01 * qd[blade.offset(Field::flap)];
-    cqd[blade.offset(Field::lag)] = 0.03 * qd[blade.offset(Field::lag)];
-    EXPECT_LT((damped.residual(op, psi, q, qd, qdd) - plain.residual(op, psi, q, qd, qdd) - cqd).norm(), 1e-15);
-    EXPECT_EQ(damped.root_damping()(blade.offset(Field::lag), blade.offset(Field::lag)), 0.03);
-    // The couplings act: the residual differs from the damped blade's by more than rounding.
-    EXPECT_GT((blade.residual(op, psi, q, qd, qdd) - damped.residual(op, psi, q, qd, qdd)).norm(), 1e-4);
+    // The dampers alone: the residual with dampers minus without is C q'.
+    const Eigen::VectorXd cqd = blade.root_damping() * qd;
+    EXPECT_GT(cqd.norm(), 1e-4);
+    EXPECT_LT((damped.residual(op, psi, q, qd, qdd) - plain.residual(op, psi, q, qd, qdd) - cqd).norm(),
+              1e-13 * (1 + cqd.norm()));
+    if (rigid) {
+      EXPECT_EQ(blade.root_damping()(blade.offset(Field::lag), blade.offset(Field::lag)), 0.03);
+      EXPECT_EQ(blade.root_damping()(blade.offset(Field::flap), blade.offset(Field::flap)), 0.01);
+      EXPECT_NEAR(blade.coupled_pitch(q), -0.4 * q[blade.offset(Field::flap)] + 0.3 * q[blade.offset(Field::lag)], 1e-16);
+    } else {
+      // C Phi_i'(x_d) Phi_j'(x_d) with the modes' slopes.
+      const int i = blade.offset(Field::lag), j = blade.offset(Field::lag) + 1;
+      EXPECT_NEAR(blade.root_damping()(i, j),
+                  0.03 * blade.basis().shape(Field::lag, 0, 0.3, 1) * blade.basis().shape(Field::lag, 1, 0.3, 1), 1e-15);
+      EXPECT_EQ(blade.root_damping()(i, blade.offset(Field::flap)), 0.0);
+    }
+    // The couplings act: the residual differs from the uncoupled blade's by more than rounding.
+    EXPECT_GT((blade.residual(op, psi, q, qd, qdd) - damped.residual(op, psi, q, qd, qdd)).norm(), 1e-5);
 
     const Linearization l = blade.linearize(op, psi, q, qd, qdd);
     ASSERT_EQ(l.residual_inputs.cols(), BladeSystem::kInputCount);
@@ -381,10 +404,9 @@ flight: {collective: 0.1, advance_ratio: 0.3, shaft_angle: -0.05}
       EXPECT_LT((*exact[which][0] - fd.topRows(n)).norm(), 1e-6 * exact[which][0]->norm()) << which;
       EXPECT_LT((*exact[which][1] - fd.bottomRows(6)).norm(), 1e-6 * exact[which][1]->norm()) << "hub " << which;
     }
-    // The couplings' chain terms are present (the tangents differ from the damped, uncoupled blade's).
     const Tangents td = damped.tangents(op, psi, q, qd, qdd);
-    EXPECT_GT((l.tangents.stiffness - td.stiffness).norm(), 1e-3 * td.stiffness.norm());
-    EXPECT_GT((l.tangents.damping - td.damping).norm(), 1e-3 * td.damping.norm());
+    EXPECT_GT((l.tangents.stiffness - td.stiffness).norm(), 1e-4 * td.stiffness.norm());
+    EXPECT_GT((l.tangents.damping - td.damping).norm(), 1e-4 * td.damping.norm());
     for (int j = 0; j < BladeSystem::kInputCount; ++j) {
       double p[BladeSystem::kInputCount], m[BladeSystem::kInputCount];
       std::copy(in, in + BladeSystem::kInputCount, p);
@@ -398,5 +420,36 @@ flight: {collective: 0.1, advance_ratio: 0.3, shaft_angle: -0.05}
       EXPECT_LT((l.residual_inputs.col(j) - fi.head(n)).norm(), 1e-6 * l.residual_inputs.norm()) << "input " << j;
       EXPECT_LT((l.hub_inputs.col(j) - fi.tail(6)).norm(), 1e-6 * l.hub_inputs.norm()) << "hub input " << j;
     }
+  }
+}
+
+// Issue 12 item 4, elastic blade: a lag damper between hub and blade on the lag slope at x_d. One lag mode Phi
+// (unit tip, from the structure module's finite elements) is one coordinate, so in hover Re s = -c/(2 M) exactly
+// and the damper's share of it is -C Phi'(x_d)^2/(2 M) (the damper changes neither the equilibrium nor the other
+// terms): the exponent with the damper minus the one without, against the mode's own slope at x_d and the mass
+// of the linearisation (1e-12), for two stations; M is the structure module's generalised mass int m Phi^2 up to
+// the section's rotary inertia (k_m^2 terms, 1e-3 relative).
+TEST(blade, elastic_lag_damper_at_a_station) {
+  for (double station : {0.1, 0.5}) {
+    SCOPED_TRACE("x_d " + std::to_string(station));
+    const std::vector<std::string> one = {"blade.modes={flap: 0, lag: 1, torsion: 0}"};
+    std::vector<std::string> damped = one;
+    damped.insert(damped.end(), {"blade.lag_damper=0.05", "blade.damper_station=" + std::to_string(station)});
+    const BladeSystem with(load_model(kDir + "hodges_ormiston_comparison.yaml", damped));
+    const BladeSystem without(load_model(kDir + "hodges_ormiston_comparison.yaml", one));
+    const HoverEquilibrium ew = solve_hover(with), eo = solve_hover(without);
+    ASSERT_TRUE(ew.ok() && eo.ok()) << ew.message << eo.message;
+    const auto mw = hover_modes(with, ew), mo = hover_modes(without, eo);
+    ASSERT_EQ(mw.size(), 1u);
+    ASSERT_EQ(mo.size(), 1u);
+    const Eigen::VectorXd z = Eigen::VectorXd::Zero(1);
+    const double M = with.tangents(ew.operating_point, 0.0, ew.q, z, z).mass(0, 0);
+    EXPECT_NEAR(M, with.modes().lag[0].generalized_mass, 1e-3 * M);
+    const ModeShape& mode = with.modes().lag[0];
+    const double slope = mode.value(station, 1);
+    const double expected = -0.05 * slope * slope / (2 * M);
+    std::printf("[ measured ] x_d %.1f: damper share of Re s %.12f, -C Phi'^2/(2M) %.12f\n", station,
+                mw[0].exponent.real() - mo[0].exponent.real(), expected);
+    EXPECT_NEAR(mw[0].exponent.real() - mo[0].exponent.real(), expected, 1e-12);
   }
 }

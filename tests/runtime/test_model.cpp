@@ -213,9 +213,11 @@ TEST(model, bad_files) {
       {"coupling_not_finite", "14: key 'blade.pitch_flap_coupling': expected a finite number K = tan(delta_3) (|delta_3| < 90 deg), "
                               "got '.inf'"},
       {"damper_without_hinge",
-       "14: key 'blade.lag_damper': expected no lag term: blade.modes.lag is 0 (there is no lag hinge rotation for it "
-       "to act on)"},
-      {"damper_on_elastic", "17: key 'blade.lag_damper': only for a rigid blade (blade.structure is elastic)"},
+       "14: key 'blade.lag_damper': expected no lag term: blade.modes.lag is 0 (there is no lag rotation for it to act "
+       "on)"},
+      {"damper_station_missing",
+       "10: key 'blade.damper_station': missing required key; expected the station x/R of the dampers (on the slopes "
+       "there) on an elastic blade, since blade.flap_damper or blade.lag_damper is given"},
       {"too_many_modes",
        "21: key 'blade.modes.flap': expected at most 32 modes per field (the Galerkin assembly integrates with 32 "
        "Gauss points, so more modes of one field make its mass matrix singular), got '80'"},

@@ -257,6 +257,11 @@ const std::string kRigidDamped =
 const std::string kRigidDampedForward =
     replaced(kRigidDamped, "advance_ratio: 0.0", "advance_ratio: 0.2\n  shaft_angle: -0.05") +
     "analysis:\n  harmonics: 2\n";
+// An elastic blade with dampers on the slopes at x_d and pitch couplings on the slopes at x_p.
+const std::string kElasticDamped =
+    replaced(kElastic, "  coupling: 1.0\n",
+             "  coupling: 1.0\n  flap_damper: 0.01\n  lag_damper: 0.03\n  damper_station: 0.3\n"
+             "  pitch_flap_coupling: 0.3\n  pitch_lag_coupling: -0.2\n  pitch_link_station: 0.25\n");
 // Elastic with the other ways of giving the stiffnesses, and a spanwise table.
 const std::string kElasticOtherWays =
     replaced(replaced(replaced(kElastic, "lag_frequency: 0.7", "lag_stiffness: 0.03"), "flap_frequency: 1.15",
@@ -333,6 +338,10 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"blade.pitch_flap_coupling", kRigidDamped, "blade.pitch_flap_coupling=0.5"},
       {"blade.pitch_lag_coupling", kRigidDamped, "blade.pitch_lag_coupling=-0.4"},
       {"blade.lag_damper (forward)", kRigidDampedForward, "blade.lag_damper=0.05"},
+      {"blade.lag_damper (elastic)", kElasticDamped, "blade.lag_damper=0.05"},
+      {"blade.pitch_flap_coupling (elastic)", kElasticDamped, "blade.pitch_flap_coupling=0.5"},
+      {"blade.damper_station", kElasticDamped, "blade.damper_station=0.4"},
+      {"blade.pitch_link_station", kElasticDamped, "blade.pitch_link_station=0.35"},
       {"blade.pitch_lag_coupling (forward)", kRigidDampedForward, "blade.pitch_lag_coupling=-0.4"},
       {"blade.modes.flap", kElastic, "blade.modes.flap=1"},
       {"blade.modes.lag", kElastic, "blade.modes.lag=1"},
@@ -399,8 +408,8 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
     if (key == "rotor" || key == "blade" || key == "flight" || key == "aero" || key == "analysis") continue;
     EXPECT_TRUE(walked.count(key)) << key << " is not walked";
   }
-  // "blade.coupling (rigid)" and the two "(forward)" rows are no keys of their own.
-  EXPECT_EQ(walked.size() - 3 + 5, model_keys().size());
+  // "blade.coupling (rigid)", the two "(forward)" and the two "(elastic)" rows are no keys of their own.
+  EXPECT_EQ(walked.size() - 5 + 5, model_keys().size());
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -535,6 +544,8 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       {"blade.lag_damper", {"blade.lag_damper=0.05"}},
       {"blade.pitch_flap_coupling", {"blade.pitch_flap_coupling=0.5"}},
       {"blade.pitch_lag_coupling", {"blade.pitch_lag_coupling=-0.4"}},
+      {"blade.damper_station", {"blade.damper_station=0.4"}},
+      {"blade.pitch_link_station", {"blade.pitch_link_station=0.35"}},
       {"blade.modes.flap", {"blade.modes.flap=1", "blade.modes.flap=2"}},
       {"blade.modes.lag", {"blade.modes.lag=1", "blade.modes.lag=0"}},
       {"blade.modes.torsion", {"blade.modes.torsion=2", "blade.modes.torsion=0"}},
@@ -596,6 +607,8 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       {UsingCommand::modes, "modes rigid damped", kRigidDamped, "blade."},
       {UsingCommand::hover, "hover rigid damped", kRigidDamped, "blade."},
       {UsingCommand::floquet, "floquet rigid damped", kRigidDampedForward, "blade."},
+      {UsingCommand::modes, "modes elastic damped", kElasticDamped, "blade."},
+      {UsingCommand::hover, "hover elastic damped", kElasticDamped, "blade."},
       {UsingCommand::trim, "trim none", forward_none, ""},
       {UsingCommand::trim, "trim wind tunnel", forward_wind, "flight."},
       {UsingCommand::floquet, "floquet none", forward_none, "analysis."},

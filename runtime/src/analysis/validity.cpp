@@ -67,6 +67,7 @@ std::vector<ValidityWarning> check(const BladeSystem& blade, const OperatingPoin
     state(psi, q, qd);
     const double c = std::cos(psi), s = std::sin(psi);
     const double pitch = op.collective + op.theta_1c * c + op.theta_1s * s;
+    const double coupled = blade.coupled_pitch(q);  // the kinematic pitch couplings' share
     for (int k = 1; k <= validity::kStations; ++k) {
       const double x = e + (1.0 - e) * k / validity::kStations;
       const StationState st = station_state(blade, x, q, &qd);
@@ -79,11 +80,6 @@ std::vector<ValidityWarning> check(const BladeSystem& blade, const OperatingPoin
       if (u_t < validity::kMinTangentialVelocity) continue;
       const double lambda = op.inflow + x * (op.inflow_c * c + op.inflow_s * s);
       const double u_p = lambda + st.w_t + op.advance_ratio * (st.w_x + m.rotor.precone) * c;
-      // A rigid blade's kinematic pitch couplings (the slopes are the hinge rotations there).
-      const double coupled = m.blade.structure == Structure::rigid
-                                 ? -m.blade.pitch_flap_coupling.value_or(0.0) * st.w_x -
-                                       m.blade.pitch_lag_coupling.value_or(0.0) * st.v_x
-                                 : 0.0;
       alpha.offer(pitch + coupled + m.blade.twist * x + st.phi - u_p / u_t, x, psi);
     }
   }
@@ -201,9 +197,10 @@ std::vector<ValidityWarning> unused_keys(const Model& m, UsingCommand command) {
       for (const char* k : {"rotor.blades", "rotor.lock_number", "rotor.solidity", "rotor.lift_slope",
                             "rotor.profile_drag", "blade.chord", "blade.twist", "blade.coupling"})
         add(k, why);
-      for (const char* k : {"blade.flap_damper", "blade.lag_damper"})
+      for (const char* k : {"blade.flap_damper", "blade.lag_damper", "blade.damper_station"})
         add(k, "the uncoupled modes are the undamped natural frequencies");
-      for (const char* k : {"blade.pitch_flap_coupling", "blade.pitch_lag_coupling"}) add(k, why);
+      for (const char* k : {"blade.pitch_flap_coupling", "blade.pitch_lag_coupling", "blade.pitch_link_station"})
+        add(k, why);
       if (!rigid) add("analysis.scheme", "the elastic blade's modes come from the beam model, not the scheme");
       // The generated rigid-blade stiffness at zero pitch has no precone term (the elastic beam model's cos^2 of the
       // precone in the tension has no counterpart there).

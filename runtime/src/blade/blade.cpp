@@ -177,9 +177,10 @@ struct BladeSystem::Calibration {
   // calibration, so a shared calibration serves models that differ in it).
   void setup(const OperatingPoint* op, bool reversed_flow, const PitchShift& shift, double x, double psi,
              gen::StationArgs& a) const;
-  void input_directions(const OperatingPoint& op, double x, double psi, InputDirection* d) const;
+  // theta_shift: the coupled pitch, which the stiffness axes of an elastic blade turn with too.
+  void input_directions(const OperatingPoint& op, double theta_shift, double x, double psi, InputDirection* d) const;
   StationSetup station(const OperatingPoint& op, bool reversed_flow, const PitchShift& shift) const;
-  InputSetup inputs(const OperatingPoint& op) const;
+  InputSetup inputs(const OperatingPoint& op, double theta_shift) const;
   // Every evaluation: the assembled densities at the coupled pitch plus the root springs and dampers, with the
   // couplings' chain rule in the tangents (BladeSystem::linearize).
   Linearization linearize(const OperatingPoint& op, bool reversed_flow, double psi, const Eigen::VectorXd& q,
@@ -239,11 +240,11 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
                      double x, double psi, gen::StationArgs& a) { cp->setup(&op, rev, {}, x, psi, a); };
   auto at_rest = [cp](double x, double psi, gen::StationArgs& a) { cp->setup(nullptr, false, {}, x, psi, a); };
   auto inputs = [cp, op = initial_operating_point(model_)](double x, double psi, InputDirection* d) {
-    cp->input_directions(op, x, psi, d);
+    cp->input_directions(op, 0.0, x, psi, d);
   };
-  // Kinematic pitch couplings (rigid blade only: the loader refuses them on an elastic one): two more input
-  // directions, a uniform theta_t and theta_tt, give the chain rule through the coupled pitch rates.
-  c.pitch_coupled = rigid() && (b.pitch_flap_coupling.value_or(0.0) != 0.0 || b.pitch_lag_coupling.value_or(0.0) != 0.0);
+  // Kinematic pitch couplings: two more input directions, a uniform theta_t and theta_tt, give the chain rule
+  // through the coupled pitch rates.
+  c.pitch_coupled = b.pitch_flap_coupling.value_or(0.0) != 0.0 || b.pitch_lag_coupling.value_or(0.0) != 0.0;
   const int input_count = kInputCount + (c.pitch_coupled ? kCouplingInputs : 0);
 
   if (!rigid()) {
@@ -317,11 +318,24 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
       }
     }
     basis_ = std::make_unique<ModeBasis>(modes_, counts);
-    assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes, kInputCount, inputs);
+    assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes, input_count, inputs);
     conservative_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, at_rest, nodes);
     springs_ = Eigen::MatrixXd::Zero(size(), size());
+    // Dampers between hub and blade on the slopes at x_d: C Phi_i'(x_d) Phi_j'(x_d) on the field's coordinates;
+    // the couplings on the slopes at x_p: d theta/dq_i = -K Phi_i'(x_p) (Phi the field's modes).
     c.dampers = Eigen::MatrixXd::Zero(size(), size());
     c.theta_q = Eigen::VectorXd::Zero(size());
+    for (Field f : {Field::lag, Field::flap}) {
+      const double C = (f == Field::lag ? b.lag_damper : b.flap_damper).value_or(0.0);
+      const double K = (f == Field::lag ? b.pitch_lag_coupling : b.pitch_flap_coupling).value_or(0.0);
+      for (int i = 0; i < count(f); ++i) {
+        if (K != 0.0) c.theta_q[offset(f) + i] = -K * basis_->shape(f, i, *b.pitch_link_station, 1);
+        if (C == 0.0) continue;
+        for (int j = 0; j < count(f); ++j)
+          c.dampers(offset(f) + i, offset(f) + j) =
+              C * basis_->shape(f, i, *b.damper_station, 1) * basis_->shape(f, j, *b.damper_station, 1);
+      }
+    }
     // Root torsion spring K_phi = f*GJ: the modes are computed with it, but the generated densities have no root
     // terms, so its energy K_phi*phi(e)^2/2 is added here on the torsion coordinates.
     if (roots_.torsion_spring)
@@ -456,7 +470,7 @@ Eigen::MatrixXd BladeSystem::Calibration::springs_at(const OperatingPoint& op, d
   return out;
 }
 
-void BladeSystem::Calibration::input_directions(const OperatingPoint& op, double x, double psi,
+void BladeSystem::Calibration::input_directions(const OperatingPoint& op, double theta_shift, double x, double psi,
                                                 InputDirection* d) const {
   const double c = std::cos(psi), s = std::sin(psi);
   for (int j = 0; j < kInputCount + (pitch_coupled ? kCouplingInputs : 0); ++j) d[j] = InputDirection{};
@@ -471,7 +485,7 @@ void BladeSystem::Calibration::input_directions(const OperatingPoint& op, double
   const double R = model.blade.coupling.value_or(1.0);
   if (R == 1.0 || model.blade.structure == Structure::rigid) return;
   const double EIy = beam.flap_stiffness(x), EIz = beam.lag_stiffness(x);
-  const double delta = (1.0 - R) * (op.collective + op.theta_1c * c + op.theta_1s * s);
+  const double delta = (1.0 - R) * (op.collective + op.theta_1c * c + op.theta_1s * s + theta_shift);
   const double dy = (EIz - EIy) * std::sin(2 * delta), dyz = (EIz - EIy) * std::cos(2 * delta);
   const double weight[3] = {1.0, c, s};
   for (int j = 0; j < 3; ++j) {
@@ -491,6 +505,9 @@ const Basis& BladeSystem::basis() const { return *cal_->basis; }
 const Assembler& BladeSystem::assembler() const { return *cal_->assembler; }
 const Eigen::MatrixXd& BladeSystem::spring_stiffness() const { return cal_->springs; }
 const Eigen::MatrixXd& BladeSystem::root_damping() const { return cal_->dampers; }
+double BladeSystem::coupled_pitch(const Eigen::VectorXd& q) const {
+  return cal_->pitch_coupled ? cal_->theta_q.dot(q) : 0.0;
+}
 
 void BladeSystem::setup(const OperatingPoint& op, double x, double psi, gen::StationArgs& a) const {
   cal_->setup(&op, model_.aero.reversed_flow, {}, x, psi, a);
@@ -503,8 +520,10 @@ StationSetup BladeSystem::Calibration::station(const OperatingPoint& op, bool re
   };
 }
 
-InputSetup BladeSystem::Calibration::inputs(const OperatingPoint& op) const {
-  return [this, &op](double x, double psi, InputDirection* d) { input_directions(op, x, psi, d); };
+InputSetup BladeSystem::Calibration::inputs(const OperatingPoint& op, double theta_shift) const {
+  return [this, &op, theta_shift](double x, double psi, InputDirection* d) {
+    input_directions(op, theta_shift, x, psi, d);
+  };
 }
 
 Eigen::VectorXd BladeSystem::residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
@@ -579,7 +598,8 @@ Linearization BladeSystem::Calibration::linearize(const OperatingPoint& op, bool
   LinearizeRequest inner = request;
   const bool chain = pitch_coupled && (request.tangents || request.hub_tangents);
   if (chain) inner.inputs = true;
-  Linearization l = assembler->linearize(station(op, reversed_flow, sh), inputs(op), psi, q, qd, qdd, inner);
+  Linearization l =
+      assembler->linearize(station(op, reversed_flow, sh), inputs(op, sh.theta), psi, q, qd, qdd, inner);
   Eigen::MatrixXd d_alpha;
   const Eigen::MatrixXd K = springs_at(op, psi, &d_alpha, sh.theta);
   l.residual.noalias() += K * q;

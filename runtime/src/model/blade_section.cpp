@@ -6,8 +6,9 @@
 namespace rotor::model_io {
 
 const std::vector<std::string> kBladeCommonKeys = {
-    "structure", "chord",          "mass_radius_of_gyration", "inertia_ratio", "tension_torsion",
-    "twist",     "flap_frequency", "lag_frequency",           "modes",         "coupling"};
+    "structure",   "chord",          "mass_radius_of_gyration", "inertia_ratio",       "tension_torsion",
+    "twist",       "flap_frequency", "lag_frequency",           "modes",               "coupling",
+    "flap_damper", "lag_damper",     "pitch_flap_coupling",     "pitch_lag_coupling"};
 const std::vector<std::string> kBladeElasticKeys = {"flap_stiffness",
                                                     "lag_stiffness",
                                                     "torsion_stiffness",
@@ -16,10 +17,11 @@ const std::vector<std::string> kBladeElasticKeys = {"flap_stiffness",
                                                     "nonrotating_lag_frequency",
                                                     "nonrotating_torsion_frequency",
                                                     "sections",
-                                                    "root_torsion_stiffness"};
-const std::vector<std::string> kBladeRigidKeys = {
-    "hinge_offset", "torsion",     "flap_spring",         "lag_spring",        "torsion_spring",
-    "flap_damper",  "lag_damper",  "pitch_flap_coupling", "pitch_lag_coupling"};
+                                                    "root_torsion_stiffness",
+                                                    "damper_station",
+                                                    "pitch_link_station"};
+const std::vector<std::string> kBladeRigidKeys = {"hinge_offset", "torsion", "flap_spring", "lag_spring",
+                                                  "torsion_spring"};
 const std::vector<std::string> kModesKeys = {"flap", "lag", "torsion"};
 const std::vector<std::string> kSectionKeys = {
     "x", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass_radius_of_gyration"};
@@ -321,9 +323,14 @@ bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
   }
   b.tension_torsion = optional_number(in, s, "tension_torsion", kNonNegative);
 
-  // Root dampers and kinematic pitch couplings act on a hinge rotation: refused where that hinge is switched off
-  // (they would change nothing).
-  const auto on_hinge = [&](const std::string& name, const std::string& field, int modes, const Range* range) {
+  return springs;
+}
+
+// Root dampers and kinematic pitch couplings (both structures): each acts on a flap or lag rotation (the hinge of a
+// rigid blade, the slope at a station of an elastic one), so it is refused where that field is switched off; an
+// elastic blade needs the station of each kind given, and a station only with its kind.
+void read_root_terms(const Reader& in, const Mapping& s, double root, Blade& b) {
+  const auto on_field = [&](const std::string& name, const std::string& field, int modes, const Range* range) {
     const Entry* e = s.find(name);
     if (e == nullptr) return std::optional<double>{};
     double v = 0.0;
@@ -336,14 +343,32 @@ bool read_rigid_blade(const Reader& in, const Mapping& s, Blade& b) {
     }
     if (modes == 0)
       in.fail(e->line, e->key, "expected no " + field + " term: blade.modes." + field + " is 0 (there is no " + field +
-                                   " hinge rotation for it to act on)");
+                                   " rotation for it to act on)");
     return std::optional<double>{v};
   };
-  b.flap_damper = on_hinge("flap_damper", "flap", b.modes.flap, &kNonNegative);
-  b.lag_damper = on_hinge("lag_damper", "lag", b.modes.lag, &kNonNegative);
-  b.pitch_flap_coupling = on_hinge("pitch_flap_coupling", "flap", b.modes.flap, nullptr);
-  b.pitch_lag_coupling = on_hinge("pitch_lag_coupling", "lag", b.modes.lag, nullptr);
-  return springs;
+  b.flap_damper = on_field("flap_damper", "flap", b.modes.flap, &kNonNegative);
+  b.lag_damper = on_field("lag_damper", "lag", b.modes.lag, &kNonNegative);
+  b.pitch_flap_coupling = on_field("pitch_flap_coupling", "flap", b.modes.flap, nullptr);
+  b.pitch_lag_coupling = on_field("pitch_lag_coupling", "lag", b.modes.lag, nullptr);
+  if (b.structure != Structure::elastic) return;
+  const Range station{root, true, 1.0, false, "> " + format_number(root) + " (rotor.hub_radius) and <= 1"};
+  const auto station_of = [&](const std::string& name, bool needed, const std::string& what, const std::string& keys) {
+    const Entry* e = s.find(name);
+    if (e == nullptr) {
+      if (needed)
+        in.fail(s.line(), s.dotted(name),
+                "missing required key; expected the station x/R of the " + what + " on an elastic blade, since " + keys +
+                    " is given");
+      return std::optional<double>{};
+    }
+    if (!needed) in.fail(e->line, e->key, "expected no station: no " + keys + " is given");
+    return std::optional<double>{number_in(in, *e, station)};
+  };
+  b.damper_station = station_of("damper_station", b.flap_damper || b.lag_damper, "dampers (on the slopes there)",
+                                "blade.flap_damper or blade.lag_damper");
+  b.pitch_link_station =
+      station_of("pitch_link_station", b.pitch_flap_coupling || b.pitch_lag_coupling,
+                 "pitch couplings (on the slopes there)", "blade.pitch_flap_coupling or blade.pitch_lag_coupling");
 }
 
 }  // namespace
@@ -376,6 +401,7 @@ void read_blade(const Reader& in, const Mapping& s, std::optional<double> hub_ra
   } else {
     turns = read_rigid_blade(in, s, b);
   }
+  read_root_terms(in, s, b.structure == Structure::elastic ? hub_radius.value_or(0.0) : b.hinge_offset.value_or(0.0), b);
   if (b.modes.flap > 0 && b.modes.lag > 0 && turns) {
     b.coupling = number_in(in, s.require("coupling", "the elastic coupling parameter R, >= 0 and <= 1"), kClosedUnit);
   } else {

@@ -165,14 +165,19 @@ class BladeSystem {
   const Eigen::MatrixXd& spring_stiffness() const;
   /// Root dampers as a damping matrix on the coordinates (by m0*Omega*R^3), added as C q' to the residual and C
   /// to the damping tangent of every evaluation (not to conservative_tangents). Rigid blade: C_beta
-  /// (blade.flap_damper) and C_zeta (blade.lag_damper) on the hinge rotations, diagonal; elastic blade: zero.
+  /// (blade.flap_damper) and C_zeta (blade.lag_damper) on the hinge rotations, diagonal. Elastic blade: dampers
+  /// between hub and blade on the slopes at blade.damper_station x_d, C Phi_i'(x_d) Phi_j'(x_d) on the coordinates
+  /// of the field (Phi its modes).
   const Eigen::MatrixXd& root_damping() const;
 
-  /// Kinematic pitch couplings (rigid blade, blade.pitch_flap_coupling K_Pbeta and blade.pitch_lag_coupling
-  /// K_Pzeta): every evaluation at (q, q', q'') feeds the densities the pitch theta_control - K_Pbeta beta -
-  /// K_Pzeta zeta (and its rates with beta', zeta' and beta'', zeta''), the root springs turn with it too, and the
-  /// tangents include the chain rule through it (exact: the generated input tangents along a uniform pitch and
-  /// its rates). setup() is the station at zero coupled pitch.
+  /// Kinematic pitch couplings (blade.pitch_flap_coupling K_Pbeta, blade.pitch_lag_coupling K_Pzeta): every
+  /// evaluation at (q, q', q'') feeds the densities the pitch theta_control - K_Pbeta beta - K_Pzeta zeta at every
+  /// station (and its rates with beta', zeta' and beta'', zeta''), beta, zeta the hinge rotations of a rigid blade
+  /// or the slopes w'(x_p), v'(x_p) at blade.pitch_link_station of an elastic one; the root springs and the
+  /// stiffness axes turn with it as with the control pitch, and the tangents include the chain rule through it
+  /// (exact: the generated input tangents along a uniform pitch and its rates). setup() is the station at zero
+  /// coupled pitch. coupled_pitch(q) is that added pitch, rad (0 without couplings).
+  double coupled_pitch(const Eigen::VectorXd& q) const;
 
   /// Generalised residual at azimuth psi, root springs and dampers included.
   Eigen::VectorXd residual(const OperatingPoint& op, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,

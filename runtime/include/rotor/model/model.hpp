@@ -130,6 +130,22 @@ struct Blade {
   /// lag are active (rigid: and one of them has a nonzero root spring). The rigid blade's springs do not turn
   /// with the pitch, so there it changes no result (docs/model_format.md).
   std::optional<double> coupling;
+  /// Linear viscous dampers between hub and blade, moment per unit rate of rotation, by m0*Omega*R^3 (>= 0;
+  /// absent = none): on the flap and lag hinge rotations beta, zeta of a rigid blade; on the slopes w'(x_d),
+  /// v'(x_d) at damper_station x_d of an elastic blade. They do not turn with the pitch.
+  std::optional<double> flap_damper;
+  std::optional<double> lag_damper;
+  /// Kinematic pitch couplings, dimensionless (any finite number; absent = none): the pitch at the bearing is
+  /// theta_control - K_Pbeta*beta - K_Pzeta*zeta (K_Pbeta = tan delta_3: positive gives nose-down pitch for flap
+  /// up; zeta positive lead), with beta, zeta the hinge rotations of a rigid blade or the slopes w'(x_p), v'(x_p)
+  /// at pitch_link_station x_p of an elastic blade.
+  std::optional<double> pitch_flap_coupling;
+  std::optional<double> pitch_lag_coupling;
+  /// Elastic blade: the stations x_d of the dampers and x_p of the couplings, by R (e < x <= 1); set exactly
+  /// when a damper (a coupling) is given.
+  std::optional<double> damper_station;
+  std::optional<double> pitch_link_station;
+
   /// Root torsion stiffness ratio f = K_phi*R/GJ (dimensionless, >= 0); absent means built-in (clamped).
   /// Elastic blade only. (K_phi in m0*Omega^2*R^3 is f*GJ.)
   std::optional<double> root_torsion_stiffness;
@@ -160,16 +176,6 @@ struct Blade {
   /// Root-torsion (pitch) spring K_phi of a rigid blade, by m0*Omega^2*R^3 (>= 0; 0 = a free pitch rotation),
   /// given instead of blade.torsion (rigid_torsion_frequency): a pitch degree of freedom restrained by K_phi.
   std::optional<double> rigid_torsion_spring;
-  /// Linear viscous root dampers of a rigid blade about the flap and lag hinges, moment per unit hinge rate, by
-  /// m0*Omega*R^3 (>= 0; absent = none): C_beta*beta' and C_zeta*zeta' in the hinge equations. They act on the
-  /// hinge rotations in the hub frame (they do not turn with the pitch).
-  std::optional<double> flap_damper;
-  std::optional<double> lag_damper;
-  /// Kinematic pitch couplings of a rigid blade, dimensionless (any finite number; absent = none): the pitch at
-  /// the bearing is theta_control - K_Pbeta*beta - K_Pzeta*zeta (K_Pbeta = tan delta_3: positive gives nose-down
-  /// pitch for flap up; zeta positive lead).
-  std::optional<double> pitch_flap_coupling;
-  std::optional<double> pitch_lag_coupling;
 
   /// Galerkin modes per field.
   Modes modes;

@@ -1,4 +1,4 @@
-# Bad model: a lag damper on an elastic blade (today only the rigid blade has root dampers).
+# Bad model: a lag damper on an elastic blade without the station it acts at (blade.damper_station).
 rotor:
   blades: 4
   lock_number: 5.0
