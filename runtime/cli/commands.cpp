@@ -411,16 +411,18 @@ int run_info(const Options& o) {
       for (Field f : {Field::lag, Field::flap, Field::torsion})
         if (blade_sys->count(f) > 0) springs[to_string(f)] = K(blade_sys->offset(f), blade_sys->offset(f));
       blade["root_springs"] = springs;
-      // Root dampers (by m0 Omega R^3) and kinematic pitch couplings, when given.
-      json dampers = json::object();
-      if (b.flap_damper) dampers["flap"] = *b.flap_damper;
-      if (b.lag_damper) dampers["lag"] = *b.lag_damper;
-      if (!dampers.empty()) blade["root_dampers"] = dampers;
-      json couplings = json::object();
-      if (b.pitch_flap_coupling) couplings["pitch_flap"] = *b.pitch_flap_coupling;
-      if (b.pitch_lag_coupling) couplings["pitch_lag"] = *b.pitch_lag_coupling;
-      if (!couplings.empty()) blade["pitch_couplings"] = couplings;
     }
+    // Root dampers (by m0 Omega R^3) and kinematic pitch couplings, when given, with their stations (elastic).
+    json dampers = json::object();
+    if (b.flap_damper) dampers["flap"] = *b.flap_damper;
+    if (b.lag_damper) dampers["lag"] = *b.lag_damper;
+    if (b.damper_station) dampers["station"] = *b.damper_station;
+    if (!dampers.empty()) blade["root_dampers"] = dampers;
+    json couplings = json::object();
+    if (b.pitch_flap_coupling) couplings["pitch_flap"] = *b.pitch_flap_coupling;
+    if (b.pitch_lag_coupling) couplings["pitch_lag"] = *b.pitch_lag_coupling;
+    if (b.pitch_link_station) couplings["station"] = *b.pitch_link_station;
+    if (!couplings.empty()) blade["pitch_couplings"] = couplings;
     json flight = {{"advance_ratio", m.flight.advance_ratio}, {"trim", to_string(m.flight.trim)}};
     if (m.flight.collective) flight["collective"] = *m.flight.collective;
     if (m.flight.thrust_coefficient) flight["thrust_coefficient"] = *m.flight.thrust_coefficient;
