@@ -326,11 +326,13 @@ flight: {collective: 0.1, advance_ratio: 0.3, shaft_angle: -0.05}
     a.insert(a.end(), b.begin(), b.end());
     return a;
   };
-  for (const auto& [scheme, rigid] : {std::pair<const char*, bool>{"linear", true}, {"hodges_dowell", true},
-                                      {"hodges_dowell", false}}) {
-    SCOPED_TRACE(std::string(scheme) + (rigid ? " rigid" : " elastic"));
+  for (const auto& [scheme_name, rigid_blade] : {std::pair<const char*, bool>{"linear", true}, {"hodges_dowell", true},
+                                                  {"hodges_dowell", false}}) {
+    const std::string scheme = scheme_name;
+    const bool rigid = rigid_blade;
+    SCOPED_TRACE(scheme + (rigid ? " rigid" : " elastic"));
     const std::vector<std::string> base =
-        rigid ? std::vector<std::string>{std::string("analysis.scheme=") + scheme} : elastic;
+        rigid ? std::vector<std::string>{"analysis.scheme=" + scheme} : elastic;
     const auto make = [&](const std::vector<std::string>& o) {
       return rigid ? parse_model(yaml, "coupled.yaml", o) : load_model(kDir + "seed001_soft_inplane.yaml", o);
     };

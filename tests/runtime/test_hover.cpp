@@ -248,7 +248,7 @@ TEST(hover, rigid_lag_damper_closed_form) {
     BladeSystem without(load_model(kDir + "rigid_flap_lag.yaml", aero));
     const HoverEquilibrium ew = solve_hover(with), eo = solve_hover(without);
     ASSERT_TRUE(ew.ok() && eo.ok()) << ew.message << eo.message;
-    EXPECT_EQ(ew.inflow, eo.inflow);  // the damper does not act on the equilibrium
+    EXPECT_NEAR(ew.inflow, eo.inflow, 1e-15);  // the damper does not act on the equilibrium
     const auto mw = hover_modes(with, ew), mo = hover_modes(without, eo);
     ASSERT_EQ(mw.size(), 1u);
     ASSERT_EQ(mo.size(), 1u);

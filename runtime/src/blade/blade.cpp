@@ -325,6 +325,13 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     // the couplings on the slopes at x_p: d theta/dq_i = -K Phi_i'(x_p) (Phi the field's modes).
     c.dampers = Eigen::MatrixXd::Zero(size(), size());
     c.theta_q = Eigen::VectorXd::Zero(size());
+    // (The loader requires the stations with the keys; a Model built in code is held to the same.)
+    if ((b.flap_damper || b.lag_damper) && !b.damper_station)
+      fail_model(model_, b.lag_damper ? "blade.lag_damper" : "blade.flap_damper",
+                 "an elastic blade's damper needs blade.damper_station");
+    if ((b.pitch_flap_coupling || b.pitch_lag_coupling) && !b.pitch_link_station)
+      fail_model(model_, b.pitch_lag_coupling ? "blade.pitch_lag_coupling" : "blade.pitch_flap_coupling",
+                 "an elastic blade's pitch coupling needs blade.pitch_link_station");
     for (Field f : {Field::lag, Field::flap}) {
       const double C = (f == Field::lag ? b.lag_damper : b.flap_damper).value_or(0.0);
       const double K = (f == Field::lag ? b.pitch_lag_coupling : b.pitch_flap_coupling).value_or(0.0);
