@@ -67,6 +67,7 @@ std::vector<ValidityWarning> check(const BladeSystem& blade, const OperatingPoin
     state(psi, q, qd);
     const double c = std::cos(psi), s = std::sin(psi);
     const double pitch = op.collective + op.theta_1c * c + op.theta_1s * s;
+    const double coupled = blade.coupled_pitch(q);  // the kinematic pitch couplings' share
     for (int k = 1; k <= validity::kStations; ++k) {
       const double x = e + (1.0 - e) * k / validity::kStations;
       const StationState st = station_state(blade, x, q, &qd);
@@ -79,7 +80,7 @@ std::vector<ValidityWarning> check(const BladeSystem& blade, const OperatingPoin
       if (u_t < validity::kMinTangentialVelocity) continue;
       const double lambda = op.inflow + x * (op.inflow_c * c + op.inflow_s * s);
       const double u_p = lambda + st.w_t + op.advance_ratio * (st.w_x + m.rotor.precone) * c;
-      alpha.offer(pitch + m.blade.twist * x + st.phi - u_p / u_t, x, psi);
+      alpha.offer(pitch + coupled + m.blade.twist * x + st.phi - u_p / u_t, x, psi);
     }
   }
   std::vector<ValidityWarning> out;
@@ -195,6 +196,10 @@ std::vector<ValidityWarning> unused_keys(const Model& m, UsingCommand command) {
       const std::string why = "the uncoupled modes are those of the blade at zero pitch, without airloads";
       for (const char* k : {"rotor.blades", "rotor.lock_number", "rotor.solidity", "rotor.lift_slope",
                             "rotor.profile_drag", "blade.chord", "blade.twist", "blade.coupling"})
+        add(k, why);
+      for (const char* k : {"blade.flap_damper", "blade.lag_damper", "blade.damper_station"})
+        add(k, "the uncoupled modes are the undamped natural frequencies");
+      for (const char* k : {"blade.pitch_flap_coupling", "blade.pitch_lag_coupling", "blade.pitch_link_station"})
         add(k, why);
       if (!rigid) add("analysis.scheme", "the elastic blade's modes come from the beam model, not the scheme");
       // The generated rigid-blade stiffness at zero pitch has no precone term (the elastic beam model's cos^2 of the
