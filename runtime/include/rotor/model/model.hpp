@@ -127,8 +127,8 @@ struct Blade {
   /// Elastic coupling parameter R of Ormiston & Hodges, dimensionless, in [0, 1]: the fraction of the bending
   /// flexibility outboard of the pitch bearing, which turns with the pitch (1 = completely coupled, as a
   /// uniform cantilever; 0 = all flexibility inboard, uncoupled). Set when given; required when both flap and
-  /// lag are active (rigid: and one of them has a nonzero root spring). The rigid blade's springs do not turn
-  /// with the pitch, so there it changes no result (docs/model_format.md).
+  /// lag are active (rigid: and one of them has a nonzero root spring). A rigid blade's flap and lag root springs
+  /// turn by R times the pitch, as the sections of an elastic blade do (docs/model_format.md).
   std::optional<double> coupling;
   /// Linear viscous dampers between hub and blade, moment per unit rate of rotation, by m0*Omega*R^3 (>= 0;
   /// absent = none): on the flap and lag hinge rotations beta, zeta of a rigid blade; on the slopes w'(x_d),
