@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -50,6 +51,32 @@ double frequency(const std::vector<UncoupledMode>& modes, Field f, int index) {
     if (m.field == f && m.index == index) return m.frequency;
   ADD_FAILURE() << "no " << to_string(f) << " mode " << index;
   return 0;
+}
+
+// The mass, damping and stiffness tangents of l, of the blade equations and of the hub loads, against central
+// differences (step h) in qdd, qd and q of both(q, qd, qdd) = (residual; hub loads), to 1e-6 relative.
+void expect_tangents_match_differences(
+    const Linearization& l,
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&, const Eigen::VectorXd&, const Eigen::VectorXd&)>& both,
+    const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, double h,
+    const std::string& what) {
+  const Eigen::Index n = q.size();
+  const Eigen::MatrixXd* exact[3][2] = {{&l.tangents.mass, &l.hub_tangents.mass},
+                                        {&l.tangents.damping, &l.hub_tangents.damping},
+                                        {&l.tangents.stiffness, &l.hub_tangents.stiffness}};
+  for (int which = 0; which < 3; ++which) {
+    Eigen::MatrixXd fd(n + 6, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+      e[j] = h;
+      fd.col(j) = which == 0   ? (both(q, qd, qdd + e) - both(q, qd, qdd - e)) / (2 * h)
+                  : which == 1 ? (both(q, qd + e, qdd) - both(q, qd - e, qdd)) / (2 * h)
+                               : (both(q + e, qd, qdd) - both(q - e, qd, qdd)) / (2 * h);
+    }
+    EXPECT_LT((*exact[which][0] - fd.topRows(n)).norm(), 1e-6 * exact[which][0]->norm()) << what << " " << which;
+    EXPECT_LT((*exact[which][1] - fd.bottomRows(6)).norm(), 1e-6 * exact[which][1]->norm())
+        << what << " hub " << which;
+  }
 }
 
 }  // namespace
@@ -248,22 +275,7 @@ TEST(blade, linearization_matches_finite_differences) {
       r << blade.residual(op, psi, a, b, c), blade.hub_loads(op, psi, a, b, c, false).value;
       return r;
     };
-    const Eigen::MatrixXd* exact[3][2] = {{&l.tangents.mass, &l.hub_tangents.mass},
-                                          {&l.tangents.damping, &l.hub_tangents.damping},
-                                          {&l.tangents.stiffness, &l.hub_tangents.stiffness}};
-    for (int which = 0; which < 3; ++which) {
-      Eigen::MatrixXd fd(n + 6, n);
-      for (int j = 0; j < n; ++j) {
-        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-        e[j] = h;
-        fd.col(j) = which == 0   ? (both(q, qd, qdd + e) - both(q, qd, qdd - e)) / (2 * h)
-                    : which == 1 ? (both(q, qd + e, qdd) - both(q, qd - e, qdd)) / (2 * h)
-                                 : (both(q + e, qd, qdd) - both(q - e, qd, qdd)) / (2 * h);
-      }
-      EXPECT_LT((*exact[which][0] - fd.topRows(n)).norm(), 1e-6 * exact[which][0]->norm()) << scheme << " " << which;
-      EXPECT_LT((*exact[which][1] - fd.bottomRows(6)).norm(), 1e-6 * exact[which][1]->norm())
-          << scheme << " hub " << which;
-    }
+    expect_tangents_match_differences(l, both, q, qd, qdd, h, scheme);
     Eigen::MatrixXd fi(n + 6, BladeSystem::kInputCount);
     for (int j = 0; j < BladeSystem::kInputCount; ++j) {
       double p[BladeSystem::kInputCount], m[BladeSystem::kInputCount];
@@ -391,21 +403,7 @@ flight: {collective: 0.1, advance_ratio: 0.3, shaft_angle: -0.05}
       r << blade.residual(op, psi, a, b, c), blade.hub_loads(op, psi, a, b, c, false).value;
       return r;
     };
-    const Eigen::MatrixXd* exact[3][2] = {{&l.tangents.mass, &l.hub_tangents.mass},
-                                          {&l.tangents.damping, &l.hub_tangents.damping},
-                                          {&l.tangents.stiffness, &l.hub_tangents.stiffness}};
-    for (int which = 0; which < 3; ++which) {
-      Eigen::MatrixXd fd(n + 6, n);
-      for (int j = 0; j < n; ++j) {
-        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-        e[j] = h;
-        fd.col(j) = which == 0   ? (both(q, qd, qdd + e) - both(q, qd, qdd - e)) / (2 * h)
-                    : which == 1 ? (both(q, qd + e, qdd) - both(q, qd - e, qdd)) / (2 * h)
-                                 : (both(q + e, qd, qdd) - both(q - e, qd, qdd)) / (2 * h);
-      }
-      EXPECT_LT((*exact[which][0] - fd.topRows(n)).norm(), 1e-6 * exact[which][0]->norm()) << which;
-      EXPECT_LT((*exact[which][1] - fd.bottomRows(6)).norm(), 1e-6 * exact[which][1]->norm()) << "hub " << which;
-    }
+    expect_tangents_match_differences(l, both, q, qd, qdd, h, "");
     const Tangents td = damped.tangents(op, psi, q, qd, qdd);
     EXPECT_GT((l.tangents.stiffness - td.stiffness).norm(), 1e-4 * td.stiffness.norm());
     EXPECT_GT((l.tangents.damping - td.damping).norm(), 1e-4 * td.damping.norm());
