@@ -1,9 +1,25 @@
 // The model files the runtime tests share (header-only, test code).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <string>
 
+#include "rotor/model/model.hpp"
+
 namespace rotor::test {
+
+// The what() of the ModelError that `f` throws, or "" (and a test failure) if it throws none.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ModelError thrown";
+  return "";
+}
 
 // A complete valid elastic hover model; tests edit one line of it.
 inline const std::string kElasticModel = R"(rotor:

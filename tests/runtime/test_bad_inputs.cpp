@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "rotor/model/model.hpp"
+#include "cli_fixtures.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -24,17 +25,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using rotor::test::slurp;
+
 const std::string kSrc = ROTOR_SOURCE_DIR;
 constexpr int kTimeoutSeconds = 60;  // generous for sanitizer builds; a healthy run takes milliseconds
 
 std::string exe(const char* env, const char* sub, const char* name) {
   if (const char* e = std::getenv(env)) return e;
   return (fs::canonical("/proc/self/exe").parent_path().parent_path() / sub / name).string();
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
 struct Run {

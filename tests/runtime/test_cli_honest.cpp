@@ -35,11 +35,15 @@
 #include "rotor/analysis/hover.hpp"
 #include "rotor/blade/blade.hpp"
 #include "rotor/model/model.hpp"
+#include "cli_fixtures.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+using rotor::test::rotor_exe;
+using rotor::test::slurp;
 
 const std::string kSrc = ROTOR_SOURCE_DIR;
 const std::string kSoft = "models/blades/seed001_soft_inplane.yaml";  // propulsive trim, C_W/sigma 0.07, sigma 0.1
@@ -47,16 +51,6 @@ const std::string kRigid = "models/blades/rigid_flap_lag.yaml";
 // The propulsive model in hover: its thrust target is the weight C_W = (C_W/sigma) sigma.
 const std::string kSoftHover = kSoft + " --set flight.advance_ratio=0";
 const double kWeight = 0.07 * 0.1;
-
-std::string rotor_exe() {
-  if (const char* e = std::getenv("ROTOR_EXE")) return e;
-  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "runtime" / "rotor").string();
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
 
 struct RunResult {
   int code = -1;

@@ -33,11 +33,15 @@
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/hover.hpp"
 #include "rotor/model/model.hpp"
+#include "cli_fixtures.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+using rotor::test::rotor_exe;
+using rotor::test::slurp;
 
 const std::string kSrc = ROTOR_SOURCE_DIR;
 const std::string kRigid = kSrc + "/models/blades/rigid_flap_lag.yaml";
@@ -46,16 +50,6 @@ const std::string kSingular = " --set blade.lag_frequency=0";  // on kRigid
 const std::string kForward = " --set flight.advance_ratio=0.2 --set flight.shaft_angle=0";
 const std::string kNonFinite = " --set rotor.lock_number=1e308";  // on either
 constexpr double kTolerance = 1e-10;  // the default Newton tolerance
-
-std::string rotor_exe() {
-  if (const char* e = std::getenv("ROTOR_EXE")) return e;
-  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "runtime" / "rotor").string();
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
 
 struct CliRun {
   int code = -1;

@@ -26,17 +26,7 @@ std::string source_path(const std::string& relative) { return std::string(ROTOR_
 std::string blade_file(const std::string& stem) { return source_path("models/blades/" + stem + ".yaml"); }
 std::string bad_file(const std::string& stem) { return source_path("tests/bad_models/" + stem + ".yaml"); }
 
-// The what() of the ModelError that `f` throws, or "" (and a test failure) if it throws none.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const ModelError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no ModelError thrown";
-  return "";
-}
+using rotor::test::error_of;
 
 std::string parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return error_of([&] { rotor::parse_model(text, "m.yaml", overrides); });

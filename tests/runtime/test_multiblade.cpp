@@ -33,8 +33,11 @@
 #include "rotor/rotor/multiblade.hpp"
 #include "rotor/rotor/stability.hpp"
 #include "rotor/analysis/hover.hpp"
+#include "cli_fixtures.hpp"
 
 namespace {
+
+using rotor::test::rotor_exe;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -370,11 +373,6 @@ TEST(multiblade, constant_coefficient_rotor_floquet_equals_eigenvalues) {
 
 // ---------------------------------------------------------------------------------------------------------------
 // Through the executable.
-
-std::string rotor_exe() {
-  if (const char* e = std::getenv("ROTOR_EXE")) return e;
-  return (fs::canonical("/proc/self/exe").parent_path().parent_path() / "runtime" / "rotor").string();
-}
 
 struct CliRun {
   int code = -1;
