@@ -41,7 +41,7 @@ struct RunResult {
 };
 
 // Runs `rotor ARGS` from the source folder; stdout and stderr captured through temporary files.
-RunResult rotor(const std::string& args) {
+RunResult rotor_cli(const std::string& args) {
   // one folder per test process and call: ctest runs the tests of this file in parallel processes
   static int calls = 0;
   const fs::path dir =
@@ -72,11 +72,11 @@ int lines(const std::string& s) {
 TEST(cli, executable_exists) { ASSERT_TRUE(fs::exists(rotor_exe())) << rotor_exe(); }
 
 TEST(cli, usage_errors_exit_2) {
-  EXPECT_EQ(rotor("").code, 2);
-  EXPECT_EQ(rotor("hover").code, 2);
-  EXPECT_EQ(rotor("hover models/blades/rigid_flap_lag.yaml --no-such-flag").code, 2);
-  EXPECT_EQ(rotor("frobnicate").code, 2);
-  const RunResult help = rotor("hover --help");
+  EXPECT_EQ(rotor_cli("").code, 2);
+  EXPECT_EQ(rotor_cli("hover").code, 2);
+  EXPECT_EQ(rotor_cli("hover models/blades/rigid_flap_lag.yaml --no-such-flag").code, 2);
+  EXPECT_EQ(rotor_cli("frobnicate").code, 2);
+  const RunResult help = rotor_cli("hover --help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--set"), std::string::npos);
 }
@@ -85,13 +85,13 @@ TEST(cli, usage_errors_exit_2) {
 TEST(cli, bad_model_exits_3_with_one_line) {
   for (const char* file : {"tests/bad_models/unknown_key.yaml", "tests/bad_models/malformed.yaml",
                            "tests/bad_models/no_such_file.yaml"}) {
-    const RunResult r = rotor(std::string("hover ") + file);
+    const RunResult r = rotor_cli(std::string("hover ") + file);
     EXPECT_EQ(r.code, 3) << file;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_EQ(r.err.rfind(file, 0), 0u) << r.err;  // starts with FILE:
     EXPECT_TRUE(r.out.empty());
   }
-  const RunResult r = rotor("modes models/blades/rigid_flap_lag.yaml --set blade.lag_frequency=abc");
+  const RunResult r = rotor_cli("modes models/blades/rigid_flap_lag.yaml --set blade.lag_frequency=abc");
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.err, "--set blade.lag_frequency=abc: key 'blade.lag_frequency': expected a number, got 'abc'\n");
 }
@@ -109,7 +109,7 @@ TEST(cli, modes_json_uniform_cantilever) {
          "        tension_torsion: 0.0, twist: 0.0, modes: {flap: 3, lag: 3, torsion: 1}}\n"
          "flight: {collective: 0.0, advance_ratio: 0.0}\n";
   }
-  const RunResult r = rotor("modes '" + model.string() + "' --json");
+  const RunResult r = rotor_cli("modes '" + model.string() + "' --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_TRUE(j.contains("modes"));
@@ -139,7 +139,7 @@ TEST(cli, modes_json_uniform_cantilever) {
 }
 
 TEST(cli, hover_json_shape) {
-  const RunResult r = rotor("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=0.2 --json");
+  const RunResult r = rotor_cli("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=0.2 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   const json& e = j.at("equilibrium");
@@ -159,7 +159,7 @@ TEST(cli, hover_json_shape) {
 
 // No convergence: exit 1, the residual norm on stderr, and no numbers on stdout.
 TEST(cli, hover_no_convergence_exits_1) {
-  const RunResult r = rotor("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=0.3 --max-newton 1 --json");
+  const RunResult r = rotor_cli("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=0.3 --max-newton 1 --json");
   EXPECT_EQ(r.code, 1);
   EXPECT_TRUE(r.out.empty());
   EXPECT_NE(r.err.find("residual"), std::string::npos) << r.err;
@@ -168,7 +168,7 @@ TEST(cli, hover_no_convergence_exits_1) {
 TEST(cli, sweep_writes_results_and_io_error_exits_4) {
   const fs::path dir = fs::path(testing::TempDir()) / ("rotor_sweep_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const RunResult r = rotor("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.2:0.1 "
+  const RunResult r = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.2:0.1 "
                       "--out '" + dir.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("sweep 3/3"), std::string::npos);  // progress on stderr (one line per point: not a tty)
@@ -187,13 +187,13 @@ TEST(cli, sweep_writes_results_and_io_error_exits_4) {
     for (const char* png : {"damping.png", "frequency.png", "root_locus.png"})
       EXPECT_GT(fs::file_size(dir / png), 1000u) << png;
   }
-  const RunResult bad = rotor("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.1:0.1 "
+  const RunResult bad = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.1:0.1 "
                         "--no-plot --out /proc/rotor_cannot_write_here");
   EXPECT_EQ(bad.code, 4) << bad.err;
   // --over syntax errors are usage errors (exit 2) with one line naming the option
   for (const char* over : {"flight.collective", "flight.collective=0:0.1", "flight.collective=0:0.1:0",
                            "flight.collective=0.2:0:0.1", "=0:1:0.5", "flight.collective=0:x:0.1"}) {
-    const RunResult u = rotor(std::string("sweep models/blades/rigid_flap_lag.yaml --over '") + over + "' --json");
+    const RunResult u = rotor_cli(std::string("sweep models/blades/rigid_flap_lag.yaml --over '") + over + "' --json");
     EXPECT_EQ(u.code, 2) << over << ": " << u.err;
     EXPECT_NE(u.err.find("--over"), std::string::npos) << u.err;
     EXPECT_TRUE(u.out.empty());
@@ -201,7 +201,7 @@ TEST(cli, sweep_writes_results_and_io_error_exits_4) {
   // --plot FILE.svg writes that one damping plot
   if (gnuplot) {
     const fs::path svg = dir / "damping_vs_collective.svg";
-    const RunResult p = rotor("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.2:0.1 --plot '" +
+    const RunResult p = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.2:0.1 --plot '" +
                               svg.string() + "'");
     ASSERT_EQ(p.code, 0) << p.err;
     EXPECT_GT(fs::file_size(svg), 1000u);
@@ -213,7 +213,7 @@ TEST(cli, sweep_writes_results_and_io_error_exits_4) {
 // collective without profile drag has no aerodynamic lag damping (hover.rigid_lag_damper_closed_form), so each
 // point's lag damping ratio is the swept zeta itself and Re s = -1.5 zeta (nu_zeta = 1.5), to 1e-12.
 TEST(cli, sweep_over_structural_damping) {
-  const RunResult r = rotor("sweep models/blades/rigid_flap_lag.yaml --set 'blade.modes={flap: 0, lag: 1, torsion: 0}' "
+  const RunResult r = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --set 'blade.modes={flap: 0, lag: 1, torsion: 0}' "
                             "--set rotor.profile_drag=0 --over blade.structural_damping.lag=0:0.2:0.1 --json --no-plot");
   ASSERT_EQ(r.code, 0) << r.err;
   const json points = json::parse(r.out).at("points");
@@ -232,7 +232,7 @@ TEST(cli, hover_refuses_other_inflow_models) {
   for (const char* inflow : {"prescribed --set aero.inflow_ratio=0.05", "none", "pitt_peters"}) {
     for (const char* cmd : {"hover", "sweep"}) {
       const std::string extra = std::string(cmd) == "sweep" ? " --over flight.collective=0:0.1:0.1 --json" : " --json";
-      const RunResult r = rotor(std::string(cmd) + " models/blades/hodges_ormiston_hover.yaml --set aero.inflow=" +
+      const RunResult r = rotor_cli(std::string(cmd) + " models/blades/hodges_ormiston_hover.yaml --set aero.inflow=" +
                                 inflow + extra);
       EXPECT_EQ(r.code, 3) << cmd << " " << inflow << ": " << r.err;
       EXPECT_NE(r.err.find("key 'aero.inflow': the hover analyses use the momentum inflow"), std::string::npos) << r.err;
@@ -245,7 +245,7 @@ TEST(cli, hover_refuses_other_inflow_models) {
 // residual on stderr, nothing on stdout.
 TEST(cli, trim_without_solution_exits_1) {
   for (const char* cmd : {"trim", "floquet"}) {
-    const RunResult r = rotor(std::string(cmd) +
+    const RunResult r = rotor_cli(std::string(cmd) +
                               " models/blades/seed001_soft_inplane.yaml --set flight.advance_ratio=0.45 --json");
     EXPECT_EQ(r.code, 1) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
@@ -260,7 +260,7 @@ TEST(cli, sweep_results_do_not_depend_on_threads) {
   std::string csv[2];
   for (int t = 1; t <= 2; ++t) {
     const fs::path file = dir / ("t" + std::to_string(t) + ".csv");
-    const RunResult r = rotor("sweep models/blades/seed001_soft_inplane.yaml --set blade.modes.torsion=1 "
+    const RunResult r = rotor_cli("sweep models/blades/seed001_soft_inplane.yaml --set blade.modes.torsion=1 "
                               "--over flight.advance_ratio=0.1:0.3:0.1 --threads " + std::to_string(t) +
                               " --csv '" + file.string() + "'");
     ASSERT_EQ(r.code, 0) << r.err;
@@ -277,14 +277,14 @@ TEST(cli, sweep_results_do_not_depend_on_threads) {
 // is still exactly `rotor hover --set KEY=VALUE` with its own calibration (the same JSON, number for number).
 TEST(cli, sweep_with_a_shared_blade_equals_the_points_alone) {
   const fs::path dir = fs::path(testing::TempDir()) / ("rotor_shared_" + std::to_string(::getpid()));
-  const RunResult sweep = rotor("sweep models/blades/hodges_ormiston_hover.yaml --over flight.collective=0.1:0.2:0.1 "
+  const RunResult sweep = rotor_cli("sweep models/blades/hodges_ormiston_hover.yaml --over flight.collective=0.1:0.2:0.1 "
                                 "--threads 2 --json --no-plot --out '" + dir.string() + "'");
   fs::remove_all(dir);
   ASSERT_EQ(sweep.code, 0) << sweep.err;
   const json points = json::parse(sweep.out).at("points");
   ASSERT_EQ(points.size(), 2u);
   for (const json& p : points) {
-    const RunResult alone = rotor("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=" +
+    const RunResult alone = rotor_cli("hover models/blades/hodges_ormiston_hover.yaml --set flight.collective=" +
                                   p.at("value").dump() + " --json");
     ASSERT_EQ(alone.code, 0) << alone.err;
     const json j = json::parse(alone.out);
@@ -297,7 +297,7 @@ TEST(cli, sweep_with_a_shared_blade_equals_the_points_alone) {
 }
 
 TEST(cli, info_lists_schemes_and_model) {
-  const RunResult r = rotor("info models/blades/hodges_ormiston_hover.yaml --json");
+  const RunResult r = rotor_cli("info models/blades/hodges_ormiston_hover.yaml --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   bool found = false;
@@ -305,7 +305,7 @@ TEST(cli, info_lists_schemes_and_model) {
   EXPECT_TRUE(found);
   EXPECT_EQ(j.at("model").at("scheme"), "hodges_dowell");
   EXPECT_NEAR(j["model"]["blade"]["stiffness"]["flap"]["root_value"].get<double>(), 0.0146108794, 1e-9);
-  EXPECT_EQ(rotor("info").code, 0);
+  EXPECT_EQ(rotor_cli("info").code, 0);
 }
 
 // units: SI (docs/model_format.md "Dimensional input"): rotor info lists the reference quantities, the derived Lock
@@ -317,7 +317,7 @@ TEST(cli, info_lists_schemes_and_model) {
 // the beam's own mode frequencies by up to 5e-5 (measured: flap 3 at lambda = 2, 31.13812 vs 31.13660 per rev); the
 // beam's modes meet the table to 2e-5 (units.rotor_speed_reproduces_the_rotating_cantilever_in_hz).
 TEST(cli, si_info_and_rotor_speed_sweep_in_hz) {
-  const RunResult info = rotor("info models/blades/uniform_cantilever_si.yaml --json");
+  const RunResult info = rotor_cli("info models/blades/uniform_cantilever_si.yaml --json");
   ASSERT_EQ(info.code, 0) << info.err;
   const json u = json::parse(info.out).at("model").at("units");
   EXPECT_EQ(u.at("system"), "SI");
@@ -330,14 +330,14 @@ TEST(cli, si_info_and_rotor_speed_sweep_in_hz) {
     if (q.at("key") == "blade.flap_stiffness")
       flap = q.at("si").get<double>() == 625000 && q.at("unit") == "N m^2" && q.at("value").get<double>() == 0.0625;
   EXPECT_TRUE(flap);
-  const RunResult text = rotor("info models/blades/uniform_cantilever_si.yaml");
+  const RunResult text = rotor_cli("info models/blades/uniform_cantilever_si.yaml");
   ASSERT_EQ(text.code, 0) << text.err;
   EXPECT_NE(text.out.find("blade.flap_stiffness: 625000 N m^2 -> 0.0625 (/ m0 Omega^2 R^4)"), std::string::npos)
       << text.out;
 
   const fs::path dir = fs::path(testing::TempDir()) / ("rotor_campbell_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const RunResult r = rotor("sweep models/blades/uniform_cantilever_si.yaml --over rotor.speed=20:60:20 "
+  const RunResult r = rotor_cli("sweep models/blades/uniform_cantilever_si.yaml --over rotor.speed=20:60:20 "
                             "--set rotor.air_density=1e-12 --set 'blade.modes={flap: 3, lag: 0, torsion: 0}' "
                             "--set blade.lag_stiffness=625000 --out '" + dir.string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -378,7 +378,7 @@ TEST(cli, si_info_and_rotor_speed_sweep_in_hz) {
     model.replace(model.find("flap_stiffness: 625000"), 22, "flap_frequency: 1.4");
     std::ofstream(by_frequency) << model;
   }
-  const RunResult held = rotor("sweep '" + by_frequency.string() +
+  const RunResult held = rotor_cli("sweep '" + by_frequency.string() +
                                "' --over rotor.speed=20:40:20 --set 'blade.modes={flap: 1, lag: 0, torsion: 0}' --json");
   EXPECT_EQ(held.code, 0) << held.err;
   EXPECT_NE(held.err.find("rotor sweep: note: the flap stiffness is given by a frequency per rev, which stays fixed "
@@ -386,7 +386,7 @@ TEST(cli, si_info_and_rotor_speed_sweep_in_hz) {
   EXPECT_EQ(r.err.find("rotor sweep: note:"), std::string::npos) << r.err;
   fs::remove(by_frequency);
   // A nondimensional model has no rotor speed to sweep: a model error, exit 3, one line.
-  const RunResult nd = rotor("sweep models/blades/rigid_flap_lag.yaml --over rotor.speed=20:40:20 --json");
+  const RunResult nd = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --over rotor.speed=20:40:20 --json");
   EXPECT_EQ(nd.code, 3) << nd.err;
   EXPECT_NE(nd.err.find("key 'rotor.speed': only with units: SI"), std::string::npos) << nd.err;
 }
@@ -415,7 +415,7 @@ TEST(cli, sweep_marks_frames_real_pairs_and_tracking) {
   };
   const std::vector<std::string> tail = {"frame", "real_pair", "multiplier_sign", "mixed", "frequency_rotating",
                                          "damping_ratio_rotating", "overlap", "ambiguous"};
-  const RunResult h = rotor("sweep models/blades/rigid_flap_lag.yaml --set rotor.lock_number=20 --set "
+  const RunResult h = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --set rotor.lock_number=20 --set "
                             "blade.flap_frequency=1.0 --over flight.collective=0:0.05:0.05 --json --csv '" +
                             (dir / "hover.csv").string() + "'");
   ASSERT_EQ(h.code, 0) << h.err;
@@ -442,7 +442,7 @@ TEST(cli, sweep_marks_frames_real_pairs_and_tracking) {
   EXPECT_EQ(j["points"][1]["modes"][0]["frame"], "rotating");
   EXPECT_TRUE(j["points"][1]["modes"][0].contains("overlap"));
 
-  const RunResult m = rotor("sweep models/blades/rigid_flap_lag.yaml --set analysis.frame=multiblade --set "
+  const RunResult m = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --set analysis.frame=multiblade --set "
                             "flight.shaft_angle=0 --set blade.lag_frequency=0.7 --over flight.advance_ratio=0.1:0.15:0.05 "
                             "--csv '" + (dir / "mb.csv").string() + "'");
   ASSERT_EQ(m.code, 0) << m.err;
@@ -471,7 +471,7 @@ TEST(cli, loads_contract_csv_out_and_sweep) {
     return std::string(std::istreambuf_iterator<char>(f), {});
   };
   const std::string model = "loads models/blades/seed001_soft_inplane.yaml --set analysis.harmonics=4 ";
-  const RunResult r = rotor(model + "--stations 0.5 --json");
+  const RunResult r = rotor_cli(model + "--stations 0.5 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   for (const char* k : {"trim", "response", "warnings", "root_loads", "hub_loads", "root_loads_modal",
@@ -493,37 +493,37 @@ TEST(cli, loads_contract_csv_out_and_sweep) {
   EXPECT_FALSE(j["vibration_index"]["fixed"]["value"].is_null());
   EXPECT_EQ(j["loads"]["blades"].get<int>(), 3);
   // CSV: header and one row per quantity, component and harmonic: root 6, modal 3, hub 6, station 6 + 3
-  const RunResult c = rotor(model + "--stations 0.5 --csv");
+  const RunResult c = rotor_cli(model + "--stations 0.5 --csv");
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_EQ(c.out.rfind("quantity,x,component,harmonic,cos,sin,amplitude\n", 0), 0u);
   EXPECT_EQ(lines(c.out), 1 + (6 + 3 + 6 + 6 + 3) * 5);
   // --out: the same JSON and CSV in files
   const fs::path dir = fs::path(testing::TempDir()) / ("rotor_loads_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const RunResult o = rotor(model + "--stations 0.5 --json --out '" + dir.string() + "'");
+  const RunResult o = rotor_cli(model + "--stations 0.5 --json --out '" + dir.string() + "'");
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(json::parse(std::ifstream(dir / "loads.json")), j);
   EXPECT_EQ(slurp(dir / "loads.csv"), c.out);
   // usage (2) and I/O (4) errors, nothing on stdout
   for (const char* bad : {"--stations 1.5", "--stations -0.1", "--rotating-weights 1,2", "--fixed-weights 1,1,1,1,1,-1",
                           "--json --csv"}) {
-    const RunResult u = rotor(model + bad);
+    const RunResult u = rotor_cli(model + bad);
     EXPECT_EQ(u.code, 2) << bad << ": " << u.err;
     EXPECT_TRUE(u.out.empty()) << bad;
   }
-  const RunResult io = rotor(model + "--out /proc/rotor_cannot_write_here");
+  const RunResult io = rotor_cli(model + "--out /proc/rotor_cannot_write_here");
   EXPECT_EQ(io.code, 4) << io.err;
   // rotor sweep --loads
   const fs::path sdir = dir / "sweep";
-  const RunResult s = rotor("sweep models/blades/seed001_soft_inplane.yaml --set analysis.harmonics=4 "
+  const RunResult s = rotor_cli("sweep models/blades/seed001_soft_inplane.yaml --set analysis.harmonics=4 "
                             "--over flight.advance_ratio=0.1:0.2:0.1 --loads --no-plot --out '" + sdir.string() + "'");
   ASSERT_EQ(s.code, 0) << s.err;
   const std::string lc = slurp(sdir / "loads.csv");
   EXPECT_EQ(lc.rfind("flight.advance_ratio,status,quantity,x,component,harmonic,cos,sin,amplitude\n", 0), 0u) << lc;
   EXPECT_EQ(lines(lc), 1 + 2 * (6 + 3 + 6) * 5);
   const json sj = json::parse(std::ifstream(sdir / "sweep.json"));
-  EXPECT_EQ(sj["points"][1]["hub_loads"], json::parse(rotor(model + "--set flight.advance_ratio=0.2 --json").out)["hub_loads"]);
-  const RunResult hover = rotor("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.1:0.1 --loads --json");
+  EXPECT_EQ(sj["points"][1]["hub_loads"], json::parse(rotor_cli(model + "--set flight.advance_ratio=0.2 --json").out)["hub_loads"]);
+  const RunResult hover = rotor_cli("sweep models/blades/rigid_flap_lag.yaml --over flight.collective=0:0.1:0.1 --loads --json");
   EXPECT_EQ(hover.code, 2) << hover.err;
   fs::remove_all(dir);
 }
@@ -532,17 +532,17 @@ TEST(cli, loads_contract_csv_out_and_sweep) {
 // refuses the model (exit 3, naming the device) and rotor sweep --loads the sweep (exit 2), rather than printing
 // loads without the device.
 TEST(cli, loads_refuse_smart_springs) {
-  const RunResult r = rotor("loads models/blades/smart_spring_case1.yaml --set flight.collective=0.2");
+  const RunResult r = rotor_cli("loads models/blades/smart_spring_case1.yaml --set flight.collective=0.2");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("actuation.smart_spring[0]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("does not include smart-spring devices"), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
-  const RunResult s = rotor("sweep models/blades/smart_spring_case1.yaml --over flight.collective=0.1:0.2:0.1 --loads "
+  const RunResult s = rotor_cli("sweep models/blades/smart_spring_case1.yaml --over flight.collective=0.1:0.2:0.1 --loads "
                             "--json --no-plot");
   EXPECT_EQ(s.code, 2) << s.err;
   EXPECT_NE(s.err.find("smart-spring"), std::string::npos) << s.err;
   // duty 1 with stiffness 0: the device adds nothing, the loads run
-  const RunResult z = rotor("loads models/blades/smart_spring_case1.yaml --set flight.collective=0.2 "
+  const RunResult z = rotor_cli("loads models/blades/smart_spring_case1.yaml --set flight.collective=0.2 "
                             "--set actuation.smart_spring.0.stiffness=0 --json");
   EXPECT_EQ(z.code, 0) << z.err;
 }
