@@ -385,28 +385,32 @@ void Assembler::evaluate(const StationSetup& setup, double psi, const Eigen::Vec
 }
 
 void Assembler::chain(const Evaluation& e, const Local& L, Eigen::MatrixXd& dQ, Eigen::MatrixXd* dH) const {
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const std::vector<Node>& span = e.rule->nodes;
   const Eigen::MatrixXd& S = e.rule->S;
   const Eigen::MatrixXd& T = e.rule->T;
   const int K = static_cast<int>(span.size());
   const Eigen::Index c = L.pu.cols();
-  // u_F and its rates at the nodes, then p_u and N
-  std::vector<Eigen::MatrixXd> duf(K, Eigen::MatrixXd::Zero(3, c));
-  for (int k = 0; k < K; ++k)
-    for (int j = 0; j < K; ++j) duf[k].noalias() += S(k, j) * L.g[j];
+  // u_F and its rates at the nodes: one product S G, row k of G (and of DU) node k's 3 x c block, column-major
+  RowMajor G(K, 3 * c);
+  for (int j = 0; j < K; ++j) G.row(j) = Eigen::Map<const Eigen::RowVectorXd>(L.g[j].data(), 3 * c);
+  const RowMajor DU = S * G;
+  const auto duf = [&](int k) { return Eigen::Map<const Eigen::MatrixXd>(DU.row(k).data(), 3, c); };
+  // then p_u and N
   Eigen::MatrixXd dpu = L.pu;
-  for (int k = 0; k < K; ++k) dpu.row(k).noalias() += e.An[k].head<3>() * duf[k];
+  for (int k = 0; k < K; ++k) dpu.row(k).noalias() += e.An[k].head<3>() * duf(k);
   const Eigen::MatrixXd dN = T * dpu;
   dQ.setZero(n_, c);
   if (dH) dH->setZero(6, c);
+  Eigen::MatrixXd dR(8, c), dh(6, c);
   for (int k = 0; k < K; ++k) {
-    Eigen::MatrixXd dR = L.R[k];
-    dR.noalias() += e.Rn[k].leftCols<3>() * duf[k];
+    dR = L.R[k];
+    dR.noalias() += e.Rn[k].leftCols<3>() * duf(k);
     dR.noalias() += e.Rn[k].col(3) * dN.row(k);
     dQ.noalias() += span[k].w * (span[k].B.transpose() * dR);
     if (dH) {
-      Eigen::MatrixXd dh = L.h[k];
-      dh.noalias() += e.Hn[k].leftCols<3>() * duf[k];
+      dh = L.h[k];
+      dh.noalias() += e.Hn[k].leftCols<3>() * duf(k);
       dh.noalias() += e.Hn[k].col(3) * dN.row(k);
       dH->noalias() += span[k].w * dh;
     }
