@@ -586,6 +586,14 @@ const std::vector<Command>& commands() {
          solver_options(app, o);
        },
        run_loads},
+      {"hhc", "harmonic control: the T-matrix of the b/rev hub loads in harmonic-load amplitudes (exact, from the "
+              "harmonic-balance tangents), its bounded least-squares optimum and the re-solved response (docs/loads.md §9)",
+       [](CLI::App& app, Options& o) {
+         model_options(app, o);
+         hhc_options(app, o);
+         solver_options(app, o);
+       },
+       run_hhc},
       {"sweep", "hover analysis (or, in forward flight or over flight.advance_ratio, trim + Floquet) over a range of "
                 "one model key; CSV, JSON and gnuplot plots in --out",
        [](CLI::App& app, Options& o) {

@@ -33,6 +33,9 @@ struct Options {
   bool csv_stdout = false;       // --csv: the loads table on stdout
   bool sweep_loads = false;      // rotor sweep --loads: the root and hub loads of every forward-flight point
   std::vector<double> rotating_weights, fixed_weights;  // --rotating-weights, --fixed-weights (6 each)
+  // hhc
+  std::vector<std::string> controls;  // --control: harmonic loads, by index or as actuation.harmonic_loads.N
+  double max_amplitude = -1;          // --max-amplitude (< 0: no bound)
   // optimise
   std::vector<std::string> vary;  // KEY=LO:HI[:START]
   std::string objective = "min_damping";

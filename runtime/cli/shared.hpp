@@ -65,6 +65,9 @@ nlohmann::json response_json(const BladeSystem& blade, const ForwardSolution& s)
 /// The text header of `rotor trim` and `rotor loads`: the flight condition, the trim of `out["trim"]`, iterations
 /// and residual.
 void print_trim_text(const Model& model, const nlohmann::json& out, const ForwardSolution& s);
+/// `rotor hhc` (hhc_command.cpp) and its own flags.
+int run_hhc(const Options& o);
+void hhc_options(CLI::App& app, Options& o);
 /// `rotor optimise` (optimise.cpp).
 int run_optimise(const Options& o);
 

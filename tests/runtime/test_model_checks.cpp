@@ -360,6 +360,10 @@ const std::string kActuation =
     "actuation:\n  smart_spring:\n    - {field: flap, span: [0.05, 0.3], stiffness: 0.004, damping: 0.0005, mass: 0.3, "
     "frequency: 2, duty: 0.5, phase: 0.3}\n  individual_phases: [0.1, 0.2, 0.4, 0.6]\n";
 const std::string kActuated = kForward + kActuation;
+// Issue 14 item 2: a harmonic flap force on the elastic blade at mu = 0.2 (1/rev: it moves the hub moments).
+const std::string kHarmonicLoaded =
+    kForward + "actuation:\n  harmonic_loads:\n    - {component: flap, span: [0.6, 0.9], amplitude: 0.002, "
+               "harmonic: 1, phase: 0.3}\n";
 const std::string kActuatedHover =
     replaced(kElastic, "modes: {flap: 2, lag: 2, torsion: 1}", "modes: {flap: 1, lag: 1, torsion: 1}") +
     replaced(kActuation, "duty: 0.5", "duty: 1");
@@ -496,6 +500,13 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"actuation.smart_spring[].frequency", kActuated, "actuation.smart_spring[0].frequency=3"},
       {"actuation.smart_spring[].duty", kActuated, "actuation.smart_spring[0].duty=0.3"},
       {"actuation.smart_spring[].phase", kActuated, "actuation.smart_spring[0].phase=1.0"},
+      // Issue 14 item 2: harmonic loads.
+      {"actuation.harmonic_loads", kHarmonicLoaded, "actuation.harmonic_loads=[]"},
+      {"actuation.harmonic_loads[].component", kHarmonicLoaded, "actuation.harmonic_loads[0].component=lag"},
+      {"actuation.harmonic_loads[].span", kHarmonicLoaded, "actuation.harmonic_loads[0].span=[0.3, 0.9]"},
+      {"actuation.harmonic_loads[].amplitude", kHarmonicLoaded, "actuation.harmonic_loads[0].amplitude=0.004"},
+      {"actuation.harmonic_loads[].harmonic", kHarmonicLoaded, "actuation.harmonic_loads[0].harmonic=2"},
+      {"actuation.harmonic_loads[].phase", kHarmonicLoaded, "actuation.harmonic_loads[0].phase=1.0"},
   };
   // Keys that neither change a result nor are refused (the findings of issue #11 item 4, left to their own items):
   // each row is checked to change nothing, so that fixing one fails here and moves it to the table above.

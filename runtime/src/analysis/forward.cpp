@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <boost/numeric/odeint.hpp>
 
@@ -316,6 +318,58 @@ Controls configure(Problem& P, const BladeSystem& blade, const ForwardOptions& o
   return c;
 }
 
+// The Newton unknowns z: the Fourier coefficients (column by column) and the free trim variables.
+void unpack_state(const Problem& P, const Eigen::VectorXd& z, Eigen::MatrixXd& Am, Controls& cm) {
+  for (int cc = 0; cc < P.nb; ++cc) Am.col(cc) = z.segment(cc * P.n, P.n);
+  for (std::size_t i = 0; i < P.free.size(); ++i) cm.v[P.free[i]] = z[P.Na + static_cast<int>(i)];
+}
+Eigen::VectorXd pack_state(const Problem& P, const Eigen::MatrixXd& Am, const Controls& cm) {
+  const int nt = static_cast<int>(P.free.size());
+  Eigen::VectorXd z(P.Na + nt);
+  for (int cc = 0; cc < P.nb; ++cc) z.segment(cc * P.n, P.n) = Am.col(cc);
+  for (int i = 0; i < nt; ++i) z[P.Na + i] = cm.v[P.free[i]];
+  return z;
+}
+
+// The Newton system F(z) = (harmonic residuals, trim equations) at z (the trim variables that are not free taken
+// from `base`), and optionally its exact Jacobian. `dE_dhub`, when given, receives the trim equations' derivative
+// in the steady hub loads (nt x 6).
+void newton_system(Problem& P, const Controls& base, const Eigen::VectorXd& z, Eigen::VectorXd& F,
+                   Eigen::MatrixXd* Jac, Eigen::MatrixXd* dE_dhub = nullptr) {
+  const int nt = static_cast<int>(P.free.size());
+  const int N = P.Na + nt;
+  Eigen::MatrixXd Am(P.n, P.nb);
+  Controls cm = base;
+  unpack_state(P, z, Am, cm);
+  Eigen::VectorXd R;
+  Eigen::Matrix<double, 6, 1> hub;
+  Eigen::MatrixXd J, Jh, Jc, Jhc;
+  P.evaluate(Am, cm, R, hub, Jac ? &J : nullptr, Jac ? &Jh : nullptr, Jac ? &Jc : nullptr, Jac ? &Jhc : nullptr);
+  Eigen::MatrixXd dEh, dEc, dEA;
+  const Eigen::VectorXd E = P.trim_equations(Am, hub, cm, dEh, dEc, dEA);
+  if (dE_dhub) *dE_dhub = dEh;
+  F.resize(N);
+  F << R, E;
+  if (!Jac) return;
+  Jac->setZero(N, N);
+  Jac->topLeftCorner(P.Na, P.Na) = J;
+  Jac->bottomLeftCorner(nt, P.Na) = dEh * Jh + dEA;
+  // Control and inflow columns: exact derivatives of (R, hub) in the blade inputs (theta_0, theta_1c, theta_1s
+  // and lambda enter the station setup); the shaft angle enters the trim equations only.
+  for (int i = 0; i < nt; ++i) {
+    const int var = P.free[i];
+    Eigen::VectorXd dR = Eigen::VectorXd::Zero(P.Na);
+    Eigen::Matrix<double, 6, 1> dhub = Eigen::Matrix<double, 6, 1>::Zero();
+    if (var != kAlpha) {
+      const int col = var == kLambda ? 3 : var;  // kTheta0, kTheta1c, kTheta1s are 0, 1, 2
+      dR = Jc.col(col);
+      dhub = Jhc.col(col);
+    }
+    Jac->block(0, P.Na + i, P.Na, 1) = dR;
+    Jac->block(P.Na, P.Na + i, nt, 1) = dEh * dhub + dEc.col(var);
+  }
+}
+
 ForwardSolution solve(const BladeSystem& blade, const ForwardOptions& options, const TrimState* fixed, double mu,
                       const ForwardSolution* start) {
   ForwardSolution out;
@@ -330,47 +384,11 @@ ForwardSolution solve(const BladeSystem& blade, const ForwardOptions& options, c
     c.v[kTheta0] = start->trim.theta_0, c.v[kTheta1c] = start->trim.theta_1c, c.v[kTheta1s] = start->trim.theta_1s;
     c.v[kAlpha] = start->trim.shaft_angle, c.v[kLambda] = start->trim.inflow;
   }
-  auto unpack = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& Am, Controls& cm) {
-    for (int cc = 0; cc < P.nb; ++cc) Am.col(cc) = z.segment(cc * P.n, P.n);
-    for (int i = 0; i < nt; ++i) cm.v[P.free[i]] = z[P.Na + i];
-  };
-  auto pack = [&](const Eigen::MatrixXd& Am, const Controls& cm) {
-    Eigen::VectorXd z(N);
-    for (int cc = 0; cc < P.nb; ++cc) z.segment(cc * P.n, P.n) = Am.col(cc);
-    for (int i = 0; i < nt; ++i) z[P.Na + i] = cm.v[P.free[i]];
-    return z;
-  };
+  auto unpack = [&](const Eigen::VectorXd& z, Eigen::MatrixXd& Am, Controls& cm) { unpack_state(P, z, Am, cm); };
+  auto pack = [&](const Eigen::MatrixXd& Am, const Controls& cm) { return pack_state(P, Am, cm); };
   // F(z), and optionally its Jacobian.
   auto system = [&](const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* Jac) {
-    Eigen::MatrixXd Am(P.n, P.nb);
-    Controls cm = c;
-    unpack(z, Am, cm);
-    Eigen::VectorXd R;
-    Eigen::Matrix<double, 6, 1> hub;
-    Eigen::MatrixXd J, Jh, Jc, Jhc;
-    P.evaluate(Am, cm, R, hub, Jac ? &J : nullptr, Jac ? &Jh : nullptr, Jac ? &Jc : nullptr, Jac ? &Jhc : nullptr);
-    Eigen::MatrixXd dEh, dEc, dEA;
-    const Eigen::VectorXd E = P.trim_equations(Am, hub, cm, dEh, dEc, dEA);
-    F.resize(N);
-    F << R, E;
-    if (!Jac) return;
-    Jac->setZero(N, N);
-    Jac->topLeftCorner(P.Na, P.Na) = J;
-    Jac->bottomLeftCorner(nt, P.Na) = dEh * Jh + dEA;
-    // Control and inflow columns: exact derivatives of (R, hub) in the blade inputs (theta_0, theta_1c, theta_1s
-    // and lambda enter the station setup); the shaft angle enters the trim equations only.
-    for (int i = 0; i < nt; ++i) {
-      const int var = P.free[i];
-      Eigen::VectorXd dR = Eigen::VectorXd::Zero(P.Na);
-      Eigen::Matrix<double, 6, 1> dhub = Eigen::Matrix<double, 6, 1>::Zero();
-      if (var != kAlpha) {
-        const int col = var == kLambda ? 3 : var;  // kTheta0, kTheta1c, kTheta1s are 0, 1, 2
-        dR = Jc.col(col);
-        dhub = Jhc.col(col);
-      }
-      Jac->block(0, P.Na + i, P.Na, 1) = dR;
-      Jac->block(P.Na, P.Na + i, nt, 1) = dEh * dhub + dEc.col(var);
-    }
+    newton_system(P, c, z, F, Jac);
   };
 
   Eigen::VectorXd z = pack(A, c), F;
@@ -972,6 +990,56 @@ OrbitVerification verify_periodic_orbit(const BladeSystem& blade, const ForwardS
   }
   if (!std::isfinite(v.return_error)) v.return_error = HUGE_VAL;
   return v;
+}
+
+ForwardSensitivity forward_sensitivity(const BladeSystem& blade, const ForwardSolution& solution, int inputs,
+                                       const InputDerivative& input, bool trimmed, const ForwardOptions& options) {
+  if (solution.method != OrbitMethod::harmonic_balance || solution.orbit)
+    throw std::invalid_argument("forward_sensitivity: needs a harmonic-balance solution (not a shooting orbit)");
+  Problem P(blade, options);
+  const TrimState held = solution.trim;
+  Controls c = configure(P, blade, options, trimmed ? nullptr : &held, solution.operating_point.advance_ratio,
+                         solution.harmonics);
+  if (solution.coefficients.rows() != P.n || solution.coefficients.cols() != P.nb)
+    throw std::invalid_argument("forward_sensitivity: the solution's coefficients do not match the blade");
+  c.v[kTheta0] = held.theta_0, c.v[kTheta1c] = held.theta_1c, c.v[kTheta1s] = held.theta_1s;
+  c.v[kAlpha] = held.shaft_angle, c.v[kLambda] = held.inflow;
+  const Eigen::VectorXd z = pack_state(P, solution.coefficients, c);
+  Eigen::VectorXd F;
+  Eigen::MatrixXd Jac, dEh;
+  newton_system(P, c, z, F, &Jac, &dEh);
+  const int nt = static_cast<int>(P.free.size());
+  // dF/du: the harmonic projections of dQ/du and the trim equations through the steady hub loads (hub frame).
+  Eigen::MatrixXd dF = Eigen::MatrixXd::Zero(P.Na + nt, inputs);
+  Eigen::MatrixXd dhub_steady = Eigen::MatrixXd::Zero(6, inputs);
+  Eigen::VectorXd q, qd, qdd;
+  for (int k = 0; k < P.Ns; ++k) {
+    P.state(solution.coefficients, k, q, qd, qdd);
+    Eigen::MatrixXd dQ = Eigen::MatrixXd::Zero(P.n, inputs), dH = Eigen::MatrixXd::Zero(6, inputs);
+    input(P.psi[k], q, dQ, dH);
+    for (int r = 0; r < P.nb; ++r) dF.middleRows(r * P.n, P.n) += ((r == 0 ? 1.0 : 2.0) / P.Ns * P.f[k][r]) * dQ;
+    const double cp = std::cos(P.psi[k]), sp = std::sin(P.psi[k]);
+    Eigen::Matrix<double, 6, 6> Rot = Eigen::Matrix<double, 6, 6>::Zero();
+    Rot(0, 0) = cp, Rot(0, 1) = -sp, Rot(1, 0) = sp, Rot(1, 1) = cp, Rot(2, 2) = 1;
+    Rot(3, 3) = cp, Rot(3, 4) = -sp, Rot(4, 3) = sp, Rot(4, 4) = cp, Rot(5, 5) = 1;
+    dhub_steady += Rot * dH / P.Ns;
+  }
+  if (nt > 0) dF.bottomRows(nt) = dEh * dhub_steady;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jac);
+  ForwardSensitivity out;
+  out.rcond = lu.rcond();
+  if (!(out.rcond > Jac.rows() * std::numeric_limits<double>::epsilon()))
+    throw std::invalid_argument("forward_sensitivity: the Newton Jacobian is numerically singular (rcond " +
+                                std::to_string(out.rcond) + ")");
+  const Eigen::MatrixXd dz = -lu.solve(dF);
+  for (int j = 0; j < inputs; ++j) {
+    Eigen::MatrixXd dA(P.n, P.nb);
+    Controls dc;  // zeros: the held variables do not move
+    unpack_state(P, dz.col(j), dA, dc);
+    out.coefficients.push_back(dA);
+    out.trim.push_back({dc.v[kTheta0], dc.v[kTheta1c], dc.v[kTheta1s], dc.v[kAlpha], dc.v[kLambda]});
+  }
+  return out;
 }
 
 }  // namespace rotor

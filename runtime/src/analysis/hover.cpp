@@ -167,6 +167,13 @@ std::string hover_model_error(const Model& m) {
                                    "flight.advance_ratio 0)",
                                    to_string(m.aero.inflow)))
         .what();
+  // A harmonic load (issue #14) forces the blade periodically: no equilibrium.
+  for (std::size_t i = 0; i < m.actuation.harmonic_loads.size(); ++i)
+    if (m.actuation.harmonic_loads[i].amplitude != 0.0)
+      return model_error(m, "actuation.harmonic_loads[" + std::to_string(i) + "].amplitude",
+                         "a harmonic load forces the blade periodically, so there is no hover equilibrium; use rotor "
+                         "trim, rotor loads or rotor floquet (flight.advance_ratio 0)")
+          .what();
   // A smart spring that switches (issue #13) makes the hover equations periodic: no equilibrium, no eigenvalues.
   for (std::size_t d = 0; d < m.actuation.smart_spring.size(); ++d) {
     const SmartSpring& s = m.actuation.smart_spring[d];

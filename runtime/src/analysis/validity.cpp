@@ -282,6 +282,13 @@ std::vector<ValidityWarning> unused_keys(const Model& m, UsingCommand command) {
       else if (s.duty >= 1.0 && (field == "frequency" || field == "phase"))
         add(key, "a device with duty 1 is always engaged");
     }
+    // Harmonic loads (issue #14): a load of amplitude 0 adds nothing (hover refuses any other).
+    if (key.rfind("actuation.harmonic_loads[", 0) == 0 && close != std::string::npos && close + 1 < key.size()) {
+      const std::size_t d = std::stoul(key.substr(open + 1, close - open - 1));
+      if (d < m.actuation.harmonic_loads.size() && m.actuation.harmonic_loads[d].amplitude == 0.0 &&
+          key.substr(close + 2) != "amplitude")
+        add(key, "the load's amplitude is 0, so it adds nothing");
+    }
     if (key == "actuation.individual_phases" && (command == UsingCommand::hover || !actuation_switches(m)))
       add(key, "no device switches, so no phase is read");
   }

@@ -2,6 +2,7 @@
 // rotor/blade/blade.hpp and docs/analysis.md §1.
 #include "rotor/blade/blade.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -173,6 +174,13 @@ struct BladeSystem::Calibration {
     Eigen::MatrixXd K, C, M;
   };
   std::vector<Device> devices;
+  // The harmonic loads `loads` (the BladeSystem's model: they are not part of the calibration) at psi, on the part
+  // [max(x, x1), x2] of each segment outboard of station x (docs/loads.md §8): subtracts their generalised forces
+  // int f Phi from r, adds their loads on the blade inboard of x (rotating frame E, moments about the hub centre, arm
+  // (xi, v, w) of the precone frame) to hub and the arm's derivative d hub/dq to hub_stiffness (6 x n); any may be
+  // null. The integrals of the basis over each part by Gauss-Legendre on the part itself (options.nodes points).
+  void add_applied(const std::vector<HarmonicLoad>& loads, double psi, const Eigen::VectorXd& q, double x,
+                   Eigen::VectorXd* r, Eigen::Matrix<double, 6, 1>* hub, Eigen::MatrixXd* hub_stiffness) const;
   // The devices' stiffness added to field f's section stiffness at x, psi (elastic blade; 0 at rest).
   double device_section(const OperatingPoint* op, Field f, double x, double psi) const {
     double s = 0;
@@ -225,9 +233,23 @@ struct BladeSystem::Calibration {
   void finish_damping(const Model& m, const Tangents& rest);
   // Every evaluation: the assembled densities at the coupled pitch plus the root springs and dampers, with the
   // couplings' chain rule in the tangents (BladeSystem::linearize).
+  // `loads`: the harmonic loads to add (null: none).
   Linearization linearize(const OperatingPoint& op, bool reversed_flow, double psi, const Eigen::VectorXd& q,
-                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, const LinearizeRequest& request) const;
+                          const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, const LinearizeRequest& request,
+                          const std::vector<HarmonicLoad>* loads = nullptr) const;
 };
+
+namespace {
+// The spans the span rule is split at: the smart-spring devices that add something (elastic blade).
+std::vector<double> span_breaks(const Model& m) {
+  std::vector<double> breaks;
+  if (m.blade.structure != Structure::rigid)
+    for (const SmartSpring& d : m.actuation.smart_spring)
+      if (!d.inert()) breaks.insert(breaks.end(), {d.x1, d.x2});
+  std::sort(breaks.begin(), breaks.end());
+  return breaks;
+}
+}  // namespace
 
 // ---------------------------------------------------------------------------------------------------------------
 BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(model) {
@@ -372,11 +394,8 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
     }
     basis_ = std::make_unique<ModeBasis>(modes_, counts);
     // The span rule is split at the ends of every device that adds something (its section stiffness jumps there).
-    std::vector<double> breaks;
-    for (const SmartSpring& d : model_.actuation.smart_spring)
-      if (!d.inert()) breaks.insert(breaks.end(), {d.x1, d.x2});
-    assembler_ =
-        std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes, input_count, inputs, std::move(breaks));
+    assembler_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, station, nodes, input_count, inputs,
+                                             span_breaks(model_));
     conservative_ = std::make_unique<Assembler>(*eq_, *basis_, beam_.root, at_rest, nodes);
     springs_ = Eigen::MatrixXd::Zero(size(), size());
     // Dampers between hub and blade on the slopes at x_d: C Phi_i'(x_d) Phi_j'(x_d) on the field's coordinates;
@@ -463,6 +482,61 @@ BladeSystem::BladeSystem(const Model& model, BladeOptions options) : model_(mode
   }
   c.finish_damping(model_, conservative_tangents());
   c.make_devices();
+}
+
+void BladeSystem::Calibration::add_applied(const std::vector<HarmonicLoad>& loads, double psi, const Eigen::VectorXd& q,
+                                           double x, Eigen::VectorXd* r, Eigen::Matrix<double, 6, 1>* hub,
+                                           Eigen::MatrixXd* hub_stiffness) const {
+  if (loads.empty()) return;
+  const int n = assembler->size();
+  const double cb = std::cos(model.rotor.precone), sb = std::sin(model.rotor.precone);
+  Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();  // precone frame e
+  Eigen::RowVectorXd dMx;  // d(M_e1)/dq: the arm's v, w
+  if (hub_stiffness) dMx = Eigen::RowVectorXd::Zero(n);
+  for (const HarmonicLoad& h : loads) {
+    const double s = h.value(psi), a = std::max(x, h.x1), b = h.x2;
+    if (s == 0.0 || !(b > a)) continue;
+    const Field f = h.component == HarmonicLoad::Component::lag    ? Field::lag
+                    : h.component == HarmonicLoad::Component::flap ? Field::flap
+                                                                   : Field::torsion;
+    // int Phi_i over [a, b] of the loaded field and, for the arm of a force, of the other bending field
+    const QuadratureRule rule = gauss_legendre(options.nodes, a, b);
+    const auto integral = [&](Field g) {
+      Eigen::VectorXd G = Eigen::VectorXd::Zero(n);
+      const int o = assembler->offset(g);
+      for (int i = 0; i < assembler->count(g); ++i)
+        for (std::size_t k = 0; k < rule.x.size(); ++k) G[o + i] += rule.w[k] * basis->shape(g, i, rule.x[k], 0);
+      return G;
+    };
+    const Eigen::VectorXd G = integral(f);
+    if (r) r->noalias() -= s * G;
+    if (!hub && !hub_stiffness) continue;
+    const double L = b - a, first = 0.5 * (b * b - a * a);  // int dx, int x dx
+    switch (h.component) {
+      case HarmonicLoad::Component::flap: {  // f e3 at (x, v, w): moment (v f, -x f, 0)
+        const Eigen::VectorXd Gv = integral(Field::lag);
+        F[2] += s * L, M[0] += s * Gv.dot(q), M[1] -= s * first;
+        if (hub_stiffness) dMx += s * Gv.transpose();
+        break;
+      }
+      case HarmonicLoad::Component::lag: {  // f e2 at (x, v, w): moment (-w f, 0, x f)
+        const Eigen::VectorXd Gw = integral(Field::flap);
+        F[1] += s * L, M[0] -= s * Gw.dot(q), M[2] += s * first;
+        if (hub_stiffness) dMx -= s * Gw.transpose();
+        break;
+      }
+      case HarmonicLoad::Component::pitch: M[0] += s * L; break;
+    }
+  }
+  // precone frame e -> rotating frame E (docs/derivation.md D.7)
+  if (hub) {
+    (*hub)[0] += F[0] * cb - F[2] * sb, (*hub)[1] += F[1], (*hub)[2] += F[0] * sb + F[2] * cb;
+    (*hub)[3] += M[0] * cb - M[2] * sb, (*hub)[4] += M[1], (*hub)[5] += M[0] * sb + M[2] * cb;
+  }
+  if (hub_stiffness && hub_stiffness->rows() == 6) {
+    hub_stiffness->row(3) += cb * dMx;
+    hub_stiffness->row(5) += sb * dMx;
+  }
 }
 
 void BladeSystem::Calibration::make_devices() {
@@ -704,6 +778,7 @@ Eigen::VectorXd BladeSystem::residual(const OperatingPoint& op, double psi, cons
   r.noalias() += cal_->springs_at(op, psi, nullptr, shift.theta) * q;
   r.noalias() += cal_->damping * qd;
   cal_->add_devices(op, psi, q, qd, qdd, &r, nullptr);
+  cal_->add_applied(model_.actuation.harmonic_loads, psi, q, root(), &r, nullptr, nullptr);
   return r;
 }
 
@@ -722,10 +797,13 @@ Tangents BladeSystem::tangents(const OperatingPoint& op, double psi, const Eigen
 
 double BladeSystem::thrust(const OperatingPoint& op, const Eigen::VectorXd& q) const {
   const Eigen::VectorXd z = Eigen::VectorXd::Zero(size());
-  return cal_->assembler
-      ->linearize(cal_->station(op, model_.aero.reversed_flow, cal_->shift(q, z, z)), nullptr, 0.0, q, z, z,
-                  {.tangents = false, .hub = true, .hub_tangents = false, .inputs = false})
-      .hub[2];
+  Eigen::Matrix<double, 6, 1> hub =
+      cal_->assembler
+          ->linearize(cal_->station(op, model_.aero.reversed_flow, cal_->shift(q, z, z)), nullptr, 0.0, q, z, z,
+                      {.tangents = false, .hub = true, .hub_tangents = false, .inputs = false})
+          .hub;
+  cal_->add_applied(model_.actuation.harmonic_loads, 0.0, q, root(), nullptr, &hub, nullptr);
+  return hub[2];
 }
 
 double BladeSystem::thrust_coefficient(const OperatingPoint& op, const Eigen::VectorXd& q) const {
@@ -745,7 +823,8 @@ BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double ps
                                              const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                              bool with_tangents) const {
   Linearization l = cal_->linearize(op, model_.aero.reversed_flow, psi, q, qd, qdd,
-                                    {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false});
+                                    {.tangents = false, .hub = true, .hub_tangents = with_tangents, .inputs = false},
+                                    &model_.actuation.harmonic_loads);
   HubLoads out;
   out.value = l.hub;
   if (with_tangents) {
@@ -754,6 +833,17 @@ BladeSystem::HubLoads BladeSystem::hub_loads(const OperatingPoint& op, double ps
     out.stiffness = std::move(l.hub_tangents.stiffness);
   }
   return out;
+}
+
+void BladeSystem::unit_harmonic_load(std::size_t i, const Eigen::VectorXd& q, Eigen::VectorXd& residual,
+                                     Eigen::Matrix<double, 6, 1>& hub) const {
+  std::vector<HarmonicLoad> unit = model_.actuation.harmonic_loads;
+  for (HarmonicLoad& h : unit) h.amplitude = 0.0;
+  HarmonicLoad& h = unit.at(i);
+  h.amplitude = 1.0, h.phase = 0.0;  // value 1 at psi = 0
+  residual = Eigen::VectorXd::Zero(size());
+  hub.setZero();
+  cal_->add_applied(unit, 0.0, q, root(), &residual, &hub, nullptr);
 }
 
 namespace {
@@ -819,7 +909,9 @@ std::vector<BladeSystem::SectionLoads> BladeSystem::section_loads(const Operatin
     SectionLoads& L = out[i];
     L.x = stations[i];
     L.about_hub = ob[i].loads;
-    const Eigen::Vector3d F = ob[i].loads.head<3>(), M0 = ob[i].loads.tail<3>();
+    // The harmonic loads outboard of the cut, integrated over their own parts of the span (add_applied).
+    cal_->add_applied(model_.actuation.harmonic_loads, psi, q, L.x, nullptr, &L.about_hub, nullptr);
+    const Eigen::Vector3d F = L.about_hub.head<3>(), M0 = L.about_hub.tail<3>();
     const Eigen::Vector3d r = to_E(Eigen::Vector3d(a.x - a.u_F, a.v, a.w));
     L.summation.head<3>() = F;
     L.summation.tail<3>() = M0 - r.cross(F);
@@ -851,12 +943,13 @@ std::vector<BladeSystem::SectionLoads> BladeSystem::section_loads(const Operatin
 Linearization BladeSystem::linearize(const OperatingPoint& op, double psi, const Eigen::VectorXd& q,
                                      const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                      const LinearizeRequest& request) const {
-  return cal_->linearize(op, model_.aero.reversed_flow, psi, q, qd, qdd, request);
+  return cal_->linearize(op, model_.aero.reversed_flow, psi, q, qd, qdd, request, &model_.actuation.harmonic_loads);
 }
 
 Linearization BladeSystem::Calibration::linearize(const OperatingPoint& op, bool reversed_flow, double psi,
                                                   const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                                  const Eigen::VectorXd& qdd, const LinearizeRequest& request) const {
+                                                  const Eigen::VectorXd& qdd, const LinearizeRequest& request,
+                                                  const std::vector<HarmonicLoad>* loads) const {
   const PitchShift sh = shift(q, qd, qdd);
   // With a kinematic pitch coupling the tangents need the derivatives along the uniform pitch and its rates.
   LinearizeRequest inner = request;
@@ -873,6 +966,10 @@ Linearization BladeSystem::Calibration::linearize(const OperatingPoint& op, bool
     l.tangents.damping += damping;
   }
   add_devices(op, psi, q, qd, qdd, &l.residual, inner.tangents ? &l.tangents : nullptr);
+  // Harmonic loads: explicit in psi, so the blade tangents do not change; the hub moments' arm (v, w) does.
+  if (loads)
+    add_applied(*loads, psi, q, beam.root, &l.residual, request.hub ? &l.hub : nullptr,
+                request.hub_tangents ? &l.hub_tangents.stiffness : nullptr);
   if (inner.inputs && turning_springs && l.residual_inputs.cols() >= 3) {
     // d(K(alpha) q)/d input, alpha = R (theta_0 + theta_1c cos psi + theta_1s sin psi + coupled pitch).
     const double R = model.blade.coupling.value_or(0.0);
@@ -912,6 +1009,8 @@ bool changes_structure(const std::string& key) {
   // flight condition, the aerodynamic model choices and the analysis choices other than the scheme.
   auto under = [&key](const char* prefix) { return key.rfind(prefix, 0) == 0; };
   if (under("flight.") || under("aero.")) return false;
+  // The harmonic loads are read at every evaluation (BladeSystem::model(), not the calibration).
+  if (under("actuation.harmonic_loads")) return false;
   for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method", "rotor.blades"})
     if (key == k) return false;
   return true;

@@ -1,12 +1,14 @@
 // The `actuation` section of a model file: smart-spring devices (issue #13; docs/model_format.md "Actuation"), and
 // the engagement law they share (smart_spring_engaged, the switching azimuths, the period of the coefficients).
+#include <cmath>
 #include <numeric>
 
 #include "reader.hpp"
 
 namespace rotor::model_io {
 
-const std::vector<std::string> kActuationKeys = {"smart_spring", "individual_phases"};
+const std::vector<std::string> kActuationKeys = {"smart_spring", "individual_phases", "harmonic_loads"};
+const std::vector<std::string> kHarmonicLoadKeys = {"component", "span", "amplitude", "harmonic", "phase"};
 const std::vector<std::string> kSmartSpringKeys = {"field", "span",      "stiffness", "damping",
                                                    "mass",  "frequency", "duty",      "phase"};
 
@@ -25,6 +27,66 @@ void read_frequency(const Reader& in, const Entry& e, int& p, int& q) {
   if (!ok || a < 1 || b < 1 || a > 10000 || b > 10000) in.fail(e.line, e.key, "expected " + kExpected + ", got '" + text + "'");
   const int g = std::gcd(a, b);
   p = a / g, q = b / g;
+}
+
+// A segment [x1, x2] within the blade (fractions of R): root <= x1 < x2 <= 1.
+void read_span(const Reader& in, const Entry& e, double root, double& x1, double& x2) {
+  if (!e.value.IsSequence() || e.value.size() != 2 || !e.value[0].IsScalar() || !e.value[1].IsScalar())
+    in.fail(e.line, e.key, "expected [x1, x2], two stations by R, got " + Reader::describe(e.value));
+  double x[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string t = trim(e.value[k].Scalar());
+    if (!parse_number(t, x[k])) in.fail(e.line, e.key, "expected [x1, x2], two numbers, got '" + t + "'");
+  }
+  if (!(x[0] >= root && x[1] <= 1.0))
+    in.fail(e.line, e.key,
+            "expected a segment within the blade, root " + format_number(root) + " <= x1 < x2 <= 1, got [" +
+                format_number(x[0]) + ", " + format_number(x[1]) + "]");
+  if (!(x[0] < x[1]))
+    in.fail(e.line, e.key, "expected x1 < x2, got [" + format_number(x[0]) + ", " + format_number(x[1]) + "]");
+  x1 = x[0], x2 = x[1];
+}
+
+// actuation.harmonic_loads: a list of {component, span, amplitude, harmonic, phase}.
+void read_harmonic_loads(const Reader& in, const Entry& list, const Model& m, std::vector<HarmonicLoad>& out) {
+  if (!list.value.IsSequence())
+    in.fail(list.line, list.key,
+            "expected a list of loads {component: flap|lag|pitch, span: [x1, x2], amplitude: ..., harmonic: ..., "
+            "phase: ...}, got " + Reader::describe(list.value));
+  const double root = root_station(m);
+  for (std::size_t i = 0; i < list.value.size(); ++i) {
+    const YAML::Node item = list.value[i];
+    const std::string key = list.key + "[" + std::to_string(i) + "]";
+    if (!item.IsMap())
+      in.fail(Reader::line_of(item), key, "expected a mapping {component: ..., ...}, got " + Reader::describe(item));
+    const Mapping d(in, item, key, Reader::line_of(item));
+    d.check_keys(kHarmonicLoadKeys);
+    HarmonicLoad h;
+    const Entry& c = d.require("component", "flap, lag or pitch");
+    const std::string name = choice(in, c, {"flap", "lag", "pitch"});
+    h.component = name == "lag" ? HarmonicLoad::Component::lag
+                  : name == "pitch" ? HarmonicLoad::Component::pitch
+                                    : HarmonicLoad::Component::flap;
+    const int modes = h.component == HarmonicLoad::Component::lag    ? m.blade.modes.lag
+                      : h.component == HarmonicLoad::Component::flap ? m.blade.modes.flap
+                                                                     : m.blade.modes.torsion;
+    if (modes == 0)
+      in.fail(c.line, c.key,
+              "the " + std::string(h.component == HarmonicLoad::Component::pitch ? "torsion" : name) +
+                  " field has no modes (blade.modes." +
+                  (h.component == HarmonicLoad::Component::pitch ? std::string("torsion") : name) +
+                  " is 0): the load would do no work");
+    read_span(in, d.require("span", "[x1, x2], the loaded segment (fractions of R)"), root, h.x1, h.x2);
+    h.amplitude = number_in(in, d.require("amplitude", "the load amplitude per unit span (>= 0)"), kNonNegative);
+    const Entry& n = d.require("harmonic", "the harmonic n/rev, an integer >= 1");
+    h.harmonic = integer(in, n, 1, 64);
+    if (h.harmonic > m.analysis.harmonics)
+      in.fail(n.line, n.key,
+              "expected a harmonic the periodic response resolves, n <= analysis.harmonics = " +
+                  std::to_string(m.analysis.harmonics) + ", got " + std::to_string(h.harmonic));
+    if (const Entry* e = d.find("phase")) h.phase = angle(in, *e, 1000.0);
+    out.push_back(h);
+  }
 }
 
 }  // namespace
@@ -61,21 +123,8 @@ void read_actuation(const Reader& in, const Mapping& s, const Model& m, Actuatio
         in.fail(span->key_line, span->key,
                 "not on a rigid blade (its device is a root spring on the hinge rotation: give stiffness and damping only)");
       if (!rigid) {
-        const Entry& e = d.require("span", "[x1, x2], the segment of the elastic blade (fractions of R)");
-        if (!e.value.IsSequence() || e.value.size() != 2 || !e.value[0].IsScalar() || !e.value[1].IsScalar())
-          in.fail(e.line, e.key, "expected [x1, x2], two stations by R, got " + Reader::describe(e.value));
-        double x[2];
-        for (int k = 0; k < 2; ++k) {
-          const std::string t = trim(e.value[k].Scalar());
-          if (!parse_number(t, x[k])) in.fail(e.line, e.key, "expected [x1, x2], two numbers, got '" + t + "'");
-        }
-        if (!(x[0] >= root && x[1] <= 1.0))
-          in.fail(e.line, e.key,
-                  "expected a segment within the blade, root " + format_number(root) + " <= x1 < x2 <= 1, got [" +
-                      format_number(x[0]) + ", " + format_number(x[1]) + "]");
-        if (!(x[0] < x[1]))
-          in.fail(e.line, e.key, "expected x1 < x2, got [" + format_number(x[0]) + ", " + format_number(x[1]) + "]");
-        dev.x1 = x[0], dev.x2 = x[1];
+        read_span(in, d.require("span", "[x1, x2], the segment of the elastic blade (fractions of R)"), root, dev.x1,
+                  dev.x2);
       }
       dev.stiffness = optional_number(in, d, "stiffness", kNonNegative).value_or(0.0);
       dev.damping = optional_number(in, d, "damping", kNonNegative).value_or(0.0);
@@ -92,6 +141,7 @@ void read_actuation(const Reader& in, const Mapping& s, const Model& m, Actuatio
       a.smart_spring.push_back(dev);
     }
   }
+  if (const Entry* list = s.find("harmonic_loads")) read_harmonic_loads(in, *list, m, a.harmonic_loads);
   if (const Entry* e = s.find("individual_phases")) {
     if (!e->value.IsSequence() || static_cast<int>(e->value.size()) != m.rotor.blades)
       in.fail(e->line, e->key,
@@ -118,6 +168,8 @@ namespace rotor {
 namespace {
 constexpr double kTwoPiA = 2.0 * model_io::kPi;
 }
+
+double HarmonicLoad::value(double psi) const { return amplitude * std::cos(harmonic * psi + phase); }
 
 double smart_spring_phase(const Model& model, std::size_t device, int blade) {
   const Actuation& a = model.actuation;

@@ -94,6 +94,7 @@ std::vector<std::string> model_keys() {
   std::vector<std::string> out = all_dotted_keys();
   for (const std::string& column : kSectionKeys) out.push_back("blade.sections[]." + column);
   for (const std::string& k : kSmartSpringKeys) out.push_back("actuation.smart_spring[]." + k);
+  for (const std::string& k : kHarmonicLoadKeys) out.push_back("actuation.harmonic_loads[]." + k);
   return out;
 }
 

@@ -29,6 +29,8 @@ enum class Kind {
   none, length, mass, stiffness, spring, damper, area,
   device_stiffness, device_damping, device_mass,  // classification keys of the smart springs, resolved per model
   section_damper, polar_inertia,                  // what they resolve to besides the kinds above
+  load_amplitude,                                  // a harmonic load's amplitude (issue #14), resolved per component
+  line_force, line_moment,                         // what it resolves to: N/m (flap, lag), N m/m (pitch)
 };
 
 struct KeyUnit {
@@ -73,6 +75,9 @@ const std::vector<KeyUnit> kConverted = {
     {"actuation.smart_spring[].damping", Kind::device_damping},
     {"actuation.smart_spring[].mass", Kind::device_mass},
     {"actuation.smart_spring[].span", Kind::length},
+    // Harmonic loads (issue #14 item 2): a force per length (flap, lag) or a moment per length (pitch).
+    {"actuation.harmonic_loads[].amplitude", Kind::load_amplitude},
+    {"actuation.harmonic_loads[].span", Kind::length},
 };
 
 // The keys that mean the same in both modes: counts, choices, angles, ratios, frequencies per rev, coefficients.
@@ -90,6 +95,9 @@ const std::set<std::string> kDimensionless = {
     // Issue #13: smart-spring devices (the field, cycles per rev, the duty fraction, angles).
     "actuation", "actuation.smart_spring", "actuation.individual_phases", "actuation.smart_spring[].field",
     "actuation.smart_spring[].frequency", "actuation.smart_spring[].duty", "actuation.smart_spring[].phase",
+    // Issue #14 item 2: harmonic loads (the component, the harmonic per rev, the phase angle).
+    "actuation.harmonic_loads", "actuation.harmonic_loads[].component", "actuation.harmonic_loads[].harmonic",
+    "actuation.harmonic_loads[].phase",
     // Issue #12 items 2, 3: the twist column (an angle), damping ratios and the loss factor.
     "blade.sections[].twist", "blade.structural_damping", "blade.structural_damping.flap",
     "blade.structural_damping.lag", "blade.structural_damping.torsion", "blade.structural_loss_factor",
@@ -109,6 +117,9 @@ const char* unit_text(Kind k) {
     case Kind::device_stiffness: return "N m^2 (elastic) or N m/rad (rigid)";
     case Kind::device_damping: return "N m^2 s (elastic) or N m s/rad (rigid)";
     case Kind::device_mass: return "kg/m (lag, flap) or kg m (torsion)";
+    case Kind::load_amplitude: return "N/m (flap, lag) or N m/m (pitch)";
+    case Kind::line_force: return "N/m";
+    case Kind::line_moment: return "N m/m";
     case Kind::none: break;
   }
   return "";
@@ -127,6 +138,9 @@ const char* divisor_text(Kind k) {
     case Kind::device_stiffness: return "m0 Omega^2 R^4 (elastic) or m0 Omega^2 R^3 (rigid)";
     case Kind::device_damping: return "m0 Omega R^4 (elastic) or m0 Omega R^3 (rigid)";
     case Kind::device_mass: return "m0 (lag, flap) or m0 R^2 (torsion)";
+    case Kind::load_amplitude: return "m0 Omega^2 R (flap, lag) or m0 Omega^2 R^2 (pitch)";
+    case Kind::line_force: return "m0 Omega^2 R";
+    case Kind::line_moment: return "m0 Omega^2 R^2";
     case Kind::none: break;
   }
   return "";
@@ -295,6 +309,30 @@ class Converter {
       }
     }
 
+    if (const Entry* a = top.find("actuation"); a != nullptr && a->value.IsMap() && a->value["harmonic_loads"] &&
+                                                a->value["harmonic_loads"].IsSequence()) {
+      const YAML::Node list = a->value["harmonic_loads"];
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        if (!list[i].IsMap()) continue;  // the section's error
+        const Mapping load(in_, list[i], "actuation.harmonic_loads[" + std::to_string(i) + "]", Reader::line_of(list[i]));
+        const bool pitch = load.find("component") && load.find("component")->value.IsScalar() &&
+                           trim(load.find("component")->value.Scalar()) == "pitch";
+        for (const Entry& e : load.entries()) {
+          if (e.name == "span") {
+            if (!e.value.IsSequence()) continue;  // the section's error
+            for (std::size_t k = 0; k < e.value.size(); ++k) {
+              Entry x = e;
+              x.value.reset(e.value[k]);
+              x.key = e.key + "[" + std::to_string(k) + "]";
+              if (x.value.IsScalar()) convert_as(x, Kind::length, x.key);
+            }
+          } else if (e.name == "amplitude") {
+            convert_as(e, pitch ? Kind::line_moment : Kind::line_force, e.key);
+          }
+        }
+      }
+    }
+
     out_.radius = R_;
     out_.speed = omega_;
     out_.air_density = rho_;
@@ -335,11 +373,11 @@ class Converter {
           const Mapping inner(in_, e.value, key, e.key_line);
           walk(inner, key);
         }
-        if (key == "actuation.smart_spring" && e.value.IsSequence()) {
+        if ((key == "actuation.smart_spring" || key == "actuation.harmonic_loads") && e.value.IsSequence()) {
           for (std::size_t i = 0; i < e.value.size(); ++i) {
             if (!e.value[i].IsMap()) continue;
             const Mapping dev(in_, e.value[i], e.key + "[" + std::to_string(i) + "]", e.key_line);
-            for (const Entry& c : dev.entries()) keys.emplace_back("actuation.smart_spring[]." + c.name, c.key_line);
+            for (const Entry& c : dev.entries()) keys.emplace_back(key + "[]." + c.name, c.key_line);
           }
         }
         if (key == "blade.sections" && e.value.IsSequence()) {
@@ -365,6 +403,7 @@ class Converter {
     std::vector<std::string> out = all_dotted_keys();
     for (const std::string& c : kSectionKeys) out.push_back("blade.sections[]." + c);
     for (const std::string& c : kSmartSpringKeys) out.push_back("actuation.smart_spring[]." + c);
+    for (const std::string& c : kHarmonicLoadKeys) out.push_back("actuation.harmonic_loads[]." + c);
     return out;
   }
 
@@ -424,7 +463,10 @@ class Converter {
       case Kind::area: return kPi * R_ * R_;
       case Kind::section_damper: return m0_ * omega_ * R_ * R_ * R_ * R_;
       case Kind::polar_inertia: return m0_ * R_ * R_;
-      case Kind::device_stiffness: case Kind::device_damping: case Kind::device_mass: case Kind::none: break;
+      case Kind::line_force: return m0_ * omega_ * omega_ * R_;
+      case Kind::line_moment: return m0_ * omega_ * omega_ * R_ * R_;
+      case Kind::device_stiffness: case Kind::device_damping: case Kind::device_mass: case Kind::load_amplitude:
+      case Kind::none: break;
     }
     return 1.0;
   }

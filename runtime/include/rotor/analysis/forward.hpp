@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -161,6 +162,27 @@ ForwardSolution solve_response(const BladeSystem& blade, const TrimState& contro
 /// angle, inflow). `trim_solution`, if given, receives the flap-only solution.
 ForwardSolution solve_trimmed(const BladeSystem& blade, const ForwardOptions& options = {},
                               ForwardSolution* trim_solution = nullptr);
+
+/// The exact first-order sensitivity of a harmonic-balance solution to m inputs u that enter the blade equations as
+/// explicit functions of psi (the cos and sin amplitudes of harmonic loads, issue #14 item 4; docs/loads.md §9): the
+/// implicit function theorem on the Newton system F(z, u) = 0 of the solution (z: the Fourier coefficients and the
+/// free trim variables), dz/du = -(dF/dz)^-1 dF/du, with dF/dz the exact Jacobian the Newton iteration uses and
+/// dF/du projected from `input`: at every time sample psi of the harmonic balance the derivative of the blade
+/// residual (n x m) and of the rotating-frame hub loads (6 x m, about the hub centre) in the inputs, at state q.
+/// `trimmed`: the trim unknowns and equations of the model's flight.trim (solve_forward: the thrust, and the
+/// moments or flapping, held), else the controls held (solve_response). Throws std::invalid_argument for a shooting
+/// orbit or a solution of another harmonic count.
+struct ForwardSensitivity {
+  /// Per input: d(coefficients) (n x (2H + 1)) and d(trim) (theta_0, theta_1c, theta_1s, shaft angle, inflow).
+  std::vector<Eigen::MatrixXd> coefficients;
+  std::vector<TrimState> trim;
+  /// Reciprocal condition estimate of dF/dz.
+  double rcond = 0;
+};
+using InputDerivative =
+    std::function<void(double psi, const Eigen::VectorXd& q, Eigen::MatrixXd& dQ, Eigen::MatrixXd& dhub)>;
+ForwardSensitivity forward_sensitivity(const BladeSystem& blade, const ForwardSolution& solution, int inputs,
+                                       const InputDerivative& input, bool trimmed, const ForwardOptions& options = {});
 
 /// Floquet analysis of the blade equations linearised about the periodic solution (at its operating point; inflow
 /// held fixed).

@@ -242,6 +242,13 @@ class BladeSystem {
   HubLoads hub_loads(const OperatingPoint& op, double psi, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                      const Eigen::VectorXd& qdd, bool with_tangents) const;
 
+  /// Harmonic load i of model().actuation.harmonic_loads at a unit value per span (its law in psi aside), at state q:
+  /// its contribution to the residual (minus the generalised forces int Phi over its segment, n) and to the hub
+  /// loads (rotating frame, moments about the hub centre, as hub_loads()). Every evaluation adds value(psi) times
+  /// these (issue #14 item 2; docs/loads.md §8).
+  void unit_harmonic_load(std::size_t i, const Eigen::VectorXd& q, Eigen::VectorXd& residual,
+                          Eigen::Matrix<double, 6, 1>& hub) const;
+
   /// Sectional loads at spanwise stations (docs/loads.md), rotating frame E (x radial, y in the direction of
   /// rotation, z along the shaft, up), forces by m0*Omega^2*R^2, moments by m0*Omega^2*R^3:
   /// - `summation`: force summation, the load the blade outboard of the cut exerts on the part inboard of it,

@@ -355,8 +355,30 @@ struct SmartSpring {
   bool inert() const { return stiffness == 0 && damping == 0 && mass == 0; }
 };
 
+/// One distributed harmonic load (`actuation.harmonic_loads[i]`, issue #14 item 2; docs/model_format.md
+/// "Harmonic loads"): a control or disturbance load per unit span, uniform over the segment [x1, x2] of every blade
+/// (each at its own azimuth psi), of value amplitude * cos(harmonic * psi + phase).
+///  - flap: a force along e3 of the precone frame (normal to the undeformed blade axis, up), by m0*Omega^2*R;
+///  - lag: a force along e2 (in the direction of rotation), by m0*Omega^2*R;
+///  - pitch: a moment about the blade axis e1 (nose up), by m0*Omega^2*R^2.
+/// Fixed in the precone frame: its virtual work is f dw, f dv or m dphi at the elastic axis (docs/loads.md §8).
+struct HarmonicLoad {
+  enum class Component { flap = 0, lag = 1, pitch = 2 };
+  Component component = Component::flap;
+  /// The segment, by R: root e <= x1 < x2 <= 1.
+  double x1 = 0, x2 = 1;
+  /// Amplitude (>= 0), the harmonic n >= 1 (cycles per rev, <= analysis.harmonics) and the phase (rad).
+  double amplitude = 0;
+  int harmonic = 1;
+  double phase = 0;
+  /// The load per unit span at azimuth psi: amplitude * cos(harmonic * psi + phase).
+  double value(double psi) const;
+};
+
 /// Individual blade control (`actuation.*`).
 struct Actuation {
+  /// Distributed harmonic control/disturbance loads on every blade (issue #14 item 2).
+  std::vector<HarmonicLoad> harmonic_loads;
   /// The smart-spring devices of every blade (each blade carries the same devices).
   std::vector<SmartSpring> smart_spring;
   /// Empty, or one phase offset per blade (rad, rotor.blades entries): blade k's devices switch at their phase +
