@@ -223,14 +223,15 @@ TEST(hhc, t_matrix_matches_finite_differences_and_the_derivative_free_optimum) {
   // the re-solved response confirms the reduction to within the linearisation error (quadratic in the input)
   EXPECT_LT(r.achieved, 2e-2 * r.index0);
 
-  // Derivative-free: amplitude and phase as design variables of rotor::minimise (Sbplx), the objective the
+  // Derivative-free: amplitude and phase as design variables of rotor::minimise (Sbplx) started at the middle of
+  // their boxes (1.5 A*, phi* + 0.4: away from the T-matrix optimum), the objective the
   // fixed-frame index of the re-solved nonlinear response (rotor loads' J_N).
   const double A = std::hypot(r.u_opt[0], r.u_opt[1]);
   const double phase = std::atan2(-r.u_opt[1], r.u_opt[0]);
   std::vector<rotor::DesignVariable> vars(2);
-  ASSERT_EQ(rotor::parse_design_variable("actuation.harmonic_loads.0.amplitude=0:" + rotor::test::num(2 * A), vars[0]), "");
-  ASSERT_EQ(rotor::parse_design_variable("actuation.harmonic_loads.0.phase=" + rotor::test::num(phase - 0.7) + ":" +
-                                             rotor::test::num(phase + 0.7),
+  ASSERT_EQ(rotor::parse_design_variable("actuation.harmonic_loads.0.amplitude=0:" + rotor::test::num(3 * A), vars[0]), "");
+  ASSERT_EQ(rotor::parse_design_variable("actuation.harmonic_loads.0.phase=" + rotor::test::num(phase - 0.5) + ":" +
+                                             rotor::test::num(phase + 1.3),
                                          vars[1]),
             "");
   // the index squared (smooth at a zero of the index; the same minimiser)
@@ -243,18 +244,18 @@ TEST(hhc, t_matrix_matches_finite_differences_and_the_derivative_free_optimum) {
   };
   rotor::OptimiseOptions oo;
   oo.algorithm = rotor::OptimiseAlgorithm::sbplx;
-  oo.xtol_rel = 1e-4;
+  oo.xtol_rel = 1e-3;
   oo.ftol_abs = 0;
   oo.max_evals = 400;
   const rotor::OptimiseResult d = rotor::minimise(vars, rotor::model_objective(path, {}, vars, index), oo);
   ASSERT_TRUE(d.found);
   std::printf("derivative-free: amplitude %.6e phase %.6f index %.6e (%d evaluations, %s); T-matrix: %.6e %.6f\n",
               d.x[0], d.x[1], std::sqrt(d.value), d.evaluations, d.return_code.c_str(), A, phase);
-  // the nonlinear minimum against the linear one: both within the linearisation error, and the search reaches
-  // an index no larger than the T-matrix optimum's re-solved one
-  EXPECT_NEAR(d.x[0], A, 2e-2 * A);
-  EXPECT_NEAR(d.x[1], phase, 2e-2);
-  EXPECT_LE(std::sqrt(d.value), r.achieved * (1 + 1e-6));
+  // the derivative-free minimum of the nonlinear response equals the T-matrix optimum to the search's tolerance
+  // (xtol 1e-3 of the boxes: 3e-3 A*, 2e-3 rad), and both remove the 3/rev shear to within 1e-4 of J0
+  EXPECT_NEAR(d.x[0], A, 3e-3 * A);
+  EXPECT_NEAR(d.x[1], phase, 2e-3);
+  EXPECT_LT(std::sqrt(d.value), 1e-4 * r.index0);
 }
 
 // Amplitude bounds: the optimum on the bound when the unconstrained one is outside it, against the closed form of a
