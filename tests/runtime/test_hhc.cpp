@@ -5,6 +5,7 @@
 // nonlinear solution, and the T-matrix optimum against NLopt's derivative-free search and the re-solved response.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -19,7 +20,10 @@
 #include "rotor/control/hhc.hpp"
 #include "rotor/control/optimise.hpp"
 #include "rotor/model/model.hpp"
+#include "cli_fixtures.hpp"
 #include "model_fixtures.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -283,6 +287,50 @@ TEST(hhc, bounded_optimum_lies_on_the_bound_and_minimises_the_quadratic_there) {
               free.predicted);
   EXPECT_LE(r.predicted, best * (1 + 1e-9));
   EXPECT_GT(r.predicted, free.predicted);
+}
+
+// rotor hhc: the JSON contract against the library's result, --csv, --out and the usage errors.
+TEST(hhc, cli_json_csv_out_and_errors) {
+  const std::string path = ::testing::TempDir() + "hhc_cli.yaml";
+  {
+    std::ofstream(path) << kHhcModel;
+  }
+  const std::string args = "hhc '" + path + "' --control actuation.harmonic_loads.0 --fixed-weights 0,0,1,0,0,0";
+  const rotor::test::CliRun j = rotor::test::run_rotor(args + " --json");
+  ASSERT_EQ(j.code, 0) << j.err;
+  const nlohmann::json out = nlohmann::json::parse(j.out);
+  const nlohmann::json& h = out.at("hhc");
+  EXPECT_EQ(h.at("blades"), 3);
+  EXPECT_TRUE(h.at("trimmed").get<bool>());
+  ASSERT_EQ(h.at("t_matrix").size(), 12u);
+  EXPECT_EQ(h.at("t_matrix")[0].size(), 2u);
+  EXPECT_EQ(h.at("rows")[4], "Fz.cos");
+  // the library at the CLI's discretisation (default blade options and loads)
+  const BladeSystem blade(rotor::parse_model(kHhcModel, "hhc.yaml"));
+  rotor::HhcOptions o;
+  o.controls = {0};
+  o.loads.fixed_weights = {0, 0, 1, 0, 0, 0};
+  const rotor::HhcResult r = rotor::harmonic_control(blade, rotor::solve_trimmed(blade), o);
+  EXPECT_NEAR(h.at("index").at("baseline").get<double>(), r.index0, 1e-12 * r.index0);
+  EXPECT_NEAR(h.at("index").at("achieved").get<double>(), r.achieved, 1e-3 * r.index0);
+  EXPECT_NEAR(h.at("controls")[0].at("optimum").at("amplitude").get<double>(), std::hypot(r.u_opt[0], r.u_opt[1]),
+              1e-9);
+  EXPECT_LT(h.at("index").at("achieved").get<double>(), 1e-4 * h.at("index").at("baseline").get<double>());
+  // --csv and --out
+  const rotor::test::CliRun c = rotor::test::run_rotor(args + " --csv");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(c.out.rfind("row,input,value\nFx.cos,baseline,", 0), 0u) << c.out.substr(0, 80);
+  const std::string dir = ::testing::TempDir() + "hhc_out";
+  const rotor::test::CliRun d = rotor::test::run_rotor(args + " --out '" + dir + "'");
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_EQ(rotor::test::slurp(dir + "/hhc.csv"), c.out);
+  EXPECT_EQ(nlohmann::json::parse(rotor::test::slurp(dir + "/hhc.json")).at("hhc").at("index"), h.at("index"));
+  // errors: one line, exit 2
+  for (const char* bad : {" --control 3", " --control x", " --control 0,0"}) {
+    const rotor::test::CliRun e = rotor::test::run_rotor("hhc '" + path + "'" + bad);
+    EXPECT_EQ(e.code, 2) << bad << ": " << e.err;
+    EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
+  }
 }
 
 }  // namespace
