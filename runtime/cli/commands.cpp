@@ -625,7 +625,8 @@ const std::vector<Command>& commands() {
              ->required()
              ->allow_extra_args(false);
          app.add_option("--objective", o.objective, "min_damping[:LABEL,...] (default), min_damping_ratio[:LABEL,...] "
-                                                    "or damping:LABEL");
+                                                    "or damping:LABEL; vibration: the fixed-frame b/rev hub-load "
+                                                    "index of rotor loads (docs/loads.md §9)");
          app.add_option("--analysis", o.analysis, "hover (eigenanalysis), floquet (trim + Floquet) or auto (default: "
                                                   "floquet in forward flight or with a switching smart spring)")
              ->check(CLI::IsMember({"auto", "hover", "floquet"}));

@@ -47,6 +47,8 @@ std::string eta_text(double seconds) {
 }
 
 std::string meaning(const DampingObjective& d) {
+  if (d.text == "vibration")
+    return "the fixed-frame b/rev hub-load index J_N of rotor loads (docs/loads.md §4, weights 1), minimised";
   const std::string over = d.modes.empty() ? "all modes" : "modes " + text::join(d.modes, ", ");
   return d.kind == DampingObjective::Kind::min_damping
              ? "max Re s over " + over + " (per rev), minimised: the least damping -max Re s maximised"
@@ -80,7 +82,12 @@ int run_optimise(const Options& o) {
     vars.push_back(v);
   }
   DampingObjective objective;
-  if (const std::string why = parse_damping_objective(o.objective, objective); !why.empty()) {
+  // "vibration": the fixed-frame N/rev index of rotor loads (issue #14 item 4), e.g. over harmonic-load amplitudes
+  // and phases; the others are the damping objectives.
+  const bool vibration = o.objective == "vibration";
+  if (vibration) {
+    objective.text = "vibration";
+  } else if (const std::string why = parse_damping_objective(o.objective, objective); !why.empty()) {
     std::fprintf(stderr, "%s: --objective '%s': %s\n", me, o.objective.c_str(), why.c_str());
     return kUsage;
   }
@@ -112,14 +119,24 @@ int run_optimise(const Options& o) {
     if (!model) return code;
     // auto: trim + Floquet in forward flight or with a switching smart spring at the start, else hover (as a sweep).
     if (o.analysis == "auto")
-      analysis = model->flight.advance_ratio > 0.0 || actuation_switches(*model) ? DampingAnalysis::floquet
-                                                                                  : DampingAnalysis::hover;
-    const std::string error = analysis == DampingAnalysis::hover ? hover_model_error(*model) : stability_model_error(*model);
+      analysis = model->flight.advance_ratio > 0.0 || actuation_switches(*model) || vibration ? DampingAnalysis::floquet
+                                                                                               : DampingAnalysis::hover;
+    if (vibration && analysis == DampingAnalysis::hover) {
+      std::fprintf(stderr, "%s: --objective vibration: the loads come from the periodic response (--analysis floquet "
+                   "or auto), not hover\n", me);
+      return kUsage;
+    }
+    std::string error = analysis == DampingAnalysis::hover ? hover_model_error(*model)
+                        : vibration                        ? forward_model_error(*model)
+                                                           : stability_model_error(*model);
+    if (error.empty() && vibration) error = loads_model_error(*model);
     if (!error.empty()) {
       std::fprintf(stderr, "%s\n", error.c_str());
       return kModelError;
     }
-    const UsingCommand command = analysis == DampingAnalysis::hover ? UsingCommand::hover : UsingCommand::floquet;
+    const UsingCommand command = analysis == DampingAnalysis::hover ? UsingCommand::hover
+                                 : vibration                        ? UsingCommand::loads
+                                                                    : UsingCommand::floquet;
     const SolvedKeys solved = analysis == DampingAnalysis::hover ? hover_solved_keys(*model) : forward_solved_keys(*model);
     for (const DesignVariable& v : vars) {
       if (solved.contains(v.key)) {
@@ -165,7 +182,17 @@ int run_optimise(const Options& o) {
   options.ftol_abs = o.ftol;
   HoverOptions ho = hover_options(o);
   ForwardOptions fo = forward_options(o);
-  const Objective f = model_objective(o.model, o.overrides, vars, damping_objective(objective, analysis, ho, fo));
+  const ModelObjective vibration_index = [fo](const Model& m) {
+    const BladeSystem b(m);
+    const ForwardSolution s = solve_trimmed(b, fo);
+    if (!s.ok()) return ObjectiveValue{false, 0, failure_line(s)};
+    const LoadsResult l = compute_loads(b, s);
+    if (!l.indices.fixed_resolved)
+      return ObjectiveValue{false, 0, "the b/rev hub harmonic is above analysis.harmonics"};
+    return ObjectiveValue{true, l.indices.fixed, ""};
+  };
+  const Objective f = model_objective(o.model, o.overrides, vars,
+                                      vibration ? vibration_index : damping_objective(objective, analysis, ho, fo));
   const auto start = std::chrono::steady_clock::now();
   const bool tty = isatty(STDERR_FILENO) != 0;
   const OptimiseProgress progress = [&](int index, const Evaluation& e, const Evaluation* best) {
@@ -237,13 +264,14 @@ int run_optimise(const Options& o) {
     json jx = json::object();
     for (std::size_t i = 0; i < vars.size(); ++i) jx[vars[i].key] = r.x[i];
     out["optimum"] = {{"variables", jx}, {"objective", r.value}, {"evaluation", r.best_evaluation + 1}};
-    if (objective.kind == DampingObjective::Kind::min_damping) out["optimum"]["least_damping"] = -r.value;
+    if (vibration) out["optimum"]["vibration_index"] = r.value;
+    else if (objective.kind == DampingObjective::Kind::min_damping) out["optimum"]["least_damping"] = -r.value;
     else out["optimum"]["least_damping_ratio"] = -r.value;
     // The modes there (one more analysis, not counted in the budget).
     std::vector<std::string> all = o.overrides;
     for (std::string& s : design_overrides(vars, r.x)) all.push_back(std::move(s));
     try {
-      at_optimum = analysis_exponents(load_model(o.model, all), analysis, ho, fo);
+      if (!vibration) at_optimum = analysis_exponents(load_model(o.model, all), analysis, ho, fo);
     } catch (const ModelError& e) {
       at_optimum.message = e.what();
     }
@@ -260,7 +288,9 @@ int run_optimise(const Options& o) {
       write_file(dir / "history.csv", csv.str());
       write_file(dir / "objective.dat", dat.str());
       plot_objective(dir, "rotor optimise " + fs::path(o.model).filename().string() + ": " + objective.text,
-                     objective.kind == DampingObjective::Kind::min_damping ? "max Re s (per rev)" : "max -zeta");
+                     vibration ? "J_N (hub loads)"
+                     : objective.kind == DampingObjective::Kind::min_damping ? "max Re s (per rev)"
+                                                                             : "max -zeta");
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", me, e.what());
       return kIoError;
@@ -288,6 +318,10 @@ int run_optimise(const Options& o) {
     fmt::print("{:<40} {}{}   (bounds {} .. {})\n", vars[i].key, num(r.x[i]), vars[i].degrees ? " deg" : "",
                num(vars[i].lower), num(vars[i].upper));
   fmt::print("objective     {}\n", num(r.value));
+  if (vibration) {
+    fmt::print("vibration_index     {}\n", num(r.value));
+    return kOk;
+  }
   fmt::print("{}  {}\n", objective.kind == DampingObjective::Kind::min_damping ? "least_damping      "
                                                                                 : "least_damping_ratio",
              num(-r.value));

@@ -325,6 +325,24 @@ TEST(hhc, cli_json_csv_out_and_errors) {
   ASSERT_EQ(d.code, 0) << d.err;
   EXPECT_EQ(rotor::test::slurp(dir + "/hhc.csv"), c.out);
   EXPECT_EQ(nlohmann::json::parse(rotor::test::slurp(dir + "/hhc.json")).at("hhc").at("index"), h.at("index"));
+  // rotor optimise --objective vibration (the derivative-free search through the CLI): the phase of the control at
+  // the T-matrix optimum amplitude of rotor hhc (all six weights, the default of both), Sbplx from phi* + 0.3, against
+  // the T-matrix optimum phase.
+  const rotor::test::CliRun t = rotor::test::run_rotor("hhc '" + path + "' --control 0 --json");
+  ASSERT_EQ(t.code, 0) << t.err;
+  const nlohmann::json topt = nlohmann::json::parse(t.out).at("hhc").at("controls")[0].at("optimum");
+  const double amp = topt.at("amplitude").get<double>(), ph = topt.at("phase").get<double>();
+  const rotor::test::CliRun op = rotor::test::run_rotor(
+      "optimise '" + path + "' --objective vibration --algorithm sbplx --xtol 1e-4 --max-evals 60 --json --set "
+      "actuation.harmonic_loads.0.amplitude=" + rotor::test::num(amp) + " --vary actuation.harmonic_loads.0.phase=" +
+      rotor::test::num(ph - 0.5) + ":" + rotor::test::num(ph + 1.1));
+  ASSERT_EQ(op.code, 0) << op.err;
+  const nlohmann::json oj = nlohmann::json::parse(op.out).at("optimum");
+  const double found = oj.at("variables").at("actuation.harmonic_loads[0].phase").get<double>();
+  std::printf("rotor optimise --objective vibration: phase %.6f (T-matrix %.6f), index %.6e (T-matrix achieved %.6e)\n",
+              found, ph, oj.at("vibration_index").get<double>(),
+              nlohmann::json::parse(t.out).at("hhc").at("index").at("achieved").get<double>());
+  EXPECT_NEAR(found, ph, 2e-3);
   // errors: one line, exit 2
   for (const char* bad : {" --control 3", " --control x", " --control 0,0"}) {
     const rotor::test::CliRun e = rotor::test::run_rotor("hhc '" + path + "'" + bad);
