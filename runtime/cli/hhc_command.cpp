@@ -227,7 +227,7 @@ int run_hhc(const Options& o) {
              r.trimmed ? "trim held (the sensitivity includes the trim controls)" : "controls held");
   for (std::size_t j = 0; j < ho.controls.size(); ++j) {
     const json& c = controls[j];
-    fmt::print("control {} ({} force/moment, {}/rev, span [{}, {}]): baseline amplitude {} phase {} rad; optimum "
+    fmt::print("control {} ({} load, {}/rev, span [{}, {}]): baseline amplitude {} phase {} rad; optimum "
                "amplitude {} phase {} rad ({} deg)\n",
                ho.controls[j], c["component"].get<std::string>(), c["harmonic"].get<int>(), num(c["span"][0].get<double>()),
                num(c["span"][1].get<double>()), num(c["baseline"]["amplitude"].get<double>()), num(c["baseline"]["phase"].get<double>()),

@@ -237,6 +237,17 @@ TEST(model, bad_files) {
       {"si_lock_number_given",
        "8: key 'rotor.lock_number': not allowed with units: SI: the Lock number is derived, gamma = 3 rho a c R/m0 "
        "(rotor.air_density, rotor.lift_slope, blade.chord, rotor.radius, the blade mass)"},
+      // Issue 14 item 2: harmonic loads.
+      {"harmonic_load_above_harmonics",
+       "27: key 'actuation.harmonic_loads[0].harmonic': expected a harmonic the periodic response resolves, n <= "
+       "analysis.harmonics = 4, got 5"},
+      {"harmonic_load_span",
+       "27: key 'actuation.harmonic_loads[0].span': expected a segment within the blade, root 0.04 <= x1 < x2 <= 1, "
+       "got [0.02, 0.9]"},
+      {"harmonic_load_no_field",
+       "27: key 'actuation.harmonic_loads[0].component': the torsion field has no degree of freedom in this model (no "
+       "torsion hinge): the load would do no work"},
+      {"harmonic_load_negative", "27: key 'actuation.harmonic_loads[0].amplitude': expected a number >= 0, got '-0.01'"},
   };
   std::size_t files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(source_path("tests/bad_models"))) {

@@ -70,12 +70,13 @@ void read_harmonic_loads(const Reader& in, const Entry& list, const Model& m, st
     const int modes = h.component == HarmonicLoad::Component::lag    ? m.blade.modes.lag
                       : h.component == HarmonicLoad::Component::flap ? m.blade.modes.flap
                                                                      : m.blade.modes.torsion;
-    if (modes == 0)
+    if (modes == 0) {
+      const std::string field = h.component == HarmonicLoad::Component::pitch ? "torsion" : name;
       in.fail(c.line, c.key,
-              "the " + std::string(h.component == HarmonicLoad::Component::pitch ? "torsion" : name) +
-                  " field has no modes (blade.modes." +
-                  (h.component == HarmonicLoad::Component::pitch ? std::string("torsion") : name) +
-                  " is 0): the load would do no work");
+              "the " + field + " field has no degree of freedom in this model (" +
+                  (m.blade.structure == Structure::rigid ? "no " + field + " hinge" : "blade.modes." + field + " is 0") +
+                  "): the load would do no work");
+    }
     read_span(in, d.require("span", "[x1, x2], the loaded segment (fractions of R)"), root, h.x1, h.x2);
     h.amplitude = number_in(in, d.require("amplitude", "the load amplitude per unit span (>= 0)"), kNonNegative);
     const Entry& n = d.require("harmonic", "the harmonic n/rev, an integer >= 1");
