@@ -124,6 +124,25 @@ TEST(harmonic_loads, applied_loads_in_the_residual_and_the_force_summation) {
     // the 32-point rule of the runtime on the piecewise-polynomial modes against 400 points: 3e-9 relative
     std::printf("%s: generalised forces vs a 400-point rule %.2e (load %.3e)\n", comp, r_err, s);
     EXPECT_LT(r_err, 1e-8 * std::abs(s)) << "generalised forces";
+    // explicit in psi: the blade tangents (and so the Floquet linearisation about a given orbit) do not change; the
+    // hub moments' arm (v, w) does, and its tangent matches central differences
+    const rotor::Tangents tw = with.tangents(op, psi, q, qd, qdd), tu = without.tangents(op, psi, q, qd, qdd);
+    EXPECT_EQ(tw.stiffness, tu.stiffness);
+    EXPECT_EQ(tw.damping, tu.damping);
+    EXPECT_EQ(tw.mass, tu.mass);
+    const auto hw = with.hub_loads(op, psi, q, qd, qdd, true), hu = without.hub_loads(op, psi, q, qd, qdd, true);
+    double ht_err = 0;
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-6;
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += h, qm[i] -= h;
+      const Eigen::Matrix<double, 6, 1> fd =
+          ((with.hub_loads(op, psi, qp, qd, qdd, false).value - without.hub_loads(op, psi, qp, qd, qdd, false).value) -
+           (with.hub_loads(op, psi, qm, qd, qdd, false).value - without.hub_loads(op, psi, qm, qd, qdd, false).value)) /
+          (2 * h);
+      ht_err = std::max(ht_err, (fd - (hw.stiffness.col(i) - hu.stiffness.col(i))).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(ht_err, 1e-9 * std::abs(s)) << "hub tangents of the applied loads";
     const std::vector<double> stations{0.0, 0.3, 0.6, 0.9};
     const auto Lw = with.section_loads(op, psi, q, qd, qdd, stations), Lu = without.section_loads(op, psi, q, qd, qdd, stations);
     for (std::size_t k = 0; k < stations.size(); ++k) {
