@@ -246,7 +246,7 @@ TEST(hhc, t_matrix_matches_finite_differences_and_the_derivative_free_optimum) {
   // the re-solved response confirms the reduction to within the linearisation error (quadratic in the input)
   EXPECT_LT(r.achieved, 2e-2 * r.index0);
 
-  // Derivative-free: amplitude and phase as design variables of rotor::minimise (Sbplx) started at the middle of
+  // Derivative-free: amplitude and phase as design variables of rotor::minimise (BOBYQA: quadratic models, for the smooth J_N^2) started at the middle of
   // their boxes (1.5 A*, phi* + 0.4: away from the T-matrix optimum), the objective the
   // fixed-frame index of the re-solved nonlinear response (rotor loads' J_N).
   const double A = std::hypot(r.u_opt[0], r.u_opt[1]);
@@ -266,8 +266,8 @@ TEST(hhc, t_matrix_matches_finite_differences_and_the_derivative_free_optimum) {
     return rotor::ObjectiveValue{true, J * J, ""};
   };
   rotor::OptimiseOptions oo;
-  oo.algorithm = rotor::OptimiseAlgorithm::sbplx;
-  oo.xtol_rel = 1e-3;
+  oo.algorithm = rotor::OptimiseAlgorithm::bobyqa;
+  oo.xtol_rel = 1e-4;
   oo.ftol_abs = 0;
   oo.max_evals = 400;
   const rotor::OptimiseResult d = rotor::minimise(vars, rotor::model_objective(path, {}, vars, index), oo);
@@ -275,9 +275,9 @@ TEST(hhc, t_matrix_matches_finite_differences_and_the_derivative_free_optimum) {
   std::printf("derivative-free: amplitude %.6e phase %.6f index %.6e (%d evaluations, %s); T-matrix: %.6e %.6f\n",
               d.x[0], d.x[1], std::sqrt(d.value), d.evaluations, d.return_code.c_str(), A, phase);
   // the derivative-free minimum of the nonlinear response equals the T-matrix optimum to the search's tolerance
-  // (xtol 1e-3 of the boxes: 3e-3 A*, 2e-3 rad), and both remove the 3/rev shear to within 1e-4 of J0
-  EXPECT_NEAR(d.x[0], A, 3e-3 * A);
-  EXPECT_NEAR(d.x[1], phase, 2e-3);
+  // (xtol 1e-4 of the boxes: 3e-4 A*, 2e-4 rad), and both remove the 3/rev shear to within 1e-4 of J0
+  EXPECT_NEAR(d.x[0], A, 3e-4 * A);
+  EXPECT_NEAR(d.x[1], phase, 2e-4);
   EXPECT_LT(std::sqrt(d.value), 1e-4 * r.index0);
 }
 
