@@ -149,7 +149,14 @@ int run_hhc(const Options& o) {
     std::fprintf(stderr, "%s: the response at the optimum did not converge: %s\n", name, r.message.c_str());
     return kNoConvergence;
   }
-  std::vector<ValidityWarning> w = model_and_unused(*model, UsingCommand::loads);
+  // The control loads are used (their baseline amplitude may be 0, which rotor loads reports as unused).
+  std::vector<ValidityWarning> w;
+  for (ValidityWarning& v : model_and_unused(*model, UsingCommand::loads)) {
+    bool control = false;
+    for (std::size_t i : ho.controls)
+      control = control || (v.code == "unused_key" && v.key.rfind(fmt::format("actuation.harmonic_loads[{}].", i), 0) == 0);
+    if (!control) w.push_back(std::move(v));
+  }
   append(w, solution_warnings(*blade, s));
 
   // The vibration vector's rows: the b/rev cos and sin of the six hub loads.

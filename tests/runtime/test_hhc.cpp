@@ -324,6 +324,7 @@ TEST(hhc, cli_json_csv_out_and_errors) {
   ASSERT_EQ(h.at("t_matrix").size(), 12u);
   EXPECT_EQ(h.at("t_matrix")[0].size(), 2u);
   EXPECT_EQ(h.at("rows")[4], "Fz.cos");
+  EXPECT_TRUE(out.at("warnings").empty()) << out.at("warnings").dump();  // the control's keys are used
   // the library at the CLI's discretisation (default blade options and loads)
   const BladeSystem blade(rotor::parse_model(kHhcModel, "hhc.yaml"));
   rotor::HhcOptions o;
