@@ -605,9 +605,22 @@ const std::vector<Command>& commands() {
                                                 "in the JSON and in loads.csv of the --out directory (docs/loads.md)");
          app.add_flag("--resume", o.resume, "finish an interrupted sweep: the same command again computes only the "
                                             "points its resume state file does not hold yet");
+         app.add_option("--shard", o.shard, "K/N: compute only the K-th of N shards of the grid (points K, K+N, "
+                                            "K+2N, ...) into --out; rotor merge joins the N folders");
          solver_options(app, o);
        },
        run_sweep},
+      {"merge", "join the --out folders of rotor sweep --shard 1/N ... N/N into the files of the single-process sweep",
+       [](CLI::App& app, Options& o) {
+         app.add_option("SHARD", o.shards, "the shards' --out folders (or their sweep.shard.json files), any order")
+             ->required();
+         app.add_option("--out", o.out, "directory for sweep.csv, sweep.json and the plots, as rotor sweep --out");
+         app.add_option("--csv", o.csv, "write the CSV to this file");
+         app.add_option("--plot", o.plot, "write the damping plot to FILE.png or FILE.svg");
+         app.add_flag("--json", o.json, "print the sweep JSON on stdout");
+         app.add_flag("--no-plot", o.no_plot, "no plots in the --out directory");
+       },
+       run_merge},
       {"optimise", "design optimisation (NLopt) of model keys for the greatest least damping (hover eigenanalysis or "
                    "trim + Floquet); JSON, history CSV and a plot in --out",
        [](CLI::App& app, Options& o) {

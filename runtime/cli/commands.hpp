@@ -28,6 +28,8 @@ struct Options {
   std::string csv, plot;
   bool no_plot = false;
   bool resume = false;  // compute only the points an interrupted sweep (its resume state file) has not
+  std::string shard;    // --shard K/N: the K-th of N strided shards of the grid (rotor merge joins them)
+  std::vector<std::string> shards;  // rotor merge: the shards' --out folders (or their sweep.shard.json)
   // loads
   std::vector<double> stations;  // --stations x1,x2,... (by R)
   bool csv_stdout = false;       // --csv: the loads table on stdout

@@ -22,6 +22,7 @@
 #include "rotor/control/optimise.hpp"
 #include "rotor/analysis/validity.hpp"
 #include "rotor/text.hpp"
+#include "rotor/rotor/stability.hpp"
 
 namespace rotor::cli {
 

@@ -43,6 +43,8 @@ nlohmann::json warnings_json(const std::vector<ValidityWarning>& warnings);
 
 /// `rotor sweep` (sweep.cpp).
 int run_sweep(const Options& o);
+/// `rotor merge` (sweep.cpp): the shards of `rotor sweep --shard K/N` joined into the single-process sweep's files.
+int run_merge(const Options& o);
 /// `rotor loads` (loads_command.cpp) and its own flags (MODEL, --set and the solver flags are model_options and
 /// solver_options).
 int run_loads(const Options& o);

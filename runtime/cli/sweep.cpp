@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <mutex>
@@ -514,12 +515,41 @@ json fingerprint(const Options& o, const std::string& model_text, const std::str
                  const std::vector<double>& values) {
   json grid = json::array();
   for (double v : values) grid.push_back(num(v));
-  return {{"model_sha256", sha256_hex(model_text)},
+  json fp = {{"model_sha256", sha256_hex(model_text)},
           {"over", {{"key", key}, {"values", grid}}},
           {"options",
            {{"MODEL", o.model}, {"--set", o.overrides}, {"--max-newton", o.max_newton},
             {"--tolerance", num(o.tolerance)}, {"--out", o.out}, {"--csv", o.csv}, {"--plot", o.plot},
             {"--json", o.json}, {"--no-plot", o.no_plot}, {"--loads", o.sweep_loads}}}};
+  if (!o.shard.empty()) fp["options"]["--shard"] = o.shard;
+  return fp;
+}
+
+// What the shards of one sweep share (rotor merge checks it): the fingerprint less the options that say where
+// a shard writes and which shard it is.
+json merge_fingerprint(json fp) {
+  for (const char* k : {"--out", "--csv", "--plot", "--json", "--no-plot", "--shard"}) fp["options"].erase(k);
+  return fp;
+}
+
+// --shard K/N -> K and N (1 <= K <= N); false when malformed.
+bool parse_shard(const std::string& spec, int& k, int& n) {
+  const auto slash = spec.find('/');
+  if (slash == std::string::npos) return false;
+  auto whole = [](const std::string& t, int& v) {
+    if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    v = std::stoi(t);
+    return true;
+  };
+  return whole(spec.substr(0, slash), k) && whole(spec.substr(slash + 1), n) && n >= 1 && k >= 1 && k <= n;
+}
+
+// The points of shard K of N among `total`: every N-th point from the K-th (strided, so each shard gets points from
+// the whole range and costly regions of a sweep are spread over the shards). 0-based indices, in sweep order.
+std::vector<int> shard_points(int k, int n, int total) {
+  std::vector<int> v;
+  for (int i = k - 1; i < total; i += n) v.push_back(i);
+  return v;
 }
 
 // Why the saved fingerprint `saved` does not allow resuming `now` (empty: it does).
@@ -539,6 +569,130 @@ std::string fingerprint_mismatch(const json& saved, const json& now, const Optio
       differ += (differ.empty() ? "" : ", ") + it.key();
   if (!differ.empty()) return "the saved sweep was run with other " + differ;
   return {};
+}
+
+// Where and how a complete sweep writes its files (run_sweep, and rotor merge for the sweep its shards make up).
+struct SweepFiles {
+  const Options& o;  // --out, --csv, --plot, --json, --no-plot, --loads, MODEL and --set (as the JSON names them)
+  std::string key;
+  bool forward = false, hz = false, bundle = true;
+  fs::path dir;
+  json model_warnings;
+  json shard;  // a shard's identity in its sweep.json (null: the whole sweep)
+  std::vector<std::pair<fs::path, std::string>> extra;  // more files of the bundle (a shard's sweep.shard.json)
+  std::string who = "rotor sweep";                      // the command, in the "results in" line and I/O errors
+};
+
+// Complete: every output from the records, in sweep order, with the modes tracked from point to point
+// (docs/analysis.md §3) from what the records hold, so a resumed or merged sweep tracks exactly as an uninterrupted
+// one. `written` runs once the files stand (the resume state is then removed). Returns the exit code.
+int finish_sweep(std::vector<std::optional<PointRecord>>& records, const SweepFiles& f,
+                 const std::function<void()>& written) {
+  const Options& o = f.o;
+  const std::string& key = f.key;
+  const bool forward = f.forward, hz = f.hz, bundle = f.bundle;
+  const fs::path& dir = f.dir;
+  const json& model_warnings_json = f.model_warnings;
+  const int total = static_cast<int>(records.size());
+  std::error_code ec;
+  // every output from the records, in sweep order, with the modes tracked from point to point
+  // (docs/analysis.md §3) from what the records hold, so a resumed sweep tracks exactly as an uninterrupted one.
+  track_records(records, key);
+  PlotSweep plotted;
+  std::vector<PlotPoint> plot_points;
+  std::string csv = csv_header(key, forward, hz);
+  std::string loads_csv = key + ",status," + kLoadsCsvHeader + "\n";
+  json jp = json::array();
+  bool all_converged = true;
+  for (int i = 0; i < total; ++i) {
+    const PointRecord& r = *records[i];
+    plotted.values.push_back(r.value);
+    plotted.failed.push_back(!r.converged);
+    for (PlotPoint p : r.plot) {
+      p.point = i;
+      plot_points.push_back(p);
+    }
+    csv += r.csv;
+    if (o.sweep_loads)
+      loads_csv += r.converged && r.state.contains("loads_csv")
+                       ? r.state.at("loads_csv").get<std::string>()
+                       : num(r.value) + ',' + r.entry.value("status", std::string()) + ",,,,,,,\n";
+    jp.push_back(r.entry);
+    if (!r.converged) {
+      all_converged = false;
+      std::fprintf(stderr, "rotor sweep: point %d (%s=%s): %s\n", i + 1, key.c_str(), num(r.value).c_str(),
+                   r.failure.c_str());
+    }
+  }
+  // The points' warnings on stderr: one line per condition, with how many points and which (from the records, so
+  // a resumed sweep reports its earlier points too).
+  std::vector<std::string> codes;
+  for (const auto& r : records)
+    for (const json& w : r->entry.value("warnings", json::array()))
+      if (std::find(codes.begin(), codes.end(), w.at("code").get<std::string>()) == codes.end())
+        codes.push_back(w.at("code").get<std::string>());
+  for (const std::string& code : codes) {
+    std::string which, first;
+    int count = 0;
+    for (int i = 0; i < total; ++i) {
+      bool hit = false;
+      for (const json& w : records[i]->entry.value("warnings", json::array()))
+        if (w.at("code") == code && !hit) {
+          hit = true;
+          if (first.empty()) first = w.at("message").get<std::string>();
+        }
+      if (!hit) continue;
+      ++count;
+      which += (which.empty() ? "" : ", ") + key + "=" + num(records[i]->value);
+    }
+    std::fprintf(stderr, "warning: rotor sweep: %s at %d of %d points (%s); first: %s\n", code.c_str(), count, total,
+                 which.c_str(), first.c_str());
+  }
+  json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"partial", false},
+              {"warnings", model_warnings_json}, {"points", jp}};
+  if (!f.shard.is_null()) doc["shard"] = f.shard;
+  try {
+    if (bundle) {
+      fs::create_directories(dir, ec);
+      if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create directory " + dir.string());
+      write_file(dir / "sweep.csv", csv);
+      write_file(dir / "sweep.json", doc.dump(2) + "\n");
+      if (o.sweep_loads) write_file(dir / "loads.csv", loads_csv);
+      if (!o.no_plot) plot(dir, key, plot_points, {}, plotted);
+      for (const auto& [path, text] : f.extra) write_file(path, text);
+    }
+    if (!o.csv.empty()) write_file(o.csv, csv);
+    if (!o.plot.empty()) {
+      const fs::path target(o.plot);
+      const fs::path plot_dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+      plot(plot_dir, key, plot_points, target, plotted);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", f.who.c_str(), e.what());
+    return kIoError;
+  }
+  written();  // the complete files stand; nothing to resume
+  if (bundle) std::fprintf(stderr, "%s: results in %s\n", f.who.c_str(), dir.c_str());
+  if (o.json) {
+    bool written = true;
+    try {
+      fmt::print("{}\n", doc.dump(2));  // throws when fwrite fails
+    } catch (const std::exception&) {
+      written = false;
+    }
+    if (!written || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "%s: --json: cannot write standard output: %s\n", f.who.c_str(), std::strerror(errno));
+      return kIoError;
+    }
+  }
+  if (!all_converged) {
+    // The summary: which points have no numbers (their rows carry the status, the plots mark them).
+    const int failed = static_cast<int>(std::count(plotted.failed.begin(), plotted.failed.end(), true));
+    const bool plots = (bundle && !o.no_plot) || !o.plot.empty();
+    std::fprintf(stderr, "rotor sweep: %d of %d points did not converge (%s): no numbers for them in the files%s\n",
+                 failed, total, failed_list(key, plotted).c_str(), plots ? ", dashed lines in the plots" : "");
+  }
+  return all_converged ? kOk : kNoConvergence;
 }
 
 }  // namespace
@@ -568,6 +722,33 @@ int run_sweep(const Options& o) {
       return kUsage;
     }
   }
+  // --shard K/N: this run computes and writes the points shard_points(K, N) of the grid (rotor merge joins them).
+  const bool sharded = !o.shard.empty();
+  int shard_k = 0, shard_n = 0;
+  const std::vector<double> all_values = values;
+  std::vector<int> global;  // the grid index of each of this run's points
+  if (sharded) {
+    if (!parse_shard(o.shard, shard_k, shard_n)) {
+      std::fprintf(stderr, "rotor sweep: --shard '%s': expected K/N with whole numbers 1 <= K <= N (e.g. 2/8)\n",
+                   o.shard.c_str());
+      return kUsage;
+    }
+    if (shard_n > static_cast<int>(values.size())) {
+      std::fprintf(stderr, "rotor sweep: --shard '%s': %d shards of %zu points; N must be at most the number of "
+                   "points\n", o.shard.c_str(), shard_n, values.size());
+      return kUsage;
+    }
+    if (!o.csv.empty() || !o.plot.empty() || o.json) {
+      std::fprintf(stderr, "rotor sweep: --shard: a shard writes its --out folder (sweep.csv, sweep.json, "
+                   "sweep.shard.json); --csv, --plot and --json are for the whole sweep: rotor merge writes them\n");
+      return kUsage;
+    }
+    global = shard_points(shard_k, shard_n, static_cast<int>(values.size()));
+    values.clear();
+    for (int g : global) values.push_back(all_values[g]);
+  } else {
+    for (int i = 0; i < static_cast<int>(values.size()); ++i) global.push_back(i);
+  }
   // The model (with the first value) must load: its errors are the user's, exit 3 before any work.
   bool forward = key == "flight.advance_ratio";
   // A key that leaves the calibrated blade alone (flight, inflow, ...): one calibration for every point, shared
@@ -578,7 +759,7 @@ int run_sweep(const Options& o) {
   bool hz = false;                           // units: SI: the frequencies also in Hz
   {
     std::vector<std::string> first = o.overrides;
-    first.push_back(key + "=" + num(values.front()));
+    first.push_back(key + "=" + num(all_values.front()));
     int code = kOk;
     const auto model = load(o.model, first, code);
     if (!model) return code;
@@ -669,7 +850,7 @@ int run_sweep(const Options& o) {
     std::fprintf(stderr, "rotor sweep: cannot read %s: %s\n", o.model.c_str(), std::strerror(errno));
     return kIoError;
   }
-  const json fingerprint_now = fingerprint(o, *model_text, key, values);
+  const json fingerprint_now = fingerprint(o, *model_text, key, all_values);
   const int total = static_cast<int>(values.size());
   std::vector<std::optional<PointRecord>> records(values.size());
   std::error_code ec;
@@ -847,102 +1028,157 @@ int run_sweep(const Options& o) {
     return kInterrupted;
   }
 
-  // Complete: every output from the records, in sweep order, with the modes tracked from point to point
-  // (docs/analysis.md §3) from what the records hold, so a resumed sweep tracks exactly as an uninterrupted one.
-  track_records(records, key);
-  PlotSweep plotted;
-  std::vector<PlotPoint> plot_points;
-  std::string csv = csv_header(key, forward, hz);
-  std::string loads_csv = key + ",status," + kLoadsCsvHeader + "\n";
-  json jp = json::array();
-  bool all_converged = true;
-  for (int i = 0; i < total; ++i) {
-    const PointRecord& r = *records[i];
-    plotted.values.push_back(r.value);
-    plotted.failed.push_back(!r.converged);
-    for (PlotPoint p : r.plot) {
-      p.point = i;
-      plot_points.push_back(p);
-    }
-    csv += r.csv;
-    if (o.sweep_loads)
-      loads_csv += r.converged && r.state.contains("loads_csv")
-                       ? r.state.at("loads_csv").get<std::string>()
-                       : num(r.value) + ',' + r.entry.value("status", std::string()) + ",,,,,,,\n";
-    jp.push_back(r.entry);
-    if (!r.converged) {
-      all_converged = false;
-      std::fprintf(stderr, "rotor sweep: point %d (%s=%s): %s\n", i + 1, key.c_str(), num(r.value).c_str(),
-                   r.failure.c_str());
-    }
+  // Complete: the shard's record file first in the list of extra files (rotor merge reads it), then every output.
+  std::vector<std::pair<fs::path, std::string>> extra;
+  json shard_doc;
+  if (sharded) {
+    json points = json::array();
+    for (std::size_t i = 0; i < records.size(); ++i) points.push_back(record_json(global[i], *records[i]));
+    extra.emplace_back(dir / "sweep.shard.json",
+                       json{{"rotor_sweep_shard", 1},
+                            {"shard", {{"index", shard_k}, {"count", shard_n}}},
+                            {"fingerprint", merge_fingerprint(fingerprint_now)},
+                            {"points_total", static_cast<int>(all_values.size())},
+                            {"forward", forward}, {"hz", hz}, {"model_warnings", model_warnings_json},
+                            {"points", points}}.dump() + "\n");
+    json numbers = json::array();
+    for (int g : global) numbers.push_back(g + 1);
+    shard_doc = {{"index", shard_k}, {"count", shard_n}, {"points", numbers},
+                 {"points_total", static_cast<int>(all_values.size())}};
   }
-  // The points' warnings on stderr: one line per condition, with how many points and which (from the records, so
-  // a resumed sweep reports its earlier points too).
-  std::vector<std::string> codes;
-  for (const auto& r : records)
-    for (const json& w : r->entry.value("warnings", json::array()))
-      if (std::find(codes.begin(), codes.end(), w.at("code").get<std::string>()) == codes.end())
-        codes.push_back(w.at("code").get<std::string>());
-  for (const std::string& code : codes) {
-    std::string which, first;
-    int count = 0;
-    for (int i = 0; i < total; ++i) {
-      bool hit = false;
-      for (const json& w : records[i]->entry.value("warnings", json::array()))
-        if (w.at("code") == code && !hit) {
-          hit = true;
-          if (first.empty()) first = w.at("message").get<std::string>();
-        }
-      if (!hit) continue;
-      ++count;
-      which += (which.empty() ? "" : ", ") + key + "=" + num(records[i]->value);
-    }
-    std::fprintf(stderr, "warning: rotor sweep: %s at %d of %d points (%s); first: %s\n", code.c_str(), count, total,
-                 which.c_str(), first.c_str());
-  }
-  const json doc = {{"model", o.model}, {"key", key}, {"overrides", o.overrides}, {"partial", false},
-                    {"warnings", model_warnings_json}, {"points", jp}};
-  try {
-    if (bundle) {
-      fs::create_directories(dir, ec);
-      if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create directory " + dir.string());
-      write_file(dir / "sweep.csv", csv);
-      write_file(dir / "sweep.json", doc.dump(2) + "\n");
-      if (o.sweep_loads) write_file(dir / "loads.csv", loads_csv);
-      if (!o.no_plot) plot(dir, key, plot_points, {}, plotted);
-    }
-    if (!o.csv.empty()) write_file(o.csv, csv);
-    if (!o.plot.empty()) {
-      const fs::path target(o.plot);
-      const fs::path plot_dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-      plot(plot_dir, key, plot_points, target, plotted);
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rotor sweep: %s\n", e.what());
-    return kIoError;
-  }
-  remove_progress();  // the complete files stand; nothing to resume
-  if (bundle) std::fprintf(stderr, "rotor sweep: results in %s\n", dir.c_str());
-  if (o.json) {
-    bool written = true;
-    try {
-      fmt::print("{}\n", doc.dump(2));  // throws when fwrite fails
-    } catch (const std::exception&) {
-      written = false;
-    }
-    if (!written || std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      std::fprintf(stderr, "rotor sweep: --json: cannot write standard output: %s\n", std::strerror(errno));
+  SweepFiles files{o, key, forward, hz, bundle, dir, model_warnings_json, shard_doc, extra};
+  return finish_sweep(records, files, remove_progress);
+}
+
+}  // namespace rotor::cli
+
+namespace rotor::cli {
+
+// `rotor merge OUT SHARD...`: the folders of `rotor sweep --shard K/N` joined into the files the single-process
+// sweep writes (docs/analysis.md §5, "Sharded sweeps"). The shards' records are the points as computed (before
+// tracking); the modes are tracked here over all of them in sweep order, so the merged files are the
+// single-process sweep's byte for byte.
+int run_merge(const Options& o) {
+  struct Shard {
+    std::string name;  // as given
+    json doc;
+  };
+  std::vector<Shard> shards;
+  for (const std::string& given : o.shards) {
+    std::error_code ec;
+    const fs::path file = fs::is_directory(given, ec) ? fs::path(given) / "sweep.shard.json" : fs::path(given);
+    const auto text = read_text(file);
+    if (!text) {
+      std::fprintf(stderr, "rotor merge: %s: cannot read %s: %s (expected the --out folder of a rotor sweep --shard "
+                   "run)\n", given.c_str(), file.c_str(), std::strerror(errno));
       return kIoError;
     }
+    try {
+      json doc = json::parse(*text);
+      if (doc.value("rotor_sweep_shard", 0) != 1) throw std::runtime_error("no \"rotor_sweep_shard\": 1");
+      for (const char* k : {"shard", "fingerprint", "points_total", "forward", "hz", "model_warnings", "points"})
+        if (!doc.contains(k)) throw std::runtime_error(std::string("no \"") + k + "\"");
+      shards.push_back({given, std::move(doc)});
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rotor merge: %s: %s is not a sweep shard (%s)\n", given.c_str(), file.c_str(), e.what());
+      return kUsage;
+    }
   }
-  if (!all_converged) {
-    // The summary: which points have no numbers (their rows carry the status, the plots mark them).
-    const int failed = static_cast<int>(std::count(plotted.failed.begin(), plotted.failed.end(), true));
-    const bool plots = (bundle && !o.no_plot) || !o.plot.empty();
-    std::fprintf(stderr, "rotor sweep: %d of %d points did not converge (%s): no numbers for them in the files%s\n",
-                 failed, total, failed_list(key, plotted).c_str(), plots ? ", dashed lines in the plots" : "");
+  // One sweep: the same fingerprint (model text, grid, options) and shard count in every shard, each shard once.
+  const json& first = shards.front().doc;
+  int n = 0, total = 0;
+  std::vector<std::string> seen;
+  std::vector<std::optional<PointRecord>> records;
+  try {
+    n = first.at("shard").at("count").get<int>();
+    total = first.at("points_total").get<int>();
+    if (n < 1 || total < n) throw std::runtime_error("shard count " + std::to_string(n) + " of " +
+                                                     std::to_string(total) + " points");
+    seen.assign(n, "");
+    records.resize(total);
+    for (const Shard& s : shards) {
+      const json& d = s.doc;
+      const int k = d.at("shard").at("index").get<int>(), count = d.at("shard").at("count").get<int>();
+      const std::string id = fmt::format("{}/{}", k, count);
+      if (count != n) {
+        std::fprintf(stderr, "rotor merge: %s is shard %s, %s is shard %d/%d: not the shards of one sweep\n",
+                     s.name.c_str(), id.c_str(), shards.front().name.c_str(),
+                     first.at("shard").at("index").get<int>(), n);
+        return kUsage;
+      }
+      if (k < 1 || k > n) throw std::runtime_error("shard index " + id);
+      if (d.at("fingerprint") != first.at("fingerprint") || d.at("points_total") != first.at("points_total")) {
+        const json &a = first.at("fingerprint"), &b = d.at("fingerprint");
+        std::string what;
+        if (a.value("model_sha256", "") != b.value("model_sha256", "")) what = "the model file's text (SHA-256)";
+        else if (a.value("over", json()) != b.value("over", json())) what = "the --over grid";
+        else {
+          for (auto it = a.at("options").begin(); it != a.at("options").end(); ++it)
+            if (!b.at("options").contains(it.key()) || b.at("options").at(it.key()) != *it)
+              what += (what.empty() ? "" : ", ") + it.key();
+          if (what.empty()) what = "the options";
+        }
+        std::fprintf(stderr, "rotor merge: %s (shard %s) and %s (shard %d/%d) differ in %s: not the shards of one "
+                     "sweep\n", s.name.c_str(), id.c_str(), shards.front().name.c_str(),
+                     first.at("shard").at("index").get<int>(), n, what.c_str());
+        return kUsage;
+      }
+      if (!seen[k - 1].empty()) {
+        std::fprintf(stderr, "rotor merge: shard %s given twice: %s and %s\n", id.c_str(), seen[k - 1].c_str(),
+                     s.name.c_str());
+        return kUsage;
+      }
+      seen[k - 1] = s.name;
+      const std::vector<int> expected = shard_points(k, n, total);
+      std::vector<int> got;
+      for (const json& r : d.at("points")) {
+        const int i = r.at("index").get<int>();
+        if (i < 0 || i >= total) throw std::runtime_error("point index " + std::to_string(i));
+        got.push_back(i);
+        records[i] = record_from_json(r);
+      }
+      if (got != expected) {
+        std::fprintf(stderr, "rotor merge: %s: shard %s holds %zu points, not its %zu (points %d, %d, ... of %d, "
+                     "every %d-th)\n", s.name.c_str(), id.c_str(), got.size(), expected.size(), k, k + n, total, n);
+        return kUsage;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rotor merge: a shard file is not one rotor sweep --shard wrote (%s)\n", e.what());
+    return kUsage;
   }
-  return all_converged ? kOk : kNoConvergence;
+  std::string missing;
+  for (int k = 1; k <= n; ++k)
+    if (seen[k - 1].empty()) missing += fmt::format("{}{}/{}", missing.empty() ? "" : ", ", k, n);
+  if (!missing.empty()) {
+    std::fprintf(stderr, "rotor merge: shard%s %s missing (%zu of %d given); every shard 1/%d ... %d/%d is needed\n",
+                 missing.find(',') != std::string::npos ? "s" : "", missing.c_str(), shards.size(), n, n, n, n);
+    return kUsage;
+  }
+  // The sweep's own options, as its shards ran it (the JSON names MODEL and --set).
+  const json& opts = first.at("fingerprint").at("options");
+  Options sweep;
+  sweep.model = opts.at("MODEL").get<std::string>();
+  sweep.overrides = opts.at("--set").get<std::vector<std::string>>();
+  sweep.sweep_loads = opts.at("--loads").get<bool>();
+  sweep.out = o.out;
+  sweep.csv = o.csv;
+  sweep.plot = o.plot;
+  sweep.json = o.json;
+  sweep.no_plot = o.no_plot;
+  const bool bundle = !o.out.empty();
+  if (!bundle && o.csv.empty() && o.plot.empty() && !o.json) {
+    std::fprintf(stderr, "rotor merge: no output: give --out DIR, --csv FILE, --plot FILE or --json\n");
+    return kUsage;
+  }
+  if (const std::string why = outputs_writable(sweep, bundle); !why.empty()) {
+    std::fprintf(stderr, "rotor merge: %s\n", why.c_str());
+    return kIoError;
+  }
+  SweepFiles files{sweep, first.at("fingerprint").at("over").at("key").get<std::string>(),
+                   first.at("forward").get<bool>(), first.at("hz").get<bool>(), bundle, fs::path(o.out),
+                   first.at("model_warnings"), json(), {}, "rotor merge"};
+  return finish_sweep(records, files, [] {});
 }
 
 }  // namespace rotor::cli
