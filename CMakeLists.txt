@@ -12,6 +12,16 @@ option(ROTOR_BUILD_GENERATOR "Build the GiNaC-based equation generator" ON)
 option(ROTOR_BUILD_TESTS "Build the test suite" ON)
 option(ROTOR_BUILD_BENCH "Build the benchmarks" OFF)
 option(ROTOR_FUZZ "Build only the parser libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
+# The Python module `rotor` (python/, pybind11 + numpy from Debian; docs/python.md): ON in scripts/setup, OFF in
+# scripts/test_sanitized (an ASan-instrumented extension needs the sanitizer runtime preloaded into python). The
+# interpreter is Debian's /usr/bin/python3 unless ROTOR_PYTHON names another (a pyenv python3 on PATH is not the one
+# Debian's pybind11 and numpy are installed for).
+option(ROTOR_BUILD_PYTHON "Build the Python module (pybind11, numpy)" OFF)
+set(ROTOR_PYTHON "/usr/bin/python3" CACHE FILEPATH "The Python interpreter the module is built for and tested with")
+if(ROTOR_BUILD_PYTHON)
+  # the static libraries the module links are compiled position-independent
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 set(ROTOR_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -59,6 +69,9 @@ if(ROTOR_BUILD_GENERATOR)
 endif()
 
 add_subdirectory(runtime)
+if(ROTOR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ROTOR_BUILD_TESTS)
   enable_testing()

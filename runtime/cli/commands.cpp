@@ -12,6 +12,7 @@
 #include <numbers>
 #include <optional>
 
+#include "documents.hpp"
 #include "shared.hpp"
 #include "rotor/analysis/forward.hpp"
 #include "rotor/analysis/hover.hpp"
@@ -152,22 +153,6 @@ std::unique_ptr<BladeSystem> build(const Model& m, int& code) {
   }
 }
 
-namespace {
-
-// Prints a non-empty model error as its one line and sets exit code 3; true when there is none.
-bool no_model_error(const std::string& error, int& code) {
-  if (error.empty()) return true;
-  std::fprintf(stderr, "%s\n", error.c_str());
-  code = kModelError;
-  return false;
-}
-
-bool hover_flight(const Model& m, int& code) { return no_model_error(hover_model_error(m), code); }
-
-bool stability_model(const Model& m, int& code) { return no_model_error(stability_model_error(m), code); }
-
-}  // namespace
-
 // Harmonics of every generalised coordinate and of the tip deflections: constant, cos k psi, sin k psi (k = 1..H).
 json response_json(const BladeSystem& blade, const ForwardSolution& s) {
   auto series = [&](const Eigen::RowVectorXd& row) {
@@ -207,60 +192,28 @@ void print_trim_text(const Model& model, const json& out, const ForwardSolution&
 
 namespace {
 
-// The exponents of `rotor floquet`: single blade with the field energy shares, multiblade with the group and the
-// participation of the inflow states too.
-json exponents_json(const StabilityResult& r) {
-  json a = json::array();
-  for (const StabilityMode& m : r.modes) {
-    json e;
-    if (r.frame == Frame::multiblade)
-      e = {{"label", m.label},
-           {"group", m.group},
-           {"real", m.exponent.real()},
-           {"imag", m.exponent.imag()},
-           {"damping_ratio", m.damping_ratio},
-           {"real_multiplier", m.real_multiplier},
-           {"participation",
-            {{"lag", m.share[0]}, {"flap", m.share[1]}, {"torsion", m.share[2]}, {"inflow", m.share[3]}}}};
-    else
-      e = {{"label", m.label},
-           {"real", m.exponent.real()},
-           {"imag", m.exponent.imag()},
-           {"damping_ratio", m.damping_ratio},
-           {"real_multiplier", m.real_multiplier},
-           {"mixed", m.mixed},
-           {"energy", {{"lag", m.share[0]}, {"flap", m.share[1]}, {"torsion", m.share[2]}}}};
-    // the frame of imag and damping_ratio, and the rotating-frame equivalent (docs/analysis.md §3)
-    e["frame"] = frame_name(r.frame);
-    if (m.real_multiplier) e["multiplier_sign"] = m.multiplier.real() < 0 ? -1 : 1;
-    if (m.partner >= 0) e["real_pair"] = r.modes[m.partner].label;
-    if (m.has_rotating) {
-      e["frequency_rotating"] = m.rotating_frequency;
-      e["damping_ratio_rotating"] = m.rotating_damping_ratio;
-    }
-    a.push_back(std::move(e));
+// Prints a failed document's one line and returns its code; kOk (after printing the warnings) when it did not fail.
+int report(const Document& d) {
+  if (d.code != kOk) {
+    std::fprintf(stderr, "%s\n", d.error.c_str());
+    return d.code;
   }
-  return a;
+  print_warnings(d);
+  return kOk;
 }
 
 int run_modes(const Options& o) {
   int code = kOk;
   const auto model = load(o.model, o.overrides, code);
   if (!model) return code;
-  const auto blade = build(*model, code);
-  if (!blade) return code;
-  const std::vector<UncoupledMode> modes = uncoupled_modes(*blade);
-  const json warnings = report_warnings(model_and_unused(*model, UsingCommand::modes));
+  const Document d = modes_document(*model);
+  if (const int c = report(d); c != kOk) return c;
   if (o.json) {
-    json a = json::array();
-    for (const UncoupledMode& m : modes)
-      a.push_back({{"field", to_string(m.field)},
-                   {"index", m.index},
-                   {"frequency", m.frequency},
-                   {"generalized_mass", m.generalized_mass}});
-    fmt::print("{}\n", json{{"modes", a}, {"warnings", warnings}}.dump(2));
+    fmt::print("{}\n", d.json.dump(2));
     return kOk;
   }
+  const BladeSystem* blade = d.blade.get();
+  const std::vector<UncoupledMode> modes = uncoupled_modes(*blade);
   fmt::print("# rotating uncoupled modes at zero pitch, {} ({})\n", model->source,
              blade->rigid() ? "rigid blade: hinge rotations" : "elastic blade");
   fmt::print("{:<8} {:>5} {:>24} {:>24}\n", "field", "index", "frequency_per_rev", "generalized_mass");
@@ -273,23 +226,14 @@ int run_hover(const Options& o) {
   int code = kOk;
   const auto model = load(o.model, o.overrides, code);
   if (!model) return code;
-  if (!hover_flight(*model, code)) return code;
-  const auto blade = build(*model, code);
-  if (!blade) return code;
-  const HoverEquilibrium eq = solve_hover(*blade, hover_options(o));
-  if (eq.status != SolveStatus::converged) {
-    std::fprintf(stderr, "rotor hover: %s\n", failure_line(eq).c_str());
-    return kNoConvergence;
-  }
-  const std::vector<HoverMode> modes = hover_modes(*blade, eq);
-  std::vector<ValidityWarning> w = model_and_unused(*model, UsingCommand::hover);
-  append(w, solution_warnings(*blade, eq));
-  const json warnings = report_warnings(w);
+  const Document d = hover_document(*model, hover_options(o));
+  if (const int c = report(d); c != kOk) return c;
   if (o.json) {
-    fmt::print("{}\n", json{{"equilibrium", equilibrium_json(eq)}, {"modes", modes_json(modes)}, {"warnings", warnings}}
-                          .dump(2));
+    fmt::print("{}\n", d.json.dump(2));
     return kOk;
   }
+  const HoverEquilibrium& eq = d.equilibrium;
+  const std::vector<HoverMode>& modes = d.modes;
   fmt::print("# hover equilibrium, {}\n", model->source);
   fmt::print("collective          {} rad{}\n", num(eq.collective),
              eq.thrust_target ? " (trimmed to the thrust target)" : "");
@@ -311,72 +255,19 @@ int run_hover(const Options& o) {
 
 // ---------------------------------------------------------------------------------------------------------------
 int run_forward(const Options& o, bool with_floquet) {
-  const char* name = with_floquet ? "rotor floquet" : "rotor trim";
   int code = kOk;
   const auto model = load(o.model, o.overrides, code);
   if (!model) return code;
-  if (with_floquet && !stability_model(*model, code)) return code;
-  const auto blade = build(*model, code);
-  if (!blade) return code;
-  const ForwardOptions fo = forward_options(o);
-  ForwardSolution s;
-  try {
-    s = solve_orbit(*blade, fo);  // harmonic balance; shooting when a smart spring switches
-  } catch (const ModelError& e) {  // the flap-only blade of flight.trim_fields: flap
-    std::fprintf(stderr, "%s\n", e.what());
-    return kModelError;
-  }
-  if (s.status != SolveStatus::converged) {
-    std::fprintf(stderr, "%s: %s\n", name, failure_line(s).c_str());
-    return kNoConvergence;
-  }
-  std::vector<ValidityWarning> w = model_and_unused(*model, with_floquet ? UsingCommand::floquet : UsingCommand::trim);
-  append(w, solution_warnings(*blade, s));
-  json out = {{"trim", trim_json(s)}, {"response", response_json(*blade, s)}};
-  out["periodic_orbit"] = {{"method", to_string(s.method)}, {"period", s.period}};
-  if (s.method == OrbitMethod::shooting) {
-    // the independent check of the orbit: Odeint's adaptive Dormand-Prince over one period from its state at 0
-    const ShootingOptions so = shooting_options(*model);
-    const OrbitVerification v = verify_periodic_orbit(*blade, s, so.breakpoints);
-    out["periodic_orbit"]["steps"] = static_cast<int>(s.orbit->psi.size()) - 1;
-    out["periodic_orbit"]["breakpoints"] = so.breakpoints;
-    out["periodic_orbit"]["verification"] = {{"method", "odeint runge_kutta_dopri5"}, {"tolerance", v.tolerance},
-                                             {"return_error", v.return_error}, {"state_scale", v.state_scale},
-                                             {"steps", v.steps}};
-  }
-  out["trim"]["trim_fields"] = to_string(model->flight.trim_fields);
-  StabilityResult st;
-  const bool multiblade = model->analysis.frame == Frame::multiblade;
-  if (with_floquet) {
-    st = stability(*blade, s, fo);
-    if (!st.ok()) {
-      std::fprintf(stderr, "%s: Floquet analysis failed (%s): %s; periodic solution residual %.3e\n", name,
-                   to_string(st.status), st.message.c_str(), s.residual);
-      return kNoConvergence;
-    }
-    out["states"] = st.states;
-    out["exponents"] = exponents_json(st);
-    if (multiblade)
-      out["floquet"] = {{"frame", "multiblade"}, {"method", to_string(st.method)}, {"blades", st.blades},
-                        {"inflow", to_string(model->aero.inflow)}, {"inflow_states", st.inflow_states},
-                        {"period", st.period}, {"steps", st.steps}, {"refinement_change", st.refinement_change}};
-    else
-      out["floquet"] = {{"frame", "single_blade"}, {"method", "floquet"}, {"period", st.period},
-                        {"steps", st.steps}, {"refinement_change", st.refinement_change}};
-    // The period in revolutions (2 pi q with a smart spring at p/q per rev) and the switching azimuths the steps
-    // end at (issue #13).
-    out["floquet"]["period_revs"] = st.period / (2.0 * std::numbers::pi);
-    // Multiblade: the full period when the actuation breaks the rotor's b-fold symmetry (issue #13 item 6).
-    if (multiblade)
-      out["floquet"]["full_period"] = st.period > 2.0 * std::numbers::pi / model->rotor.blades * (1 + 1e-12);
-    if (actuation_switches(*model)) out["floquet"]["switching_azimuths"] = switching_azimuths(*model, 0);
-  }
-  // After the Floquet analysis: a run that fails prints its failure, not warnings about numbers it does not print.
-  out["warnings"] = report_warnings(w);
+  const Document d = forward_document(*model, forward_options(o), with_floquet);
+  if (const int c = report(d); c != kOk) return c;
   if (o.json) {
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", d.json.dump(2));
     return kOk;
   }
+  const json& out = d.json;
+  const ForwardSolution& s = d.solution;
+  const StabilityResult& st = d.stability;
+  const bool multiblade = model->analysis.frame == Frame::multiblade;
   print_trim_text(*model, out, s);
   fmt::print("{:<20}{} (period {})\n", "periodic_orbit", to_string(s.method), num(s.period));
   if (s.method == OrbitMethod::shooting)

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "files.hpp"
+#include "documents.hpp"
 #include "shared.hpp"
 #include "rotor/analysis/loads.hpp"
 
@@ -128,7 +129,6 @@ void loads_options(CLI::App& app, Options& o) {
 }
 
 int run_loads(const Options& o) {
-  const char* name = "rotor loads";
   int code = kOk;
   LoadsOptions lo;
   if (!six_weights(o.rotating_weights, lo.rotating_weights, "--rotating-weights") ||
@@ -147,37 +147,17 @@ int run_loads(const Options& o) {
   }
   const auto model = load(o.model, o.overrides, code);
   if (!model) return code;
-  const auto blade = build(*model, code);
-  if (!blade) return code;
-  for (double x : o.stations)
-    if (!(x >= blade->root() && x <= 1.0)) {
-      std::fprintf(stderr, "rotor loads: --stations: station %s outside [e, 1] = [%s, 1]\n", num(x).c_str(),
-                   num(blade->root()).c_str());
-      return kUsage;
-    }
   lo.stations = o.stations;
-  if (const std::string e = loads_model_error(*model); !e.empty()) {  // a smart spring (docs/loads.md §7)
-    std::fprintf(stderr, "%s\n", e.c_str());
-    return kModelError;
+  const Document d = loads_document(*model, forward_options(o), lo);
+  if (d.code != kOk) {
+    std::fprintf(stderr, "%s\n", d.error.c_str());
+    return d.code;
   }
-  ForwardSolution s;
-  try {
-    s = solve_trimmed(*blade, forward_options(o));
-  } catch (const ModelError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kModelError;
-  }
-  if (s.status != SolveStatus::converged) {
-    std::fprintf(stderr, "%s: %s\n", name, failure_line(s).c_str());
-    return kNoConvergence;
-  }
-  const LoadsResult r = compute_loads(*blade, s, lo);
-  std::vector<ValidityWarning> w = model_and_unused(*model, UsingCommand::loads);
-  append(w, solution_warnings(*blade, s));
-  json out = {{"trim", trim_json(s)}, {"response", response_json(*blade, s)}};
-  out["trim"]["trim_fields"] = to_string(model->flight.trim_fields);
-  out.update(loads_json(r, lo));
-  out["warnings"] = report_warnings(w);
+  print_warnings(d);
+  const json& out = d.json;
+  const ForwardSolution& s = d.solution;
+  const LoadsResult& r = *d.loads;
+  const BladeSystem* blade = d.blade.get();
   const std::string csv = std::string(kLoadsCsvHeader) + "\n" + loads_csv_rows(r, blade->root(), "");
   if (!o.out.empty()) {
     try {

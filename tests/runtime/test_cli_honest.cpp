@@ -468,6 +468,59 @@ TEST(cli, sweep_interrupted_then_resumed_equals_uninterrupted) {
   fs::remove_all(cut);
 }
 
+// Sharded sweep (docs/analysis.md §5): a forward-flight sweep of the rigid flap-lag blade (trim + Floquet, modes
+// tracked point to point) over 7 points, once in one process and as 3 strided shards (1/3: points 1, 4, 7; 2/3: 2,
+// 5; 3/3: 3, 6) joined by rotor merge given in another order: the merged sweep.csv, sweep.json and modes.dat are the
+// single-process ones byte for byte (plot.gp too, but for its folder name), and --csv and --json of the merge those
+// of a single-process --csv --json sweep. A missing, duplicate or inconsistent shard and a malformed --shard are
+// one-line errors, exit 2.
+TEST(cli, sweep_shards_merged_equal_single_process) {
+  const fs::path dir = fresh_dir("shards");
+  const std::string sweep = "sweep " + kRigid + " --set flight.shaft_angle=0 --set flight.collective=0.15 --set "
+                            "blade.lag_frequency=0.7 --over flight.advance_ratio=0.1:0.4:0.05 --threads 1 ";
+  const std::string d = dir.string();
+  const RunResult whole = run_cli(sweep + "--out '" + d + "/whole' --csv '" + d + "/whole.csv' --json", kNoGnuplot);
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  for (int k = 1; k <= 3; ++k) {
+    const RunResult s = run_cli(sweep + "--shard " + std::to_string(k) + "/3 --out '" + d + "/s" + std::to_string(k) + "'",
+                                kNoGnuplot);
+    ASSERT_EQ(s.code, 0) << s.err;
+  }
+  const json shard1 = json::parse(slurp(dir / "s1" / "sweep.json"));
+  EXPECT_EQ(shard1.at("shard"), json::parse(R"({"index": 1, "count": 3, "points": [1, 4, 7], "points_total": 7})"));
+  EXPECT_EQ(shard1.at("points").size(), 3u);
+  const RunResult m = run_cli("merge '" + d + "/s3' '" + d + "/s1' '" + d + "/s2/sweep.shard.json' --out '" + d +
+                              "/merged' --csv '" + d + "/merged.csv' --json", kNoGnuplot);
+  ASSERT_EQ(m.code, 0) << m.err;
+  for (const char* f : {"sweep.csv", "sweep.json", "modes.dat"})
+    EXPECT_EQ(slurp(dir / "merged" / f), slurp(dir / "whole" / f)) << f;
+  EXPECT_EQ(replace_all(slurp(dir / "merged" / "plot.gp"), d + "/merged", d + "/whole"), slurp(dir / "whole" / "plot.gp"));
+  EXPECT_EQ(slurp(dir / "merged.csv"), slurp(dir / "whole.csv"));
+  EXPECT_EQ(m.out, whole.out);
+  // the tracking ran over the merged points: later points carry an overlap with their predecessor
+  EXPECT_TRUE(json::parse(m.out)["points"][1]["exponents"][0].contains("overlap"));
+
+  auto merge_err = [&](const std::string& shards) {
+    const RunResult r = run_cli("merge " + shards + " --out '" + d + "/bad'");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+    return r.err;
+  };
+  const std::string s1 = "'" + d + "/s1'", s2 = "'" + d + "/s2'", s3 = "'" + d + "/s3'";
+  EXPECT_EQ(merge_err(s1 + " " + s3), "rotor merge: shard 2/3 missing (2 of 3 given); every shard 1/3 ... 3/3 is "
+                                      "needed\n");
+  EXPECT_EQ(merge_err(s1 + " " + s2 + " " + s1), "rotor merge: shard 1/3 given twice: " + d + "/s1 and " + d + "/s1\n");
+  const RunResult other = run_cli(sweep + "--tolerance 1e-9 --shard 3/3 --no-plot --out '" + d + "/t3'");
+  ASSERT_EQ(other.code, 0) << other.err;
+  EXPECT_EQ(merge_err(s1 + " " + s2 + " '" + d + "/t3'"),
+            "rotor merge: " + d + "/t3 (shard 3/3) and " + d + "/s1 (shard 1/3) differ in --tolerance: not the "
+            "shards of one sweep\n");
+  const RunResult bad = run_cli(sweep + "--shard 4/3 --out '" + d + "/bad'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "rotor sweep: --shard '4/3': expected K/N with whole numbers 1 <= K <= N (e.g. 2/8)\n");
+  fs::remove_all(dir);
+}
+
 // --resume refuses (exit 2, one line, the state kept) a sweep whose model text, grid or options changed since it
 // was interrupted, and one with nothing to resume; a --csv sweep keeps its state beside the CSV. SIGTERM (the
 // test hook's K:TERM) stops it as SIGINT does, and --json on stdout prints the partial document.

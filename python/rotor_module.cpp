@@ -1,0 +1,289 @@
+// The Python module `rotor` (docs/python.md): models from files or dicts with the CLI's validation and one-line
+// errors, and the analyses' results as the CLI's JSON documents (runtime/cli/documents.hpp, the same code) turned
+// into Python objects, with numpy arrays of what the JSON does not hold (eigenvectors, the periodic M, C, K, the
+// response's coefficients). The analyses run with the GIL released.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "documents.hpp"
+#include "files.hpp"
+#include "shared.hpp"
+#include "rotor/model/model.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+using nlohmann::json;
+
+namespace {
+
+// A model as the module keeps it: where it came from (a file, or the YAML text of a dict with the name its errors
+// use) and the overrides, so that an analysis in another frame (multiblade) loads it again with one more.
+struct PyModel {
+  std::string path;  // a file, or empty for text
+  std::string text, name;
+  std::vector<std::string> overrides;
+  rotor::Model model;
+};
+
+PyObject* g_model_error = nullptr;
+PyObject* g_convergence_error = nullptr;
+
+rotor::Model load_raw(const PyModel& m, const std::vector<std::string>& overrides) {
+  return m.path.empty() ? rotor::parse_model(m.text, m.name, overrides) : rotor::load_model(m.path, overrides);
+}
+
+// Raises the exception of a failed document: ModelError (the CLI's exit 3, its one line), ConvergenceError (exit 1),
+// ValueError (usage, exit 2).
+[[noreturn]] void raise(const rotor::cli::Document& d) {
+  if (d.code == rotor::cli::kModelError) PyErr_SetString(g_model_error, d.error.c_str());
+  else if (d.code == rotor::cli::kNoConvergence) PyErr_SetString(g_convergence_error, d.error.c_str());
+  else PyErr_SetString(PyExc_ValueError, d.error.c_str());
+  throw py::error_already_set();
+}
+
+// The JSON as Python objects, through Python's json module (so the numbers are exactly those a script reading the
+// CLI's --json gets).
+py::object to_python(const json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+PyModel load(py::object source, const std::vector<std::string>& overrides, const std::string& name) {
+  PyModel m;
+  m.overrides = overrides;
+  if (py::isinstance<py::dict>(source)) {
+    // A dict: its YAML (JSON, indented, one key a line) is parsed as a model file named `name`, so that its errors
+    // carry a line of that text and the key.
+    m.text = py::module_::import("json").attr("dumps")(source, "indent"_a = 2).cast<std::string>() + "\n";
+    m.name = name;
+  } else {
+    m.path = py::str(py::module_::import("os").attr("fspath")(source)).cast<std::string>();
+  }
+  try {
+    m.model = load_raw(m, overrides);
+  } catch (const rotor::ModelError& e) {
+    PyErr_SetString(g_model_error, e.what());
+    throw py::error_already_set();
+  }
+  return m;
+}
+
+// A document computed without the GIL; model errors an analysis throws become the document's.
+template <class F>
+rotor::cli::Document compute(F&& f) {
+  py::gil_scoped_release release;
+  try {
+    return f();
+  } catch (const rotor::ModelError& e) {
+    rotor::cli::Document d;
+    d.code = rotor::cli::kModelError;
+    d.error = e.what();
+    return d;
+  }
+}
+
+py::array_t<double> matrix(const Eigen::MatrixXd& a) {
+  py::array_t<double> r({a.rows(), a.cols()});
+  auto v = r.mutable_unchecked<2>();
+  for (Eigen::Index i = 0; i < a.rows(); ++i)
+    for (Eigen::Index j = 0; j < a.cols(); ++j) v(i, j) = a(i, j);
+  return r;
+}
+
+py::array_t<double> vector(const Eigen::VectorXd& a) {
+  py::array_t<double> r(a.size());
+  for (Eigen::Index i = 0; i < a.size(); ++i) r.mutable_at(i) = a[i];
+  return r;
+}
+
+rotor::HoverOptions hover_options(int max_newton, double tolerance) {
+  rotor::HoverOptions h;
+  h.max_newton = max_newton, h.tolerance = tolerance;
+  return h;
+}
+
+rotor::ForwardOptions forward_options(int max_newton, double tolerance) {
+  rotor::ForwardOptions f;
+  f.max_newton = max_newton, f.tolerance = tolerance;
+  return f;
+}
+
+// The coordinate names ("lag 1", "flap 1", ...) in the order of the blade's generalised coordinates.
+py::list coordinates(const rotor::BladeSystem& blade) {
+  py::list names;
+  for (rotor::Field f : {rotor::Field::lag, rotor::Field::flap, rotor::Field::torsion})
+    for (int i = 0; i < blade.count(f); ++i) names.append(std::string(rotor::to_string(f)) + " " + std::to_string(i + 1));
+  return names;
+}
+
+// The periodic M, C, K of the blade linearised about the forward-flight solution at `samples` azimuths over its
+// period (the tangents the Floquet analysis integrates), as (samples, n, n) arrays, with the azimuths.
+py::dict periodic_mck(const rotor::BladeSystem& blade, const rotor::ForwardSolution& s, int samples) {
+  const int n = blade.size();
+  py::array_t<double> psi(samples), M({samples, n, n}), C({samples, n, n}), K({samples, n, n});
+  auto p = psi.mutable_unchecked<1>();
+  auto m = M.mutable_unchecked<3>(), c = C.mutable_unchecked<3>(), k = K.mutable_unchecked<3>();
+  {
+    py::gil_scoped_release release;
+    for (int j = 0; j < samples; ++j) {
+      const double az = s.period * j / samples;
+      p(j) = az;
+      const rotor::Tangents t = blade.tangents(s.operating_point, az, s.q(az, 0), s.q(az, 1), s.q(az, 2));
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) m(j, a, b) = t.mass(a, b), c(j, a, b) = t.damping(a, b), k(j, a, b) = t.stiffness(a, b);
+    }
+  }
+  return py::dict("psi"_a = psi, "M"_a = M, "C"_a = C, "K"_a = K);
+}
+
+py::dict forward_result(const rotor::cli::Document& d, int samples) {
+  py::dict r = to_python(d.json);
+  py::dict arrays = periodic_mck(*d.blade, d.solution, samples);
+  arrays["coefficients"] = matrix(d.solution.coefficients);
+  arrays["coordinates"] = coordinates(*d.blade);
+  r["arrays"] = arrays;
+  return r;
+}
+
+py::dict floquet_of(const PyModel& m, const rotor::Model& model, int max_newton, double tolerance, int samples) {
+  const rotor::cli::Document d =
+      compute([&] { return rotor::cli::forward_document(model, forward_options(max_newton, tolerance), true); });
+  if (d.code != rotor::cli::kOk) raise(d);
+  (void)m;
+  return forward_result(d, samples);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(rotor, mod) {
+  mod.doc() = "rotorgen's runtime: helicopter-rotor blade analyses (docs/python.md)";
+  static py::exception<rotor::ModelError> model_error(mod, "ModelError", PyExc_ValueError);
+  static py::exception<std::runtime_error> convergence_error(mod, "ConvergenceError", PyExc_RuntimeError);
+  g_model_error = model_error.ptr();
+  g_convergence_error = convergence_error.ptr();
+
+  py::class_<PyModel>(mod, "Model", "a loaded and checked model (rotor.load)")
+      .def_property_readonly("source", [](const PyModel& m) { return m.model.source; })
+      .def_property_readonly("overrides", [](const PyModel& m) { return m.overrides; })
+      .def("__repr__", [](const PyModel& m) { return "<rotor.Model " + m.model.source + ">"; });
+
+  mod.def("load", &load, "source"_a, "overrides"_a = std::vector<std::string>{}, "name"_a = "<dict>",
+          "A model from a file (str or path) or a dict with the keys of a model file, with --set overrides "
+          "KEY=VALUE; raises rotor.ModelError with the CLI's one line (FILE:LINE: key 'K': ...).");
+
+  mod.def(
+      "modes",
+      [](const PyModel& m) {
+        const rotor::cli::Document d = compute([&] { return rotor::cli::modes_document(m.model); });
+        if (d.code != rotor::cli::kOk) raise(d);
+        return to_python(d.json);
+      },
+      "m"_a, "The rotating uncoupled modes (rotor modes --json).");
+
+  mod.def(
+      "hover",
+      [](const PyModel& m, int max_newton, double tolerance) {
+        const rotor::cli::Document d =
+            compute([&] { return rotor::cli::hover_document(m.model, hover_options(max_newton, tolerance)); });
+        if (d.code != rotor::cli::kOk) raise(d);
+        py::dict r = to_python(d.json);
+        // eigenvectors: column k the shape of mode k (its coordinates q, complex), as in "modes"
+        const int n = d.blade->size(), count = static_cast<int>(d.modes.size());
+        py::array_t<std::complex<double>> shapes({n, count});
+        auto v = shapes.mutable_unchecked<2>();
+        for (int k = 0; k < count; ++k)
+          for (int i = 0; i < n; ++i) v(i, k) = i < d.modes[k].shape.size() ? d.modes[k].shape[i] : 0.0;
+        py::array_t<std::complex<double>> exps(count);
+        for (int k = 0; k < count; ++k) exps.mutable_at(k) = d.modes[k].exponent;
+        r["arrays"] = py::dict("eigenvectors"_a = shapes, "exponents"_a = exps,
+                               "q"_a = vector(d.equilibrium.q), "coordinates"_a = coordinates(*d.blade));
+        return r;
+      },
+      "m"_a, "max_newton"_a = 30, "tolerance"_a = 1e-10,
+      "Hover equilibrium and eigenvalues (rotor hover --json), with arrays: eigenvectors, exponents, q.");
+
+  mod.def(
+      "trim",
+      [](const PyModel& m, int max_newton, double tolerance, int samples) {
+        const rotor::cli::Document d = compute(
+            [&] { return rotor::cli::forward_document(m.model, forward_options(max_newton, tolerance), false); });
+        if (d.code != rotor::cli::kOk) raise(d);
+        return forward_result(d, samples);
+      },
+      "m"_a, "max_newton"_a = 40, "tolerance"_a = 1e-10, "samples"_a = 64,
+      "Forward-flight trim and periodic response (rotor trim --json), with arrays: coefficients, the periodic "
+      "M, C, K at `samples` azimuths.");
+
+  mod.def(
+      "floquet",
+      [](const PyModel& m, int max_newton, double tolerance, int samples) {
+        return floquet_of(m, m.model, max_newton, tolerance, samples);
+      },
+      "m"_a, "max_newton"_a = 40, "tolerance"_a = 1e-10, "samples"_a = 64,
+      "Trim, then the Floquet exponents with their labels (rotor floquet --json) in the model's analysis.frame.");
+
+  mod.def(
+      "multiblade",
+      [](const PyModel& m, int max_newton, double tolerance, int samples) {
+        std::vector<std::string> o = m.overrides;
+        o.push_back("analysis.frame=multiblade");
+        rotor::Model model;
+        try {
+          model = load_raw(m, o);
+        } catch (const rotor::ModelError& e) {
+          PyErr_SetString(g_model_error, e.what());
+          throw py::error_already_set();
+        }
+        return floquet_of(m, model, max_newton, tolerance, samples);
+      },
+      "m"_a, "max_newton"_a = 40, "tolerance"_a = 1e-10, "samples"_a = 64,
+      "rotor.floquet with analysis.frame: multiblade (rotor floquet --set analysis.frame=multiblade --json).");
+
+  mod.def(
+      "loads",
+      [](const PyModel& m, const std::vector<double>& stations, int max_newton, double tolerance) {
+        rotor::LoadsOptions lo;
+        lo.stations = stations;
+        const rotor::cli::Document d = compute(
+            [&] { return rotor::cli::loads_document(m.model, forward_options(max_newton, tolerance), lo); });
+        if (d.code != rotor::cli::kOk) raise(d);
+        return to_python(d.json);
+      },
+      "m"_a, "stations"_a = std::vector<double>{}, "max_newton"_a = 40, "tolerance"_a = 1e-10,
+      "Trim, then the root, sectional and hub loads and vibration indices (rotor loads --json).");
+
+  mod.def(
+      "sweep",
+      [](const PyModel& m, const std::string& over, int threads, int max_newton, double tolerance, bool loads) {
+        if (m.path.empty()) throw py::value_error("rotor.sweep: the model must be a file (a sweep's files name it)");
+        namespace fs = std::filesystem;
+        static int calls = 0;
+        const fs::path dir = fs::temp_directory_path() /
+                             ("rotor_py_sweep_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
+        rotor::cli::Options o;
+        o.model = m.path, o.overrides = m.overrides, o.over = over, o.threads = threads;
+        o.max_newton = max_newton, o.tolerance = tolerance, o.sweep_loads = loads;
+        o.out = dir.string(), o.no_plot = true;
+        int code = 0;
+        {
+          py::gil_scoped_release release;
+          code = rotor::cli::run_sweep(o);  // its one-line errors on stderr, as the CLI's
+        }
+        const auto text = rotor::cli::read_text(dir / "sweep.json");
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+        if (code == rotor::cli::kModelError) throw py::value_error("rotor.sweep: model error (the line above)");
+        if (!text) throw py::value_error("rotor.sweep: the sweep failed with exit code " + std::to_string(code));
+        return py::module_::import("json").attr("loads")(*text)["points"];
+      },
+      "m"_a, "over"_a, "threads"_a = 0, "max_newton"_a = 30, "tolerance"_a = 1e-10, "loads"_a = false,
+      "rotor sweep MODEL --over KEY=FROM:TO:STEP: the points of its sweep.json as a list of dicts (unconverged "
+      "points carry their status and message).");
+}
