@@ -18,10 +18,7 @@ option(ROTOR_FUZZ "Build only the parser libFuzzer targets in fuzz/ (clang; scri
 # Debian's pybind11 and numpy are installed for).
 option(ROTOR_BUILD_PYTHON "Build the Python module (pybind11, numpy)" OFF)
 set(ROTOR_PYTHON "/usr/bin/python3" CACHE FILEPATH "The Python interpreter the module is built for and tested with")
-if(ROTOR_BUILD_PYTHON)
-  # the static libraries the module links are compiled position-independent
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+
 
 set(ROTOR_WARNINGS -Wall -Wextra -Wpedantic)
 
@@ -69,14 +66,16 @@ if(ROTOR_BUILD_GENERATOR)
 endif()
 
 add_subdirectory(runtime)
-if(ROTOR_BUILD_PYTHON)
-  add_subdirectory(python)
-endif()
 
 if(ROTOR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+# after tests/ (enable_testing): python/ adds its tests
+if(ROTOR_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(ROTOR_BUILD_BENCH)

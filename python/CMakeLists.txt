@@ -17,6 +17,11 @@ if(NOT _numpy_rc EQUAL 0)
 endif()
 
 # NO_EXTRAS: no LTO (its link step costs more than the module saves; CI budget)
+# The static libraries the module links are compiled position-independent (only these: the others keep their flags).
+set_target_properties(rotor_cli rotor_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(TARGET rotor_generated_code)
+  set_target_properties(rotor_generated_code PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 pybind11_add_module(rotor_python MODULE NO_EXTRAS rotor_module.cpp)
 set_target_properties(rotor_python PROPERTIES OUTPUT_NAME rotor)
 target_compile_options(rotor_python PRIVATE ${ROTOR_WARNINGS})
@@ -36,3 +41,17 @@ else:
 ]=] OUTPUT_VARIABLE ROTOR_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 install(TARGETS rotor_python LIBRARY DESTINATION ${ROTOR_PYTHON_INSTALL_DIR})
+
+# Tests (python.*): the module against the CLI, and the two example scripts; with the interpreter the module was
+# built for, the module's folder on PYTHONPATH.
+if(ROTOR_BUILD_TESTS)
+  set(_py_env "PYTHONPATH=$<TARGET_FILE_DIR:rotor_python>" "ROTOR_EXE=$<TARGET_FILE:rotor>" "PYTHONDONTWRITEBYTECODE=1")
+  add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/test_module.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  foreach(example hover_modes forward_flight)
+    add_test(NAME python.example_${example} COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/${example}.py
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    list(APPEND _py_tests python.example_${example})
+  endforeach()
+  set_tests_properties(python.module ${_py_tests} PROPERTIES ENVIRONMENT "${_py_env}")
+endif()

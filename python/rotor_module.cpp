@@ -164,10 +164,10 @@ py::dict floquet_of(const PyModel& m, const rotor::Model& model, int max_newton,
 
 PYBIND11_MODULE(rotor, mod) {
   mod.doc() = "rotorgen's runtime: helicopter-rotor blade analyses (docs/python.md)";
-  static py::exception<rotor::ModelError> model_error(mod, "ModelError", PyExc_ValueError);
-  static py::exception<std::runtime_error> convergence_error(mod, "ConvergenceError", PyExc_RuntimeError);
-  g_model_error = model_error.ptr();
-  g_convergence_error = convergence_error.ptr();
+  // The exception types live as long as the interpreter: created once and never destroyed (a static py::object
+  // would be released after the interpreter's finalisation).
+  g_model_error = (new py::exception<rotor::ModelError>(mod, "ModelError", PyExc_ValueError))->ptr();
+  g_convergence_error = (new py::exception<std::runtime_error>(mod, "ConvergenceError", PyExc_RuntimeError))->ptr();
 
   py::class_<PyModel>(mod, "Model", "a loaded and checked model (rotor.load)")
       .def_property_readonly("source", [](const PyModel& m) { return m.model.source; })
@@ -281,7 +281,8 @@ PYBIND11_MODULE(rotor, mod) {
         fs::remove_all(dir, ec);
         if (code == rotor::cli::kModelError) throw py::value_error("rotor.sweep: model error (the line above)");
         if (!text) throw py::value_error("rotor.sweep: the sweep failed with exit code " + std::to_string(code));
-        return py::module_::import("json").attr("loads")(*text)["points"];
+        const py::object doc = py::module_::import("json").attr("loads")(*text);
+        return py::object(doc["points"]);  // an owning reference (an accessor would name the temporary doc)
       },
       "m"_a, "over"_a, "threads"_a = 0, "max_newton"_a = 30, "tolerance"_a = 1e-10, "loads"_a = false,
       "rotor sweep MODEL --over KEY=FROM:TO:STEP: the points of its sweep.json as a list of dicts (unconverged "
