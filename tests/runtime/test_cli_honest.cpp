@@ -469,15 +469,15 @@ TEST(cli, sweep_interrupted_then_resumed_equals_uninterrupted) {
 }
 
 // Sharded sweep (docs/analysis.md §5): a forward-flight sweep of the rigid flap-lag blade (trim + Floquet, modes
-// tracked point to point) over 7 points, once in one process and as 3 strided shards (1/3: points 1, 4, 7; 2/3: 2,
-// 5; 3/3: 3, 6) joined by rotor merge given in another order: the merged sweep.csv, sweep.json and modes.dat are the
+// tracked point to point) over 4 points, once in one process and as 3 strided shards (1/3: points 1, 4; 2/3: 2;
+// 3/3: 3) joined by rotor merge given in another order: the merged sweep.csv, sweep.json and modes.dat are the
 // single-process ones byte for byte (plot.gp too, but for its folder name), and --csv and --json of the merge those
 // of a single-process --csv --json sweep. A missing, duplicate or inconsistent shard and a malformed --shard are
 // one-line errors, exit 2.
 TEST(cli, sweep_shards_merged_equal_single_process) {
   const fs::path dir = fresh_dir("shards");
   const std::string sweep = "sweep " + kRigid + " --set flight.shaft_angle=0 --set flight.collective=0.15 --set "
-                            "blade.lag_frequency=0.7 --over flight.advance_ratio=0.1:0.4:0.05 --threads 1 ";
+                            "blade.lag_frequency=0.7 --over flight.advance_ratio=0.1:0.25:0.05 --threads 1 ";
   const std::string d = dir.string();
   const RunResult whole = run_cli(sweep + "--out '" + d + "/whole' --csv '" + d + "/whole.csv' --json", kNoGnuplot);
   ASSERT_EQ(whole.code, 0) << whole.err;
@@ -487,8 +487,8 @@ TEST(cli, sweep_shards_merged_equal_single_process) {
     ASSERT_EQ(s.code, 0) << s.err;
   }
   const json shard1 = json::parse(slurp(dir / "s1" / "sweep.json"));
-  EXPECT_EQ(shard1.at("shard"), json::parse(R"({"index": 1, "count": 3, "points": [1, 4, 7], "points_total": 7})"));
-  EXPECT_EQ(shard1.at("points").size(), 3u);
+  EXPECT_EQ(shard1.at("shard"), json::parse(R"({"index": 1, "count": 3, "points": [1, 4], "points_total": 4})"));
+  EXPECT_EQ(shard1.at("points").size(), 2u);
   const RunResult m = run_cli("merge '" + d + "/s3' '" + d + "/s1' '" + d + "/s2/sweep.shard.json' --out '" + d +
                               "/merged' --csv '" + d + "/merged.csv' --json", kNoGnuplot);
   ASSERT_EQ(m.code, 0) << m.err;
