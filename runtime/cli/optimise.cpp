@@ -23,6 +23,7 @@
 #include "rotor/analysis/validity.hpp"
 #include "rotor/rotor/stability.hpp"
 #include "rotor/text.hpp"
+#include "rotor/rotor/stability.hpp"
 
 namespace rotor::cli {
 
