@@ -2,21 +2,42 @@
 file(GLOB ROTOR_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 file(GLOB ROTOR_GENERATED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*/*.cpp)
 # generated/<scheme>/multiblade_equations.cpp (the symbolic multiblade equations, docs/multiblade_symbolic.md) are
-# compiled in like the blade equations, at the same flags, and checked against the numeric Coleman path by the
-# generator tests; the runtime's multiblade analysis does not use them yet (issue #16 item 3,
-# docs/multiblade_symbolic.md §8).
+# compiled in like the blade equations, at the same flags; the runtime's multiblade analysis uses the rigid blade's
+# fixed-frame M, C, K through the table of multiblade_registry.cpp below (analysis.multiblade_equations,
+# docs/multiblade.md §2a).
 
 # The registry of compiled schemes: one entry per generated/<scheme>/ folder.
 file(GLOB ROTOR_SCHEME_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*)
 set(_reg_includes "")
 set(_reg_entries "")
+set(_mb_includes "")
+set(_mb_entries "")
 foreach(dir ${ROTOR_SCHEME_DIRS})
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/blade_equations.hpp)
     get_filename_component(name ${dir} NAME)
     string(APPEND _reg_includes "#include \"${name}/blade_equations.hpp\"\n")
     string(APPEND _reg_entries "      &rotor::gen::${name}::equations(),\n")
   endif()
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/multiblade_equations.hpp)
+    get_filename_component(name ${dir} NAME)
+    string(APPEND _mb_includes "#include \"${name}/multiblade_equations.hpp\"\n")
+    string(APPEND _mb_entries "      ROTOR_MULTIBLADE_ENTRY(${name}),\n")
+  endif()
 endforeach()
+set(ROTOR_MULTIBLADE_REGISTRY_CPP ${CMAKE_CURRENT_BINARY_DIR}/multiblade_registry.cpp)
+file(CONFIGURE OUTPUT ${ROTOR_MULTIBLADE_REGISTRY_CPP} CONTENT "// Made by runtime/CMakeLists.txt from the generated/ folders.
+#include \"rotor/multiblade_registry.hpp\"
+
+#include <iterator>
+${_mb_includes}
+namespace rotor::gen {
+const std::vector<MultibladeEquations>& all_multiblade_equations() {
+  static const std::vector<MultibladeEquations> table{
+${_mb_entries}  };
+  return table;
+}
+}  // namespace rotor::gen
+")
 set(ROTOR_REGISTRY_CPP ${CMAKE_CURRENT_BINARY_DIR}/scheme_registry.cpp)
 file(CONFIGURE OUTPUT ${ROTOR_REGISTRY_CPP} CONTENT "// Made by runtime/CMakeLists.txt from the generated/ folders.
 #include \"rotor/scheme_registry.hpp\"
@@ -33,7 +54,7 @@ ${_reg_entries}  };
 # The generated equations: warnings are errors, never -ffast-math (docs/architecture.md §4).
 add_library(rotor_generated INTERFACE)
 if(ROTOR_GENERATED_SOURCES)
-  add_library(rotor_generated_code STATIC ${ROTOR_GENERATED_SOURCES} ${ROTOR_REGISTRY_CPP})
+  add_library(rotor_generated_code STATIC ${ROTOR_GENERATED_SOURCES} ${ROTOR_REGISTRY_CPP} ${ROTOR_MULTIBLADE_REGISTRY_CPP})
   target_include_directories(rotor_generated_code PUBLIC ${PROJECT_SOURCE_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_options(rotor_generated_code PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(rotor_generated INTERFACE rotor_generated_code)

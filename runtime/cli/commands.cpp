@@ -359,7 +359,9 @@ int run_forward(const Options& o, bool with_floquet) {
     if (multiblade)
       out["floquet"] = {{"frame", "multiblade"}, {"method", to_string(st.method)}, {"blades", st.blades},
                         {"inflow", to_string(model->aero.inflow)}, {"inflow_states", st.inflow_states},
-                        {"period", st.period}, {"steps", st.steps}, {"refinement_change", st.refinement_change}};
+                        {"period", st.period}, {"steps", st.steps}, {"refinement_change", st.refinement_change},
+                        {"multiblade_equations", to_string(st.equations)},
+                        {"multiblade_equations_reason", st.equations_reason}};
     else
       out["floquet"] = {{"frame", "single_blade"}, {"method", "floquet"}, {"period", st.period},
                         {"steps", st.steps}, {"refinement_change", st.refinement_change}};
@@ -393,6 +395,8 @@ int run_forward(const Options& o, bool with_floquet) {
                                      ? "; the full period: the actuation breaks the rotor's b-fold symmetry"
                                      : "")
                    : std::string());
+    if (multiblade)
+      fmt::print("# multiblade_equations: {} ({})\n", to_string(st.equations), st.equations_reason);
     fmt::print("# frame of imag and damping_ratio: {}{}\n", frame_name(st.frame),
                multiblade ? "; frequency_rotating, damping_ratio_rotating: the rotating-frame equivalent" : "");
     fmt::print("{:<24} {:>24} {:>24} {:>24}", "mode", "real", "imag", "damping_ratio");

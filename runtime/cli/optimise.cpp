@@ -21,6 +21,7 @@
 #include "shared.hpp"
 #include "rotor/control/optimise.hpp"
 #include "rotor/analysis/validity.hpp"
+#include "rotor/rotor/stability.hpp"
 #include "rotor/text.hpp"
 
 namespace rotor::cli {

@@ -502,3 +502,132 @@ TEST(multiblade, dampers_and_pitch_couplings_in_hover_equal_the_hover_eigenvalue
   }
   std::printf("[ measured ] worst distance of a forward-flight exponent at mu = 0 to a hover exponent: %.2e\n", worst);
 }
+
+namespace {
+
+// Issue 16 item 3: the rigid flap-lag-torsion blade the generated multiblade equations cover (uniform, no twist,
+// fixed springs: coupling 0), with the couplings that reach most of their terms: hinge offset, precone, centre of
+// gravity and aerodynamic centre offsets, a pitch degree of freedom. Fixed controls without cyclic and one harmonic
+// of the periodic response: the generated equations (H = 1) are exact for this trim state.
+std::string generated_rigid(const std::string& scheme, int blades, double mu) {
+  return "rotor: {blades: " + std::to_string(blades) +
+         ", lock_number: 6.0, solidity: 0.08, lift_slope: 5.9, profile_drag: 0.01, precone: 0.03}\n"
+         "blade: {structure: rigid, hinge_offset: 0.05, flap_frequency: 1.12, lag_frequency: 0.7, torsion: 4.0, "
+         "coupling: 0.0, mass_radius_of_gyration: 0.025, inertia_ratio: 0.3, cg_offset: 0.004, "
+         "aerodynamic_center_offset: 0.003, chord: 0.07, twist: 0.0}\n"
+         "flight: {collective: 0.15, advance_ratio: " + std::to_string(mu) + (mu > 0 ? ", shaft_angle: 0.05" : "") +
+         "}\n"
+         "aero: {inflow: uniform}\n"
+         "analysis: {scheme: " + scheme + ", harmonics: 1, frame: multiblade}\n";
+}
+
+double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+
+// The generated fixed-frame M, C, K (generated/<scheme>/multiblade_equations.*) against the numeric Coleman
+// transformation of the sampled blade tangents, for every scheme with the output, b = 3, 4, 5, hover and mu = 0.3:
+// the matrices at three azimuths, the constant-coefficient matrix and the Floquet exponents, to 1e-10 (relative to
+// the largest entry, or absolute for the exponents). One calibration per scheme and one trim per advance ratio,
+// shared by the blade counts (rotor.blades changes neither); few Floquet steps (both paths integrate alike).
+TEST(multiblade, generated_equals_numeric_over_schemes_blades_and_advance_ratio) {
+  rotor::ForwardOptions opt;
+  opt.floquet.steps = 48;
+  opt.floquet.check_refinement = false;
+  double worst_matrix = 0, worst_cc = 0, worst_exponent = 0;
+  for (const std::string scheme : {"linear", "hodges_dowell", "reddy_warmbrodt"}) {
+    const BladeSystem calibrated(rotor::parse_model(generated_rigid(scheme, 3, 0.0), "generated.yaml"));
+    for (double mu : {0.0, 0.3}) {
+      const BladeSystem flight(calibrated, rotor::parse_model(generated_rigid(scheme, 3, mu), "generated.yaml"));
+      const rotor::ForwardSolution s = rotor::solve_forward(flight, opt);
+      ASSERT_TRUE(s.ok()) << s.message;
+      for (int b : {3, 4, 5}) {
+        SCOPED_TRACE(scheme + " b " + std::to_string(b) + " mu " + std::to_string(mu));
+        const BladeSystem gen(calibrated, rotor::parse_model(generated_rigid(scheme, b, mu), "generated.yaml"));
+        const BladeSystem num(calibrated, rotor::parse_model(generated_rigid(scheme, b, mu), "generated.yaml",
+                                                             {"analysis.multiblade_equations=numeric"}));
+        const rotor::MultibladeSystem g(gen, s, opt), n(num, s, opt);
+        ASSERT_EQ(g.equations(), rotor::MultibladePath::generated) << g.equations_reason();
+        ASSERT_EQ(n.equations(), rotor::MultibladePath::numeric);
+        EXPECT_EQ(g.dropped_trim_harmonic(), 0.0);
+        EXPECT_EQ(g.dropped_pitch_harmonic(), 0.0);
+        for (double psi : {0.0, 0.7, 1.9}) {
+          Eigen::MatrixXd Mg, Cg, Kg, Mn, Cn, Kn;
+          g.second_order(psi, Mg, Cg, Kg);
+          n.second_order(psi, Mn, Cn, Kn);
+          worst_matrix = std::max({worst_matrix, relative_difference(Mg, Mn), relative_difference(Cg, Cn),
+                                   relative_difference(Kg, Kn)});
+        }
+        worst_cc = std::max(worst_cc, relative_difference(g.mean_first_order(), n.mean_first_order()));
+        const rotor::CoordinateLayout layout = rotor::layout_of(gen);
+        const rotor::MultibladeResult fg = rotor::multiblade_stability(g, layout, rotor::FloquetMethod::floquet, opt),
+                                      fn = rotor::multiblade_stability(n, layout, rotor::FloquetMethod::floquet, opt);
+        ASSERT_TRUE(fg.ok() && fn.ok()) << fg.message << fn.message;
+        ASSERT_EQ(fg.exponents.size(), fn.exponents.size());
+        EXPECT_EQ(static_cast<int>(fg.exponents.size()), 2 * 3 * b);
+        for (cplx z : fg.exponents) {
+          double best = 1e300;
+          for (cplx w : fn.exponents) best = std::min(best, std::abs(z - w));
+          worst_exponent = std::max(worst_exponent, best);
+        }
+        EXPECT_EQ(fg.equations, rotor::MultibladePath::generated);
+      }
+    }
+  }
+  std::printf("[ measured ] generated vs numeric: M, C, K %.2e, constant-coefficient matrix %.2e, exponents %.2e\n",
+              worst_matrix, worst_cc, worst_exponent);
+  EXPECT_LT(worst_matrix, 1e-10);
+  EXPECT_LT(worst_cc, 1e-10);
+  EXPECT_LT(worst_exponent, 1e-10);
+}
+
+// Where the path is chosen and said: the default on a covered model and on one the equations do not cover (the gap
+// named by its key), the truncation of a trim with more harmonics than the equations take (numeric by default,
+// generated only when asked, and then marked truncated), and asking for generated where it does not apply: one
+// model-error line naming the key (exit 3), nothing on stdout.
+TEST(multiblade, generated_path_choice_and_refusal) {
+  const std::string file = "generated.yaml";
+  EXPECT_EQ(rotor::generated_multiblade_gap(rotor::parse_model(generated_rigid("linear", 4, 0.3), file)), "");
+  const std::pair<const char*, const char*> gaps[] = {
+      {"analysis.scheme=cubic", "analysis.scheme"},      {"blade.twist=0.1", "blade.twist"},
+      {"blade.coupling=1.0", "blade.coupling"},          {"blade.lag_damper=0.01", "blade.flap_damper, blade.lag_damper"},
+      {"aero.reversed_flow=true", "aero.reversed_flow"}, {"rotor.blades=6", "rotor.blades"}};
+  for (const auto& [set, key] : gaps) {
+    const std::string gap = rotor::generated_multiblade_gap(rotor::parse_model(generated_rigid("linear", 4, 0.3), file, {set}));
+    EXPECT_EQ(gap.rfind(std::string(key) + ":", 0), 0u) << set << ": " << gap;
+  }
+  // H = 2 harmonics of the response at mu = 0.3: beyond the one the equations take
+  const BladeSystem blade(rotor::parse_model(generated_rigid("hodges_dowell", 3, 0.3), file, {"analysis.harmonics=2"}));
+  rotor::ForwardOptions opt;
+  const rotor::ForwardSolution s = rotor::solve_forward(blade, opt);
+  ASSERT_TRUE(s.ok()) << s.message;
+  const rotor::MultibladeSystem by_default(blade, s, opt);
+  EXPECT_EQ(by_default.equations(), rotor::MultibladePath::numeric);
+  EXPECT_NE(by_default.equations_reason().find("take 1 harmonic of the trim state"), std::string::npos)
+      << by_default.equations_reason();
+  const BladeSystem asked(blade, rotor::parse_model(generated_rigid("hodges_dowell", 3, 0.3), file,
+                                                    {"analysis.harmonics=2", "analysis.multiblade_equations=generated"}));
+  const rotor::MultibladeSystem truncated(asked, s, opt);
+  EXPECT_EQ(truncated.equations(), rotor::MultibladePath::generated);
+  EXPECT_GT(truncated.dropped_trim_harmonic(), 1e-6);
+  EXPECT_NE(truncated.equations_reason().find("truncated"), std::string::npos) << truncated.equations_reason();
+
+  // The CLI: the shipped hover model with the generated rigid blade's keys, and the refusal.
+  const std::string model = "floquet models/blades/rigid_flap_lag.yaml --set analysis.frame=multiblade "
+                            "--set blade.coupling=0 --set analysis.scheme=linear";
+  CliRun r = rotor_cli(model + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["floquet"]["multiblade_equations"], "generated");
+  EXPECT_NE(j["floquet"]["multiblade_equations_reason"].get<std::string>().find("exact"), std::string::npos);
+  r = rotor_cli(model + " --set blade.twist=0.1 --set analysis.multiblade_equations=generated");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("--set analysis.multiblade_equations=generated: key 'analysis.multiblade_equations': "
+                        "generated does not cover this model: blade.twist:", 0),
+            0u)
+      << r.err;
+}

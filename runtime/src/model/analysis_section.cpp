@@ -4,7 +4,7 @@
 
 namespace rotor::model_io {
 
-const std::vector<std::string> kAnalysisKeys = {"scheme", "harmonics", "frame", "floquet_method"};
+const std::vector<std::string> kAnalysisKeys = {"scheme", "harmonics", "frame", "floquet_method", "multiblade_equations"};
 
 void read_analysis(const Reader& in, const Mapping& s, Analysis& a) {
   s.check_keys(kAnalysisKeys);
@@ -27,6 +27,9 @@ void read_analysis(const Reader& in, const Mapping& s, Analysis& a) {
     a.floquet_method = choice(in, *e, {"floquet", "constant_coefficient"}) == "constant_coefficient"
                            ? FloquetMethod::constant_coefficient
                            : FloquetMethod::floquet;
+  if (const Entry* e = s.find("multiblade_equations"))
+    a.multiblade_equations = choice(in, *e, {"generated", "numeric"}) == "generated" ? MultibladePath::generated
+                                                                                       : MultibladePath::numeric;
 }
 
 // Cross-section checks of the analysis keys: the multiblade transformation needs b >= 2 blades, and the
@@ -42,6 +45,11 @@ void check_analysis(const Reader& in, const Mapping& s, const Model& m) {
     const Entry* e = s.find("floquet_method");
     in.fail(e->line, e->key, "constant_coefficient needs analysis.frame: multiblade (the rotating-frame coefficients "
                              "are periodic; their average is not a fixed-frame system)");
+  }
+  if (m.analysis.multiblade_equations == MultibladePath::generated && m.analysis.frame != Frame::multiblade) {
+    const Entry* e = s.find("multiblade_equations");
+    in.fail(e->line, e->key, "generated is the multiblade analysis' fixed-frame equations; it needs analysis.frame: "
+                             "multiblade");
   }
 }
 

@@ -233,6 +233,8 @@ const char* to_string(FloquetMethod m) {
   return "?";
 }
 
+const char* to_string(MultibladePath p) { return p == MultibladePath::generated ? "generated" : "numeric"; }
+
 const char* to_string(TrimFields t) { return t == TrimFields::flap ? "flap" : "all"; }
 
 const char* to_string(MomentTarget t) {

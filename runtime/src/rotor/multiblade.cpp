@@ -4,6 +4,7 @@
 #include "rotor/rotor/multiblade.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <fmt/core.h>
 
 #include <algorithm>
 #include <map>
@@ -12,6 +13,7 @@
 #include <stdexcept>
 
 #include "../two_pi.hpp"
+#include "rotor/multiblade_registry.hpp"
 
 namespace rotor {
 
@@ -75,6 +77,187 @@ InflowTangents inflow_tangents(const BladeSystem& blade, const OperatingPoint& o
 }
 
 // ---------------------------------------------------------------------------------------------------------------
+std::string generated_multiblade_gap(const Model& m) {
+  const Blade& b = m.blade;
+  if (!gen::find_multiblade_equations(m.analysis.scheme.c_str()))
+    return "analysis.scheme: the scheme '" + m.analysis.scheme + "' has no multiblade equations (multiblade: none)";
+  const gen::MultibladeEquations& eq = *gen::find_multiblade_equations(m.analysis.scheme.c_str());
+  if (std::none_of(eq.fixed.begin(), eq.fixed.end(), [&](const gen::MultibladeFixed& f) { return f.blades == m.rotor.blades; })) {
+    std::string list;
+    for (const gen::MultibladeFixed& f : eq.fixed) list += (list.empty() ? "" : ", ") + std::to_string(f.blades);
+    return fmt::format("rotor.blades: the generated equations are for b = {}, not {}", list, m.rotor.blades);
+  }
+  if (b.structure != Structure::rigid)
+    return "blade.structure: the elastic blade's one-mode equations need the named span integrals J_n of its modes, "
+           "which the runtime does not form; the generated path covers the rigid blade";
+  if (!b.sections.empty()) return "blade.sections: the generated rigid blade has uniform section properties";
+  if (b.twist != 0.0) return "blade.twist: the generated rigid blade has no pretwist";
+  const int active = (b.modes.flap > 0) + (b.modes.lag > 0);
+  if (active == 2 && b.coupling.value_or(0.0) != 0.0)
+    return "blade.coupling: the root springs turn with the pitch; the generated rigid blade's springs stay on the "
+           "hinge axes (give blade.coupling: 0)";
+  if (b.flap_damper || b.lag_damper) return "blade.flap_damper, blade.lag_damper: the generated equations have no dampers";
+  if (b.pitch_flap_coupling.value_or(0.0) != 0.0 || b.pitch_lag_coupling.value_or(0.0) != 0.0)
+    return "blade.pitch_flap_coupling, blade.pitch_lag_coupling: the generated equations have no pitch couplings";
+  if (b.structural_damping.flap != 0 || b.structural_damping.lag != 0 || b.structural_damping.torsion != 0)
+    return "blade.structural_damping: the generated equations have no structural damping";
+  if (!m.actuation.smart_spring.empty())
+    return "actuation.smart_spring: the generated equations have no smart-spring devices";
+  if (m.aero.reversed_flow)
+    return "aero.reversed_flow: the generated equations take one sign of U_T over the span (rev = 1)";
+  if (dynamic_inflow(m.aero.inflow))
+    return "aero.inflow: the generated equations have no inflow states (their hub-load coupling is not generated)";
+  return {};
+}
+
+namespace {
+
+// The Fourier parts [0, 1c, 1s, ..., Hc, Hs] of a function of psi sampled at P equally spaced azimuths.
+std::vector<double> fourier_parts(const std::vector<double>& f, int H) {
+  const int P = static_cast<int>(f.size());
+  std::vector<double> c(2 * H + 1, 0.0);
+  for (int j = 0; j < P; ++j) {
+    const double psi = kTwoPi * j / P;
+    c[0] += f[j] / P;
+    for (int h = 1; h <= H; ++h) {
+      c[2 * h - 1] += 2.0 * f[j] * std::cos(h * psi) / P;
+      c[2 * h] += 2.0 * f[j] * std::sin(h * psi) / P;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+// The inputs of the generated rigid-blade functions from the blade and the solution (docs/multiblade.md §2a), the
+// fixed-frame parts for b blades, restricted to the active coordinates in the runtime's order.
+bool MultibladeSystem::use_generated(const BladeSystem& blade, const ForwardSolution& sol) {
+  const Model& m = blade.model();
+  const std::optional<MultibladePath> asked = m.analysis.multiblade_equations;
+  if (asked == MultibladePath::numeric) {
+    path_reason_ = "analysis.multiblade_equations: numeric";
+    return false;
+  }
+  if (const std::string gap = generated_multiblade_gap(m); !gap.empty()) {
+    if (asked == MultibladePath::generated)
+      throw model_error(m, "analysis.multiblade_equations", "generated does not cover this model: " + gap);
+    path_reason_ = "the generated equations do not cover the model: " + gap;
+    return false;
+  }
+  const gen::MultibladeEquations& eq = *gen::find_multiblade_equations(m.analysis.scheme.c_str());
+  const gen::MultibladeFixed* fx = nullptr;
+  for (const gen::MultibladeFixed& f : eq.fixed)
+    if (f.blades == blades()) fx = &f;
+  if (!fx) throw std::logic_error("generated_multiblade_gap let a blade count through that has no equations");
+  // The truncation: the generated equations take H harmonics of the trim state and of sin theta, cos theta.
+  const int H = eq.trim_harmonics;
+  const OperatingPoint& op = sol.operating_point;
+  const int n = n_;
+  for (int c = 2 * H + 1; c < sol.coefficients.cols(); ++c)
+    dropped_trim_ = std::max(dropped_trim_, sol.coefficients.col(c).cwiseAbs().maxCoeff());
+  constexpr int kPitchSamples = 64;
+  std::vector<double> sin_t(kPitchSamples), cos_t(kPitchSamples);
+  for (int j = 0; j < kPitchSamples; ++j) {
+    const double psi = kTwoPi * j / kPitchSamples;
+    const double th = op.collective + op.theta_1c * std::cos(psi) + op.theta_1s * std::sin(psi);
+    sin_t[j] = std::sin(th), cos_t[j] = std::cos(th);
+  }
+  std::vector<double> sin_all = fourier_parts(sin_t, kPitchSamples / 2 - 1),
+                      cos_all = fourier_parts(cos_t, kPitchSamples / 2 - 1);
+  if (op.theta_1c == 0.0 && op.theta_1s == 0.0) {  // constant pitch: exactly its sine and cosine
+    std::fill(sin_all.begin(), sin_all.end(), 0.0), std::fill(cos_all.begin(), cos_all.end(), 0.0);
+    sin_all[0] = std::sin(op.collective), cos_all[0] = std::cos(op.collective);
+  }
+  for (std::size_t k = 2 * H + 1; k < sin_all.size(); ++k)
+    dropped_pitch_ = std::max({dropped_pitch_, std::abs(sin_all[k]), std::abs(cos_all[k])});
+  // Below this the truncation changes nothing a double resolves in the exponents.
+  constexpr double kExact = 1e-12;
+  const bool exact = dropped_trim_ <= kExact && dropped_pitch_ <= kExact;
+  const std::string truncation =
+      fmt::format("the generated equations take {} harmonic{} of the trim state and of sin, cos theta; the solution's "
+                  "beyond that reach {:.3g} (trim, analysis.harmonics {}) and {:.3g} (sin, cos theta)",
+                  H, H == 1 ? "" : "s", dropped_trim_, sol.harmonics, dropped_pitch_);
+  if (!exact && asked != MultibladePath::generated) {
+    path_reason_ = truncation + "; numeric is exact (analysis.multiblade_equations: generated uses them truncated)";
+    return false;
+  }
+  path_reason_ = exact ? fmt::format("rigid blade, scheme {}: the generated fixed-frame M, C, K (exact for this trim "
+                                     "state: its harmonics beyond {} are below {:.0e})",
+                                     eq.scheme, H, kExact)
+                       : "asked for (analysis.multiblade_equations: generated), truncated: " + truncation;
+
+  // Inputs by name (rotor/multiblade_registry.hpp: the RigidArgs members).
+  const CoordinateLayout layout = layout_of(blade);
+  const char* coord[3] = {"zeta", "beta", "phi_0"};  // lag, flap, torsion: the generated dofs 0, 1, 2
+  std::map<std::string, double> value;
+  for (int d = 0; d < 3; ++d)
+    for (int h = 0; h <= H; ++h) {
+      const bool on = layout.count[d] > 0;
+      const int i = layout.offset[d];
+      auto at = [&](int col) { return on && col < sol.coefficients.cols() ? sol.coefficients(i, col) : 0.0; };
+      if (h == 0) {
+        value[std::string(coord[d]) + "_0"] = at(0);
+      } else {
+        value[fmt::format("{}_{}c", coord[d], h)] = at(2 * h - 1);
+        value[fmt::format("{}_{}s", coord[d], h)] = at(2 * h);
+      }
+    }
+  value["theta_0"] = op.collective, value["theta_1c"] = op.theta_1c, value["theta_1s"] = op.theta_1s;
+  for (int h = 0; h <= H; ++h) {
+    const std::string suffix[2] = {h == 0 ? "0" : fmt::format("{}c", h), h == 0 ? "" : fmt::format("{}s", h)};
+    value["sin_theta_" + suffix[0]] = sin_all[h == 0 ? 0 : 2 * h - 1];
+    value["cos_theta_" + suffix[0]] = cos_all[h == 0 ? 0 : 2 * h - 1];
+    if (h > 0) value["sin_theta_" + suffix[1]] = sin_all[2 * h], value["cos_theta_" + suffix[1]] = cos_all[2 * h];
+  }
+  const BeamProperties& beam = blade.beam();
+  const double e = blade.root();
+  value["lambda_0"] = op.inflow, value["lambda_c"] = op.inflow_c, value["lambda_s"] = op.inflow_s;
+  value["rev"] = 1.0;
+  value["m"] = beam.mass(e), value["e_g"] = beam.e_g(e), value["k_m1"] = beam.k_m1(e), value["k_m2"] = beam.k_m2(e);
+  value["x_A"] = beam.x_A(e);
+  value["precone"] = m.rotor.precone;
+  value["lock"] = op.airload_scale * m.rotor.lock_number;
+  value["lift_slope"] = m.rotor.lift_slope, value["cd0"] = m.rotor.profile_drag, value["chord"] = m.blade.chord;
+  value["mu"] = op.advance_ratio;
+  value["e"] = e;
+  const Eigen::MatrixXd& springs = blade.spring_stiffness();
+  const char* spring[3] = {"K_zeta", "K_beta", "K_phi"};
+  for (int d = 0; d < 3; ++d)
+    value[spring[d]] = layout.count[d] > 0 ? springs(layout.offset[d], layout.offset[d]) : 0.0;
+  std::vector<double> in;
+  for (const char* name : eq.inputs) {
+    const auto it = value.find(name);
+    if (it == value.end())
+      throw std::logic_error(fmt::format("generated multiblade equations of scheme {}: input '{}' is not mapped from "
+                                         "the model (rotor/rotor/multiblade.cpp, use_generated)",
+                                         eq.scheme, name));
+    in.push_back(it->second);
+  }
+  std::vector<double> out(fx->values);
+  fx->fixed(in.data(), out.data());
+  // Restrict to the active coordinates: generated index g*3 + d -> runtime g*n + offset[d].
+  const int b = blades(), Ng = 3 * b, N = b * n;
+  for (std::size_t p = 0; p < fx->parts.size(); ++p) {
+    GeneratedPart part;
+    part.harmonic = fx->parts[p].harmonic, part.sine = fx->parts[p].sine;
+    Eigen::MatrixXd* X[3] = {&part.M, &part.C, &part.K};
+    for (int x = 0; x < 3; ++x) {
+      X[x]->setZero(N, N);
+      const double* src = out.data() + (p * 3 + x) * Ng * Ng;
+      for (int g = 0; g < b; ++g)
+        for (int d = 0; d < 3; ++d) {
+          if (layout.count[d] == 0) continue;
+          for (int h = 0; h < b; ++h)
+            for (int d2 = 0; d2 < 3; ++d2)
+              if (layout.count[d2] > 0)
+                (*X[x])(g * n + layout.offset[d], h * n + layout.offset[d2]) = src[(g * 3 + d) * Ng + h * 3 + d2];
+        }
+    }
+    generated_.push_back(std::move(part));
+  }
+  return true;
+}
+
 MultibladeSystem::MultibladeSystem(const BladeSystem& blade, const ForwardSolution& sol,
                                    const ForwardOptions& options)
     : coleman_(blade.model().rotor.blades), n_(blade.size()) {
@@ -93,6 +276,10 @@ MultibladeSystem::MultibladeSystem(const BladeSystem& blade, const ForwardSoluti
   blade_ = &blade;
   period_ = kTwoPi / blades();
   if (actuation_switches(m)) {
+    if (m.analysis.multiblade_equations == MultibladePath::generated)
+      throw model_error(m, "analysis.multiblade_equations",
+                        "generated does not cover this model: " + generated_multiblade_gap(m));
+    path_reason_ = "the generated equations do not cover the model: " + generated_multiblade_gap(m);
     // Smart springs (issue #13): evaluated at each call; the period as period() documents.
     const int b = blades();
     bool integer = true;
@@ -113,6 +300,10 @@ MultibladeSystem::MultibladeSystem(const BladeSystem& blade, const ForwardSoluti
     return;
   }
   blade_ = nullptr;
+  if (use_generated(blade, sol)) {
+    path_ = MultibladePath::generated;
+    return;
+  }
   const int P = std::max(options.floquet_samples, 4 * sol.harmonics + 6);
   std::vector<Eigen::MatrixXd> samples;
   samples.reserve(P);
@@ -166,6 +357,14 @@ Eigen::VectorXd MultibladeSystem::twist() const {
 
 void MultibladeSystem::fixed(double psi, Fixed& f, bool with_inflow) const {
   const int b = blades(), n = n_, N = b * n;
+  if (path_ == MultibladePath::generated) {  // no inflow states on this path
+    f.M.setZero(N, N), f.C.setZero(N, N), f.K.setZero(N, N);
+    for (const GeneratedPart& p : generated_) {
+      const double w = p.harmonic == 0 ? 1.0 : p.sine ? std::sin(p.harmonic * psi) : std::cos(p.harmonic * psi);
+      f.M += w * p.M, f.C += w * p.C, f.K += w * p.K;
+    }
+    return;
+  }
   const Eigen::MatrixXd T = coleman_.matrix(psi, 0), T1 = coleman_.matrix(psi, 1), T2 = coleman_.matrix(psi, 2);
   const Eigen::MatrixXd Ti = coleman_.inverse(psi);
   f.M.setZero(N, N), f.C.setZero(N, N), f.K.setZero(N, N);
@@ -235,8 +434,13 @@ void MultibladeSystem::first_order(double psi, Eigen::MatrixXd& A) const {
 }
 
 Eigen::MatrixXd MultibladeSystem::mean_first_order(int samples) const {
-  // Over the whole rev (the true period for even b, whose differential couplings change sign every 2 pi/b).
   Fixed mean, f;
+  if (path_ == MultibladePath::generated) {  // the average is the constant part
+    for (const GeneratedPart& p : generated_)
+      if (p.harmonic == 0) mean.M = p.M, mean.C = p.C, mean.K = p.K;
+    return assemble(mean);
+  }
+  // Over the whole rev (the true period for even b, whose differential couplings change sign every 2 pi/b).
   for (int j = 0; j < samples; ++j) {
     fixed(kTwoPi * j / samples, f, true);
     if (j == 0) {
@@ -432,6 +636,8 @@ MultibladeResult multiblade_stability(const MultibladeSystem& sys, const Coordin
                                       FloquetMethod method, const ForwardOptions& options) {
   MultibladeResult res;
   res.method = method;
+  res.equations = sys.equations();
+  res.equations_reason = sys.equations_reason();
   res.blades = sys.blades();
   res.states = sys.states();
   res.inflow_states = sys.inflow_states();

@@ -17,6 +17,9 @@ std::string stability_model_error(const Model& m) {
                                    "multiblade",
                                    to_string(m.aero.inflow)))
         .what();
+  if (m.analysis.frame == Frame::multiblade && m.analysis.multiblade_equations == MultibladePath::generated)
+    if (std::string gap = generated_multiblade_gap(m); !gap.empty())
+      return model_error(m, "analysis.multiblade_equations", "generated does not cover this model: " + gap).what();
   if (m.analysis.frame == Frame::multiblade && m.analysis.floquet_method == FloquetMethod::constant_coefficient &&
       actuation_switches(m))
     return model_error(m, "analysis.floquet_method",
@@ -36,6 +39,7 @@ StabilityResult stability(const BladeSystem& blade, const ForwardSolution& s, co
     r.status = mr.status, r.message = mr.message;
     r.method = mr.method, r.blades = mr.blades, r.states = mr.states, r.inflow_states = mr.inflow_states;
     r.period = mr.period, r.steps = mr.steps, r.refinement_change = mr.refinement_change;
+    r.equations = mr.equations, r.equations_reason = mr.equations_reason;
     for (const MultibladeMode& mm : mr.modes) {
       StabilityMode sm;
       sm.label = mm.label, sm.field = mm.field, sm.index = mm.index, sm.group = mm.group;

@@ -301,6 +301,12 @@ enum class FloquetMethod {
   constant_coefficient,  ///< eigenvalues of the fixed-frame matrices averaged over the period (multiblade only)
 };
 
+/// Which fixed-frame equations the multiblade analysis uses (`analysis.multiblade_equations`, docs/multiblade.md §2a).
+enum class MultibladePath {
+  generated,  ///< the symbolic multiblade equations of generated/<scheme>/ (rigid blade, schemes with `multiblade`)
+  numeric,    ///< the numeric Coleman transformation of the sampled blade tangents
+};
+
 /// Aerodynamic modelling choices (`aero.*`).
 struct Aero {
   /// Include reversed flow; default false (documented).
@@ -321,6 +327,9 @@ struct Analysis {
   Frame frame = Frame::single_blade;
   /// Floquet or the constant-coefficient approximation; default floquet. constant_coefficient needs multiblade.
   FloquetMethod floquet_method = FloquetMethod::floquet;
+  /// Fixed-frame equations of the multiblade analysis; unset: generated where they cover the model and are exact
+  /// for it, numeric otherwise (multiblade_equations_choice, rotor/rotor/multiblade.hpp).
+  std::optional<MultibladePath> multiblade_equations;
 };
 
 struct Model;
@@ -495,5 +504,6 @@ const char* to_string(MomentTarget t);
 const char* to_string(TrimFields t);
 const char* to_string(Frame f);
 const char* to_string(FloquetMethod m);
+const char* to_string(MultibladePath p);
 
 }  // namespace rotor

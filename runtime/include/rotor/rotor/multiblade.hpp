@@ -46,6 +46,13 @@ class Coleman {
   int b_, J_;
 };
 
+/// Why the generated multiblade equations (generated/<scheme>/multiblade_equations.*, rotor/multiblade_registry.hpp)
+/// do not cover a model: "" when they do (a multiblade analysis of a rigid blade with uniform sections, no twist,
+/// fixed root springs, no dampers, pitch couplings, structural damping, smart springs, reversed flow or dynamic
+/// inflow, in a scheme with multiblade output), else the first gap as a sentence naming its key
+/// (docs/multiblade.md §2a).
+std::string generated_multiblade_gap(const Model& model);
+
 /// The fixed-frame perturbation equations of the rotor about a forward-flight (or hover) solution:
 ///   M_F Q'' + C_F Q' + K_F Q + G_F y = 0,     M_I y' + L^-1 y = E_m Q'' + E_d Q' + E_s Q + E_y y,
 /// Q the b n multiblade coordinates (group-major: the n blade coordinates of 0, then of 1c, ...), y the inflow
@@ -84,6 +91,15 @@ class MultibladeSystem {
   /// for a full period.
   Eigen::VectorXd twist() const;
   const InflowDynamics& inflow() const { return inflow_; }
+  /// Which fixed-frame equations the system uses (analysis.multiblade_equations; unset: generated where they cover
+  /// the model and the trim state is within their truncation, numeric otherwise) and why, one sentence (the
+  /// truncation when generated equations take fewer trim harmonics than the solution has).
+  MultibladePath equations() const { return path_; }
+  const std::string& equations_reason() const { return path_reason_; }
+  /// Generated path: the largest trim harmonic (rad) and Fourier part of sin, cos theta beyond the H harmonics the
+  /// generated equations take (0 when they are exact for this solution).
+  double dropped_trim_harmonic() const { return dropped_trim_; }
+  double dropped_pitch_harmonic() const { return dropped_pitch_; }
 
   /// The second-order fixed-frame matrices at psi (without the inflow coupling).
   void second_order(double psi, Eigen::MatrixXd& M, Eigen::MatrixXd& C, Eigen::MatrixXd& K) const;
@@ -114,6 +130,17 @@ class MultibladeSystem {
   double period_ = 0;
   bool full_period_ = false;
   std::vector<double> switches_;
+  // Generated path (path_ generated): the fixed-frame M_F, C_F, K_F parts, cos or sin of harmonic psi.
+  struct GeneratedPart {
+    int harmonic = 0;
+    bool sine = false;
+    Eigen::MatrixXd M, C, K;
+  };
+  std::vector<GeneratedPart> generated_;
+  MultibladePath path_ = MultibladePath::numeric;
+  std::string path_reason_;
+  double dropped_trim_ = 0, dropped_pitch_ = 0;
+  bool use_generated(const BladeSystem& blade, const ForwardSolution& sol);
 };
 
 /// One fixed-frame mode (a complex pair once, Im s >= 0; a real multiplier on its own).
@@ -148,6 +175,9 @@ struct MultibladeMode {
 /// max_iterations when the eigenvalues of the averaged matrix did not converge, with the message).
 struct MultibladeResult : SolveOutcome {
   FloquetMethod method = FloquetMethod::floquet;
+  /// MultibladeSystem::equations(), equations_reason().
+  MultibladePath equations = MultibladePath::numeric;
+  std::string equations_reason;
   int blades = 0, states = 0, inflow_states = 0;
   /// Period of the integration (Floquet), steps over it, and the refinement change (-1 if not checked or CCA).
   double period = 0;

@@ -63,6 +63,10 @@ struct StabilityResult : SolveOutcome {
   double period = 0;
   int steps = 0;
   double refinement_change = -1;
+  /// Multiblade: the fixed-frame equations used (generated or numeric) and why, one sentence
+  /// (MultibladeSystem::equations_reason).
+  MultibladePath equations = MultibladePath::numeric;
+  std::string equations_reason;
   /// Modes, ascending in Im s (then |s|).
   std::vector<StabilityMode> modes;
 };
@@ -71,7 +75,9 @@ struct StabilityResult : SolveOutcome {
 std::vector<TrackCandidate> track_candidates(const StabilityResult& r);
 
 /// The stability analysis a model cannot have, as its one-line model error "FILE: key 'K': ..." (empty if none):
-/// dynamic inflow couples the blades through the rotor loads, so it needs analysis.frame: multiblade.
+/// dynamic inflow couples the blades through the rotor loads, so it needs analysis.frame: multiblade;
+/// analysis.multiblade_equations: generated where the generated equations do not cover the model
+/// (generated_multiblade_gap).
 std::string stability_model_error(const Model& model);
 
 /// Floquet (or, multiblade, the constant-coefficient approximation) about `solution` at its operating point, in
