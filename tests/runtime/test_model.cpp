@@ -189,6 +189,9 @@ TEST(model, bad_files) {
        "23: key 'flight.collective': expected an angle (a number in radians, or a string like \"5 deg\"), got "
        "'5 degrees'"},
       {"bad_choice", "11: key 'blade.structure': expected elastic or rigid, got 'elastc' (did you mean 'elastic'?)"},
+      {"multiblade_equations_single_blade",
+       "26: key 'analysis.multiblade_equations': generated is the multiblade analysis' fixed-frame equations; it needs "
+       "analysis.frame: multiblade"},
       {"rigid_key_in_elastic", "17: key 'blade.hinge_offset': only for a rigid blade (blade.structure is elastic)"},
       {"rigid_flap_below_spring_free",
        "12: key 'blade.flap_frequency': expected a number >= 1.08012 (the zero-spring value sqrt(1 + 1.5 e/(1 - "

@@ -476,6 +476,9 @@ TEST(model_keys, every_key_changes_a_result_or_is_refused) {
       {"analysis.harmonics", kForward, "analysis.harmonics=3"},
       {"analysis.frame", kForward, "analysis.frame=multiblade"},
       {"analysis.floquet_method", multiblade, "analysis.floquet_method=constant_coefficient"},
+      // Where both apply the two paths agree to 1e-10 (multiblade.generated_equals_numeric_*); on this elastic
+      // blade generated does not apply and is refused.
+      {"analysis.multiblade_equations", multiblade, "analysis.multiblade_equations=generated"},
       {"aero.reversed_flow", kForward, "aero.reversed_flow=true"},
       // units: SI (units.cpp): the conversion's inputs; units=nondimensional refuses the SI keys.
       {"units", kSiElastic, "units=nondimensional"},
@@ -697,6 +700,7 @@ TEST(model_keys, every_present_key_changes_each_commands_result_or_is_reported_u
       {"analysis.harmonics", {"analysis.harmonics=2"}},
       {"analysis.frame", {"analysis.frame=multiblade", "analysis.frame=single_blade"}},
       {"analysis.floquet_method", {"analysis.floquet_method=constant_coefficient", "analysis.floquet_method=floquet"}},
+      {"analysis.multiblade_equations", {"analysis.multiblade_equations=generated"}},
       {"actuation", {"actuation={}"}},
       {"actuation.smart_spring", {"actuation.smart_spring=[]"}},
       {"actuation.individual_phases", {"actuation.individual_phases=[0.5, 0.2, 0.4, 0.6]"}},

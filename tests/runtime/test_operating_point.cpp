@@ -36,7 +36,7 @@ std::vector<double> forward_numbers(const BladeSystem& blade) {
 TEST(operating_point, structural_keys) {
   for (const char* k : {"flight.advance_ratio", "flight.collective", "flight.theta_1c", "flight.shaft_angle",
                         "flight.trim", "aero.inflow", "aero.inflow_ratio", "analysis.harmonics", "analysis.frame",
-                        "analysis.floquet_method", "rotor.blades"})
+                        "analysis.floquet_method", "analysis.multiblade_equations", "rotor.blades"})
     EXPECT_FALSE(changes_structure(k)) << k;
   for (const char* k : {"blade.lag_frequency", "blade.modes.flap", "blade.twist", "blade.sections[0].mass",
                         "rotor.lock_number", "rotor.precone", "rotor.hub_radius", "analysis.scheme", "flightx.mu",

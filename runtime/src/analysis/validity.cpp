@@ -219,7 +219,7 @@ std::vector<ValidityWarning> unused_keys(const Model& m, UsingCommand command) {
                             "flight.shaft_angle", "flight.trim", "flight.weight_coefficient", "flight.flat_plate_area",
                             "flight.theta_1c", "flight.theta_1s", "flight.moment_target", "flight.trim_fields",
                             "aero.reversed_flow", "aero.inflow", "aero.inflow_ratio", "analysis.harmonics",
-                            "analysis.frame", "analysis.floquet_method"})
+                            "analysis.frame", "analysis.floquet_method", "analysis.multiblade_equations"})
         add(k, why);
       break;
     }
@@ -233,7 +233,8 @@ std::vector<ValidityWarning> unused_keys(const Model& m, UsingCommand command) {
         add("flight.weight_coefficient", "the weight is the hover thrust target only with flight.trim: propulsive");
       add_solved(hover_solved_keys(m));
       add("aero.reversed_flow", "in hover U_T = x > 0 on the whole blade: there is no reversed flow");
-      for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method"})
+      for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method",
+                            "analysis.multiblade_equations"})
         add(k, "an analysis choice of forward flight (harmonic balance, Floquet)");
       break;
     }
@@ -245,6 +246,9 @@ std::vector<ValidityWarning> unused_keys(const Model& m, UsingCommand command) {
       if (!floquet) {
         add("analysis.frame", "a choice of the stability analysis (rotor floquet)");
         add("analysis.floquet_method", "a choice of the stability analysis (rotor floquet)");
+        add("analysis.multiblade_equations", "a choice of the stability analysis (rotor floquet)");
+      } else if (m.analysis.frame == Frame::single_blade) {
+        add("analysis.multiblade_equations", "a choice of the multiblade analysis (analysis.frame: multiblade)");
       }
       // rotor loads reads rotor.blades: the hub loads are the sum over the b blades (docs/loads.md §4).
       if (command == UsingCommand::trim || (floquet && m.analysis.frame == Frame::single_blade))

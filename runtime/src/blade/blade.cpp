@@ -912,7 +912,8 @@ bool changes_structure(const std::string& key) {
   // flight condition, the aerodynamic model choices and the analysis choices other than the scheme.
   auto under = [&key](const char* prefix) { return key.rfind(prefix, 0) == 0; };
   if (under("flight.") || under("aero.")) return false;
-  for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method", "rotor.blades"})
+  for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method",
+                        "analysis.multiblade_equations", "rotor.blades"})
     if (key == k) return false;
   return true;
 }

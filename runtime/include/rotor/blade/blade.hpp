@@ -108,7 +108,8 @@ struct OperatingPoint {
 
 /// Whether a model key (dotted, as in `--set` and `rotor sweep --over`) changes the calibrated blade (section
 /// properties, calibration, modes, scheme, the rotor data the station setup reads). False only for the keys no
-/// part of BladeSystem reads: flight.*, aero.*, analysis.harmonics, analysis.frame, analysis.floquet_method and
+/// part of BladeSystem reads: flight.*, aero.*, analysis.harmonics, analysis.frame, analysis.floquet_method,
+/// analysis.multiblade_equations and
 /// rotor.blades; models that differ only in those can share one calibrated blade (BladeSystem's sharing
 /// constructor). Any other key, known or not, counts as structural.
 bool changes_structure(const std::string& key);
