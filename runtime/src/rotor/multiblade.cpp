@@ -181,8 +181,8 @@ bool MultibladeSystem::use_generated(const BladeSystem& blade, const ForwardSolu
     path_reason_ = truncation + "; numeric is exact (analysis.multiblade_equations: generated uses them truncated)";
     return false;
   }
-  path_reason_ = exact ? fmt::format("rigid blade, scheme {}: the generated fixed-frame M, C, K (exact for this trim "
-                                     "state: its harmonics beyond {} are below {:.0e})",
+  path_reason_ = exact ? fmt::format("rigid blade, scheme {}; exact for this trim state: its harmonics beyond {} are "
+                                     "below {:.0e}",
                                      eq.scheme, H, kExact)
                        : "asked for (analysis.multiblade_equations: generated), truncated: " + truncation;
 
