@@ -63,7 +63,9 @@ class MultibladeSystem {
   /// Samples the blade tangents (and, with dynamic inflow, the aerodynamic hub-load tangents and the inflow
   /// derivatives) at options.floquet_samples azimuths about `solution`, at its operating point (the
   /// aerodynamic hub loads as the difference to the same point at airload_scale 0). Throws
-  /// std::invalid_argument for b < 2.
+  /// std::invalid_argument for b < 2. The fixed-frame equations are the generated ones or the numeric
+  /// transformation as equations() says (analysis.multiblade_equations, docs/multiblade.md §2a); asked for generated
+  /// where generated_multiblade_gap is not empty, it throws that ModelError (stability_model_error reports it first).
   /// With a switching smart spring (actuation_switches, issue #13) nothing is sampled: every blade k is evaluated at
   /// its own azimuth with its own device phases (OperatingPoint::blade = k) at every call, about the same periodic
   /// orbit solution.q(psi_k); then `blade` must outlive the system.
