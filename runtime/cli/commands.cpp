@@ -284,6 +284,8 @@ int run_forward(const Options& o, bool with_floquet) {
                                      ? "; the full period: the actuation breaks the rotor's b-fold symmetry"
                                      : "")
                    : std::string());
+    if (multiblade)
+      fmt::print("# multiblade_equations: {} ({})\n", to_string(st.equations), st.equations_reason);
     fmt::print("# frame of imag and damping_ratio: {}{}\n", frame_name(st.frame),
                multiblade ? "; frequency_rotating, damping_ratio_rotating: the rotating-frame equivalent" : "");
     fmt::print("{:<24} {:>24} {:>24} {:>24}", "mode", "real", "imag", "damping_ratio");

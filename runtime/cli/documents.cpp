@@ -142,7 +142,9 @@ Document forward_document(const Model& model, const ForwardOptions& fo, bool wit
     if (multiblade)
       out["floquet"] = {{"frame", "multiblade"}, {"method", to_string(st.method)}, {"blades", st.blades},
                         {"inflow", to_string(model.aero.inflow)}, {"inflow_states", st.inflow_states},
-                        {"period", st.period}, {"steps", st.steps}, {"refinement_change", st.refinement_change}};
+                        {"period", st.period}, {"steps", st.steps}, {"refinement_change", st.refinement_change},
+                        {"multiblade_equations", to_string(st.equations)},
+                        {"multiblade_equations_reason", st.equations_reason}};
     else
       out["floquet"] = {{"frame", "single_blade"}, {"method", "floquet"}, {"period", st.period},
                         {"steps", st.steps}, {"refinement_change", st.refinement_change}};

@@ -1011,7 +1011,8 @@ bool changes_structure(const std::string& key) {
   if (under("flight.") || under("aero.")) return false;
   // The harmonic loads are read at every evaluation (BladeSystem::model(), not the calibration).
   if (under("actuation.harmonic_loads")) return false;
-  for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method", "rotor.blades"})
+  for (const char* k : {"analysis.harmonics", "analysis.frame", "analysis.floquet_method",
+                        "analysis.multiblade_equations", "rotor.blades"})
     if (key == k) return false;
   return true;
 }
