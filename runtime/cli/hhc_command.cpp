@@ -211,24 +211,7 @@ int run_hhc(const Options& o) {
       csv += fmt::format("{},{}.{},{}\n", rows[i].get<std::string>(), ho.controls[k / 2], k % 2 == 0 ? "cos" : "sin",
                          num(r.T(i, k)));
   }
-  if (!o.out.empty()) {
-    try {
-      std::filesystem::create_directories(o.out);
-      write_file(std::filesystem::path(o.out) / "hhc.json", out.dump(2) + "\n");
-      write_file(std::filesystem::path(o.out) / "hhc.csv", csv);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s: %s\n", name, e.what());
-      return kIoError;
-    }
-  }
-  if (o.json) {
-    fmt::print("{}\n", out.dump(2));
-    return kOk;
-  }
-  if (o.csv_stdout) {
-    fmt::print("{}", csv);
-    return kOk;
-  }
+  if (const int code = write_outputs(o, name, "hhc", out, csv); code >= 0) return code;
   print_trim_text(*model, out, s);
   fmt::print("\n# harmonic control (docs/loads.md §9): {}/rev hub loads, {}\n", r.blades,
              r.trimmed ? "trim held (the sensitivity includes the trim controls)" : "controls held");

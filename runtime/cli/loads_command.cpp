@@ -128,6 +128,29 @@ void loads_options(CLI::App& app, Options& o) {
       ->delimiter(',');
 }
 
+int write_outputs(const Options& o, const char* name, const std::string& stem, const nlohmann::json& out,
+                  const std::string& csv) {
+  if (!o.out.empty()) {
+    try {
+      std::filesystem::create_directories(o.out);
+      write_file(std::filesystem::path(o.out) / (stem + ".json"), out.dump(2) + "\n");
+      write_file(std::filesystem::path(o.out) / (stem + ".csv"), csv);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", name, e.what());
+      return kIoError;
+    }
+  }
+  if (o.json) {
+    fmt::print("{}\n", out.dump(2));
+    return kOk;
+  }
+  if (o.csv_stdout) {
+    fmt::print("{}", csv);
+    return kOk;
+  }
+  return -1;
+}
+
 int run_loads(const Options& o) {
   int code = kOk;
   LoadsOptions lo;
@@ -159,24 +182,7 @@ int run_loads(const Options& o) {
   const LoadsResult& r = *d.loads;
   const BladeSystem* blade = d.blade.get();
   const std::string csv = std::string(kLoadsCsvHeader) + "\n" + loads_csv_rows(r, blade->root(), "");
-  if (!o.out.empty()) {
-    try {
-      std::filesystem::create_directories(o.out);
-      write_file(std::filesystem::path(o.out) / "loads.json", out.dump(2) + "\n");
-      write_file(std::filesystem::path(o.out) / "loads.csv", csv);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "rotor loads: %s\n", e.what());
-      return kIoError;
-    }
-  }
-  if (o.json) {
-    fmt::print("{}\n", out.dump(2));
-    return kOk;
-  }
-  if (o.csv_stdout) {
-    fmt::print("{}", csv);
-    return kOk;
-  }
+  if (const int code = write_outputs(o, "rotor loads", "loads", out, csv); code >= 0) return code;
   print_trim_text(*model, out, s);
   fmt::print("\n# loads per harmonic n (load = sum cos_n cos n psi + sin_n sin n psi), forces by m0 Omega^2 R^2, "
              "moments by m0 Omega^2 R^3 (docs/loads.md)\n");

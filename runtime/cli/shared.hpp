@@ -67,6 +67,11 @@ nlohmann::json response_json(const BladeSystem& blade, const ForwardSolution& s)
 /// The text header of `rotor trim` and `rotor loads`: the flight condition, the trim of `out["trim"]`, iterations
 /// and residual.
 void print_trim_text(const Model& model, const nlohmann::json& out, const ForwardSolution& s);
+/// The machine-readable outputs of `rotor loads` and `rotor hhc`: with --out DIR, DIR/STEM.json and DIR/STEM.csv
+/// (each written atomically), then --json or --csv on stdout. Returns the command's exit code when it is done
+/// (kIoError if the folder could not be written, kOk after --json or --csv), or -1 when the text report follows.
+int write_outputs(const Options& o, const char* name, const std::string& stem, const nlohmann::json& out,
+                  const std::string& csv);
 /// `rotor hhc` (hhc_command.cpp) and its own flags.
 int run_hhc(const Options& o);
 void hhc_options(CLI::App& app, Options& o);
