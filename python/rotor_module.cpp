@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <optional>
@@ -73,6 +74,15 @@ PyModel load(py::object source, const std::vector<std::string>& overrides, const
     throw py::error_already_set();
   }
   return m;
+}
+
+// The last line of `text` (lines end in \n, progress lines in \r), empty if there is none.
+std::string last_line(const std::string& text) {
+  const std::size_t end = text.find_last_not_of("\r\n");
+  if (end == std::string::npos) return {};
+  const std::size_t start = text.find_last_of("\r\n", end);
+  const std::size_t from = start == std::string::npos ? 0 : start + 1;
+  return text.substr(from, end - from + 1);
 }
 
 // A document computed without the GIL; model errors an analysis throws become the document's.
@@ -272,14 +282,37 @@ PYBIND11_MODULE(rotor, mod) {
         o.max_newton = max_newton, o.tolerance = tolerance, o.sweep_loads = loads;
         o.out = dir.string(), o.no_plot = true;
         int code = 0;
+        std::string said;  // what run_sweep printed on stderr (its progress, warnings and one-line errors)
         {
           py::gil_scoped_release release;
-          code = rotor::cli::run_sweep(o);  // its one-line errors on stderr, as the CLI's
+          // stderr of the call through a file, then copied to the real stderr, so that an error raises with the
+          // CLI's line (anything other threads print to stderr meanwhile is copied after the sweep's lines)
+          std::fflush(stderr);
+          const fs::path log = dir.string() + ".stderr";
+          const int saved = ::dup(2);
+          std::FILE* f = saved >= 0 ? std::fopen(log.c_str(), "w+") : nullptr;
+          if (f) ::dup2(::fileno(f), 2);
+          code = rotor::cli::run_sweep(o);
+          if (f) {
+            std::fflush(stderr);
+            ::dup2(saved, 2);
+            std::fclose(f);
+            said = rotor::cli::read_text(log).value_or("");
+            std::fputs(said.c_str(), stderr);
+            std::error_code ec;
+            fs::remove(log, ec);
+          }
+          if (saved >= 0) ::close(saved);
         }
         const auto text = rotor::cli::read_text(dir / "sweep.json");
         std::error_code ec;
         fs::remove_all(dir, ec);
-        if (code == rotor::cli::kModelError) throw py::value_error("rotor.sweep: model error (the line above)");
+        if (code != rotor::cli::kOk && code != rotor::cli::kNoConvergence) {
+          std::string line = last_line(said);  // the error is what the sweep printed last
+          if (line.empty()) line = "rotor sweep: failed with exit code " + std::to_string(code);
+          PyErr_SetString(code == rotor::cli::kModelError ? g_model_error : PyExc_ValueError, line.c_str());
+          throw py::error_already_set();
+        }
         if (!text) throw py::value_error("rotor.sweep: the sweep failed with exit code " + std::to_string(code));
         const py::object doc = py::module_::import("json").attr("loads")(*text);
         return py::object(doc["points"]);  // an owning reference (an accessor would name the temporary doc)

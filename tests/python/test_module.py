@@ -61,6 +61,16 @@ class ModuleEqualsCli(unittest.TestCase):
         self.assertEqual(points, doc["points"])
         self.assertEqual([p["value"] for p in points], [0, 0.1, 0.2])
 
+    def test_sweep_errors_carry_the_cli_line(self):
+        # a point's value the model refuses (a negative lag frequency) and a usage error (one point)
+        for over, kind, exit_code in (("blade.lag_frequency=-1:1:1", rotor.ModelError, 3),
+                                      ("flight.collective=0:0:0.1", ValueError, 2)):
+            code, _, err = cli("sweep", RIGID, "--over", over, "--threads", "1", "--json")
+            self.assertEqual(code, exit_code, err)
+            with self.assertRaises(kind) as e:
+                rotor.sweep(rotor.load(RIGID), over, threads=1)
+            self.assertEqual(str(e.exception), err.strip().splitlines()[-1])
+
     def test_model_errors_carry_the_cli_line(self):
         bad = "tests/bad_models/negative_frequency.yaml"
         code, _, err = cli("hover", bad)
