@@ -18,6 +18,9 @@ option(ROTOR_FUZZ "Build only the parser libFuzzer targets in fuzz/ (clang; scri
 # Debian's pybind11 and numpy are installed for).
 option(ROTOR_BUILD_PYTHON "Build the Python module (pybind11, numpy)" OFF)
 set(ROTOR_PYTHON "/usr/bin/python3" CACHE FILEPATH "The Python interpreter the module is built for and tested with")
+# `rotor sweep` across processes on MPI (docs/mpi.md; Debian's libopenmpi-dev): ON in scripts/setup when MPI is found,
+# OFF in scripts/test_sanitized (Open MPI's own allocations show as leaks under LeakSanitizer).
+option(ROTOR_MPI "Build rotor sweep with MPI (mpirun -n N rotor sweep ...)" OFF)
 
 
 set(ROTOR_WARNINGS -Wall -Wextra -Wpedantic)

@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "files.hpp"
+#include "mpi.hpp"
 #include "plot.hpp"
 #include "shared.hpp"
 #include "rotor/analysis/forward.hpp"
@@ -695,9 +696,26 @@ int finish_sweep(std::vector<std::optional<PointRecord>>& records, const SweepFi
   return all_converged ? kOk : kNoConvergence;
 }
 
-}  // namespace
+// This process's place in a sweep across processes (docs/mpi.md): rank 0 of 1 without MPI. `synced`: the ranks
+// have agreed that every one of them set the sweep up (mpi::worst_code), which each rank does exactly once.
+struct Cluster {
+  int rank = 0, size = 1;
+  bool synced = false;
+  int quiet_stderr = -1;  // a worker's own stderr while it sets up (rank 0 prints the same notes and errors)
+  void restore_stderr() {
+    if (quiet_stderr < 0) return;
+    ::dup2(quiet_stderr, STDERR_FILENO);
+    ::close(quiet_stderr);
+    quiet_stderr = -1;
+  }
+};
 
-int run_sweep(const Options& o) {
+int run_sweep_on(const Options& o, Cluster& cluster) {
+  if (cluster.size > 1 && o.threads > 0) {
+    std::fprintf(stderr, "rotor sweep: --threads: under MPI every rank computes one point at a time; start one rank "
+                 "per core (mpirun -n CORES, docs/mpi.md) instead\n");
+    return kUsage;
+  }
   std::string key;
   std::vector<double> values;
   if (!parse_over(o.over, key, values)) {
@@ -950,45 +968,107 @@ int run_sweep(const Options& o) {
   auto last_save = std::chrono::steady_clock::now();
   bool save_warned = false;
   const StopSignals stop_signals;
+  // One point computed (the same on every rank): its model error, or its status line and record (the JSON of
+  // record_json, which is also the text an MPI worker sends to rank 0).
+  struct Computed {
+    std::string error, status;
+    bool converged = false;
+    json record;
+  };
+  auto compute = [&](int i) {
+    Computed c;
+    const SweepPoint p = sweep_point(o, key, values[i], forward, calibrated.get(), calibration_error, c.error);
+    if (!c.error.empty()) return c;
+    c.converged = p.converged();
+    c.status = p.converged() ? fmt::format("{} ({} iterations)", forward ? "trimmed" : "converged",
+                                           forward ? p.fs.iterations : p.eq.iterations)
+                             : (forward ? failure_line(p.fs) : failure_line(p.eq));
+    c.record = record_json(i, make_record(p));
+    return c;
+  };
+  // A finished point on the process that writes the files (under the lock when threads run points).
+  auto finished = [&](int i, const Computed& c) {
+    if (!c.error.empty()) {
+      errors[i] = c.error;
+      progress.done(i, values[i], false, "model error");
+      return;
+    }
+    // through the record's JSON text, as a resumed sweep reads it
+    records[i] = record_from_json(json::parse(c.record.dump()));
+    progress.done(i, values[i], c.converged, c.status);
+    ++computed;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_save > std::chrono::seconds(2) && computed < static_cast<int>(todo.size())) {
+      try {
+        save_progress();
+      } catch (const std::exception& e) {
+        if (!save_warned) std::fprintf(stderr, "rotor sweep: warning: %s (finished points not saved)\n", e.what());
+        save_warned = true;
+      }
+      last_save = now;
+    }
+    if (hook.after > 0 && computed == hook.after) std::raise(hook.signal);
+  };
   auto worker = [&] {
     for (;;) {
       if (g_stop_signal.load(std::memory_order_relaxed) != 0) return;
       const std::size_t t = next++;
       if (t >= todo.size()) return;
       const int i = todo[t];
-      std::string error;
-      const SweepPoint p = sweep_point(o, key, values[i], forward, calibrated.get(), calibration_error, error);
+      const Computed c = compute(i);
       const std::lock_guard<std::mutex> lock(mutex);
-      if (!error.empty()) {
-        errors[i] = error;
-        progress.done(i, p.value, false, "model error");
-        continue;
-      }
-      const std::string status =
-          p.converged() ? fmt::format("{} ({} iterations)", forward ? "trimmed" : "converged",
-                                      forward ? p.fs.iterations : p.eq.iterations)
-                        : (forward ? failure_line(p.fs) : failure_line(p.eq));
-      // through the record's JSON text, as a resumed sweep reads it
-      records[i] = record_from_json(json::parse(record_json(i, make_record(p)).dump()));
-      progress.done(i, p.value, p.converged(), status);
-      ++computed;
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_save > std::chrono::seconds(2) && computed < static_cast<int>(todo.size())) {
-        try {
-          save_progress();
-        } catch (const std::exception& e) {
-          if (!save_warned) std::fprintf(stderr, "rotor sweep: warning: %s (finished points not saved)\n", e.what());
-          save_warned = true;
-        }
-        last_save = now;
-      }
-      if (hook.after > 0 && computed == hook.after) std::raise(hook.signal);
+      finished(i, c);
     }
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  if (cluster.size > 1) {
+    // Under MPI (docs/mpi.md): every rank has set the sweep up (else all stop here with the worst exit code), then
+    // rank 0 hands out the points one at a time to the workers 1..size-1 as they finish, and gathers their records.
+    cluster.restore_stderr();
+    cluster.synced = true;
+    if (const int code = mpi::worst_code(kOk); code != kOk) {
+      if (cluster.rank == 0)
+        std::fprintf(stderr, "rotor sweep: an MPI rank could not set the sweep up (run it in one process to see why)\n");
+      return code;
+    }
+    if (cluster.rank > 0) {
+      for (int i = mpi::receive_index(); i >= 0; i = mpi::receive_index()) {
+        const Computed c = compute(i);
+        mpi::send_text(json{{"index", i}, {"error", c.error}, {"status", c.status}, {"converged", c.converged},
+                            {"record", c.record}}.dump());
+      }
+      return kOk;  // rank 0 writes every file and reports
+    }
+    std::size_t handed = 0;
+    int busy = 0;
+    // the next point to worker w, or -1 (stop: no more points, or interrupted); every worker gets one -1
+    auto hand_out = [&](int w) {
+      if (g_stop_signal.load(std::memory_order_relaxed) == 0 && handed < todo.size()) {
+        mpi::send_index(w, todo[handed++]);
+        ++busy;
+      } else {
+        mpi::send_index(w, -1);
+      }
+    };
+    for (int w = 1; w < cluster.size; ++w) hand_out(w);
+    while (busy > 0) {
+      int from = 0;
+      const json m = json::parse(mpi::receive_text(from));
+      --busy;
+      Computed c;
+      c.error = m.at("error").get<std::string>();
+      c.status = m.at("status").get<std::string>();
+      c.converged = m.at("converged").get<bool>();
+      c.record = m.at("record");
+      finished(m.at("index").get<int>(), c);
+      hand_out(from);
+    }
+  }
+  if (cluster.size == 1) {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+  }
   for (int i = 0; i < total; ++i)
     if (!errors[i].empty()) {
       // A model error stands at every run of this sweep: nothing of it stays (not even a resume state).
@@ -1048,6 +1128,30 @@ int run_sweep(const Options& o) {
   }
   SweepFiles files{o, key, forward, hz, bundle, dir, model_warnings_json, shard_doc, extra};
   return finish_sweep(records, files, remove_progress);
+}
+
+}  // namespace
+
+int run_sweep(const Options& o) {
+  if (const int n = mpi::launched(); n > 1 && !mpi::available()) {
+    std::fprintf(stderr, "rotor sweep: started by an MPI launcher as %d processes, but this rotor is built without MPI "
+                 "(-DROTOR_MPI=ON, docs/mpi.md): each would compute and write the whole sweep\n", n);
+    return kUsage;
+  }
+  const mpi::Session session;
+  Cluster cluster{session.rank(), session.size()};
+  if (cluster.rank > 0) {
+    std::fflush(stderr);
+    cluster.quiet_stderr = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, STDERR_FILENO), ::close(null);
+  }
+  const int code = run_sweep_on(o, cluster);
+  cluster.restore_stderr();
+  // A rank that stopped before the sweep's points (a usage, model or I/O error) still takes part in the one
+  // agreement of the ranks, so that none waits for it.
+  if (cluster.size > 1 && !cluster.synced) return std::max(code, mpi::worst_code(code == kOk ? 1 : code));
+  return code;
 }
 
 }  // namespace rotor::cli

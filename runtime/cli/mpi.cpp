@@ -1,0 +1,93 @@
+// rotor::cli::mpi (mpi.hpp): Open MPI's C interface when ROTOR_MPI, one process otherwise.
+#include "mpi.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#ifdef ROTOR_MPI
+#include <mpi.h>
+#endif
+
+namespace rotor::cli::mpi {
+
+namespace {
+constexpr int kTagIndex = 1, kTagText = 2;
+
+int env_int(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? std::atoi(v) : 0;
+}
+}  // namespace
+
+int launched() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const int n = env_int(name); n > 0) return n;
+  // srun --mpi=pmix sets PMIX_RANK (no size): the task count is Slurm's
+  if (std::getenv("PMIX_RANK") && env_int("SLURM_NTASKS") > 0) return env_int("SLURM_NTASKS");
+  return 0;
+}
+
+#ifdef ROTOR_MPI
+
+bool available() { return true; }
+
+Session::Session() {
+  if (launched() < 1) return;
+  int done = 0;
+  MPI_Initialized(&done);
+  if (!done) {
+    if (MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("MPI_Init failed");
+    initialised_ = true;
+  }
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+Session::~Session() {
+  if (initialised_) MPI_Finalize();
+}
+
+int worst_code(int code) {
+  int worst = code;
+  MPI_Allreduce(&code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return worst;
+}
+
+void send_index(int dest, int index) { MPI_Send(&index, 1, MPI_INT, dest, kTagIndex, MPI_COMM_WORLD); }
+
+int receive_index() {
+  int index = -1;
+  MPI_Recv(&index, 1, MPI_INT, 0, kTagIndex, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return index;
+}
+
+void send_text(const std::string& text) {
+  MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kTagText, MPI_COMM_WORLD);
+}
+
+std::string receive_text(int& source) {
+  MPI_Status status;
+  MPI_Probe(MPI_ANY_SOURCE, kTagText, MPI_COMM_WORLD, &status);
+  int count = 0;
+  MPI_Get_count(&status, MPI_CHAR, &count);
+  std::string text(static_cast<std::size_t>(count), '\0');
+  source = status.MPI_SOURCE;
+  MPI_Recv(text.data(), count, MPI_CHAR, source, kTagText, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return text;
+}
+
+#else
+
+bool available() { return false; }
+Session::Session() = default;
+Session::~Session() = default;
+int worst_code(int code) { return code; }
+void send_index(int, int) { throw std::logic_error("rotor built without ROTOR_MPI"); }
+int receive_index() { throw std::logic_error("rotor built without ROTOR_MPI"); }
+void send_text(const std::string&) { throw std::logic_error("rotor built without ROTOR_MPI"); }
+std::string receive_text(int&) { throw std::logic_error("rotor built without ROTOR_MPI"); }
+
+#endif
+
+}  // namespace rotor::cli::mpi

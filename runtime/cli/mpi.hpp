@@ -1,0 +1,43 @@
+// `rotor sweep` across processes on MPI (docs/mpi.md): the few message-passing calls the sweep's master/worker loop
+// needs, behind an interface free of <mpi.h>. Built with -DROTOR_MPI=ON; without it (or when the process was not
+// started by an MPI launcher) there is one process, rank 0 of 1, and the calls are never made.
+#pragma once
+
+#include <string>
+
+namespace rotor::cli::mpi {
+
+// MPI for the lifetime of the object, when the process was started by an MPI launcher (mpirun/mpiexec of Open MPI,
+// Slurm's srun through PMI/PMIx: launched()); otherwise rank 0 of 1 and MPI is never initialised, so `rotor` runs
+// as before without mpirun (no singleton MPI_Init, which needs a working runtime on the machine).
+class Session {
+ public:
+  Session();
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  bool initialised_ = false;
+};
+
+// The environment of a process started by an MPI launcher with more than one process (OMPI_COMM_WORLD_SIZE,
+// PMI_SIZE, PMIX / Slurm SLURM_NTASKS under srun), 0 when none says so.
+int launched();
+
+// Whether this build has MPI (ROTOR_MPI).
+bool available();
+
+// The largest of every rank's `code` (a collective: every rank calls it exactly once per sweep).
+int worst_code(int code);
+
+// Point-to-point: a point index (or -1: stop) from rank 0 to a worker, and a worker's result text to rank 0.
+void send_index(int dest, int index);
+int receive_index();
+void send_text(const std::string& text);
+std::string receive_text(int& source);
+
+}  // namespace rotor::cli::mpi
