@@ -21,6 +21,9 @@ set(ROTOR_PYTHON "/usr/bin/python3" CACHE FILEPATH "The Python interpreter the m
 # `rotor sweep` across processes on MPI (docs/mpi.md; Debian's libopenmpi-dev): ON in scripts/setup when MPI is found,
 # OFF in scripts/test_sanitized (Open MPI's own allocations show as leaks under LeakSanitizer).
 option(ROTOR_MPI "Build rotor sweep with MPI (mpirun -n N rotor sweep ...)" OFF)
+if(ROTOR_MPI)
+  enable_language(C)  # FindMPI's C component (the C interface is all cli/mpi.cpp uses)
+endif()
 
 
 set(ROTOR_WARNINGS -Wall -Wextra -Wpedantic)
