@@ -858,7 +858,8 @@ int run_sweep_on(const Options& o, Cluster& cluster) {
                  "--csv or --plot (the state file goes beside them)\n");
     return kUsage;
   }
-  if (const std::string why = outputs_writable(o, bundle); !why.empty()) {
+  // (rank 0 writes every file: an MPI worker does not probe them)
+  if (const std::string why = cluster.rank == 0 ? outputs_writable(o, bundle) : std::string(); !why.empty()) {
     std::fprintf(stderr, "rotor sweep: %s\n", why.c_str());
     return kIoError;
   }
