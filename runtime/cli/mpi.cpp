@@ -6,6 +6,9 @@
 #include <string>
 
 #ifdef ROTOR_MPI
+// the C interface only (Open MPI's and MPICH's mpi.h otherwise pull in the deprecated C++ bindings, libmpi_cxx)
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 #endif
 
