@@ -528,12 +528,15 @@ TEST(cli, sweep_shards_merged_equal_single_process) {
 // the failed point is reported as failed (exit 1, the summary line) and the run completes. A usage error stops
 // every rank with its one line printed once (rank 0's) and exit 2. Root (CI) needs Open MPI's two variables;
 // plm=isolated, btl=self,vader: one machine, no ssh (looked up on PATH, which kNoGnuplot empties), no network;
+// single_copy_mechanism=none: containers forbid the cross-process reads (CMA) of large messages;
 // --noprefix: not Open MPI's bin folder on the ranks' PATH (gnuplot's); --oversubscribe: more ranks than 2 cores.
 TEST(cli, sweep_on_mpi_equals_single_process) {
   const fs::path dir = fresh_dir("mpi");
   const std::string d = dir.string();
-  const std::string mpirun = kNoGnuplot + " OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
-                             std::string(ROTOR_MPIEXEC) + "' --noprefix -n 3 --oversubscribe";
+  const std::string mpirun = kNoGnuplot + " OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader "
+                             "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_ALLOW_RUN_AS_ROOT=1 "
+                             "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" + std::string(ROTOR_MPIEXEC) +
+                             "' --noprefix -n 3 --oversubscribe";
   const std::string sweep = "sweep " + kRigid + " --over blade.lag_frequency=0:3:1 ";
   const RunResult one = run_cli(sweep + "--threads 1 --out '" + d + "/one'", kNoGnuplot);
   const RunResult many = run_cli(sweep + "--out '" + d + "/many'", mpirun);
