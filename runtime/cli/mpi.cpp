@@ -35,21 +35,25 @@ int launched() {
 
 bool available() { return true; }
 
+// MPI is initialised once per process, by the first Session, and finalised at exit: MPI cannot be initialised again
+// after MPI_Finalize, and a process (the Python module under mpirun) may run more than one sweep.
 Session::Session() {
   if (launched() < 1) return;
   int done = 0;
   MPI_Initialized(&done);
   if (!done) {
     if (MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw std::runtime_error("MPI_Init failed");
-    initialised_ = true;
+    std::atexit([] {
+      int finalized = 0;
+      MPI_Finalized(&finalized);
+      if (!finalized) MPI_Finalize();
+    });
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 }
 
-Session::~Session() {
-  if (initialised_) MPI_Finalize();
-}
+Session::~Session() = default;
 
 int worst_code(int code) {
   int worst = code;

@@ -7,9 +7,10 @@
 
 namespace rotor::cli::mpi {
 
-// MPI for the lifetime of the object, when the process was started by an MPI launcher (mpirun/mpiexec of Open MPI,
-// Slurm's srun through PMI/PMIx: launched()); otherwise rank 0 of 1 and MPI is never initialised, so `rotor` runs
-// as before without mpirun (no singleton MPI_Init, which needs a working runtime on the machine).
+// MPI (initialised by the first Session of the process, finalised at exit), when the process was started by an
+// MPI launcher (mpirun/mpiexec of Open MPI, Slurm's srun through PMI/PMIx: launched()); otherwise rank 0 of 1 and
+// MPI is never initialised, so `rotor` runs as before without mpirun (no singleton MPI_Init, which needs a working
+// runtime on the machine).
 class Session {
  public:
   Session();
@@ -21,7 +22,6 @@ class Session {
 
  private:
   int rank_ = 0, size_ = 1;
-  bool initialised_ = false;
 };
 
 // The environment of a process started by an MPI launcher with more than one process (OMPI_COMM_WORLD_SIZE,
