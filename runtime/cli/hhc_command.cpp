@@ -121,15 +121,9 @@ int run_hhc(const Options& o) {
     }
   const auto blade = build(*model, code);
   if (!blade) return code;
+  // (also every switching smart spring: rotor hhc's orbit is the harmonic balance's)
   if (const std::string e = loads_model_error(*model); !e.empty()) {
     std::fprintf(stderr, "%s\n", e.c_str());
-    return kModelError;
-  }
-  if (actuation_switches(*model)) {
-    std::fprintf(stderr, "%s\n",
-                 model_error(*model, "actuation.smart_spring",
-                             "rotor hhc needs a harmonic-balance orbit; a switching smart spring needs shooting")
-                     .what());
     return kModelError;
   }
   ho.forward = forward_options(o);
